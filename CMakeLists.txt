@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.20)
+project(specsimp VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPECSIMP_BUILD_TESTS "Build the unit tests" ON)
+option(SPECSIMP_WERROR "Treat warnings as errors" OFF)
+option(SPECSIMP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+# ---- dependencies (all from Debian packages; see scripts/install-deps) ----
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(PNG REQUIRED)
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymGEigsShiftSolver.h REQUIRED)
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_package(LAPACK REQUIRED)
+
+set(SPECSIMP_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+if(SPECSIMP_WERROR)
+  list(APPEND SPECSIMP_WARNINGS -Werror)
+endif()
+if(SPECSIMP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- the library ----
+add_library(specsimp
+  src/mesh/mesh.cpp
+  src/mesh/edit_mesh.cpp
+  src/io/io.cpp
+  src/io/matrix_market.cpp
+  src/operators/operators.cpp
+  src/eigen/eigen.cpp
+  src/metrics/metrics.cpp
+  src/metrics/closest_point.cpp
+  src/metrics/projection.cpp
+  src/partition/partition.cpp
+  src/simplify/partition_simplify.cpp
+)
+add_library(specsimp::specsimp ALIAS specsimp)
+target_include_directories(specsimp
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${SPECTRA_INCLUDE_DIR} ${METIS_INCLUDE_DIR} ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(specsimp
+  PUBLIC Eigen3::Eigen
+  PRIVATE OpenMeshCore TBB::tbb CGAL::CGAL ${METIS_LIBRARY} ${CHOLMOD_LIBRARY} ${LAPACK_LIBRARIES})
+target_compile_options(specsimp PRIVATE ${SPECSIMP_WARNINGS})
+# CGAL warns about Release builds without NDEBUG-style flags; keep its asserts off.
+target_compile_definitions(specsimp PRIVATE CGAL_NDEBUG)
+
+# ---- the command-line tool ----
+add_executable(specsimp_cli apps/specsimp.cpp)
+set_target_properties(specsimp_cli PROPERTIES OUTPUT_NAME specsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(specsimp_cli PRIVATE specsimp::specsimp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(specsimp_cli PRIVATE ${SPECSIMP_WARNINGS})
+
+# ---- tests ----
+if(SPECSIMP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

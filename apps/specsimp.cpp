@@ -1,0 +1,412 @@
+// specsimp command-line tool: parse -> options struct -> library call -> exit code.
+// Exit codes: 0 success, 1 input/numerical error, 2 usage error.
+#include <specsimp/eigen.h>
+#include <specsimp/errors.h>
+#include <specsimp/io.h>
+#include <specsimp/mesh.h>
+#include <specsimp/metrics.h>
+#include <specsimp/operators.h>
+#include <specsimp/projection.h>
+#include <specsimp/simplify.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using json = nlohmann::json;
+using namespace specsimp;
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+// ---- info -------------------------------------------------------------------------
+struct InfoArgs {
+  std::string input;
+  int k = 10;
+  bool json = false;
+};
+
+int run_info(const InfoArgs& args) {
+  ReadInfo read_info;
+  const Mesh mesh = read_mesh(args.input, &read_info);
+  const MeshStats s = mesh_stats(mesh);
+  Eigen::VectorXd values;
+  std::string eig_note;
+  if (s.manifold && mesh.num_vertices() > args.k) {
+    const Mesh unit = unit_area_copy(mesh);
+    EigenSolverOptions eo;
+    eo.compute_vectors = false;
+    values = generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), args.k, eo).values;
+  } else {
+    eig_note = s.manifold ? "too few vertices" : "not computed (non-manifold)";
+  }
+  if (args.json) {
+    json j = {{"file", args.input},
+              {"vertices", s.vertices},
+              {"faces", s.faces},
+              {"edges", s.edges},
+              {"components", s.components},
+              {"boundary_loops", s.boundary_loops},
+              {"boundary_edges", s.boundary_edges},
+              {"genus", s.genus},
+              {"euler_characteristic", s.euler_characteristic},
+              {"manifold", s.manifold},
+              {"oriented", s.oriented},
+              {"non_manifold_edges", s.non_manifold_edges},
+              {"non_manifold_vertices", s.non_manifold_vertices},
+              {"area", s.area},
+              {"bbox_min", {s.bbox_min.x(), s.bbox_min.y(), s.bbox_min.z()}},
+              {"bbox_max", {s.bbox_max.x(), s.bbox_max.y(), s.bbox_max.z()}},
+              {"file_vertices", read_info.file_vertices},
+              {"dropped_unreferenced", read_info.dropped_unreferenced},
+              {"triangulated_polygons", read_info.triangulated_polygons},
+              {"eigenvalues_unit_area", to_vector(values)}};
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("file:            %s\n", args.input.c_str());
+  std::printf("vertices:        %d\n", s.vertices);
+  std::printf("faces:           %d\n", s.faces);
+  std::printf("edges:           %d\n", s.edges);
+  std::printf("components:      %d\n", s.components);
+  std::printf("boundary loops:  %d\n", s.boundary_loops);
+  std::printf("genus:           %d\n", s.genus);
+  std::printf("euler char.:     %d\n", s.euler_characteristic);
+  std::printf("manifold:        %s", s.manifold ? "yes" : "no");
+  if (!s.manifold)
+    std::printf(" (%d non-manifold edges, %d non-manifold vertices)", s.non_manifold_edges,
+                s.non_manifold_vertices);
+  std::printf("\noriented:        %s\n", s.oriented ? "yes" : "no");
+  std::printf("area:            %.10g\n", s.area);
+  if (read_info.dropped_unreferenced)
+    std::printf("dropped:         %d unreferenced vertices\n", read_info.dropped_unreferenced);
+  if (read_info.triangulated_polygons)
+    std::printf("triangulated:    %d polygons\n", read_info.triangulated_polygons);
+  if (values.size()) {
+    std::printf("eigenvalues (unit area, first %d):\n ", static_cast<int>(values.size()));
+    for (Eigen::Index i = 0; i < values.size(); ++i) std::printf(" %.6g", values[i]);
+    std::printf("\n");
+  } else {
+    std::printf("eigenvalues:     %s\n", eig_note.c_str());
+  }
+  return 0;
+}
+
+// ---- eval -------------------------------------------------------------------------
+struct EvalArgs {
+  std::string fine, coarse, P;
+  int k = 100;
+  int k_levd = 15;
+  bool json = false;
+};
+
+int run_eval(const EvalArgs& args) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Mesh fine = read_mesh(args.fine);
+  const Mesh coarse = read_mesh(args.coarse);
+  Eigen::SparseMatrix<double> P;
+  std::string p_source;
+  if (!args.P.empty()) {
+    P = read_matrix_market(args.P);
+    p_source = args.P;
+  } else {
+    P = closest_point_projection(fine, coarse.V);
+    p_source = "closest-point";
+  }
+  EvaluationOptions eo;
+  eo.k_eval = args.k;
+  eo.k_levd = args.k_levd;
+  const SpectralEvaluation e = evaluate_spectral(fine, coarse, P, eo);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (args.json) {
+    json j = {{"fine", args.fine},
+              {"coarse", args.coarse},
+              {"P", p_source},
+              {"fine_vertices", fine.num_vertices()},
+              {"coarse_vertices", coarse.num_vertices()},
+              {"k_eval", e.k_used},
+              {"CL", e.CL},
+              {"CD", e.CD},
+              {"levd15", e.levd15},
+              {"eig_rel_err_15", e.eig_rel_err_15},
+              {"eig_rel_err_100", e.eig_rel_err_100},
+              {"fine_eigenvalues", to_vector(e.fine_values)},
+              {"coarse_eigenvalues", to_vector(e.coarse_values)},
+              {"seconds", seconds}};
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("fine:    %s (%d vertices)\n", args.fine.c_str(), fine.num_vertices());
+  std::printf("coarse:  %s (%d vertices)\n", args.coarse.c_str(), coarse.num_vertices());
+  std::printf("P:       %s\n", p_source.c_str());
+  std::printf("||C||_L (k=%d):              %.6g\n", e.k_used, e.CL);
+  std::printf("||C||_D (k=%d):              %.6g\n", e.k_used, e.CD);
+  std::printf("L_evd (first %d):            %.6g\n", std::min(args.k_levd, e.k_used), e.levd15);
+  std::printf("mean rel. eig. error 1-%d:   %.6g\n", std::min(args.k_levd, e.k_used),
+              e.eig_rel_err_15);
+  std::printf("mean rel. eig. error 1-%d:  %.6g\n", e.k_used, e.eig_rel_err_100);
+  return 0;
+}
+
+// ---- simplify ---------------------------------------------------------------------
+struct SimplifyArgs {
+  std::string input, output, P, report;
+  std::string method = "partition";
+  std::string cost = "levd";
+  SimplifyOptions options;
+  int eval_k = 100;
+  bool no_eval = false;
+  bool quiet = false;
+  bool verbose = false;
+};
+
+/// Fails early (before a long run) when an output path cannot be written.
+void check_writable(const std::string& path, const std::vector<std::string>& extensions) {
+  namespace fs = std::filesystem;
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  if (!extensions.empty() &&
+      std::find(extensions.begin(), extensions.end(), ext) == extensions.end())
+    throw InputError(path + ": unsupported output format '" + ext + "'");
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::is_directory(dir)) throw InputError("cannot write " + path + ": no such directory");
+  if (access(dir.c_str(), W_OK) != 0)
+    throw InputError("cannot write " + path + ": directory is not writable");
+}
+
+/// Progress bar on stderr, only when stderr is a terminal.
+class ProgressBar {
+ public:
+  ProgressBar(Index start, bool enabled) : start_(start), enabled_(enabled && isatty(2)) {}
+  void update(Index current, Index target) {
+    if (!enabled_) return;
+    const double f = start_ > target ? double(start_ - current) / double(start_ - target) : 1.0;
+    const int width = 40, filled = static_cast<int>(std::clamp(f, 0.0, 1.0) * width);
+    std::fprintf(stderr, "\r[%s%s] %3d%%  %d vertices", std::string(filled, '#').c_str(),
+                 std::string(width - filled, ' ').c_str(), static_cast<int>(100 * f), current);
+    std::fflush(stderr);
+    drawn_ = true;
+  }
+  void finish() {
+    if (drawn_) std::fprintf(stderr, "\n");
+    drawn_ = false;
+  }
+
+ private:
+  Index start_;
+  bool enabled_;
+  bool drawn_ = false;
+};
+
+int run_simplify(SimplifyArgs& args) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (args.method != "partition")
+    throw ParameterError("unknown method '" + args.method + "' (available: partition)");
+  args.options.cost = args.cost == "l2" ? SpectralCost::L2 : SpectralCost::Levd;
+  check_writable(args.output, {".obj", ".off", ".ply"});
+  if (!args.P.empty()) check_writable(args.P, {".mtx"});
+  if (!args.report.empty()) check_writable(args.report, {".json"});
+
+  const Mesh input = read_mesh(args.input);
+  resolve_target(input.num_vertices(), args.options);  // validate before any work
+  ProgressBar bar(input.num_vertices(), !args.quiet);
+  args.options.progress = [&bar](Index current, Index target) { bar.update(current, target); };
+  const SimplifyResult r = simplify(input, args.options);
+  bar.finish();
+
+  SpectralEvaluation e;
+  double eval_seconds = 0;
+  if (!args.no_eval) {
+    const auto te = std::chrono::steady_clock::now();
+    EvaluationOptions eo;
+    eo.k_eval = args.eval_k;
+    e = evaluate_spectral(input, r.mesh, r.P, eo);
+    eval_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
+  }
+
+  write_mesh(args.output, r.mesh);
+  if (!args.P.empty()) write_matrix_market(args.P, r.P);
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  if (!args.report.empty()) {
+    json levels = json::array();
+    for (const LevelReport& l : r.levels)
+      levels.push_back({{"partitions", l.partitions},
+                        {"batches", l.batches},
+                        {"rounds", l.rounds},
+                        {"vertices_before", l.vertices_before},
+                        {"target", l.target},
+                        {"vertices_after", l.vertices_after},
+                        {"collapses", l.vertices_before - l.vertices_after},
+                        {"eigensolves", l.eigensolves},
+                        {"seconds", l.seconds},
+                        {"partition_sizes", l.partition_sizes}});
+    const SimplifyOptions& o = args.options;
+    json j = {
+        {"input", args.input},
+        {"output", args.output},
+        {"parameters",
+         {{"method", args.method},
+          {"target", r.target_vertices},
+          {"k", o.k},
+          {"partitions", o.partitions},
+          {"similar", o.similar},
+          {"candidates", o.candidates},
+          {"cost", args.cost},
+          {"threads", o.threads},
+          {"max_dihedral_degrees", o.legality.max_dihedral_degrees}}},
+        {"input_vertices", r.input_vertices},
+        {"output_vertices", r.mesh.num_vertices()},
+        {"output_faces", r.mesh.num_faces()},
+        {"reached_target", r.reached_target},
+        {"message", r.message},
+        {"levels", levels},
+        {"eigensolves", r.eigensolves},
+        {"seconds",
+         {{"partition", r.seconds_partition},
+          {"simplify", r.seconds_simplify},
+          {"library_total", r.seconds_total},
+          {"evaluation", eval_seconds},
+          {"wall_total", total}}}};
+    if (!args.no_eval)
+      j["metrics"] = {{"k_eval", e.k_used},
+                      {"CL", e.CL},
+                      {"CD", e.CD},
+                      {"levd15", e.levd15},
+                      {"eig_rel_err_15", e.eig_rel_err_15},
+                      {"eig_rel_err_100", e.eig_rel_err_100}};
+    write_file_atomic(args.report, j.dump(2) + "\n");
+  }
+
+  if (!r.reached_target)
+    std::fprintf(stderr, "specsimp: warning: %s\n", r.message.c_str());
+  if (!args.quiet) {
+    std::printf("%s: %d -> %d vertices in %.2f s (simplify %.2f s, %ld eigensolves)\n",
+                args.output.c_str(), r.input_vertices, r.mesh.num_vertices(), r.seconds_total,
+                r.seconds_simplify, r.eigensolves);
+    if (args.verbose)
+      for (const LevelReport& l : r.levels)
+        std::printf("  level: %d partitions, %d batches, %d -> %d vertices, %ld eigensolves, %.2f s\n",
+                    l.partitions, l.batches, l.vertices_before, l.vertices_after, l.eigensolves,
+                    l.seconds);
+    if (!args.no_eval)
+      std::printf("||C||_L %.6g  ||C||_D %.6g  (k=%d)  L_evd(1-15) %.6g  eig. rel. err. 1-15 %.4g  1-%d %.4g\n",
+                  e.CL, e.CD, e.k_used, e.levd15, e.eig_rel_err_15, e.k_used, e.eig_rel_err_100);
+  }
+  return r.reached_target ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"specsimp: spectrum-preserving triangle mesh simplification"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "specsimp 0.1.0");
+
+  InfoArgs info;
+  CLI::App* info_cmd = app.add_subcommand("info", "Print topology, area and first eigenvalues");
+  info_cmd->add_option("input", info.input, "Mesh file (.obj .off .ply .stl)")->required();
+  info_cmd->add_option("--k", info.k, "Number of eigenvalues to print")->check(CLI::Range(1, 1000));
+  info_cmd->add_flag("--json", info.json, "Print JSON");
+
+  EvalArgs eval;
+  CLI::App* eval_cmd =
+      app.add_subcommand("eval", "Spectral metrics of a coarse mesh against a fine one");
+  eval_cmd->add_option("fine", eval.fine, "Fine (original) mesh")->required();
+  eval_cmd->add_option("coarse", eval.coarse, "Coarse (simplified) mesh")->required();
+  eval_cmd->add_option("--P", eval.P,
+                       "Projection, Matrix Market (coarse rows x fine columns); "
+                       "default: closest-point projection");
+  eval_cmd->add_option("--k", eval.k, "Eigenvectors in the functional map")
+      ->check(CLI::Range(1, 2000));
+  eval_cmd->add_option("--k-levd", eval.k_levd, "Eigenvalues in L_evd and the first error")
+      ->check(CLI::Range(1, 2000));
+  eval_cmd->add_flag("--json", eval.json, "Print JSON");
+
+  SimplifyArgs simp;
+  CLI::App* simp_cmd = app.add_subcommand(
+      "simplify", "Simplify a mesh, preserving its Laplacian spectrum (thesis method)");
+  simp_cmd->add_option("input", simp.input, "Input mesh (.obj .off .ply .stl)")->required();
+  simp_cmd->add_option("-o,--output", simp.output, "Output mesh (.obj .off .ply)")->required();
+  auto* target_opt = simp_cmd->add_option("--target", simp.options.target_vertices,
+                                          "Vertices to keep")->check(CLI::PositiveNumber);
+  auto* ratio_opt = simp_cmd->add_option("--ratio", simp.options.ratio,
+                                         "Fraction of vertices to keep, in (0, 1)")
+                        ->check(CLI::Range(0.0, 1.0));
+  target_opt->excludes(ratio_opt);
+  simp_cmd->add_option("--method", simp.method, "Simplification method")
+      ->check(CLI::IsMember({"partition"}));
+  simp_cmd->add_option("--k", simp.options.k, "Eigenvalues preserved per partition")
+      ->check(CLI::Range(1, 500));
+  simp_cmd->add_option("--partitions", simp.options.partitions,
+                       "Partitions at the finest level (default: one per 200 vertices)")
+      ->check(CLI::NonNegativeNumber);
+  simp_cmd->add_option("--similar", simp.options.similar,
+                       "Similar collapses after each full sweep (x)")
+      ->check(CLI::Range(0, 1000));
+  simp_cmd->add_option("--candidates", simp.options.candidates,
+                       "Candidate set for the similar collapses (n)")
+      ->check(CLI::Range(1, 100000));
+  simp_cmd->add_option("--cost", simp.cost, "Eigenvalue distance")->check(CLI::IsMember({"levd", "l2"}));
+  simp_cmd->add_option("--threads", simp.options.threads, "Worker threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
+  simp_cmd->add_option("--max-dihedral", simp.options.legality.max_dihedral_degrees,
+                       "Dihedral-angle limit in degrees (legality rule 4)")
+      ->check(CLI::Range(0.0, 180.0));
+  simp_cmd->add_option("--P", simp.P, "Write the projection P (Matrix Market .mtx)");
+  simp_cmd->add_option("--report", simp.report, "Write a JSON report");
+  simp_cmd->add_option("--eval-k", simp.eval_k, "Eigenvectors in the evaluation's functional map")
+      ->check(CLI::Range(1, 2000));
+  simp_cmd->add_flag("--no-eval", simp.no_eval, "Skip the spectral evaluation");
+  simp_cmd->add_flag("-q,--quiet", simp.quiet, "Print nothing but errors");
+  simp_cmd->add_flag("-v,--verbose", simp.verbose, "Print per-level details");
+
+  try {
+    app.parse(argc, argv);
+    if (*simp_cmd && simp.options.target_vertices == 0 && simp.options.ratio == 0.0)
+      throw CLI::ValidationError("simplify", "give --target N or --ratio r");
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    std::fprintf(stderr, "specsimp: usage error: %s (see --help)\n", msg.c_str());
+    return 2;
+  }
+
+  try {
+    if (*info_cmd) return run_info(info);
+    if (*eval_cmd) return run_eval(eval);
+    if (*simp_cmd) return run_simplify(simp);
+  } catch (const specsimp::ParameterError& e) {
+    std::fprintf(stderr, "specsimp: error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "specsimp: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "specsimp: error: %s\n", e.what());
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,148 @@
+#pragma once
+/// @file edit_mesh.h
+/// The mesh kernel for simplification: a triangle mesh that supports edge collapse,
+/// its exact undo (vertex split) and the legality predicates of thesis §3.1.5.
+///
+/// Storage: positions, faces and per-vertex incident-face lists, with "alive" flags.
+/// Nothing is compacted and no shared counter is touched while collapsing, so
+/// collapses whose closed one-rings share no vertex (e.g. in non-neighbouring
+/// partitions, §3.1.4) may run concurrently without locks. A collapse (u <- v) only
+/// writes: u's position and face list, v's alive flag, and the faces incident to u or v.
+/// Incident-face lists of other vertices may keep references to dead faces; every
+/// reader skips them.
+
+#include <specsimp/mesh.h>
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace specsimp {
+
+/// Everything a collapse changed, enough to undo it and to build its restriction
+/// matrix Q (Eqs. 4.2-4.5): row u' of Q is (1-alpha) e_u + alpha e_v.
+struct CollapseRecord {
+  Index u = -1;          ///< surviving vertex (takes the merged position)
+  Index v = -1;          ///< removed vertex
+  double alpha = 0.5;    ///< merged position u' = (1-alpha) u + alpha v (Eq. 4.4)
+  Eigen::Vector3d old_u = Eigen::Vector3d::Zero();  ///< u's position before
+  std::vector<Index> removed_faces;  ///< faces that contained both u and v
+  std::vector<Index> moved_faces;    ///< faces in which v was replaced by u
+  std::vector<Index> old_star_u;     ///< u's incident-face list before
+};
+
+/// Thresholds of the legality checks.
+struct LegalityOptions {
+  bool check_boundary = true;   ///< §3.1.5 rule 1
+  bool check_link = true;       ///< §3.1.5 rule 2 (always needed for a manifold result)
+  bool check_normals = true;    ///< §3.1.5 rule 3: no normal flip, no degenerate triangle
+  bool check_dihedral = true;   ///< §3.1.5 rule 4
+  /// Largest allowed angle (degrees) between the normals of two triangles sharing an
+  /// edge at the merged vertex, unless the collapse does not make it worse.
+  double max_dihedral_degrees = 150.0;
+};
+
+/// Outcome of check_collapse: the first rule the collapse breaks, or Legal.
+enum class CollapseCheck {
+  Legal,
+  NotAnEdge,       ///< u, v not adjacent, dead, or equal
+  Boundary,        ///< both ends on the boundary but the edge is interior
+  Link,            ///< link condition fails (or the result would degenerate)
+  NormalFlip,      ///< a remaining triangle would flip or become degenerate
+  Dihedral,        ///< a too sharp fold would appear at the merged vertex
+};
+
+/// Human-readable name of a CollapseCheck value.
+const char* to_string(CollapseCheck check);
+
+/// Triangle mesh with edge collapse and undo.
+class EditMesh {
+ public:
+  /// Builds the kernel from a manifold triangle mesh (faces with three distinct
+  /// valid indices). Throws InputError otherwise.
+  explicit EditMesh(const Mesh& mesh);
+
+  // ---- sizes and element access ------------------------------------------------
+  Index vertex_capacity() const { return static_cast<Index>(pos_.size()); }
+  Index face_capacity() const { return static_cast<Index>(faces_.size()); }
+  bool vertex_alive(Index v) const { return vertex_alive_[v] != 0; }
+  bool face_alive(Index f) const { return face_alive_[f] != 0; }
+  const Eigen::Vector3d& position(Index v) const { return pos_[v]; }
+  const std::array<Index, 3>& face(Index f) const { return faces_[f]; }
+  /// Incident faces of v; may contain dead faces (skip them with face_alive()).
+  const std::vector<Index>& star(Index v) const { return star_[v]; }
+  /// O(#vertices) scan: alive vertices / faces.
+  Index count_alive_vertices() const;
+  Index count_alive_faces() const;
+
+  // ---- local queries -----------------------------------------------------------
+  /// Alive neighbours of v (each once).
+  std::vector<Index> neighbors(Index v) const;
+  /// Number of alive faces containing both u and v (0: not an edge).
+  int edge_face_count(Index u, Index v) const;
+  bool is_edge(Index u, Index v) const { return edge_face_count(u, v) > 0; }
+  bool is_boundary_edge(Index u, Index v) const { return edge_face_count(u, v) == 1; }
+  bool is_boundary_vertex(Index v) const;
+
+  // ---- legality predicates (§3.1.5), each separate -----------------------------
+  /// Rule 1: if both u and v are boundary vertices, (u,v) must be a boundary edge.
+  bool boundary_rule_ok(Index u, Index v) const;
+  /// Rule 2: every common neighbour of u and v lies in a face with (u,v); also refuses
+  /// collapses that would leave a degenerate (valence < 3 interior) vertex or would
+  /// remove the last triangles of a component.
+  bool link_condition_ok(Index u, Index v) const;
+  /// Rule 3: no remaining triangle around u or v flips its normal or becomes
+  /// degenerate when u and v move to `p`.
+  bool normals_ok(Index u, Index v, const Eigen::Vector3d& p) const;
+  /// Rule 4: after moving to `p`, the largest angle between normals of adjacent
+  /// triangles at the merged vertex is at most the threshold, or no larger than before.
+  bool dihedral_ok(Index u, Index v, const Eigen::Vector3d& p, double max_degrees) const;
+  /// Runs the enabled predicates in the order above.
+  CollapseCheck check_collapse(Index u, Index v, double alpha,
+                               const LegalityOptions& options = {}) const;
+
+  /// Merged position (Eq. 4.4).
+  Eigen::Vector3d merged_position(Index u, Index v, double alpha) const {
+    return (1.0 - alpha) * pos_[u] + alpha * pos_[v];
+  }
+
+  // ---- mutation ----------------------------------------------------------------
+  /// Collapses v into u (u survives at (1-alpha) u + alpha v). The caller must have
+  /// checked legality; only "u, v form an edge" is asserted.
+  CollapseRecord collapse(Index u, Index v, double alpha = 0.5);
+  /// Checks, then collapses; std::nullopt (and *why, if given) when illegal.
+  std::optional<CollapseRecord> try_collapse(Index u, Index v, double alpha = 0.5,
+                                             const LegalityOptions& options = {},
+                                             CollapseCheck* why = nullptr);
+  /// Vertex split: exactly undoes `record`, which must be the most recent collapse
+  /// not yet undone in the region it touched.
+  void undo(const CollapseRecord& record);
+
+  /// Moves a vertex (used by placement optimisation). No checks.
+  void set_position(Index v, const Eigen::Vector3d& p) { pos_[v] = p; }
+
+  // ---- whole-mesh ----------------------------------------------------------------
+  /// Checks every connectivity invariant: alive faces have three distinct alive
+  /// vertices and are listed in their vertices' stars; stars list only faces holding
+  /// the vertex; every edge has one or two faces, two with opposite orientation;
+  /// every alive vertex has a face and a single fan; no duplicate faces; positions
+  /// finite. Returns true when valid, else false with the first violation in *why.
+  bool validate(std::string* why = nullptr) const;
+
+  /// Compacts alive vertices and faces into a Mesh.
+  /// @param[out] old_to_new  vertex_capacity() entries: new index or -1 when dead
+  Mesh to_mesh(std::vector<Index>* old_to_new = nullptr) const;
+
+ private:
+  void faces_around(Index v, std::vector<Index>& out) const;
+
+  std::vector<Eigen::Vector3d> pos_;
+  std::vector<std::array<Index, 3>> faces_;
+  std::vector<std::vector<Index>> star_;
+  std::vector<char> vertex_alive_;
+  std::vector<char> face_alive_;
+};
+
+}  // namespace specsimp

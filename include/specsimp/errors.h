@@ -1,0 +1,52 @@
+#pragma once
+/// @file errors.h
+/// Exceptions thrown at the specsimp API boundary.
+///
+/// Policy: bad input (files, meshes, parameters) raises a typed exception with a
+/// one-line message naming the problem and where it is. The library never prints
+/// and never calls exit. Expected refusals (an illegal collapse) are return values.
+
+#include <stdexcept>
+#include <string>
+
+namespace specsimp {
+
+/// Base class of every exception specsimp throws on purpose.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The input (file or mesh) cannot be used: unreadable, malformed, non-manifold...
+class InputError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A parameter is out of its documented range (k larger than the mesh, target <= 0...).
+class ParameterError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A numerical procedure failed (eigensolver did not converge, factorization failed).
+class NumericalError : public Error {
+ public:
+  using Error::Error;
+};
+
+}  // namespace specsimp
+
+/// Internal invariant check; compiled out when SPECSIMP_NO_ASSERT is defined.
+#ifndef SPECSIMP_NO_ASSERT
+#define SPECSIMP_ASSERT(cond, msg)                                                  \
+  do {                                                                              \
+    if (!(cond))                                                                    \
+      throw ::specsimp::Error(std::string("internal error: ") + (msg) + " (" #cond \
+                              ") at " __FILE__ ":" + std::to_string(__LINE__));     \
+  } while (0)
+#else
+#define SPECSIMP_ASSERT(cond, msg) \
+  do {                             \
+  } while (0)
+#endif

@@ -1,0 +1,69 @@
+#pragma once
+/// @file mesh.h
+/// The plain triangle mesh (vertex and face matrices) and its topology queries.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+namespace specsimp {
+
+using Index = int;  ///< vertex / face index
+using MatrixX3d = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using MatrixX3i = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+/// An indexed triangle mesh.
+/// @param V  #V by 3 vertex positions
+/// @param F  #F by 3 vertex indices per triangle, counter-clockwise seen from outside
+struct Mesh {
+  MatrixX3d V;
+  MatrixX3i F;
+
+  Index num_vertices() const { return static_cast<Index>(V.rows()); }
+  Index num_faces() const { return static_cast<Index>(F.rows()); }
+};
+
+/// Topological and metric summary of a mesh (what `specsimp info` prints).
+struct MeshStats {
+  Index vertices = 0;
+  Index faces = 0;
+  Index edges = 0;
+  Index components = 0;       ///< connected components (by shared vertices)
+  Index boundary_loops = 0;   ///< closed loops of boundary edges
+  Index boundary_edges = 0;
+  Index non_manifold_edges = 0;     ///< edges with more than two faces
+  Index non_manifold_vertices = 0;  ///< vertices whose one-ring is not a single fan
+  Index unreferenced_vertices = 0;
+  bool manifold = true;             ///< no non-manifold edge or vertex
+  bool oriented = true;             ///< every interior edge used once in each direction
+  int euler_characteristic = 0;     ///< V - E + F over referenced vertices
+  int genus = 0;                    ///< sum over components of (2 - chi_c - b_c) / 2
+  double area = 0.0;
+  Eigen::Vector3d bbox_min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bbox_max = Eigen::Vector3d::Zero();
+};
+
+/// Computes every field of MeshStats. Works on non-manifold meshes too.
+MeshStats mesh_stats(const Mesh& mesh);
+
+/// Number of connected components (vertices joined by faces; isolated vertices count).
+Index count_components(const Mesh& mesh);
+
+/// Component id per vertex, in 0..components-1.
+std::vector<Index> component_labels(const Mesh& mesh, Index* num_components = nullptr);
+
+/// Number of boundary loops (edges used by exactly one face, chained).
+Index count_boundary_loops(const Mesh& mesh);
+
+/// Total surface area.
+double surface_area(const Mesh& mesh);
+
+/// Area of face f.
+double face_area(const Mesh& mesh, Index f);
+
+/// Scales the mesh about its area-weighted centroid so its surface area is 1.
+/// Returns the scale factor applied. Throws InputError for zero area.
+double normalize_unit_area(Mesh& mesh);
+
+}  // namespace specsimp

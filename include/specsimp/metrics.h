@@ -1,0 +1,70 @@
+#pragma once
+/// @file metrics.h
+/// Spectral quality of a coarse mesh against its fine original (thesis §4.1).
+
+#include <specsimp/mesh.h>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+namespace specsimp {
+
+/// Eq. 3.1: L_evd = 1/2 sum_i (|a_i|^1/2 - |b_i|^1/2)^2 / (|a_i|^1/2 + |b_i|^1/2) over the
+/// first min(a.size(), b.size()) entries; a term whose denominator is 0 counts 0, and
+/// entries below 1e-10 times the largest magnitude count as exactly 0.
+double levd(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
+/// Sum of squared differences of the first min(a.size(), b.size()) entries (the
+/// thesis's "L2" alternative cost).
+double l2_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
+/// Mean of |b_i - a_i| / |a_i| over i < count where a_i is not (numerically) zero:
+/// |a_i| > 1e-9 * max|a|. Zero eigenvalues (one per component) are skipped.
+double mean_relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int count);
+
+/// ||C||_L = sqrt(||C Lambda - Lambda~ C||^2 / ||C||^2) (Eq. 4.6, Frobenius norms).
+/// @param C            k by k functional map (rows: coarse basis, columns: fine basis)
+/// @param fine_values  k fine eigenvalues (Lambda)
+/// @param coarse_values k coarse eigenvalues (Lambda~)
+double commutativity_norm(const Eigen::MatrixXd& C, const Eigen::VectorXd& fine_values,
+                          const Eigen::VectorXd& coarse_values);
+
+/// ||C||_D = ||C^T C - I|| (Eq. 4.6, Frobenius).
+double orthonormality_norm(const Eigen::MatrixXd& C);
+
+struct EvaluationOptions {
+  int k_eval = 100;  ///< eigenvectors in the functional map
+  int k_levd = 15;   ///< eigenvalues in L_evd and the first relative error
+};
+
+/// Everything `specsimp eval` reports.
+struct SpectralEvaluation {
+  int k_used = 0;            ///< min(k_eval, #coarse - 1, #fine - 1)
+  double CL = 0;             ///< ||C||_L over k_used
+  double CD = 0;             ///< ||C||_D over k_used
+  double levd15 = 0;         ///< L_evd over the first k_levd eigenvalues
+  double eig_rel_err_15 = 0;   ///< mean relative eigenvalue error over 1..k_levd
+  double eig_rel_err_100 = 0;  ///< mean relative eigenvalue error over 1..k_used
+  Eigen::VectorXd fine_values;    ///< k_used eigenvalues of the (unit-area) fine mesh
+  Eigen::VectorXd coarse_values;  ///< k_used eigenvalues of the (unit-area) coarse mesh
+  Eigen::MatrixXd C;              ///< k_used by k_used functional map
+};
+
+/// Evaluates a coarse mesh against the fine one through the projection P
+/// (#coarse by #fine): C = Phi~^T M~ P Phi (Eq. 4.1). Both meshes are first scaled to
+/// unit area, so tr(M) = tr(M~) = 1 (§4.2.5). Throws InputError for mismatched sizes.
+SpectralEvaluation evaluate_spectral(const Mesh& fine, const Mesh& coarse,
+                                     const Eigen::SparseMatrix<double>& P,
+                                     const EvaluationOptions& options = {});
+
+/// As above with precomputed unit-area fine eigenpairs (values ascending, vectors
+/// M-orthonormal), to evaluate several coarse meshes against one fine mesh.
+SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
+                                     const Eigen::MatrixXd& fine_vectors, const Mesh& coarse,
+                                     const Eigen::SparseMatrix<double>& P,
+                                     const EvaluationOptions& options = {});
+
+/// Unit-area copy of a mesh (surface area 1, so tr(M) = 1).
+Mesh unit_area_copy(const Mesh& mesh);
+
+}  // namespace specsimp

@@ -1,0 +1,84 @@
+#pragma once
+/// @file simplify.h
+/// Spectrum-preserving simplification: the partition-based greedy L_evd method of the
+/// thesis (chapter 3).
+
+#include <specsimp/edit_mesh.h>
+#include <specsimp/mesh.h>
+
+#include <Eigen/SparseCore>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace specsimp {
+
+/// Distance between a partition's eigenvalues before and after a trial collapse.
+enum class SpectralCost {
+  Levd,  ///< Eq. 3.1 (the thesis's choice)
+  L2,    ///< sum of squared differences
+};
+
+struct SimplifyOptions {
+  /// Vertices wanted in the output. 0: use `ratio`.
+  Index target_vertices = 0;
+  /// Fraction of the input's vertices to keep when target_vertices is 0.
+  double ratio = 0.0;
+  /// Eigenvalues preserved per partition (the thesis's k).
+  int k = 15;
+  /// Partitions at the finest level (the thesis's p). 0: one per
+  /// `vertices_per_partition` input vertices (at least 1).
+  int partitions = 0;
+  int vertices_per_partition = 200;
+  /// Similar collapses after each full sweep (x, §3.1.3) and the candidate set they are
+  /// chosen from (n > 3x).
+  int similar = 4;
+  int candidates = 20;
+  SpectralCost cost = SpectralCost::Levd;
+  /// Worker threads for the batches (§3.1.4); 0: all cores. The output does not
+  /// depend on it.
+  int threads = 0;
+  /// Legality checks of every collapse (§3.1.5).
+  LegalityOptions legality;
+  /// Called from the calling thread after every batch with (current, target) vertices.
+  std::function<void(Index current, Index target)> progress;
+};
+
+/// One step of the multi-step simplification (§3.1.2).
+struct LevelReport {
+  int partitions = 0;
+  int batches = 0;
+  int rounds = 0;              ///< passes over the batches (>1 when remainders were handed on)
+  Index vertices_before = 0;
+  Index target = 0;            ///< intermediate target of this level
+  Index vertices_after = 0;
+  long eigensolves = 0;
+  double seconds = 0;
+  std::vector<Index> partition_sizes;  ///< vertices per partition at the start
+};
+
+struct SimplifyResult {
+  Mesh mesh;                      ///< the simplified mesh
+  Eigen::SparseMatrix<double> P;  ///< #output by #input projection (rows sum to 1)
+  Index input_vertices = 0;
+  Index target_vertices = 0;
+  bool reached_target = false;
+  std::string message;            ///< why the target was not reached, if it was not
+  std::vector<LevelReport> levels;
+  long eigensolves = 0;
+  double seconds_partition = 0;   ///< METIS + colouring
+  double seconds_simplify = 0;    ///< greedy collapses
+  double seconds_total = 0;
+};
+
+/// Resolves target_vertices/ratio against an input size; throws ParameterError when
+/// the target is not in [1, input_vertices).
+Index resolve_target(Index input_vertices, const SimplifyOptions& options);
+
+/// Simplifies `input` with the thesis's method (Algorithms 1 and 2 with hierarchical
+/// partitioning, similar collapses and batched threads).
+/// Throws InputError for non-manifold or unoriented input and ParameterError for
+/// options out of range.
+SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options = {});
+
+}  // namespace specsimp

@@ -1,0 +1,277 @@
+/// @file matrix_market.cpp
+/// Matrix Market coordinate files (the projection matrices specsimp writes and reads).
+///
+/// Written: "%%MatrixMarket matrix coordinate real general", 1-based, 17 significant
+/// digits, every stored entry (explicit zeros included), column by column.
+/// Read: coordinate real or integer, general or symmetric (lower triangle stored, as the
+/// format requires); comments and blank lines anywhere after the banner, CRLF line ends.
+/// Duplicate entries are summed. Every problem is an InputError "<path>: line N: ...".
+
+#include <specsimp/errors.h>
+#include <specsimp/io.h>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <new>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+namespace specsimp {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw InputError(path + ": " + what);
+}
+
+[[noreturn]] void fail_at(const std::string& path, std::size_t line, const std::string& what) {
+  throw InputError(path + ": line " + std::to_string(line) + ": " + what);
+}
+
+/// Reads a whole file. Throws InputError naming the path if it cannot be read.
+std::string read_file_bytes(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail(path, "cannot open file: " + std::system_category().message(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+    ::close(fd);
+    fail(path, "is a directory, not a file");
+  }
+  std::string bytes;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      fail(path, "cannot read file: " + std::system_category().message(err));
+    }
+    if (n == 0) break;
+    bytes.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return bytes;
+}
+
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+}
+
+void split(std::string_view text, std::vector<std::string_view>& out) {
+  out.clear();
+  std::size_t i = 0;
+  while (i < text.size()) {
+    while (i < text.size() && is_space(text[i])) ++i;
+    const std::size_t start = i;
+    while (i < text.size() && !is_space(text[i])) ++i;
+    if (i > start) out.push_back(text.substr(start, i - start));
+  }
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::string quoted(std::string_view token) {
+  constexpr std::size_t kMax = 40;
+  std::string t(token.substr(0, kMax));
+  if (token.size() > kMax) t += "...";
+  return "'" + t + "'";
+}
+
+bool parse_integer(std::string_view token, long long* value) {
+  if (!token.empty() && token.front() == '+') {
+    token.remove_prefix(1);
+    if (!token.empty() && token.front() == '-') return false;
+  }
+  if (token.empty()) return false;
+  const char* end = token.data() + token.size();
+  auto [ptr, ec] = std::from_chars(token.data(), end, *value);
+  return ec == std::errc() && ptr == end;
+}
+
+/// Parses a finite double (locale independent); underflow gives zero.
+bool parse_finite(std::string_view token, double* value) {
+  if (!token.empty() && token.front() == '+') {
+    token.remove_prefix(1);
+    if (!token.empty() && (token.front() == '+' || token.front() == '-')) return false;
+  }
+  if (token.empty()) return false;
+  const char* end = token.data() + token.size();
+  double v = 0.0;
+  auto [ptr, ec] = std::from_chars(token.data(), end, v, std::chars_format::general);
+  if (ptr != end) return false;
+  if (ec == std::errc::result_out_of_range) {
+    const std::size_t e = token.find_first_of("eE");
+    if (e == std::string_view::npos || e + 1 >= token.size() || token[e + 1] != '-') return false;
+    *value = token.front() == '-' ? -0.0 : 0.0;
+    return true;
+  }
+  if (ec != std::errc() || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
+}
+
+void append_double(std::string& out, double v) {
+  char buffer[40];
+  auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, 17);
+  out.append(buffer, ec == std::errc() ? ptr : buffer);
+}
+
+void append_int(std::string& out, long long v) {
+  char buffer[24];
+  auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  out.append(buffer, ec == std::errc() ? ptr : buffer);
+}
+
+}  // namespace
+
+void write_matrix_market(const std::string& path, const Eigen::SparseMatrix<double>& A) {
+  std::string out = "%%MatrixMarket matrix coordinate real general\n";
+  long long entries = 0;
+  for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) {
+      if (!std::isfinite(it.value()))
+        throw InputError("cannot write " + path + ": entry (" + std::to_string(it.row() + 1) +
+                         ", " + std::to_string(it.col() + 1) + ") is not finite");
+      ++entries;
+    }
+  out.reserve(out.size() + 64 + static_cast<std::size_t>(entries) * 40);
+  append_int(out, A.rows());
+  out += ' ';
+  append_int(out, A.cols());
+  out += ' ';
+  append_int(out, entries);
+  out += '\n';
+  for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) {
+      append_int(out, static_cast<long long>(it.row()) + 1);
+      out += ' ';
+      append_int(out, static_cast<long long>(it.col()) + 1);
+      out += ' ';
+      append_double(out, it.value());
+      out += '\n';
+    }
+  write_file_atomic(path, out);
+}
+
+Eigen::SparseMatrix<double> read_matrix_market(const std::string& path) {
+  const std::string text = read_file_bytes(path);
+  if (text.empty()) fail(path, "file is empty");
+
+  std::size_t pos = 0, line_no = 0;
+  auto next_line = [&](std::string_view* line) {
+    if (pos >= text.size()) return false;
+    const std::size_t end = text.find('\n', pos);
+    const std::size_t stop = end == std::string::npos ? text.size() : end;
+    std::string_view l(text.data() + pos, stop - pos);
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    pos = end == std::string::npos ? text.size() : end + 1;
+    ++line_no;
+    *line = l;
+    return true;
+  };
+  // Next line that is neither blank nor a comment.
+  std::vector<std::string_view> tokens;
+  auto next_data = [&](std::string_view* line) {
+    while (next_line(line)) {
+      split(*line, tokens);
+      if (!tokens.empty() && tokens[0].front() != '%') return true;
+    }
+    return false;
+  };
+
+  std::string_view line;
+  next_line(&line);
+  split(line, tokens);
+  if (tokens.empty() || lower(tokens[0]) != "%%matrixmarket")
+    fail_at(path, 1, "not a Matrix Market file (missing %%MatrixMarket banner)");
+  if (tokens.size() != 5) fail_at(path, 1, "malformed banner (expected 5 words)");
+  if (lower(tokens[1]) != "matrix")
+    fail_at(path, 1, "unsupported object " + quoted(tokens[1]) + " (expected 'matrix')");
+  if (lower(tokens[2]) != "coordinate")
+    fail_at(path, 1, "unsupported format " + quoted(tokens[2]) + " (expected 'coordinate')");
+  const std::string field = lower(tokens[3]);
+  if (field != "real" && field != "integer")
+    fail_at(path, 1, "unsupported field " + quoted(tokens[3]) + " (expected 'real' or 'integer')");
+  const std::string symmetry = lower(tokens[4]);
+  if (symmetry != "general" && symmetry != "symmetric")
+    fail_at(path, 1, "unsupported symmetry " + quoted(tokens[4]) +
+                         " (expected 'general' or 'symmetric')");
+  const bool symmetric = symmetry == "symmetric";
+
+  if (!next_data(&line)) fail(path, "file ends before the size line");
+  const std::size_t size_line = line_no;
+  long long rows = -1, cols = -1, nnz = -1;
+  if (tokens.size() != 3 || !parse_integer(tokens[0], &rows) || !parse_integer(tokens[1], &cols) ||
+      !parse_integer(tokens[2], &nnz))
+    fail_at(path, size_line, "malformed size line (expected 'rows cols entries')");
+  constexpr long long kMaxDim = std::numeric_limits<int>::max() - 1;
+  if (rows < 0 || cols < 0 || nnz < 0 || rows > kMaxDim || cols > kMaxDim)
+    fail_at(path, size_line, "matrix size out of range");
+  if (symmetric && rows != cols) fail_at(path, size_line, "a symmetric matrix must be square");
+  const long double capacity = symmetric ? static_cast<long double>(rows) * (rows + 1) / 2
+                                         : static_cast<long double>(rows) * cols;
+  if (static_cast<long double>(nnz) > capacity)
+    fail_at(path, size_line, "more entries (" + std::to_string(nnz) + ") than the matrix has cells");
+  // An absurd count is reported before anything is allocated; every entry needs at least
+  // two bytes, which leaves truncated files to be reported where they end.
+  const std::size_t rest = text.size() - pos;
+  if (static_cast<long double>(nnz) * 2 > static_cast<long double>(rest) + 1)
+    fail_at(path, size_line, "size line claims " + std::to_string(nnz) +
+                                 " entries but the file is only " + std::to_string(text.size()) +
+                                 " bytes");
+
+  using Triplet = Eigen::Triplet<double, int>;
+  std::vector<Triplet> triplets;
+  long long found = 0;
+  try {
+    const std::size_t hint = static_cast<std::size_t>(std::min<long long>(nnz, rest / 6 + 1));
+    triplets.reserve(symmetric ? 2 * hint : hint);
+    while (next_data(&line)) {
+      if (found == nnz)
+        fail_at(path, line_no, "more entries than the " + std::to_string(nnz) + " declared");
+      long long i = 0, j = 0;
+      double v = 0.0;
+      if (tokens.size() != 3) fail_at(path, line_no, "malformed entry (expected 'row col value')");
+      if (!parse_integer(tokens[0], &i) || !parse_integer(tokens[1], &j))
+        fail_at(path, line_no, "malformed row or column index");
+      if (i < 1 || i > rows || j < 1 || j > cols)
+        fail_at(path, line_no, "entry (" + std::to_string(i) + ", " + std::to_string(j) +
+                                   ") is outside the " + std::to_string(rows) + " by " +
+                                   std::to_string(cols) + " matrix");
+      if (!parse_finite(tokens[2], &v))
+        fail_at(path, line_no, "malformed or non-finite value " + quoted(tokens[2]));
+      if (symmetric && i < j)
+        fail_at(path, line_no, "entry (" + std::to_string(i) + ", " + std::to_string(j) +
+                                   ") is above the diagonal of a symmetric matrix");
+      triplets.emplace_back(static_cast<int>(i - 1), static_cast<int>(j - 1), v);
+      if (symmetric && i != j)
+        triplets.emplace_back(static_cast<int>(j - 1), static_cast<int>(i - 1), v);
+      ++found;
+    }
+    if (found < nnz)
+      fail_at(path, line_no, "file ends after " + std::to_string(found) + " of " +
+                                 std::to_string(nnz) + " entries");
+    Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+    A.setFromTriplets(triplets.begin(), triplets.end());
+    A.makeCompressed();
+    return A;
+  } catch (const std::bad_alloc&) {
+    fail(path, "matrix too large (" + std::to_string(rows) + " by " + std::to_string(cols) + ")");
+  }
+}
+
+}  // namespace specsimp

@@ -1,0 +1,209 @@
+#include <specsimp/errors.h>
+#include <specsimp/mesh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <unordered_map>
+
+namespace specsimp {
+namespace {
+
+/// Union-find with path halving.
+struct DisjointSets {
+  std::vector<Index> parent;
+  explicit DisjointSets(Index n) : parent(static_cast<size_t>(n)) {
+    std::iota(parent.begin(), parent.end(), 0);
+  }
+  Index find(Index x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(Index a, Index b) { parent[find(a)] = find(b); }
+};
+
+inline uint64_t edge_key(Index a, Index b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
+}
+
+/// Per undirected edge: number of faces and signed direction count.
+struct EdgeUse {
+  int faces = 0;
+  int forward = 0;   // times used as (min -> max)
+  int backward = 0;  // times used as (max -> min)
+};
+
+std::unordered_map<uint64_t, EdgeUse> edge_uses(const Mesh& mesh) {
+  std::unordered_map<uint64_t, EdgeUse> uses;
+  uses.reserve(static_cast<size_t>(mesh.num_faces()) * 2);
+  for (Index f = 0; f < mesh.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      Index a = mesh.F(f, c), b = mesh.F(f, (c + 1) % 3);
+      EdgeUse& u = uses[edge_key(a, b)];
+      ++u.faces;
+      if (a < b)
+        ++u.forward;
+      else
+        ++u.backward;
+    }
+  return uses;
+}
+
+}  // namespace
+
+double face_area(const Mesh& mesh, Index f) {
+  const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                        c = mesh.V.row(mesh.F(f, 2));
+  return 0.5 * (b - a).cross(c - a).norm();
+}
+
+double surface_area(const Mesh& mesh) {
+  double area = 0.0;
+  for (Index f = 0; f < mesh.num_faces(); ++f) area += face_area(mesh, f);
+  return area;
+}
+
+std::vector<Index> component_labels(const Mesh& mesh, Index* num_components) {
+  DisjointSets sets(mesh.num_vertices());
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    sets.unite(mesh.F(f, 0), mesh.F(f, 1));
+    sets.unite(mesh.F(f, 1), mesh.F(f, 2));
+  }
+  std::vector<Index> label(static_cast<size_t>(mesh.num_vertices()), -1);
+  std::vector<Index> root_label(static_cast<size_t>(mesh.num_vertices()), -1);
+  Index count = 0;
+  for (Index v = 0; v < mesh.num_vertices(); ++v) {
+    Index r = sets.find(v);
+    if (root_label[r] < 0) root_label[r] = count++;
+    label[v] = root_label[r];
+  }
+  if (num_components) *num_components = count;
+  return label;
+}
+
+Index count_components(const Mesh& mesh) {
+  Index n = 0;
+  component_labels(mesh, &n);
+  return n;
+}
+
+Index count_boundary_loops(const Mesh& mesh) {
+  const auto uses = edge_uses(mesh);
+  DisjointSets sets(mesh.num_vertices());
+  std::vector<char> on_boundary(static_cast<size_t>(mesh.num_vertices()), 0);
+  for (const auto& [key, use] : uses) {
+    if (use.faces != 1) continue;
+    Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xffffffffu);
+    sets.unite(a, b);
+    on_boundary[a] = on_boundary[b] = 1;
+  }
+  Index loops = 0;
+  for (Index v = 0; v < mesh.num_vertices(); ++v)
+    if (on_boundary[v] && sets.find(v) == v) ++loops;
+  return loops;
+}
+
+MeshStats mesh_stats(const Mesh& mesh) {
+  MeshStats s;
+  s.vertices = mesh.num_vertices();
+  s.faces = mesh.num_faces();
+  const auto uses = edge_uses(mesh);
+  s.edges = static_cast<Index>(uses.size());
+
+  std::vector<char> referenced(static_cast<size_t>(s.vertices), 0);
+  for (Index f = 0; f < s.faces; ++f)
+    for (int c = 0; c < 3; ++c) referenced[mesh.F(f, c)] = 1;
+  for (char r : referenced) s.unreferenced_vertices += r ? 0 : 1;
+
+  for (const auto& [key, use] : uses) {
+    if (use.faces == 1) ++s.boundary_edges;
+    if (use.faces > 2) ++s.non_manifold_edges;
+    if (use.faces == 2 && use.forward != 1) s.oriented = false;
+    if (use.faces > 2) s.oriented = false;
+  }
+
+  // Non-manifold vertices: the faces around a vertex must form one fan, i.e. be
+  // connected through edges incident to the vertex.
+  std::vector<std::vector<Index>> vf(static_cast<size_t>(s.vertices));
+  for (Index f = 0; f < s.faces; ++f)
+    for (int c = 0; c < 3; ++c) vf[mesh.F(f, c)].push_back(f);
+  for (Index v = 0; v < s.vertices; ++v) {
+    const auto& faces = vf[v];
+    if (faces.size() < 2) continue;
+    // Faces are fan-connected if they share an edge (v, w).
+    std::unordered_map<Index, std::vector<int>> by_other;
+    for (int i = 0; i < static_cast<int>(faces.size()); ++i)
+      for (int c = 0; c < 3; ++c) {
+        Index w = mesh.F(faces[i], c);
+        if (w != v) by_other[w].push_back(i);
+      }
+    DisjointSets fan(static_cast<Index>(faces.size()));
+    for (const auto& [w, list] : by_other)
+      for (size_t j = 1; j < list.size(); ++j) fan.unite(list[0], list[j]);
+    Index fans = 0;
+    for (Index i = 0; i < static_cast<Index>(faces.size()); ++i) fans += fan.find(i) == i;
+    if (fans > 1) ++s.non_manifold_vertices;
+  }
+  s.manifold = s.non_manifold_edges == 0 && s.non_manifold_vertices == 0;
+
+  // Components, boundary loops, Euler characteristic and genus per component.
+  std::vector<Index> label = component_labels(mesh, &s.components);
+  s.components -= s.unreferenced_vertices;  // isolated vertices are not components
+  s.boundary_loops = count_boundary_loops(mesh);
+  {
+    const Index nc = s.components + s.unreferenced_vertices;
+    std::vector<long> chi(static_cast<size_t>(nc), 0), loops(static_cast<size_t>(nc), 0);
+    for (Index v = 0; v < s.vertices; ++v)
+      if (referenced[v]) ++chi[label[v]];
+    for (Index f = 0; f < s.faces; ++f) ++chi[label[mesh.F(f, 0)]];
+    for (const auto& [key, use] : uses) --chi[label[static_cast<Index>(key >> 32)]];
+    // Boundary loops per component.
+    DisjointSets sets(s.vertices);
+    std::vector<char> on_boundary(static_cast<size_t>(s.vertices), 0);
+    for (const auto& [key, use] : uses)
+      if (use.faces == 1) {
+        Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xffffffffu);
+        sets.unite(a, b);
+        on_boundary[a] = on_boundary[b] = 1;
+      }
+    for (Index v = 0; v < s.vertices; ++v)
+      if (on_boundary[v] && sets.find(v) == v) ++loops[label[v]];
+    long total_chi = 0, genus = 0;
+    std::vector<char> seen(static_cast<size_t>(nc), 0);
+    for (Index v = 0; v < s.vertices; ++v) {
+      if (!referenced[v] || seen[label[v]]) continue;
+      seen[label[v]] = 1;
+      total_chi += chi[label[v]];
+      genus += (2 - chi[label[v]] - loops[label[v]]) / 2;
+    }
+    s.euler_characteristic = static_cast<int>(total_chi);
+    s.genus = static_cast<int>(genus);
+  }
+
+  s.area = surface_area(mesh);
+  if (s.vertices > 0) {
+    s.bbox_min = mesh.V.colwise().minCoeff().transpose();
+    s.bbox_max = mesh.V.colwise().maxCoeff().transpose();
+  }
+  return s;
+}
+
+double normalize_unit_area(Mesh& mesh) {
+  const double area = surface_area(mesh);
+  if (!(area > 0.0) || !std::isfinite(area))
+    throw InputError("mesh has zero or non-finite surface area; cannot normalise to unit area");
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Eigen::Vector3d c = (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) +
+                               mesh.V.row(mesh.F(f, 2))).transpose() / 3.0;
+    centroid += face_area(mesh, f) * c;
+  }
+  centroid /= area;
+  const double scale = 1.0 / std::sqrt(area);
+  mesh.V = ((mesh.V.rowwise() - centroid.transpose()) * scale).eval();
+  return scale;
+}
+
+}  // namespace specsimp

@@ -1,0 +1,114 @@
+#include <specsimp/eigen.h>
+#include <specsimp/errors.h>
+#include <specsimp/metrics.h>
+#include <specsimp/operators.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace specsimp {
+
+double levd(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  // Eq. 3.1
+  const Eigen::Index k = std::min(a.size(), b.size());
+  if (k == 0) return 0.0;
+  // Eigenvalues at round-off level (the zero eigenvalue of each component) count as 0:
+  // the square root would otherwise turn 1e-14 noise into 1e-7.
+  const double scale = std::max(a.head(k).cwiseAbs().maxCoeff(), b.head(k).cwiseAbs().maxCoeff());
+  auto clean = [scale](double x) { return std::abs(x) <= 1e-10 * scale ? 0.0 : std::abs(x); };
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const double sa = std::sqrt(clean(a[i])), sb = std::sqrt(clean(b[i]));
+    const double den = sa + sb;
+    if (den > 0) sum += (sa - sb) * (sa - sb) / den;
+  }
+  return 0.5 * sum;
+}
+
+double l2_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const Eigen::Index k = std::min(a.size(), b.size());
+  return (a.head(k) - b.head(k)).squaredNorm();
+}
+
+double mean_relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int count) {
+  const Eigen::Index k = std::min<Eigen::Index>({a.size(), b.size(), count});
+  if (k <= 0) return 0.0;
+  const double scale = a.head(k).cwiseAbs().maxCoeff();
+  double sum = 0.0;
+  int used = 0;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    if (std::abs(a[i]) <= 1e-9 * scale) continue;
+    sum += std::abs(b[i] - a[i]) / std::abs(a[i]);
+    ++used;
+  }
+  return used ? sum / used : 0.0;
+}
+
+double commutativity_norm(const Eigen::MatrixXd& C, const Eigen::VectorXd& fine_values,
+                          const Eigen::VectorXd& coarse_values) {
+  const double c2 = C.squaredNorm();
+  if (!(c2 > 0)) return 0.0;
+  const Eigen::MatrixXd D =
+      C * fine_values.asDiagonal() - coarse_values.asDiagonal() * C;  // C Lambda - Lambda~ C
+  return std::sqrt(D.squaredNorm() / c2);
+}
+
+double orthonormality_norm(const Eigen::MatrixXd& C) {
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(C.cols(), C.cols());
+  return (C.transpose() * C - I).norm();
+}
+
+Mesh unit_area_copy(const Mesh& mesh) {
+  Mesh m = mesh;
+  normalize_unit_area(m);
+  return m;
+}
+
+SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
+                                     const Eigen::MatrixXd& fine_vectors, const Mesh& coarse,
+                                     const Eigen::SparseMatrix<double>& P,
+                                     const EvaluationOptions& options) {
+  if (P.rows() != coarse.num_vertices() || P.cols() != fine_vectors.rows())
+    throw InputError("projection P is " + std::to_string(P.rows()) + " x " +
+                     std::to_string(P.cols()) + " but the meshes need " +
+                     std::to_string(coarse.num_vertices()) + " x " +
+                     std::to_string(fine_vectors.rows()) + " (coarse x fine)");
+  const Mesh c = unit_area_copy(coarse);
+  const int k = std::min<int>({options.k_eval, c.num_vertices() - 1,
+                               static_cast<int>(fine_values.size())});
+  if (k < 1) throw InputError("coarse mesh too small to evaluate");
+  const EigenPairs coarse_eigs = generalized_eigs(cotan_laplacian(c), barycentric_mass(c), k);
+  const Eigen::VectorXd mass = barycentric_mass(c);
+
+  SpectralEvaluation e;
+  e.k_used = k;
+  e.fine_values = fine_values.head(k);
+  e.coarse_values = coarse_eigs.values;
+  // Eq. 4.1: C = Phi~^T M~ P Phi
+  const Eigen::MatrixXd PPhi = P * fine_vectors.leftCols(k);
+  e.C = coarse_eigs.vectors.transpose() * mass.asDiagonal() * PPhi;
+  e.CL = commutativity_norm(e.C, e.fine_values, e.coarse_values);
+  e.CD = orthonormality_norm(e.C);
+  const int kl = std::min(options.k_levd, k);
+  e.levd15 = levd(e.fine_values.head(kl), e.coarse_values.head(kl));
+  e.eig_rel_err_15 = mean_relative_error(e.fine_values, e.coarse_values, kl);
+  e.eig_rel_err_100 = mean_relative_error(e.fine_values, e.coarse_values, k);
+  return e;
+}
+
+SpectralEvaluation evaluate_spectral(const Mesh& fine, const Mesh& coarse,
+                                     const Eigen::SparseMatrix<double>& P,
+                                     const EvaluationOptions& options) {
+  if (P.rows() != coarse.num_vertices() || P.cols() != fine.num_vertices())
+    throw InputError("projection P is " + std::to_string(P.rows()) + " x " +
+                     std::to_string(P.cols()) + " but the meshes need " +
+                     std::to_string(coarse.num_vertices()) + " x " +
+                     std::to_string(fine.num_vertices()) + " (coarse x fine)");
+  const Mesh f = unit_area_copy(fine);
+  const int k = std::min<int>({options.k_eval, coarse.num_vertices() - 1, f.num_vertices() - 1});
+  if (k < 1) throw InputError("mesh too small to evaluate");
+  const EigenPairs fine_eigs = generalized_eigs(cotan_laplacian(f), barycentric_mass(f), k);
+  return evaluate_spectral(fine_eigs.values, fine_eigs.vectors, coarse, P, options);
+}
+
+}  // namespace specsimp

@@ -1,0 +1,408 @@
+// The thesis's method: partitioned greedy L_evd simplification (chapter 3).
+#include <specsimp/eigen.h>
+#include <specsimp/errors.h>
+#include <specsimp/metrics.h>
+#include <specsimp/operators.h>
+#include <specsimp/partition.h>
+#include <specsimp/projection.h>
+#include <specsimp/simplify.h>
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <tuple>
+
+namespace specsimp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// Vertex adjacency of the alive part of the mesh (kernel indices, dead vertices
+/// isolated).
+Graph vertex_graph(const EditMesh& mesh) {
+  Graph g;
+  g.xadj.reserve(static_cast<size_t>(mesh.vertex_capacity()) + 1);
+  g.xadj.push_back(0);
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
+    if (mesh.vertex_alive(v)) {
+      std::vector<Index> nb = mesh.neighbors(v);
+      std::sort(nb.begin(), nb.end());
+      g.adjncy.insert(g.adjncy.end(), nb.begin(), nb.end());
+    }
+    g.xadj.push_back(static_cast<int>(g.adjncy.size()));
+  }
+  return g;
+}
+
+/// Graph on the alive vertices only, with the map back to kernel indices.
+Graph compact_graph(const EditMesh& mesh, std::vector<Index>& alive) {
+  alive.clear();
+  std::vector<int> local(static_cast<size_t>(mesh.vertex_capacity()), -1);
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+    if (mesh.vertex_alive(v)) {
+      local[v] = static_cast<int>(alive.size());
+      alive.push_back(v);
+    }
+  Graph g;
+  g.xadj.push_back(0);
+  for (Index v : alive) {
+    std::vector<Index> nb = mesh.neighbors(v);
+    std::vector<int> loc;
+    for (Index w : nb) loc.push_back(local[w]);
+    std::sort(loc.begin(), loc.end());
+    g.adjncy.insert(g.adjncy.end(), loc.begin(), loc.end());
+    g.xadj.push_back(static_cast<int>(g.adjncy.size()));
+  }
+  return g;
+}
+
+/// One partition at one level: its vertices, the faces entirely inside it, its
+/// budget of collapses and its reference spectrum Lambda_in.
+struct PartitionWork {
+  int id = 0;
+  std::vector<Index> vertices;  ///< sorted kernel indices (alive at level start)
+  std::vector<Index> faces;     ///< faces with all three vertices in the partition
+  Index alive = 0;              ///< alive vertices now
+  Index floor = 0;              ///< never fewer vertices than this (3k)
+  Index budget = 0;             ///< collapses asked of it so far (cumulative)
+  Index done = 0;               ///< collapses performed
+  bool exhausted = false;       ///< no legal collapse left
+  bool has_reference = false;
+  Eigen::VectorXd lambda_in;    ///< Algorithm 1: first k eigenvalues at the start
+  long eigensolves = 0;
+};
+
+struct Candidate {
+  double cost;
+  Index u, v;
+  bool operator<(const Candidate& o) const { return std::tie(cost, u, v) < std::tie(o.cost, o.u, o.v); }
+};
+
+/// Runs Algorithms 1 (inner loop) and 2 on one partition. Touches only the partition's
+/// vertices, the faces around them and their projection rows, so partitions that are
+/// not neighbours run concurrently.
+class PartitionSimplifier {
+ public:
+  PartitionSimplifier(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
+                      const SimplifyOptions& options)
+      : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options) {}
+
+  void run(PartitionWork& work) {
+    work_ = &work;
+    if (!work.has_reference) {
+      work.lambda_in = spectrum();
+      work.has_reference = true;
+    }
+    const int n = std::max(1, options_.candidates);
+    const int x = std::max(0, options_.similar);
+    while (work.done < work.budget && work.alive > work.floor) {
+      // Full sweep: every legal edge of the partition (Algorithm 2).
+      std::vector<Candidate> all = score(edges());
+      if (all.empty()) {
+        work.exhausted = true;
+        break;
+      }
+      std::sort(all.begin(), all.end());
+      std::vector<Candidate> best(all.begin(), all.begin() + std::min<size_t>(all.size(), n));
+      commit(best[0].u, best[0].v);
+      best.erase(best.begin());
+      // x similar collapses among the best n, re-scored each time (§3.1.3).
+      for (int i = 0; i < x && work.done < work.budget && work.alive > work.floor; ++i) {
+        std::vector<std::pair<Index, Index>> pairs;
+        for (const Candidate& c : best) pairs.emplace_back(c.u, c.v);
+        std::vector<Candidate> rescored = score(pairs);
+        if (rescored.empty()) break;
+        const Candidate pick = *std::min_element(rescored.begin(), rescored.end());
+        commit(pick.u, pick.v);
+        best.erase(std::remove_if(best.begin(), best.end(),
+                                  [&](const Candidate& c) { return c.u == pick.u && c.v == pick.v; }),
+                   best.end());
+      }
+    }
+  }
+
+ private:
+  bool inside(Index v) const { return labels_[v] == work_->id; }
+
+  /// Edges with both ends in the partition, (u < v), in a deterministic order.
+  std::vector<std::pair<Index, Index>> edges() const {
+    std::vector<std::pair<Index, Index>> result;
+    for (Index u : work_->vertices) {
+      if (!mesh_.vertex_alive(u)) continue;
+      for (Index w : mesh_.neighbors(u))
+        if (w > u && inside(w)) result.emplace_back(u, w);
+    }
+    std::sort(result.begin(), result.end());
+    return result;
+  }
+
+  /// Trial collapse of each legal edge, scored against Lambda_in, then undone.
+  std::vector<Candidate> score(const std::vector<std::pair<Index, Index>>& pairs) {
+    std::vector<Candidate> out;
+    out.reserve(pairs.size());
+    for (const auto& [u, v] : pairs) {
+      if (!mesh_.vertex_alive(u) || !mesh_.vertex_alive(v)) continue;
+      if (mesh_.check_collapse(u, v, 0.5, options_.legality) != CollapseCheck::Legal) continue;
+      const CollapseRecord rec = mesh_.collapse(u, v, 0.5);
+      const Eigen::VectorXd lambda_out = spectrum();
+      mesh_.undo(rec);
+      const double cost = options_.cost == SpectralCost::Levd ? levd(work_->lambda_in, lambda_out)
+                                                              : l2_distance(work_->lambda_in, lambda_out);
+      out.push_back({cost, u, v});
+    }
+    return out;
+  }
+
+  void commit(Index u, Index v) {
+    const CollapseRecord rec = mesh_.collapse(u, v, 0.5);
+    tracker_.apply(rec);
+    ++work_->done;
+    --work_->alive;
+  }
+
+  /// First k eigenvalues of the Laplacian built on the partition's faces alone.
+  Eigen::VectorXd spectrum() {
+    const auto& verts = work_->vertices;
+    local_.assign(verts.size(), -1);
+    auto slot = [&](Index v) {
+      return static_cast<int>(std::lower_bound(verts.begin(), verts.end(), v) - verts.begin());
+    };
+    triangles_.clear();
+    int n = 0;
+    for (Index f : work_->faces) {
+      if (!mesh_.face_alive(f)) continue;
+      std::array<int, 3> t;
+      for (int c = 0; c < 3; ++c) {
+        const int s = slot(mesh_.face(f)[c]);
+        if (local_[s] < 0) local_[s] = n++;
+        t[c] = local_[s];
+      }
+      triangles_.push_back({t, f});
+    }
+    if (n < 2) return Eigen::VectorXd::Zero(0);
+    Mesh sub;
+    sub.V.resize(n, 3);
+    sub.F.resize(static_cast<Index>(triangles_.size()), 3);
+    for (size_t i = 0; i < verts.size(); ++i)
+      if (local_[i] >= 0) sub.V.row(local_[i]) = mesh_.position(verts[i]).transpose();
+    for (size_t i = 0; i < triangles_.size(); ++i)
+      for (int c = 0; c < 3; ++c) sub.F(static_cast<Index>(i), c) = triangles_[i].first[c];
+    const int k = std::min(options_.k, n - 1);
+    EigenSolverOptions eo;
+    eo.compute_vectors = false;
+    ++work_->eigensolves;
+    return generalized_eigs(cotan_laplacian(sub), barycentric_mass(sub), k, eo).values;
+  }
+
+  EditMesh& mesh_;
+  ProjectionTracker& tracker_;
+  const std::vector<int>& labels_;
+  const SimplifyOptions& options_;
+  PartitionWork* work_ = nullptr;
+  std::vector<int> local_;
+  std::vector<std::pair<std::array<int, 3>, Index>> triangles_;
+};
+
+/// Shares `needed` collapses among partitions as equally as their capacities allow
+/// (water filling, deterministic). Adds to each work's budget.
+Index distribute(std::vector<PartitionWork>& works, Index needed) {
+  Index given = 0;
+  while (needed > given) {
+    std::vector<PartitionWork*> open;
+    for (auto& w : works)
+      if (!w.exhausted && w.alive - (w.budget - w.done) > w.floor) open.push_back(&w);
+    if (open.empty()) break;
+    const Index share = std::max<Index>(1, (needed - given) / static_cast<Index>(open.size()));
+    bool progressed = false;
+    for (PartitionWork* w : open) {
+      if (given >= needed) break;
+      const Index capacity = w->alive - (w->budget - w->done) - w->floor;
+      const Index take = std::min({share, capacity, needed - given});
+      if (take <= 0) continue;
+      w->budget += take;
+      given += take;
+      progressed = true;
+    }
+    if (!progressed) break;
+  }
+  return given;
+}
+
+}  // namespace
+
+Index resolve_target(Index input_vertices, const SimplifyOptions& options) {
+  Index target = options.target_vertices;
+  if (target == 0 && options.ratio > 0.0)
+    target = static_cast<Index>(std::llround(options.ratio * input_vertices));
+  if (options.target_vertices < 0) throw ParameterError("target must be positive");
+  if (target <= 0)
+    throw ParameterError("no target: give a target vertex count or a ratio in (0, 1)");
+  if (target >= input_vertices)
+    throw ParameterError("target " + std::to_string(target) + " is not below the input's " +
+                         std::to_string(input_vertices) + " vertices");
+  return target;
+}
+
+SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
+  const auto t_start = Clock::now();
+  const MeshStats stats = mesh_stats(input);
+  if (!stats.manifold)
+    throw InputError("mesh is not manifold (" + std::to_string(stats.non_manifold_edges) +
+                     " non-manifold edges, " + std::to_string(stats.non_manifold_vertices) +
+                     " non-manifold vertices)");
+  if (!stats.oriented) throw InputError("mesh is not consistently oriented");
+  if (options.k < 1) throw ParameterError("k must be at least 1");
+  if (options.similar < 0) throw ParameterError("similar collapses must be >= 0");
+  if (options.candidates < 1) throw ParameterError("candidates must be >= 1");
+  if (options.partitions < 0) throw ParameterError("partitions must be >= 0");
+  if (options.threads < 0) throw ParameterError("threads must be >= 0");
+  const Index n0 = input.num_vertices();
+  const Index target = resolve_target(n0, options);
+
+  SimplifyResult result;
+  result.input_vertices = n0;
+  result.target_vertices = target;
+
+  EditMesh mesh(input);
+  ProjectionTracker tracker(n0);
+  const Index floor = 3 * options.k;  // §3.1.1: at least 3k vertices per partition
+
+  // Partitions and levels (§3.1.1-3.1.2).
+  int p = options.partitions > 0 ? options.partitions
+                                 : std::max<int>(1, static_cast<int>(std::lround(
+                                                        double(n0) / options.vertices_per_partition)));
+  p = std::clamp<int>(p, 1, std::max<Index>(1, n0 / std::max<Index>(1, floor)));
+  int levels = 1;
+  while ((p >> (levels - 1)) > 1 && static_cast<Index>(p >> (levels - 1)) * floor > target) ++levels;
+  const int coarsest = std::max(1, p >> (levels - 1));
+
+  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  tbb::task_arena arena(threads);
+
+  auto t0 = Clock::now();
+  std::vector<Index> alive_ids;
+  const Graph g0 = compact_graph(mesh, alive_ids);
+  PartitionHierarchy hierarchy = hierarchical_partition(g0, coarsest, levels);
+  // Labels per kernel vertex (the input has no dead vertices: identity map).
+  result.seconds_partition += seconds_since(t0);
+
+  // Extra levels when the planned ones cannot reach the target: re-partition the
+  // current mesh with half as many parts, down to one.
+  int level = 0;
+  int parts_now = hierarchy.parts[0];
+  Index alive = n0;
+  while (alive > target) {
+    std::vector<int> labels;
+    int parts = 0;
+    const bool planned = level < levels;
+    t0 = Clock::now();
+    if (planned) {
+      labels.assign(static_cast<size_t>(mesh.vertex_capacity()), -1);
+      for (size_t i = 0; i < alive_ids.size(); ++i) labels[alive_ids[i]] = hierarchy.labels[level][i];
+      parts = hierarchy.parts[level];
+    } else {
+      if (parts_now <= 1) break;  // already tried the whole mesh as one partition
+      parts = std::max(1, parts_now / 2);
+      std::vector<Index> ids;
+      const Graph g = compact_graph(mesh, ids);
+      const std::vector<int> l = partition_graph(g, parts);
+      labels.assign(static_cast<size_t>(mesh.vertex_capacity()), -1);
+      for (size_t i = 0; i < ids.size(); ++i) labels[ids[i]] = l[i];
+    }
+    parts_now = parts;
+    const Graph g = vertex_graph(mesh);
+    std::vector<int> safe_labels = labels;
+    for (auto& l : safe_labels) l = std::max(l, 0);
+    const auto adjacency = part_adjacency(g, safe_labels, parts);
+    // Dead vertices are isolated in g, so they do not create adjacencies.
+    const auto batches = color_batches(adjacency);
+    result.seconds_partition += seconds_since(t0);
+
+    LevelReport report;
+    report.partitions = parts;
+    report.batches = static_cast<int>(batches.size());
+    report.vertices_before = alive;
+    const bool last = planned ? level == levels - 1 : true;
+    report.target = last ? target : std::max(target, static_cast<Index>(parts) * floor);
+    const auto t_level = Clock::now();
+
+    std::vector<PartitionWork> works(static_cast<size_t>(parts));
+    for (int i = 0; i < parts; ++i) works[i].id = i;
+    for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+      if (mesh.vertex_alive(v)) works[labels[v]].vertices.push_back(v);
+    for (Index f = 0; f < mesh.face_capacity(); ++f) {
+      if (!mesh.face_alive(f)) continue;
+      const auto& t = mesh.face(f);
+      if (labels[t[0]] == labels[t[1]] && labels[t[1]] == labels[t[2]])
+        works[labels[t[0]]].faces.push_back(f);
+    }
+    for (auto& w : works) {
+      w.alive = static_cast<Index>(w.vertices.size());
+      // One partition covering everything may go down to the target itself.
+      w.floor = parts == 1 ? std::min(floor, target) : floor;
+      report.partition_sizes.push_back(w.alive);
+    }
+    const Index needed = alive - report.target;
+    distribute(works, needed);
+
+    // Rounds over the batches until the level's target is met or nobody can move.
+    for (int round = 0; round < 64; ++round) {
+      ++report.rounds;
+      for (const auto& batch : batches) {
+        arena.execute([&] {
+          tbb::parallel_for(size_t(0), batch.size(), [&](size_t i) {
+            PartitionWork& w = works[batch[i]];
+            if (w.done >= w.budget || w.exhausted) return;
+            PartitionSimplifier worker(mesh, tracker, labels, options);
+            worker.run(w);
+          }, tbb::simple_partitioner());
+        });
+        Index done = 0;
+        for (const auto& w : works) done += w.done;
+        if (options.progress) options.progress(report.vertices_before - done, target);
+      }
+      Index done = 0;
+      for (const auto& w : works) done += w.done;
+      if (done >= needed) break;
+      // Hand the remainder of stuck partitions to the others (§3.1.1).
+      for (auto& w : works) w.budget = w.done;
+      if (distribute(works, needed - done) == 0) break;
+    }
+    Index done = 0;
+    for (const auto& w : works) {
+      done += w.done;
+      report.eigensolves += w.eigensolves;
+    }
+    alive -= done;
+    report.vertices_after = alive;
+    report.seconds = seconds_since(t_level);
+    result.eigensolves += report.eigensolves;
+    result.seconds_simplify += report.seconds;
+    result.levels.push_back(std::move(report));
+    ++level;
+    if (!planned && done == 0 && parts_now <= 1) break;
+  }
+
+  std::vector<Index> old_to_new;
+  result.mesh = mesh.to_mesh(&old_to_new);
+  result.P = tracker.matrix(old_to_new);
+  result.reached_target = result.mesh.num_vertices() == target;
+  if (!result.reached_target)
+    result.message = "stopped at " + std::to_string(result.mesh.num_vertices()) +
+                     " vertices (target " + std::to_string(target) +
+                     "): no legal collapse is left (boundary rule, link condition, normal "
+                     "flip or dihedral limit refuses every remaining edge)";
+  result.seconds_total = seconds_since(t_start);
+  return result;
+}
+
+}  // namespace specsimp

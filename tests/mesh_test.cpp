@@ -1,0 +1,71 @@
+#include <specsimp/io.h>
+#include <specsimp/mesh.h>
+
+#include <gtest/gtest.h>
+
+#include "test_meshes.h"
+
+using namespace specsimp;
+
+TEST(Mesh, StatsOfClosedSphere) {
+  const MeshStats s = mesh_stats(test::icosphere(2));
+  EXPECT_EQ(s.vertices, 162);
+  EXPECT_EQ(s.faces, 320);
+  EXPECT_EQ(s.edges, 480);
+  EXPECT_EQ(s.components, 1);
+  EXPECT_EQ(s.boundary_loops, 0);
+  EXPECT_EQ(s.euler_characteristic, 2);
+  EXPECT_EQ(s.genus, 0);
+  EXPECT_TRUE(s.manifold);
+  EXPECT_TRUE(s.oriented);
+}
+
+TEST(Mesh, StatsOfGridWithBoundary) {
+  const MeshStats s = mesh_stats(test::grid(3, 2));
+  EXPECT_EQ(s.boundary_loops, 1);
+  EXPECT_EQ(s.boundary_edges, 10);
+  EXPECT_EQ(s.euler_characteristic, 1);
+  EXPECT_EQ(s.genus, 0);
+  EXPECT_NEAR(s.area, 6.0, 1e-12);
+}
+
+TEST(Mesh, StatsOfTorusAndComponents) {
+  const MeshStats t = mesh_stats(read_mesh(test::data_path("tiny_torus.obj")));
+  EXPECT_EQ(t.genus, 1);
+  EXPECT_EQ(t.euler_characteristic, 0);
+  const MeshStats m = mesh_stats(read_mesh(test::data_path("multiple_objects.off")));
+  EXPECT_EQ(m.components, 5);
+  EXPECT_EQ(m.euler_characteristic, 10);
+  EXPECT_EQ(m.boundary_loops, 0);
+}
+
+TEST(Mesh, NonManifoldEdgeDetected) {
+  // Three triangles on one edge.
+  Mesh m;
+  m.V.resize(5, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1;
+  m.F.resize(3, 3);
+  m.F << 0, 1, 2, 1, 0, 3, 0, 1, 4;
+  const MeshStats s = mesh_stats(m);
+  EXPECT_EQ(s.non_manifold_edges, 1);
+  EXPECT_FALSE(s.manifold);
+}
+
+TEST(Mesh, NonManifoldVertexDetected) {
+  // Two triangles touching at a single vertex (bow tie).
+  Mesh m;
+  m.V.resize(5, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0, -1, -1, 0;
+  m.F.resize(2, 3);
+  m.F << 0, 1, 2, 0, 3, 4;
+  const MeshStats s = mesh_stats(m);
+  EXPECT_EQ(s.non_manifold_vertices, 1);
+  EXPECT_FALSE(s.manifold);
+}
+
+TEST(Mesh, NormalizeUnitArea) {
+  Mesh m = test::grid(2, 2);
+  const double scale = normalize_unit_area(m);
+  EXPECT_NEAR(scale, 0.5, 1e-15);
+  EXPECT_NEAR(surface_area(m), 1.0, 1e-14);
+}

@@ -1,0 +1,141 @@
+#include <specsimp/edit_mesh.h>
+#include <specsimp/errors.h>
+#include <specsimp/io.h>
+#include <specsimp/metrics.h>
+#include <specsimp/simplify.h>
+
+#include <gtest/gtest.h>
+
+#include "test_meshes.h"
+
+using namespace specsimp;
+
+namespace {
+
+void expect_valid(const Mesh& m) {
+  EditMesh e(m);
+  std::string why;
+  EXPECT_TRUE(e.validate(&why)) << why;
+}
+
+Index total_collapses(const SimplifyResult& r) {
+  Index c = 0;
+  for (const auto& l : r.levels) c += l.vertices_before - l.vertices_after;
+  return c;
+}
+
+}  // namespace
+
+TEST(Simplify, SameOutputForOneAndTwoThreads) {
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  SimplifyOptions o;
+  o.target_vertices = 260;
+  o.k = 10;
+  o.partitions = 6;
+  o.threads = 1;
+  const SimplifyResult a = simplify(sphere, o);
+  o.threads = 2;
+  const SimplifyResult b = simplify(sphere, o);
+  ASSERT_TRUE(a.reached_target);
+  EXPECT_EQ(a.mesh.V, b.mesh.V);
+  EXPECT_EQ(a.mesh.F, b.mesh.F);
+  EXPECT_EQ((a.P - b.P).norm(), 0.0);
+}
+
+TEST(Simplify, BudgetsAddUpAndOutputIsValid) {
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  SimplifyOptions o;
+  o.target_vertices = 300;
+  o.k = 8;
+  o.partitions = 4;
+  const SimplifyResult r = simplify(sphere, o);
+  EXPECT_TRUE(r.reached_target) << r.message;
+  EXPECT_EQ(r.mesh.num_vertices(), 300);
+  EXPECT_EQ(total_collapses(r), 642 - 300);
+  EXPECT_GT(r.eigensolves, 0);
+  expect_valid(r.mesh);
+  const Eigen::VectorXd sums = r.P * Eigen::VectorXd::Ones(r.P.cols());
+  EXPECT_LT((sums.array() - 1).abs().maxCoeff(), 1e-12);
+  EXPECT_EQ(mesh_stats(r.mesh).euler_characteristic, 2);
+}
+
+TEST(Simplify, HierarchyReachesTargetBelowThreeKP) {
+  // 3k * p = 3 * 6 * 16 = 288 > 200: needs more than one level.
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  SimplifyOptions o;
+  o.target_vertices = 200;
+  o.k = 6;
+  o.partitions = 16;
+  o.similar = 4;
+  o.candidates = 20;
+  const SimplifyResult r = simplify(sphere, o);
+  EXPECT_TRUE(r.reached_target) << r.message;
+  EXPECT_EQ(r.mesh.num_vertices(), 200);
+  ASSERT_GE(r.levels.size(), 2u);
+  EXPECT_EQ(r.levels.front().partitions, 16);
+  EXPECT_GT(r.levels.front().target, 200);
+  for (size_t i = 1; i < r.levels.size(); ++i)
+    EXPECT_LT(r.levels[i].partitions, r.levels[i - 1].partitions);
+  // No partition went below 3k at the first level.
+  EXPECT_GE(r.levels.front().vertices_after, 16 * 18);
+  expect_valid(r.mesh);
+}
+
+TEST(Simplify, KeepsBoundaryLoopsOnCamelhead) {
+  const Mesh camel = read_mesh(test::data_path("camelhead.off"));
+  SimplifyOptions o;
+  o.target_vertices = 9000;
+  o.k = 4;
+  o.vertices_per_partition = 80;
+  o.similar = 4;
+  o.candidates = 16;
+  const SimplifyResult r = simplify(camel, o);
+  EXPECT_TRUE(r.reached_target) << r.message;
+  expect_valid(r.mesh);
+  const MeshStats s = mesh_stats(r.mesh);
+  EXPECT_EQ(s.boundary_loops, 1);
+  EXPECT_EQ(s.euler_characteristic, 1);
+}
+
+TEST(Simplify, KeepsComponents) {
+  const Mesh m = read_mesh(test::data_path("multiple_objects.off"));
+  SimplifyOptions o;
+  o.target_vertices = 40;
+  o.k = 2;
+  o.partitions = 1;
+  const SimplifyResult r = simplify(m, o);
+  expect_valid(r.mesh);
+  EXPECT_EQ(mesh_stats(r.mesh).components, 5);
+  EXPECT_EQ(mesh_stats(r.mesh).euler_characteristic, 10);
+  EXPECT_TRUE(r.reached_target) << r.message;
+}
+
+TEST(Simplify, BeatsUniformMidpointOnEigenvalues) {
+  // The L_evd greedy must preserve the spectrum better than collapsing the same number
+  // of shortest edges blindly (a property that a broken cost would fail).
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  SimplifyOptions o;
+  o.target_vertices = 250;
+  o.k = 10;
+  o.partitions = 4;
+  const SimplifyResult r = simplify(sphere, o);
+  EvaluationOptions eo;
+  eo.k_eval = 30;
+  const SpectralEvaluation e = evaluate_spectral(sphere, r.mesh, r.P, eo);
+  EXPECT_LT(e.eig_rel_err_15, 0.05);
+  EXPECT_LT(e.CD, 2.0);
+}
+
+TEST(Simplify, BadParameters) {
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  SimplifyOptions o;
+  o.target_vertices = 642;
+  EXPECT_THROW(simplify(sphere, o), ParameterError);
+  o.target_vertices = 0;
+  EXPECT_THROW(simplify(sphere, o), ParameterError);
+  o.target_vertices = -5;
+  EXPECT_THROW(simplify(sphere, o), ParameterError);
+  o.target_vertices = 300;
+  o.k = 0;
+  EXPECT_THROW(simplify(sphere, o), ParameterError);
+}

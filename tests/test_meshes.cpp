@@ -1,0 +1,91 @@
+#include "test_meshes.h"
+
+#include <cmath>
+#include <map>
+#include <utility>
+#include <vector>
+
+namespace specsimp::test {
+
+std::string data_path(const std::string& name) {
+  return std::string(SPECSIMP_TEST_DATA_DIR) + "/" + name;
+}
+
+Mesh icosphere(int level, double radius) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Eigen::Vector3d> V = {{-1, t, 0}, {1, t, 0},   {-1, -t, 0}, {1, -t, 0},
+                                    {0, -1, t}, {0, 1, t},   {0, -1, -t}, {0, 1, -t},
+                                    {t, 0, -1}, {t, 0, 1},   {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3i> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (auto& v : V) v.normalize();
+  for (int l = 0; l < level; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      V.push_back((V[a] + V[b]).normalized());
+      int id = static_cast<int>(V.size()) - 1;
+      mid[key] = id;
+      return id;
+    };
+    std::vector<Eigen::Vector3i> F2;
+    for (const auto& f : F) {
+      int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
+      F2.push_back({f[0], a, c});
+      F2.push_back({f[1], b, a});
+      F2.push_back({f[2], c, b});
+      F2.push_back({a, b, c});
+    }
+    F.swap(F2);
+  }
+  Mesh m;
+  m.V.resize(static_cast<Eigen::Index>(V.size()), 3);
+  m.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+  for (size_t i = 0; i < V.size(); ++i) m.V.row(static_cast<Eigen::Index>(i)) = radius * V[i];
+  for (size_t i = 0; i < F.size(); ++i) m.F.row(static_cast<Eigen::Index>(i)) = F[i];
+  return m;
+}
+
+Mesh tetrahedron() {
+  Mesh m;
+  m.V.resize(4, 3);
+  m.V << 1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1;
+  m.F.resize(4, 3);
+  m.F << 0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2;
+  return m;
+}
+
+Mesh vertex_onering(int valence) {
+  Mesh m;
+  m.V.resize(valence + 1, 3);
+  m.V.row(0) << 0, 0, 0;
+  for (int i = 0; i < valence; ++i) {
+    double a = 2.0 * M_PI * i / valence;
+    m.V.row(i + 1) << std::cos(a), std::sin(a), 0;
+  }
+  m.F.resize(valence, 3);
+  for (int i = 0; i < valence; ++i) m.F.row(i) << 0, i + 1, (i + 1) % valence + 1;
+  return m;
+}
+
+Mesh grid(int nx, int ny) {
+  Mesh m;
+  m.V.resize((nx + 1) * (ny + 1), 3);
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) m.V.row(j * (nx + 1) + i) << i, j, 0;
+  m.F.resize(2 * nx * ny, 3);
+  int f = 0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      int a = j * (nx + 1) + i, b = a + 1, c = a + nx + 1, d = c + 1;
+      m.F.row(f++) << a, b, d;
+      m.F.row(f++) << a, d, c;
+    }
+  return m;
+}
+
+}  // namespace specsimp::test

@@ -1,0 +1,26 @@
+#pragma once
+// Tiny meshes built in code for the tests, and paths to the few data files.
+#include <specsimp/mesh.h>
+
+#include <string>
+
+namespace specsimp::test {
+
+/// Path of a file in tests/data.
+std::string data_path(const std::string& name);
+
+/// Icosphere of the given radius: 12 vertices at level 0, 10*4^level+2 in general
+/// (level 4: 2562 vertices).
+Mesh icosphere(int level, double radius = 1.0);
+
+/// Regular tetrahedron (closed, 4 vertices).
+Mesh tetrahedron();
+
+/// One vertex (index 0) surrounded by `valence` triangles, lying in the z=0 plane:
+/// an open disk with one boundary loop.
+Mesh vertex_onering(int valence = 6);
+
+/// An nx by ny grid of unit squares in the z=0 plane, each split into two triangles.
+Mesh grid(int nx, int ny);
+
+}  // namespace specsimp::test
