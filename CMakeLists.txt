@@ -25,7 +25,6 @@ find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
 find_library(METIS_LIBRARY metis REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
-find_package(LAPACK REQUIRED)
 
 set(SPECSIMP_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 if(SPECSIMP_WERROR)
@@ -49,6 +48,7 @@ add_library(specsimp
   src/metrics/projection.cpp
   src/partition/partition.cpp
   src/simplify/partition_simplify.cpp
+  src/simplify/fast_partition.cpp
 )
 add_library(specsimp::specsimp ALIAS specsimp)
 target_include_directories(specsimp
@@ -56,7 +56,7 @@ target_include_directories(specsimp
   PRIVATE ${SPECTRA_INCLUDE_DIR} ${METIS_INCLUDE_DIR} ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(specsimp
   PUBLIC Eigen3::Eigen
-  PRIVATE OpenMeshCore TBB::tbb CGAL::CGAL ${METIS_LIBRARY} ${CHOLMOD_LIBRARY} ${LAPACK_LIBRARIES})
+  PRIVATE OpenMeshCore TBB::tbb CGAL::CGAL ${METIS_LIBRARY} ${CHOLMOD_LIBRARY})
 target_compile_options(specsimp PRIVATE ${SPECSIMP_WARNINGS})
 # CGAL warns about Release builds without NDEBUG-style flags; keep its asserts off.
 target_compile_definitions(specsimp PRIVATE CGAL_NDEBUG)
@@ -71,4 +71,12 @@ target_compile_options(specsimp_cli PRIVATE ${SPECSIMP_WARNINGS})
 if(SPECSIMP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# ---- benchmarks (never part of `make test`) ----
+option(SPECSIMP_BUILD_BENCH "Build the benchmark tools" ON)
+if(SPECSIMP_BUILD_BENCH)
+  add_executable(rank_correlation bench/rank_correlation.cpp)
+  target_link_libraries(rank_correlation PRIVATE specsimp::specsimp)
+  set_target_properties(rank_correlation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endif()

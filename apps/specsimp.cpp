@@ -164,7 +164,7 @@ int run_eval(const EvalArgs& args) {
 // ---- simplify ---------------------------------------------------------------------
 struct SimplifyArgs {
   std::string input, output, P, report;
-  std::string method = "partition";
+  std::string method = "fast";
   std::string cost = "levd";
   SimplifyOptions options;
   int eval_k = 100;
@@ -214,8 +214,12 @@ class ProgressBar {
 
 int run_simplify(SimplifyArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (args.method != "partition")
-    throw ParameterError("unknown method '" + args.method + "' (available: partition)");
+  if (args.method == "fast")
+    args.options.method = SimplifyMethod::Fast;
+  else if (args.method == "partition")
+    args.options.method = SimplifyMethod::Exact;
+  else
+    throw ParameterError("unknown method '" + args.method + "' (available: fast, partition)");
   args.options.cost = args.cost == "l2" ? SpectralCost::L2 : SpectralCost::Levd;
   check_writable(args.output, {".obj", ".off", ".ply"});
   if (!args.P.empty()) check_writable(args.P, {".mtx"});
@@ -349,8 +353,10 @@ int main(int argc, char** argv) {
                                          "Fraction of vertices to keep, in (0, 1)")
                         ->check(CLI::Range(0.0, 1.0));
   target_opt->excludes(ratio_opt);
-  simp_cmd->add_option("--method", simp.method, "Simplification method")
-      ->check(CLI::IsMember({"partition"}));
+  simp_cmd->add_option("--method", simp.method,
+                       "fast (default: estimated eigenvalues, priority queue) or partition "
+                       "(the thesis: exact eigensolve per trial collapse)")
+      ->check(CLI::IsMember({"fast", "partition"}));
   simp_cmd->add_option("--k", simp.options.k, "Eigenvalues preserved per partition")
       ->check(CLI::Range(1, 500));
   simp_cmd->add_option("--partitions", simp.options.partitions,
@@ -368,6 +374,16 @@ int main(int argc, char** argv) {
   simp_cmd->add_option("--max-dihedral", simp.options.legality.max_dihedral_degrees,
                        "Dihedral-angle limit in degrees (legality rule 4)")
       ->check(CLI::Range(0.0, 180.0));
+  simp_cmd->add_option("--placements", simp.options.placements,
+                       "fast: merged positions tried, as alpha in (1-alpha) u + alpha v")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 1.0));
+  simp_cmd->add_option("--refresh", simp.options.refresh_fraction,
+                       "fast: exact eigensolve after losing this fraction of a partition")
+      ->check(CLI::Range(0.001, 1.0));
+  simp_cmd->add_option("--rescore-every", simp.options.rescore_every,
+                       "fast: re-estimate all candidates after this many collapses (0: local only)")
+      ->check(CLI::NonNegativeNumber);
   simp_cmd->add_option("--P", simp.P, "Write the projection P (Matrix Market .mtx)");
   simp_cmd->add_option("--report", simp.report, "Write a JSON report");
   simp_cmd->add_option("--eval-k", simp.eval_k, "Eigenvectors in the evaluation's functional map")

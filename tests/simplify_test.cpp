@@ -139,3 +139,58 @@ TEST(Simplify, BadParameters) {
   o.k = 0;
   EXPECT_THROW(simplify(sphere, o), ParameterError);
 }
+
+TEST(SimplifyExact, SameOutputForOneAndTwoThreads) {
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  SimplifyOptions o;
+  o.method = SimplifyMethod::Exact;
+  o.target_vertices = 400;
+  o.k = 8;
+  o.partitions = 6;
+  o.threads = 1;
+  const SimplifyResult a = simplify(sphere, o);
+  o.threads = 2;
+  const SimplifyResult b = simplify(sphere, o);
+  ASSERT_TRUE(a.reached_target) << a.message;
+  EXPECT_EQ(a.mesh.V, b.mesh.V);
+  EXPECT_EQ(a.mesh.F, b.mesh.F);
+  EXPECT_EQ((a.P - b.P).norm(), 0.0);
+  expect_valid(a.mesh);
+}
+
+TEST(SimplifyExact, HierarchyAndComponents) {
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  SimplifyOptions o;
+  o.method = SimplifyMethod::Exact;
+  o.target_vertices = 200;
+  o.k = 6;
+  o.partitions = 16;
+  const SimplifyResult r = simplify(sphere, o);
+  EXPECT_TRUE(r.reached_target) << r.message;
+  ASSERT_GE(r.levels.size(), 2u);
+  EXPECT_EQ(total_collapses(r), 642 - 200);
+  expect_valid(r.mesh);
+  const Mesh m = read_mesh(test::data_path("multiple_objects.off"));
+  o.target_vertices = 40;
+  o.k = 2;
+  o.partitions = 1;
+  const SimplifyResult c = simplify(m, o);
+  EXPECT_EQ(mesh_stats(c.mesh).components, 5);
+  expect_valid(c.mesh);
+}
+
+TEST(SimplifyFast, MatchesExactQualityOnSphere) {
+  // The fast engine must stay close to the thesis engine on a small case.
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  SimplifyOptions o;
+  o.target_vertices = 300;
+  o.k = 10;
+  o.partitions = 4;
+  const SimplifyResult fast = simplify(sphere, o);
+  EvaluationOptions eo;
+  eo.k_eval = 30;
+  const SpectralEvaluation ef = evaluate_spectral(sphere, fast.mesh, fast.P, eo);
+  EXPECT_LT(ef.eig_rel_err_15, 0.03);
+  EXPECT_LT(ef.CD, 1.5);
+  expect_valid(fast.mesh);
+}

@@ -14,9 +14,6 @@ struct EigenSolverOptions {
   /// dense solver; larger ones use Spectra's shift-invert Lanczos over a sparse
   /// Cholesky (LDL^T) factorization.
   int dense_max_size = 64;
-  /// Eigenvalue-only requests on blocks up to this size use LAPACK's band solver
-  /// (dsbevx) after a reverse Cuthill-McKee ordering.
-  int banded_max_size = 600;
   double tolerance = 1e-10;   ///< Lanczos relative tolerance on Ritz values
   int max_iterations = 1000;  ///< Lanczos restarts
   int ncv = 0;                ///< Lanczos subspace size; 0 chooses max(2k+1, k+20)

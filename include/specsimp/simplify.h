@@ -19,7 +19,20 @@ enum class SpectralCost {
   L2,    ///< sum of squared differences
 };
 
+/// Per-partition engine.
+enum class SimplifyMethod {
+  /// Default. Eigenvalues after a trial collapse estimated on the partition's tracked
+  /// eigenbasis (first-order perturbation to rank, Rayleigh-Ritz on commit, exact
+  /// refresh every `refresh_fraction` of collapses), lazily updated priority queue,
+  /// best merged position among `placements`.
+  Fast,
+  /// The thesis exactly: every trial collapse is followed by an exact eigensolve
+  /// (Algorithms 1 and 2), with x similar collapses among the best n.
+  Exact,
+};
+
 struct SimplifyOptions {
+  SimplifyMethod method = SimplifyMethod::Fast;
   /// Vertices wanted in the output. 0: use `ratio`.
   Index target_vertices = 0;
   /// Fraction of the input's vertices to keep when target_vertices is 0.
@@ -35,6 +48,18 @@ struct SimplifyOptions {
   int similar = 4;
   int candidates = 20;
   SpectralCost cost = SpectralCost::Levd;
+  /// Fast engine: merged positions tried, as alpha in u' = (1-alpha) u + alpha v.
+  std::vector<double> placements = {0.5, 0.0, 1.0};
+  /// Fast engine: exact eigensolve again once the partition lost this fraction of
+  /// its vertices since the last one.
+  double refresh_fraction = 0.2;
+  /// Fast engine: enrich the restricted eigenbasis with the hat functions around the
+  /// merged vertex (Schur-complement correction when ranking, enriched Rayleigh-Ritz
+  /// when committing). Off: plain first-order estimates.
+  bool local_correction = true;
+  /// Fast engine: re-estimate every candidate of the partition after this many
+  /// collapses (0: only those around each collapse, and at refreshes).
+  int rescore_every = 0;
   /// Worker threads for the batches (§3.1.4); 0: all cores. The output does not
   /// depend on it.
   int threads = 0;

@@ -12,95 +12,10 @@
 #include <numeric>
 #include <vector>
 
-extern "C" {
-// LAPACK: selected eigenvalues of a symmetric band matrix.
-void dsbevx_(const char* jobz, const char* range, const char* uplo, const int* n, const int* kd,
-             double* ab, const int* ldab, double* q, const int* ldq, const double* vl,
-             const double* vu, const int* il, const int* iu, const double* abstol, int* m,
-             double* w, double* z, const int* ldz, double* work, int* iwork, int* ifail,
-             int* info);
-double dlamch_(const char* cmach);
-}
-
 namespace specsimp {
 namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
-
-/// Reverse Cuthill-McKee ordering of a connected symmetric sparsity pattern, started
-/// from a pseudo-peripheral vertex. perm[new] = old.
-std::vector<int> reverse_cuthill_mckee(const SpMat& A) {
-  const int n = static_cast<int>(A.rows());
-  std::vector<int> degree(static_cast<size_t>(n));
-  for (int j = 0; j < n; ++j) degree[j] = static_cast<int>(A.outerIndexPtr()[j + 1] - A.outerIndexPtr()[j]);
-  std::vector<int> order, level(static_cast<size_t>(n));
-  auto bfs = [&](int start) {
-    order.clear();
-    std::fill(level.begin(), level.end(), -1);
-    level[start] = 0;
-    order.push_back(start);
-    std::vector<int> nb;
-    for (size_t h = 0; h < order.size(); ++h) {
-      const int i = order[h];
-      nb.clear();
-      for (SpMat::InnerIterator it(A, i); it; ++it) {
-        const int j = static_cast<int>(it.row());
-        if (level[j] < 0) {
-          level[j] = level[i] + 1;
-          nb.push_back(j);
-        }
-      }
-      std::sort(nb.begin(), nb.end(), [&](int a, int b) {
-        return degree[a] != degree[b] ? degree[a] < degree[b] : a < b;
-      });
-      order.insert(order.end(), nb.begin(), nb.end());
-    }
-  };
-  int start = static_cast<int>(std::min_element(degree.begin(), degree.end()) - degree.begin());
-  for (int pass = 0; pass < 2; ++pass) {
-    bfs(start);
-    start = order.back();
-  }
-  bfs(start);
-  std::reverse(order.begin(), order.end());
-  return order;
-}
-
-/// Smallest k eigenvalues of the symmetrised problem via LAPACK's band solver after a
-/// bandwidth-reducing ordering: O(n kd^2) instead of O(n^3). Returns false when the
-/// band is too wide for this to pay off.
-bool banded_eigenvalues(const SpMat& L, const Eigen::VectorXd& mass, int k, Eigen::VectorXd& out) {
-  const int n = static_cast<int>(L.rows());
-  const std::vector<int> perm = reverse_cuthill_mckee(L);
-  std::vector<int> inv(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) inv[perm[i]] = i;
-  int kd = 0;
-  for (int j = 0; j < n; ++j)
-    for (SpMat::InnerIterator it(L, j); it; ++it)
-      kd = std::max(kd, std::abs(inv[it.row()] - inv[j]));
-  if (kd > std::max(8, n / 3)) return false;
-  const int ldab = kd + 1;
-  std::vector<double> ab(static_cast<size_t>(ldab) * n, 0.0);
-  const Eigen::VectorXd s = mass.cwiseSqrt().cwiseInverse();
-  for (int j = 0; j < n; ++j)
-    for (SpMat::InnerIterator it(L, j); it; ++it) {
-      const int r = inv[it.row()], c = inv[j];
-      if (r > c) continue;  // upper triangle: AB(kd + r - c, c) (0-based)
-      ab[static_cast<size_t>(c) * ldab + (kd + r - c)] = s[it.row()] * it.value() * s[j];
-    }
-  const char jobz = 'N', range = 'I', uplo = 'U', safe = 'S';
-  const int il = 1, iu = k, ldq = 1, ldz = 1;
-  const double vl = 0, vu = 0, abstol = 2 * dlamch_(&safe);
-  int m = 0, info = 0;
-  std::vector<double> w(static_cast<size_t>(n)), work(static_cast<size_t>(7) * n);
-  std::vector<int> iwork(static_cast<size_t>(5) * n), ifail(static_cast<size_t>(n));
-  double q = 0, z = 0;
-  dsbevx_(&jobz, &range, &uplo, &n, &kd, ab.data(), &ldab, &q, &ldq, &vl, &vu, &il, &iu, &abstol,
-          &m, w.data(), &z, &ldz, work.data(), iwork.data(), ifail.data(), &info);
-  if (info != 0 || m != k) return false;
-  out = Eigen::Map<Eigen::VectorXd>(w.data(), k);
-  return true;
-}
 
 /// Shift-invert operator of the symmetrised problem A = M^{-1/2} L M^{-1/2}:
 /// y = (A - sigma I)^{-1} x = M^{1/2} (L - sigma M)^{-1} M^{1/2} x.
@@ -223,13 +138,6 @@ EigenPairs solve_block(const SpMat& L, const Eigen::VectorXd& mass, int k,
     if (options.compute_vectors) out.vectors = all.vectors.leftCols(take);
     out.dense_blocks = 1;
     return out;
-  }
-  if (!options.compute_vectors && n <= options.banded_max_size) {
-    EigenPairs out;
-    if (banded_eigenvalues(L, mass, k, out.values)) {
-      out.dense_blocks = 1;
-      return out;
-    }
   }
   // Shift slightly below zero so L - sigma M is positive definite; scale-free choice.
   double ratio = 0.0;

@@ -7,6 +7,8 @@
 #include <specsimp/projection.h>
 #include <specsimp/simplify.h>
 
+#include "partition_work.h"
+
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
@@ -20,6 +22,9 @@
 
 namespace specsimp {
 namespace {
+
+using detail::PartitionWork;
+using detail::run_fast_partition;
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) {
@@ -64,22 +69,6 @@ Graph compact_graph(const EditMesh& mesh, std::vector<Index>& alive) {
   }
   return g;
 }
-
-/// One partition at one level: its vertices, the faces entirely inside it, its
-/// budget of collapses and its reference spectrum Lambda_in.
-struct PartitionWork {
-  int id = 0;
-  std::vector<Index> vertices;  ///< sorted kernel indices (alive at level start)
-  std::vector<Index> faces;     ///< faces with all three vertices in the partition
-  Index alive = 0;              ///< alive vertices now
-  Index floor = 0;              ///< never fewer vertices than this (3k)
-  Index budget = 0;             ///< collapses asked of it so far (cumulative)
-  Index done = 0;               ///< collapses performed
-  bool exhausted = false;       ///< no legal collapse left
-  bool has_reference = false;
-  Eigen::VectorXd lambda_in;    ///< Algorithm 1: first k eigenvalues at the start
-  long eigensolves = 0;
-};
 
 struct Candidate {
   double cost;
@@ -362,8 +351,12 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
           tbb::parallel_for(size_t(0), batch.size(), [&](size_t i) {
             PartitionWork& w = works[batch[i]];
             if (w.done >= w.budget || w.exhausted) return;
-            PartitionSimplifier worker(mesh, tracker, labels, options);
-            worker.run(w);
+            if (options.method == SimplifyMethod::Fast) {
+              run_fast_partition(mesh, tracker, labels, options, w);
+            } else {
+              PartitionSimplifier worker(mesh, tracker, labels, options);
+              worker.run(w);
+            }
           }, tbb::simple_partitioner());
         });
         Index done = 0;

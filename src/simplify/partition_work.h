@@ -1,0 +1,35 @@
+#pragma once
+// Private to the simplify module: the state of one partition at one level, shared by
+// the exact (thesis) and the fast per-partition engines.
+#include <specsimp/edit_mesh.h>
+#include <specsimp/projection.h>
+#include <specsimp/simplify.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace specsimp::detail {
+
+/// One partition at one level: its vertices, the faces entirely inside it, its
+/// budget of collapses and its reference spectrum Lambda_in.
+struct PartitionWork {
+  int id = 0;
+  std::vector<Index> vertices;  ///< sorted kernel indices (alive at level start)
+  std::vector<Index> faces;     ///< faces with all three vertices in the partition
+  Index alive = 0;              ///< alive vertices now
+  Index floor = 0;              ///< never fewer vertices than this (3k)
+  Index budget = 0;             ///< collapses asked of it so far (cumulative)
+  Index done = 0;               ///< collapses performed
+  bool exhausted = false;       ///< no legal collapse left
+  bool has_reference = false;
+  Eigen::VectorXd lambda_in;    ///< Algorithm 1: first k eigenvalues at the start
+  long eigensolves = 0;
+};
+
+/// The fast engine (issue 5): Rayleigh-Ritz / first-order eigenvalue estimates on the
+/// partition's tracked eigenbasis, a lazily updated priority queue, and the best of
+/// several merged positions. Same contract as the exact engine.
+void run_fast_partition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
+                        const SimplifyOptions& options, PartitionWork& work);
+
+}  // namespace specsimp::detail
