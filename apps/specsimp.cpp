@@ -360,7 +360,8 @@ int main(int argc, char** argv) {
   simp_cmd->add_option("--k", simp.options.k, "Eigenvalues preserved per partition")
       ->check(CLI::Range(1, 500));
   simp_cmd->add_option("--partitions", simp.options.partitions,
-                       "Partitions at the finest level (default: one per 200 vertices)")
+                       "Partitions at the finest level (default: one per 10000 vertices "
+                       "for fast, 200 for partition)")
       ->check(CLI::NonNegativeNumber);
   simp_cmd->add_option("--similar", simp.options.similar,
                        "Similar collapses after each full sweep (x)")
@@ -384,6 +385,8 @@ int main(int argc, char** argv) {
   simp_cmd->add_option("--rescore-every", simp.options.rescore_every,
                        "fast: re-estimate all candidates after this many collapses (0: local only)")
       ->check(CLI::NonNegativeNumber);
+  simp_cmd->add_flag("!--no-local-correction", simp.options.local_correction,
+                     "fast: plain first-order estimates (no local enrichment)");
   simp_cmd->add_option("--P", simp.P, "Write the projection P (Matrix Market .mtx)");
   simp_cmd->add_option("--report", simp.report, "Write a JSON report");
   simp_cmd->add_option("--eval-k", simp.eval_k, "Eigenvectors in the evaluation's functional map")

@@ -42,7 +42,11 @@ struct SimplifyOptions {
   /// Partitions at the finest level (the thesis's p). 0: one per
   /// `vertices_per_partition` input vertices (at least 1).
   int partitions = 0;
-  int vertices_per_partition = 200;
+  /// 0: the engine's default, 200 for Exact (the thesis's partition sizes: each trial
+  /// collapse costs an eigensolve of the partition) and 10000 for Fast (its cost per
+  /// collapse does not grow with the partition, and larger partitions see more of the
+  /// shape, §3.1.1; partitions remain for parallelism and bounded eigensolves).
+  int vertices_per_partition = 0;
   /// Similar collapses after each full sweep (x, §3.1.3) and the candidate set they are
   /// chosen from (n > 3x).
   int similar = 4;

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <queue>
 #include <unordered_map>
 #include <tuple>
 
@@ -36,6 +37,15 @@ struct Candidate {
   Eigen::MatrixXd delta;   ///< k x #placements: estimated lambda' - lambda
   std::vector<char> legal;  ///< per placement
   bool valid = false;      ///< some placement is legal and the edge exists
+  unsigned version = 0;    ///< bumped at every re-estimate; older heap entries are stale
+};
+
+struct HeapEntry {
+  double key;
+  Index u, v;
+  int index;
+  unsigned version;
+  bool operator>(const HeapEntry& o) const { return std::tie(key, u, v) > std::tie(o.key, o.u, o.v); }
 };
 
 /// Cotangent weights of the three edges of a triangle: w[c] belongs to the edge
@@ -87,11 +97,15 @@ class FastPartition {
         rebuild_candidates();
       }
       if (work_.alive <= refresh_at_ && work_.done < work_.budget && work_.alive > work_.floor) {
+        const Eigen::Index k_before = lambda_.size();
         refresh();
         if (lambda_.size() == 0) {
           work_.exhausted = true;
           return;
         }
+        // Re-estimate everything in the fresh basis (keeping the old shifts and only
+        // re-keying is cheaper but measurably worse: bench/results/fast-tuning.md).
+        (void)k_before;
         rebuild_candidates();
       }
     }
@@ -125,6 +139,8 @@ class FastPartition {
       tris.push_back(t);
     }
     phi_ = RowMatrix::Zero(static_cast<Eigen::Index>(verts.size()), 0);
+    Y_.resize(0, 0);
+    basis_changed();
     lambda_.resize(0);
     refresh_at_ = static_cast<Index>(std::floor((1.0 - options_.refresh_fraction) * work_.alive));
     if (n < 3) return;
@@ -138,10 +154,40 @@ class FastPartition {
     const EigenPairs e = generalized_eigs(cotan_laplacian(sub), barycentric_mass(sub), k);
     ++work_.eigensolves;
     lambda_ = e.values;
+    update_clusters();
     phi_ = RowMatrix::Zero(static_cast<Eigen::Index>(verts.size()), k);
     for (size_t i = 0; i < verts.size(); ++i)
       if (local[i] >= 0) phi_.row(static_cast<Eigen::Index>(i)) = e.vectors.row(local[i]);
     if (work_.has_reference && work_.lambda_in.size() > k) work_.lambda_in.conservativeResize(k);
+    Y_ = Eigen::MatrixXd::Identity(k, k);
+    since_flush_ = 0;
+    basis_changed();
+    flush_every_ = std::max<int>(32, static_cast<int>(verts.size()) / std::max(1, k));
+  }
+
+  /// Current Ritz vector entries at a slot.
+  /// (Cached until the basis changes: a commit touches O(1) rows but rotates all.)
+  Eigen::Ref<const Eigen::RowVectorXd> ritz(int s) const {
+    if (cache_stamp_[s] != epoch_) {
+      cache_.row(s).noalias() = phi_.row(s) * Y_;
+      cache_stamp_[s] = epoch_;
+    }
+    return cache_.row(s);
+  }
+  void basis_changed() {
+    ++epoch_;
+    if (cache_.rows() != phi_.rows() || cache_.cols() != phi_.cols()) {
+      cache_.resize(phi_.rows(), phi_.cols());
+      cache_stamp_.assign(static_cast<size_t>(phi_.rows()), epoch_ - 1);
+    }
+  }
+
+  /// Applies the accumulated rotation to the stored rows.
+  void flush() {
+    phi_ = (phi_ * Y_).eval();
+    Y_ = Eigen::MatrixXd::Identity(Y_.rows(), Y_.cols());
+    since_flush_ = 0;
+    basis_changed();
   }
 
   double spectral_cost(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
@@ -163,15 +209,15 @@ class FastPartition {
   void for_each_changed_face(Index u, Index v, double alpha, Fn&& fn) {
     star_faces(u, v, faces_);
     const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
-    const Eigen::VectorXd merged_row =
-        (1.0 - alpha) * phi_.row(slot(u)).transpose() + alpha * phi_.row(slot(v)).transpose();
+    merged_row_ = (1.0 - alpha) * ritz(slot(u)).transpose() + alpha * ritz(slot(v)).transpose();
+    const Eigen::VectorXd& merged_row = merged_row_;
     std::array<Eigen::Vector3d, 3> x;
-    std::array<Eigen::VectorXd, 3> r;
+    auto& r = face_rows_;
     for (Index f : faces_) {
       const auto& t = mesh_.face(f);
       for (int c = 0; c < 3; ++c) {
         x[c] = mesh_.position(t[c]);
-        r[c] = phi_.row(slot(t[c])).transpose();
+        r[c] = ritz(slot(t[c])).transpose();
       }
       fn(x, r, -1.0);
       const bool has_u = t[0] == u || t[1] == u || t[2] == u;
@@ -189,19 +235,62 @@ class FastPartition {
   /// First-order estimate of the eigenvalues after collapsing (u, v) at alpha.
   Eigen::VectorXd estimate(Index u, Index v, double alpha) {
     const Eigen::Index k = lambda_.size();
-    Eigen::ArrayXd dA = Eigen::ArrayXd::Zero(k), dB = Eigen::ArrayXd::Zero(k);
-    for_each_changed_face(u, v, alpha, [&](const auto& x, const auto& r, double sign) {
-      const Eigen::Vector3d w = face_weights(x[0], x[1], x[2]);
-      // x^T K x = sum over the face's edges of w_e (x_a - x_b)^2
-      dA += sign * (w[0] * (r[1] - r[2]).array().square() + w[1] * (r[2] - r[0]).array().square() +
-                    w[2] * (r[0] - r[1]).array().square());
-      const double third = (x[1] - x[0]).cross(x[2] - x[0]).norm() / 6.0;
-      dB += sign * third * (r[0].array().square() + r[1].array().square() + r[2].array().square());
-    });
-    Eigen::VectorXd estimate = (lambda_.array() + dA - lambda_.array() * dB).matrix();
-    if (options_.local_correction)
-      correct(u, v, alpha, lambda_.array() + dA, 1.0 + dB, estimate);
-    return estimate;
+    Eigen::VectorXd est;
+    if (clusters_.empty()) {
+      Eigen::ArrayXd dA = Eigen::ArrayXd::Zero(k), dB = Eigen::ArrayXd::Zero(k);
+      for_each_changed_face(u, v, alpha, [&](const auto& x, const auto& r, double sign) {
+        const Eigen::Vector3d w = face_weights(x[0], x[1], x[2]);
+        // x^T K x = sum over the face's edges of w_e (x_a - x_b)^2
+        dA += sign * (w[0] * (r[1] - r[2]).array().square() + w[1] * (r[2] - r[0]).array().square() +
+                      w[2] * (r[0] - r[1]).array().square());
+        const double third = (x[1] - x[0]).cross(x[2] - x[0]).norm() / 6.0;
+        dB += sign * third * (r[0].array().square() + r[1].array().square() + r[2].array().square());
+      });
+      est = (lambda_.array() + dA - lambda_.array() * dB).matrix();
+      if (options_.local_correction) correct(u, v, alpha, lambda_.array() + dA, 1.0 + dB, nullptr, est);
+    } else {
+      // (Nearly) repeated eigenvalues: first-order theory needs the eigenvectors that
+      // diagonalise the perturbation inside each cluster, so the full k x k dA, dB are
+      // formed and each cluster block is diagonalised.
+      Eigen::MatrixXd dA = Eigen::MatrixXd::Zero(k, k), dB = Eigen::MatrixXd::Zero(k, k);
+      for_each_changed_face(u, v, alpha, [&](const auto& x, const auto& r, double sign) {
+        const Eigen::Vector3d w = face_weights(x[0], x[1], x[2]);
+        const Eigen::VectorXd e0 = r[1] - r[2], e1 = r[2] - r[0], e2 = r[0] - r[1];
+        dA.noalias() += sign * (w[0] * e0 * e0.transpose() + w[1] * e1 * e1.transpose() +
+                                w[2] * e2 * e2.transpose());
+        const double third = (x[1] - x[0]).cross(x[2] - x[0]).norm() / 6.0;
+        dB.noalias() += sign * third * (r[0] * r[0].transpose() + r[1] * r[1].transpose() +
+                                        r[2] * r[2].transpose());
+      });
+      Eigen::MatrixXd R = Eigen::MatrixXd::Identity(k, k);
+      for (const auto& [start, len] : clusters_) {
+        const double lc = lambda_.segment(start, len).mean();
+        const Eigen::MatrixXd Mc = dA.block(start, start, len, len) - lc * dB.block(start, start, len, len);
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Mc + Mc.transpose()));
+        if (es.info() == Eigen::Success) R.block(start, start, len, len) = es.eigenvectors();
+      }
+      const Eigen::MatrixXd At = R.transpose() * (Eigen::MatrixXd(lambda_.asDiagonal()) + dA) * R;
+      const Eigen::MatrixXd Bt = R.transpose() * (Eigen::MatrixXd::Identity(k, k) + dB) * R;
+      const Eigen::ArrayXd a = At.diagonal().array(), b = Bt.diagonal().array();
+      est = (a - lambda_.array() * (b - 1.0)).matrix();
+      if (options_.local_correction) correct(u, v, alpha, a, b, &R, est);
+    }
+    std::sort(est.data(), est.data() + est.size());
+    return est;
+  }
+
+  /// Groups of consecutive eigenvalues closer than 1 % (treated as one eigenspace).
+  void update_clusters() {
+    clusters_.clear();
+    const Eigen::Index k = lambda_.size();
+    for (Eigen::Index i = 0; i < k;) {
+      Eigen::Index j = i;
+      while (j + 1 < k && std::abs(lambda_[j + 1] - lambda_[j]) <=
+                              1e-2 * std::max(std::abs(lambda_[j + 1]), 1e-12 * std::abs(lambda_[k - 1])))
+        ++j;
+      if (j > i) clusters_.emplace_back(static_cast<int>(i), static_cast<int>(j - i + 1));
+      i = j + 1;
+    }
   }
 
   /// Builds the LocalSystem of the collapse (u <- v, alpha) without touching the mesh.
@@ -209,14 +298,17 @@ class FastPartition {
     const Eigen::Index k = lambda_.size();
     const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
     const Eigen::VectorXd merged_row =
-        (1.0 - alpha) * phi_.row(slot(u)).transpose() + alpha * phi_.row(slot(v)).transpose();
+        (1.0 - alpha) * ritz(slot(u)).transpose() + alpha * ritz(slot(v)).transpose();
     auto ren = [u, v](Index w) { return w == v ? u : w; };
     ls.S.clear();
     ls.S.push_back(u);
     for (Index c : {u, v})
-      for (Index w : mesh_.neighbors(c))
-        if (w != u && w != v && inside(w) && std::find(ls.S.begin(), ls.S.end(), w) == ls.S.end())
-          ls.S.push_back(w);
+      for (Index f : mesh_.star(c)) {
+        if (!mesh_.face_alive(f)) continue;
+        for (Index w : mesh_.face(f))
+          if (w != u && w != v && inside(w) && std::find(ls.S.begin(), ls.S.end(), w) == ls.S.end())
+            ls.S.push_back(w);
+      }
     const Eigen::Index m = static_cast<Eigen::Index>(ls.S.size());
     auto index_in_S = [&](Index w) {
       for (Eigen::Index i = 0; i < m; ++i)
@@ -231,15 +323,15 @@ class FastPartition {
           if (mesh_.face_alive(f) && inside_face(f)) local_faces_.push_back(f);
     std::sort(local_faces_.begin(), local_faces_.end());
     local_faces_.erase(std::unique(local_faces_.begin(), local_faces_.end()), local_faces_.end());
-    ls.X = RowMatrix::Zero(m, k);
-    ls.LX = RowMatrix::Zero(m, k);
-    ls.D = Eigen::MatrixXd::Zero(m, m);
-    ls.m = Eigen::VectorXd::Zero(m);
+    ls.X.setZero(m, k);
+    ls.LX.setZero(m, k);
+    ls.D.setZero(m, m);
+    ls.m.setZero(m);
     for (Eigen::Index i = 0; i < m; ++i)
       if (ls.S[i] == u)
         ls.X.row(i) = merged_row.transpose();
       else
-        ls.X.row(i) = phi_.row(slot(ls.S[i]));
+        ls.X.row(i) = ritz(slot(ls.S[i]));
     std::array<Index, 3> t;
     std::array<Eigen::Vector3d, 3> x;
     std::array<int, 3> in;
@@ -263,12 +355,15 @@ class FastPartition {
         // edge opposite corner c joins corners a, b
         const int a = (c + 1) % 3, b = (c + 2) % 3;
         if (in[a] < 0 && in[b] < 0) continue;
-        auto row = [&](int corner) -> Eigen::RowVectorXd {
-          const Index id = t[corner];
-          return in[corner] >= 0 ? Eigen::RowVectorXd(ls.X.row(in[corner]))
-                                 : Eigen::RowVectorXd(phi_.row(slot(id)));
-        };
-        const Eigen::RowVectorXd diff = row(a) - row(b);
+        if (in[a] >= 0)
+          diff_ = ls.X.row(in[a]);
+        else
+          diff_ = ritz(slot(t[a]));
+        if (in[b] >= 0)
+          diff_ -= ls.X.row(in[b]);
+        else
+          diff_ -= ritz(slot(t[b]));
+        const Eigen::RowVectorXd& diff = diff_;
         if (in[a] >= 0) {
           ls.LX.row(in[a]) += w[c] * diff;
           ls.D(in[a], in[a]) += w[c];
@@ -289,20 +384,35 @@ class FastPartition {
   /// Schur-complement step over the hat functions of S,
   ///   lambda_i <- (a_ii - c^T D^-1 c) / b_ii, c = (L' - l M') x_i on S, D = L'_SS - l M'_SS.
   void correct(Index u, Index v, double alpha, const Eigen::ArrayXd& a, const Eigen::ArrayXd& b,
-               Eigen::VectorXd& lambda) {
+               const Eigen::MatrixXd* R, Eigen::VectorXd& lambda) {
     assemble_local(u, v, alpha, local_);
-    const Eigen::Index k = lambda.size(), m = static_cast<Eigen::Index>(local_.S.size());
+    if (R) {  // columns in the cluster-diagonalising basis
+      local_.X = (local_.X * *R).eval();
+      local_.LX = (local_.LX * *R).eval();
+    }
+    const Eigen::Index k = lambda.size();
+    auto positive = [](const Eigen::LDLT<Eigen::MatrixXd>& f) {
+      return f.info() == Eigen::Success && (f.vectorD().array() > 0).all();
+    };
+    // D depends on l only through l M_SS, negligible for the low frequencies against
+    // the local stiffness: one factorization of L'_SS serves those.
+    ldlt0_.compute(local_.D);
+    const bool have0 = positive(ldlt0_);
+    const double stiffness = local_.D.diagonal().minCoeff();
+    const double mass = local_.m.maxCoeff();
     for (Eigen::Index i = 0; i < k; ++i) {
       const double l = lambda[i];
-      const Eigen::VectorXd c = local_.LX.col(i) - l * local_.m.cwiseProduct(local_.X.col(i));
-      Eigen::MatrixXd D = local_.D;
-      D.diagonal() -= l * local_.m;
-      Eigen::LDLT<Eigen::MatrixXd> ldlt(D);
-      if (ldlt.info() != Eigen::Success || !ldlt.isPositive() ||
-          (ldlt.vectorD().array() <= 0).any())
-        continue;  // the local block is not positive definite at this l: keep first order
-      (void)m;
-      const double corr = c.dot(ldlt.solve(c));
+      c_ = local_.LX.col(i) - l * local_.m.cwiseProduct(local_.X.col(i));
+      double corr;
+      if (have0 && l * mass <= 0.02 * stiffness) {
+        corr = c_.dot(ldlt0_.solve(c_));
+      } else {
+        Eigen::MatrixXd D = local_.D;
+        D.diagonal() -= l * local_.m;
+        Eigen::LDLT<Eigen::MatrixXd> ldlt(D);
+        if (!positive(ldlt)) continue;  // not positive definite at this l: keep first order
+        corr = c_.dot(ldlt.solve(c_));
+      }
       if (std::isfinite(corr) && b[i] > 0) lambda[i] = (a[i] - corr) / b[i];
     }
   }
@@ -324,17 +434,20 @@ class FastPartition {
     c.delta.resize(k, static_cast<Eigen::Index>(alphas.size()));
     c.legal.assign(alphas.size(), 0);
     c.valid = false;
+    ++c.version;
     for (size_t j = 0; j < alphas.size(); ++j) {
       if (mesh_.check_collapse(u, v, alphas[j], options_.legality) != CollapseCheck::Legal) continue;
       c.delta.col(static_cast<Eigen::Index>(j)) = estimate(u, v, alphas[j]) - lambda_;
       c.legal[j] = 1;
       c.valid = true;
     }
+    if (c.valid) push(it->second);
   }
 
   void rebuild_candidates() {
     cands_.clear();
     index_.clear();
+    heap_ = {};
     for (Index u : work_.vertices) {
       if (!mesh_.vertex_alive(u)) continue;
       for (Index w : mesh_.neighbors(u))
@@ -342,39 +455,61 @@ class FastPartition {
     }
   }
 
-  /// The candidate whose estimated spectrum is closest to Lambda_in, with the current
-  /// spectrum: the stored shifts are local, the weighting of eigenvalues is global and
-  /// changes with every collapse, so every candidate is re-keyed (O(k) each).
+  /// Best placement of a candidate against the current spectrum: the marginal cost
+  /// L_evd(Lambda_in, Lambda + delta) - L_evd(Lambda_in, Lambda), O(k) per placement.
+  double key_of(const Candidate& c, int& best_j) const {
+    const double base = spectral_cost(work_.lambda_in, lambda_);
+    double best = std::numeric_limits<double>::infinity();
+    best_j = -1;
+    for (size_t j = 0; j < c.legal.size(); ++j) {
+      if (!c.legal[j]) continue;
+      const double cost =
+          spectral_cost(work_.lambda_in, lambda_ + c.delta.col(static_cast<Eigen::Index>(j))) - base;
+      if (cost < best) {
+        best = cost;
+        best_j = static_cast<int>(j);
+      }
+    }
+    return best;
+  }
+
+  void push(int index) {
+    const Candidate& c = cands_[index];
+    int j = -1;
+    const double key = key_of(c, j);
+    if (j >= 0) heap_.push({key, c.u, c.v, index, c.version});
+  }
+
+  /// Lazy greedy (thesis chapter 5, first item): the stored eigenvalue shifts are
+  /// local, but their L_evd weighting moves with the partition's spectrum, so a popped
+  /// entry is re-keyed against the current spectrum and pushed back when it is no
+  /// longer the cheapest. Shifts are re-estimated only around each collapse.
   bool select(Index& u, Index& v, double& alpha) {
     const auto& alphas = options_.placements;
-    for (int attempt = 0; attempt < 64; ++attempt) {
-      double best = std::numeric_limits<double>::infinity();
-      int bi = -1, bj = -1;
-      for (int i = 0; i < static_cast<int>(cands_.size()); ++i) {
-        const Candidate& c = cands_[i];
-        if (!c.valid) continue;
-        for (size_t j = 0; j < alphas.size(); ++j) {
-          if (!c.legal[j]) continue;
-          const double cost = spectral_cost(work_.lambda_in, lambda_ + c.delta.col(static_cast<Eigen::Index>(j)));
-          if (cost < best || (cost == best && bi >= 0 &&
-                              std::tie(c.u, c.v) < std::tie(cands_[bi].u, cands_[bi].v))) {
-            best = cost;
-            bi = i;
-            bj = static_cast<int>(j);
-          }
-        }
+    while (!heap_.empty()) {
+      const HeapEntry top = heap_.top();
+      heap_.pop();
+      Candidate& c = cands_[top.index];
+      if (!c.valid || c.version != top.version) continue;  // superseded
+
+      int j = -1;
+      const double key = key_of(c, j);
+      if (j < 0) continue;
+      if (!heap_.empty() && key > heap_.top().key + 1e-15 * (1.0 + std::abs(key))) {
+        heap_.push({key, c.u, c.v, top.index, c.version});
+        continue;
       }
-      if (bi < 0) return false;
-      Candidate& c = cands_[bi];
       if (mesh_.vertex_alive(c.u) && mesh_.vertex_alive(c.v) &&
-          mesh_.check_collapse(c.u, c.v, alphas[bj], options_.legality) == CollapseCheck::Legal) {
+          mesh_.check_collapse(c.u, c.v, alphas[j], options_.legality) == CollapseCheck::Legal) {
         u = c.u;
         v = c.v;
-        alpha = alphas[bj];
+        alpha = alphas[j];
+        c.valid = false;
         return true;
       }
-      c.legal[bj] = 0;  // became illegal since it was scored
+      c.legal[j] = 0;  // became illegal since it was scored
       c.valid = std::find(c.legal.begin(), c.legal.end(), 1) != c.legal.end();
+      if (c.valid) push(top.index);
     }
     return false;
   }
@@ -413,6 +548,7 @@ class FastPartition {
     rec_neighbors_v_ = mesh_.neighbors(v);
     phi_.row(su) = (1.0 - alpha) * phi_.row(su) + alpha * phi_.row(sv);
     phi_.row(sv).setZero();
+    basis_changed();
     const CollapseRecord rec = mesh_.collapse(u, v, alpha);
     tracker_.apply(rec);
     ++work_.done;
@@ -421,10 +557,19 @@ class FastPartition {
         0.5 * (Af + Af.transpose()), 0.5 * (Bf + Bf.transpose()));
     if (rr.info() == Eigen::Success && rr.eigenvalues().allFinite()) {
       lambda_ = rr.eigenvalues().head(k);
-      const Eigen::MatrixXd Y = rr.eigenvectors().leftCols(k);
-      RowMatrix next = phi_ * Y.topRows(k);
-      for (Eigen::Index i = 0; i < m; ++i) next.row(slot(local_.S[i])) += Y.row(k + i);
-      phi_.swap(next);
+      update_clusters();
+      // The true basis is phi_ * Y_ (phi_ is not rotated at every collapse, which
+      // would cost O(#vertices k^2)): new basis = [phi_ Y_, E] Yrr.
+      const Eigen::MatrixXd Yrr = rr.eigenvectors().leftCols(k);
+      Y_ = (Y_ * Yrr.topRows(k)).eval();
+      if (m > 0) {
+        const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Y_);
+        const Eigen::MatrixXd Yinv = lu.inverse();
+        for (Eigen::Index i = 0; i < m; ++i)
+          phi_.row(slot(local_.S[i])) += Yrr.row(k + i) * Yinv;
+      }
+      basis_changed();
+      if (++since_flush_ >= flush_every_ || !Y_.allFinite()) flush();
     } else {
       refresh_at_ = work_.alive + 1;  // basis broke down: refresh right away
     }
@@ -432,8 +577,13 @@ class FastPartition {
     // (their faces changed).
     for (Index w : rec_neighbors_v_) {
       auto it = index_.find(key(v, w));
-      if (it != index_.end()) cands_[it->second].valid = false;
+      if (it != index_.end()) {
+        cands_[it->second].valid = false;
+        ++cands_[it->second].version;
+      }
     }
+    // Re-estimate the edges around the merged vertex and its ring (their faces
+    // changed); a lazier variant (mark them, re-estimate on pop) measured worse.
     std::vector<Index> ring = mesh_.neighbors(u);
     ring.push_back(u);
     std::vector<std::pair<Index, Index>> edges;
@@ -452,12 +602,25 @@ class FastPartition {
   const std::vector<int>& labels_;
   const SimplifyOptions& options_;
   PartitionWork& work_;
-  RowMatrix phi_;              ///< Ritz vectors, one row per partition slot
+  RowMatrix phi_;              ///< Ritz vectors are phi_ * Y_, one row per partition slot
+  Eigen::MatrixXd Y_;          ///< k x k accumulated Rayleigh-Ritz rotation
+  int since_flush_ = 0;
+  int flush_every_ = 32;
+  mutable RowMatrix cache_;                 ///< ritz() rows, valid where stamp == epoch_
+  mutable std::vector<unsigned> cache_stamp_;
+  unsigned epoch_ = 1;
+  Eigen::RowVectorXd diff_;
+  Eigen::VectorXd merged_row_;
+  std::array<Eigen::VectorXd, 3> face_rows_;
+  Eigen::VectorXd c_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt0_;
+  std::vector<std::pair<int, int>> clusters_;  ///< (first index, size) of repeated eigenvalues
   Eigen::VectorXd lambda_;     ///< current Ritz values
   Index refresh_at_ = 0;
   int since_rescore_ = 0;
   std::vector<Candidate> cands_;
   std::unordered_map<uint64_t, int> index_;
+  std::priority_queue<HeapEntry, std::vector<HeapEntry>, std::greater<HeapEntry>> heap_;
   std::vector<Index> rec_neighbors_v_;
   std::vector<Index> faces_;
   std::vector<Index> local_faces_;

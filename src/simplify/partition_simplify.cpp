@@ -254,6 +254,13 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
   if (options.candidates < 1) throw ParameterError("candidates must be >= 1");
   if (options.partitions < 0) throw ParameterError("partitions must be >= 0");
   if (options.threads < 0) throw ParameterError("threads must be >= 0");
+  if (options.vertices_per_partition < 0)
+    throw ParameterError("vertices per partition must be >= 0");
+  if (options.placements.empty()) throw ParameterError("at least one placement is needed");
+  for (double a : options.placements)
+    if (!(a >= 0.0 && a <= 1.0)) throw ParameterError("placements must lie in [0, 1]");
+  if (!(options.refresh_fraction > 0.0 && options.refresh_fraction <= 1.0))
+    throw ParameterError("refresh fraction must lie in (0, 1]");
   const Index n0 = input.num_vertices();
   const Index target = resolve_target(n0, options);
 
@@ -266,9 +273,12 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
   const Index floor = 3 * options.k;  // §3.1.1: at least 3k vertices per partition
 
   // Partitions and levels (§3.1.1-3.1.2).
-  int p = options.partitions > 0 ? options.partitions
-                                 : std::max<int>(1, static_cast<int>(std::lround(
-                                                        double(n0) / options.vertices_per_partition)));
+  const int per_part = options.vertices_per_partition > 0
+                           ? options.vertices_per_partition
+                           : (options.method == SimplifyMethod::Exact ? 200 : 10000);
+  int p = options.partitions > 0
+              ? options.partitions
+              : std::max<int>(1, static_cast<int>(std::lround(double(n0) / per_part)));
   p = std::clamp<int>(p, 1, std::max<Index>(1, n0 / std::max<Index>(1, floor)));
   int levels = 1;
   while ((p >> (levels - 1)) > 1 && static_cast<Index>(p >> (levels - 1)) * floor > target) ++levels;
