@@ -47,6 +47,6 @@ print("Command: `bench/compare_qem.sh build ../shared/meshes`. Every output is e
 print("| mesh | target | method | vertices | wall s | L_evd 1-15 | mean rel. err 1-15 | mean rel. err 1-100 | ‖C‖_L | ‖C‖_D |")
 print("|---|---|---|---|---|---|---|---|---|---|")
 for r in rows:
-    print(f"| {r['mesh']} | {r['target']} | {r['method']} | {r['vertices']} | {r['seconds']:.2f} | {r['levd15']:.5f} | {r['err15']:.4f} | {r['err100']:.4f} | {r['CL']:.2f} | {r['CD']:.3f} |")
+    print(f"| {r['mesh']} | {r['target']} | {r['method']} | {r['vertices']} | {r['seconds']:.2f} | {r['levd15']:.3g} | {r['err15']:.3g} | {r['err100']:.4f} | {r['CL']:.2f} | {r['CD']:.3f} |")
 PY
 cat bench/results/quality.md
