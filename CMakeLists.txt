@@ -41,6 +41,7 @@ add_library(specsimp
   src/mesh/edit_mesh.cpp
   src/io/io.cpp
   src/io/matrix_market.cpp
+  src/io/file_text.cpp
   src/operators/operators.cpp
   src/eigen/eigen.cpp
   src/metrics/metrics.cpp

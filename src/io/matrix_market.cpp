@@ -10,6 +10,8 @@
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
 
+#include "file_text.h"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -29,54 +31,13 @@ namespace specsimp {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw InputError(path + ": " + what);
-}
+using io_detail::fail;
+using io_detail::fail_at;
+using io_detail::is_space;
+using io_detail::read_file_bytes;
+using io_detail::split;
 
-[[noreturn]] void fail_at(const std::string& path, std::size_t line, const std::string& what) {
-  throw InputError(path + ": line " + std::to_string(line) + ": " + what);
-}
 
-/// Reads a whole file. Throws InputError naming the path if it cannot be read.
-std::string read_file_bytes(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) fail(path, "cannot open file: " + std::system_category().message(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
-    ::close(fd);
-    fail(path, "is a directory, not a file");
-  }
-  std::string bytes;
-  char buffer[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buffer, sizeof buffer);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      fail(path, "cannot read file: " + std::system_category().message(err));
-    }
-    if (n == 0) break;
-    bytes.append(buffer, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return bytes;
-}
-
-bool is_space(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
-}
-
-void split(std::string_view text, std::vector<std::string_view>& out) {
-  out.clear();
-  std::size_t i = 0;
-  while (i < text.size()) {
-    while (i < text.size() && is_space(text[i])) ++i;
-    const std::size_t start = i;
-    while (i < text.size() && !is_space(text[i])) ++i;
-    if (i > start) out.push_back(text.substr(start, i - start));
-  }
-}
 
 std::string lower(std::string_view s) {
   std::string out(s);

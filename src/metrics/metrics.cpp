@@ -7,6 +7,17 @@
 #include <cmath>
 
 namespace specsimp {
+namespace {
+
+void check_projection_size(const Eigen::SparseMatrix<double>& P, Eigen::Index coarse,
+                           Eigen::Index fine) {
+  if (P.rows() != coarse || P.cols() != fine)
+    throw InputError("projection P is " + std::to_string(P.rows()) + " x " +
+                     std::to_string(P.cols()) + " but the meshes need " + std::to_string(coarse) +
+                     " x " + std::to_string(fine) + " (coarse x fine)");
+}
+
+}  // namespace
 
 double levd(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   // Eq. 3.1
@@ -68,11 +79,7 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
                                      const Eigen::MatrixXd& fine_vectors, const Mesh& coarse,
                                      const Eigen::SparseMatrix<double>& P,
                                      const EvaluationOptions& options) {
-  if (P.rows() != coarse.num_vertices() || P.cols() != fine_vectors.rows())
-    throw InputError("projection P is " + std::to_string(P.rows()) + " x " +
-                     std::to_string(P.cols()) + " but the meshes need " +
-                     std::to_string(coarse.num_vertices()) + " x " +
-                     std::to_string(fine_vectors.rows()) + " (coarse x fine)");
+  check_projection_size(P, coarse.num_vertices(), fine_vectors.rows());
   const Mesh c = unit_area_copy(coarse);
   const int k = std::min<int>({options.k_eval, c.num_vertices() - 1,
                                static_cast<int>(fine_values.size())});
@@ -99,11 +106,7 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
 SpectralEvaluation evaluate_spectral(const Mesh& fine, const Mesh& coarse,
                                      const Eigen::SparseMatrix<double>& P,
                                      const EvaluationOptions& options) {
-  if (P.rows() != coarse.num_vertices() || P.cols() != fine.num_vertices())
-    throw InputError("projection P is " + std::to_string(P.rows()) + " x " +
-                     std::to_string(P.cols()) + " but the meshes need " +
-                     std::to_string(coarse.num_vertices()) + " x " +
-                     std::to_string(fine.num_vertices()) + " (coarse x fine)");
+  check_projection_size(P, coarse.num_vertices(), fine.num_vertices());
   const Mesh f = unit_area_copy(fine);
   const int k = std::min<int>({options.k_eval, coarse.num_vertices() - 1, f.num_vertices() - 1});
   if (k < 1) throw InputError("mesh too small to evaluate");

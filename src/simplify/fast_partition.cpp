@@ -17,6 +17,9 @@
 #include <specsimp/operators.h>
 
 #include <Eigen/Eigenvalues>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -65,6 +68,16 @@ struct LocalSystem {
   RowMatrix LX;               ///< |S| x k rows of L' Q Phi
   Eigen::MatrixXd D;          ///< |S| x |S| block of L'
   Eigen::VectorXd m;          ///< |S| lumped masses in M'
+};
+
+/// Per-thread work space of the estimators.
+struct Scratch {
+  std::vector<Index> faces, local_faces;
+  LocalSystem local;
+  Eigen::RowVectorXd diff;
+  Eigen::VectorXd merged_row, c;
+  std::array<Eigen::VectorXd, 3> face_rows;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt0;
 };
 
 class FastPartition {
@@ -174,6 +187,10 @@ class FastPartition {
     }
     return cache_.row(s);
   }
+  /// Fills the ritz() cache for every slot, so that ritz() only reads (parallel use).
+  void warm_cache() {
+    for (Eigen::Index i = 0; i < phi_.rows(); ++i) ritz(static_cast<int>(i));
+  }
   void basis_changed() {
     ++epoch_;
     if (cache_.rows() != phi_.rows() || cache_.cols() != phi_.cols()) {
@@ -206,14 +223,14 @@ class FastPartition {
   /// Calls fn(positions, rows, sign) for every partition face around (u, v) before
   /// (sign -1) and after (sign +1) collapsing to (1-alpha) u + alpha v.
   template <typename Fn>
-  void for_each_changed_face(Index u, Index v, double alpha, Fn&& fn) {
-    star_faces(u, v, faces_);
+  void for_each_changed_face(Index u, Index v, double alpha, Scratch& sc, Fn&& fn) const {
+    star_faces(u, v, sc.faces);
     const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
-    merged_row_ = (1.0 - alpha) * ritz(slot(u)).transpose() + alpha * ritz(slot(v)).transpose();
-    const Eigen::VectorXd& merged_row = merged_row_;
+    sc.merged_row = (1.0 - alpha) * ritz(slot(u)).transpose() + alpha * ritz(slot(v)).transpose();
+    const Eigen::VectorXd& merged_row = sc.merged_row;
     std::array<Eigen::Vector3d, 3> x;
-    auto& r = face_rows_;
-    for (Index f : faces_) {
+    auto& r = sc.face_rows;
+    for (Index f : sc.faces) {
       const auto& t = mesh_.face(f);
       for (int c = 0; c < 3; ++c) {
         x[c] = mesh_.position(t[c]);
@@ -232,13 +249,28 @@ class FastPartition {
     }
   }
 
+  /// Adds the change of the projected matrices, (Q Phi)^T L' (Q Phi) - Phi^T L Phi and
+  /// the same for M, to A and B (k x k): sums of per-face terms around u and v.
+  void accumulate_projected(Index u, Index v, double alpha, Scratch& sc, Eigen::MatrixXd& A,
+                            Eigen::MatrixXd& B) const {
+    for_each_changed_face(u, v, alpha, sc, [&](const auto& x, const auto& r, double sign) {
+      const Eigen::Vector3d w = face_weights(x[0], x[1], x[2]);
+      const Eigen::VectorXd e0 = r[1] - r[2], e1 = r[2] - r[0], e2 = r[0] - r[1];
+      A.noalias() += sign * (w[0] * e0 * e0.transpose() + w[1] * e1 * e1.transpose() +
+                             w[2] * e2 * e2.transpose());
+      const double third = (x[1] - x[0]).cross(x[2] - x[0]).norm() / 6.0;
+      B.noalias() += sign * third * (r[0] * r[0].transpose() + r[1] * r[1].transpose() +
+                                     r[2] * r[2].transpose());
+    });
+  }
+
   /// First-order estimate of the eigenvalues after collapsing (u, v) at alpha.
-  Eigen::VectorXd estimate(Index u, Index v, double alpha) {
+  Eigen::VectorXd estimate(Index u, Index v, double alpha, Scratch& sc) const {
     const Eigen::Index k = lambda_.size();
     Eigen::VectorXd est;
     if (clusters_.empty()) {
       Eigen::ArrayXd dA = Eigen::ArrayXd::Zero(k), dB = Eigen::ArrayXd::Zero(k);
-      for_each_changed_face(u, v, alpha, [&](const auto& x, const auto& r, double sign) {
+      for_each_changed_face(u, v, alpha, sc, [&](const auto& x, const auto& r, double sign) {
         const Eigen::Vector3d w = face_weights(x[0], x[1], x[2]);
         // x^T K x = sum over the face's edges of w_e (x_a - x_b)^2
         dA += sign * (w[0] * (r[1] - r[2]).array().square() + w[1] * (r[2] - r[0]).array().square() +
@@ -247,21 +279,13 @@ class FastPartition {
         dB += sign * third * (r[0].array().square() + r[1].array().square() + r[2].array().square());
       });
       est = (lambda_.array() + dA - lambda_.array() * dB).matrix();
-      if (options_.local_correction) correct(u, v, alpha, lambda_.array() + dA, 1.0 + dB, nullptr, est);
+      if (options_.local_correction) correct(u, v, alpha, lambda_.array() + dA, 1.0 + dB, nullptr, sc, est);
     } else {
       // (Nearly) repeated eigenvalues: first-order theory needs the eigenvectors that
       // diagonalise the perturbation inside each cluster, so the full k x k dA, dB are
       // formed and each cluster block is diagonalised.
       Eigen::MatrixXd dA = Eigen::MatrixXd::Zero(k, k), dB = Eigen::MatrixXd::Zero(k, k);
-      for_each_changed_face(u, v, alpha, [&](const auto& x, const auto& r, double sign) {
-        const Eigen::Vector3d w = face_weights(x[0], x[1], x[2]);
-        const Eigen::VectorXd e0 = r[1] - r[2], e1 = r[2] - r[0], e2 = r[0] - r[1];
-        dA.noalias() += sign * (w[0] * e0 * e0.transpose() + w[1] * e1 * e1.transpose() +
-                                w[2] * e2 * e2.transpose());
-        const double third = (x[1] - x[0]).cross(x[2] - x[0]).norm() / 6.0;
-        dB.noalias() += sign * third * (r[0] * r[0].transpose() + r[1] * r[1].transpose() +
-                                        r[2] * r[2].transpose());
-      });
+      accumulate_projected(u, v, alpha, sc, dA, dB);
       Eigen::MatrixXd R = Eigen::MatrixXd::Identity(k, k);
       for (const auto& [start, len] : clusters_) {
         const double lc = lambda_.segment(start, len).mean();
@@ -273,7 +297,7 @@ class FastPartition {
       const Eigen::MatrixXd Bt = R.transpose() * (Eigen::MatrixXd::Identity(k, k) + dB) * R;
       const Eigen::ArrayXd a = At.diagonal().array(), b = Bt.diagonal().array();
       est = (a - lambda_.array() * (b - 1.0)).matrix();
-      if (options_.local_correction) correct(u, v, alpha, a, b, &R, est);
+      if (options_.local_correction) correct(u, v, alpha, a, b, &R, sc, est);
     }
     std::sort(est.data(), est.data() + est.size());
     return est;
@@ -294,7 +318,7 @@ class FastPartition {
   }
 
   /// Builds the LocalSystem of the collapse (u <- v, alpha) without touching the mesh.
-  void assemble_local(Index u, Index v, double alpha, LocalSystem& ls) {
+  void assemble_local(Index u, Index v, double alpha, Scratch& sc, LocalSystem& ls) const {
     const Eigen::Index k = lambda_.size();
     const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
     const Eigen::VectorXd merged_row =
@@ -316,13 +340,13 @@ class FastPartition {
       return -1;
     };
     // Faces touching S after the collapse (u's star includes v's).
-    local_faces_.clear();
+    sc.local_faces.clear();
     for (Index a : ls.S)
       for (Index c : (a == u ? std::array<Index, 2>{u, v} : std::array<Index, 2>{a, a}))
         for (Index f : mesh_.star(c))
-          if (mesh_.face_alive(f) && inside_face(f)) local_faces_.push_back(f);
-    std::sort(local_faces_.begin(), local_faces_.end());
-    local_faces_.erase(std::unique(local_faces_.begin(), local_faces_.end()), local_faces_.end());
+          if (mesh_.face_alive(f) && inside_face(f)) sc.local_faces.push_back(f);
+    std::sort(sc.local_faces.begin(), sc.local_faces.end());
+    sc.local_faces.erase(std::unique(sc.local_faces.begin(), sc.local_faces.end()), sc.local_faces.end());
     ls.X.setZero(m, k);
     ls.LX.setZero(m, k);
     ls.D.setZero(m, m);
@@ -335,7 +359,7 @@ class FastPartition {
     std::array<Index, 3> t;
     std::array<Eigen::Vector3d, 3> x;
     std::array<int, 3> in;
-    for (Index f : local_faces_) {
+    for (Index f : sc.local_faces) {
       const auto& ft = mesh_.face(f);
       bool has_u = false, has_v = false;
       for (int c = 0; c < 3; ++c) {
@@ -356,14 +380,14 @@ class FastPartition {
         const int a = (c + 1) % 3, b = (c + 2) % 3;
         if (in[a] < 0 && in[b] < 0) continue;
         if (in[a] >= 0)
-          diff_ = ls.X.row(in[a]);
+          sc.diff = ls.X.row(in[a]);
         else
-          diff_ = ritz(slot(t[a]));
+          sc.diff = ritz(slot(t[a]));
         if (in[b] >= 0)
-          diff_ -= ls.X.row(in[b]);
+          sc.diff -= ls.X.row(in[b]);
         else
-          diff_ -= ritz(slot(t[b]));
-        const Eigen::RowVectorXd& diff = diff_;
+          sc.diff -= ritz(slot(t[b]));
+        const Eigen::RowVectorXd& diff = sc.diff;
         if (in[a] >= 0) {
           ls.LX.row(in[a]) += w[c] * diff;
           ls.D(in[a], in[a]) += w[c];
@@ -384,11 +408,11 @@ class FastPartition {
   /// Schur-complement step over the hat functions of S,
   ///   lambda_i <- (a_ii - c^T D^-1 c) / b_ii, c = (L' - l M') x_i on S, D = L'_SS - l M'_SS.
   void correct(Index u, Index v, double alpha, const Eigen::ArrayXd& a, const Eigen::ArrayXd& b,
-               const Eigen::MatrixXd* R, Eigen::VectorXd& lambda) {
-    assemble_local(u, v, alpha, local_);
+               const Eigen::MatrixXd* R, Scratch& sc, Eigen::VectorXd& lambda) const {
+    assemble_local(u, v, alpha, sc, sc.local);
     if (R) {  // columns in the cluster-diagonalising basis
-      local_.X = (local_.X * *R).eval();
-      local_.LX = (local_.LX * *R).eval();
+      sc.local.X = (sc.local.X * *R).eval();
+      sc.local.LX = (sc.local.LX * *R).eval();
     }
     const Eigen::Index k = lambda.size();
     auto positive = [](const Eigen::LDLT<Eigen::MatrixXd>& f) {
@@ -396,22 +420,22 @@ class FastPartition {
     };
     // D depends on l only through l M_SS, negligible for the low frequencies against
     // the local stiffness: one factorization of L'_SS serves those.
-    ldlt0_.compute(local_.D);
-    const bool have0 = positive(ldlt0_);
-    const double stiffness = local_.D.diagonal().minCoeff();
-    const double mass = local_.m.maxCoeff();
+    sc.ldlt0.compute(sc.local.D);
+    const bool have0 = positive(sc.ldlt0);
+    const double stiffness = sc.local.D.diagonal().minCoeff();
+    const double mass = sc.local.m.maxCoeff();
     for (Eigen::Index i = 0; i < k; ++i) {
       const double l = lambda[i];
-      c_ = local_.LX.col(i) - l * local_.m.cwiseProduct(local_.X.col(i));
+      sc.c = sc.local.LX.col(i) - l * sc.local.m.cwiseProduct(sc.local.X.col(i));
       double corr;
       if (have0 && l * mass <= 0.02 * stiffness) {
-        corr = c_.dot(ldlt0_.solve(c_));
+        corr = sc.c.dot(sc.ldlt0.solve(sc.c));
       } else {
-        Eigen::MatrixXd D = local_.D;
-        D.diagonal() -= l * local_.m;
+        Eigen::MatrixXd D = sc.local.D;
+        D.diagonal() -= l * sc.local.m;
         Eigen::LDLT<Eigen::MatrixXd> ldlt(D);
         if (!positive(ldlt)) continue;  // not positive definite at this l: keep first order
-        corr = c_.dot(ldlt.solve(c_));
+        corr = sc.c.dot(ldlt.solve(sc.c));
       }
       if (std::isfinite(corr) && b[i] > 0) lambda[i] = (a[i] - corr) / b[i];
     }
@@ -421,12 +445,9 @@ class FastPartition {
     return (static_cast<uint64_t>(std::min(u, v)) << 32) | static_cast<uint32_t>(std::max(u, v));
   }
 
-  /// (Re)computes the eigenvalue shifts of every legal placement of edge (u, v).
-  void score_edge(Index u, Index v) {
-    if (u > v) std::swap(u, v);
-    auto [it, fresh] = index_.try_emplace(key(u, v), static_cast<int>(cands_.size()));
-    if (fresh) cands_.push_back({});
-    Candidate& c = cands_[it->second];
+  /// Legality and estimated eigenvalue shifts of every placement of edge (u < v).
+  /// Reads the mesh only, so candidates can be estimated in parallel.
+  void estimate_candidate(Index u, Index v, Candidate& c, Scratch& sc) const {
     c.u = u;
     c.v = v;
     const Eigen::Index k = lambda_.size();
@@ -434,24 +455,50 @@ class FastPartition {
     c.delta.resize(k, static_cast<Eigen::Index>(alphas.size()));
     c.legal.assign(alphas.size(), 0);
     c.valid = false;
-    ++c.version;
     for (size_t j = 0; j < alphas.size(); ++j) {
       if (mesh_.check_collapse(u, v, alphas[j], options_.legality) != CollapseCheck::Legal) continue;
-      c.delta.col(static_cast<Eigen::Index>(j)) = estimate(u, v, alphas[j]) - lambda_;
+      c.delta.col(static_cast<Eigen::Index>(j)) = estimate(u, v, alphas[j], sc) - lambda_;
       c.legal[j] = 1;
       c.valid = true;
     }
+  }
+
+  /// (Re)computes the eigenvalue shifts of every legal placement of edge (u, v).
+  void score_edge(Index u, Index v) {
+    if (u > v) std::swap(u, v);
+    auto [it, fresh] = index_.try_emplace(key(u, v), static_cast<int>(cands_.size()));
+    if (fresh) cands_.push_back({});
+    Candidate& c = cands_[it->second];
+    const unsigned version = c.version + 1;
+    estimate_candidate(u, v, c, scratch_);
+    c.version = version;
     if (c.valid) push(it->second);
   }
 
+  /// Estimates every edge of the partition, in parallel (the estimates only read the
+  /// mesh; each thread has its own Scratch), then fills the heap in edge order.
   void rebuild_candidates() {
     cands_.clear();
     index_.clear();
     heap_ = {};
+    std::vector<std::pair<Index, Index>> edges;
     for (Index u : work_.vertices) {
       if (!mesh_.vertex_alive(u)) continue;
       for (Index w : mesh_.neighbors(u))
-        if (w > u && inside(w)) score_edge(u, w);
+        if (w > u && inside(w)) edges.emplace_back(u, w);
+    }
+    warm_cache();
+    cands_.resize(edges.size());
+    tbb::enumerable_thread_specific<Scratch> scratch;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 32),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        Scratch& sc = scratch.local();
+                        for (size_t i = range.begin(); i != range.end(); ++i)
+                          estimate_candidate(edges[i].first, edges[i].second, cands_[i], sc);
+                      });
+    for (size_t i = 0; i < edges.size(); ++i) {
+      index_.emplace(key(edges[i].first, edges[i].second), static_cast<int>(i));
+      if (cands_[i].valid) push(static_cast<int>(i));
     }
   }
 
@@ -519,31 +566,24 @@ class FastPartition {
   void commit(Index u, Index v, double alpha) {
     const Eigen::Index k = lambda_.size();
     Eigen::MatrixXd A = lambda_.asDiagonal(), B = Eigen::MatrixXd::Identity(k, k);
-    for_each_changed_face(u, v, alpha, [&](const auto& x, const auto& r, double sign) {
-      const Eigen::Vector3d w = face_weights(x[0], x[1], x[2]);
-      const Eigen::VectorXd e0 = r[1] - r[2], e1 = r[2] - r[0], e2 = r[0] - r[1];
-      A.noalias() += sign * (w[0] * e0 * e0.transpose() + w[1] * e1 * e1.transpose() +
-                             w[2] * e2 * e2.transpose());
-      const double third = (x[1] - x[0]).cross(x[2] - x[0]).norm() / 6.0;
-      B.noalias() += sign * third * (r[0] * r[0].transpose() + r[1] * r[1].transpose() +
-                                     r[2] * r[2].transpose());
-    });
+    Scratch& sc = scratch_;
+    accumulate_projected(u, v, alpha, sc, A, B);
     const int su = slot(u), sv = slot(v);
     // Enriched Rayleigh-Ritz on [Q Phi, hat functions of S].
     const bool enrich = options_.local_correction;
-    if (enrich) assemble_local(u, v, alpha, local_);
-    const Eigen::Index m = enrich ? static_cast<Eigen::Index>(local_.S.size()) : 0;
+    if (enrich) assemble_local(u, v, alpha, sc, sc.local);
+    const Eigen::Index m = enrich ? static_cast<Eigen::Index>(sc.local.S.size()) : 0;
     Eigen::MatrixXd Af = Eigen::MatrixXd::Zero(k + m, k + m), Bf = Af;
     Af.topLeftCorner(k, k) = A;
     Bf.topLeftCorner(k, k) = B;
     if (enrich) {
-      Af.topRightCorner(k, m) = local_.LX.transpose();
-      Af.bottomLeftCorner(m, k) = local_.LX;
-      Af.bottomRightCorner(m, m) = local_.D;
-      const RowMatrix MX = local_.m.asDiagonal() * local_.X;
+      Af.topRightCorner(k, m) = sc.local.LX.transpose();
+      Af.bottomLeftCorner(m, k) = sc.local.LX;
+      Af.bottomRightCorner(m, m) = sc.local.D;
+      const RowMatrix MX = sc.local.m.asDiagonal() * sc.local.X;
       Bf.topRightCorner(k, m) = MX.transpose();
       Bf.bottomLeftCorner(m, k) = MX;
-      Bf.bottomRightCorner(m, m) = local_.m.asDiagonal();
+      Bf.bottomRightCorner(m, m) = sc.local.m.asDiagonal();
     }
     rec_neighbors_v_ = mesh_.neighbors(v);
     phi_.row(su) = (1.0 - alpha) * phi_.row(su) + alpha * phi_.row(sv);
@@ -566,7 +606,7 @@ class FastPartition {
         const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Y_);
         const Eigen::MatrixXd Yinv = lu.inverse();
         for (Eigen::Index i = 0; i < m; ++i)
-          phi_.row(slot(local_.S[i])) += Yrr.row(k + i) * Yinv;
+          phi_.row(slot(sc.local.S[i])) += Yrr.row(k + i) * Yinv;
       }
       basis_changed();
       if (++since_flush_ >= flush_every_ || !Y_.allFinite()) flush();
@@ -609,12 +649,8 @@ class FastPartition {
   mutable RowMatrix cache_;                 ///< ritz() rows, valid where stamp == epoch_
   mutable std::vector<unsigned> cache_stamp_;
   unsigned epoch_ = 1;
-  Eigen::RowVectorXd diff_;
-  Eigen::VectorXd merged_row_;
-  std::array<Eigen::VectorXd, 3> face_rows_;
-  Eigen::VectorXd c_;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt0_;
-  std::vector<std::pair<int, int>> clusters_;  ///< (first index, size) of repeated eigenvalues
+  std::vector<std::pair<int, int>> clusters_;
+  Scratch scratch_;  ///< for the serial parts  ///< (first index, size) of repeated eigenvalues
   Eigen::VectorXd lambda_;     ///< current Ritz values
   Index refresh_at_ = 0;
   int since_rescore_ = 0;
@@ -622,9 +658,6 @@ class FastPartition {
   std::unordered_map<uint64_t, int> index_;
   std::priority_queue<HeapEntry, std::vector<HeapEntry>, std::greater<HeapEntry>> heap_;
   std::vector<Index> rec_neighbors_v_;
-  std::vector<Index> faces_;
-  std::vector<Index> local_faces_;
-  LocalSystem local_;
 };
 
 }  // namespace
