@@ -267,7 +267,7 @@ int run_simplify(SimplifyArgs& args) {
         {"parameters",
          {{"method", args.method},
           {"target", r.target_vertices},
-          {"k", o.k},
+          {"k", o.k != 0 ? o.k : (o.method == SimplifyMethod::Exact ? 15 : 30)},
           {"partitions", o.partitions},
           {"similar", o.similar},
           {"candidates", o.candidates},
@@ -357,7 +357,9 @@ int main(int argc, char** argv) {
                        "fast (default: estimated eigenvalues, priority queue) or partition "
                        "(the thesis: exact eigensolve per trial collapse)")
       ->check(CLI::IsMember({"fast", "partition"}));
-  simp_cmd->add_option("--k", simp.options.k, "Eigenvalues preserved per partition")
+  simp_cmd->add_option("--k", simp.options.k,
+                       "Eigenvalues preserved per partition (default: 30 for fast, 15 for "
+                       "partition)")
       ->check(CLI::Range(1, 500));
   simp_cmd->add_option("--partitions", simp.options.partitions,
                        "Partitions at the finest level (default: one per 10000 vertices "

@@ -10,10 +10,12 @@ OUT="$BUILD/bench-out"
 mkdir -p "$OUT" bench/results
 CASES="${CASES:-bunny.off:600 teddy.off:1000 camel.off:800}"
 ROWS="$OUT/rows.jsonl"
-: > "$ROWS"
+METHODS="${METHODS:-partition fast qem}"
+# KEEP=1 keeps earlier rows; a re-run (mesh, method) replaces its older row.
+[ "${KEEP:-0}" = 1 ] || : > "$ROWS"
 for c in $CASES; do
   mesh="${c%%:*}"; target="${c##*:}"; name="${mesh%.*}"
-  for method in partition fast qem; do
+  for method in $METHODS; do
     out="$OUT/${name}_${method}_${target}.obj"
     start=$(date +%s.%N)
     if [ "$method" = qem ]; then
@@ -37,7 +39,15 @@ PY
 done
 /usr/bin/python3 - "$ROWS" > bench/results/quality.md <<'PY'
 import json, sys, subprocess, datetime, platform
-rows = [json.loads(l) for l in open(sys.argv[1])]
+latest = {}
+for l in open(sys.argv[1]):
+    r = json.loads(l)
+    latest[(r["mesh"], r["method"])] = r
+order = {"partition": 0, "fast": 1, "qem": 2}
+meshes = []
+for (m, _) in latest:
+    if m not in meshes: meshes.append(m)
+rows = sorted(latest.values(), key=lambda r: (meshes.index(r["mesh"]), order.get(r["method"], 9)))
 cpu = next((l.split(":",1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
 print("# Spectral quality: thesis engine vs fast engine vs QEM\n")
 print(f"Run {datetime.date.today()} on {cpu}, {subprocess.getoutput('nproc')} cores, {platform.system()} {platform.release()}.")

@@ -180,7 +180,12 @@ TEST(Simplify, BadParameters) {
   o.target_vertices = -5;
   EXPECT_THROW(simplify(sphere, o), ParameterError);
   o.target_vertices = 300;
-  o.k = 0;
+  o.k = -1;
+  EXPECT_THROW(simplify(sphere, o), ParameterError);
+  o.k = 0;  // engine default
+  o.placements = {};
+  EXPECT_THROW(simplify(sphere, o), ParameterError);
+  o.placements = {1.5};
   EXPECT_THROW(simplify(sphere, o), ParameterError);
 }
 

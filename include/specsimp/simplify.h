@@ -37,8 +37,10 @@ struct SimplifyOptions {
   Index target_vertices = 0;
   /// Fraction of the input's vertices to keep when target_vertices is 0.
   double ratio = 0.0;
-  /// Eigenvalues preserved per partition (the thesis's k).
-  int k = 15;
+  /// Eigenvalues preserved per partition (the thesis's k). 0: the engine's default,
+  /// 15 for Exact (the thesis) and 30 for Fast (measured better on every metric of
+  /// bench/results/quality.md, including L_evd over the first 15).
+  int k = 0;
   /// Partitions at the finest level (the thesis's p). 0: one per
   /// `vertices_per_partition` input vertices (at least 1).
   int partitions = 0;

@@ -241,15 +241,17 @@ Index resolve_target(Index input_vertices, const SimplifyOptions& options) {
   return target;
 }
 
-SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
+SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   const auto t_start = Clock::now();
+  SimplifyOptions options = options_in;
+  if (options.k == 0) options.k = options.method == SimplifyMethod::Exact ? 15 : 30;
   const MeshStats stats = mesh_stats(input);
   if (!stats.manifold)
     throw InputError("mesh is not manifold (" + std::to_string(stats.non_manifold_edges) +
                      " non-manifold edges, " + std::to_string(stats.non_manifold_vertices) +
                      " non-manifold vertices)");
   if (!stats.oriented) throw InputError("mesh is not consistently oriented");
-  if (options.k < 1) throw ParameterError("k must be at least 1");
+  if (options.k < 0) throw ParameterError("k must be at least 1");
   if (options.similar < 0) throw ParameterError("similar collapses must be >= 0");
   if (options.candidates < 1) throw ParameterError("candidates must be >= 1");
   if (options.partitions < 0) throw ParameterError("partitions must be >= 0");
@@ -262,7 +264,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
   if (!(options.refresh_fraction > 0.0 && options.refresh_fraction <= 1.0))
     throw ParameterError("refresh fraction must lie in (0, 1]");
   const Index n0 = input.num_vertices();
-  const Index target = resolve_target(n0, options);
+  const Index target = resolve_target(n0, options_in);
 
   SimplifyResult result;
   result.input_vertices = n0;
