@@ -80,6 +80,9 @@ struct Scratch {
   Eigen::LDLT<Eigen::MatrixXd> ldlt0;
 };
 
+/// Relative gap below which consecutive eigenvalues are treated as one eigenspace.
+constexpr double kClusterGap = 1e-3;
+
 class FastPartition {
  public:
   FastPartition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
@@ -303,14 +306,14 @@ class FastPartition {
     return est;
   }
 
-  /// Groups of consecutive eigenvalues closer than 1 % (treated as one eigenspace).
+  /// Groups of consecutive eigenvalues closer than kClusterGap (one eigenspace).
   void update_clusters() {
     clusters_.clear();
     const Eigen::Index k = lambda_.size();
     for (Eigen::Index i = 0; i < k;) {
       Eigen::Index j = i;
       while (j + 1 < k && std::abs(lambda_[j + 1] - lambda_[j]) <=
-                              1e-2 * std::max(std::abs(lambda_[j + 1]), 1e-12 * std::abs(lambda_[k - 1])))
+                              kClusterGap * std::max(std::abs(lambda_[j + 1]), 1e-12 * std::abs(lambda_[k - 1])))
         ++j;
       if (j > i) clusters_.emplace_back(static_cast<int>(i), static_cast<int>(j - i + 1));
       i = j + 1;
