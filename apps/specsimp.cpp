@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -49,6 +50,10 @@ int run_info(const InfoArgs& args) {
     EigenSolverOptions eo;
     eo.compute_vectors = false;
     values = generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), args.k, eo).values;
+    // Round-off around the zero eigenvalue (one per component) prints as 0.
+    const double scale = values.cwiseAbs().maxCoeff();
+    for (Eigen::Index i = 0; i < values.size(); ++i)
+      if (std::abs(values[i]) <= 1e-10 * scale) values[i] = 0.0;
   } else {
     eig_note = s.manifold ? "too few vertices" : "not computed (non-manifold)";
   }

@@ -70,8 +70,18 @@ struct LocalSystem {
   Eigen::VectorXd m;          ///< |S| lumped masses in M'
 };
 
+/// A face of the collapsed neighbourhood: vertices (v renamed u) and their index in S.
+struct LocalTriangle {
+  std::array<Index, 3> t;
+  std::array<int, 3> in;
+};
+
 /// Per-thread work space of the estimators.
 struct Scratch {
+  /// Cached topology of the last (u, v) (valid until the mesh changes).
+  Index topo_u = -1, topo_v = -1;
+  bool topo_valid = false;
+  std::vector<LocalTriangle> tris;
   std::vector<Index> faces, local_faces;
   LocalSystem local;
   Eigen::RowVectorXd diff;
@@ -326,30 +336,53 @@ class FastPartition {
     const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
     const Eigen::VectorXd merged_row =
         (1.0 - alpha) * ritz(slot(u)).transpose() + alpha * ritz(slot(v)).transpose();
-    auto ren = [u, v](Index w) { return w == v ? u : w; };
-    ls.S.clear();
-    ls.S.push_back(u);
-    for (Index c : {u, v})
-      for (Index f : mesh_.star(c)) {
-        if (!mesh_.face_alive(f)) continue;
-        for (Index w : mesh_.face(f))
-          if (w != u && w != v && inside(w) && std::find(ls.S.begin(), ls.S.end(), w) == ls.S.end())
-            ls.S.push_back(w);
+    if (!(sc.topo_valid && sc.topo_u == u && sc.topo_v == v)) {
+      // Topology of the collapsed neighbourhood: the same for every placement.
+      auto ren = [u, v](Index w) { return w == v ? u : w; };
+      ls.S.clear();
+      ls.S.push_back(u);
+      for (Index c : {u, v})
+        for (Index f : mesh_.star(c)) {
+          if (!mesh_.face_alive(f)) continue;
+          for (Index w : mesh_.face(f))
+            if (w != u && w != v && inside(w) && std::find(ls.S.begin(), ls.S.end(), w) == ls.S.end())
+              ls.S.push_back(w);
+        }
+      auto index_in_S = [&](Index w) {
+        for (size_t i = 0; i < ls.S.size(); ++i)
+          if (ls.S[i] == w) return static_cast<int>(i);
+        return -1;
+      };
+      // Faces touching S after the collapse (u's star includes v's).
+      sc.local_faces.clear();
+      for (Index a : ls.S)
+        for (Index c : (a == u ? std::array<Index, 2>{u, v} : std::array<Index, 2>{a, a}))
+          for (Index f : mesh_.star(c))
+            if (mesh_.face_alive(f) && inside_face(f)) sc.local_faces.push_back(f);
+      std::sort(sc.local_faces.begin(), sc.local_faces.end());
+      sc.local_faces.erase(std::unique(sc.local_faces.begin(), sc.local_faces.end()),
+                           sc.local_faces.end());
+      sc.tris.clear();
+      for (Index f : sc.local_faces) {
+        const auto& ft = mesh_.face(f);
+        bool has_u = false, has_v = false;
+        for (int c = 0; c < 3; ++c) {
+          has_u |= ft[c] == u;
+          has_v |= ft[c] == v;
+        }
+        if (has_u && has_v) continue;  // removed by the collapse
+        LocalTriangle tri;
+        for (int c = 0; c < 3; ++c) {
+          tri.t[c] = ren(ft[c]);
+          tri.in[c] = index_in_S(tri.t[c]);
+        }
+        sc.tris.push_back(tri);
       }
+      sc.topo_u = u;
+      sc.topo_v = v;
+      sc.topo_valid = true;
+    }
     const Eigen::Index m = static_cast<Eigen::Index>(ls.S.size());
-    auto index_in_S = [&](Index w) {
-      for (Eigen::Index i = 0; i < m; ++i)
-        if (ls.S[i] == w) return static_cast<int>(i);
-      return -1;
-    };
-    // Faces touching S after the collapse (u's star includes v's).
-    sc.local_faces.clear();
-    for (Index a : ls.S)
-      for (Index c : (a == u ? std::array<Index, 2>{u, v} : std::array<Index, 2>{a, a}))
-        for (Index f : mesh_.star(c))
-          if (mesh_.face_alive(f) && inside_face(f)) sc.local_faces.push_back(f);
-    std::sort(sc.local_faces.begin(), sc.local_faces.end());
-    sc.local_faces.erase(std::unique(sc.local_faces.begin(), sc.local_faces.end()), sc.local_faces.end());
     ls.X.setZero(m, k);
     ls.LX.setZero(m, k);
     ls.D.setZero(m, m);
@@ -359,22 +392,11 @@ class FastPartition {
         ls.X.row(i) = merged_row.transpose();
       else
         ls.X.row(i) = ritz(slot(ls.S[i]));
-    std::array<Index, 3> t;
     std::array<Eigen::Vector3d, 3> x;
-    std::array<int, 3> in;
-    for (Index f : sc.local_faces) {
-      const auto& ft = mesh_.face(f);
-      bool has_u = false, has_v = false;
-      for (int c = 0; c < 3; ++c) {
-        has_u |= ft[c] == u;
-        has_v |= ft[c] == v;
-      }
-      if (has_u && has_v) continue;  // removed
-      for (int c = 0; c < 3; ++c) {
-        t[c] = ren(ft[c]);
-        x[c] = t[c] == u ? p : mesh_.position(t[c]);
-        in[c] = index_in_S(t[c]);
-      }
+    for (const LocalTriangle& tri : sc.tris) {
+      const auto& t = tri.t;
+      const auto& in = tri.in;
+      for (int c = 0; c < 3; ++c) x[c] = t[c] == u ? p : mesh_.position(t[c]);
       const Eigen::Vector3d w = face_weights(x[0], x[1], x[2]);
       const double third = (x[1] - x[0]).cross(x[2] - x[0]).norm() / 6.0;
       for (int c = 0; c < 3; ++c) {
@@ -451,6 +473,7 @@ class FastPartition {
   /// Legality and estimated eigenvalue shifts of every placement of edge (u < v).
   /// Reads the mesh only, so candidates can be estimated in parallel.
   void estimate_candidate(Index u, Index v, Candidate& c, Scratch& sc) const {
+    sc.topo_valid = false;  // the mesh may have changed since the last candidate
     c.u = u;
     c.v = v;
     const Eigen::Index k = lambda_.size();
@@ -574,6 +597,7 @@ class FastPartition {
     const int su = slot(u), sv = slot(v);
     // Enriched Rayleigh-Ritz on [Q Phi, hat functions of S].
     const bool enrich = options_.local_correction;
+    sc.topo_valid = false;
     if (enrich) assemble_local(u, v, alpha, sc, sc.local);
     const Eigen::Index m = enrich ? static_cast<Eigen::Index>(sc.local.S.size()) : 0;
     Eigen::MatrixXd Af = Eigen::MatrixXd::Zero(k + m, k + m), Bf = Af;
