@@ -230,8 +230,16 @@ int run_simplify(SimplifyArgs& args) {
   if (!args.P.empty()) check_writable(args.P, {".mtx"});
   if (!args.report.empty()) check_writable(args.report, {".json"});
 
-  const Mesh input = read_mesh(args.input);
+  Mesh input = read_mesh(args.input);
   resolve_target(input.num_vertices(), args.options);  // validate before any work
+  const MeshStats stats = mesh_stats(input);
+  if (stats.manifold && !stats.oriented) {
+    // Repairable without guessing: flip faces to agree with their neighbours.
+    const Index flipped = orient_consistently(input);
+    if (flipped < 0) throw InputError(args.input + ": mesh is not orientable");
+    std::fprintf(stderr, "specsimp: warning: %s: flipped %d faces to orient the mesh consistently\n",
+                 args.input.c_str(), flipped);
+  }
   ProgressBar bar(input.num_vertices(), !args.quiet);
   args.options.progress = [&bar](Index current, Index target) { bar.update(current, target); };
   const SimplifyResult r = simplify(input, args.options);

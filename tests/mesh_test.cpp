@@ -69,3 +69,33 @@ TEST(Mesh, NormalizeUnitArea) {
   EXPECT_NEAR(scale, 0.5, 1e-15);
   EXPECT_NEAR(surface_area(m), 1.0, 1e-14);
 }
+
+TEST(Mesh, OrientConsistently) {
+  Mesh m = test::icosphere(1);
+  const Mesh original = m;
+  for (Index f = 0; f < m.num_faces(); f += 3) std::swap(m.F(f, 1), m.F(f, 2));
+  ASSERT_FALSE(mesh_stats(m).oriented);
+  const Index flipped = orient_consistently(m);
+  EXPECT_GT(flipped, 0);
+  EXPECT_TRUE(mesh_stats(m).oriented);
+  // Same orientation as the original everywhere, or opposite everywhere.
+  int same = 0;
+  for (Index f = 0; f < m.num_faces(); ++f) same += m.F.row(f) == original.F.row(f);
+  EXPECT_TRUE(same == m.num_faces() || same == 0) << same;
+}
+
+TEST(Mesh, MoebiusStripIsNotOrientable) {
+  // A closed strip of an odd number of triangles (i, i+1, i+2) is a Moebius strip.
+  Mesh m;
+  const int n = 7;
+  m.V.resize(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    m.V.row(i) << std::cos(a), std::sin(a), (i % 2 ? 0.3 : -0.3);
+  }
+  m.F.resize(n, 3);
+  for (int i = 0; i < n; ++i) m.F.row(i) << i, (i + 1) % n, (i + 2) % n;
+  const Mesh before = m;
+  EXPECT_EQ(orient_consistently(m), -1);
+  EXPECT_EQ(m.F, before.F);
+}

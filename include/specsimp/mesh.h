@@ -62,6 +62,12 @@ double surface_area(const Mesh& mesh);
 /// Area of face f.
 double face_area(const Mesh& mesh, Index f);
 
+/// Makes the orientation of every connected component consistent: faces are flipped
+/// to agree with the first face of their component, reached through shared edges.
+/// Returns the number of flipped faces, or -1 when a component is not orientable (a
+/// Moebius strip) or an edge has more than two faces; the mesh is unchanged then.
+Index orient_consistently(Mesh& mesh);
+
 /// Scales the mesh about its area-weighted centroid so its surface area is 1.
 /// Returns the scale factor applied. Throws InputError for zero area.
 double normalize_unit_area(Mesh& mesh);

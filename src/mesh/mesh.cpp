@@ -190,6 +190,56 @@ MeshStats mesh_stats(const Mesh& mesh) {
   return s;
 }
 
+Index orient_consistently(Mesh& mesh) {
+  const Index nf = mesh.num_faces();
+  // Faces per undirected edge.
+  std::unordered_map<uint64_t, std::vector<Index>> faces_of;
+  faces_of.reserve(static_cast<size_t>(nf) * 2);
+  for (Index f = 0; f < nf; ++f)
+    for (int c = 0; c < 3; ++c) faces_of[edge_key(mesh.F(f, c), mesh.F(f, (c + 1) % 3))].push_back(f);
+  for (const auto& [key, fs] : faces_of)
+    if (fs.size() > 2) return -1;
+  // Does face f traverse the directed edge a -> b?
+  auto has_directed = [&](const MatrixX3i& F, Index f, Index a, Index b) {
+    for (int c = 0; c < 3; ++c)
+      if (F(f, c) == a && F(f, (c + 1) % 3) == b) return true;
+    return false;
+  };
+  MatrixX3i F = mesh.F;
+  std::vector<char> seen(static_cast<size_t>(nf), 0);
+  Index flipped = 0;
+  std::vector<Index> stack;
+  for (Index start = 0; start < nf; ++start) {
+    if (seen[start]) continue;
+    seen[start] = 1;
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const Index f = stack.back();
+      stack.pop_back();
+      for (int c = 0; c < 3; ++c) {
+        const Index a = F(f, c), b = F(f, (c + 1) % 3);
+        for (Index g : faces_of[edge_key(a, b)]) {
+          if (g == f) continue;
+          // Consistent neighbours traverse the shared edge in opposite directions.
+          const bool agrees = has_directed(F, g, b, a);
+          if (seen[g]) {
+            if (!agrees) return -1;  // not orientable
+            continue;
+          }
+          if (!agrees) {
+            std::swap(F(g, 1), F(g, 2));
+            ++flipped;
+          }
+          seen[g] = 1;
+          stack.push_back(g);
+        }
+      }
+    }
+  }
+  mesh.F = F;
+  return flipped;
+}
+
 double normalize_unit_area(Mesh& mesh) {
   const double area = surface_area(mesh);
   if (!(area > 0.0) || !std::isfinite(area))

@@ -250,7 +250,8 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     throw InputError("mesh is not manifold (" + std::to_string(stats.non_manifold_edges) +
                      " non-manifold edges, " + std::to_string(stats.non_manifold_vertices) +
                      " non-manifold vertices)");
-  if (!stats.oriented) throw InputError("mesh is not consistently oriented");
+  if (!stats.oriented)
+    throw InputError("mesh is not consistently oriented (orient_consistently() can repair it)");
   if (options.k < 0) throw ParameterError("k must be at least 1");
   if (options.similar < 0) throw ParameterError("similar collapses must be >= 0");
   if (options.candidates < 1) throw ParameterError("candidates must be >= 1");
