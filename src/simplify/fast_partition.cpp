@@ -195,6 +195,7 @@ class FastPartition {
   /// (Cached until the basis changes: a commit touches O(1) rows but rotates all.)
   Eigen::Ref<const Eigen::RowVectorXd> ritz(int s) const {
     if (cache_stamp_[s] != epoch_) {
+      SPECSIMP_ASSERT(!read_only_, "Ritz row not cached before a parallel estimate");
       cache_.row(s).noalias() = phi_.row(s) * Y_;
       cache_stamp_[s] = epoch_;
     }
@@ -661,7 +662,52 @@ class FastPartition {
     }
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (const auto& [a, b] : edges) score_edge(a, b);
+    rescore(edges);
+  }
+
+  /// Re-estimates the given edges (u < v) in parallel: the estimates read the mesh
+  /// and the Ritz rows within two rings of the edges, which are cached first so the
+  /// parallel part only reads. Results are stored in edge order (deterministic).
+  void rescore(const std::vector<std::pair<Index, Index>>& edges) {
+    if (edges.size() < 8) {
+      for (const auto& [a, b] : edges) score_edge(a, b);
+      return;
+    }
+    // Warm the cache: vertices within two rings of the edges' ends.
+    ring_.clear();
+    for (const auto& [a, b] : edges) {
+      ring_.push_back(a);
+      ring_.push_back(b);
+    }
+    for (int level = 0; level < 2; ++level) {
+      const size_t end = ring_.size();
+      for (size_t i = 0; i < end; ++i)
+        for (Index f : mesh_.star(ring_[i]))
+          if (mesh_.face_alive(f) && inside_face(f))
+            for (Index w : mesh_.face(f)) ring_.push_back(w);
+      std::sort(ring_.begin(), ring_.end());
+      ring_.erase(std::unique(ring_.begin(), ring_.end()), ring_.end());
+    }
+    for (Index w : ring_) ritz(slot(w));
+    fresh_.resize(edges.size());
+    read_only_ = true;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 4),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        Scratch& sc = tls_.local();
+                        for (size_t i = range.begin(); i != range.end(); ++i)
+                          estimate_candidate(edges[i].first, edges[i].second, fresh_[i], sc);
+                      });
+    read_only_ = false;
+    for (size_t i = 0; i < edges.size(); ++i) {
+      const auto [it, added] =
+          index_.try_emplace(key(edges[i].first, edges[i].second), static_cast<int>(cands_.size()));
+      if (added) cands_.push_back({});
+      Candidate& c = cands_[it->second];
+      const unsigned version = c.version + 1;
+      std::swap(c, fresh_[i]);
+      c.version = version;
+      if (c.valid) push(it->second);
+    }
   }
 
   EditMesh& mesh_;
@@ -677,7 +723,11 @@ class FastPartition {
   mutable std::vector<unsigned> cache_stamp_;
   unsigned epoch_ = 1;
   std::vector<std::pair<int, int>> clusters_;
-  Scratch scratch_;  ///< for the serial parts  ///< (first index, size) of repeated eigenvalues
+  Scratch scratch_;  ///< for the serial parts
+  tbb::enumerable_thread_specific<Scratch> tls_;  ///< for the parallel parts
+  std::vector<Candidate> fresh_;
+  std::vector<Index> ring_;
+  bool read_only_ = false;  ///< inside a parallel estimate: ritz() must not write  ///< (first index, size) of repeated eigenvalues
   Eigen::VectorXd lambda_;     ///< current Ritz values
   Index refresh_at_ = 0;
   int since_rescore_ = 0;
