@@ -683,8 +683,9 @@ class FastPartition {
       const size_t end = ring_.size();
       for (size_t i = 0; i < end; ++i)
         for (Index f : mesh_.star(ring_[i]))
-          if (mesh_.face_alive(f) && inside_face(f))
-            for (Index w : mesh_.face(f)) ring_.push_back(w);
+          if (mesh_.face_alive(f))
+            for (Index w : mesh_.face(f))
+              if (inside(w)) ring_.push_back(w);
       std::sort(ring_.begin(), ring_.end());
       ring_.erase(std::unique(ring_.begin(), ring_.end()), ring_.end());
     }
