@@ -361,7 +361,13 @@ int main(int argc, char** argv) {
   simp_cmd->add_option("input", simp.input, "Input mesh (.obj .off .ply .stl)")->required();
   simp_cmd->add_option("-o,--output", simp.output, "Output mesh (.obj .off .ply)")->required();
   auto* target_opt = simp_cmd->add_option("--target", simp.options.target_vertices,
-                                          "Vertices to keep")->check(CLI::PositiveNumber);
+                                          "Vertices to keep")
+                        ->check(CLI::Validator(
+                            [](std::string& v) {
+                              return std::atol(v.c_str()) >= 1 ? std::string()
+                                                               : std::string("must be a positive vertex count");
+                            },
+                            "N >= 1"));
   auto* ratio_opt = simp_cmd->add_option("--ratio", simp.options.ratio,
                                          "Fraction of vertices to keep, in (0, 1)")
                         ->check(CLI::Range(0.0, 1.0));

@@ -48,6 +48,8 @@ TEST(Mesh, NonManifoldEdgeDetected) {
   m.F << 0, 1, 2, 1, 0, 3, 0, 1, 4;
   const MeshStats s = mesh_stats(m);
   EXPECT_EQ(s.non_manifold_edges, 1);
+  EXPECT_EQ(s.first_non_manifold_edge[0], 0);
+  EXPECT_EQ(s.first_non_manifold_edge[1], 1);
   EXPECT_FALSE(s.manifold);
 }
 
@@ -60,6 +62,7 @@ TEST(Mesh, NonManifoldVertexDetected) {
   m.F << 0, 1, 2, 0, 3, 4;
   const MeshStats s = mesh_stats(m);
   EXPECT_EQ(s.non_manifold_vertices, 1);
+  EXPECT_EQ(s.first_non_manifold_vertex, 0);
   EXPECT_FALSE(s.manifold);
 }
 

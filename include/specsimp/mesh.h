@@ -35,6 +35,9 @@ struct MeshStats {
   Index non_manifold_edges = 0;     ///< edges with more than two faces
   Index non_manifold_vertices = 0;  ///< vertices whose one-ring is not a single fan
   Index unreferenced_vertices = 0;
+  /// Smallest-index offenders, for error messages (-1 when there is none).
+  Index first_non_manifold_edge[2] = {-1, -1};
+  Index first_non_manifold_vertex = -1;
   bool manifold = true;             ///< no non-manifold edge or vertex
   bool oriented = true;             ///< every interior edge used once in each direction
   int euler_characteristic = 0;     ///< V - E + F over referenced vertices

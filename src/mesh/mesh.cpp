@@ -119,7 +119,15 @@ MeshStats mesh_stats(const Mesh& mesh) {
 
   for (const auto& [key, use] : uses) {
     if (use.faces == 1) ++s.boundary_edges;
-    if (use.faces > 2) ++s.non_manifold_edges;
+    if (use.faces > 2) {
+      ++s.non_manifold_edges;
+      const Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xffffffffu);
+      if (s.first_non_manifold_edge[0] < 0 ||
+          std::make_pair(a, b) < std::make_pair(s.first_non_manifold_edge[0], s.first_non_manifold_edge[1])) {
+        s.first_non_manifold_edge[0] = a;
+        s.first_non_manifold_edge[1] = b;
+      }
+    }
     if (use.faces == 2 && use.forward != 1) s.oriented = false;
     if (use.faces > 2) s.oriented = false;
   }
@@ -144,7 +152,10 @@ MeshStats mesh_stats(const Mesh& mesh) {
       for (size_t j = 1; j < list.size(); ++j) fan.unite(list[0], list[j]);
     Index fans = 0;
     for (Index i = 0; i < static_cast<Index>(faces.size()); ++i) fans += fan.find(i) == i;
-    if (fans > 1) ++s.non_manifold_vertices;
+    if (fans > 1) {
+      if (s.non_manifold_vertices == 0) s.first_non_manifold_vertex = v;
+      ++s.non_manifold_vertices;
+    }
   }
   s.manifold = s.non_manifold_edges == 0 && s.non_manifold_vertices == 0;
 

@@ -246,10 +246,19 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   SimplifyOptions options = options_in;
   if (options.k == 0) options.k = options.method == SimplifyMethod::Exact ? 15 : 30;
   const MeshStats stats = mesh_stats(input);
-  if (!stats.manifold)
+  if (!stats.manifold) {
+    std::string where;
+    if (stats.first_non_manifold_edge[0] >= 0)
+      where = "; e.g. edge (" + std::to_string(stats.first_non_manifold_edge[0]) + ", " +
+              std::to_string(stats.first_non_manifold_edge[1]) + ") has more than two faces";
+    else if (stats.first_non_manifold_vertex >= 0)
+      where = "; e.g. vertex " + std::to_string(stats.first_non_manifold_vertex) +
+              " joins separate fans of faces";
     throw InputError("mesh is not manifold (" + std::to_string(stats.non_manifold_edges) +
                      " non-manifold edges, " + std::to_string(stats.non_manifold_vertices) +
-                     " non-manifold vertices)");
+                     " non-manifold vertices" + where + "; vertex indices are 0-based after "
+                     "dropping unreferenced vertices)");
+  }
   if (!stats.oriented)
     throw InputError("mesh is not consistently oriented (orient_consistently() can repair it)");
   if (options.k < 0) throw ParameterError("k must be at least 1");
