@@ -57,6 +57,35 @@ ShortestEdgeResult shortest_edge_simplify(const Mesh& input, Index target) {
   return r;
 }
 
+/// Runs with 1 and 2 threads; the outputs must be identical (§3.1.4 batches).
+void expect_thread_independent(const Mesh& mesh, SimplifyOptions o) {
+  o.threads = 1;
+  const SimplifyResult a = simplify(mesh, o);
+  o.threads = 2;
+  const SimplifyResult b = simplify(mesh, o);
+  ASSERT_TRUE(a.reached_target) << a.message;
+  EXPECT_EQ(a.mesh.V, b.mesh.V);
+  EXPECT_EQ(a.mesh.F, b.mesh.F);
+  EXPECT_EQ((a.P - b.P).norm(), 0.0);
+  expect_valid(a.mesh);
+}
+
+/// The spectral method must preserve eigenvalues better than collapsing the same
+/// number of shortest edges at their midpoints (a broken cost or estimate fails this).
+void expect_beats_shortest_edge(const Mesh& mesh, const SimplifyOptions& o) {
+  const SimplifyResult r = simplify(mesh, o);
+  ASSERT_TRUE(r.reached_target) << r.message;
+  const ShortestEdgeResult base = shortest_edge_simplify(mesh, o.target_vertices);
+  ASSERT_EQ(base.mesh.num_vertices(), o.target_vertices);
+  EvaluationOptions eo;
+  eo.k_eval = 30;
+  const SpectralEvaluation e = evaluate_spectral(mesh, r.mesh, r.P, eo);
+  const SpectralEvaluation eb = evaluate_spectral(mesh, base.mesh, base.P, eo);
+  EXPECT_LT(e.eig_rel_err_15, eb.eig_rel_err_15);
+  EXPECT_LT(e.levd15, eb.levd15);
+  expect_valid(r.mesh);
+}
+
 Index total_collapses(const SimplifyResult& r) {
   Index c = 0;
   for (const auto& l : r.levels) c += l.vertices_before - l.vertices_after;
@@ -71,14 +100,7 @@ TEST(Simplify, SameOutputForOneAndTwoThreads) {
   o.target_vertices = 260;
   o.k = 10;
   o.partitions = 6;
-  o.threads = 1;
-  const SimplifyResult a = simplify(sphere, o);
-  o.threads = 2;
-  const SimplifyResult b = simplify(sphere, o);
-  ASSERT_TRUE(a.reached_target);
-  EXPECT_EQ(a.mesh.V, b.mesh.V);
-  EXPECT_EQ(a.mesh.F, b.mesh.F);
-  EXPECT_EQ((a.P - b.P).norm(), 0.0);
+  expect_thread_independent(sphere, o);
 }
 
 TEST(Simplify, BudgetsAddUpAndOutputIsValid) {
@@ -150,24 +172,11 @@ TEST(Simplify, KeepsComponents) {
 }
 
 TEST(Simplify, FastBeatsShortestEdgeOnEigenvalues) {
-  // The spectral cost must preserve eigenvalues better than collapsing the same number
-  // of shortest edges at their midpoints (a broken cost or estimate fails this).
   // Known weakness, not hidden here: on the highly symmetric sphere.obj the fast
   // engine does worse than this baseline (repeated eigenvalues; see the README).
-  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
   SimplifyOptions o;
   o.target_vertices = 1500;
-  const SimplifyResult r = simplify(bunny, o);
-  ASSERT_TRUE(r.reached_target) << r.message;
-  const ShortestEdgeResult base = shortest_edge_simplify(bunny, 1500);
-  ASSERT_EQ(base.mesh.num_vertices(), 1500);
-  EvaluationOptions eo;
-  eo.k_eval = 30;
-  const SpectralEvaluation e = evaluate_spectral(bunny, r.mesh, r.P, eo);
-  const SpectralEvaluation eb = evaluate_spectral(bunny, base.mesh, base.P, eo);
-  EXPECT_LT(e.eig_rel_err_15, eb.eig_rel_err_15);
-  EXPECT_LT(e.levd15, eb.levd15);
-  expect_valid(r.mesh);
+  expect_beats_shortest_edge(read_mesh(test::data_path("bunny.off")), o);
 }
 
 TEST(Simplify, BadParameters) {
@@ -196,15 +205,7 @@ TEST(SimplifyExact, SameOutputForOneAndTwoThreads) {
   o.target_vertices = 400;
   o.k = 8;
   o.partitions = 6;
-  o.threads = 1;
-  const SimplifyResult a = simplify(sphere, o);
-  o.threads = 2;
-  const SimplifyResult b = simplify(sphere, o);
-  ASSERT_TRUE(a.reached_target) << a.message;
-  EXPECT_EQ(a.mesh.V, b.mesh.V);
-  EXPECT_EQ(a.mesh.F, b.mesh.F);
-  EXPECT_EQ((a.P - b.P).norm(), 0.0);
-  expect_valid(a.mesh);
+  expect_thread_independent(sphere, o);
 }
 
 TEST(SimplifyExact, HierarchyAndComponents) {
@@ -235,12 +236,5 @@ TEST(SimplifyExact, BeatsShortestEdgeOnEigenvalues) {
   o.target_vertices = 400;
   o.k = 8;
   o.partitions = 4;
-  const SimplifyResult r = simplify(sphere, o);
-  const ShortestEdgeResult base = shortest_edge_simplify(sphere, 400);
-  EvaluationOptions eo;
-  eo.k_eval = 30;
-  const SpectralEvaluation e = evaluate_spectral(sphere, r.mesh, r.P, eo);
-  const SpectralEvaluation eb = evaluate_spectral(sphere, base.mesh, base.P, eo);
-  EXPECT_LT(e.eig_rel_err_15, eb.eig_rel_err_15);
-  EXPECT_LT(e.levd15, eb.levd15);
+  expect_beats_shortest_edge(sphere, o);
 }

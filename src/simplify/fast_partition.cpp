@@ -151,31 +151,15 @@ class FastPartition {
   /// Exact eigenpairs of the current partition operator; Phi rows by slot.
   void refresh() {
     const auto& verts = work_.vertices;
-    std::vector<int> local(verts.size(), -1);
-    std::vector<Eigen::Vector3i> tris;
-    int n = 0;
-    for (Index f : work_.faces) {
-      if (!mesh_.face_alive(f)) continue;
-      Eigen::Vector3i t;
-      for (int c = 0; c < 3; ++c) {
-        const int s = slot(mesh_.face(f)[c]);
-        if (local[s] < 0) local[s] = n++;
-        t[c] = local[s];
-      }
-      tris.push_back(t);
-    }
+    std::vector<int> local;
+    const Mesh sub = partition_submesh(mesh_, work_, local);
+    const int n = sub.num_vertices();
     phi_ = RowMatrix::Zero(static_cast<Eigen::Index>(verts.size()), 0);
     Y_.resize(0, 0);
     basis_changed();
     lambda_.resize(0);
     refresh_at_ = static_cast<Index>(std::floor((1.0 - options_.refresh_fraction) * work_.alive));
     if (n < 3) return;
-    Mesh sub;
-    sub.V.resize(n, 3);
-    sub.F.resize(static_cast<Index>(tris.size()), 3);
-    for (size_t i = 0; i < verts.size(); ++i)
-      if (local[i] >= 0) sub.V.row(local[i]) = mesh_.position(verts[i]).transpose();
-    for (size_t i = 0; i < tris.size(); ++i) sub.F.row(static_cast<Index>(i)) = tris[i];
     const int k = std::min(options_.k, n - 1);
     const EigenPairs e = generalized_eigs(cotan_laplacian(sub), barycentric_mass(sub), k);
     ++work_.eigensolves;

@@ -31,23 +31,6 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-/// Vertex adjacency of the alive part of the mesh (kernel indices, dead vertices
-/// isolated).
-Graph vertex_graph(const EditMesh& mesh) {
-  Graph g;
-  g.xadj.reserve(static_cast<size_t>(mesh.vertex_capacity()) + 1);
-  g.xadj.push_back(0);
-  for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
-    if (mesh.vertex_alive(v)) {
-      std::vector<Index> nb = mesh.neighbors(v);
-      std::sort(nb.begin(), nb.end());
-      g.adjncy.insert(g.adjncy.end(), nb.begin(), nb.end());
-    }
-    g.xadj.push_back(static_cast<int>(g.adjncy.size()));
-  }
-  return g;
-}
-
 /// Graph on the alive vertices only, with the map back to kernel indices.
 Graph compact_graph(const EditMesh& mesh, std::vector<Index>& alive) {
   alive.clear();
@@ -160,31 +143,9 @@ class PartitionSimplifier {
 
   /// First k eigenvalues of the Laplacian built on the partition's faces alone.
   Eigen::VectorXd spectrum() {
-    const auto& verts = work_->vertices;
-    local_.assign(verts.size(), -1);
-    auto slot = [&](Index v) {
-      return static_cast<int>(std::lower_bound(verts.begin(), verts.end(), v) - verts.begin());
-    };
-    triangles_.clear();
-    int n = 0;
-    for (Index f : work_->faces) {
-      if (!mesh_.face_alive(f)) continue;
-      std::array<int, 3> t;
-      for (int c = 0; c < 3; ++c) {
-        const int s = slot(mesh_.face(f)[c]);
-        if (local_[s] < 0) local_[s] = n++;
-        t[c] = local_[s];
-      }
-      triangles_.push_back({t, f});
-    }
+    const Mesh sub = detail::partition_submesh(mesh_, *work_, local_);
+    const int n = sub.num_vertices();
     if (n < 2) return Eigen::VectorXd::Zero(0);
-    Mesh sub;
-    sub.V.resize(n, 3);
-    sub.F.resize(static_cast<Index>(triangles_.size()), 3);
-    for (size_t i = 0; i < verts.size(); ++i)
-      if (local_[i] >= 0) sub.V.row(local_[i]) = mesh_.position(verts[i]).transpose();
-    for (size_t i = 0; i < triangles_.size(); ++i)
-      for (int c = 0; c < 3; ++c) sub.F(static_cast<Index>(i), c) = triangles_[i].first[c];
     const int k = std::min(options_.k, n - 1);
     EigenSolverOptions eo;
     eo.compute_vectors = false;
@@ -198,7 +159,6 @@ class PartitionSimplifier {
   const SimplifyOptions& options_;
   PartitionWork* work_ = nullptr;
   std::vector<int> local_;
-  std::vector<std::pair<std::array<int, 3>, Index>> triangles_;
 };
 
 /// Shares `needed` collapses among partitions as equally as their capacities allow
@@ -240,6 +200,37 @@ Index resolve_target(Index input_vertices, const SimplifyOptions& options) {
                          std::to_string(input_vertices) + " vertices");
   return target;
 }
+
+namespace detail {
+
+Mesh partition_submesh(const EditMesh& mesh, const PartitionWork& work,
+                       std::vector<int>& slot_to_local) {
+  const auto& verts = work.vertices;
+  slot_to_local.assign(verts.size(), -1);
+  std::vector<Eigen::Vector3i> tris;
+  tris.reserve(work.faces.size());
+  int n = 0;
+  for (Index f : work.faces) {
+    if (!mesh.face_alive(f)) continue;
+    Eigen::Vector3i t;
+    for (int c = 0; c < 3; ++c) {
+      const auto s = static_cast<size_t>(
+          std::lower_bound(verts.begin(), verts.end(), mesh.face(f)[c]) - verts.begin());
+      if (slot_to_local[s] < 0) slot_to_local[s] = n++;
+      t[c] = slot_to_local[s];
+    }
+    tris.push_back(t);
+  }
+  Mesh sub;
+  sub.V.resize(n, 3);
+  sub.F.resize(static_cast<Index>(tris.size()), 3);
+  for (size_t i = 0; i < verts.size(); ++i)
+    if (slot_to_local[i] >= 0) sub.V.row(slot_to_local[i]) = mesh.position(verts[i]).transpose();
+  for (size_t i = 0; i < tris.size(); ++i) sub.F.row(static_cast<Index>(i)) = tris[i];
+  return sub;
+}
+
+}  // namespace detail
 
 SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   const auto t_start = Clock::now();
@@ -301,9 +292,11 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
 
   auto t0 = Clock::now();
   std::vector<Index> alive_ids;
-  const Graph g0 = compact_graph(mesh, alive_ids);
-  PartitionHierarchy hierarchy = hierarchical_partition(g0, coarsest, levels);
-  // Labels per kernel vertex (the input has no dead vertices: identity map).
+  const PartitionHierarchy hierarchy =
+      hierarchical_partition(compact_graph(mesh, alive_ids), coarsest, levels);
+  // The input has no dead vertices, so hierarchy labels are indexed by kernel vertex.
+  SPECSIMP_ASSERT(static_cast<Index>(alive_ids.size()) == mesh.vertex_capacity(),
+                  "input kernel has dead vertices");
   result.seconds_partition += seconds_since(t0);
 
   // Extra levels when the planned ones cannot reach the target: re-partition the
@@ -312,29 +305,25 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   int parts_now = hierarchy.parts[0];
   Index alive = n0;
   while (alive > target) {
-    std::vector<int> labels;
-    int parts = 0;
     const bool planned = level < levels;
+    if (!planned && parts_now <= 1) break;  // already tried the whole mesh as one partition
     t0 = Clock::now();
+    std::vector<Index> ids;  // alive kernel vertices, the graph's vertices
+    const Graph g = compact_graph(mesh, ids);
+    int parts = 0;
+    std::vector<int> part_of;  // per graph vertex
     if (planned) {
-      labels.assign(static_cast<size_t>(mesh.vertex_capacity()), -1);
-      for (size_t i = 0; i < alive_ids.size(); ++i) labels[alive_ids[i]] = hierarchy.labels[level][i];
       parts = hierarchy.parts[level];
+      part_of.resize(ids.size());
+      for (size_t i = 0; i < ids.size(); ++i) part_of[i] = hierarchy.labels[level][ids[i]];
     } else {
-      if (parts_now <= 1) break;  // already tried the whole mesh as one partition
       parts = std::max(1, parts_now / 2);
-      std::vector<Index> ids;
-      const Graph g = compact_graph(mesh, ids);
-      const std::vector<int> l = partition_graph(g, parts);
-      labels.assign(static_cast<size_t>(mesh.vertex_capacity()), -1);
-      for (size_t i = 0; i < ids.size(); ++i) labels[ids[i]] = l[i];
+      part_of = partition_graph(g, parts);
     }
+    std::vector<int> labels(static_cast<size_t>(mesh.vertex_capacity()), -1);
+    for (size_t i = 0; i < ids.size(); ++i) labels[ids[i]] = part_of[i];
     parts_now = parts;
-    const Graph g = vertex_graph(mesh);
-    std::vector<int> safe_labels = labels;
-    for (auto& l : safe_labels) l = std::max(l, 0);
-    const auto adjacency = part_adjacency(g, safe_labels, parts);
-    // Dead vertices are isolated in g, so they do not create adjacencies.
+    const auto adjacency = part_adjacency(g, part_of, parts);
     const auto batches = color_batches(adjacency);
     result.seconds_partition += seconds_since(t0);
 
@@ -404,7 +393,6 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     result.seconds_simplify += report.seconds;
     result.levels.push_back(std::move(report));
     ++level;
-    if (!planned && done == 0 && parts_now <= 1) break;
   }
 
   std::vector<Index> old_to_new;

@@ -26,6 +26,12 @@ struct PartitionWork {
   long eigensolves = 0;
 };
 
+/// The partition's own mesh: its alive faces with all three vertices inside, vertices
+/// renumbered in order of first use. slot_to_local[i] is the local index of
+/// work.vertices[i], or -1 when that vertex lies in no such face.
+Mesh partition_submesh(const EditMesh& mesh, const PartitionWork& work,
+                       std::vector<int>& slot_to_local);
+
 /// The fast engine (issue 5): Rayleigh-Ritz / first-order eigenvalue estimates on the
 /// partition's tracked eigenbasis, a lazily updated priority queue, and the best of
 /// several merged positions. Same contract as the exact engine.
