@@ -2,6 +2,7 @@
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
 #include <specsimp/metrics.h>
+#include <specsimp/partition.h>
 #include <specsimp/projection.h>
 #include <specsimp/simplify.h>
 
@@ -9,6 +10,7 @@
 
 #include <limits>
 
+#include "../src/simplify/partition_work.h"
 #include "test_meshes.h"
 
 using namespace specsimp;
@@ -204,4 +206,53 @@ TEST(SimplifyExact, BeatsShortestEdgeOnEigenvalues) {
   o.k = 8;
   o.partitions = 4;
   expect_beats_shortest_edge(sphere, o);
+}
+
+// The fast engine's interior-only pass runs adjacent partitions side by side. That is
+// safe only if it never writes what another partition reads: no vertex with a
+// neighbour in another partition moves or dies, and no face with a vertex outside
+// changes.
+TEST(SimplifyFast, InteriorOnlyPassLeavesThePartitionBorderUntouched) {
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  EditMesh mesh(sphere);
+  Graph g;
+  g.xadj.push_back(0);
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
+    for (Index w : mesh.neighbors(v)) g.adjncy.push_back(w);
+    g.xadj.push_back(static_cast<int>(g.adjncy.size()));
+  }
+  const std::vector<int> labels = partition_graph(g, 3);
+  const EditMesh before = mesh;
+  ProjectionTracker tracker(mesh.vertex_capacity());
+  SimplifyOptions o;
+  o.k = 8;
+  detail::PartitionWork w;
+  w.id = 0;
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+    if (labels[v] == 0) w.vertices.push_back(v);
+  for (Index f = 0; f < mesh.face_capacity(); ++f) {
+    const auto& t = mesh.face(f);
+    if (labels[t[0]] == 0 && labels[t[1]] == 0 && labels[t[2]] == 0) w.faces.push_back(f);
+  }
+  w.alive = static_cast<Index>(w.vertices.size());
+  w.floor = 3 * o.k;
+  w.budget = w.alive;  // as many as it can
+  w.interior_only = true;
+  detail::run_fast_partition(mesh, tracker, labels, o, w);
+  EXPECT_GT(w.done, w.alive / 2);  // the interior was simplified
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
+    bool border = labels[v] != 0;
+    for (Index x : before.neighbors(v)) border = border || labels[x] != 0;
+    if (!border) continue;
+    EXPECT_TRUE(mesh.vertex_alive(v)) << v;
+    EXPECT_EQ(mesh.position(v), before.position(v)) << v;
+  }
+  for (Index f = 0; f < mesh.face_capacity(); ++f) {
+    const auto& t = before.face(f);
+    if (labels[t[0]] == 0 && labels[t[1]] == 0 && labels[t[2]] == 0) continue;
+    EXPECT_TRUE(mesh.face_alive(f)) << f;
+    EXPECT_EQ(mesh.face(f), t) << f;
+  }
+  std::string why;
+  EXPECT_TRUE(mesh.validate(&why)) << why;
 }

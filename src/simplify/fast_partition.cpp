@@ -52,12 +52,38 @@ struct HeapEntry {
   bool operator>(const HeapEntry& o) const { return std::tie(key, u, v) > std::tie(o.key, o.u, o.v); }
 };
 
-/// Cotangent weights of the three edges of a triangle: w[c] belongs to the edge
-/// opposite corner c (Eq. 2.3, one angle per face).
-inline Eigen::Vector3d face_weights(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                    const Eigen::Vector3d& c) {
-  return {0.5 * cotangent(a, b, c), 0.5 * cotangent(b, c, a), 0.5 * cotangent(c, a, b)};
+/// Cotangent weights w (w[c] for the edge opposite corner c) and a third of the area
+/// of a triangle, from one cross product (the three corners share |n| = 2 area).
+inline void face_terms(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                       Eigen::Vector3d& w, double& third) {
+  const Eigen::Vector3d ab = b - a, bc = c - b, ca = a - c;
+  const double cross = ab.cross(ca).norm();
+  third = cross / 6.0;
+  static constexpr double kMax = 1e6;  // as cotangent(): degenerate corners are clamped
+  auto half_cot = [cross](double dot) {
+    if (!(cross > 0)) return 0.5 * (dot >= 0 ? kMax : -kMax);
+    return 0.5 * std::clamp(dot / cross, -kMax, kMax);
+  };
+  w = {half_cot(-ab.dot(ca)), half_cot(-bc.dot(ab)), half_cot(-ca.dot(bc))};
 }
+
+using ConstRow = Eigen::Map<const Eigen::ArrayXd>;
+
+/// Sums of the per-face terms of the projected matrices' change: the diagonals
+/// (dA_ii, dB_ii) and, for each cluster of repeated eigenvalues, its full block.
+struct Accumulator {
+  Eigen::ArrayXd dA, dB;
+  std::vector<Eigen::MatrixXd> bA, bB;
+};
+
+/// First-order estimate of one placement: the eigenvalues (unsorted, one per basis
+/// vector), the diagonals a = diag(A'), b = diag(B') of the projected matrices in the
+/// basis that diagonalises the perturbation inside each cluster, and those rotations.
+struct FirstOrder {
+  Eigen::VectorXd est;
+  Eigen::ArrayXd a, b;
+  std::vector<Eigen::MatrixXd> rotations;  ///< per cluster
+};
 
 /// The collapsed operator restricted to a small set S of vertices around the merged
 /// vertex (the merged vertex and its ring): L'_SS, M'_SS, and (L' X)_S, X_S for the
@@ -88,6 +114,19 @@ struct Scratch {
   Eigen::RowVectorXd diff;
   Eigen::VectorXd merged_row, c;
   std::array<Eigen::VectorXd, 3> face_rows;
+  // estimate_candidate(): the star of (u, v) and its removal terms, shared by the
+  // placements.
+  struct StarFace {
+    std::array<Index, 3> t;
+    std::array<const double*, 3> r;  ///< Ritz rows (into the ritz() cache)
+    bool removed;                    ///< contains both u and v
+  };
+  std::vector<StarFace> star;
+  Accumulator before, acc;
+  Eigen::ArrayXd merged;
+  std::vector<FirstOrder> placements;  ///< per placement
+  // correct(): C = (L' - l M') X on S and W = L'_SS^-1 C.
+  Eigen::MatrixXd C, W;
   Eigen::LDLT<Eigen::MatrixXd> ldlt0;
 };
 
@@ -101,6 +140,7 @@ class FastPartition {
       : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options), work_(work) {}
 
   void run() {
+    mark_interior();
     refresh();
     if (!work_.has_reference) {
       work_.lambda_in = lambda_;
@@ -141,11 +181,33 @@ class FastPartition {
 
  private:
   bool inside(Index v) const { return labels_[v] == work_.id; }
+  /// May (a, b) be collapsed here: both inside and, in an interior-only pass, both
+  /// away from the partition's border (all their neighbours inside).
+  bool eligible(Index a, Index b) const {
+    return inside(a) && inside(b) && (!work_.interior_only || (interior_[slot(a)] && interior_[slot(b)]));
+  }
+  /// Interior-only passes: marks the vertices whose neighbours all lie inside. A
+  /// collapse of two such vertices keeps the merged one interior and touches nothing
+  /// outside, so partitions in such a pass can run side by side, adjacent or not.
+  void mark_interior() {
+    if (!work_.interior_only) return;
+    interior_.assign(work_.vertices.size(), 0);
+    for (size_t i = 0; i < work_.vertices.size(); ++i) {
+      const Index v = work_.vertices[i];
+      if (!mesh_.vertex_alive(v)) continue;
+      bool all = true;
+      for (Index f : mesh_.star(v))
+        if (mesh_.face_alive(f))
+          for (Index w : mesh_.face(f)) all = all && inside(w);
+      interior_[i] = all;
+    }
+  }
   bool inside_face(Index f) const {
     const auto& t = mesh_.face(f);
     return inside(t[0]) && inside(t[1]) && inside(t[2]);
   }
   int slot(Index v) const {
+    if (work_.slot_of) return (*work_.slot_of)[v];
     return static_cast<int>(std::lower_bound(work_.vertices.begin(), work_.vertices.end(), v) -
                             work_.vertices.begin());
   }
@@ -261,55 +323,124 @@ class FastPartition {
   void accumulate_projected(Index u, Index v, double alpha, Scratch& sc, Eigen::MatrixXd& A,
                             Eigen::MatrixXd& B) const {
     for_each_changed_face(u, v, alpha, sc, [&](const auto& x, const auto& r, double sign) {
-      const Eigen::Vector3d w = face_weights(x[0], x[1], x[2]);
+      Eigen::Vector3d w;
+      double third;
+      face_terms(x[0], x[1], x[2], w, third);
       const Eigen::VectorXd e0 = r[1] - r[2], e1 = r[2] - r[0], e2 = r[0] - r[1];
       A.noalias() += sign * (w[0] * e0 * e0.transpose() + w[1] * e1 * e1.transpose() +
                              w[2] * e2 * e2.transpose());
-      const double third = (x[1] - x[0]).cross(x[2] - x[0]).norm() / 6.0;
       B.noalias() += sign * third * (r[0] * r[0].transpose() + r[1] * r[1].transpose() +
                                      r[2] * r[2].transpose());
     });
   }
 
-  /// First-order estimate of the eigenvalues after collapsing (u, v) at alpha.
-  Eigen::VectorXd estimate(Index u, Index v, double alpha, bool with_correction,
-                           Scratch& sc) const {
-    const bool correction = options_.local_correction && with_correction;
+  void reset(Accumulator& acc) const {
     const Eigen::Index k = lambda_.size();
-    Eigen::VectorXd est;
-    if (clusters_.empty()) {
-      Eigen::ArrayXd dA = Eigen::ArrayXd::Zero(k), dB = Eigen::ArrayXd::Zero(k);
-      for_each_changed_face(u, v, alpha, sc, [&](const auto& x, const auto& r, double sign) {
-        const Eigen::Vector3d w = face_weights(x[0], x[1], x[2]);
-        // x^T K x = sum over the face's edges of w_e (x_a - x_b)^2
-        dA += sign * (w[0] * (r[1] - r[2]).array().square() + w[1] * (r[2] - r[0]).array().square() +
-                      w[2] * (r[0] - r[1]).array().square());
-        const double third = (x[1] - x[0]).cross(x[2] - x[0]).norm() / 6.0;
-        dB += sign * third * (r[0].array().square() + r[1].array().square() + r[2].array().square());
-      });
-      est = (lambda_.array() + dA - lambda_.array() * dB).matrix();
-      if (correction) correct(u, v, alpha, lambda_.array() + dA, 1.0 + dB, nullptr, sc, est);
-    } else {
-      // (Nearly) repeated eigenvalues: first-order theory needs the eigenvectors that
-      // diagonalise the perturbation inside each cluster, so the full k x k dA, dB are
-      // formed and each cluster block is diagonalised.
-      Eigen::MatrixXd dA = Eigen::MatrixXd::Zero(k, k), dB = Eigen::MatrixXd::Zero(k, k);
-      accumulate_projected(u, v, alpha, sc, dA, dB);
-      Eigen::MatrixXd R = Eigen::MatrixXd::Identity(k, k);
-      for (const auto& [start, len] : clusters_) {
-        const double lc = lambda_.segment(start, len).mean();
-        const Eigen::MatrixXd Mc = dA.block(start, start, len, len) - lc * dB.block(start, start, len, len);
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Mc + Mc.transpose()));
-        if (es.info() == Eigen::Success) R.block(start, start, len, len) = es.eigenvectors();
-      }
-      const Eigen::MatrixXd At = R.transpose() * (Eigen::MatrixXd(lambda_.asDiagonal()) + dA) * R;
-      const Eigen::MatrixXd Bt = R.transpose() * (Eigen::MatrixXd::Identity(k, k) + dB) * R;
-      const Eigen::ArrayXd a = At.diagonal().array(), b = Bt.diagonal().array();
-      est = (a - lambda_.array() * (b - 1.0)).matrix();
-      if (correction) correct(u, v, alpha, a, b, &R, sc, est);
+    acc.dA.setZero(k);
+    acc.dB.setZero(k);
+    acc.bA.resize(clusters_.size());
+    acc.bB.resize(clusters_.size());
+    for (size_t ci = 0; ci < clusters_.size(); ++ci) {
+      acc.bA[ci].setZero(clusters_[ci].second, clusters_[ci].second);
+      acc.bB[ci].setZero(clusters_[ci].second, clusters_[ci].second);
     }
-    std::sort(est.data(), est.data() + est.size());
-    return est;
+  }
+
+  /// Adds sign * (the face's terms of Phi^T L Phi and Phi^T M Phi) to acc: diagonals,
+  /// and cluster blocks when eigenvalues repeat.
+  void add_face(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                const double* p0, const double* p1, const double* p2, double sign,
+                Accumulator& acc) const {
+    const Eigen::Index k = lambda_.size();
+    Eigen::Vector3d w;
+    double third;
+    face_terms(x0, x1, x2, w, third);
+    const ConstRow r0(p0, k), r1(p1, k), r2(p2, k);
+    // x^T K x = sum over the face's edges of w_e (x_a - x_b)^2
+    acc.dA += (sign * w[0]) * (r1 - r2).square() + (sign * w[1]) * (r2 - r0).square() +
+              (sign * w[2]) * (r0 - r1).square();
+    acc.dB += (sign * third) * (r0.square() + r1.square() + r2.square());
+    for (size_t ci = 0; ci < clusters_.size(); ++ci) {
+      const auto [start, len] = clusters_[ci];
+      const Eigen::VectorXd a = r0.segment(start, len).matrix(), b = r1.segment(start, len).matrix(),
+                            c = r2.segment(start, len).matrix();
+      const Eigen::VectorXd e0 = b - c, e1 = c - a, e2 = a - b;
+      acc.bA[ci].noalias() += sign * (w[0] * e0 * e0.transpose() + w[1] * e1 * e1.transpose() +
+                                      w[2] * e2 * e2.transpose());
+      acc.bB[ci].noalias() += (sign * third) * (a * a.transpose() + b * b.transpose() + c * c.transpose());
+    }
+  }
+
+  /// The star of (u, v) with its Ritz rows, and the removal terms (sign -1) of its
+  /// faces: the part of every placement's estimate that does not depend on alpha.
+  void prepare_star(Index u, Index v, Scratch& sc) const {
+    star_faces(u, v, sc.faces);
+    sc.star.clear();
+    reset(sc.before);
+    for (Index f : sc.faces) {
+      Scratch::StarFace sf;
+      sf.t = mesh_.face(f);
+      bool has_u = false, has_v = false;
+      for (int c = 0; c < 3; ++c) {
+        sf.r[c] = ritz(slot(sf.t[c])).data();
+        has_u |= sf.t[c] == u;
+        has_v |= sf.t[c] == v;
+      }
+      sf.removed = has_u && has_v;
+      add_face(mesh_.position(sf.t[0]), mesh_.position(sf.t[1]), mesh_.position(sf.t[2]), sf.r[0],
+               sf.r[1], sf.r[2], -1.0, sc.before);
+      sc.star.push_back(sf);
+    }
+  }
+
+  /// First-order estimate of the eigenvalues after collapsing (u, v) at alpha
+  /// (prepare_star first): lambda_i' ~ lambda_i + dA_ii - lambda_i dB_ii in the basis
+  /// that diagonalises the perturbation inside each cluster.
+  void first_order(Index u, Index v, double alpha, Scratch& sc, FirstOrder& out) const {
+    const Eigen::Index k = lambda_.size();
+    Accumulator& acc = sc.acc;
+    acc.dA = sc.before.dA;
+    acc.dB = sc.before.dB;
+    acc.bA = sc.before.bA;
+    acc.bB = sc.before.bB;
+    const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
+    sc.merged = (1.0 - alpha) * ConstRow(ritz(slot(u)).data(), k) + alpha * ConstRow(ritz(slot(v)).data(), k);
+    for (const auto& sf : sc.star) {
+      if (sf.removed) continue;
+      std::array<const Eigen::Vector3d*, 3> x;
+      std::array<const double*, 3> r = sf.r;
+      for (int c = 0; c < 3; ++c) {
+        if (sf.t[c] == u || sf.t[c] == v) {
+          x[c] = &p;
+          r[c] = sc.merged.data();
+        } else {
+          x[c] = &mesh_.position(sf.t[c]);
+        }
+      }
+      add_face(*x[0], *x[1], *x[2], r[0], r[1], r[2], +1.0, acc);
+    }
+    Eigen::ArrayXd& a = out.a;
+    Eigen::ArrayXd& b = out.b;
+    a = lambda_.array() + acc.dA;
+    b = 1.0 + acc.dB;
+    out.rotations.resize(clusters_.size());
+    for (size_t ci = 0; ci < clusters_.size(); ++ci) {
+      // (Nearly) repeated eigenvalues: first-order theory needs the eigenvectors that
+      // diagonalise the perturbation inside the cluster.
+      const auto [start, len] = clusters_[ci];
+      const double lc = lambda_.segment(start, len).mean();
+      const Eigen::MatrixXd Mc = acc.bA[ci] - lc * acc.bB[ci];
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Mc + Mc.transpose()));
+      Eigen::MatrixXd& R = out.rotations[ci];
+      R = es.info() == Eigen::Success ? es.eigenvectors() : Eigen::MatrixXd::Identity(len, len);
+      Eigen::MatrixXd Ac = acc.bA[ci];
+      Ac.diagonal() += lambda_.segment(start, len);
+      Eigen::MatrixXd Bc = acc.bB[ci];
+      Bc.diagonal().array() += 1.0;
+      a.segment(start, len) = (R.transpose() * Ac * R).diagonal().array();
+      b.segment(start, len) = (R.transpose() * Bc * R).diagonal().array();
+    }
+    out.est = (a - lambda_.array() * (b - 1.0)).matrix();
   }
 
   /// Groups of consecutive eigenvalues closer than kClusterGap (one eigenspace).
@@ -393,8 +524,9 @@ class FastPartition {
       const auto& t = tri.t;
       const auto& in = tri.in;
       for (int c = 0; c < 3; ++c) x[c] = t[c] == u ? p : mesh_.position(t[c]);
-      const Eigen::Vector3d w = face_weights(x[0], x[1], x[2]);
-      const double third = (x[1] - x[0]).cross(x[2] - x[0]).norm() / 6.0;
+      Eigen::Vector3d w;
+      double third;
+      face_terms(x[0], x[1], x[2], w, third);
       for (int c = 0; c < 3; ++c) {
         if (in[c] >= 0) ls.m[in[c]] += third;
         // edge opposite corner c joins corners a, b
@@ -427,38 +559,49 @@ class FastPartition {
 
   /// Corrects first-order estimates with the local enrichment: per eigenvalue, one
   /// Schur-complement step over the hat functions of S,
-  ///   lambda_i <- (a_ii - c^T D^-1 c) / b_ii, c = (L' - l M') x_i on S, D = L'_SS - l M'_SS.
-  void correct(Index u, Index v, double alpha, const Eigen::ArrayXd& a, const Eigen::ArrayXd& b,
-               const Eigen::MatrixXd* R, Scratch& sc, Eigen::VectorXd& lambda) const {
+  ///   lambda_i <- (a_ii - c^T (D - l M_SS)^-1 c) / b_ii, c = (L' - l M') x_i on S,
+  /// D = L'_SS. For the low frequencies (l M_SS small against D) one factorization of D
+  /// serves every l through (D - l M)^-1 ~ D^-1 + l D^-1 M D^-1 (error O((l m / d)^2));
+  /// higher ones factor D - l M_SS. Columns are in the basis of first_order() (its
+  /// rotations inside clusters).
+  void correct(Index u, Index v, double alpha, FirstOrder& fo, Scratch& sc) const {
+    const Eigen::ArrayXd& a = fo.a;
+    const Eigen::ArrayXd& b = fo.b;
+    Eigen::VectorXd& lambda = fo.est;
     assemble_local(u, v, alpha, sc, sc.local);
-    if (R) {  // columns in the cluster-diagonalising basis
-      sc.local.X = (sc.local.X * *R).eval();
-      sc.local.LX = (sc.local.LX * *R).eval();
+    LocalSystem& ls = sc.local;
+    for (size_t ci = 0; ci < clusters_.size(); ++ci) {
+      const auto [start, len] = clusters_[ci];
+      ls.X.middleCols(start, len) = (ls.X.middleCols(start, len) * fo.rotations[ci]).eval();
+      ls.LX.middleCols(start, len) = (ls.LX.middleCols(start, len) * fo.rotations[ci]).eval();
     }
-    const Eigen::Index k = lambda.size();
     auto positive = [](const Eigen::LDLT<Eigen::MatrixXd>& f) {
       return f.info() == Eigen::Success && (f.vectorD().array() > 0).all();
     };
-    // D depends on l only through l M_SS, negligible for the low frequencies against
-    // the local stiffness: one factorization of L'_SS serves those.
-    sc.ldlt0.compute(sc.local.D);
+    sc.ldlt0.compute(ls.D);
     const bool have0 = positive(sc.ldlt0);
-    const double stiffness = sc.local.D.diagonal().minCoeff();
-    const double mass = sc.local.m.maxCoeff();
+    const double stiffness = ls.D.diagonal().minCoeff();
+    const double mass = ls.m.maxCoeff();
+    const Eigen::Index k = lambda.size();
+    // C = (L' - l M') X on S, one column per eigenvalue; W = D^-1 C.
+    sc.C = ls.LX - (ls.m.asDiagonal() * ls.X) * lambda.asDiagonal();
+    if (have0) sc.W = sc.ldlt0.solve(Eigen::MatrixXd(sc.C));
     for (Eigen::Index i = 0; i < k; ++i) {
       const double l = lambda[i];
-      sc.c = sc.local.LX.col(i) - l * sc.local.m.cwiseProduct(sc.local.X.col(i));
+      if (!(b[i] > 0)) continue;
       double corr;
-      if (have0 && l * mass <= 0.02 * stiffness) {
-        corr = sc.c.dot(sc.ldlt0.solve(sc.c));
+      if (have0 && l * mass <= 0.1 * stiffness) {
+        const auto w = sc.W.col(i);
+        corr = sc.C.col(i).dot(w) + l * w.dot(ls.m.cwiseProduct(w));
       } else {
-        Eigen::MatrixXd D = sc.local.D;
-        D.diagonal() -= l * sc.local.m;
-        Eigen::LDLT<Eigen::MatrixXd> ldlt(D);
+        Eigen::MatrixXd D = ls.D;
+        D.diagonal() -= l * ls.m;
+        const Eigen::LDLT<Eigen::MatrixXd> ldlt(D);
         if (!positive(ldlt)) continue;  // not positive definite at this l: keep first order
-        corr = sc.c.dot(ldlt.solve(sc.c));
+        const Eigen::VectorXd c = sc.C.col(i);
+        corr = c.dot(ldlt.solve(c));
       }
-      if (std::isfinite(corr) && b[i] > 0) lambda[i] = (a[i] - corr) / b[i];
+      if (std::isfinite(corr)) lambda[i] = (a[i] - corr) / b[i];
     }
   }
 
@@ -483,14 +626,38 @@ class FastPartition {
     // A screening estimate skips the legality checks (a good part of its cost): the
     // candidate is checked when it reaches the top of the queue and is corrected.
     const bool check = c.corrected;
+    const Eigen::Index np = static_cast<Eigen::Index>(alphas.size());
+    sc.placements.resize(alphas.size());
     for (size_t j = 0; j < alphas.size(); ++j) {
       if (check && mesh_.check_collapse(u, v, alphas[j], options_.legality) != CollapseCheck::Legal)
         continue;
-      c.delta.col(static_cast<Eigen::Index>(j)) =
-          estimate(u, v, alphas[j], with_correction, sc) - lambda_;
+      if (!c.valid) prepare_star(u, v, sc);
+      first_order(u, v, alphas[j], sc, sc.placements[j]);
       c.legal[j] = 1;
       c.valid = true;
     }
+    if (!c.valid) return;
+    const bool correction = options_.local_correction && with_correction;
+    if (!correction) {
+      for (Eigen::Index j = 0; j < np; ++j)
+        if (c.legal[j]) c.delta.col(j) = sorted(sc.placements[j].est) - lambda_;
+      return;
+    }
+    for (Eigen::Index j = 0; j < np; ++j)
+      if (c.legal[j]) {
+        correct(u, v, alphas[j], sc.placements[j], sc);
+        c.delta.col(j) = sorted(sc.placements[j].est) - lambda_;
+      }
+  }
+
+  static Eigen::VectorXd sorted(Eigen::VectorXd x) {
+    std::sort(x.data(), x.data() + x.size());
+    return x;
+  }
+
+  /// L_evd(Lambda_in, estimate) - L_evd(Lambda_in, Lambda): the key of a placement.
+  double marginal_cost(const Eigen::VectorXd& est) const {
+    return spectral_cost(work_.lambda_in, est) - base_cost_;
   }
 
   /// (Re)computes the eigenvalue shifts of every legal placement of edge (u, v).
@@ -515,7 +682,7 @@ class FastPartition {
     for (Index u : work_.vertices) {
       if (!mesh_.vertex_alive(u)) continue;
       for (Index w : mesh_.neighbors(u))
-        if (w > u && inside(w)) edges.emplace_back(u, w);
+        if (w > u && eligible(u, w)) edges.emplace_back(u, w);
     }
     warm_cache();
     estimate_edges(edges, cands_, 32);
@@ -528,13 +695,11 @@ class FastPartition {
   /// Best placement of a candidate against the current spectrum: the marginal cost
   /// L_evd(Lambda_in, Lambda + delta) - L_evd(Lambda_in, Lambda), O(k) per placement.
   double key_of(const Candidate& c, int& best_j) const {
-    const double base = base_cost_;
     double best = std::numeric_limits<double>::infinity();
     best_j = -1;
     for (size_t j = 0; j < c.legal.size(); ++j) {
       if (!c.legal[j]) continue;
-      const double cost =
-          spectral_cost(work_.lambda_in, lambda_ + c.delta.col(static_cast<Eigen::Index>(j))) - base;
+      const double cost = marginal_cost(lambda_ + c.delta.col(static_cast<Eigen::Index>(j)));
       if (cost < best) {
         best = cost;
         best_j = static_cast<int>(j);
@@ -598,23 +763,31 @@ class FastPartition {
     Scratch& sc = scratch_;
     accumulate_projected(u, v, alpha, sc, A, B);
     const int su = slot(u), sv = slot(v);
-    // Enriched Rayleigh-Ritz on [Q Phi, hat functions of S].
-    const bool enrich = options_.local_correction;
+    // Enriched Rayleigh-Ritz on Q Phi plus one local correction per eigenvector, at
+    // its own eigenvalue (the directions of correct()):
+    //   x_i + E z_i, z_i = -(D - l_i M_SS)^-1 (L' - l_i M') x_i on S (first order in l_i),
+    // E the hat functions of S. A k x k problem in the basis T = [I; Z] of
+    // [Q Phi, E], matching the (k + |S|)-dimensional one to ~6 digits at a fraction
+    // of its cost. Without a positive definite L'_SS: plain Rayleigh-Ritz on Q Phi.
     sc.topo_valid = false;
-    if (enrich) assemble_local(u, v, alpha, sc, sc.local);
-    const Eigen::Index m = enrich ? static_cast<Eigen::Index>(sc.local.S.size()) : 0;
-    Eigen::MatrixXd Af = Eigen::MatrixXd::Zero(k + m, k + m), Bf = Af;
-    Af.topLeftCorner(k, k) = A;
-    Bf.topLeftCorner(k, k) = B;
-    if (enrich) {
-      Af.topRightCorner(k, m) = sc.local.LX.transpose();
-      Af.bottomLeftCorner(m, k) = sc.local.LX;
-      Af.bottomRightCorner(m, m) = sc.local.D;
-      const RowMatrix MX = sc.local.m.asDiagonal() * sc.local.X;
-      Bf.topRightCorner(k, m) = MX.transpose();
-      Bf.bottomLeftCorner(m, k) = MX;
-      Bf.bottomRightCorner(m, m) = sc.local.m.asDiagonal();
+    Eigen::MatrixXd Af = A, Bf = B;
+    Eigen::MatrixXd W;  // Z = -W, |S| x k
+    if (options_.local_correction) {
+      assemble_local(u, v, alpha, sc, sc.local);
+      const LocalSystem& ls = sc.local;
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(ls.D);
+      if (ldlt.info() == Eigen::Success && (ldlt.vectorD().array() > 0).all()) {
+        const Eigen::MatrixXd LX = ls.LX;
+        const Eigen::MatrixXd MX = ls.m.asDiagonal() * ls.X;
+        const Eigen::MatrixXd W0 = ldlt.solve(LX - MX * lambda_.asDiagonal());
+        const Eigen::MatrixXd W1 = ldlt.solve(ls.m.asDiagonal() * W0);
+        W = W0 + W1 * lambda_.asDiagonal();
+        const Eigen::MatrixXd LW = LX.transpose() * W, MW = MX.transpose() * W;
+        Af += W.transpose() * ls.D * W - LW - LW.transpose();
+        Bf += W.transpose() * ls.m.asDiagonal() * W - MW - MW.transpose();
+      }
     }
+    const Eigen::Index m = W.rows();
     rec_neighbors_v_ = mesh_.neighbors(v);
     phi_.row(su) = (1.0 - alpha) * phi_.row(su) + alpha * phi_.row(sv);
     phi_.row(sv).setZero();
@@ -630,8 +803,11 @@ class FastPartition {
       update_clusters();
       update_base_cost();
       // The true basis is phi_ * Y_ (phi_ is not rotated at every collapse, which
-      // would cost O(#vertices k^2)): new basis = [phi_ Y_, E] Yrr.
-      const Eigen::MatrixXd Yrr = rr.eigenvectors().leftCols(k);
+      // would cost O(#vertices k^2)): new basis = [phi_ Y_, E] Yrr, Yrr = [Yc; -W Yc].
+      const Eigen::MatrixXd& Yc = rr.eigenvectors();
+      Eigen::MatrixXd Yrr(k + m, k);
+      Yrr.topRows(k) = Yc;
+      if (m > 0) Yrr.bottomRows(m) = -W * Yc;
       Y_ = (Y_ * Yrr.topRows(k)).eval();
       if (m > 0) {
         const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Y_);
@@ -661,7 +837,7 @@ class FastPartition {
     for (Index a : ring) {
       if (!inside(a)) continue;
       for (Index b : mesh_.neighbors(a))
-        if (inside(b)) edges.emplace_back(std::min(a, b), std::max(a, b));
+        if (eligible(a, b)) edges.emplace_back(std::min(a, b), std::max(a, b));
     }
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
@@ -686,20 +862,20 @@ class FastPartition {
   }
 
   /// Re-estimates the given edges (u < v) in parallel: the estimates read the mesh
-  /// and the Ritz rows within two rings of the edges, which are cached first so the
+  /// and the Ritz rows of the edges' stars, which are cached first so the
   /// parallel part only reads. Results are stored in edge order (deterministic).
   void rescore(const std::vector<std::pair<Index, Index>>& edges) {
     if (edges.size() < 8) {
       for (const auto& [a, b] : edges) score_edge(a, b);
       return;
     }
-    // Warm the cache: vertices within two rings of the edges' ends.
+    // Warm the cache: the edges' ends and their neighbours (the stars' vertices).
     ring_.clear();
     for (const auto& [a, b] : edges) {
       ring_.push_back(a);
       ring_.push_back(b);
     }
-    for (int level = 0; level < 2; ++level) {
+    {
       const size_t end = ring_.size();
       for (size_t i = 0; i < end; ++i)
         for (Index f : mesh_.star(ring_[i]))
@@ -740,6 +916,7 @@ class FastPartition {
   tbb::enumerable_thread_specific<Scratch> tls_;  ///< for the parallel parts
   std::vector<Candidate> fresh_;
   std::vector<Index> ring_;
+  std::vector<char> interior_;  ///< per slot, interior-only passes
   bool read_only_ = false;  ///< inside a parallel estimate: ritz() must not write  ///< (first index, size) of repeated eigenvalues
   Eigen::VectorXd lambda_;     ///< current Ritz values
   double base_cost_ = 0.0;     ///< spectral_cost(lambda_in, lambda_)

@@ -387,8 +387,14 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
 
     std::vector<PartitionWork> works(static_cast<size_t>(parts));
     for (int i = 0; i < parts; ++i) works[i].id = i;
+    std::vector<int> slot_of(static_cast<size_t>(mesh.vertex_capacity()), -1);
     for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-      if (mesh.vertex_alive(v)) works[labels[v]].vertices.push_back(v);
+      if (mesh.vertex_alive(v)) {
+        auto& verts = works[labels[v]].vertices;
+        slot_of[v] = static_cast<int>(verts.size());
+        verts.push_back(v);
+      }
+    for (auto& w : works) w.slot_of = &slot_of;
     for (Index f = 0; f < mesh.face_capacity(); ++f) {
       if (!mesh.face_alive(f)) continue;
       const auto& t = mesh.face(f);
@@ -403,6 +409,43 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     }
     const Index needed = alive - report.target;
     distribute(works, needed);
+
+    // Fast engine, several partitions: first every partition at once, away from its
+    // border (an interior-only pass touches nothing another partition reads), with the
+    // share of its budget its interior holds; then the colour batches below finish the
+    // borders and the rest. Same passes for any thread count: the output does not
+    // depend on it.
+    if (options.method == SimplifyMethod::Fast && parts > 1) {
+      std::vector<Index> full_budget(works.size());
+      for (size_t i = 0; i < works.size(); ++i) {
+        PartitionWork& w = works[i];
+        full_budget[i] = w.budget;
+        Index interior = 0;
+        for (Index v : w.vertices) {
+          bool all = true;
+          for (Index f : mesh.star(v))
+            if (mesh.face_alive(f))
+              for (Index x : mesh.face(f)) all = all && labels[x] == w.id;
+          interior += all;
+        }
+        w.budget = w.alive > 0 ? w.budget * interior / w.alive : 0;
+        w.interior_only = true;
+      }
+      arena.execute([&] {
+        tbb::parallel_for(size_t(0), works.size(), [&](size_t i) {
+          PartitionWork& w = works[i];
+          if (w.done < w.budget) run_fast_partition(mesh, tracker, labels, options, w);
+        }, tbb::simple_partitioner());
+      });
+      for (size_t i = 0; i < works.size(); ++i) {
+        works[i].budget = full_budget[i];
+        works[i].interior_only = false;
+        works[i].exhausted = false;
+      }
+      Index done = 0;
+      for (const auto& w : works) done += w.done;
+      if (options.progress) options.progress(report.vertices_before - done, target);
+    }
 
     // Rounds over the batches until the level's target is met or nobody can move.
     for (int round = 0; round < 64; ++round) {

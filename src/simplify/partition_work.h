@@ -16,6 +16,12 @@ struct PartitionWork {
   int id = 0;
   std::vector<Index> vertices;  ///< sorted kernel indices (alive at level start)
   std::vector<Index> faces;     ///< faces with all three vertices in the partition
+  /// Per kernel vertex: its index in its own partition's `vertices` (shared by all
+  /// partitions of a level; null: looked up by binary search).
+  const std::vector<int>* slot_of = nullptr;
+  /// Fast engine: collapse only edges whose ends have all their neighbours inside
+  /// (such passes run every partition of a level at once).
+  bool interior_only = false;
   Index alive = 0;              ///< alive vertices now
   Index floor = 0;              ///< never fewer vertices than this (3k)
   Index budget = 0;             ///< collapses asked of it so far (cumulative)
