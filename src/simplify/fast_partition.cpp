@@ -5,12 +5,16 @@
 // its Q (row u' = (1-alpha) Phi_u + alpha Phi_v) and changes L and M only on the
 // faces around u and v. In the M-orthonormal Ritz basis the new projected matrices
 // are diag(Lambda) + dA and I + dB with dA, dB sums of per-face terms, so
-//  - ranking a trial collapse uses the first-order estimate
-//      lambda_i' ~ lambda_i + dA_ii - lambda_i dB_ii          (O(k) per face),
-//  - committing one solves the k x k Rayleigh-Ritz problem and rotates Phi,
+//  - screening a trial collapse uses the first-order estimate
+//      lambda_i' ~ lambda_i + dA_ii - lambda_i dB_ii          (O(k) per face)
+//    plus a one-vertex Schur step at the merged vertex,
+//  - a candidate reaching the top of the queue is corrected over the hat functions
+//    of the merged vertex and its ring (a Schur-complement step per eigenvalue),
+//  - committing one solves a k x k Rayleigh-Ritz problem on Q Phi plus one local
+//    correction per eigenvector and rotates Phi,
 //  - an exact eigensolve refreshes (Lambda, Phi) every `refresh_fraction` collapses.
 // Candidates live in a priority queue keyed by the marginal L_evd increase; an entry
-// is re-scored when popped (lazy update) and edges around a collapse are re-queued.
+// is re-keyed when popped (lazy update) and edges around a collapse are re-estimated.
 #include <specsimp/eigen.h>
 #include <specsimp/errors.h>
 #include <specsimp/metrics.h>
@@ -81,6 +85,7 @@ struct Accumulator {
 /// basis that diagonalises the perturbation inside each cluster, and those rotations.
 struct FirstOrder {
   Eigen::VectorXd est;
+  Eigen::VectorXd screen;
   Eigen::ArrayXd a, b;
   std::vector<Eigen::MatrixXd> rotations;  ///< per cluster
 };
@@ -123,7 +128,7 @@ struct Scratch {
   };
   std::vector<StarFace> star;
   Accumulator before, acc;
-  Eigen::ArrayXd merged;
+  Eigen::ArrayXd merged, lx_u;
   std::vector<FirstOrder> placements;  ///< per placement
   // correct(): C = (L' - l M') X on S and W = L'_SS^-1 C.
   Eigen::MatrixXd C, W;
@@ -350,11 +355,13 @@ class FastPartition {
   /// and cluster blocks when eigenvalues repeat.
   void add_face(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
                 const double* p0, const double* p1, const double* p2, double sign,
-                Accumulator& acc) const {
+                Accumulator& acc, Eigen::Vector3d* w_out = nullptr, double* third_out = nullptr) const {
     const Eigen::Index k = lambda_.size();
     Eigen::Vector3d w;
     double third;
     face_terms(x0, x1, x2, w, third);
+    if (w_out) *w_out = w;
+    if (third_out) *third_out = third;
     const ConstRow r0(p0, k), r1(p1, k), r2(p2, k);
     // x^T K x = sum over the face's edges of w_e (x_a - x_b)^2
     acc.dA += (sign * w[0]) * (r1 - r2).square() + (sign * w[1]) * (r2 - r0).square() +
@@ -405,19 +412,30 @@ class FastPartition {
     acc.bB = sc.before.bB;
     const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
     sc.merged = (1.0 - alpha) * ConstRow(ritz(slot(u)).data(), k) + alpha * ConstRow(ritz(slot(v)).data(), k);
+    // Row of L' X at the merged vertex, its diagonal entry and mass (vertex correction).
+    sc.lx_u.setZero(k);
+    double d_u = 0.0, m_u = 0.0;
     for (const auto& sf : sc.star) {
       if (sf.removed) continue;
       std::array<const Eigen::Vector3d*, 3> x;
       std::array<const double*, 3> r = sf.r;
+      int cm = 0;
       for (int c = 0; c < 3; ++c) {
         if (sf.t[c] == u || sf.t[c] == v) {
           x[c] = &p;
           r[c] = sc.merged.data();
+          cm = c;
         } else {
           x[c] = &mesh_.position(sf.t[c]);
         }
       }
-      add_face(*x[0], *x[1], *x[2], r[0], r[1], r[2], +1.0, acc);
+      Eigen::Vector3d w;
+      double third;
+      add_face(*x[0], *x[1], *x[2], r[0], r[1], r[2], +1.0, acc, &w, &third);
+      const int ca = (cm + 1) % 3, cb = (cm + 2) % 3;
+      sc.lx_u += w[cb] * (sc.merged - ConstRow(r[ca], k)) + w[ca] * (sc.merged - ConstRow(r[cb], k));
+      d_u += w[ca] + w[cb];
+      m_u += third;
     }
     Eigen::ArrayXd& a = out.a;
     Eigen::ArrayXd& b = out.b;
@@ -441,6 +459,22 @@ class FastPartition {
       b.segment(start, len) = (R.transpose() * Bc * R).diagonal().array();
     }
     out.est = (a - lambda_.array() * (b - 1.0)).matrix();
+    // Screening estimate: first order plus the one-vertex Schur step at the merged
+    // vertex, lambda_i <- (a_i - c_i^2 / (d_u - l m_u)) / b_i, c_i = (L' x_i)_u - l m_u x_iu.
+    Eigen::ArrayXd xu = sc.merged;
+    for (size_t ci = 0; ci < clusters_.size(); ++ci) {
+      const auto [start, len] = clusters_[ci];
+      xu.segment(start, len) = (out.rotations[ci].transpose() * xu.segment(start, len).matrix()).array();
+      sc.lx_u.segment(start, len) = (out.rotations[ci].transpose() * sc.lx_u.segment(start, len).matrix()).array();
+    }
+    out.screen = out.est;
+    if (m_u > 0)
+      for (Eigen::Index i = 0; i < k; ++i) {
+        const double l = out.est[i], den = d_u - l * m_u;
+        if (!(den > 0) || !(b[i] > 0)) continue;
+        const double c = sc.lx_u[i] - l * m_u * xu[i];
+        out.screen[i] = (a[i] - c * c / den) / b[i];
+      }
   }
 
   /// Groups of consecutive eigenvalues closer than kClusterGap (one eigenspace).
@@ -640,7 +674,7 @@ class FastPartition {
     const bool correction = options_.local_correction && with_correction;
     if (!correction) {
       for (Eigen::Index j = 0; j < np; ++j)
-        if (c.legal[j]) c.delta.col(j) = sorted(sc.placements[j].est) - lambda_;
+        if (c.legal[j]) c.delta.col(j) = sorted(sc.placements[j].screen) - lambda_;
       return;
     }
     for (Eigen::Index j = 0; j < np; ++j)
