@@ -1,7 +1,8 @@
 // How well the fast engine's eigenvalue estimates rank trial collapses compared with
 // exact eigensolves (issue 5): Spearman correlation of the L_evd costs over every
-// legal edge of sampled partitions, for the first-order estimate and for full
-// Rayleigh-Ritz on the restricted eigenbasis.
+// legal edge of sampled partitions, for the first-order estimate, for it plus the
+// one-vertex Schur step at the merged vertex (the engine's screening estimate) and for
+// it plus the Schur step over the merged vertex and its ring (the engine's correction).
 //   usage: rank_correlation MESH [partitions] [k] [samples]
 #include <specsimp/edit_mesh.h>
 #include <specsimp/eigen.h>
@@ -101,14 +102,14 @@ int main(int argc, char** argv) {
     g.xadj.push_back(static_cast<int>(g.adjncy.size()));
   }
   const std::vector<int> labels = partition_graph(g, parts);
-  std::printf("| partition | vertices | legal edges | Spearman first-order | Spearman first-order + local correction |\n|---|---|---|---|---|\n");
-  double sum1 = 0, sum2 = 0;
+  std::printf("| partition | vertices | legal edges | Spearman first-order | first-order + merged-vertex step (screening) | first-order + ring correction |\n|---|---|---|---|---|---|\n");
+  double sum1 = 0, sum2 = 0, sum3 = 0;
   for (int s = 0; s < samples; ++s) {
     const int part = (s * parts) / samples;
     const Sub sub = submesh(mesh, labels, part);
     const int kk = std::min(k, sub.mesh.num_vertices() - 1);
     const EigenPairs ref = generalized_eigs(cotan_laplacian(sub.mesh), barycentric_mass(sub.mesh), kk);
-    std::vector<double> exact, first, rr;
+    std::vector<double> exact, first, rr, screen;
     for (Index u = 0; u < mesh.vertex_capacity(); ++u) {
       if (labels[u] != part || sub.local[u] < 0) continue;
       for (Index v : mesh.neighbors(u)) {
@@ -145,7 +146,7 @@ int main(int argc, char** argv) {
         for (Index w : mesh.neighbors(u))
           if (after.local[w] >= 0) loc.push_back(after.local[w]);
         (void)loc;
-        Eigen::VectorXd corrected(kk);
+        Eigen::VectorXd corrected(kk), screened(kk);
         {
           // mesh is back to the uncollapsed state; rebuild the ring on the collapsed one
           const CollapseRecord rec2 = mesh.collapse(u, v, 0.5);
@@ -153,9 +154,9 @@ int main(int argc, char** argv) {
           for (Index w : mesh.neighbors(u))
             if (after.local[w] >= 0) loc.push_back(after.local[w]);
           mesh.undo(rec2);
-          const int m = static_cast<int>(loc.size());
           const Eigen::MatrixXd Ld = Eigen::MatrixXd(Lc);
-          for (int i = 0; i < kk; ++i) {
+          for (int i = 0; i < kk; ++i)
+            for (int m : {1, static_cast<int>(loc.size())}) {
             const double lam = fo[i];
             Eigen::VectorXd c(m);
             Eigen::MatrixXd D(m, m);
@@ -167,17 +168,19 @@ int main(int argc, char** argv) {
                 D(a, b) = Ld(loc[a], loc[b]) - (a == b ? lam * Mc[loc[a]] : 0.0);
             }
             const double corr = c.dot(D.ldlt().solve(c));
-            corrected[i] = (A(i, i) - corr) / B(i, i);
+            (m == 1 ? screened : corrected)[i] = (A(i, i) - corr) / B(i, i);
           }
         }
         rr.push_back(levd(ref.values, corrected));
+        screen.push_back(levd(ref.values, screened));
       }
     }
-    const double s1 = spearman(exact, first), s2 = spearman(exact, rr);
+    const double s1 = spearman(exact, first), s2 = spearman(exact, rr), s3 = spearman(exact, screen);
     sum1 += s1;
     sum2 += s2;
-    std::printf("| %d | %d | %zu | %.4f | %.4f |\n", part, sub.mesh.num_vertices(), exact.size(), s1, s2);
+    sum3 += s3;
+    std::printf("| %d | %d | %zu | %.4f | %.4f | %.4f |\n", part, sub.mesh.num_vertices(), exact.size(), s1, s3, s2);
   }
-  std::printf("| mean | | | %.4f | %.4f |\n", sum1 / samples, sum2 / samples);
+  std::printf("| mean | | | %.4f | %.4f | %.4f |\n", sum1 / samples, sum3 / samples, sum2 / samples);
   return 0;
 }
