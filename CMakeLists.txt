@@ -49,6 +49,7 @@ add_library(specsimp
   src/mesh/mesh.cpp
   src/mesh/repair.cpp
   src/mesh/edit_mesh.cpp
+  src/mesh/input_surface.cpp
   src/io/io.cpp
   src/io/matrix_market.cpp
   src/io/file_text.cpp

@@ -1,5 +1,7 @@
-// Tests for closest_point_projection (src/metrics/closest_point.cpp).
+// Tests for closest_point_projection (src/metrics/closest_point.cpp) and the
+// InputSurface it is built on (src/mesh/input_surface.cpp).
 #include <specsimp/errors.h>
+#include <specsimp/input_surface.h>
 #include <specsimp/projection.h>
 
 #include <gtest/gtest.h>
@@ -191,6 +193,28 @@ TEST(ClosestPoint, BadInputThrows) {
   Mesh bad_vertex = fine;
   bad_vertex.V(2, 0) = nan;
   EXPECT_THROW(closest_point_projection(bad_vertex, one_point(0.5, 0.5, 0.0)), InputError);
+}
+
+TEST(InputSurface, FacingIsTheCosineAgainstTheInterpolatedNormal) {
+  const InputSurface plane(test::grid(2, 2));  // z = 0, normal +z
+  const Eigen::Vector3d a(0.2, 0.2, 0.1), b(1.0, 0.2, 0.1), c(0.2, 1.0, 0.1);
+  EXPECT_NEAR(plane.facing(a, b, c), 1.0, 1e-15);
+  EXPECT_NEAR(plane.facing(a, c, b), -1.0, 1e-15);
+  const Eigen::Vector3d tilted(0.2, 1.0, 0.9);  // 45 degrees about the x axis
+  EXPECT_NEAR(plane.facing(a, b, tilted), std::sqrt(0.5), 1e-15);
+  EXPECT_TRUE(std::isnan(plane.facing(a, b, 2.0 * b - a)));  // degenerate
+  EXPECT_EQ(InputSurface(Mesh()).facing(a, c, b), 1.0);       // nothing to face
+}
+
+TEST(InputSurface, NearFaceHintDoesNotChangeTheClosestPoint) {
+  const Mesh sphere = test::icosphere(2);
+  const InputSurface surface(sphere);
+  for (Index i = 0; i < sphere.num_vertices(); ++i) {
+    const Eigen::Vector3d q = 1.2 * sphere.V.row(i).transpose() + Eigen::Vector3d(0.01, 0.02, 0.03);
+    const Eigen::Vector3d expected = surface.normal_near(q);
+    for (Index f : {Index(0), Index(i % sphere.num_faces())})
+      EXPECT_LT((surface.normal_near(q, f) - expected).norm(), 1e-12 * expected.norm());
+  }
 }
 
 }  // namespace
