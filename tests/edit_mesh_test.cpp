@@ -34,6 +34,22 @@ Mesh open_triangular_prism() {
 
 Index count_boundary_loops_of(const EditMesh& m) { return count_boundary_loops(m.to_mesh()); }
 
+/// A downward cone: apex 0 at z = -1, rim 1..6 on the unit circle at z = 0 (every
+/// normal has a +z component). With `lid`, a separate triangle facing -z floats above
+/// the rim (z = 0.3), wide enough to lie over the whole cone.
+Mesh cone(bool lid) {
+  Mesh m = test::vertex_onering(6);
+  m.V(0, 2) = -1.0;
+  if (!lid) return m;
+  m.V.conservativeResize(10, 3);
+  m.V.row(7) << 4, -3, 0.3;
+  m.V.row(8) << -4, -3, 0.3;
+  m.V.row(9) << 0, 4, 0.3;
+  m.F.conservativeResize(7, 3);
+  m.F.row(6) << 7, 8, 9;  // clockwise seen from above: normal -z
+  return m;
+}
+
 }  // namespace
 
 TEST(EditMesh, BoundaryRule) {
@@ -83,6 +99,44 @@ TEST(EditMesh, DihedralThreshold) {
   EXPECT_FALSE(m.dihedral_ok(0, 1, raised, 10.0));  // creates a ~50 degree fold
   EXPECT_TRUE(m.dihedral_ok(0, 1, raised, 170.0));
   EXPECT_TRUE(m.dihedral_ok(0, 1, m.merged_position(0, 1, 0.5), 10.0));  // stays flat
+}
+
+TEST(EditMesh, SurfaceFold) {
+  // Apex 0 -> rim vertex 4: the four moved faces become flat at z = 0, their normals
+  // stay +z (no flip against their own normal, before or in the input; no fold at the
+  // merged vertex) but the input surface nearest to them is the lid, which faces -z.
+  EditMesh m(cone(true));
+  const Eigen::Vector3d p = m.merged_position(0, 4, 1.0);
+  EXPECT_TRUE(m.normals_ok(0, 4, p));
+  EXPECT_TRUE(m.dihedral_ok(0, 4, p, 150.0));
+  EXPECT_FALSE(m.surface_ok(0, 4, p, 0.0));
+  EXPECT_EQ(m.check_collapse(0, 4, 1.0), CollapseCheck::SurfaceFold);
+  EXPECT_STREQ(to_string(CollapseCheck::SurfaceFold), "surface fold");
+  CollapseCheck why = CollapseCheck::Legal;
+  EXPECT_FALSE(m.try_collapse(0, 4, 1.0, {}, &why).has_value());
+  EXPECT_EQ(why, CollapseCheck::SurfaceFold);
+  // The option off restores the old rules.
+  LegalityOptions off;
+  off.check_input_surface = false;
+  EXPECT_EQ(m.check_collapse(0, 4, 1.0, off), CollapseCheck::Legal);
+  // Without the lid the nearest input is the cone itself: the same collapse is legal.
+  EditMesh alone(cone(false));
+  EXPECT_TRUE(alone.surface_ok(0, 4, p, 0.0));
+  EXPECT_EQ(alone.check_collapse(0, 4, 1.0), CollapseCheck::Legal);
+}
+
+TEST(EditMesh, SurfaceCheckMeasuresTheInputThroughCollapsesCopiesAndUndo) {
+  EditMesh m(cone(true));
+  const auto rec = m.try_collapse(0, 4, 0.5);  // half-way: the cone stays nearest
+  ASSERT_TRUE(rec.has_value());
+  const EditMesh copy = m;  // shares the input surface
+  EXPECT_EQ(&copy.input_surface(), &m.input_surface());
+  for (Index w : m.neighbors(0))
+    for (double alpha : {0.0, 0.5, 1.0})
+      EXPECT_EQ(copy.check_collapse(0, w, alpha), m.check_collapse(0, w, alpha));
+  m.undo(*rec);
+  EXPECT_EQ(m.check_collapse(0, 4, 1.0), CollapseCheck::SurfaceFold);
+  EXPECT_EQ(m.check_collapse(0, 4, 0.5), CollapseCheck::Legal);
 }
 
 TEST(EditMesh, CollapseAndUndoSmall) {

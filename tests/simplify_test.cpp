@@ -36,6 +36,7 @@ void expect_thread_independent(const Mesh& mesh, SimplifyOptions o) {
 
 /// The spectral method must preserve eigenvalues better than collapsing the same
 /// number of shortest edges at their midpoints (a broken cost or estimate fails this).
+/// Neither output folds against the input surface (legality rule 5).
 void expect_beats_shortest_edge(const Mesh& mesh, const SimplifyOptions& o) {
   const SimplifyResult r = simplify(mesh, o);
   ASSERT_TRUE(r.reached_target) << r.message;
@@ -51,6 +52,8 @@ void expect_beats_shortest_edge(const Mesh& mesh, const SimplifyOptions& o) {
   EXPECT_LT(e.eig_rel_err_15, eb.eig_rel_err_15);
   EXPECT_LT(e.levd15, eb.levd15);
   expect_valid(r.mesh);
+  EXPECT_EQ(test::count_folded_faces(mesh, r.mesh), 0);
+  EXPECT_EQ(test::count_folded_faces(mesh, base.mesh), 0);
 }
 
 Index total_collapses(const SimplifyResult& r) {

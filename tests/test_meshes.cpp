@@ -1,5 +1,7 @@
 #include "test_meshes.h"
 
+#include <specsimp/input_surface.h>
+
 #include <cmath>
 #include <map>
 #include <utility>
@@ -99,6 +101,15 @@ Mesh moebius_strip() {
   m.F.resize(n, 3);
   for (int i = 0; i < n; ++i) m.F.row(i) << i, (i + 1) % n, (i + 2) % n;
   return m;
+}
+
+Index count_folded_faces(const Mesh& input, const Mesh& output) {
+  const InputSurface surface(input);
+  Index folded = 0;
+  for (Index f = 0; f < output.num_faces(); ++f)
+    folded += !(surface.facing(output.V.row(output.F(f, 0)), output.V.row(output.F(f, 1)),
+                               output.V.row(output.F(f, 2))) > 0.0);
+  return folded;
 }
 
 }  // namespace specsimp::test

@@ -27,4 +27,8 @@ Mesh moebius_strip();
 /// An nx by ny grid of unit squares in the z=0 plane, each split into two triangles.
 Mesh grid(int nx, int ny);
 
+/// Faces of `output` that do not face the `input` surface where they lie
+/// (InputSurface::facing <= 0 or NaN: bench/check_output's "flipped").
+Index count_folded_faces(const Mesh& input, const Mesh& output);
+
 }  // namespace specsimp::test

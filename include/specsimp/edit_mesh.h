@@ -11,10 +11,12 @@
 /// Incident-face lists of other vertices may keep references to dead faces; every
 /// reader skips them.
 
+#include <specsimp/input_surface.h>
 #include <specsimp/mesh.h>
 
 #include <Eigen/Core>
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +44,13 @@ struct LegalityOptions {
   /// Largest allowed angle (degrees) between the normals of two triangles sharing an
   /// edge at the merged vertex, unless the collapse does not make it worse.
   double max_dihedral_degrees = 150.0;
+  /// Rule 5: every triangle the collapse moves must face the same way as the input
+  /// surface where it lies: the cosine between its normal and the input's interpolated
+  /// vertex normal at the closest input point of its centroid (InputSurface::facing,
+  /// the measure of bench/check_output) must exceed min_surface_cosine.
+  bool check_input_surface = true;
+  /// Rule 5 threshold; slightly above 0 so that rounding cannot let a fold through.
+  double min_surface_cosine = 1e-3;
 };
 
 /// Outcome of check_collapse: the first rule the collapse breaks, or Legal.
@@ -52,6 +61,7 @@ enum class CollapseCheck {
   Link,            ///< link condition fails (or the result would degenerate)
   NormalFlip,      ///< a remaining triangle would flip or become degenerate
   Dihedral,        ///< a too sharp fold would appear at the merged vertex
+  SurfaceFold,     ///< a moved triangle would face against the input surface
 };
 
 /// Human-readable name of a CollapseCheck value.
@@ -61,8 +71,13 @@ const char* to_string(CollapseCheck check);
 class EditMesh {
  public:
   /// Builds the kernel from a manifold triangle mesh (faces with three distinct
-  /// valid indices). Throws InputError otherwise.
+  /// valid indices), and the query structure over it that rule 5 measures against.
+  /// Throws InputError otherwise.
   explicit EditMesh(const Mesh& mesh);
+
+  /// The mesh the kernel was built from, as a query structure (shared by copies: it
+  /// never changes; collapses and undo do not touch it).
+  const InputSurface& input_surface() const { return *input_surface_; }
 
   // ---- sizes and element access ------------------------------------------------
   Index vertex_capacity() const { return static_cast<Index>(pos_.size()); }
@@ -101,6 +116,10 @@ class EditMesh {
   /// Rule 4: after moving to `p`, the largest angle between normals of adjacent
   /// triangles at the merged vertex is at most the threshold, or no larger than before.
   bool dihedral_ok(Index u, Index v, const Eigen::Vector3d& p, double max_degrees) const;
+  /// Rule 5: after moving to `p`, every triangle around u or v that moves faces the
+  /// input surface (the mesh the kernel was built from) with a cosine above
+  /// `min_cosine` (InputSurface::facing). Triangles that do not move are not checked.
+  bool surface_ok(Index u, Index v, const Eigen::Vector3d& p, double min_cosine) const;
   /// Runs the enabled predicates in the order above.
   CollapseCheck check_collapse(Index u, Index v, double alpha,
                                const LegalityOptions& options = {}) const;
@@ -146,6 +165,7 @@ class EditMesh {
   std::vector<char> vertex_alive_;
   std::vector<char> face_alive_;
   std::vector<Eigen::Vector3d> reference_normal_;  ///< unit normal at construction (0: degenerate)
+  std::shared_ptr<const InputSurface> input_surface_;
 };
 
 }  // namespace specsimp

@@ -74,6 +74,7 @@ const char* to_string(CollapseCheck check) {
     case CollapseCheck::Link: return "link condition";
     case CollapseCheck::NormalFlip: return "normal flip";
     case CollapseCheck::Dihedral: return "dihedral angle";
+    case CollapseCheck::SurfaceFold: return "surface fold";
   }
   return "?";
 }
@@ -116,6 +117,7 @@ EditMesh::EditMesh(const Mesh& mesh) {
     const Eigen::Vector3d n = tri_normal(pos_[t[0]], pos_[t[1]], pos_[t[2]]);
     reference_normal_[f] = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
   }
+  input_surface_ = std::make_shared<const InputSurface>(mesh);
 }
 
 Index EditMesh::count_alive_vertices() const {
@@ -226,6 +228,23 @@ bool EditMesh::normals_ok(Index u, Index v, const Eigen::Vector3d& p) const {
   return true;
 }
 
+bool EditMesh::surface_ok(Index u, Index v, const Eigen::Vector3d& p, double min_cosine) const {
+  for (Index center : {u, v}) {
+    if (pos_[center] == p) continue;  // its triangles keep their place
+    const Index other = center == u ? v : u;
+    for (Index f : star_[center]) {
+      if (!face_alive_[f] || contains(faces_[f], other)) continue;
+      const auto& t = faces_[f];
+      std::array<Eigen::Vector3d, 3> x = {pos_[t[0]], pos_[t[1]], pos_[t[2]]};
+      x[corner_of(t, center)] = p;
+      // Face f of the kernel is face f of the input, which it has not moved far from.
+      // Negated so that a NaN (degenerate triangle or surface normal) refuses too.
+      if (!(input_surface_->facing(x[0], x[1], x[2], f) > min_cosine)) return false;
+    }
+  }
+  return true;
+}
+
 bool EditMesh::dihedral_ok(Index u, Index v, const Eigen::Vector3d& p,
                            double max_degrees) const {
   const double limit = max_degrees * M_PI / 180.0;
@@ -273,6 +292,8 @@ CollapseCheck EditMesh::check_collapse(Index u, Index v, double alpha,
   if (options.check_normals && !normals_ok(u, v, p)) return CollapseCheck::NormalFlip;
   if (options.check_dihedral && !dihedral_ok(u, v, p, options.max_dihedral_degrees))
     return CollapseCheck::Dihedral;
+  if (options.check_input_surface && !surface_ok(u, v, p, options.min_surface_cosine))
+    return CollapseCheck::SurfaceFold;
   return CollapseCheck::Legal;
 }
 
