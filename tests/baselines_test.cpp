@@ -47,6 +47,17 @@ TEST(Baselines, MethodNamesRoundTrip) {
   EXPECT_THROW(method_from_name("qslim"), ParameterError);
 }
 
+TEST(Baselines, NoOutputFaceFoldsAgainstTheInputSurface) {
+  // Legality rule 5 (CGAL filter for qem): bunny -> 600 had 1 (qem) and 4 (uniform)
+  // faces facing against the input without it.
+  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
+  for (SimplifyMethod m : kBaselines) {
+    const SimplifyResult r = run(bunny, m, 600);
+    expect_sound(r, 600, method_name(m));
+    EXPECT_EQ(test::count_folded_faces(bunny, r.mesh), 0) << method_name(m);
+  }
+}
+
 TEST(Baselines, BunnyOutputsAreValidAndMeaningful) {
   const Mesh bunny = read_mesh(test::data_path("bunny.off"));
   EvaluationOptions eo;

@@ -30,7 +30,8 @@ enum class SimplifyMethod {
   /// (Algorithms 1 and 2), with x similar collapses among the best n.
   Exact,
   /// Baseline: Garland-Heckbert plane quadrics with optimal placement (CGAL), with P
-  /// tracked through its collapses (weights of the closest point on the edge).
+  /// tracked through its collapses (weights of the closest point on the edge), guarded
+  /// by CGAL's bounded-normal-change filter and `legality` rule 5 (input surface).
   Qem,
   /// Baseline: Lescoat et al. 2020, restricted eigenvectors F and Z = M^-1 L F scored
   /// by the local residual |P Z - M~^-1 L~ P F|^2 in the M~-norm, midpoint placement.

@@ -2,6 +2,7 @@
 // projection P tracked through its collapses.
 #include "baselines/baselines.h"
 
+#include <specsimp/input_surface.h>
 #include <specsimp/projection.h>
 
 #include <CGAL/Simple_cartesian.h>
@@ -49,6 +50,40 @@ struct TrackingVisitor : SMS::Edge_collapse_visitor_base<SurfaceMesh> {
   }
 };
 
+/// CGAL's bounded normal change, then legality rule 5 (LegalityOptions::
+/// check_input_surface): every triangle around the would-be merged vertex, at the
+/// placement, must face the input surface with a cosine above the threshold.
+class SurfaceFilter {
+ public:
+  SurfaceFilter(const InputSurface& surface, double min_cosine)
+      : surface_(surface), min_cosine_(min_cosine) {}
+
+  template <class Profile>
+  boost::optional<typename Profile::Point> operator()(
+      const Profile& profile, boost::optional<typename Profile::Point> placement) const {
+    placement = SMS::Bounded_normal_change_filter<>()(profile, placement);
+    if (!placement) return placement;
+    const Eigen::Vector3d p = to_eigen(*placement);
+    // The profile lists the faces at the edge first (they disappear), then the others,
+    // each in its face's orientation with the placed vertex second.
+    const auto& triangles = profile.triangles();
+    auto it = triangles.begin();
+    if (profile.left_face_exists()) ++it;
+    if (profile.right_face_exists()) ++it;
+    for (; it != triangles.end(); ++it) {
+      const Eigen::Vector3d a = to_eigen(get(profile.vertex_point_map(), it->v0));
+      const Eigen::Vector3d c = to_eigen(get(profile.vertex_point_map(), it->v2));
+      // Negated so that a NaN (degenerate triangle) refuses too.
+      if (!(surface_.facing(a, p, c) > min_cosine_)) return boost::none;
+    }
+    return placement;
+  }
+
+ private:
+  const InputSurface& surface_;
+  double min_cosine_;
+};
+
 }  // namespace
 
 void simplify_qem(const Mesh& input, Index target, const SimplifyOptions& options,
@@ -72,11 +107,16 @@ void simplify_qem(const Mesh& input, Index target, const SimplifyOptions& option
   const auto stop = [&](const auto&, const auto&, std::size_t, std::size_t) {
     return static_cast<Index>(sm.number_of_vertices()) <= target;
   };
-  SMS::edge_collapse(sm, stop,
-                     CGAL::parameters::get_cost(gh.get_cost())
-                         .get_placement(gh.get_placement())
-                         .filter(SMS::Bounded_normal_change_filter<>())
-                         .visitor(visitor));
+  const auto params = CGAL::parameters::get_cost(gh.get_cost())
+                          .get_placement(gh.get_placement())
+                          .visitor(visitor);
+  if (options.legality.check_input_surface) {
+    const InputSurface surface(input);
+    SMS::edge_collapse(
+        sm, stop, params.filter(SurfaceFilter(surface, options.legality.min_surface_cosine)));
+  } else {
+    SMS::edge_collapse(sm, stop, params.filter(SMS::Bounded_normal_change_filter<>()));
+  }
 
   // Compact in index order (removed vertices and faces are only marked).
   std::vector<Index> old_to_new(static_cast<size_t>(input.num_vertices()), -1);
