@@ -361,7 +361,8 @@ int run_simplify(SimplifyArgs& args) {
           {"candidates", o.candidates},
           {"cost", args.cost},
           {"threads", o.threads},
-          {"max_dihedral_degrees", o.legality.max_dihedral_degrees}}},
+          {"max_dihedral_degrees", o.legality.max_dihedral_degrees},
+          {"surface_check", o.legality.check_input_surface}}},
         {"input_vertices", r.input_vertices},
         {"output_vertices", r.mesh.num_vertices()},
         {"output_faces", r.mesh.num_faces()},
@@ -469,6 +470,9 @@ int main(int argc, char** argv) {
   simp_cmd->add_option("--max-dihedral", simp.options.legality.max_dihedral_degrees,
                        "Dihedral-angle limit in degrees (legality rule 4)")
       ->check(CLI::Range(0.0, 180.0));
+  simp_cmd->add_flag("!--no-surface-check", simp.options.legality.check_input_surface,
+                     "Allow collapses that turn a triangle against the input surface where "
+                     "it lies (legality rule 5 off; every method)");
   simp_cmd->add_option("--placements", simp.options.placements,
                        "fast: merged positions tried, as alpha in (1-alpha) u + alpha v")
       ->delimiter(',')

@@ -146,6 +146,24 @@ TEST(Cli, SimplifyWritesMeshProjectionAndReport) {
     EXPECT_NE(ss.str().find(key), std::string::npos) << key;
 }
 
+TEST(Cli, SurfaceCheckCanBeTurnedOff) {
+  EXPECT_NE(run("simplify --help").out.find("--no-surface-check"), std::string::npos);
+  const fs::path dir = fs::temp_directory_path() / ("specsimp_cli_surface_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string out = (dir / "s.obj").string(), rep = (dir / "s.json").string();
+  for (const char* flag : {"", " --no-surface-check"}) {
+    const CliRun r = run("simplify " + data("sphere.obj") + " -o " + out +
+                         " --target 300 --method uniform --no-eval --report " + rep + flag);
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(rep);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    EXPECT_NE(ss.str().find(*flag ? "\"surface_check\": false" : "\"surface_check\": true"),
+              std::string::npos)
+        << flag;
+  }
+}
+
 TEST(Cli, SimplifyRefusesNonManifoldAndRepairsOrientation) {
   const fs::path dir = fs::temp_directory_path() / ("specsimp_cli_bad_" + std::to_string(::getpid()));
   fs::create_directories(dir);

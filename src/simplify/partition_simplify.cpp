@@ -198,7 +198,7 @@ void finish_result(SimplifyResult& result) {
     result.message = "stopped at " + std::to_string(result.mesh.num_vertices()) +
                      " vertices (target " + std::to_string(result.target_vertices) +
                      "): no legal collapse is left (boundary rule, link condition, normal "
-                     "flip or dihedral limit refuses every remaining edge)";
+                     "flip, dihedral limit or input-surface fold refuses every remaining edge)";
 }
 
 }  // namespace
