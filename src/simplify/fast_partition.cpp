@@ -142,7 +142,10 @@ class FastPartition {
  public:
   FastPartition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
                 const SimplifyOptions& options, PartitionWork& work)
-      : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options), work_(work) {}
+      : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options), work_(work) {
+    cheap_legality_ = options.legality;
+    cheap_legality_.check_input_surface = false;
+  }
 
   void run() {
     mark_interior();
@@ -659,11 +662,13 @@ class FastPartition {
     c.corrected = with_correction || !options_.local_correction;
     // A screening estimate skips the legality checks (a good part of its cost): the
     // candidate is checked when it reaches the top of the queue and is corrected.
+    // The cheap rules here; the input-surface rule (closest-point queries) only for the
+    // placement about to be committed (select()).
     const bool check = c.corrected;
     const Eigen::Index np = static_cast<Eigen::Index>(alphas.size());
     sc.placements.resize(alphas.size());
     for (size_t j = 0; j < alphas.size(); ++j) {
-      if (check && mesh_.check_collapse(u, v, alphas[j], options_.legality) != CollapseCheck::Legal)
+      if (check && mesh_.check_collapse(u, v, alphas[j], cheap_legality_) != CollapseCheck::Legal)
         continue;
       if (!c.valid) prepare_star(u, v, sc);
       first_order(u, v, alphas[j], sc, sc.placements[j]);
@@ -782,7 +787,7 @@ class FastPartition {
         c.valid = false;
         return true;
       }
-      c.legal[j] = 0;  // became illegal since it was scored
+      c.legal[j] = 0;  // illegal now: changed since scored, or the input-surface rule
       c.valid = std::find(c.legal.begin(), c.legal.end(), 1) != c.legal.end();
       if (c.valid) push(top.index);
     }
@@ -938,6 +943,7 @@ class FastPartition {
   const std::vector<int>& labels_;
   const SimplifyOptions& options_;
   PartitionWork& work_;
+  LegalityOptions cheap_legality_;  ///< options_.legality without the input-surface rule
   RowMatrix phi_;              ///< Ritz vectors are phi_ * Y_, one row per partition slot
   Eigen::MatrixXd Y_;          ///< k x k accumulated Rayleigh-Ritz rotation
   int since_flush_ = 0;
