@@ -42,11 +42,14 @@ class GreedyCollapser {
   };
 
   /// check_on_push: test legality before scoring (needed when the cost performs a
-  /// trial collapse); legality is always tested again on pop.
+  /// trial collapse), without the input-surface rule (its closest-point queries are
+  /// the costly part); all rules are tested again on pop.
   GreedyCollapser(EditMesh& mesh, ProjectionTracker& tracker, const LegalityOptions& legality,
                   bool check_on_push)
-      : mesh_(mesh), tracker_(tracker), legality_(legality), check_on_push_(check_on_push),
-        stamp_(static_cast<size_t>(mesh.vertex_capacity()), 0) {}
+      : mesh_(mesh), tracker_(tracker), legality_(legality), push_legality_(legality),
+        check_on_push_(check_on_push), stamp_(static_cast<size_t>(mesh.vertex_capacity()), 0) {
+    push_legality_.check_input_surface = false;
+  }
 
   /// cost(u, v): score of collapsing edge (u, v) to its midpoint (u survives).
   /// committed(record): called after each collapse, before re-scoring.
@@ -107,7 +110,7 @@ class GreedyCollapser {
   void push(Index a, Index b, Cost& cost) {
     const Index u = std::min(a, b), v = std::max(a, b);
     if (check_on_push_ &&
-        mesh_.check_collapse(u, v, kMidpoint, legality_) != CollapseCheck::Legal)
+        mesh_.check_collapse(u, v, kMidpoint, push_legality_) != CollapseCheck::Legal)
       return;
     heap_.push({cost(u, v), u, v, stamp_[u], stamp_[v]});
   }
@@ -115,6 +118,7 @@ class GreedyCollapser {
   EditMesh& mesh_;
   ProjectionTracker& tracker_;
   LegalityOptions legality_;
+  LegalityOptions push_legality_;
   bool check_on_push_;
   std::vector<std::uint32_t> stamp_;
   std::priority_queue<Entry> heap_;

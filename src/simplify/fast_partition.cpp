@@ -202,12 +202,7 @@ class FastPartition {
     interior_.assign(work_.vertices.size(), 0);
     for (size_t i = 0; i < work_.vertices.size(); ++i) {
       const Index v = work_.vertices[i];
-      if (!mesh_.vertex_alive(v)) continue;
-      bool all = true;
-      for (Index f : mesh_.star(v))
-        if (mesh_.face_alive(f))
-          for (Index w : mesh_.face(f)) all = all && inside(w);
-      interior_[i] = all;
+      interior_[i] = mesh_.vertex_alive(v) && interior_vertex(mesh_, labels_, v);
     }
   }
   bool inside_face(Index f) const {

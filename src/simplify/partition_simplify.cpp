@@ -421,13 +421,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
         PartitionWork& w = works[i];
         full_budget[i] = w.budget;
         Index interior = 0;
-        for (Index v : w.vertices) {
-          bool all = true;
-          for (Index f : mesh.star(v))
-            if (mesh.face_alive(f))
-              for (Index x : mesh.face(f)) all = all && labels[x] == w.id;
-          interior += all;
-        }
+        for (Index v : w.vertices) interior += detail::interior_vertex(mesh, labels, v);
         w.budget = w.alive > 0 ? w.budget * interior / w.alive : 0;
         w.interior_only = true;
       }

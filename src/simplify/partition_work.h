@@ -32,6 +32,16 @@ struct PartitionWork {
   long eigensolves = 0;
 };
 
+/// True when every neighbour of v has v's label: collapsing two such vertices of one
+/// partition writes nothing any other partition reads (the interior-only pass).
+inline bool interior_vertex(const EditMesh& mesh, const std::vector<int>& labels, Index v) {
+  for (Index f : mesh.star(v))
+    if (mesh.face_alive(f))
+      for (Index w : mesh.face(f))
+        if (labels[w] != labels[v]) return false;
+  return true;
+}
+
 /// The partition's own mesh: its alive faces with all three vertices inside, vertices
 /// renumbered in order of first use. slot_to_local[i] is the local index of
 /// work.vertices[i], or -1 when that vertex lies in no such face.
