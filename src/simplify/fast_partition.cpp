@@ -117,10 +117,7 @@ struct Scratch {
   std::vector<Index> faces, local_faces;
   LocalSystem local;
   Eigen::RowVectorXd diff;
-  Eigen::VectorXd merged_row, c;
-  std::array<Eigen::VectorXd, 3> face_rows;
-  // estimate_candidate(): the star of (u, v) and its removal terms, shared by the
-  // placements.
+  // The star of (u, v) (estimates: with its removal terms, shared by the placements).
   struct StarFace {
     std::array<Index, 3> t;
     std::array<const double*, 3> r;  ///< Ritz rows (into the ritz() cache)
@@ -292,49 +289,39 @@ class FastPartition {
           out.push_back(f);
   }
 
-  /// Calls fn(positions, rows, sign) for every partition face around (u, v) before
-  /// (sign -1) and after (sign +1) collapsing to (1-alpha) u + alpha v.
-  template <typename Fn>
-  void for_each_changed_face(Index u, Index v, double alpha, Scratch& sc, Fn&& fn) const {
-    star_faces(u, v, sc.faces);
-    const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
-    sc.merged_row = (1.0 - alpha) * ritz(slot(u)).transpose() + alpha * ritz(slot(v)).transpose();
-    const Eigen::VectorXd& merged_row = sc.merged_row;
-    std::array<Eigen::Vector3d, 3> x;
-    auto& r = sc.face_rows;
-    for (Index f : sc.faces) {
-      const auto& t = mesh_.face(f);
-      for (int c = 0; c < 3; ++c) {
-        x[c] = mesh_.position(t[c]);
-        r[c] = ritz(slot(t[c])).transpose();
-      }
-      fn(x, r, -1.0);
-      const bool has_u = t[0] == u || t[1] == u || t[2] == u;
-      const bool has_v = t[0] == v || t[1] == v || t[2] == v;
-      if (has_u && has_v) continue;  // removed by the collapse
-      for (int c = 0; c < 3; ++c)
-        if (t[c] == u || t[c] == v) {
-          x[c] = p;
-          r[c] = merged_row;
-        }
-      fn(x, r, +1.0);
-    }
-  }
-
   /// Adds the change of the projected matrices, (Q Phi)^T L' (Q Phi) - Phi^T L Phi and
   /// the same for M, to A and B (k x k): sums of per-face terms around u and v.
   void accumulate_projected(Index u, Index v, double alpha, Scratch& sc, Eigen::MatrixXd& A,
                             Eigen::MatrixXd& B) const {
-    for_each_changed_face(u, v, alpha, sc, [&](const auto& x, const auto& r, double sign) {
+    const Eigen::Index k = lambda_.size();
+    collect_star(u, v, sc);
+    for (const auto& sf : sc.star) {
       Eigen::Vector3d w;
       double third;
-      face_terms(x[0], x[1], x[2], w, third);
-      const Eigen::VectorXd e0 = r[1] - r[2], e1 = r[2] - r[0], e2 = r[0] - r[1];
-      A.noalias() += sign * (w[0] * e0 * e0.transpose() + w[1] * e1 * e1.transpose() +
-                             w[2] * e2 * e2.transpose());
-      B.noalias() += sign * third * (r[0] * r[0].transpose() + r[1] * r[1].transpose() +
-                                     r[2] * r[2].transpose());
+      face_terms(mesh_.position(sf.t[0]), mesh_.position(sf.t[1]), mesh_.position(sf.t[2]), w, third);
+      add_block(w, third, sf.r, 0, k, -1.0, A, B);
+    }
+    const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
+    sc.merged = (1.0 - alpha) * ConstRow(ritz(slot(u)).data(), k) + alpha * ConstRow(ritz(slot(v)).data(), k);
+    for_each_collapsed_face(u, v, p, sc, [&](const auto& x, const auto& r, int) {
+      Eigen::Vector3d w;
+      double third;
+      face_terms(*x[0], *x[1], *x[2], w, third);
+      add_block(w, third, r, 0, k, +1.0, A, B);
     });
+  }
+
+  /// Adds sign * (the face's terms of Phi^T L Phi and Phi^T M Phi) restricted to the
+  /// basis vectors [start, start + len) to A and B (len x len).
+  static void add_block(const Eigen::Vector3d& w, double third, const std::array<const double*, 3>& r,
+                        Eigen::Index start, Eigen::Index len, double sign, Eigen::MatrixXd& A,
+                        Eigen::MatrixXd& B) {
+    using Segment = Eigen::Map<const Eigen::VectorXd>;
+    const Segment a(r[0] + start, len), b(r[1] + start, len), c(r[2] + start, len);
+    const Eigen::VectorXd e0 = b - c, e1 = c - a, e2 = a - b;
+    A.noalias() += sign * (w[0] * e0 * e0.transpose() + w[1] * e1 * e1.transpose() +
+                           w[2] * e2 * e2.transpose());
+    B.noalias() += (sign * third) * (a * a.transpose() + b * b.transpose() + c * c.transpose());
   }
 
   void reset(Accumulator& acc) const {
@@ -365,23 +352,15 @@ class FastPartition {
     acc.dA += (sign * w[0]) * (r1 - r2).square() + (sign * w[1]) * (r2 - r0).square() +
               (sign * w[2]) * (r0 - r1).square();
     acc.dB += (sign * third) * (r0.square() + r1.square() + r2.square());
-    for (size_t ci = 0; ci < clusters_.size(); ++ci) {
-      const auto [start, len] = clusters_[ci];
-      const Eigen::VectorXd a = r0.segment(start, len).matrix(), b = r1.segment(start, len).matrix(),
-                            c = r2.segment(start, len).matrix();
-      const Eigen::VectorXd e0 = b - c, e1 = c - a, e2 = a - b;
-      acc.bA[ci].noalias() += sign * (w[0] * e0 * e0.transpose() + w[1] * e1 * e1.transpose() +
-                                      w[2] * e2 * e2.transpose());
-      acc.bB[ci].noalias() += (sign * third) * (a * a.transpose() + b * b.transpose() + c * c.transpose());
-    }
+    for (size_t ci = 0; ci < clusters_.size(); ++ci)
+      add_block(w, third, {p0, p1, p2}, clusters_[ci].first, clusters_[ci].second, sign, acc.bA[ci],
+                acc.bB[ci]);
   }
 
-  /// The star of (u, v) with its Ritz rows, and the removal terms (sign -1) of its
-  /// faces: the part of every placement's estimate that does not depend on alpha.
-  void prepare_star(Index u, Index v, Scratch& sc) const {
+  /// The partition faces around u and v (each once) with their Ritz rows.
+  void collect_star(Index u, Index v, Scratch& sc) const {
     star_faces(u, v, sc.faces);
     sc.star.clear();
-    reset(sc.before);
     for (Index f : sc.faces) {
       Scratch::StarFace sf;
       sf.t = mesh_.face(f);
@@ -392,10 +371,41 @@ class FastPartition {
         has_v |= sf.t[c] == v;
       }
       sf.removed = has_u && has_v;
-      add_face(mesh_.position(sf.t[0]), mesh_.position(sf.t[1]), mesh_.position(sf.t[2]), sf.r[0],
-               sf.r[1], sf.r[2], -1.0, sc.before);
       sc.star.push_back(sf);
     }
+  }
+
+  /// Calls fn(positions, rows, merged corner) for every star face the collapse keeps,
+  /// with u and v replaced by the merged vertex at p (row sc.merged).
+  template <typename Fn>
+  void for_each_collapsed_face(Index u, Index v, const Eigen::Vector3d& p, const Scratch& sc,
+                               Fn&& fn) const {
+    for (const auto& sf : sc.star) {
+      if (sf.removed) continue;
+      std::array<const Eigen::Vector3d*, 3> x;
+      std::array<const double*, 3> r = sf.r;
+      int cm = 0;
+      for (int c = 0; c < 3; ++c) {
+        if (sf.t[c] == u || sf.t[c] == v) {
+          x[c] = &p;
+          r[c] = sc.merged.data();
+          cm = c;
+        } else {
+          x[c] = &mesh_.position(sf.t[c]);
+        }
+      }
+      fn(x, r, cm);
+    }
+  }
+
+  /// The star of (u, v) and the removal terms (sign -1) of its faces: the part of every
+  /// placement's estimate that does not depend on alpha.
+  void prepare_star(Index u, Index v, Scratch& sc) const {
+    collect_star(u, v, sc);
+    reset(sc.before);
+    for (const auto& sf : sc.star)
+      add_face(mesh_.position(sf.t[0]), mesh_.position(sf.t[1]), mesh_.position(sf.t[2]), sf.r[0],
+               sf.r[1], sf.r[2], -1.0, sc.before);
   }
 
   /// First-order estimate of the eigenvalues after collapsing (u, v) at alpha
@@ -413,20 +423,7 @@ class FastPartition {
     // Row of L' X at the merged vertex, its diagonal entry and mass (vertex correction).
     sc.lx_u.setZero(k);
     double d_u = 0.0, m_u = 0.0;
-    for (const auto& sf : sc.star) {
-      if (sf.removed) continue;
-      std::array<const Eigen::Vector3d*, 3> x;
-      std::array<const double*, 3> r = sf.r;
-      int cm = 0;
-      for (int c = 0; c < 3; ++c) {
-        if (sf.t[c] == u || sf.t[c] == v) {
-          x[c] = &p;
-          r[c] = sc.merged.data();
-          cm = c;
-        } else {
-          x[c] = &mesh_.position(sf.t[c]);
-        }
-      }
+    for_each_collapsed_face(u, v, p, sc, [&](const auto& x, const auto& r, int cm) {
       Eigen::Vector3d w;
       double third;
       add_face(*x[0], *x[1], *x[2], r[0], r[1], r[2], +1.0, acc, &w, &third);
@@ -434,7 +431,7 @@ class FastPartition {
       sc.lx_u += w[cb] * (sc.merged - ConstRow(r[ca], k)) + w[ca] * (sc.merged - ConstRow(r[cb], k));
       d_u += w[ca] + w[cb];
       m_u += third;
-    }
+    });
     Eigen::ArrayXd& a = out.a;
     Eigen::ArrayXd& b = out.b;
     a = lambda_.array() + acc.dA;

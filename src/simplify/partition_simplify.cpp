@@ -409,6 +409,14 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     }
     const Index needed = alive - report.target;
     distribute(works, needed);
+    auto collapses_done = [&works] {
+      Index done = 0;
+      for (const auto& w : works) done += w.done;
+      return done;
+    };
+    auto report_progress = [&] {
+      if (options.progress) options.progress(report.vertices_before - collapses_done(), target);
+    };
 
     // Fast engine, several partitions: first every partition at once, away from its
     // border (an interior-only pass touches nothing another partition reads), with the
@@ -436,9 +444,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
         works[i].interior_only = false;
         works[i].exhausted = false;
       }
-      Index done = 0;
-      for (const auto& w : works) done += w.done;
-      if (options.progress) options.progress(report.vertices_before - done, target);
+      report_progress();
     }
 
     // Rounds over the batches until the level's target is met or nobody can move.
@@ -457,23 +463,16 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
             }
           }, tbb::simple_partitioner());
         });
-        Index done = 0;
-        for (const auto& w : works) done += w.done;
-        if (options.progress) options.progress(report.vertices_before - done, target);
+        report_progress();
       }
-      Index done = 0;
-      for (const auto& w : works) done += w.done;
+      const Index done = collapses_done();
       if (done >= needed) break;
       // Hand the remainder of stuck partitions to the others (§3.1.1).
       for (auto& w : works) w.budget = w.done;
       if (distribute(works, needed - done) == 0) break;
     }
-    Index done = 0;
-    for (const auto& w : works) {
-      done += w.done;
-      report.eigensolves += w.eigensolves;
-    }
-    alive -= done;
+    for (const auto& w : works) report.eigensolves += w.eigensolves;
+    alive -= collapses_done();
     report.vertices_after = alive;
     report.seconds = seconds_since(t_level);
     result.eigensolves += report.eigensolves;
