@@ -113,19 +113,35 @@ struct Scratch {
   /// Cached topology of the last (u, v) (valid until the mesh changes).
   Index topo_u = -1, topo_v = -1;
   bool topo_valid = false;
-  std::vector<LocalTriangle> tris;
   std::vector<Index> faces, local_faces;
+  std::vector<LocalTriangle> tris;  ///< the triangles at the merged vertex
+  LocalSystem base;   ///< the alpha-independent part of the local system of (topo_u, topo_v)
   LocalSystem local;
   Eigen::RowVectorXd diff;
-  // The star of (u, v) (estimates: with its removal terms, shared by the placements).
+  // The star of (u, v) as weighted edges and vertices (prepare_star, collapsed_star).
   struct StarFace {
     std::array<Index, 3> t;
-    std::array<const double*, 3> r;  ///< Ritz rows (into the ritz() cache)
-    bool removed;                    ///< contains both u and v
+    std::array<int, 3> id;  ///< local vertex ids (0 = u, 1 = v, then the ring)
+    bool removed;           ///< contains both u and v
+    int merged_corner;      ///< the corner at u or v (kept faces)
+    int rim;                ///< the edge opposite it (kept faces), index into rim
   };
   std::vector<StarFace> star;
-  Accumulator before, acc;
-  Eigen::ArrayXd merged, lx_u;
+  std::vector<Index> verts;                ///< by local id
+  std::vector<const double*> rows;         ///< Ritz rows by local id (into the ritz() cache)
+  std::vector<std::pair<int, int>> rim;    ///< edges of the kept faces away from u and v
+  // Before the collapse: weights of the edges (u, c) (c = 1: the edge (u, v)) and (v, c),
+  // of the rim edges, and lumped masses, by local id.
+  std::vector<double> spoke_u0, spoke_v0, rim_w0, mass0;
+  // After it (per placement): weights of (merged, c), of the rim edges, masses; the
+  // merged vertex's mass in mass1[0].
+  std::vector<double> spoke1, rim_w1, mass1;
+  // Diagonal terms shared by the placements: -(removed part) and the squares of the
+  // rim differences and of the ring's rows.
+  Eigen::ArrayXd dA0, dB0;
+  Eigen::ArrayXXd rim_sq, ring_sq;  ///< k x #rim, k x #verts
+  Accumulator acc;
+  Eigen::ArrayXd merged, lx_u, diff_k;
   std::vector<FirstOrder> placements;  ///< per placement
   // correct(): C = (L' - l M') X on S and W = L'_SS^-1 C.
   Eigen::MatrixXd C, W;
@@ -290,122 +306,154 @@ class FastPartition {
   }
 
   /// Adds the change of the projected matrices, (Q Phi)^T L' (Q Phi) - Phi^T L Phi and
-  /// the same for M, to A and B (k x k): sums of per-face terms around u and v.
+  /// the same for M, to A and B (k x k): sums of per-edge and per-vertex terms around
+  /// u and v.
   void accumulate_projected(Index u, Index v, double alpha, Scratch& sc, Eigen::MatrixXd& A,
                             Eigen::MatrixXd& B) const {
-    const Eigen::Index k = lambda_.size();
-    collect_star(u, v, sc);
-    for (const auto& sf : sc.star) {
-      Eigen::Vector3d w;
-      double third;
-      face_terms(mesh_.position(sf.t[0]), mesh_.position(sf.t[1]), mesh_.position(sf.t[2]), w, third);
-      add_block(w, third, sf.r, 0, k, -1.0, A, B);
-    }
-    const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
-    sc.merged = (1.0 - alpha) * ConstRow(ritz(slot(u)).data(), k) + alpha * ConstRow(ritz(slot(v)).data(), k);
-    for_each_collapsed_face(u, v, p, sc, [&](const auto& x, const auto& r, int) {
-      Eigen::Vector3d w;
-      double third;
-      face_terms(*x[0], *x[1], *x[2], w, third);
-      add_block(w, third, r, 0, k, +1.0, A, B);
-    });
+    prepare_star(u, v, sc, false);
+    collapsed_star(u, v, alpha, sc);
+    add_terms(sc, 0, lambda_.size(), A, B);
   }
 
-  /// Adds sign * (the face's terms of Phi^T L Phi and Phi^T M Phi) restricted to the
-  /// basis vectors [start, start + len) to A and B (len x len).
-  static void add_block(const Eigen::Vector3d& w, double third, const std::array<const double*, 3>& r,
-                        Eigen::Index start, Eigen::Index len, double sign, Eigen::MatrixXd& A,
+  /// Adds the change of the projected matrices restricted to the basis vectors
+  /// [start, start + len) to A and B (len x len), from the star's terms:
+  /// sum over edges of w (x_a - x_b)(x_a - x_b)^T and over vertices of m x x^T, the
+  /// edges and masses after the collapse minus those before.
+  static void add_terms(const Scratch& sc, Eigen::Index start, Eigen::Index len, Eigen::MatrixXd& A,
                         Eigen::MatrixXd& B) {
     using Segment = Eigen::Map<const Eigen::VectorXd>;
-    const Segment a(r[0] + start, len), b(r[1] + start, len), c(r[2] + start, len);
-    const Eigen::VectorXd e0 = b - c, e1 = c - a, e2 = a - b;
-    A.noalias() += sign * (w[0] * e0 * e0.transpose() + w[1] * e1 * e1.transpose() +
-                           w[2] * e2 * e2.transpose());
-    B.noalias() += (sign * third) * (a * a.transpose() + b * b.transpose() + c * c.transpose());
-  }
-
-  void reset(Accumulator& acc) const {
-    const Eigen::Index k = lambda_.size();
-    acc.dA.setZero(k);
-    acc.dB.setZero(k);
-    acc.bA.resize(clusters_.size());
-    acc.bB.resize(clusters_.size());
-    for (size_t ci = 0; ci < clusters_.size(); ++ci) {
-      acc.bA[ci].setZero(clusters_[ci].second, clusters_[ci].second);
-      acc.bB[ci].setZero(clusters_[ci].second, clusters_[ci].second);
+    auto row = [&](const double* r) { return Segment(r + start, len); };
+    Eigen::VectorXd d(len);
+    auto edge = [&](double w, const double* ra, const double* rb) {
+      if (w == 0.0) return;
+      d = row(ra) - row(rb);
+      A.noalias() += w * d * d.transpose();
+    };
+    auto vertex = [&](double m, const double* r) {
+      if (m == 0.0) return;
+      B.noalias() += m * row(r) * row(r).transpose();
+    };
+    const double* ru = sc.rows[0];
+    const double* rv = sc.rows[1];
+    const double* rm = sc.merged.data();
+    const size_t n = sc.verts.size();
+    edge(-sc.spoke_u0[1], ru, rv);
+    for (size_t c = 2; c < n; ++c) {
+      edge(-sc.spoke_u0[c], ru, sc.rows[c]);
+      edge(-sc.spoke_v0[c], rv, sc.rows[c]);
+      edge(sc.spoke1[c], rm, sc.rows[c]);
+      vertex(sc.mass1[c] - sc.mass0[c], sc.rows[c]);
     }
+    for (size_t e = 0; e < sc.rim.size(); ++e)
+      edge(sc.rim_w1[e] - sc.rim_w0[e], sc.rows[sc.rim[e].first], sc.rows[sc.rim[e].second]);
+    vertex(-sc.mass0[0], ru);
+    vertex(-sc.mass0[1], rv);
+    vertex(sc.mass1[0], rm);
   }
 
-  /// Adds sign * (the face's terms of Phi^T L Phi and Phi^T M Phi) to acc: diagonals,
-  /// and cluster blocks when eigenvalues repeat.
-  void add_face(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
-                const double* p0, const double* p1, const double* p2, double sign,
-                Accumulator& acc, Eigen::Vector3d* w_out = nullptr, double* third_out = nullptr) const {
+  /// The partition faces around u and v (each once) as local vertex ids, the star's
+  /// edge weights and masses before the collapse, and (with diagonal) the terms of the
+  /// first-order estimates that every placement shares.
+  void prepare_star(Index u, Index v, Scratch& sc, bool diagonal) const {
     const Eigen::Index k = lambda_.size();
-    Eigen::Vector3d w;
-    double third;
-    face_terms(x0, x1, x2, w, third);
-    if (w_out) *w_out = w;
-    if (third_out) *third_out = third;
-    const ConstRow r0(p0, k), r1(p1, k), r2(p2, k);
-    // x^T K x = sum over the face's edges of w_e (x_a - x_b)^2
-    acc.dA += (sign * w[0]) * (r1 - r2).square() + (sign * w[1]) * (r2 - r0).square() +
-              (sign * w[2]) * (r0 - r1).square();
-    acc.dB += (sign * third) * (r0.square() + r1.square() + r2.square());
-    for (size_t ci = 0; ci < clusters_.size(); ++ci)
-      add_block(w, third, {p0, p1, p2}, clusters_[ci].first, clusters_[ci].second, sign, acc.bA[ci],
-                acc.bB[ci]);
-  }
-
-  /// The partition faces around u and v (each once) with their Ritz rows.
-  void collect_star(Index u, Index v, Scratch& sc) const {
     star_faces(u, v, sc.faces);
     sc.star.clear();
+    sc.verts.assign({u, v});
+    sc.rim.clear();
+    auto local = [&](Index w) {
+      for (size_t i = 0; i < sc.verts.size(); ++i)
+        if (sc.verts[i] == w) return static_cast<int>(i);
+      sc.verts.push_back(w);
+      return static_cast<int>(sc.verts.size() - 1);
+    };
     for (Index f : sc.faces) {
       Scratch::StarFace sf;
       sf.t = mesh_.face(f);
       bool has_u = false, has_v = false;
+      sf.merged_corner = 0;
       for (int c = 0; c < 3; ++c) {
-        sf.r[c] = ritz(slot(sf.t[c])).data();
+        sf.id[c] = local(sf.t[c]);
+        if (sf.id[c] < 2) sf.merged_corner = c;
         has_u |= sf.t[c] == u;
         has_v |= sf.t[c] == v;
       }
       sf.removed = has_u && has_v;
+      sf.rim = -1;
+      if (!sf.removed) {
+        const int a = sf.id[(sf.merged_corner + 1) % 3], b = sf.id[(sf.merged_corner + 2) % 3];
+        const std::pair<int, int> e(std::min(a, b), std::max(a, b));
+        const auto it = std::find(sc.rim.begin(), sc.rim.end(), e);
+        sf.rim = static_cast<int>(it - sc.rim.begin());
+        if (it == sc.rim.end()) sc.rim.push_back(e);
+      }
       sc.star.push_back(sf);
     }
+    const size_t n = sc.verts.size();
+    sc.rows.resize(n);
+    for (size_t i = 0; i < n; ++i) sc.rows[i] = ritz(slot(sc.verts[i])).data();
+    sc.spoke_u0.assign(n, 0.0);
+    sc.spoke_v0.assign(n, 0.0);
+    sc.mass0.assign(n, 0.0);
+    sc.rim_w0.assign(sc.rim.size(), 0.0);
+    for (const auto& sf : sc.star) {
+      Eigen::Vector3d w;
+      double third;
+      face_terms(mesh_.position(sf.t[0]), mesh_.position(sf.t[1]), mesh_.position(sf.t[2]), w, third);
+      for (int c = 0; c < 3; ++c) {
+        sc.mass0[sf.id[c]] += third;
+        // the edge opposite corner c
+        const int a = sf.id[(c + 1) % 3], b = sf.id[(c + 2) % 3];
+        const int lo = std::min(a, b), hi = std::max(a, b);
+        if (lo == 0)
+          sc.spoke_u0[hi] += w[c];
+        else if (lo == 1)
+          sc.spoke_v0[hi] += w[c];
+        else
+          sc.rim_w0[sf.rim] += w[c];  // only a kept face has an edge away from u and v
+      }
+    }
+    if (!diagonal) return;
+    const ConstRow xu(sc.rows[0], k), xv(sc.rows[1], k);
+    sc.dA0 = -sc.spoke_u0[1] * (xu - xv).square();
+    sc.dB0 = -sc.mass0[0] * xu.square() - sc.mass0[1] * xv.square();
+    sc.ring_sq.resize(k, static_cast<Eigen::Index>(n));
+    for (size_t c = 2; c < n; ++c) {
+      const ConstRow xc(sc.rows[c], k);
+      if (sc.spoke_u0[c] != 0.0) sc.dA0 -= sc.spoke_u0[c] * (xu - xc).square();
+      if (sc.spoke_v0[c] != 0.0) sc.dA0 -= sc.spoke_v0[c] * (xv - xc).square();
+      sc.ring_sq.col(static_cast<Eigen::Index>(c)) = xc.square();
+    }
+    sc.rim_sq.resize(k, static_cast<Eigen::Index>(sc.rim.size()));
+    for (size_t e = 0; e < sc.rim.size(); ++e)
+      sc.rim_sq.col(static_cast<Eigen::Index>(e)) =
+          (ConstRow(sc.rows[sc.rim[e].first], k) - ConstRow(sc.rows[sc.rim[e].second], k)).square();
   }
 
-  /// Calls fn(positions, rows, merged corner) for every star face the collapse keeps,
-  /// with u and v replaced by the merged vertex at p (row sc.merged).
-  template <typename Fn>
-  void for_each_collapsed_face(Index u, Index v, const Eigen::Vector3d& p, const Scratch& sc,
-                               Fn&& fn) const {
+  /// The star after collapsing (u, v) at alpha (prepare_star first): the merged row,
+  /// the weights of its spokes and of the rim, and the masses.
+  void collapsed_star(Index u, Index v, double alpha, Scratch& sc) const {
+    const Eigen::Index k = lambda_.size();
+    const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
+    sc.merged = (1.0 - alpha) * ConstRow(sc.rows[0], k) + alpha * ConstRow(sc.rows[1], k);
+    const size_t n = sc.verts.size();
+    sc.spoke1.assign(n, 0.0);
+    sc.mass1.assign(n, 0.0);
+    sc.rim_w1.assign(sc.rim.size(), 0.0);
     for (const auto& sf : sc.star) {
       if (sf.removed) continue;
+      const int cm = sf.merged_corner, ca = (cm + 1) % 3, cb = (cm + 2) % 3;
       std::array<const Eigen::Vector3d*, 3> x;
-      std::array<const double*, 3> r = sf.r;
-      int cm = 0;
-      for (int c = 0; c < 3; ++c) {
-        if (sf.t[c] == u || sf.t[c] == v) {
-          x[c] = &p;
-          r[c] = sc.merged.data();
-          cm = c;
-        } else {
-          x[c] = &mesh_.position(sf.t[c]);
-        }
-      }
-      fn(x, r, cm);
+      for (int c = 0; c < 3; ++c) x[c] = c == cm ? &p : &mesh_.position(sf.t[c]);
+      Eigen::Vector3d w;
+      double third;
+      face_terms(*x[0], *x[1], *x[2], w, third);
+      sc.spoke1[sf.id[ca]] += w[cb];  // edge (merged, a) is opposite corner b
+      sc.spoke1[sf.id[cb]] += w[ca];
+      sc.rim_w1[sf.rim] += w[cm];
+      sc.mass1[0] += third;
+      sc.mass1[sf.id[ca]] += third;
+      sc.mass1[sf.id[cb]] += third;
     }
-  }
-
-  /// The star of (u, v) and the removal terms (sign -1) of its faces: the part of every
-  /// placement's estimate that does not depend on alpha.
-  void prepare_star(Index u, Index v, Scratch& sc) const {
-    collect_star(u, v, sc);
-    reset(sc.before);
-    for (const auto& sf : sc.star)
-      add_face(mesh_.position(sf.t[0]), mesh_.position(sf.t[1]), mesh_.position(sf.t[2]), sf.r[0],
-               sf.r[1], sf.r[2], -1.0, sc.before);
   }
 
   /// First-order estimate of the eigenvalues after collapsing (u, v) at alpha
@@ -413,25 +461,35 @@ class FastPartition {
   /// that diagonalises the perturbation inside each cluster.
   void first_order(Index u, Index v, double alpha, Scratch& sc, FirstOrder& out) const {
     const Eigen::Index k = lambda_.size();
+    collapsed_star(u, v, alpha, sc);
     Accumulator& acc = sc.acc;
-    acc.dA = sc.before.dA;
-    acc.dB = sc.before.dB;
-    acc.bA = sc.before.bA;
-    acc.bB = sc.before.bB;
-    const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
-    sc.merged = (1.0 - alpha) * ConstRow(ritz(slot(u)).data(), k) + alpha * ConstRow(ritz(slot(v)).data(), k);
+    acc.dA = sc.dA0;
+    acc.dB = sc.dB0 + sc.mass1[0] * sc.merged.square();
     // Row of L' X at the merged vertex, its diagonal entry and mass (vertex correction).
     sc.lx_u.setZero(k);
-    double d_u = 0.0, m_u = 0.0;
-    for_each_collapsed_face(u, v, p, sc, [&](const auto& x, const auto& r, int cm) {
-      Eigen::Vector3d w;
-      double third;
-      add_face(*x[0], *x[1], *x[2], r[0], r[1], r[2], +1.0, acc, &w, &third);
-      const int ca = (cm + 1) % 3, cb = (cm + 2) % 3;
-      sc.lx_u += w[cb] * (sc.merged - ConstRow(r[ca], k)) + w[ca] * (sc.merged - ConstRow(r[cb], k));
-      d_u += w[ca] + w[cb];
-      m_u += third;
-    });
+    double d_u = 0.0;
+    const double m_u = sc.mass1[0];
+    for (size_t c = 2; c < sc.verts.size(); ++c) {
+      const Eigen::Index col = static_cast<Eigen::Index>(c);
+      const double w = sc.spoke1[c];
+      if (w != 0.0) {
+        sc.diff_k = sc.merged - ConstRow(sc.rows[c], k);
+        acc.dA += w * sc.diff_k.square();
+        sc.lx_u += w * sc.diff_k;
+        d_u += w;
+      }
+      const double dm = sc.mass1[c] - sc.mass0[c];
+      if (dm != 0.0) acc.dB += dm * sc.ring_sq.col(col);
+    }
+    for (size_t e = 0; e < sc.rim.size(); ++e)
+      acc.dA += (sc.rim_w1[e] - sc.rim_w0[e]) * sc.rim_sq.col(static_cast<Eigen::Index>(e));
+    acc.bA.resize(clusters_.size());
+    acc.bB.resize(clusters_.size());
+    for (size_t ci = 0; ci < clusters_.size(); ++ci) {
+      acc.bA[ci].setZero(clusters_[ci].second, clusters_[ci].second);
+      acc.bB[ci].setZero(clusters_[ci].second, clusters_[ci].second);
+      add_terms(sc, clusters_[ci].first, clusters_[ci].second, acc.bA[ci], acc.bB[ci]);
+    }
     Eigen::ArrayXd& a = out.a;
     Eigen::ArrayXd& b = out.b;
     a = lambda_.array() + acc.dA;
@@ -486,38 +544,81 @@ class FastPartition {
     }
   }
 
+  /// Adds one triangle of the collapsed neighbourhood (corner positions x) to the
+  /// local system: lumped masses, L'_SS and the rows of L' X on S.
+  void add_local_triangle(const LocalTriangle& tri, const std::array<const Eigen::Vector3d*, 3>& x,
+                          Scratch& sc, LocalSystem& ls) const {
+    const auto& t = tri.t;
+    const auto& in = tri.in;
+    Eigen::Vector3d w;
+    double third;
+    face_terms(*x[0], *x[1], *x[2], w, third);
+    for (int c = 0; c < 3; ++c) {
+      if (in[c] >= 0) ls.m[in[c]] += third;
+      // edge opposite corner c joins corners a, b
+      const int a = (c + 1) % 3, b = (c + 2) % 3;
+      if (in[a] < 0 && in[b] < 0) continue;
+      if (in[a] >= 0)
+        sc.diff = ls.X.row(in[a]);
+      else
+        sc.diff = ritz(slot(t[a]));
+      if (in[b] >= 0)
+        sc.diff -= ls.X.row(in[b]);
+      else
+        sc.diff -= ritz(slot(t[b]));
+      const Eigen::RowVectorXd& diff = sc.diff;
+      if (in[a] >= 0) {
+        ls.LX.row(in[a]) += w[c] * diff;
+        ls.D(in[a], in[a]) += w[c];
+      }
+      if (in[b] >= 0) {
+        ls.LX.row(in[b]) -= w[c] * diff;
+        ls.D(in[b], in[b]) += w[c];
+      }
+      if (in[a] >= 0 && in[b] >= 0) {
+        ls.D(in[a], in[b]) -= w[c];
+        ls.D(in[b], in[a]) -= w[c];
+      }
+    }
+  }
+
   /// Builds the LocalSystem of the collapse (u <- v, alpha) without touching the mesh.
+  /// The topology and the terms of the triangles away from the merged vertex do not
+  /// depend on alpha: they are kept in sc (sc.base) for the other placements of (u, v).
   void assemble_local(Index u, Index v, double alpha, Scratch& sc, LocalSystem& ls) const {
     const Eigen::Index k = lambda_.size();
-    const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
-    const Eigen::VectorXd merged_row =
-        (1.0 - alpha) * ritz(slot(u)).transpose() + alpha * ritz(slot(v)).transpose();
     if (!(sc.topo_valid && sc.topo_u == u && sc.topo_v == v)) {
-      // Topology of the collapsed neighbourhood: the same for every placement.
+      LocalSystem& base = sc.base;
       auto ren = [u, v](Index w) { return w == v ? u : w; };
-      ls.S.clear();
-      ls.S.push_back(u);
+      base.S.clear();
+      base.S.push_back(u);
       for (Index c : {u, v})
         for (Index f : mesh_.star(c)) {
           if (!mesh_.face_alive(f)) continue;
           for (Index w : mesh_.face(f))
-            if (w != u && w != v && inside(w) && std::find(ls.S.begin(), ls.S.end(), w) == ls.S.end())
-              ls.S.push_back(w);
+            if (w != u && w != v && inside(w) && std::find(base.S.begin(), base.S.end(), w) == base.S.end())
+              base.S.push_back(w);
         }
       auto index_in_S = [&](Index w) {
-        for (size_t i = 0; i < ls.S.size(); ++i)
-          if (ls.S[i] == w) return static_cast<int>(i);
+        for (size_t i = 0; i < base.S.size(); ++i)
+          if (base.S[i] == w) return static_cast<int>(i);
         return -1;
       };
       // Faces touching S after the collapse (u's star includes v's).
       sc.local_faces.clear();
-      for (Index a : ls.S)
+      for (Index a : base.S)
         for (Index c : (a == u ? std::array<Index, 2>{u, v} : std::array<Index, 2>{a, a}))
           for (Index f : mesh_.star(c))
             if (mesh_.face_alive(f) && inside_face(f)) sc.local_faces.push_back(f);
       std::sort(sc.local_faces.begin(), sc.local_faces.end());
       sc.local_faces.erase(std::unique(sc.local_faces.begin(), sc.local_faces.end()),
                            sc.local_faces.end());
+      const Eigen::Index m = static_cast<Eigen::Index>(base.S.size());
+      base.X.setZero(m, k);  // row 0 (the merged vertex) is set per placement
+      for (Eigen::Index i = 1; i < m; ++i) base.X.row(i) = ritz(slot(base.S[i]));
+      base.LX.setZero(m, k);
+      base.D.setZero(m, m);
+      base.m.setZero(m);
       sc.tris.clear();
       for (Index f : sc.local_faces) {
         const auto& ft = mesh_.face(f);
@@ -532,57 +633,29 @@ class FastPartition {
           tri.t[c] = ren(ft[c]);
           tri.in[c] = index_in_S(tri.t[c]);
         }
-        sc.tris.push_back(tri);
+        if (has_u || has_v) {
+          sc.tris.push_back(tri);  // moves with the merged vertex
+        } else {
+          const std::array<const Eigen::Vector3d*, 3> x = {
+              &mesh_.position(tri.t[0]), &mesh_.position(tri.t[1]), &mesh_.position(tri.t[2])};
+          add_local_triangle(tri, x, sc, base);
+        }
       }
       sc.topo_u = u;
       sc.topo_v = v;
       sc.topo_valid = true;
     }
-    const Eigen::Index m = static_cast<Eigen::Index>(ls.S.size());
-    ls.X.setZero(m, k);
-    ls.LX.setZero(m, k);
-    ls.D.setZero(m, m);
-    ls.m.setZero(m);
-    for (Eigen::Index i = 0; i < m; ++i)
-      if (ls.S[i] == u)
-        ls.X.row(i) = merged_row.transpose();
-      else
-        ls.X.row(i) = ritz(slot(ls.S[i]));
-    std::array<Eigen::Vector3d, 3> x;
+    const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
+    ls.S = sc.base.S;
+    ls.X = sc.base.X;
+    ls.X.row(0) = (1.0 - alpha) * ritz(slot(u)) + alpha * ritz(slot(v));
+    ls.LX = sc.base.LX;
+    ls.D = sc.base.D;
+    ls.m = sc.base.m;
     for (const LocalTriangle& tri : sc.tris) {
-      const auto& t = tri.t;
-      const auto& in = tri.in;
-      for (int c = 0; c < 3; ++c) x[c] = t[c] == u ? p : mesh_.position(t[c]);
-      Eigen::Vector3d w;
-      double third;
-      face_terms(x[0], x[1], x[2], w, third);
-      for (int c = 0; c < 3; ++c) {
-        if (in[c] >= 0) ls.m[in[c]] += third;
-        // edge opposite corner c joins corners a, b
-        const int a = (c + 1) % 3, b = (c + 2) % 3;
-        if (in[a] < 0 && in[b] < 0) continue;
-        if (in[a] >= 0)
-          sc.diff = ls.X.row(in[a]);
-        else
-          sc.diff = ritz(slot(t[a]));
-        if (in[b] >= 0)
-          sc.diff -= ls.X.row(in[b]);
-        else
-          sc.diff -= ritz(slot(t[b]));
-        const Eigen::RowVectorXd& diff = sc.diff;
-        if (in[a] >= 0) {
-          ls.LX.row(in[a]) += w[c] * diff;
-          ls.D(in[a], in[a]) += w[c];
-        }
-        if (in[b] >= 0) {
-          ls.LX.row(in[b]) -= w[c] * diff;
-          ls.D(in[b], in[b]) += w[c];
-        }
-        if (in[a] >= 0 && in[b] >= 0) {
-          ls.D(in[a], in[b]) -= w[c];
-          ls.D(in[b], in[a]) -= w[c];
-        }
-      }
+      std::array<const Eigen::Vector3d*, 3> x;
+      for (int c = 0; c < 3; ++c) x[c] = tri.t[c] == u ? &p : &mesh_.position(tri.t[c]);
+      add_local_triangle(tri, x, sc, ls);
     }
   }
 
@@ -662,7 +735,7 @@ class FastPartition {
     for (size_t j = 0; j < alphas.size(); ++j) {
       if (check && mesh_.check_collapse(u, v, alphas[j], cheap_legality_) != CollapseCheck::Legal)
         continue;
-      if (!c.valid) prepare_star(u, v, sc);
+      if (!c.valid) prepare_star(u, v, sc, true);
       first_order(u, v, alphas[j], sc, sc.placements[j]);
       c.legal[j] = 1;
       c.valid = true;
@@ -900,23 +973,14 @@ class FastPartition {
       for (const auto& [a, b] : edges) score_edge(a, b);
       return;
     }
-    // Warm the cache: the edges' ends and their neighbours (the stars' vertices).
-    ring_.clear();
-    for (const auto& [a, b] : edges) {
-      ring_.push_back(a);
-      ring_.push_back(b);
-    }
-    {
-      const size_t end = ring_.size();
-      for (size_t i = 0; i < end; ++i)
-        for (Index f : mesh_.star(ring_[i]))
+    // Warm the cache: the edges' ends and their neighbours (the stars' vertices);
+    // ritz() fills a row once per basis change, so repeated vertices cost a check.
+    for (const auto& [a, b] : edges)
+      for (Index c : {a, b})
+        for (Index f : mesh_.star(c))
           if (mesh_.face_alive(f))
             for (Index w : mesh_.face(f))
-              if (inside(w)) ring_.push_back(w);
-      std::sort(ring_.begin(), ring_.end());
-      ring_.erase(std::unique(ring_.begin(), ring_.end()), ring_.end());
-    }
-    for (Index w : ring_) ritz(slot(w));
+              if (inside(w)) ritz(slot(w));
     estimate_edges(edges, fresh_, 4);
     for (size_t i = 0; i < edges.size(); ++i) {
       const auto [it, added] =
@@ -947,7 +1011,6 @@ class FastPartition {
   Scratch scratch_;  ///< for the serial parts
   tbb::enumerable_thread_specific<Scratch> tls_;  ///< for the parallel parts
   std::vector<Candidate> fresh_;
-  std::vector<Index> ring_;
   std::vector<char> interior_;  ///< per slot, interior-only passes
   bool read_only_ = false;  ///< inside a parallel estimate: ritz() must not write  ///< (first index, size) of repeated eigenvalues
   Eigen::VectorXd lambda_;     ///< current Ritz values
