@@ -13,6 +13,30 @@ option(SPECSIMP_WERROR "Treat warnings as errors" OFF)
 option(SPECSIMP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SPECSIMP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ASan + UBSan)" OFF)
 
+# Instruction set: the fast engine's O(k) vector updates gain 10-15 % from AVX2 + FMA
+# (camel -> 250 vertices, bench/results/speed.md notes). "auto": -march=x86-64-v3 when the
+# compiler takes it and the build machine runs it (the binary then needs such a CPU);
+# "native", "none", or any other -march value.
+set(SPECSIMP_ARCH "auto" CACHE STRING "Target instruction set: auto, native, none or a -march value")
+if(SPECSIMP_ARCH STREQUAL "auto")
+  include(CheckCXXCompilerFlag)
+  include(CheckCXXSourceRuns)
+  check_cxx_compiler_flag(-march=x86-64-v3 SPECSIMP_HAVE_X86_64_V3_FLAG)
+  if(SPECSIMP_HAVE_X86_64_V3_FLAG)
+    check_cxx_source_runs([=[
+      int main() {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+               __builtin_cpu_supports("bmi2") ? 0 : 1;
+      }]=] SPECSIMP_HOST_RUNS_X86_64_V3)
+  endif()
+  if(SPECSIMP_HAVE_X86_64_V3_FLAG AND SPECSIMP_HOST_RUNS_X86_64_V3)
+    add_compile_options(-march=x86-64-v3)
+  endif()
+elseif(NOT SPECSIMP_ARCH STREQUAL "none")
+  add_compile_options(-march=${SPECSIMP_ARCH})
+endif()
+
 # ---- dependencies (all from Debian packages; see scripts/install-deps) ----
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)

@@ -480,6 +480,9 @@ int main(int argc, char** argv) {
   simp_cmd->add_option("--refresh", simp.options.refresh_fraction,
                        "fast: exact eigensolve after losing this fraction of a partition")
       ->check(CLI::Range(0.001, 1.0));
+  simp_cmd->add_option("--placement-margin", simp.options.placement_margin,
+                       "fast: correct only the placements whose screened cost is within this "
+                       "relative margin of the best one (negative: all)");
   simp_cmd->add_option("--rescore-every", simp.options.rescore_every,
                        "fast: re-estimate all candidates after this many collapses (0: local only)")
       ->check(CLI::NonNegativeNumber);

@@ -76,8 +76,10 @@ struct SimplifyOptions {
   /// Fast engine: merged positions tried, as alpha in u' = (1-alpha) u + alpha v.
   std::vector<double> placements = {0.5, 0.0, 1.0};
   /// Fast engine: exact eigensolve again once the partition lost this fraction of
-  /// its vertices since the last one.
-  double refresh_fraction = 0.2;
+  /// its vertices since the last one. (0.3 against 0.2: 19 % fewer instructions on
+  /// bunny -> 600 with placement_margin, L_evd within +-20 % on six meshes,
+  /// bench/results/speed.md notes.)
+  double refresh_fraction = 0.3;
   /// Fast engine: enrich the restricted eigenbasis with the hat functions around the
   /// merged vertex (Schur-complement correction when ranking, enriched Rayleigh-Ritz
   /// when committing). Off: plain first-order estimates.
@@ -87,6 +89,11 @@ struct SimplifyOptions {
   /// queue (then queued again with its corrected cost). 2.2-2.6x less CPU on bunny and
   /// camel for slightly higher L_evd (bench/results/fast-screening.md).
   bool screening = true;
+  /// Fast engine, with screening: a candidate reaching the top of the queue is
+  /// corrected only at the placements whose screened marginal cost c satisfies
+  /// c - c_best <= placement_margin * |c_best|; the others wait for the edge's next
+  /// re-estimate. Negative: correct every placement.
+  double placement_margin = 1.0;
   /// Fast engine: re-estimate every candidate of the partition after this many
   /// collapses (0: only those around each collapse, and at refreshes).
   int rescore_every = 0;

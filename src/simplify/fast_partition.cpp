@@ -143,6 +143,7 @@ struct Scratch {
   Accumulator acc;
   Eigen::ArrayXd merged, lx_u, diff_k;
   std::vector<FirstOrder> placements;  ///< per placement
+  std::vector<double> placement_cost;  ///< screened marginal cost per placement
   // correct(): C = (L' - l M') X on S and W = L'_SS^-1 C.
   Eigen::MatrixXd C, W;
   Eigen::LDLT<Eigen::MatrixXd> ldlt0;
@@ -746,6 +747,17 @@ class FastPartition {
       for (Eigen::Index j = 0; j < np; ++j)
         if (c.legal[j]) c.delta.col(j) = sorted(sc.placements[j].screen) - lambda_;
       return;
+    }
+    // Correct only the placements whose screened cost is near the best one: the others
+    // are set aside until the edge is estimated again.
+    const double margin = options_.placement_margin;
+    if (margin >= 0 && np > 1) {
+      double best = std::numeric_limits<double>::infinity();
+      sc.placement_cost.assign(alphas.size(), best);
+      for (Eigen::Index j = 0; j < np; ++j)
+        if (c.legal[j]) best = std::min(best, sc.placement_cost[j] = marginal_cost(sorted(sc.placements[j].screen)));
+      for (Eigen::Index j = 0; j < np; ++j)
+        if (c.legal[j] && sc.placement_cost[j] - best > margin * std::abs(best)) c.legal[j] = 0;
     }
     for (Eigen::Index j = 0; j < np; ++j)
       if (c.legal[j]) {

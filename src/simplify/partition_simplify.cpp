@@ -301,6 +301,8 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     if (!(a >= 0.0 && a <= 1.0)) throw ParameterError("placements must lie in [0, 1]");
   if (!(options.refresh_fraction > 0.0 && options.refresh_fraction <= 1.0))
     throw ParameterError("refresh fraction must lie in (0, 1]");
+  if (std::isnan(options.placement_margin))
+    throw ParameterError("placement margin must be a number");
   const Index n0 = input.num_vertices();
   const Index target = resolve_target(n0, options_in);
 
