@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 
 #include "test_meshes.h"
@@ -246,4 +247,36 @@ TEST(EditMesh, BoundaryLoopsKeptOnCamelhead) {
   EXPECT_TRUE(m.validate(&why)) << why;
   EXPECT_EQ(count_boundary_loops_of(m), 1);
   EXPECT_EQ(mesh_stats(m.to_mesh()).euler_characteristic, 1);
+}
+
+TEST(EditMesh, TopologyAndPlacementChecksSplitCheckCollapse) {
+  // check_collapse == check_topology, then check_placement: on every directed edge of
+  // a partly collapsed bunny (so that some collapses break each rule), three placements.
+  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
+  EditMesh m(bunny);
+  std::mt19937 rng(7);
+  Index alive = bunny.num_vertices();
+  while (alive > 400) {
+    const Index f = std::uniform_int_distribution<Index>(0, m.face_capacity() - 1)(rng);
+    if (!m.face_alive(f)) continue;
+    if (m.try_collapse(m.face(f)[0], m.face(f)[1], 0.5)) --alive;
+  }
+  LegalityOptions options;
+  options.max_dihedral_degrees = 60.0;
+  std::map<CollapseCheck, int> seen;
+  for (Index u = 0; u < m.vertex_capacity(); ++u) {
+    if (!m.vertex_alive(u)) continue;
+    for (Index v : m.neighbors(u))
+      for (double alpha : {0.0, 0.5, 1.0}) {
+        const CollapseCheck whole = m.check_collapse(u, v, alpha, options);
+        const CollapseCheck topology = m.check_topology(u, v, options);
+        const CollapseCheck split =
+            topology == CollapseCheck::Legal ? m.check_placement(u, v, alpha, options) : topology;
+        ASSERT_EQ(whole, split) << u << " " << v << " " << alpha;
+        ++seen[whole];
+      }
+  }
+  EXPECT_GT(seen[CollapseCheck::Legal], 0);
+  EXPECT_GT(seen[CollapseCheck::Link], 0);
+  EXPECT_GT(seen[CollapseCheck::Dihedral] + seen[CollapseCheck::NormalFlip], 0);
 }

@@ -123,6 +123,12 @@ class EditMesh {
   /// Runs the enabled predicates in the order above.
   CollapseCheck check_collapse(Index u, Index v, double alpha,
                                const LegalityOptions& options = {}) const;
+  /// The part of check_collapse that does not depend on the placement (is an edge,
+  /// rules 1 and 2), for callers trying several placements of one edge.
+  CollapseCheck check_topology(Index u, Index v, const LegalityOptions& options = {}) const;
+  /// The rest (rules 3-5 at the placement alpha); check_topology must have passed.
+  CollapseCheck check_placement(Index u, Index v, double alpha,
+                                const LegalityOptions& options = {}) const;
 
   /// Merged position (Eq. 4.4).
   Eigen::Vector3d merged_position(Index u, Index v, double alpha) const {

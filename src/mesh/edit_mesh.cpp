@@ -285,9 +285,19 @@ bool EditMesh::dihedral_ok(Index u, Index v, const Eigen::Vector3d& p,
 
 CollapseCheck EditMesh::check_collapse(Index u, Index v, double alpha,
                                        const LegalityOptions& options) const {
+  const CollapseCheck topology = check_topology(u, v, options);
+  return topology == CollapseCheck::Legal ? check_placement(u, v, alpha, options) : topology;
+}
+
+CollapseCheck EditMesh::check_topology(Index u, Index v, const LegalityOptions& options) const {
   if (!is_edge(u, v)) return CollapseCheck::NotAnEdge;
   if (options.check_boundary && !boundary_rule_ok(u, v)) return CollapseCheck::Boundary;
   if (!link_condition_ok(u, v)) return CollapseCheck::Link;
+  return CollapseCheck::Legal;
+}
+
+CollapseCheck EditMesh::check_placement(Index u, Index v, double alpha,
+                                        const LegalityOptions& options) const {
   const Eigen::Vector3d p = merged_position(u, v, alpha);
   if (options.check_normals && !normals_ok(u, v, p)) return CollapseCheck::NormalFlip;
   if (options.check_dihedral && !dihedral_ok(u, v, p, options.max_dihedral_degrees))

@@ -139,7 +139,7 @@ struct Scratch {
   // Diagonal terms shared by the placements: -(removed part) and the squares of the
   // rim differences and of the ring's rows.
   Eigen::ArrayXd dA0, dB0;
-  Eigen::ArrayXXd rim_sq, ring_sq;  ///< k x #rim, k x #verts
+  Eigen::ArrayXXd rim_sq, ring_sq;  ///< k x (at least) #rim, #verts
   Accumulator acc;
   Eigen::ArrayXd merged, lx_u, diff_k;
   std::vector<FirstOrder> placements;  ///< per placement
@@ -291,6 +291,32 @@ class FastPartition {
   /// lambda_ does: refresh and commit).
   void update_base_cost() {
     base_cost_ = work_.has_reference ? spectral_cost(work_.lambda_in, lambda_) : 0.0;
+    const Eigen::VectorXd& in = work_.lambda_in;
+    abs_in_ = in.cwiseAbs();
+    sqrt_in_ = abs_in_.cwiseSqrt();
+  }
+
+  /// spectral_cost(lambda_in, lambda_ + d) - base_cost_ without temporaries, the key
+  /// of a placement with shifts d (levd() of metrics.cpp with sqrt|lambda_in| cached).
+  double shifted_cost(const double* d) const {
+    const Eigen::VectorXd& in = work_.lambda_in;
+    const Eigen::Index k = std::min(in.size(), lambda_.size());
+    if (k == 0) return 0.0 - base_cost_;
+    double sum = 0.0;
+    if (options_.cost == SpectralCost::L2) {
+      for (Eigen::Index i = 0; i < k; ++i) sum += (in[i] - (lambda_[i] + d[i])) * (in[i] - (lambda_[i] + d[i]));
+      return sum - base_cost_;
+    }
+    double scale = abs_in_.head(k).maxCoeff();
+    for (Eigen::Index i = 0; i < k; ++i) scale = std::max(scale, std::abs(lambda_[i] + d[i]));
+    const double tiny = 1e-10 * scale;
+    for (Eigen::Index i = 0; i < k; ++i) {
+      const double b = std::abs(lambda_[i] + d[i]);
+      const double sa = abs_in_[i] <= tiny ? 0.0 : sqrt_in_[i], sb = b <= tiny ? 0.0 : std::sqrt(b);
+      const double den = sa + sb;
+      if (den > 0) sum += (sa - sb) * (sa - sb) / den;
+    }
+    return 0.5 * sum - base_cost_;
   }
 
   double spectral_cost(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
@@ -417,14 +443,16 @@ class FastPartition {
     const ConstRow xu(sc.rows[0], k), xv(sc.rows[1], k);
     sc.dA0 = -sc.spoke_u0[1] * (xu - xv).square();
     sc.dB0 = -sc.mass0[0] * xu.square() - sc.mass0[1] * xv.square();
-    sc.ring_sq.resize(k, static_cast<Eigen::Index>(n));
+    if (sc.ring_sq.rows() != k || sc.ring_sq.cols() < static_cast<Eigen::Index>(n))
+      sc.ring_sq.resize(k, std::max<Eigen::Index>(static_cast<Eigen::Index>(n), 32));  // grows only
     for (size_t c = 2; c < n; ++c) {
       const ConstRow xc(sc.rows[c], k);
       if (sc.spoke_u0[c] != 0.0) sc.dA0 -= sc.spoke_u0[c] * (xu - xc).square();
       if (sc.spoke_v0[c] != 0.0) sc.dA0 -= sc.spoke_v0[c] * (xv - xc).square();
       sc.ring_sq.col(static_cast<Eigen::Index>(c)) = xc.square();
     }
-    sc.rim_sq.resize(k, static_cast<Eigen::Index>(sc.rim.size()));
+    if (sc.rim_sq.rows() != k || sc.rim_sq.cols() < static_cast<Eigen::Index>(sc.rim.size()))
+      sc.rim_sq.resize(k, std::max<Eigen::Index>(static_cast<Eigen::Index>(sc.rim.size()), 32));
     for (size_t e = 0; e < sc.rim.size(); ++e)
       sc.rim_sq.col(static_cast<Eigen::Index>(e)) =
           (ConstRow(sc.rows[sc.rim[e].first], k) - ConstRow(sc.rows[sc.rim[e].second], k)).square();
@@ -733,8 +761,9 @@ class FastPartition {
     const bool check = c.corrected;
     const Eigen::Index np = static_cast<Eigen::Index>(alphas.size());
     sc.placements.resize(alphas.size());
+    if (check && mesh_.check_topology(u, v, cheap_legality_) != CollapseCheck::Legal) return;
     for (size_t j = 0; j < alphas.size(); ++j) {
-      if (check && mesh_.check_collapse(u, v, alphas[j], cheap_legality_) != CollapseCheck::Legal)
+      if (check && mesh_.check_placement(u, v, alphas[j], cheap_legality_) != CollapseCheck::Legal)
         continue;
       if (!c.valid) prepare_star(u, v, sc, true);
       first_order(u, v, alphas[j], sc, sc.placements[j]);
@@ -815,7 +844,7 @@ class FastPartition {
     best_j = -1;
     for (size_t j = 0; j < c.legal.size(); ++j) {
       if (!c.legal[j]) continue;
-      const double cost = marginal_cost(lambda_ + c.delta.col(static_cast<Eigen::Index>(j)));
+      const double cost = shifted_cost(c.delta.col(static_cast<Eigen::Index>(j)).data());
       if (cost < best) {
         best = cost;
         best_j = static_cast<int>(j);
@@ -912,15 +941,15 @@ class FastPartition {
     tracker_.apply(rec);
     ++work_.done;
     --work_.alive;
-    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> rr(
-        0.5 * (Af + Af.transpose()), 0.5 * (Bf + Bf.transpose()));
-    if (rr.info() == Eigen::Success && rr.eigenvalues().allFinite()) {
-      lambda_ = rr.eigenvalues().head(k);
+    Eigen::VectorXd lambda_rr;
+    Eigen::MatrixXd Yc;
+    const bool solved = solve_rayleigh_ritz(Af, Bf, lambda_rr, Yc);
+    if (solved) {
+      lambda_ = lambda_rr;
       update_clusters();
       update_base_cost();
       // The true basis is phi_ * Y_ (phi_ is not rotated at every collapse, which
       // would cost O(#vertices k^2)): new basis = [phi_ Y_, E] Yrr, Yrr = [Yc; -W Yc].
-      const Eigen::MatrixXd& Yc = rr.eigenvectors();
       Eigen::MatrixXd Yrr(k + m, k);
       Yrr.topRows(k) = Yc;
       if (m > 0) Yrr.bottomRows(m) = -W * Yc;
@@ -958,6 +987,47 @@ class FastPartition {
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
     rescore(edges);
+  }
+
+  /// The k x k generalized eigenproblem Af y = l Bf y of a commit, near (diag(lambda_),
+  /// I): first-order perturbation theory,
+  ///   y_j = e_j (1 - dB_jj / 2) + sum_i e_i (A_ij - l_j B_ij) / (l_j - l_i),
+  ///   l_j' = A_jj - l_j dB_jj,
+  /// when every rotation z_ij it gives is at most kFirstOrderRotation (B-orthonormal and
+  /// Ritz to first order, errors O(z^2) until the next refresh; camel -> 250: 9 % fewer
+  /// instructions, L_evd and ||C|| within +-5 % on bunny, camel, fat_dragon), Eigen's
+  /// dense solver otherwise (clusters of close eigenvalues, larger changes).
+  bool solve_rayleigh_ritz(const Eigen::MatrixXd& Af, const Eigen::MatrixXd& Bf,
+                           Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const {
+    const Eigen::Index k = lambda_.size();
+    constexpr double kFirstOrderRotation = 1e-3;
+    {
+      vectors.resize(k, k);
+      values.resize(k);
+      bool small = true;
+      for (Eigen::Index j = 0; j < k && small; ++j) {
+        const double lj = lambda_[j];
+        for (Eigen::Index i = 0; i < k; ++i) {
+          if (i == j) continue;
+          const double r = 0.5 * ((Af(i, j) + Af(j, i)) - lj * (Bf(i, j) + Bf(j, i)));
+          const double z = r / (lj - lambda_[i]);
+          if (!(std::abs(z) <= kFirstOrderRotation)) {
+            small = false;
+            break;
+          }
+          vectors(i, j) = z;
+        }
+        vectors(j, j) = 1.0 - 0.5 * (Bf(j, j) - 1.0);
+        values[j] = Af(j, j) - lj * (Bf(j, j) - 1.0);
+      }
+      if (small && std::is_sorted(values.data(), values.data() + k) && values.allFinite()) return true;
+    }
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> rr(0.5 * (Af + Af.transpose()),
+                                                                 0.5 * (Bf + Bf.transpose()));
+    if (rr.info() != Eigen::Success || !rr.eigenvalues().allFinite()) return false;
+    values = rr.eigenvalues().head(k);
+    vectors = rr.eigenvectors();
+    return true;
   }
 
   /// Estimates edges (u < v) into out[i] in parallel, per-thread Scratch, in edge
@@ -1027,6 +1097,7 @@ class FastPartition {
   bool read_only_ = false;  ///< inside a parallel estimate: ritz() must not write  ///< (first index, size) of repeated eigenvalues
   Eigen::VectorXd lambda_;     ///< current Ritz values
   double base_cost_ = 0.0;     ///< spectral_cost(lambda_in, lambda_)
+  Eigen::VectorXd abs_in_, sqrt_in_;  ///< |lambda_in|, its square roots (shifted_cost)
   Index refresh_at_ = 0;
   int since_rescore_ = 0;
   std::vector<Candidate> cands_;
