@@ -4,14 +4,16 @@
 // carried through the collapses: a collapse (u <- v, alpha) restricts the basis with
 // its Q (row u' = (1-alpha) Phi_u + alpha Phi_v) and changes L and M only on the
 // faces around u and v. In the M-orthonormal Ritz basis the new projected matrices
-// are diag(Lambda) + dA and I + dB with dA, dB sums of per-face terms, so
+// are diag(Lambda) + dA and I + dB with dA, dB sums over the star's edges (cotangent
+// weights) and vertices (masses), so
 //  - screening a trial collapse uses the first-order estimate
-//      lambda_i' ~ lambda_i + dA_ii - lambda_i dB_ii          (O(k) per face)
+//      lambda_i' ~ lambda_i + dA_ii - lambda_i dB_ii     (O(k) per star edge)
 //    plus a one-vertex Schur step at the merged vertex,
 //  - a candidate reaching the top of the queue is corrected over the hat functions
 //    of the merged vertex and its ring (a Schur-complement step per eigenvalue),
 //  - committing one solves a k x k Rayleigh-Ritz problem on Q Phi plus one local
-//    correction per eigenvector and rotates Phi,
+//    correction per eigenvector (by first-order perturbation when its rotations are
+//    small) and rotates Phi,
 //  - an exact eigensolve refreshes (Lambda, Phi) every `refresh_fraction` collapses.
 // Candidates live in a priority queue keyed by the marginal L_evd increase; an entry
 // is re-keyed when popped (lazy update) and edges around a collapse are re-estimated.
@@ -187,15 +189,13 @@ class FastPartition {
         rebuild_candidates();
       }
       if (work_.alive <= refresh_at_ && work_.done < work_.budget && work_.alive > work_.floor) {
-        const Eigen::Index k_before = lambda_.size();
         refresh();
         if (lambda_.size() == 0) {
           work_.exhausted = true;
           return;
         }
         // Re-estimate everything in the fresh basis (keeping the old shifts and only
-        // re-keying is cheaper but measurably worse: bench/results/fast-tuning.md).
-        (void)k_before;
+        // re-keying is cheaper but was measured worse in session 2).
         rebuild_candidates();
       }
     }
@@ -1089,12 +1089,12 @@ class FastPartition {
   mutable RowMatrix cache_;                 ///< ritz() rows, valid where stamp == epoch_
   mutable std::vector<unsigned> cache_stamp_;
   unsigned epoch_ = 1;
-  std::vector<std::pair<int, int>> clusters_;
+  std::vector<std::pair<int, int>> clusters_;  ///< (first index, size) of repeated eigenvalues
   Scratch scratch_;  ///< for the serial parts
   tbb::enumerable_thread_specific<Scratch> tls_;  ///< for the parallel parts
   std::vector<Candidate> fresh_;
   std::vector<char> interior_;  ///< per slot, interior-only passes
-  bool read_only_ = false;  ///< inside a parallel estimate: ritz() must not write  ///< (first index, size) of repeated eigenvalues
+  bool read_only_ = false;  ///< inside a parallel estimate: ritz() must not write
   Eigen::VectorXd lambda_;     ///< current Ritz values
   double base_cost_ = 0.0;     ///< spectral_cost(lambda_in, lambda_)
   Eigen::VectorXd abs_in_, sqrt_in_;  ///< |lambda_in|, its square roots (shifted_cost)
