@@ -1,7 +1,10 @@
+#include <specsimp/errors.h>
 #include <specsimp/io.h>
 #include <specsimp/mesh.h>
 
 #include <gtest/gtest.h>
+
+#include <map>
 
 #include "test_meshes.h"
 
@@ -64,6 +67,36 @@ TEST(Mesh, NonManifoldVertexDetected) {
   EXPECT_EQ(s.non_manifold_vertices, 1);
   EXPECT_EQ(s.first_non_manifold_vertex, 0);
   EXPECT_FALSE(s.manifold);
+}
+
+TEST(Mesh, StatsOfCamelheadMatchCountsFromFaces) {
+  // Edges, boundary edges and loops on a real open mesh against direct counts: each
+  // undirected edge once, a boundary edge in one face, V - E + F = chi.
+  const Mesh mesh = read_mesh(test::data_path("camelhead.off"));
+  const MeshStats s = mesh_stats(mesh);
+  std::map<std::pair<Index, Index>, int> uses;
+  for (Index f = 0; f < mesh.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const Index a = mesh.F(f, c), b = mesh.F(f, (c + 1) % 3);
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  Index boundary = 0;
+  for (const auto& [e, n] : uses) boundary += n == 1;
+  EXPECT_EQ(s.edges, static_cast<Index>(uses.size()));
+  EXPECT_EQ(s.boundary_edges, boundary);
+  EXPECT_GT(s.boundary_edges, 0);
+  EXPECT_EQ(s.boundary_loops, count_boundary_loops(mesh));
+  EXPECT_EQ(s.euler_characteristic, s.vertices - s.edges + s.faces);
+  EXPECT_TRUE(s.manifold);
+  EXPECT_TRUE(s.oriented);
+}
+
+TEST(Mesh, StatsRefuseFaceIndicesOutOfRange) {
+  Mesh m = test::grid(2, 2);
+  m.F(1, 2) = m.num_vertices();
+  EXPECT_THROW(mesh_stats(m), InputError);
+  m.F(1, 2) = -1;
+  EXPECT_THROW(mesh_stats(m), InputError);
 }
 
 TEST(Mesh, NormalizeUnitArea) {

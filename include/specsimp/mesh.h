@@ -48,7 +48,8 @@ struct MeshStats {
   Eigen::Vector3d bbox_max = Eigen::Vector3d::Zero();
 };
 
-/// Computes every field of MeshStats. Works on non-manifold meshes too.
+/// Computes every field of MeshStats. Works on non-manifold meshes too; throws
+/// InputError for a face index out of range.
 MeshStats mesh_stats(const Mesh& mesh);
 
 /// Number of connected components (vertices joined by faces; isolated vertices count).

@@ -22,19 +22,43 @@ struct EdgeUse {
   int backward = 0;  // times used as (max -> min)
 };
 
-std::unordered_map<uint64_t, EdgeUse> edge_uses(const Mesh& mesh) {
-  std::unordered_map<uint64_t, EdgeUse> uses;
-  uses.reserve(static_cast<size_t>(mesh.num_faces()) * 2);
-  for (Index f = 0; f < mesh.num_faces(); ++f)
+/// Every undirected edge (key edge_key(a, b)) with its uses, ordered by key: a counting
+/// sort of the face sides by their smaller vertex, then by the larger one (O(#faces),
+/// no hashing: 1M-vertex meshes are checked twice before simplifying).
+std::vector<std::pair<uint64_t, EdgeUse>> edge_uses(const Mesh& mesh) {
+  const Index nf = mesh.num_faces(), n = mesh.num_vertices();
+  for (Index f = 0; f < nf; ++f)
+    for (int c = 0; c < 3; ++c)
+      if (mesh.F(f, c) < 0 || mesh.F(f, c) >= n)
+        throw InputError("face " + std::to_string(f) + " has vertex index " + std::to_string(mesh.F(f, c)) +
+                         " out of range [0, " + std::to_string(n) + ")");
+  std::vector<Index> start(static_cast<size_t>(n) + 1, 0);
+  for (Index f = 0; f < nf; ++f)
+    for (int c = 0; c < 3; ++c) ++start[std::min(mesh.F(f, c), mesh.F(f, (c + 1) % 3)) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  // (larger vertex, used from the smaller one to the larger) per side, by smaller vertex
+  std::vector<std::pair<Index, bool>> sides(static_cast<size_t>(start[n]));
+  std::vector<Index> cursor(start.begin(), start.end() - 1);
+  for (Index f = 0; f < nf; ++f)
     for (int c = 0; c < 3; ++c) {
-      Index a = mesh.F(f, c), b = mesh.F(f, (c + 1) % 3);
-      EdgeUse& u = uses[edge_key(a, b)];
-      ++u.faces;
-      if (a < b)
-        ++u.forward;
-      else
-        ++u.backward;
+      const Index a = mesh.F(f, c), b = mesh.F(f, (c + 1) % 3);
+      sides[cursor[std::min(a, b)]++] = {std::max(a, b), a < b};
     }
+  std::vector<std::pair<uint64_t, EdgeUse>> uses;
+  uses.reserve(static_cast<size_t>(nf) * 3 / 2 + 1);
+  for (Index v = 0; v < n; ++v) {
+    const auto first = sides.begin() + start[v], last = sides.begin() + start[v + 1];
+    std::sort(first, last);
+    for (auto it = first; it != last;) {
+      EdgeUse use;
+      const Index w = it->first;
+      for (; it != last && it->first == w; ++it) {
+        ++use.faces;
+        ++(it->second ? use.forward : use.backward);
+      }
+      uses.emplace_back(edge_key(v, w), use);
+    }
+  }
   return uses;
 }
 
@@ -136,7 +160,6 @@ MeshStats mesh_stats(const Mesh& mesh) {
   // Components, boundary loops, Euler characteristic and genus per component.
   std::vector<Index> label = component_labels(mesh, &s.components);
   s.components -= s.unreferenced_vertices;  // isolated vertices are not components
-  s.boundary_loops = count_boundary_loops(mesh);
   {
     const Index nc = s.components + s.unreferenced_vertices;
     std::vector<long> chi(static_cast<size_t>(nc), 0), loops(static_cast<size_t>(nc), 0);
@@ -154,7 +177,10 @@ MeshStats mesh_stats(const Mesh& mesh) {
         on_boundary[a] = on_boundary[b] = 1;
       }
     for (Index v = 0; v < s.vertices; ++v)
-      if (on_boundary[v] && sets.find(v) == v) ++loops[label[v]];
+      if (on_boundary[v] && sets.find(v) == v) {
+        ++loops[label[v]];
+        ++s.boundary_loops;
+      }
     long total_chi = 0, genus = 0;
     std::vector<char> seen(static_cast<size_t>(nc), 0);
     for (Index v = 0; v < s.vertices; ++v) {
