@@ -165,7 +165,12 @@ TEST(EditMesh, ValidateCatchesCorruption) {
   bad.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1;
   bad.F.resize(3, 3);
   bad.F << 0, 1, 2, 1, 0, 3, 0, 1, 4;
-  EXPECT_THROW({ EditMesh e(bad); }, InputError);
+  try {
+    EditMesh e(bad);
+    ADD_FAILURE() << "non-manifold input accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "non-manifold edge (0, 1) has more than two faces");
+  }
   // Inconsistent orientation is caught by validate().
   Mesh flipped = test::grid(1, 1);
   flipped.F.row(1) << 0, 2, 3;

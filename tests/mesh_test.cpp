@@ -3,6 +3,7 @@
 #include <specsimp/mesh.h>
 
 #include <gtest/gtest.h>
+#include <cmath>
 
 #include <map>
 
@@ -118,6 +119,40 @@ TEST(Mesh, OrientConsistently) {
   int same = 0;
   for (Index f = 0; f < m.num_faces(); ++f) same += m.F.row(f) == original.F.row(f);
   EXPECT_TRUE(same == m.num_faces() || same == 0) << same;
+}
+
+namespace {
+/// A closed fan of n triangles around vertex 0 (a disk with one boundary loop).
+Mesh fan(Index n) {
+  Mesh m;
+  m.V.resize(n + 1, 3);
+  m.V.row(0) << 0, 0, 0;
+  for (Index i = 0; i < n; ++i) {
+    const double t = 2 * M_PI * double(i) / double(n);
+    m.V.row(i + 1) << std::cos(t), std::sin(t), 0;
+  }
+  m.F.resize(n, 3);
+  for (Index i = 0; i < n; ++i) m.F.row(i) << 0, i + 1, (i + 1) % n + 1;
+  return m;
+}
+}  // namespace
+
+TEST(Mesh, OrientConsistentlyAroundAHighValenceVertex) {
+  // Faces are found through the end of an edge with fewer faces: a vertex of valence
+  // 60000 costs no quadratic search.
+  Mesh m = fan(60000);
+  for (Index f = 1; f < m.num_faces(); f += 2) std::swap(m.F(f, 1), m.F(f, 2));
+  EXPECT_EQ(orient_consistently(m), 30000);  // face 0 keeps its orientation
+  const MeshStats s = mesh_stats(m);
+  EXPECT_TRUE(s.oriented && s.manifold);
+  EXPECT_EQ(s.boundary_loops, 1);
+  for (Index f = 0; f < m.num_faces(); ++f) EXPECT_EQ(m.F(f, 1), f + 1);
+  // A third face on the edge (0, 1) is non-manifold: nothing to orient.
+  m.F.conservativeResize(m.num_faces() + 1, 3);
+  m.F.row(m.num_faces() - 1) << 0, 1, 5;
+  const MatrixX3i before = m.F;
+  EXPECT_EQ(orient_consistently(m), -1);
+  EXPECT_EQ(m.F, before);
 }
 
 TEST(Mesh, MoebiusStripIsNotOrientable) {

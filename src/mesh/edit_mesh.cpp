@@ -89,8 +89,6 @@ EditMesh::EditMesh(const Mesh& mesh) {
   }
   faces_.resize(static_cast<size_t>(nf));
   star_.resize(static_cast<size_t>(nv));
-  std::unordered_map<uint64_t, int> edge_count;
-  edge_count.reserve(static_cast<size_t>(nf) * 2);
   for (Index f = 0; f < nf; ++f) {
     for (int c = 0; c < 3; ++c) {
       const Index v = mesh.F(f, c);
@@ -102,11 +100,21 @@ EditMesh::EditMesh(const Mesh& mesh) {
     const auto& t = faces_[f];
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
       throw InputError("face " + std::to_string(f) + " repeats a vertex");
+    for (int c = 0; c < 3; ++c) star_[t[c]].push_back(f);
     for (int c = 0; c < 3; ++c) {
-      star_[t[c]].push_back(f);
-      if (++edge_count[edge_key(t[c], t[(c + 1) % 3])] > 2)
-        throw InputError("non-manifold edge (" + std::to_string(t[c]) + ", " +
-                         std::to_string(t[(c + 1) % 3]) + ") has more than two faces");
+      // The faces of the edge so far: those around the end with the smaller star that
+      // contain the other end.
+      const Index a = t[c], b = t[(c + 1) % 3];
+      const bool a_smaller = star_[a].size() <= star_[b].size();
+      const Index other = a_smaller ? b : a;
+      int on_edge = 0;
+      for (Index g : star_[a_smaller ? a : b]) {
+        const auto& s = faces_[g];
+        on_edge += s[0] == other || s[1] == other || s[2] == other;
+      }
+      if (on_edge > 2)
+        throw InputError("non-manifold edge (" + std::to_string(a) + ", " + std::to_string(b) +
+                         ") has more than two faces");
     }
   }
   vertex_alive_.assign(static_cast<size_t>(nv), 1);

@@ -4,10 +4,10 @@
 #include "topology.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <unordered_map>
 
 namespace specsimp {
 namespace {
@@ -145,11 +145,11 @@ MeshStats mesh_stats(const Mesh& mesh) {
 
   // Non-manifold vertices: the faces around a vertex must form one fan, i.e. be
   // connected through edges incident to the vertex.
-  const std::vector<std::vector<Index>> vf = detail::vertex_faces(mesh);
+  const detail::VertexFaces vf = detail::vertex_faces(mesh);
   std::vector<Index> fan;
   for (Index v = 0; v < s.vertices; ++v) {
-    if (vf[v].size() < 2) continue;
-    const Index fans = detail::vertex_fans(mesh, v, vf[v], fan);
+    if (vf.size(v) < 2) continue;
+    const Index fans = detail::vertex_fans(mesh, v, vf.begin(v), vf.size(v), fan);
     if (fans > 1) {
       if (s.non_manifold_vertices == 0) s.first_non_manifold_vertex = v;
       ++s.non_manifold_vertices;
@@ -203,17 +203,28 @@ MeshStats mesh_stats(const Mesh& mesh) {
 
 Index orient_consistently(Mesh& mesh) {
   const Index nf = mesh.num_faces();
-  // Faces per undirected edge.
-  std::unordered_map<uint64_t, std::vector<Index>> faces_of;
-  faces_of.reserve(static_cast<size_t>(nf) * 2);
+  // The faces of the edge (a, b) are the faces around one end that contain the other;
+  // edge_faces() searches the end with fewer faces, in increasing face order.
+  const detail::VertexFaces vf = detail::vertex_faces(mesh);
+  auto contains = [](const MatrixX3i& F, Index g, Index b) {
+    return F(g, 0) == b || F(g, 1) == b || F(g, 2) == b;
+  };
+  auto edge_faces = [&](const MatrixX3i& F, Index a, Index b, std::array<Index, 3>& out) {
+    if (vf.size(b) < vf.size(a)) std::swap(a, b);
+    int n = 0;
+    for (const Index* g = vf.begin(a); g != vf.end(a) && n < 3; ++g)
+      if (contains(F, *g, b)) out[n++] = *g;
+    return n;
+  };
+  std::array<Index, 3> on_edge;
   for (Index f = 0; f < nf; ++f)
-    for (int c = 0; c < 3; ++c) faces_of[edge_key(mesh.F(f, c), mesh.F(f, (c + 1) % 3))].push_back(f);
-  for (const auto& [key, fs] : faces_of)
-    if (fs.size() > 2) return -1;
-  // Does face f traverse the directed edge a -> b?
-  auto has_directed = [&](const MatrixX3i& F, Index f, Index a, Index b) {
     for (int c = 0; c < 3; ++c)
-      if (F(f, c) == a && F(f, (c + 1) % 3) == b) return true;
+      if (edge_faces(mesh.F, mesh.F(f, c), mesh.F(f, (c + 1) % 3), on_edge) > 2)
+        return -1;  // non-manifold edge
+  // Does face g traverse the directed edge a -> b?
+  auto has_directed = [](const MatrixX3i& F, Index g, Index a, Index b) {
+    for (int c = 0; c < 3; ++c)
+      if (F(g, c) == a && F(g, (c + 1) % 3) == b) return true;
     return false;
   };
   MatrixX3i F = mesh.F;
@@ -229,7 +240,9 @@ Index orient_consistently(Mesh& mesh) {
       stack.pop_back();
       for (int c = 0; c < 3; ++c) {
         const Index a = F(f, c), b = F(f, (c + 1) % 3);
-        for (Index g : faces_of[edge_key(a, b)]) {
+        const int n = edge_faces(F, a, b, on_edge);
+        for (int i = 0; i < n; ++i) {
+          const Index g = on_edge[i];
           if (g == f) continue;
           // Consistent neighbours traverse the shared edge in opposite directions.
           const bool agrees = has_directed(F, g, b, a);

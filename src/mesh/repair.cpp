@@ -46,18 +46,22 @@ Index remove_faces(std::vector<Face>& faces, Drop drop) {
 
 /// Removes faces whose vertex set repeats an earlier face's; returns how many.
 Index remove_duplicates(std::vector<Face>& faces) {
+  // Sorted corners with the face index: equal vertex sets are adjacent after sorting,
+  // the first of a run being the earliest face.
+  std::vector<std::pair<Face, Index>> sorted(faces.size());
+  for (size_t f = 0; f < faces.size(); ++f) {
+    Face s = faces[f];
+    std::sort(s.begin(), s.end());
+    sorted[f] = {s, static_cast<Index>(f)};
+  }
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<char> repeat(faces.size(), 0);
+  for (size_t i = 1; i < sorted.size(); ++i)
+    if (sorted[i].first == sorted[i - 1].first) repeat[sorted[i].second] = 1;
   std::vector<Face> kept;
   kept.reserve(faces.size());
-  // Sorted corners, bucketed by the edge of the two smallest.
-  std::unordered_map<uint64_t, std::vector<Face>> seen;
-  for (const Face& t : faces) {
-    Face s = t;
-    std::sort(s.begin(), s.end());
-    auto& bucket = seen[edge_key(s[0], s[1])];
-    if (std::find(bucket.begin(), bucket.end(), s) != bucket.end()) continue;
-    bucket.push_back(s);
-    kept.push_back(t);
-  }
+  for (size_t f = 0; f < faces.size(); ++f)
+    if (!repeat[f]) kept.push_back(faces[f]);
   const Index removed = static_cast<Index>(faces.size() - kept.size());
   faces = std::move(kept);
   return removed;
@@ -75,7 +79,7 @@ std::vector<char> non_manifold_vertices(const Mesh& mesh) {
   const auto vf = detail::vertex_faces(mesh);
   std::vector<Index> fan;
   for (Index v = 0; v < mesh.num_vertices(); ++v)
-    if (vf[v].size() > 1 && detail::vertex_fans(mesh, v, vf[v], fan) > 1) bad[v] = 1;
+    if (vf.size(v) > 1 && detail::vertex_fans(mesh, v, vf.begin(v), vf.size(v), fan) > 1) bad[v] = 1;
   return bad;
 }
 
@@ -148,16 +152,16 @@ void split_fans(Work& w, const std::unordered_set<uint64_t>& detached, RepairRep
   const auto vf = detail::vertex_faces(m);
   std::vector<Index> fan;
   for (Index v = 0; v < m.num_vertices(); ++v) {
-    if (vf[v].size() < 2) continue;
+    if (vf.size(v) < 2) continue;
     auto crosses = [&](Index f, Index u) {
       return detached.count((static_cast<uint64_t>(f) << 32) ^ edge_key(v, u)) == 0;
     };
-    const Index fans = detail::vertex_fans(m, v, vf[v], fan, crosses);
+    const Index fans = detail::vertex_fans(m, v, vf.begin(v), vf.size(v), fan, crosses);
     if (fans < 2) continue;
     std::vector<Index> copy(static_cast<size_t>(fans), v);
     for (Index k = 1; k < fans; ++k) copy[k] = copy_vertex(w, v, report);
-    for (size_t i = 0; i < vf[v].size(); ++i)
-      for (Index& c : w.F[vf[v][i]])
+    for (Index i = 0; i < vf.size(v); ++i)
+      for (Index& c : w.F[vf.begin(v)[i]])
         if (c == v) c = copy[fan[i]];
   }
 }

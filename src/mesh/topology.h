@@ -5,9 +5,9 @@
 
 #include <specsimp/mesh.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <numeric>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -32,31 +32,50 @@ inline uint64_t edge_key(Index a, Index b) {
   return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
 }
 
-/// Faces incident to each vertex, in increasing face order.
-inline std::vector<std::vector<Index>> vertex_faces(const Mesh& mesh) {
-  std::vector<std::vector<Index>> vf(static_cast<size_t>(mesh.num_vertices()));
-  for (Index f = 0; f < mesh.num_faces(); ++f)
-    for (int c = 0; c < 3; ++c) vf[mesh.F(f, c)].push_back(f);
+/// Faces incident to each vertex, in increasing face order, as one array with offsets
+/// (a counting sort of the corners: no per-vertex allocation).
+struct VertexFaces {
+  std::vector<Index> offset;  ///< faces of v: faces[offset[v] .. offset[v + 1])
+  std::vector<Index> faces;
+  Index size(Index v) const { return offset[v + 1] - offset[v]; }
+  const Index* begin(Index v) const { return faces.data() + offset[v]; }
+  const Index* end(Index v) const { return faces.data() + offset[v + 1]; }
+};
+
+inline VertexFaces vertex_faces(const Mesh& mesh) {
+  VertexFaces vf;
+  const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
+  vf.offset.assign(static_cast<size_t>(nv) + 1, 0);
+  for (Index f = 0; f < nf; ++f)
+    for (int c = 0; c < 3; ++c) ++vf.offset[mesh.F(f, c) + 1];
+  for (Index v = 0; v < nv; ++v) vf.offset[v + 1] += vf.offset[v];
+  vf.faces.resize(static_cast<size_t>(vf.offset[nv]));
+  std::vector<Index> fill(vf.offset.begin(), vf.offset.end() - 1);
+  for (Index f = 0; f < nf; ++f)
+    for (int c = 0; c < 3; ++c) vf.faces[fill[mesh.F(f, c)]++] = f;
   return vf;
 }
 
-/// Splits `faces` (the faces around v) into fans: two faces are in one fan when they
+/// Splits `faces` (the n faces around v) into fans: two faces are in one fan when they
 /// are joined through edges (v, w) they share. `crosses(f, w)` may forbid face f from
 /// joining across the edge (v, w). On return fan[i] is the fan of faces[i], numbered
 /// 0, 1, ... in order of first appearance; returns the number of fans.
 template <class Crosses>
-Index vertex_fans(const Mesh& mesh, Index v, const std::vector<Index>& faces,
-                  std::vector<Index>& fan, Crosses crosses) {
-  const Index n = static_cast<Index>(faces.size());
+Index vertex_fans(const Mesh& mesh, Index v, const Index* faces, Index n, std::vector<Index>& fan,
+                  Crosses crosses) {
   DisjointSets sets(n);
-  std::unordered_map<Index, Index> first;  // w -> first face (local index) with edge (v, w)
+  // (w, local face index) per edge (v, w) a face may join across; faces sharing w are
+  // adjacent after sorting.
+  std::vector<std::pair<Index, Index>> spokes;
+  spokes.reserve(static_cast<size_t>(2 * n));
   for (Index i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) {
       const Index w = mesh.F(faces[i], c);
-      if (w == v || !crosses(faces[i], w)) continue;
-      const auto [it, inserted] = first.emplace(w, i);
-      if (!inserted) sets.unite(it->second, i);
+      if (w != v && crosses(faces[i], w)) spokes.emplace_back(w, i);
     }
+  std::sort(spokes.begin(), spokes.end());
+  for (size_t j = 1; j < spokes.size(); ++j)
+    if (spokes[j].first == spokes[j - 1].first) sets.unite(spokes[j - 1].second, spokes[j].second);
   fan.assign(static_cast<size_t>(n), -1);
   std::vector<Index> root_fan(static_cast<size_t>(n), -1);
   Index fans = 0;
@@ -69,9 +88,9 @@ Index vertex_fans(const Mesh& mesh, Index v, const std::vector<Index>& faces,
 }
 
 /// vertex_fans() with every shared edge joining.
-inline Index vertex_fans(const Mesh& mesh, Index v, const std::vector<Index>& faces,
+inline Index vertex_fans(const Mesh& mesh, Index v, const Index* faces, Index n,
                          std::vector<Index>& fan) {
-  return vertex_fans(mesh, v, faces, fan, [](Index, Index) { return true; });
+  return vertex_fans(mesh, v, faces, n, fan, [](Index, Index) { return true; });
 }
 
 }  // namespace specsimp::detail
