@@ -95,6 +95,8 @@ class EditMesh {
   // ---- local queries -----------------------------------------------------------
   /// Alive neighbours of v (each once).
   std::vector<Index> neighbors(Index v) const;
+  /// The same into `out` (cleared first), which keeps its capacity between calls.
+  void neighbors(Index v, std::vector<Index>& out) const;
   /// Number of alive faces containing both u and v (0: not an edge).
   int edge_face_count(Index u, Index v) const;
   bool is_edge(Index u, Index v) const { return edge_face_count(u, v) > 0; }

@@ -36,10 +36,13 @@ inline bool degenerate(const Eigen::Vector3d& n, const Eigen::Vector3d& a,
   return !(n.norm() > 1e-10 * scale);
 }
 
-inline double angle_between(const Eigen::Vector3d& n1, const Eigen::Vector3d& n2) {
+/// Cosine of the angle between two normals, clamped to [-1, 1]: -1 (opposite) when
+/// either is zero; 1 (no angle) when it is not a number (an overflowing product).
+inline double spoke_cosine(const Eigen::Vector3d& n1, const Eigen::Vector3d& n2) {
   const double d = n1.norm() * n2.norm();
-  if (!(d > 0)) return M_PI;
-  return std::acos(std::clamp(n1.dot(n2) / d, -1.0, 1.0));
+  if (!(d > 0)) return -1.0;
+  const double c = std::clamp(n1.dot(n2) / d, -1.0, 1.0);
+  return std::isnan(c) ? 1.0 : c;
 }
 
 /// Largest normal angle over the spoke edges (center, w) of a set of triangles that
@@ -47,21 +50,24 @@ inline double angle_between(const Eigen::Vector3d& n1, const Eigen::Vector3d& n2
 double max_spoke_angle(const std::vector<std::array<Index, 3>>& tris,
                        const std::vector<std::array<Eigen::Vector3d, 3>>& corners,
                        Index center) {
-  // For each triangle, the two spoke neighbours and the normal.
-  double worst = 0.0;
-  for (size_t i = 0; i < tris.size(); ++i) {
-    const Eigen::Vector3d ni = tri_normal(corners[i][0], corners[i][1], corners[i][2]);
+  // The largest angle is the arccosine of the smallest cosine (a degenerate pair
+  // counts as opposite normals, see spoke_cosine()).
+  thread_local std::vector<Eigen::Vector3d> normal;
+  normal.resize(tris.size());
+  for (size_t i = 0; i < tris.size(); ++i) normal[i] = tri_normal(corners[i][0], corners[i][1], corners[i][2]);
+  bool any = false;
+  double lowest = 1.0;
+  for (size_t i = 0; i < tris.size(); ++i)
     for (size_t j = i + 1; j < tris.size(); ++j) {
       // shared spoke: a vertex other than center in both triangles
       bool share = false;
       for (Index a : tris[i])
         if (a != center && contains(tris[j], a)) share = true;
       if (!share) continue;
-      const Eigen::Vector3d nj = tri_normal(corners[j][0], corners[j][1], corners[j][2]);
-      worst = std::max(worst, angle_between(ni, nj));
+      any = true;
+      lowest = std::min(lowest, spoke_cosine(normal[i], normal[j]));
     }
-  }
-  return worst;
+  return any ? std::acos(lowest) : 0.0;
 }
 
 }  // namespace
@@ -144,13 +150,17 @@ void EditMesh::faces_around(Index v, std::vector<Index>& out) const {
 
 std::vector<Index> EditMesh::neighbors(Index v) const {
   std::vector<Index> result;
+  neighbors(v, result);
+  return result;
+}
+
+void EditMesh::neighbors(Index v, std::vector<Index>& out) const {
+  out.clear();
   for (Index f : star_[v]) {
     if (!face_alive_[f]) continue;
     for (Index w : faces_[f])
-      if (w != v && std::find(result.begin(), result.end(), w) == result.end())
-        result.push_back(w);
+      if (w != v && std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
   }
-  return result;
 }
 
 int EditMesh::edge_face_count(Index u, Index v) const {
@@ -164,7 +174,8 @@ int EditMesh::edge_face_count(Index u, Index v) const {
 
 bool EditMesh::is_boundary_vertex(Index v) const {
   // v is on the boundary iff some spoke (v, w) has exactly one face.
-  std::vector<std::pair<Index, int>> spokes;
+  thread_local std::vector<std::pair<Index, int>> spokes;
+  spokes.clear();
   for (Index f : star_[v]) {
     if (!face_alive_[f]) continue;
     for (Index w : faces_[f]) {
@@ -188,9 +199,11 @@ bool EditMesh::boundary_rule_ok(Index u, Index v) const {
 }
 
 bool EditMesh::link_condition_ok(Index u, Index v) const {
-  const std::vector<Index> nu = neighbors(u), nv = neighbors(v);
+  thread_local std::vector<Index> nu, nv, opposite;  // no allocation per check
+  neighbors(u, nu);
+  neighbors(v, nv);
   // Opposite vertices of the faces on the edge.
-  std::vector<Index> opposite;
+  opposite.clear();
   for (Index f : star_[u]) {
     if (!face_alive_[f] || !contains(faces_[f], v)) continue;
     for (Index w : faces_[f])
@@ -258,8 +271,8 @@ bool EditMesh::dihedral_ok(Index u, Index v, const Eigen::Vector3d& p,
   const double limit = max_degrees * M_PI / 180.0;
   // Before: spoke angles around u and around v.
   double before = 0.0;
-  std::vector<std::array<Index, 3>> tris;
-  std::vector<std::array<Eigen::Vector3d, 3>> corners;
+  thread_local std::vector<std::array<Index, 3>> tris;
+  thread_local std::vector<std::array<Eigen::Vector3d, 3>> corners;
   for (Index center : {u, v}) {
     tris.clear();
     corners.clear();

@@ -143,7 +143,8 @@ struct Scratch {
   Eigen::ArrayXd dA0, dB0;
   Eigen::ArrayXXd rim_sq, ring_sq;  ///< k x (at least) #rim, #verts
   Accumulator acc;
-  Eigen::ArrayXd merged, lx_u, diff_k;
+  Eigen::ArrayXd merged, lx_u, diff_k, xu;
+  Eigen::VectorXd sorted;  ///< a sorted estimate (placement margin)
   std::vector<FirstOrder> placements;  ///< per placement
   std::vector<double> placement_cost;  ///< screened marginal cost per placement
   // correct(): C = (L' - l M') X on S and W = L'_SS^-1 C.
@@ -543,7 +544,8 @@ class FastPartition {
     out.est = (a - lambda_.array() * (b - 1.0)).matrix();
     // Screening estimate: first order plus the one-vertex Schur step at the merged
     // vertex, lambda_i <- (a_i - c_i^2 / (d_u - l m_u)) / b_i, c_i = (L' x_i)_u - l m_u x_iu.
-    Eigen::ArrayXd xu = sc.merged;
+    Eigen::ArrayXd& xu = sc.xu;
+    xu = sc.merged;
     for (size_t ci = 0; ci < clusters_.size(); ++ci) {
       const auto [start, len] = clusters_[ci];
       xu.segment(start, len) = (out.rotations[ci].transpose() * xu.segment(start, len).matrix()).array();
@@ -774,7 +776,7 @@ class FastPartition {
     const bool correction = options_.local_correction && with_correction;
     if (!correction) {
       for (Eigen::Index j = 0; j < np; ++j)
-        if (c.legal[j]) c.delta.col(j) = sorted(sc.placements[j].screen) - lambda_;
+        if (c.legal[j]) set_shifts(c.delta.col(j), sc.placements[j].screen);
       return;
     }
     // Correct only the placements whose screened cost is near the best one: the others
@@ -784,20 +786,26 @@ class FastPartition {
       double best = std::numeric_limits<double>::infinity();
       sc.placement_cost.assign(alphas.size(), best);
       for (Eigen::Index j = 0; j < np; ++j)
-        if (c.legal[j]) best = std::min(best, sc.placement_cost[j] = marginal_cost(sorted(sc.placements[j].screen)));
+        if (c.legal[j]) {
+          sc.sorted = sc.placements[j].screen;
+          std::sort(sc.sorted.data(), sc.sorted.data() + sc.sorted.size());
+          best = std::min(best, sc.placement_cost[j] = marginal_cost(sc.sorted));
+        }
       for (Eigen::Index j = 0; j < np; ++j)
         if (c.legal[j] && sc.placement_cost[j] - best > margin * std::abs(best)) c.legal[j] = 0;
     }
     for (Eigen::Index j = 0; j < np; ++j)
       if (c.legal[j]) {
         correct(u, v, alphas[j], sc.placements[j], sc);
-        c.delta.col(j) = sorted(sc.placements[j].est) - lambda_;
+        set_shifts(c.delta.col(j), sc.placements[j].est);
       }
   }
 
-  static Eigen::VectorXd sorted(Eigen::VectorXd x) {
-    std::sort(x.data(), x.data() + x.size());
-    return x;
+  /// shifts = sorted(estimate) - lambda_, without temporaries.
+  void set_shifts(Eigen::Ref<Eigen::VectorXd> shifts, const Eigen::VectorXd& estimate) const {
+    shifts = estimate;
+    std::sort(shifts.data(), shifts.data() + shifts.size());
+    shifts -= lambda_;
   }
 
   /// L_evd(Lambda_in, estimate) - L_evd(Lambda_in, Lambda): the key of a placement.
@@ -933,7 +941,7 @@ class FastPartition {
       }
     }
     const Eigen::Index m = W.rows();
-    rec_neighbors_v_ = mesh_.neighbors(v);
+    mesh_.neighbors(v, rec_neighbors_v_);
     phi_.row(su) = (1.0 - alpha) * phi_.row(su) + alpha * phi_.row(sv);
     phi_.row(sv).setZero();
     basis_changed();
@@ -976,12 +984,15 @@ class FastPartition {
     }
     // Re-estimate the edges around the merged vertex and its ring (their faces
     // changed); a lazier variant (mark them, re-estimate on pop) measured worse.
-    std::vector<Index> ring = mesh_.neighbors(u);
+    std::vector<Index>& ring = ring_;
+    mesh_.neighbors(u, ring);
     ring.push_back(u);
-    std::vector<std::pair<Index, Index>> edges;
+    std::vector<std::pair<Index, Index>>& edges = edges_;
+    edges.clear();
     for (Index a : ring) {
       if (!inside(a)) continue;
-      for (Index b : mesh_.neighbors(a))
+      mesh_.neighbors(a, around_);
+      for (Index b : around_)
         if (eligible(a, b)) edges.emplace_back(std::min(a, b), std::max(a, b));
     }
     std::sort(edges.begin(), edges.end());
@@ -1104,6 +1115,9 @@ class FastPartition {
   std::unordered_map<uint64_t, int> index_;
   std::priority_queue<HeapEntry, std::vector<HeapEntry>, std::greater<HeapEntry>> heap_;
   std::vector<Index> rec_neighbors_v_;
+  // commit()'s buffers (kept between collapses)
+  std::vector<Index> ring_, around_;
+  std::vector<std::pair<Index, Index>> edges_;
 };
 
 }  // namespace
