@@ -143,7 +143,7 @@ struct Scratch {
   Eigen::ArrayXd dA0, dB0;
   Eigen::ArrayXXd rim_sq, ring_sq;  ///< k x (at least) #rim, #verts
   Accumulator acc;
-  Eigen::ArrayXd merged, lx_u, diff_k, xu;
+  Eigen::ArrayXd merged, lx_u, xu;
   Eigen::VectorXd sorted;  ///< a sorted estimate (placement margin)
   std::vector<FirstOrder> placements;  ///< per placement
   std::vector<double> placement_cost;  ///< screened marginal cost per placement
@@ -446,11 +446,19 @@ class FastPartition {
     sc.dB0 = -sc.mass0[0] * xu.square() - sc.mass0[1] * xv.square();
     if (sc.ring_sq.rows() != k || sc.ring_sq.cols() < static_cast<Eigen::Index>(n))
       sc.ring_sq.resize(k, std::max<Eigen::Index>(static_cast<Eigen::Index>(n), 32));  // grows only
+    // One pass over the k entries per ring vertex.
+    double* dA0 = sc.dA0.data();
+    const double* pu = sc.rows[0];
+    const double* pv = sc.rows[1];
     for (size_t c = 2; c < n; ++c) {
-      const ConstRow xc(sc.rows[c], k);
-      if (sc.spoke_u0[c] != 0.0) sc.dA0 -= sc.spoke_u0[c] * (xu - xc).square();
-      if (sc.spoke_v0[c] != 0.0) sc.dA0 -= sc.spoke_v0[c] * (xv - xc).square();
-      sc.ring_sq.col(static_cast<Eigen::Index>(c)) = xc.square();
+      const double* x = sc.rows[c];
+      double* x2 = &sc.ring_sq(0, static_cast<Eigen::Index>(c));
+      const double wu = sc.spoke_u0[c], wv = sc.spoke_v0[c];
+      for (Eigen::Index i = 0; i < k; ++i) {
+        if (wu != 0.0) dA0[i] -= wu * ((pu[i] - x[i]) * (pu[i] - x[i]));
+        if (wv != 0.0) dA0[i] -= wv * ((pv[i] - x[i]) * (pv[i] - x[i]));
+        x2[i] = x[i] * x[i];
+      }
     }
     if (sc.rim_sq.rows() != k || sc.rim_sq.cols() < static_cast<Eigen::Index>(sc.rim.size()))
       sc.rim_sq.resize(k, std::max<Eigen::Index>(static_cast<Eigen::Index>(sc.rim.size()), 32));
@@ -499,17 +507,27 @@ class FastPartition {
     sc.lx_u.setZero(k);
     double d_u = 0.0;
     const double m_u = sc.mass1[0];
+    // One pass over the k entries per ring vertex (the spoke's terms together).
+    const double* merged = sc.merged.data();
+    double* dA = acc.dA.data();
+    double* dB = acc.dB.data();
+    double* lx = sc.lx_u.data();
     for (size_t c = 2; c < sc.verts.size(); ++c) {
-      const Eigen::Index col = static_cast<Eigen::Index>(c);
       const double w = sc.spoke1[c];
       if (w != 0.0) {
-        sc.diff_k = sc.merged - ConstRow(sc.rows[c], k);
-        acc.dA += w * sc.diff_k.square();
-        sc.lx_u += w * sc.diff_k;
+        const double* x = sc.rows[c];
+        for (Eigen::Index i = 0; i < k; ++i) {
+          const double d = merged[i] - x[i];
+          dA[i] += w * (d * d);
+          lx[i] += w * d;
+        }
         d_u += w;
       }
       const double dm = sc.mass1[c] - sc.mass0[c];
-      if (dm != 0.0) acc.dB += dm * sc.ring_sq.col(col);
+      if (dm != 0.0) {
+        const double* x2 = &sc.ring_sq(0, static_cast<Eigen::Index>(c));
+        for (Eigen::Index i = 0; i < k; ++i) dB[i] += dm * x2[i];
+      }
     }
     for (size_t e = 0; e < sc.rim.size(); ++e)
       acc.dA += (sc.rim_w1[e] - sc.rim_w0[e]) * sc.rim_sq.col(static_cast<Eigen::Index>(e));
