@@ -155,6 +155,16 @@ TEST(Mesh, OrientConsistentlyAroundAHighValenceVertex) {
   EXPECT_EQ(m.F, before);
 }
 
+TEST(Mesh, OrientConsistentlyRefusesFaceIndicesOutOfRange) {
+  Mesh m = test::grid(1, 1);
+  m.F(1, 2) = m.num_vertices();
+  const MatrixX3i before = m.F;
+  EXPECT_THROW(orient_consistently(m), InputError);
+  EXPECT_EQ(m.F, before);
+  m.F(1, 2) = -1;
+  EXPECT_THROW(orient_consistently(m), InputError);
+}
+
 TEST(Mesh, MoebiusStripIsNotOrientable) {
   Mesh m = test::moebius_strip();
   const Mesh before = m;

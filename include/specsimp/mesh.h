@@ -71,6 +71,7 @@ double face_area(const Mesh& mesh, Index f);
 /// to agree with the first face of their component, reached through shared edges.
 /// Returns the number of flipped faces, or -1 when a component is not orientable (a
 /// Moebius strip) or an edge has more than two faces; the mesh is unchanged then.
+/// Throws InputError for a face index out of range.
 Index orient_consistently(Mesh& mesh);
 
 /// One line naming the non-manifold elements counted in `stats` and the first edge or

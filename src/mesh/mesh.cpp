@@ -27,11 +27,7 @@ struct EdgeUse {
 /// no hashing: 1M-vertex meshes are checked twice before simplifying).
 std::vector<std::pair<uint64_t, EdgeUse>> edge_uses(const Mesh& mesh) {
   const Index nf = mesh.num_faces(), n = mesh.num_vertices();
-  for (Index f = 0; f < nf; ++f)
-    for (int c = 0; c < 3; ++c)
-      if (mesh.F(f, c) < 0 || mesh.F(f, c) >= n)
-        throw InputError("face " + std::to_string(f) + " has vertex index " + std::to_string(mesh.F(f, c)) +
-                         " out of range [0, " + std::to_string(n) + ")");
+  detail::check_face_indices(mesh);
   std::vector<Index> start(static_cast<size_t>(n) + 1, 0);
   for (Index f = 0; f < nf; ++f)
     for (int c = 0; c < 3; ++c) ++start[std::min(mesh.F(f, c), mesh.F(f, (c + 1) % 3)) + 1];

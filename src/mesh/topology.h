@@ -3,11 +3,13 @@
 /// Private helpers shared by mesh.cpp and repair.cpp: union-find, undirected edge keys,
 /// per-vertex face lists and the fans of faces around a vertex.
 
+#include <specsimp/errors.h>
 #include <specsimp/mesh.h>
 
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -32,6 +34,16 @@ inline uint64_t edge_key(Index a, Index b) {
   return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
 }
 
+/// Throws InputError naming the first face with a vertex index outside [0, #vertices).
+inline void check_face_indices(const Mesh& mesh) {
+  const Index nf = mesh.num_faces(), n = mesh.num_vertices();
+  for (Index f = 0; f < nf; ++f)
+    for (int c = 0; c < 3; ++c)
+      if (mesh.F(f, c) < 0 || mesh.F(f, c) >= n)
+        throw InputError("face " + std::to_string(f) + " has vertex index " + std::to_string(mesh.F(f, c)) +
+                         " out of range [0, " + std::to_string(n) + ")");
+}
+
 /// Faces incident to each vertex, in increasing face order, as one array with offsets
 /// (a counting sort of the corners: no per-vertex allocation).
 struct VertexFaces {
@@ -43,6 +55,7 @@ struct VertexFaces {
 };
 
 inline VertexFaces vertex_faces(const Mesh& mesh) {
+  check_face_indices(mesh);
   VertexFaces vf;
   const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
   vf.offset.assign(static_cast<size_t>(nv) + 1, 0);
