@@ -114,10 +114,7 @@ EditMesh::EditMesh(const Mesh& mesh) {
       const bool a_smaller = star_[a].size() <= star_[b].size();
       const Index other = a_smaller ? b : a;
       int on_edge = 0;
-      for (Index g : star_[a_smaller ? a : b]) {
-        const auto& s = faces_[g];
-        on_edge += s[0] == other || s[1] == other || s[2] == other;
-      }
+      for (Index g : star_[a_smaller ? a : b]) on_edge += contains(faces_[g], other);
       if (on_edge > 2)
         throw InputError("non-manifold edge (" + std::to_string(a) + ", " + std::to_string(b) +
                          ") has more than two faces");
