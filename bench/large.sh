@@ -20,16 +20,13 @@ input="$WORK/$name.ply"
 /usr/bin/time -v "$BUILD/specsimp" simplify "$input" --target "$TARGET" -o "$WORK/$name-out.ply" \
   --threads "$THREADS" --no-eval --report "$WORK/$name.json" 2> "$WORK/$name.time"
 /usr/bin/python3 - "$WORK/$name.json" "$WORK/$name.time" "$BUILD" "$MESH" "$ITERATIONS" "$TARGET" <<'PY'
-import json, re, sys, datetime, platform, os
+import json, sys, datetime, platform, os
+sys.path.insert(0, "bench")
+import gnu_time
 report, timefile, build, mesh, it, target = sys.argv[1:]
 r = json.load(open(report))
-t = open(timefile).read()
-wall = re.search(r"Elapsed \(wall clock\) time.*: (.*)", t).group(1)
-parts = [float(x) for x in wall.split(":")]
-secs = sum(p * 60 ** i for i, p in enumerate(reversed(parts)))
-rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", t).group(1)) / 1024
-user = float(re.search(r"User time \(seconds\): ([\d.]+)", t).group(1))
-sys_ = float(re.search(r"System time \(seconds\): ([\d.]+)", t).group(1))
+secs, cpu_s, rss_kb = gnu_time.read(timefile)
+rss = rss_kb / 1024
 cpu = os.cpu_count()
 lines = [
     f"## {datetime.date.today()}: {mesh} Loop x{it} ({r['input_vertices']} vertices) -> {target}",
@@ -39,7 +36,7 @@ lines = [
     "",
     "| output vertices | wall s | CPU s | peak MB | library s (partition / simplify) | levels (parts, batches) | eigensolves |",
     "|---|---|---|---|---|---|---|",
-    f"| {r['output_vertices']} | {secs:.1f} | {user + sys_:.1f} | {rss:.0f} | "
+    f"| {r['output_vertices']} | {secs:.1f} | {cpu_s:.1f} | {rss:.0f} | "
     f"{r['seconds']['partition']:.1f} / {r['seconds']['simplify']:.1f} | "
     + ", ".join(f"({l['partitions']}, {l['batches']})" for l in r["levels"])
     + f" | {r['eigensolves']} |",

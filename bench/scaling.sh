@@ -29,7 +29,9 @@ for it in $ITERATIONS; do
   rows+=("$WORK/$name-scaled.json:$WORK/$name-scaled.time")
 done
 /usr/bin/python3 - "$BUILD" "$MESH" "$RATIO" "${rows[@]}" <<'PY'
-import json, re, sys, datetime, platform, os
+import json, sys, datetime, platform, os
+sys.path.insert(0, "bench")
+import gnu_time
 build, mesh, ratio, *rows = sys.argv[1:]
 lines = [
     f"## {datetime.date.today()}: {mesh}, Loop-subdivided, each to {ratio} of its vertices",
@@ -43,12 +45,7 @@ lines = [
 for row in rows:
     report, timefile = row.split(":")
     r = json.load(open(report))
-    t = open(timefile).read()
-    parts = [float(x) for x in re.search(r"Elapsed \(wall clock\) time.*: (.*)", t).group(1).split(":")]
-    wall = sum(p * 60 ** i for i, p in enumerate(reversed(parts)))
-    rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", t).group(1))
-    cpu = float(re.search(r"User time \(seconds\): ([\d.]+)", t).group(1)) + float(
-        re.search(r"System time \(seconds\): ([\d.]+)", t).group(1))
+    wall, cpu, rss = gnu_time.read(timefile)
     n, m = r["input_vertices"], r["output_vertices"]
     lines.append(f"| {n} | {m} | {wall:.1f} | {cpu:.1f} | {rss / 1024:.0f} | "
                  f"{1000 * cpu / (n - m):.3f} | {rss / n:.2f} |")
