@@ -74,9 +74,15 @@ add_library(specsimp
   src/mesh/repair.cpp
   src/mesh/edit_mesh.cpp
   src/mesh/input_surface.cpp
-  src/io/io.cpp
+  src/io/text.cpp
+  src/io/file.cpp
+  src/io/obj.cpp
+  src/io/off.cpp
+  src/io/ply.cpp
+  src/io/stl.cpp
+  src/io/read_mesh.cpp
+  src/io/write_mesh.cpp
   src/io/matrix_market.cpp
-  src/io/file_text.cpp
   src/operators/operators.cpp
   src/eigen/eigen.cpp
   src/metrics/metrics.cpp
@@ -94,13 +100,13 @@ target_include_directories(specsimp
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${SPECTRA_INCLUDE_DIR} ${METIS_INCLUDE_DIR} ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(specsimp
   PUBLIC Eigen3::Eigen
-  PRIVATE OpenMeshCore TBB::tbb CGAL::CGAL ${METIS_LIBRARY} ${CHOLMOD_LIBRARY})
+  PRIVATE TBB::tbb CGAL::CGAL ${METIS_LIBRARY} ${CHOLMOD_LIBRARY})
 target_compile_options(specsimp PRIVATE ${SPECSIMP_WARNINGS})
 # CGAL warns about Release builds without NDEBUG-style flags; keep its asserts off.
 target_compile_definitions(specsimp PRIVATE CGAL_NDEBUG)
 
 # ---- the command-line tool ----
-add_executable(specsimp_cli apps/specsimp.cpp apps/compare.cpp)
+add_executable(specsimp_cli apps/specsimp.cpp apps/compare.cpp apps/validators.cpp)
 # `compare` draws its pictures with this script (python3-matplotlib).
 target_compile_definitions(specsimp_cli PRIVATE
   SPECSIMP_PLOTS_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/specsimp_plots.py")

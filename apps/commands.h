@@ -12,10 +12,6 @@
 
 namespace specsimp::cli {
 
-/// Fails early (before a long run) when an output path cannot be written: unknown
-/// extension (when `extensions` is not empty), missing or read-only directory.
-void check_writable(const std::string& path, const std::vector<std::string>& extensions);
-
 /// The values of `--method` (method_name() of every SimplifyMethod).
 inline const std::vector<std::string> kMethodNames = {"fast", "partition", "qem", "lowpass",
                                                       "uniform"};

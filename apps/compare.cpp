@@ -1,5 +1,6 @@
 // `specsimp compare`: every method side by side on one input (issue 4).
 #include "commands.h"
+#include "validators.h"
 
 #include <specsimp/eigen.h>
 #include <specsimp/errors.h>
@@ -24,6 +25,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 extern char** environ;
@@ -202,22 +204,22 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {
   cmd->add_option("input", args.input, "Input mesh (.obj .off .ply .stl)")->required();
   cmd->add_option("--target", args.target, "Vertices to keep")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, std::numeric_limits<int>::max()));
   cmd->add_option("--methods", args.methods,
                   "Comma-separated: fast, partition, qem, lowpass, uniform (default: all)")
       ->delimiter(',')
       ->check(CLI::IsMember(kMethodNames));
   cmd->add_option("--out", args.out_dir, "Output directory (created if missing)")->required();
   cmd->add_option("--k-eval", args.k_eval, "Eigenvectors in the functional maps")
-      ->check(CLI::Range(2, 2000));
+      ->check(integer_in(2, 2000));
   cmd->add_option("--threads", args.threads, "Worker threads per method (0: all cores)")
-      ->check(CLI::Range(0, 1024));
+      ->check(integer_in(0, 1024));
   cmd->add_option("--hks-t", args.hks_t, "Heat kernel time on the unit-area meshes")
-      ->check(CLI::PositiveNumber);
+      ->check(real_in(0.0, 1e6, true));
   cmd->add_option("--hks-vertex", args.hks_vertex,
                   "Reference vertex of the heat kernel signature (default: the vertex "
                   "farthest from the centroid)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(integer_in(0, std::numeric_limits<int>::max()));
   cmd->add_flag("--no-plots", args.no_plots, "Do not draw the PNG pictures");
   cmd->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
   return cmd;
@@ -229,7 +231,7 @@ int run_compare(const CompareArgs& args) {
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out))
     throw InputError("cannot create output directory " + args.out_dir);
-  check_writable((out / "report.json").string(), {".json"});
+  check_writable((out / "report.json").string(), {".json"}, "--out", "the report");
   std::vector<std::string> methods;  // in the given order, each once
   for (const std::string& m : args.methods)
     if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);

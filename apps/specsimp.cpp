@@ -1,6 +1,7 @@
 // specsimp command-line tool: parse -> options struct -> library call -> exit code.
 // Exit codes: 0 success, 1 input/numerical error, 2 usage error.
 #include "commands.h"
+#include "validators.h"
 
 #include <specsimp/eigen.h>
 #include <specsimp/errors.h>
@@ -23,33 +24,22 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <vector>
 
-namespace specsimp::cli {
-
-void check_writable(const std::string& path, const std::vector<std::string>& extensions) {
-  namespace fs = std::filesystem;
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  if (!extensions.empty() &&
-      std::find(extensions.begin(), extensions.end(), ext) == extensions.end())
-    throw InputError(path + ": unsupported output format '" + ext + "'");
-  fs::path dir = fs::path(path).parent_path();
-  if (dir.empty()) dir = ".";
-  if (!fs::is_directory(dir)) throw InputError("cannot write " + path + ": no such directory");
-  if (access(dir.c_str(), W_OK) != 0)
-    throw InputError("cannot write " + path + ": directory is not writable");
-}
-
-}  // namespace specsimp::cli
 
 namespace {
 
 using json = nlohmann::json;
 using namespace specsimp;
 using specsimp::cli::check_writable;
+using specsimp::cli::finite_real;
+using specsimp::cli::integer_in;
 using specsimp::cli::metrics_json;
+using specsimp::cli::naming;
+using specsimp::cli::naming_file;
+using specsimp::cli::real_in;
 using specsimp::cli::to_vector;
 
 
@@ -63,14 +53,17 @@ struct InfoArgs {
 int run_info(const InfoArgs& args) {
   ReadInfo read_info;
   const Mesh mesh = read_mesh(args.input, &read_info);
-  const MeshStats s = mesh_stats(mesh);
+  const MeshStats s = naming_file(args.input, [&] { return mesh_stats(mesh); });
   Eigen::VectorXd values;
   std::string eig_note;
   if (s.manifold && mesh.num_vertices() > args.k) {
-    const Mesh unit = unit_area_copy(mesh);
-    EigenSolverOptions eo;
-    eo.compute_vectors = false;
-    values = generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), args.k, eo).values;
+    values = naming_file(args.input, [&] {
+      check_far_outlier(mesh, read_info.file_to_mesh);
+      const Mesh unit = unit_area_copy(mesh);
+      EigenSolverOptions eo;
+      eo.compute_vectors = false;
+      return generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), args.k, eo).values;
+    });
     // Round-off around the zero eigenvalue (one per component) prints as 0.
     const double scale = values.cwiseAbs().maxCoeff();
     for (Eigen::Index i = 0; i < values.size(); ++i)
@@ -140,12 +133,16 @@ struct EvalArgs {
 
 int run_eval(const EvalArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Mesh fine = read_mesh(args.fine);
-  const Mesh coarse = read_mesh(args.coarse);
+  ReadInfo fine_info, coarse_info;
+  const Mesh fine = read_mesh(args.fine, &fine_info);
+  const Mesh coarse = read_mesh(args.coarse, &coarse_info);
+  naming_file(args.fine, [&] { check_far_outlier(fine, fine_info.file_to_mesh); });
+  naming_file(args.coarse, [&] { check_far_outlier(coarse, coarse_info.file_to_mesh); });
   Eigen::SparseMatrix<double> P;
   std::string p_source;
   if (!args.P.empty()) {
     P = read_matrix_market(args.P);
+    naming_file(args.P, [&] { check_projection(P, coarse.num_vertices(), fine.num_vertices()); });
     p_source = args.P;
   } else {
     P = closest_point_projection(fine, coarse.V);
@@ -154,7 +151,8 @@ int run_eval(const EvalArgs& args) {
   EvaluationOptions eo;
   eo.k_eval = args.k;
   eo.k_levd = args.k_levd;
-  const SpectralEvaluation e = evaluate_spectral(fine, coarse, P, eo);
+  const SpectralEvaluation e = naming_file(args.coarse + " against " + args.fine,
+                                           [&] { return evaluate_spectral(fine, coarse, P, eo); });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (args.json) {
@@ -203,6 +201,7 @@ struct SimplifyArgs {
 Mesh prepare_input(const std::string& path, bool split_non_manifold) {
   ReadInfo read_info;
   Mesh mesh = read_mesh(path, &read_info);
+  naming_file(path, [&] { check_far_outlier(mesh, read_info.file_to_mesh); });
   RepairOptions options;
   options.split_non_manifold = split_non_manifold;
   const RepairReport repair = repair_mesh(mesh, options);
@@ -308,15 +307,16 @@ int run_simplify(SimplifyArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   args.options.method = method_from_name(args.method);
   args.options.cost = args.cost == "l2" ? SpectralCost::L2 : SpectralCost::Levd;
-  check_writable(args.output, {".obj", ".off", ".ply"});
-  if (!args.P.empty()) check_writable(args.P, {".mtx"});
-  if (!args.report.empty()) check_writable(args.report, {".json"});
+  check_writable(args.output, {".obj", ".off", ".ply"}, "-o", "the output mesh");
+  if (!args.P.empty()) check_writable(args.P, {".mtx"}, "--P", "the projection");
+  if (!args.report.empty()) check_writable(args.report, {".json"}, "--report", "the report");
+  args.options.threads = specsimp::cli::capped_threads(args.options.threads, args.quiet);
 
   Mesh input = prepare_input(args.input, args.repair);
   resolve_target(input.num_vertices(), args.options);  // validate before any work
   ProgressBar bar(input.num_vertices(), !args.quiet);
   args.options.progress = [&bar](Index current, Index target) { bar.update(current, target); };
-  const SimplifyResult r = simplify(input, args.options);
+  const SimplifyResult r = naming_file(args.input, [&] { return simplify(input, args.options); });
   bar.finish();
 
   SpectralEvaluation e;
@@ -325,13 +325,13 @@ int run_simplify(SimplifyArgs& args) {
     const auto te = std::chrono::steady_clock::now();
     EvaluationOptions eo;
     eo.k_eval = args.eval_k;
-    e = evaluate_spectral(input, r.mesh, r.P, eo);
+    e = naming_file(args.input, [&] { return evaluate_spectral(input, r.mesh, r.P, eo); });
     eval_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
   }
 
-  TerminationDeferred deferred;  // Ctrl-C or kill now waits until the outputs are renamed
-  write_mesh(args.output, r.mesh);
-  if (!args.P.empty()) write_matrix_market(args.P, r.P);
+  // Every output is made in memory first, then all are written together: all or none.
+  std::vector<FileContents> outputs{{args.output, mesh_file_contents(args.output, r.mesh)}};
+  if (!args.P.empty()) outputs.push_back({args.P, matrix_market_contents(args.P, r.P)});
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -378,7 +378,11 @@ int run_simplify(SimplifyArgs& args) {
           {"wall_total", total}}}};
     if (!args.no_eval)
       j["metrics"] = metrics_json(e);
-    write_file_atomic(args.report, j.dump(2) + "\n");
+    outputs.push_back({args.report, j.dump(2) + "\n"});
+  }
+  {
+    TerminationDeferred deferred;  // Ctrl-C or kill now waits until the outputs are renamed
+    write_files_atomic(outputs);
   }
 
   if (!r.reached_target)
@@ -410,7 +414,7 @@ int main(int argc, char** argv) {
   InfoArgs info;
   CLI::App* info_cmd = app.add_subcommand("info", "Print topology, area and first eigenvalues");
   info_cmd->add_option("input", info.input, "Mesh file (.obj .off .ply .stl)")->required();
-  info_cmd->add_option("--k", info.k, "Number of eigenvalues to print")->check(CLI::Range(1, 1000));
+  info_cmd->add_option("--k", info.k, "Number of eigenvalues to print")->check(integer_in(1, 1000));
   info_cmd->add_flag("--json", info.json, "Print JSON");
 
   EvalArgs eval;
@@ -422,9 +426,9 @@ int main(int argc, char** argv) {
                        "Projection, Matrix Market (coarse rows x fine columns); "
                        "default: closest-point projection");
   eval_cmd->add_option("--k", eval.k, "Eigenvectors in the functional map")
-      ->check(CLI::Range(1, 2000));
+      ->check(integer_in(1, 2000));
   eval_cmd->add_option("--k-levd", eval.k_levd, "Eigenvalues in L_evd and the first error")
-      ->check(CLI::Range(1, 2000));
+      ->check(integer_in(1, 2000));
   eval_cmd->add_flag("--json", eval.json, "Print JSON");
 
   SimplifyArgs simp;
@@ -434,15 +438,10 @@ int main(int argc, char** argv) {
   simp_cmd->add_option("-o,--output", simp.output, "Output mesh (.obj .off .ply)")->required();
   auto* target_opt = simp_cmd->add_option("--target", simp.options.target_vertices,
                                           "Vertices to keep")
-                        ->check(CLI::Validator(
-                            [](std::string& v) {
-                              return std::atol(v.c_str()) >= 1 ? std::string()
-                                                               : std::string("must be a positive vertex count");
-                            },
-                            "N >= 1"));
+                        ->check(integer_in(1, std::numeric_limits<Index>::max()));
   auto* ratio_opt = simp_cmd->add_option("--ratio", simp.options.ratio,
                                          "Fraction of vertices to keep, in (0, 1)")
-                        ->check(CLI::Range(0.0, 1.0));
+                        ->check(real_in(0.0, 1.0, true, true));
   target_opt->excludes(ratio_opt);
   simp_cmd->add_option("--method", simp.method,
                        "fast (default: estimated eigenvalues, priority queue), partition "
@@ -453,39 +452,40 @@ int main(int argc, char** argv) {
   simp_cmd->add_option("--k", simp.options.k,
                        "Eigenvalues preserved per partition (default: 30 for fast, 15 for "
                        "partition)")
-      ->check(CLI::Range(1, 500));
+      ->check(integer_in(1, 500));
   simp_cmd->add_option("--partitions", simp.options.partitions,
                        "Partitions at the finest level (default: one per 10000 vertices "
                        "for fast, 200 for partition)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(integer_in(0, 1000000));
   simp_cmd->add_option("--similar", simp.options.similar,
                        "Similar collapses after each full sweep (x)")
-      ->check(CLI::Range(0, 1000));
+      ->check(integer_in(0, 1000));
   simp_cmd->add_option("--candidates", simp.options.candidates,
                        "Candidate set for the similar collapses (n)")
-      ->check(CLI::Range(1, 100000));
+      ->check(integer_in(1, 100000));
   simp_cmd->add_option("--cost", simp.cost, "Eigenvalue distance")->check(CLI::IsMember({"levd", "l2"}));
   simp_cmd->add_option("--threads", simp.options.threads, "Worker threads (0: all cores)")
-      ->check(CLI::Range(0, 1024));
+      ->check(integer_in(0, 1024));
   simp_cmd->add_option("--max-dihedral", simp.options.legality.max_dihedral_degrees,
                        "Dihedral-angle limit in degrees (legality rule 4)")
-      ->check(CLI::Range(0.0, 180.0));
+      ->check(real_in(0.0, 180.0));
   simp_cmd->add_flag("!--no-surface-check", simp.options.legality.check_input_surface,
                      "Allow collapses that turn a triangle against the input surface where "
                      "it lies (legality rule 5 off; every method)");
   simp_cmd->add_option("--placements", simp.options.placements,
                        "fast: merged positions tried, as alpha in (1-alpha) u + alpha v")
       ->delimiter(',')
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(real_in(0.0, 1.0));
   simp_cmd->add_option("--refresh", simp.options.refresh_fraction,
                        "fast: exact eigensolve after losing this fraction of a partition")
-      ->check(CLI::Range(0.001, 1.0));
+      ->check(real_in(0.001, 1.0));
   simp_cmd->add_option("--placement-margin", simp.options.placement_margin,
                        "fast: correct only the placements whose screened cost is within this "
-                       "relative margin of the best one (negative: all)");
+                       "relative margin of the best one (negative: all)")
+      ->check(finite_real());
   simp_cmd->add_option("--rescore-every", simp.options.rescore_every,
                        "fast: re-estimate all candidates after this many collapses (0: local only)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(integer_in(0, 1000000000));
   simp_cmd->add_flag("!--no-screening", simp.options.screening,
                      "fast: correct every candidate's estimate, not only the one at the top "
                      "of the queue (slower, slightly better)");
@@ -494,7 +494,7 @@ int main(int argc, char** argv) {
   simp_cmd->add_option("--P", simp.P, "Write the projection P (Matrix Market .mtx)");
   simp_cmd->add_option("--report", simp.report, "Write a JSON report");
   simp_cmd->add_option("--eval-k", simp.eval_k, "Eigenvectors in the evaluation's functional map")
-      ->check(CLI::Range(1, 2000));
+      ->check(integer_in(1, 2000));
   simp_cmd->add_flag("--no-eval", simp.no_eval, "Skip the spectral evaluation");
   simp_cmd->add_flag("--repair", simp.repair,
                      "Split non-manifold edges and vertices into a manifold mesh (otherwise "

@@ -3,13 +3,17 @@ include(GoogleTest)
 
 set(SPECSIMP_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
+# What the tests share: meshes built in code, data paths, running the CLI. Built once.
+add_library(specsimp_test_support STATIC test_meshes.cpp cli_run.cpp)
+target_link_libraries(specsimp_test_support PUBLIC specsimp::specsimp)
+target_include_directories(specsimp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(specsimp_test_support PUBLIC
+  SPECSIMP_TEST_DATA_DIR="${SPECSIMP_TEST_DATA_DIR}"
+  SPECSIMP_CLI="$<TARGET_FILE:specsimp_cli>")
+
 function(specsimp_add_test name)
-  add_executable(${name} ${name}.cpp test_meshes.cpp)
-  target_link_libraries(${name} PRIVATE specsimp::specsimp GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE
-    SPECSIMP_TEST_DATA_DIR="${SPECSIMP_TEST_DATA_DIR}"
-    SPECSIMP_CLI="$<TARGET_FILE:specsimp_cli>")
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE specsimp_test_support GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -17,6 +21,8 @@ specsimp_add_test(mesh_test)
 specsimp_add_test(repair_test)
 specsimp_add_test(edit_mesh_test)
 specsimp_add_test(io_test)
+specsimp_add_test(ply_layouts_test)
+specsimp_add_test(files_test)
 specsimp_add_test(operators_test)
 specsimp_add_test(eigen_test)
 specsimp_add_test(metrics_test)
@@ -25,10 +31,12 @@ specsimp_add_test(partition_test)
 specsimp_add_test(simplify_test)
 specsimp_add_test(baselines_test)
 specsimp_add_test(cli_test)
+specsimp_add_test(cli_robustness_test)
 specsimp_add_test(compare_test)
 target_link_libraries(compare_test PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 add_dependencies(compare_test specsimp_cli)
 add_dependencies(cli_test specsimp_cli)
+add_dependencies(cli_robustness_test specsimp_cli)
 
 # The picture script of `specsimp compare` (Python: numpy, scipy, matplotlib).
 set(SPECSIMP_PLOTS_PYTHON /usr/bin/python3 CACHE FILEPATH

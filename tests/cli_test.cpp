@@ -12,45 +12,16 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_run.h"
 #include "test_meshes.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-CliRun run(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / "specsimp_cli_test";
-  fs::create_directories(dir);
-  // Unique per process and call: CTest runs test cases in parallel processes.
-  static int calls = 0;
-  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(++calls);
-  const std::string out = (dir / ("out_" + tag + ".txt")).string(),
-                    err = (dir / ("err_" + tag + ".txt")).string();
-  const std::string cmd = std::string(SPECSIMP_CLI) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-int count_lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
+using specsimp::test::CliRun;
+using specsimp::test::count_lines;
+CliRun run(const std::string& args) { return specsimp::test::run_cli(args); }
 
 std::string data(const std::string& name) { return specsimp::test::data_path(name); }
 
@@ -191,13 +162,7 @@ TEST(Cli, SimplifyRefusesNonManifoldAndRepairsOrientation) {
 namespace {
 
 /// A fresh directory for one test's files.
-fs::path test_dir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("specsimp_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path test_dir(const std::string& name) { return specsimp::test::fresh_dir("cli_" + name); }
 
 std::string write_text(const fs::path& dir, const std::string& name, const std::string& text) {
   const std::string p = (dir / name).string();
@@ -261,8 +226,8 @@ TEST(Cli, BadParametersAreOneLineExit2AndNoOutput) {
   const std::string out = (dir / "o.obj").string();
   const std::string sphere = data("sphere.obj");  // 642 vertices
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--target 0", "positive"},
-      {"--target -5", "positive"},
+      {"--target 0", "expected an integer in [1, "},
+      {"--target -5", "expected an integer in [1, "},
       {"--target 642", "not below the input's 642"},
       {"--target 5000", "not below"},
       {"--ratio 0", "ratio"},
@@ -283,7 +248,9 @@ TEST(Cli, UnwritableOutputFailsBeforeAnyWork) {
   for (const std::string& out : {std::string("/nonexistent_specsimp_dir/o.obj"),
                                  (dir / "o.stl").string(), dir.string() + "/"}) {
     const CliRun r = run("simplify " + data("sphere.obj") + " -o " + out + " --target 300");
-    EXPECT_EQ(r.code, 1) << out << ": " << r.err;
+    // A format that cannot be written or a directory is a usage error; a missing directory
+    // is a problem of the file system.
+    EXPECT_EQ(r.code, out.find("nonexistent") != std::string::npos ? 1 : 2) << out << ": " << r.err;
     EXPECT_EQ(count_lines(r.err), 1) << out << ": " << r.err;
     EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
   }

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "temp_dir.h"
 #include "test_meshes.h"
 
 namespace specsimp {
@@ -28,36 +29,14 @@ namespace fs = std::filesystem;
 using test::data_path;
 
 /// A fresh temporary directory per test, removed afterwards.
-class IoTest : public ::testing::Test {
+class IoTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    std::string tmpl = (fs::temp_directory_path() / "specsimp_io_test_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  std::string path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
-
-  /// Writes `bytes` to `name` in the temporary directory and returns its path.
-  std::string write(const std::string& name, const std::string& bytes) const {
-    const std::string p = path(name);
-    std::ofstream out(p, std::ios::binary);
-    out << bytes;
-    return p;
-  }
-
   /// Names of the files in the temporary directory.
   std::vector<std::string> files() const {
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
     return names;
   }
-
-  std::string dir_;
 };
 
 /// True if every coordinate has the same bits (so -0.0 != 0.0 and denormals count).
@@ -139,14 +118,15 @@ std::string ascii_stl(const Mesh& m) {
   return os.str();
 }
 
-/// Checks that an STL read of `m` gives the same triangles (as float positions).
+/// Checks that an STL read of `m` gives the same triangles at float precision (binary
+/// STL stores floats; ASCII STL's decimals are read exactly, so they round to the floats).
 void expect_same_triangles_as_float(const Mesh& read, const Mesh& m) {
   ASSERT_EQ(read.num_faces(), m.num_faces());
   EXPECT_EQ(read.num_vertices(), m.num_vertices());  // duplicates merged
   for (Index f = 0; f < m.num_faces(); ++f)
     for (int c = 0; c < 3; ++c)
       for (int k = 0; k < 3; ++k)
-        EXPECT_EQ(read.V(read.F(f, c), k), static_cast<double>(static_cast<float>(m.V(m.F(f, c), k))));
+        EXPECT_EQ(static_cast<float>(read.V(read.F(f, c), k)), static_cast<float>(m.V(m.F(f, c), k)));
 }
 
 /// Expects read_mesh to throw InputError whose message contains `needle`.
@@ -417,7 +397,10 @@ TEST_F(IoTest, UnsupportedVariants) {
   for (int i = 0; i < 9; ++i) put_u32(s, static_cast<std::uint32_t>(i));
   s += '\3';
   for (int k = 0; k < 3; ++k) put_u32(s, static_cast<std::uint32_t>(k));
-  expect_read_error(write("intcoords.ply", s), "float or double");
+  // Integer coordinates are valid PLY (tests/ply_layouts_test.cpp reads every type).
+  const Mesh ints = read_mesh(write("intcoords.ply", s));
+  ASSERT_EQ(ints.num_vertices(), 3);
+  EXPECT_EQ(ints.V(2, 2), 8.0);
   expect_read_error(write("noprops.ply",
                           "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                           "property float z\nelement nothing 1000000000000000000\nelement face 1\n"
@@ -591,7 +574,8 @@ TEST_F(IoTest, NonFiniteCoordinates) {
                           "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
                           "end_header\n0 0 0\n1 0 NaN\n0 1 0\n3 0 1 2\n"),
                     "vertex 1");
-  expect_read_error(write("huge.obj", "v 0 0 0\nv 1e300 0 0\nv 0 1 0\nf 1 2 3\n"), "vertex 1");
+  // Any finite double is a coordinate (the simplifier refuses what it cannot normalise).
+  EXPECT_EQ(read_mesh(write("huge.obj", "v 0 0 0\nv 1e300 0 0\nv 0 1 0\nf 1 2 3\n")).V(1, 0), 1e300);
   expect_read_error(write("overflow.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n"), "vertex 1");
   // Binary: NaN bit patterns.
   Mesh m = test::tetrahedron();
@@ -797,7 +781,7 @@ TEST_F(IoTest, WriteToUnwritablePath) {
       write_mesh(p, m);
       ADD_FAILURE() << "no exception for " << p;
     } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()), std::string("cannot write ") + p + ": No such file or directory");
+      EXPECT_EQ(std::string(e.what()), std::string("cannot write ") + p + ": no such directory");
     }
     EXPECT_FALSE(fs::exists(p));
   }

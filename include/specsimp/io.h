@@ -5,9 +5,16 @@
 /// Formats (chosen by file extension, case-insensitive):
 ///   read:  .obj .off .ply (ASCII and binary) .stl (ASCII and binary)
 ///   write: .obj .off .ply (ASCII, full double precision: 17 significant digits)
-/// Parsing is done by OpenMesh's readers. Polygons are fan-triangulated,
-/// unreferenced vertices are dropped (the index map is kept), CRLF line ends are fine.
-/// Every failure throws InputError with a one-line message naming the file and problem.
+/// Every valid layout of these formats reads (PLY: any scalar types, extra scalar and
+/// list properties in any order, big and little endian). Each file is parsed once, with
+/// exact double coordinates; polygons are fan-triangulated, unreferenced vertices are
+/// dropped (the index map is kept), CRLF line ends are fine. Only regular files are read
+/// (not devices, FIFOs or sockets), up to 16 GiB; a reader allocates at most a small
+/// multiple of the file's size. Every failure throws InputError with a one-line message
+/// naming the file and the problem.
+///
+/// Outputs are written atomically: to a temporary in the target's directory, renamed into
+/// place when complete. write_files_atomic extends this to several files: all or none.
 
 #include <specsimp/mesh.h>
 
@@ -38,14 +45,42 @@ Mesh read_mesh(const std::string& path, ReadInfo* info = nullptr);
 void write_mesh(const std::string& path, const Mesh& mesh,
                 const Eigen::MatrixXd* vertex_colors = nullptr);
 
+/// The contents write_mesh writes (same checks, same exceptions).
+std::string mesh_file_contents(const std::string& path, const Mesh& mesh,
+                               const Eigen::MatrixXd* vertex_colors = nullptr);
+
+/// True if write_mesh can write this path's extension (.obj, .off, .ply; any case).
+bool is_writable_mesh_extension(const std::string& path);
+
 /// Writes a sparse matrix in Matrix Market coordinate real general format
 /// (1-based indices, 17 significant digits), atomically as write_mesh.
 void write_matrix_market(const std::string& path, const Eigen::SparseMatrix<double>& A);
 
+/// The contents write_matrix_market writes.
+std::string matrix_market_contents(const std::string& path, const Eigen::SparseMatrix<double>& A);
+
 /// Reads a Matrix Market coordinate real (general or symmetric) matrix.
 Eigen::SparseMatrix<double> read_matrix_market(const std::string& path);
 
-/// Writes `contents` to `path` atomically (temporary file + rename).
+/// Throws InputError unless `path` can be written as an output: its directory exists and
+/// is writable, and it is not a directory, a dangling symbolic link, or an existing file
+/// that is not a regular file (a device, FIFO or socket, directly or through a symbolic
+/// link). Outputs through a symbolic link replace the file it names; the link stays.
+void check_output_path(const std::string& path);
+
+/// Writes `contents` to `path` atomically (temporary file + rename). Checks the path as
+/// check_output_path does first.
 void write_file_atomic(const std::string& path, const std::string& contents);
+
+/// One file for write_files_atomic.
+struct FileContents {
+  std::string path;
+  std::string contents;
+};
+
+/// Writes several files all or none: every path is checked, every file written to a
+/// temporary, and only when all are complete are they renamed into place. On failure no
+/// target is touched and no temporary is left.
+void write_files_atomic(const std::vector<FileContents>& files);
 
 }  // namespace specsimp

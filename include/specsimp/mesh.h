@@ -67,6 +67,18 @@ double surface_area(const Mesh& mesh);
 /// Area of face f.
 double face_area(const Mesh& mesh, Index f);
 
+/// A vertex so far from the rest of the mesh that the geometry around it cannot be
+/// computed in double precision: an endpoint of an edge longer than
+/// kFarOutlierEdgeRatio times the median edge length (the endpoint farther from the
+/// per-axis median of the vertices). -1 when there is none. `ratio`, if given, receives
+/// the longest edge over the median edge length.
+Index far_outlier_vertex(const Mesh& mesh, double* ratio = nullptr);
+inline constexpr double kFarOutlierEdgeRatio = 1e12;
+
+/// Throws InputError naming the vertex far_outlier_vertex() finds, if any: by its index in
+/// the file when `file_to_mesh` (ReadInfo::file_to_mesh) is given, else in the mesh.
+void check_far_outlier(const Mesh& mesh, const std::vector<Index>& file_to_mesh = {});
+
 /// Makes the orientation of every connected component consistent: faces are flipped
 /// to agree with the first face of their component, reached through shared edges.
 /// Returns the number of flipped faces, or -1 when a component is not orientable (a

@@ -45,4 +45,10 @@ class ProjectionTracker {
 Eigen::SparseMatrix<double> closest_point_projection(const Mesh& fine,
                                                      const MatrixX3d& coarse_points);
 
+/// Throws InputError unless P is a projection from `fine` to `coarse` vertices: #coarse
+/// by #fine, finite, no entry below -1e-12, every row summing to 1 within 1e-9 (each
+/// coarse vertex an affine, in practice convex, combination of fine vertices). The message
+/// names the first offending row or entry.
+void check_projection(const Eigen::SparseMatrix<double>& P, Index coarse, Index fine);
+
 }  // namespace specsimp

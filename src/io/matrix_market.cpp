@@ -10,96 +10,41 @@
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
 
-#include "file_text.h"
-
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#include "file.h"
+#include "text.h"
 
 #include <algorithm>
-#include <cctype>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <new>
 #include <string_view>
-#include <system_error>
 #include <vector>
 
 namespace specsimp {
 
 namespace {
 
+using io_detail::append_double;
+using io_detail::append_int;
 using io_detail::fail;
 using io_detail::fail_at;
-using io_detail::is_space;
+using io_detail::LineCursor;
+using io_detail::NumberStatus;
+using io_detail::parse_double;
+using io_detail::parse_integer;
+using io_detail::quoted;
 using io_detail::read_file_bytes;
 using io_detail::split;
+using io_detail::to_lower;
 
-
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::string quoted(std::string_view token) {
-  constexpr std::size_t kMax = 40;
-  std::string t(token.substr(0, kMax));
-  if (token.size() > kMax) t += "...";
-  return "'" + t + "'";
-}
-
-bool parse_integer(std::string_view token, long long* value) {
-  if (!token.empty() && token.front() == '+') {
-    token.remove_prefix(1);
-    if (!token.empty() && token.front() == '-') return false;
-  }
-  if (token.empty()) return false;
-  const char* end = token.data() + token.size();
-  auto [ptr, ec] = std::from_chars(token.data(), end, *value);
-  return ec == std::errc() && ptr == end;
-}
-
-/// Parses a finite double (locale independent); underflow gives zero.
+/// Parses a finite double; underflow gives zero.
 bool parse_finite(std::string_view token, double* value) {
-  if (!token.empty() && token.front() == '+') {
-    token.remove_prefix(1);
-    if (!token.empty() && (token.front() == '+' || token.front() == '-')) return false;
-  }
-  if (token.empty()) return false;
-  const char* end = token.data() + token.size();
-  double v = 0.0;
-  auto [ptr, ec] = std::from_chars(token.data(), end, v, std::chars_format::general);
-  if (ptr != end) return false;
-  if (ec == std::errc::result_out_of_range) {
-    const std::size_t e = token.find_first_of("eE");
-    if (e == std::string_view::npos || e + 1 >= token.size() || token[e + 1] != '-') return false;
-    *value = token.front() == '-' ? -0.0 : 0.0;
-    return true;
-  }
-  if (ec != std::errc() || !std::isfinite(v)) return false;
-  *value = v;
-  return true;
-}
-
-void append_double(std::string& out, double v) {
-  char buffer[40];
-  auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, 17);
-  out.append(buffer, ec == std::errc() ? ptr : buffer);
-}
-
-void append_int(std::string& out, long long v) {
-  char buffer[24];
-  auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  out.append(buffer, ec == std::errc() ? ptr : buffer);
+  return parse_double(token, value) == NumberStatus::ok;
 }
 
 }  // namespace
 
-void write_matrix_market(const std::string& path, const Eigen::SparseMatrix<double>& A) {
+std::string matrix_market_contents(const std::string& path, const Eigen::SparseMatrix<double>& A) {
   std::string out = "%%MatrixMarket matrix coordinate real general\n";
   long long entries = 0;
   for (Eigen::Index j = 0; j < A.outerSize(); ++j)
@@ -125,29 +70,22 @@ void write_matrix_market(const std::string& path, const Eigen::SparseMatrix<doub
       append_double(out, it.value());
       out += '\n';
     }
-  write_file_atomic(path, out);
+  return out;
+}
+
+void write_matrix_market(const std::string& path, const Eigen::SparseMatrix<double>& A) {
+  write_file_atomic(path, matrix_market_contents(path, A));
 }
 
 Eigen::SparseMatrix<double> read_matrix_market(const std::string& path) {
   const std::string text = read_file_bytes(path);
   if (text.empty()) fail(path, "file is empty");
 
-  std::size_t pos = 0, line_no = 0;
-  auto next_line = [&](std::string_view* line) {
-    if (pos >= text.size()) return false;
-    const std::size_t end = text.find('\n', pos);
-    const std::size_t stop = end == std::string::npos ? text.size() : end;
-    std::string_view l(text.data() + pos, stop - pos);
-    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-    pos = end == std::string::npos ? text.size() : end + 1;
-    ++line_no;
-    *line = l;
-    return true;
-  };
+  LineCursor cursor(text);
   // Next line that is neither blank nor a comment.
   std::vector<std::string_view> tokens;
   auto next_data = [&](std::string_view* line) {
-    while (next_line(line)) {
+    while (cursor.next(line)) {
       split(*line, tokens);
       if (!tokens.empty() && tokens[0].front() != '%') return true;
     }
@@ -155,26 +93,26 @@ Eigen::SparseMatrix<double> read_matrix_market(const std::string& path) {
   };
 
   std::string_view line;
-  next_line(&line);
+  cursor.next(&line);
   split(line, tokens);
-  if (tokens.empty() || lower(tokens[0]) != "%%matrixmarket")
+  if (tokens.empty() || to_lower(tokens[0]) != "%%matrixmarket")
     fail_at(path, 1, "not a Matrix Market file (missing %%MatrixMarket banner)");
   if (tokens.size() != 5) fail_at(path, 1, "malformed banner (expected 5 words)");
-  if (lower(tokens[1]) != "matrix")
+  if (to_lower(tokens[1]) != "matrix")
     fail_at(path, 1, "unsupported object " + quoted(tokens[1]) + " (expected 'matrix')");
-  if (lower(tokens[2]) != "coordinate")
+  if (to_lower(tokens[2]) != "coordinate")
     fail_at(path, 1, "unsupported format " + quoted(tokens[2]) + " (expected 'coordinate')");
-  const std::string field = lower(tokens[3]);
+  const std::string field = to_lower(tokens[3]);
   if (field != "real" && field != "integer")
     fail_at(path, 1, "unsupported field " + quoted(tokens[3]) + " (expected 'real' or 'integer')");
-  const std::string symmetry = lower(tokens[4]);
+  const std::string symmetry = to_lower(tokens[4]);
   if (symmetry != "general" && symmetry != "symmetric")
     fail_at(path, 1, "unsupported symmetry " + quoted(tokens[4]) +
                          " (expected 'general' or 'symmetric')");
   const bool symmetric = symmetry == "symmetric";
 
   if (!next_data(&line)) fail(path, "file ends before the size line");
-  const std::size_t size_line = line_no;
+  const std::size_t size_line = cursor.line_number();
   long long rows = -1, cols = -1, nnz = -1;
   if (tokens.size() != 3 || !parse_integer(tokens[0], &rows) || !parse_integer(tokens[1], &cols) ||
       !parse_integer(tokens[2], &nnz))
@@ -189,7 +127,7 @@ Eigen::SparseMatrix<double> read_matrix_market(const std::string& path) {
     fail_at(path, size_line, "more entries (" + std::to_string(nnz) + ") than the matrix has cells");
   // An absurd count is reported before anything is allocated; every entry needs at least
   // two bytes, which leaves truncated files to be reported where they end.
-  const std::size_t rest = text.size() - pos;
+  const std::size_t rest = text.size() - cursor.offset();
   if (static_cast<long double>(nnz) * 2 > static_cast<long double>(rest) + 1)
     fail_at(path, size_line, "size line claims " + std::to_string(nnz) +
                                  " entries but the file is only " + std::to_string(text.size()) +
@@ -212,20 +150,20 @@ Eigen::SparseMatrix<double> read_matrix_market(const std::string& path) {
     triplets.reserve(symmetric ? 2 * hint : hint);
     while (next_data(&line)) {
       if (found == nnz)
-        fail_at(path, line_no, "more entries than the " + std::to_string(nnz) + " declared");
+        fail_at(path, cursor.line_number(), "more entries than the " + std::to_string(nnz) + " declared");
       long long i = 0, j = 0;
       double v = 0.0;
-      if (tokens.size() != 3) fail_at(path, line_no, "malformed entry (expected 'row col value')");
+      if (tokens.size() != 3) fail_at(path, cursor.line_number(), "malformed entry (expected 'row col value')");
       if (!parse_integer(tokens[0], &i) || !parse_integer(tokens[1], &j))
-        fail_at(path, line_no, "malformed row or column index");
+        fail_at(path, cursor.line_number(), "malformed row or column index");
       if (i < 1 || i > rows || j < 1 || j > cols)
-        fail_at(path, line_no, "entry (" + std::to_string(i) + ", " + std::to_string(j) +
+        fail_at(path, cursor.line_number(), "entry (" + std::to_string(i) + ", " + std::to_string(j) +
                                    ") is outside the " + std::to_string(rows) + " by " +
                                    std::to_string(cols) + " matrix");
       if (!parse_finite(tokens[2], &v))
-        fail_at(path, line_no, "malformed or non-finite value " + quoted(tokens[2]));
+        fail_at(path, cursor.line_number(), "malformed or non-finite value " + quoted(tokens[2]));
       if (symmetric && i < j)
-        fail_at(path, line_no, "entry (" + std::to_string(i) + ", " + std::to_string(j) +
+        fail_at(path, cursor.line_number(), "entry (" + std::to_string(i) + ", " + std::to_string(j) +
                                    ") is above the diagonal of a symmetric matrix");
       triplets.emplace_back(static_cast<int>(i - 1), static_cast<int>(j - 1), v);
       if (symmetric && i != j)
@@ -233,7 +171,7 @@ Eigen::SparseMatrix<double> read_matrix_market(const std::string& path) {
       ++found;
     }
     if (found < nnz)
-      fail_at(path, line_no, "file ends after " + std::to_string(found) + " of " +
+      fail_at(path, cursor.line_number(), "file ends after " + std::to_string(found) + " of " +
                                  std::to_string(nnz) + " entries");
     Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
     A.setFromTriplets(triplets.begin(), triplets.end());

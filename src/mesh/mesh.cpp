@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numeric>
 
 namespace specsimp {
@@ -288,6 +289,57 @@ double normalize_unit_area(Mesh& mesh) {
   const double scale = 1.0 / std::sqrt(area);
   mesh.V = ((mesh.V.rowwise() - centroid.transpose()) * scale).eval();
   return scale;
+}
+
+Index far_outlier_vertex(const Mesh& mesh, double* ratio) {
+  const Index nf = mesh.num_faces(), nv = mesh.num_vertices();
+  if (ratio) *ratio = 0.0;
+  if (nf == 0 || nv == 0) return -1;
+  std::vector<double> lengths;
+  lengths.reserve(static_cast<std::size_t>(3 * nf));
+  double longest = -1.0;
+  Index a = -1, b = -1;
+  for (Index f = 0; f < nf; ++f)
+    for (int c = 0; c < 3; ++c) {
+      const Index u = mesh.F(f, c), v = mesh.F(f, (c + 1) % 3);
+      const double l = (mesh.V.row(u) - mesh.V.row(v)).norm();
+      lengths.push_back(l);
+      if (l > longest) longest = l, a = u, b = v;
+    }
+  const auto middle = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
+  std::nth_element(lengths.begin(), middle, lengths.end());
+  const double median = *middle;
+  if (!(median > 0.0)) return -1;  // degenerate meshes are reported by their own checks
+  if (ratio) *ratio = longest / median;
+  if (!(longest > kFarOutlierEdgeRatio * median)) return -1;
+  Eigen::Vector3d centre;
+  std::vector<double> axis(static_cast<std::size_t>(nv));
+  for (int k = 0; k < 3; ++k) {
+    for (Index v = 0; v < nv; ++v) axis[static_cast<std::size_t>(v)] = mesh.V(v, k);
+    const auto mid = axis.begin() + static_cast<std::ptrdiff_t>(axis.size() / 2);
+    std::nth_element(axis.begin(), mid, axis.end());
+    centre[k] = *mid;
+  }
+  const double da = (mesh.V.row(a).transpose() - centre).norm();
+  const double db = (mesh.V.row(b).transpose() - centre).norm();
+  return da >= db ? a : b;
+}
+
+void check_far_outlier(const Mesh& mesh, const std::vector<Index>& file_to_mesh) {
+  double ratio = 0.0;
+  const Index v = far_outlier_vertex(mesh, &ratio);
+  if (v < 0) return;
+  Index shown = v;
+  for (std::size_t i = 0; i < file_to_mesh.size(); ++i)
+    if (file_to_mesh[i] == v) shown = static_cast<Index>(i);
+  char buffer[240];
+  std::snprintf(buffer, sizeof buffer,
+                "vertex %d%s at (%.6g, %.6g, %.6g) is far from the rest of the mesh (an edge %.3g "
+                "times the median edge length): its geometry cannot be computed in double "
+                "precision (a stray vertex?)",
+                static_cast<int>(shown), file_to_mesh.empty() ? "" : " of the file", mesh.V(v, 0),
+                mesh.V(v, 1), mesh.V(v, 2), ratio);
+  throw InputError(buffer);
 }
 
 }  // namespace specsimp

@@ -2,22 +2,12 @@
 #include <specsimp/errors.h>
 #include <specsimp/metrics.h>
 #include <specsimp/operators.h>
+#include <specsimp/projection.h>
 
 #include <algorithm>
 #include <cmath>
 
 namespace specsimp {
-namespace {
-
-void check_projection_size(const Eigen::SparseMatrix<double>& P, Eigen::Index coarse,
-                           Eigen::Index fine) {
-  if (P.rows() != coarse || P.cols() != fine)
-    throw InputError("projection P is " + std::to_string(P.rows()) + " x " +
-                     std::to_string(P.cols()) + " but the meshes need " + std::to_string(coarse) +
-                     " x " + std::to_string(fine) + " (coarse x fine)");
-}
-
-}  // namespace
 
 double levd(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   // Eq. 3.1
@@ -79,7 +69,7 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
                                      const Eigen::MatrixXd& fine_vectors, const Mesh& coarse,
                                      const Eigen::SparseMatrix<double>& P,
                                      const EvaluationOptions& options) {
-  check_projection_size(P, coarse.num_vertices(), fine_vectors.rows());
+  check_projection(P, coarse.num_vertices(), fine_vectors.rows());
   const Mesh c = unit_area_copy(coarse);
   const int k = std::min<int>({options.k_eval, c.num_vertices() - 1,
                                static_cast<int>(fine_values.size())});
@@ -107,7 +97,7 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
 SpectralEvaluation evaluate_spectral(const Mesh& fine, const Mesh& coarse,
                                      const Eigen::SparseMatrix<double>& P,
                                      const EvaluationOptions& options) {
-  check_projection_size(P, coarse.num_vertices(), fine.num_vertices());
+  check_projection(P, coarse.num_vertices(), fine.num_vertices());
   const Mesh f = unit_area_copy(fine);
   const int k = std::min<int>({options.k_eval, coarse.num_vertices() - 1, f.num_vertices() - 1});
   if (k < 1) throw InputError("mesh too small to evaluate");

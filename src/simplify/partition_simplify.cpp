@@ -16,6 +16,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -208,8 +209,17 @@ Index resolve_target(Index input_vertices, const SimplifyOptions& options) {
   if (target == 0 && options.ratio > 0.0)
     target = static_cast<Index>(std::llround(options.ratio * input_vertices));
   if (options.target_vertices < 0) throw ParameterError("target must be positive");
-  if (target <= 0)
+  if (!(options.ratio >= 0.0 && options.ratio < 1.0))
+    throw ParameterError("ratio " + std::to_string(options.ratio) + " is not in (0, 1)");
+  if (options.target_vertices == 0 && options.ratio == 0.0)
     throw ParameterError("no target: give a target vertex count or a ratio in (0, 1)");
+  if (target <= 0) {
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer,
+                  "ratio %g keeps no vertex of the %d (the smallest ratio for this mesh is %.3g)",
+                  options.ratio, static_cast<int>(input_vertices), 0.5 / input_vertices);
+    throw ParameterError(buffer);
+  }
   if (target >= input_vertices)
     throw ParameterError("target " + std::to_string(target) + " is not below the input's " +
                          std::to_string(input_vertices) + " vertices");

@@ -1,0 +1,107 @@
+#include "validators.h"
+
+#include <specsimp/io.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+
+namespace specsimp::cli {
+
+namespace {
+
+std::string number_text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
+/// Parses the whole of `text` as a double; false if it is not a number.
+bool parse_real(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  *value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size();
+}
+
+}  // namespace
+
+CLI::Validator real_in(double lo, double hi, bool open_low, bool open_high) {
+  const std::string range = std::string(open_low ? "(" : "[") + number_text(lo) + ", " +
+                            number_text(hi) + (open_high ? ")" : "]");
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        const bool ok = parse_real(text, &v) && std::isfinite(v) && (open_low ? v > lo : v >= lo) &&
+                        (open_high ? v < hi : v <= hi);
+        return ok ? std::string() : "expected a number in " + range + ", got '" + text + "'";
+      },
+      "in " + range);
+}
+
+CLI::Validator finite_real() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0;
+        return parse_real(text, &v) && std::isfinite(v)
+                   ? std::string()
+                   : "expected a finite number, got '" + text + "'";
+      },
+      "finite");
+}
+
+CLI::Validator integer_in(long long lo, long long hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long long v = std::strtoll(text.c_str(), &end, 10);
+        const bool ok = !text.empty() && end == text.c_str() + text.size() && errno == 0 &&
+                        v >= lo && v <= hi;
+        return ok ? std::string() : "expected an integer in " + range + ", got '" + text + "'";
+      },
+      "in " + range);
+}
+
+void check_writable(const std::string& path, const std::vector<std::string>& extensions,
+                    const std::string& option, const std::string& what) {
+  namespace fs = std::filesystem;
+  std::string list;
+  for (std::size_t i = 0; i < extensions.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == extensions.size() ? " or " : ", ") + extensions[i];
+  std::error_code ec;
+  if ((!path.empty() && path.back() == '/') || fs::is_directory(path, ec))
+    throw ParameterError(option + " " + path + " is a directory; give a file name (" + list + ")");
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  if (!extensions.empty() &&
+      std::find(extensions.begin(), extensions.end(), ext) == extensions.end())
+    throw ParameterError(option + " " + path + ": " +
+                         (ext.empty() ? "no file extension" : "cannot write '" + ext + "' files") +
+                         "; " + what + " can be written as " + list);
+  check_output_path(path);
+}
+
+std::string naming(const std::string& path, const std::string& message) {
+  if (message.find(path) != std::string::npos) return message;
+  return path + ": " + message;
+}
+
+int capped_threads(int requested, bool quiet) {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (requested <= cores) return requested;
+  if (!quiet)
+    std::fprintf(stderr, "specsimp: warning: --threads %d is more than the %d cores; using %d\n",
+                 requested, cores, cores);
+  return cores;
+}
+
+}  // namespace specsimp::cli

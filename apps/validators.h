@@ -1,0 +1,50 @@
+#pragma once
+// Checks of command-line values shared by the subcommands: numbers (finite, in a range,
+// with messages that show the range as written), output paths, and errors that name the
+// file they are about.
+#include <specsimp/errors.h>
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace specsimp::cli {
+
+/// A real number in the interval from `lo` to `hi` (open or closed at each end); NaN and
+/// infinities are refused. Message: "expected a number in (0, 1), got 'nan'".
+CLI::Validator real_in(double lo, double hi, bool open_low = false, bool open_high = false);
+
+/// A finite real number of any size.
+CLI::Validator finite_real();
+
+/// An integer in [lo, hi]. Message: "expected an integer in [0, 1000000], got '-1'".
+CLI::Validator integer_in(long long lo, long long hi);
+
+/// Fails early (before a long run) when an output path cannot be written: an extension not
+/// in `extensions` (ParameterError: a usage error, listing what can be written), a missing
+/// or read-only directory, a directory, or an existing non-regular file (InputError).
+/// `option` names the option in messages ("-o"), `what` the file ("the output mesh").
+void check_writable(const std::string& path, const std::vector<std::string>& extensions,
+                    const std::string& option, const std::string& what);
+
+/// `message` prefixed with "<path>: " unless it already names the path.
+std::string naming(const std::string& path, const std::string& message);
+
+/// Runs `f`; an InputError or NumericalError it throws is rethrown naming `path`.
+template <class F>
+auto naming_file(const std::string& path, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw InputError(naming(path, e.what()));
+  } catch (const NumericalError& e) {
+    throw NumericalError(naming(path, e.what()));
+  }
+}
+
+/// The number of worker threads to use for `requested` (0: all cores): at most the
+/// machine's cores, with one warning line (unless `quiet`) when more were asked for.
+int capped_threads(int requested, bool quiet);
+
+}  // namespace specsimp::cli

@@ -1,0 +1,19 @@
+#pragma once
+/// @file file.h
+/// Private to the io module: whole-file reading with the input rules every reader shares.
+#include <cstdint>
+#include <string>
+
+namespace specsimp::io_detail {
+
+/// The largest input file read (16 GiB): every reader allocates at most a small multiple
+/// of the file's size, so this bounds a read's memory.
+constexpr std::uint64_t kMaxInputBytes = std::uint64_t{16} << 30;
+
+/// Reads a whole regular file (symlinks followed). Throws InputError naming the path when
+/// it cannot be opened or read, is a directory, a device, a FIFO or a socket (which could
+/// block or never end), or is larger than kMaxInputBytes. Reads no more than the size the
+/// file had when opened.
+std::string read_file_bytes(const std::string& path);
+
+}  // namespace specsimp::io_detail

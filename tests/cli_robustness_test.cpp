@@ -1,0 +1,162 @@
+// The command-line tool against the findings of an outside robustness run
+// (tests/data/robust/README.md): outputs all or none, checked projections, errors that
+// name the file, parameter messages, quiet runs that are quiet.
+#include <specsimp/io.h>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseCore>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cli_run.h"
+#include "test_meshes.h"
+
+namespace specsimp {
+namespace {
+
+namespace fs = std::filesystem;
+using test::count_lines;
+using test::data_path;
+using test::run_cli;
+
+/// Expects exit `code`, exactly one line on stderr, containing every one of `needles`.
+void expect_one_line(const test::CliRun& r, int code, const std::vector<std::string>& needles) {
+  EXPECT_EQ(r.code, code) << r.err;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << r.err;
+}
+
+TEST(CliRobustness, OutputPathsAreCheckedBeforeAnyWork) {
+  const fs::path dir = test::fresh_dir("cli_outputs");
+  const std::string mesh = (dir / "o.obj").string();
+  // An earlier run's outputs.
+  std::ofstream(mesh) << "old mesh\n";
+  fs::create_directory(dir / "P.mtx");
+  expect_one_line(run_cli("simplify " + data_path("sphere.obj") + " -o " + mesh +
+                          " --target 300 --P " + (dir / "P.mtx").string()),
+                  2, {"--P", "is a directory"});
+  EXPECT_EQ(test::slurp(mesh), "old mesh\n") << "the mesh of the earlier run is untouched";
+  // An output that is a device (through a symbolic link) is refused, never replaced.
+  fs::create_symlink("/dev/null", dir / "null.json");
+  expect_one_line(run_cli("simplify " + data_path("sphere.obj") + " -o " + mesh +
+                          " --target 300 --report " + (dir / "null.json").string()),
+                  1, {"null.json", "not a regular file"});
+  EXPECT_TRUE(fs::is_symlink(dir / "null.json"));
+  EXPECT_EQ(test::slurp(mesh), "old mesh\n");
+}
+
+TEST(CliRobustness, AllOutputsAreWrittenTogether) {
+  const fs::path dir = test::fresh_dir("cli_together");
+  const std::string mesh = (dir / "o.obj").string(), p = (dir / "P.mtx").string(),
+                    report = (dir / "r.json").string();
+  const auto r = run_cli("simplify " + data_path("sphere.obj") + " -o " + mesh +
+                         " --target 300 --no-eval -q --P " + p + " --report " + report);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"P.mtx", "o.obj", "r.json"}));
+}
+
+TEST(CliRobustness, EvalChecksTheProjection) {
+  const fs::path dir = test::fresh_dir("cli_eval_p");
+  const std::string mesh = (dir / "o.obj").string(), p = (dir / "P.mtx").string();
+  ASSERT_EQ(run_cli("simplify " + data_path("sphere.obj") + " -o " + mesh +
+                    " --target 300 --no-eval -q --P " + p)
+                .code,
+            0);
+  Eigen::SparseMatrix<double> P = read_matrix_market(p);
+  ASSERT_EQ(run_cli("eval " + data_path("sphere.obj") + " " + mesh + " --P " + p + " --k 20").code, 0);
+  // Rows summing to 2, and an empty row.
+  const std::string doubled = (dir / "doubled.mtx").string(), empty = (dir / "empty.mtx").string();
+  write_matrix_market(doubled, Eigen::SparseMatrix<double>(2.0 * P));
+  Eigen::SparseMatrix<double> E = P;
+  E.prune([](Eigen::Index row, Eigen::Index, double) { return row != 7; });
+  write_matrix_market(empty, E);
+  expect_one_line(run_cli("eval " + data_path("sphere.obj") + " " + mesh + " --P " + doubled),
+                  1, {doubled, "row 0 sums to 2"});
+  expect_one_line(run_cli("eval " + data_path("sphere.obj") + " " + mesh + " --P " + empty), 1,
+                  {empty, "row 7 sums to 0"});
+  Eigen::SparseMatrix<double> N = P;
+  N.coeffs()[0] = -0.5;
+  const std::string negative = (dir / "negative.mtx").string();
+  write_matrix_market(negative, N);
+  expect_one_line(run_cli("eval " + data_path("sphere.obj") + " " + mesh + " --P " + negative),
+                  1, {negative, "non-negative"});
+}
+
+TEST(CliRobustness, ErrorsNameTheFile) {
+  const std::string outlier = data_path("robust/nofilename_outlier_vertex_1e30.obj");
+  for (const std::string& cmd : {"info " + outlier, "simplify " + outlier + " -o /tmp/x.obj --ratio 0.5"})
+    expect_one_line(run_cli(cmd), 1, {outlier, "vertex 0 of the file", "far from the rest"});
+  // A collinear strip: no area at all.
+  const fs::path dir = test::fresh_dir("cli_collinear");
+  const std::string strip = (dir / "strip.obj").string();
+  {
+    std::ofstream out(strip);
+    for (int i = 0; i < 20; ++i) out << "v " << i << " 0 0\n";
+    for (int i = 1; i <= 18; ++i) out << "f " << i << " " << i + 1 << " " << i + 2 << "\n";
+  }
+  expect_one_line(run_cli("info " + strip), 1, {strip});
+  expect_one_line(run_cli("simplify " + strip + " -o " + (dir / "o.obj").string() + " --target 10"),
+                  1, {strip});
+}
+
+TEST(CliRobustness, ParameterMessages) {
+  const std::string sphere = data_path("sphere.obj");
+  const fs::path dir = test::fresh_dir("cli_param_messages");
+  const std::string out = (dir / "o.obj").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--ratio nan", "--ratio: expected a number in (0, 1), got 'nan'"},
+      {"--ratio 1.5", "--ratio: expected a number in (0, 1), got '1.5'"},
+      {"--ratio 1e-9", "ratio 1e-09 keeps no vertex of the 642 (the smallest ratio for this mesh"},
+      {"--target 300 --max-dihedral nan", "--max-dihedral: expected a number in [0, 180], got 'nan'"},
+      {"--target 300 --partitions -1", "--partitions: expected an integer in [0, 1000000], got '-1'"},
+      {"--target 300 --placement-margin inf", "expected a finite number, got 'inf'"},
+      {"--target 300 --P " + (dir / "P.txt").string(),
+       "cannot write '.txt' files; the projection can be written as .mtx"},
+  };
+  for (const auto& [args, expected] : cases) {
+    SCOPED_TRACE(args);
+    const auto r = run_cli("simplify " + sphere + " -o " + out + " " + args);
+    expect_one_line(r, 2, {expected});
+    EXPECT_LT(r.err.size(), 200u) << "short";
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+TEST(CliRobustness, QuietIsQuietWithTooManyThreads) {
+  const fs::path dir = test::fresh_dir("cli_threads");
+  const std::string out = (dir / "o.obj").string();
+  const auto quiet = run_cli("simplify " + data_path("sphere.obj") + " -o " + out +
+                             " --target 400 --threads 1000 -q --no-eval");
+  EXPECT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.out, "");
+  const auto loud = run_cli("simplify " + data_path("sphere.obj") + " -o " + out +
+                            " --target 400 --threads 1000 --no-eval");
+  EXPECT_EQ(loud.code, 0);
+  EXPECT_EQ(count_lines(loud.err), 1) << loud.err;
+  EXPECT_NE(loud.err.find("--threads 1000 is more than the"), std::string::npos) << loud.err;
+}
+
+TEST(CliRobustness, FindingsSimplify) {
+  const fs::path dir = test::fresh_dir("cli_findings");
+  for (const char* name : {"hang_ply_binary_vertex_list_int_facecount.ply",
+                           "oom_ply_binary_double_red_intcount.ply",
+                           "refused_valid_ply_ascii_texcoord_before_indices.ply"}) {
+    SCOPED_TRACE(name);
+    const auto r = run_cli("simplify " + data_path(std::string("robust/") + name) + " -o " +
+                           (dir / "o.off").string() + " --target 16 --no-eval -q");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_EQ(read_mesh((dir / "o.off").string()).num_vertices(), 16);
+  }
+}
+
+}  // namespace
+}  // namespace specsimp
