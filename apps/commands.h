@@ -20,6 +20,13 @@ inline std::vector<double> to_vector(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
+/// Eigenvalues with round-off around each zero eigenvalue (one per component) set to 0.
+inline Eigen::VectorXd zero_round_off(Eigen::VectorXd values) {
+  const int zeros = leading_zero_count(values);
+  values.head(zeros).setZero();
+  return values;
+}
+
 /// The metrics of an evaluation as JSON: k_eval, CL, CD, levd15, eig_rel_err_15 and
 /// eig_rel_err_100 (the keys of `eval --json`, the simplify report and compare).
 inline nlohmann::json metrics_json(const SpectralEvaluation& e) {
@@ -27,6 +34,10 @@ inline nlohmann::json metrics_json(const SpectralEvaluation& e) {
           {"CL", e.CL},
           {"CD", e.CD},
           {"levd15", e.levd15},
+          {"k_levd", e.k_levd_used},
+          {"compared_eigenvalues", e.compared},
+          {"fine_zero_eigenvalues", e.fine_zero_eigenvalues},
+          {"coarse_zero_eigenvalues", e.coarse_zero_eigenvalues},
           {"eig_rel_err_15", e.eig_rel_err_15},
           {"eig_rel_err_100", e.eig_rel_err_100}};
 }

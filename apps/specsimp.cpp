@@ -57,17 +57,13 @@ int run_info(const InfoArgs& args) {
   Eigen::VectorXd values;
   std::string eig_note;
   if (s.manifold && mesh.num_vertices() > args.k) {
-    values = naming_file(args.input, [&] {
+    values = specsimp::cli::zero_round_off(naming_file(args.input, [&] {
       check_far_outlier(mesh, read_info.file_to_mesh);
       const Mesh unit = unit_area_copy(mesh);
       EigenSolverOptions eo;
       eo.compute_vectors = false;
       return generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), args.k, eo).values;
-    });
-    // Round-off around the zero eigenvalue (one per component) prints as 0.
-    const double scale = values.cwiseAbs().maxCoeff();
-    for (Eigen::Index i = 0; i < values.size(); ++i)
-      if (std::abs(values[i]) <= 1e-10 * scale) values[i] = 0.0;
+    }));
   } else {
     eig_note = s.manifold ? "too few vertices" : "not computed (non-manifold)";
   }
@@ -161,8 +157,8 @@ int run_eval(const EvalArgs& args) {
               {"P", p_source},
               {"fine_vertices", fine.num_vertices()},
               {"coarse_vertices", coarse.num_vertices()},
-              {"fine_eigenvalues", to_vector(e.fine_values)},
-              {"coarse_eigenvalues", to_vector(e.coarse_values)},
+              {"fine_eigenvalues", to_vector(specsimp::cli::zero_round_off(e.fine_values))},
+              {"coarse_eigenvalues", to_vector(specsimp::cli::zero_round_off(e.coarse_values))},
               {"seconds", seconds}};
     j.update(metrics_json(e));
     std::cout << j.dump(2) << "\n";
@@ -173,10 +169,13 @@ int run_eval(const EvalArgs& args) {
   std::printf("P:       %s\n", p_source.c_str());
   std::printf("||C||_L (k=%d):              %.6g\n", e.k_used, e.CL);
   std::printf("||C||_D (k=%d):              %.6g\n", e.k_used, e.CD);
-  std::printf("L_evd (first %d):            %.6g\n", std::min(args.k_levd, e.k_used), e.levd15);
-  std::printf("mean rel. eig. error 1-%d:   %.6g\n", std::min(args.k_levd, e.k_used),
-              e.eig_rel_err_15);
-  std::printf("mean rel. eig. error 1-%d:  %.6g\n", e.k_used, e.eig_rel_err_100);
+  if (e.fine_zero_eigenvalues > 1 || e.coarse_zero_eigenvalues > 1)
+    std::printf("components (zero eigenvalues): fine %d, coarse %d; compared: one zero and "
+                "the next %d eigenvalues\n",
+                e.fine_zero_eigenvalues, e.coarse_zero_eigenvalues, e.compared - 1);
+  std::printf("L_evd (first %d):            %.6g\n", e.k_levd_used, e.levd15);
+  std::printf("mean rel. eig. error 1-%d:   %.6g\n", e.k_levd_used, e.eig_rel_err_15);
+  std::printf("mean rel. eig. error 1-%d:  %.6g\n", e.compared, e.eig_rel_err_100);
   return 0;
 }
 
@@ -397,8 +396,10 @@ int run_simplify(SimplifyArgs& args) {
                     l.partitions, l.batches, l.vertices_before, l.vertices_after, l.eigensolves,
                     l.seconds);
     if (!args.no_eval)
-      std::printf("||C||_L %.6g  ||C||_D %.6g  (k=%d)  L_evd(1-15) %.6g  eig. rel. err. 1-15 %.4g  1-%d %.4g\n",
-                  e.CL, e.CD, e.k_used, e.levd15, e.eig_rel_err_15, e.k_used, e.eig_rel_err_100);
+      std::printf("||C||_L %.6g  ||C||_D %.6g  (k=%d)  L_evd(1-%d) %.6g  eig. rel. err. 1-%d %.4g  "
+                  "1-%d %.4g\n",
+                  e.CL, e.CD, e.k_used, e.k_levd_used, e.levd15, e.k_levd_used, e.eig_rel_err_15,
+                  e.compared, e.eig_rel_err_100);
   }
   return r.reached_target ? 0 : 3;
 }

@@ -18,9 +18,31 @@ double levd(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 /// thesis's "L2" alternative cost).
 double l2_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
+/// Eigenvalues within this fraction of the largest magnitude count as zero.
+inline constexpr double kZeroEigenvalue = 1e-9;
+
+/// The number of leading (numerically) zero entries of ascending eigenvalues: one per
+/// connected component of the mesh.
+int leading_zero_count(const Eigen::VectorXd& values);
+
 /// Mean of |b_i - a_i| / |a_i| over i < count where a_i is not (numerically) zero:
-/// |a_i| > 1e-9 * max|a|. Zero eigenvalues (one per component) are skipped.
+/// |a_i| > kZeroEigenvalue * max|a|. Zero eigenvalues (one per component) are skipped.
 double mean_relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int count);
+
+/// Eigenvalues of a fine and a coarse mesh compared: all but one of each side's zero
+/// eigenvalues (one per component; the coarse mesh may have another count) are left out,
+/// and the rest paired in order. For connected meshes: the first eigenvalues of both.
+struct SpectrumComparison {
+  int fine_zero_eigenvalues = 0;
+  int coarse_zero_eigenvalues = 0;
+  int compared = 0;           ///< pairs compared
+  int k_levd_used = 0;        ///< min(k_levd, compared)
+  double levd = 0;            ///< L_evd over the first k_levd_used pairs
+  double rel_err_first = 0;   ///< mean relative error over the first k_levd_used pairs
+  double rel_err_all = 0;     ///< mean relative error over all pairs
+};
+SpectrumComparison compare_spectra(const Eigen::VectorXd& fine, const Eigen::VectorXd& coarse,
+                                   int k_levd);
 
 /// ||C||_L = sqrt(||C Lambda - Lambda~ C||^2 / ||C||^2) (Eq. 4.6, Frobenius norms).
 /// @param C            k by k functional map (rows: coarse basis, columns: fine basis)
@@ -42,9 +64,16 @@ struct SpectralEvaluation {
   int k_used = 0;            ///< min(k_eval, #coarse - 1, #fine - 1)
   double CL = 0;             ///< ||C||_L over k_used
   double CD = 0;             ///< ||C||_D over k_used
-  double levd15 = 0;         ///< L_evd over the first k_levd eigenvalues
-  double eig_rel_err_15 = 0;   ///< mean relative eigenvalue error over 1..k_levd
-  double eig_rel_err_100 = 0;  ///< mean relative eigenvalue error over 1..k_used
+  /// Eigenvalues compared (levd15 and the errors): the first k_used of each mesh, with
+  /// all but one of its zero eigenvalues (one per component) left out, paired in order.
+  /// For connected meshes this is simply the first k_used eigenvalues of both.
+  int compared = 0;
+  int k_levd_used = 0;           ///< min(k_levd, compared)
+  int fine_zero_eigenvalues = 0;   ///< zero eigenvalues among the fine ones (components)
+  int coarse_zero_eigenvalues = 0; ///< zero eigenvalues among the coarse ones
+  double levd15 = 0;         ///< L_evd over the first k_levd_used compared eigenvalues
+  double eig_rel_err_15 = 0;   ///< mean relative error over the first k_levd_used
+  double eig_rel_err_100 = 0;  ///< mean relative error over all compared eigenvalues
   Eigen::VectorXd fine_values;    ///< k_used eigenvalues of the (unit-area) fine mesh
   Eigen::VectorXd coarse_values;  ///< k_used eigenvalues of the (unit-area) coarse mesh
   Eigen::MatrixXd coarse_vectors; ///< #coarse by k_used, M~-orthonormal (unit area)

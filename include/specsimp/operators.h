@@ -9,9 +9,15 @@
 
 namespace specsimp {
 
+/// Bound on the cotangent of a corner: a triangle with a corner beyond it (an angle
+/// within about 1e-6 radians of 0 or pi) is treated as degenerate.
+inline constexpr double kMaxCotangent = 1e6;
+
 /// Cotangent Laplacian (Eqs. 2.2-2.3), positive semi-definite sign convention:
 /// L_ij = -w_ij for an edge, L_ii = sum_k w_ik, w_ij = (cot a_ij + cot b_ij) / 2;
-/// a boundary edge has a single angle. Rows sum to zero.
+/// a boundary edge has a single angle. Rows sum to zero. Degenerate faces (zero area,
+/// or a needle with a corner cotangent beyond kMaxCotangent, see face_cotangents) add
+/// nothing, so L stays positive semi-definite on meshes with such faces.
 /// @return #V by #V symmetric sparse matrix
 Eigen::SparseMatrix<double> cotan_laplacian(const Mesh& mesh);
 
@@ -19,8 +25,14 @@ Eigen::SparseMatrix<double> cotan_laplacian(const Mesh& mesh);
 /// @return #V diagonal entries of M (sum = surface area)
 Eigen::VectorXd barycentric_mass(const Mesh& mesh);
 
-/// Cotangent of the angle at `a` in triangle (a, b, c), clamped to +-1e6 for
+/// Cotangent of the angle at `a` in triangle (a, b, c), clamped to +-kMaxCotangent for
 /// degenerate triangles.
 double cotangent(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+/// The cotangents of the three corners of triangle (p0, p1, p2) (cot[c]: the angle at
+/// p_c, computed as cotangent(p_c, p_c+1, p_c+2)). Returns false, with cot zero, when the
+/// triangle is degenerate: a corner with zero cross product or |cot| > kMaxCotangent.
+bool face_cotangents(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                     const Eigen::Vector3d& p2, Eigen::Vector3d* cot);
 
 }  // namespace specsimp

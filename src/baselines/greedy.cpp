@@ -184,8 +184,11 @@ class LowpassCost {
       const Eigen::Vector3d& pb = mesh_.position(b);
       mass += 0.5 * (pa - pw).cross(pb - pw).norm() / 3.0;
       // The angle at b is opposite edge (w, a); the angle at a is opposite (w, b).
-      lf_ += 0.5 * cotangent(pb, pw, pa) * (fw - frow(a));
-      lf_ += 0.5 * cotangent(pa, pw, pb) * (fw - frow(b));
+      // Degenerate faces add nothing, as in cotan_laplacian().
+      Eigen::Vector3d cot;
+      if (!face_cotangents(pw, pa, pb, &cot)) continue;
+      lf_ += 0.5 * cot[2] * (fw - frow(a));
+      lf_ += 0.5 * cot[1] * (fw - frow(b));
     }
     if (!(mass > 0.0)) return 0.0;
     return mass * (zrow(w) - lf_ / mass).squaredNorm();

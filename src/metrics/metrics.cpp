@@ -38,11 +38,41 @@ double mean_relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b, i
   double sum = 0.0;
   int used = 0;
   for (Eigen::Index i = 0; i < k; ++i) {
-    if (std::abs(a[i]) <= 1e-9 * scale) continue;
+    if (std::abs(a[i]) <= kZeroEigenvalue * scale) continue;
     sum += std::abs(b[i] - a[i]) / std::abs(a[i]);
     ++used;
   }
   return used ? sum / used : 0.0;
+}
+
+int leading_zero_count(const Eigen::VectorXd& values) {
+  if (values.size() == 0) return 0;
+  const double scale = values.cwiseAbs().maxCoeff();
+  int zeros = 0;
+  while (zeros < values.size() && std::abs(values[zeros]) <= kZeroEigenvalue * scale) ++zeros;
+  return zeros;
+}
+
+SpectrumComparison compare_spectra(const Eigen::VectorXd& fine, const Eigen::VectorXd& coarse,
+                                   int k_levd) {
+  // One zero eigenvalue per component carries no information: the sequences compared
+  // keep one zero and the non-zero eigenvalues, so a mesh of 44 components compares its
+  // non-zero eigenvalues, and a connected mesh compares exactly its first ones.
+  SpectrumComparison c;
+  c.fine_zero_eigenvalues = leading_zero_count(fine);
+  c.coarse_zero_eigenvalues = leading_zero_count(coarse);
+  const auto drop = [](const Eigen::VectorXd& v, int zeros) -> Eigen::VectorXd {
+    const Eigen::Index skip = std::max(zeros - 1, 0);
+    return v.tail(v.size() - skip);
+  };
+  const Eigen::VectorXd f = drop(fine, c.fine_zero_eigenvalues);
+  const Eigen::VectorXd g = drop(coarse, c.coarse_zero_eigenvalues);
+  c.compared = static_cast<int>(std::min(f.size(), g.size()));
+  c.k_levd_used = std::min(k_levd, c.compared);
+  c.levd = levd(f.head(c.k_levd_used), g.head(c.k_levd_used));
+  c.rel_err_first = mean_relative_error(f, g, c.k_levd_used);
+  c.rel_err_all = mean_relative_error(f, g, c.compared);
+  return c;
 }
 
 double commutativity_norm(const Eigen::MatrixXd& C, const Eigen::VectorXd& fine_values,
@@ -87,10 +117,14 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
   e.C = coarse_eigs.vectors.transpose() * mass.asDiagonal() * PPhi;
   e.CL = commutativity_norm(e.C, e.fine_values, e.coarse_values);
   e.CD = orthonormality_norm(e.C);
-  const int kl = std::min(options.k_levd, k);
-  e.levd15 = levd(e.fine_values.head(kl), e.coarse_values.head(kl));
-  e.eig_rel_err_15 = mean_relative_error(e.fine_values, e.coarse_values, kl);
-  e.eig_rel_err_100 = mean_relative_error(e.fine_values, e.coarse_values, k);
+  const SpectrumComparison cmp = compare_spectra(e.fine_values, e.coarse_values, options.k_levd);
+  e.compared = cmp.compared;
+  e.k_levd_used = cmp.k_levd_used;
+  e.fine_zero_eigenvalues = cmp.fine_zero_eigenvalues;
+  e.coarse_zero_eigenvalues = cmp.coarse_zero_eigenvalues;
+  e.levd15 = cmp.levd;
+  e.eig_rel_err_15 = cmp.rel_err_first;
+  e.eig_rel_err_100 = cmp.rel_err_all;
   return e;
 }
 

@@ -1,6 +1,7 @@
 #include <specsimp/operators.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace specsimp {
@@ -9,21 +10,43 @@ double cotangent(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen
   const Eigen::Vector3d u = b - a, v = c - a;
   const double cross = u.cross(v).norm();
   const double dot = u.dot(v);
-  constexpr double kMax = 1e6;
-  if (!(cross > 0)) return dot >= 0 ? kMax : -kMax;
-  return std::clamp(dot / cross, -kMax, kMax);
+  if (!(cross > 0)) return dot >= 0 ? kMaxCotangent : -kMaxCotangent;
+  return std::clamp(dot / cross, -kMaxCotangent, kMaxCotangent);
+}
+
+bool face_cotangents(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                     const Eigen::Vector3d& p2, Eigen::Vector3d* cot) {
+  const Eigen::Vector3d* p[3] = {&p0, &p1, &p2};
+  for (int c = 0; c < 3; ++c) {
+    const Eigen::Vector3d u = *p[(c + 1) % 3] - *p[c], v = *p[(c + 2) % 3] - *p[c];
+    const double cross = u.cross(v).norm();
+    const double value = u.dot(v) / cross;
+    // A corner with no area, or an angle so close to 0 or pi that its cotangent exceeds
+    // the bound: the triangle is numerically degenerate.
+    if (!(cross > 0) || !(std::abs(value) <= kMaxCotangent)) {
+      cot->setZero();
+      return false;
+    }
+    (*cot)[c] = value;
+  }
+  return true;
 }
 
 Eigen::SparseMatrix<double> cotan_laplacian(const Mesh& mesh) {
   const Index n = mesh.num_vertices();
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(static_cast<size_t>(mesh.num_faces()) * 12);
+  Eigen::Vector3d cot;
   for (Index f = 0; f < mesh.num_faces(); ++f) {
+    // A degenerate face adds nothing: its stiffness matrix has no limit, and clamped
+    // cotangents would make L indefinite (huge negative eigenvalues).
+    if (!face_cotangents(mesh.V.row(mesh.F(f, 0)).transpose(), mesh.V.row(mesh.F(f, 1)).transpose(),
+                         mesh.V.row(mesh.F(f, 2)).transpose(), &cot))
+      continue;
     for (int c = 0; c < 3; ++c) {
       // Angle at corner c is opposite edge (i, j); contributes cot/2 to w_ij (Eq. 2.3).
-      const Index o = mesh.F(f, c), i = mesh.F(f, (c + 1) % 3), j = mesh.F(f, (c + 2) % 3);
-      const double w = 0.5 * cotangent(mesh.V.row(o).transpose(), mesh.V.row(i).transpose(),
-                                       mesh.V.row(j).transpose());
+      const Index i = mesh.F(f, (c + 1) % 3), j = mesh.F(f, (c + 2) % 3);
+      const double w = 0.5 * cot[c];
       triplets.emplace_back(i, j, -w);
       triplets.emplace_back(j, i, -w);
       triplets.emplace_back(i, i, w);
