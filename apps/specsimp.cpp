@@ -346,7 +346,9 @@ int run_simplify(SimplifyArgs& args) {
                         {"collapses", l.vertices_before - l.vertices_after},
                         {"eigensolves", l.eigensolves},
                         {"seconds", l.seconds},
-                        {"partition_sizes", l.partition_sizes}});
+                        {"partition_sizes", l.partition_sizes},
+                        {"k", l.k},
+                        {"global", l.global}});
     const SimplifyOptions& o = args.options;
     json j = {
         {"input", args.input},
@@ -355,6 +357,8 @@ int run_simplify(SimplifyArgs& args) {
          {{"method", args.method},
           {"target", r.target_vertices},
           {"k", r.k},
+          {"global_stage", o.global_stage},
+          {"global_k", r.global_k},
           {"partitions", o.partitions},
           {"similar", o.similar},
           {"candidates", o.candidates},
@@ -484,6 +488,13 @@ int main(int argc, char** argv) {
                        "fast: correct only the placements whose screened cost is within this "
                        "relative margin of the best one (negative: all)")
       ->check(finite_real());
+  simp_cmd->add_option("--global-stage", simp.options.global_stage,
+                       "fast, partitioned meshes: the partitions stop at this many times the "
+                       "target and one partition over the whole mesh finishes (<= 1: none)")
+      ->check(real_in(0.0, 1000.0));
+  simp_cmd->add_option("--global-k", simp.options.global_k,
+                       "fast: eigenvalues of the global stage (0: target/20, in [k, 100])")
+      ->check(integer_in(0, 500));
   simp_cmd->add_option("--rescore-every", simp.options.rescore_every,
                        "fast: re-estimate all candidates after this many collapses (0: local only)")
       ->check(integer_in(0, 1000000000));

@@ -39,7 +39,7 @@ def main():
     for work in sys.argv[1].split(":"):
         for path in pathlib.Path(work).glob("*/report.json"):
             r = json.load(open(path))
-            name = pathlib.Path(r["input"]["file"]).stem
+            name = path.parent.name  # the compare directory: mesh and target
             if name not in merged:
                 merged[name] = r
                 continue

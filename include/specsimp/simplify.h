@@ -94,6 +94,15 @@ struct SimplifyOptions {
   /// c - c_best <= placement_margin * |c_best|; the others wait for the edge's next
   /// re-estimate. Negative: correct every placement.
   double placement_margin = 1.0;
+  /// Fast engine, partitioned meshes: the partitions stop at global_stage x target
+  /// vertices and one partition over the whole mesh takes it to the target, keeping the
+  /// global low spectrum (armadillo 49,990 -> 1,500, 5 partitions: L_evd 1-15 0.0024 ->
+  /// 0.0012, bench/results/quality-real.md). At most 1: no global stage.
+  double global_stage = 2.0;
+  /// Fast engine: eigenvalues of the global stage. 0: target / 20, at least k and at
+  /// most 100 (and at most target / 3): the eigenvalues beyond the first k are what
+  /// the functional map's quality (||C||, errors 1-100) rests on.
+  int global_k = 0;
   /// Fast engine: re-estimate every candidate of the partition after this many
   /// collapses (0: only those around each collapse, and at refreshes).
   int rescore_every = 0;
@@ -117,6 +126,8 @@ struct LevelReport {
   long eigensolves = 0;
   double seconds = 0;
   std::vector<Index> partition_sizes;  ///< vertices per partition at the start
+  int k = 0;                   ///< eigenvalues preserved per partition in this level
+  bool global = false;         ///< the fast engine's global stage (one partition, global_k)
 };
 
 struct SimplifyResult {
@@ -125,6 +136,7 @@ struct SimplifyResult {
   Index input_vertices = 0;
   Index target_vertices = 0;
   int k = 0;                      ///< eigenvalues preserved per partition (the k used)
+  int global_k = 0;               ///< eigenvalues of the global stage (0: none ran)
   bool reached_target = false;
   std::string message;            ///< why the target was not reached, if it was not
   std::vector<LevelReport> levels;
@@ -133,6 +145,11 @@ struct SimplifyResult {
   double seconds_simplify = 0;    ///< greedy collapses
   double seconds_total = 0;
 };
+
+/// The global stage's default k: one eigenvalue per this many target vertices...
+inline constexpr Index kGlobalVerticesPerEigenvalue = 20;
+/// ...and at most this many.
+inline constexpr int kGlobalMaxK = 100;
 
 /// Resolves target_vertices/ratio against an input size; throws ParameterError when
 /// the target is not in [1, input_vertices).

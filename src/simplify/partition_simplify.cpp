@@ -313,6 +313,9 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     throw ParameterError("refresh fraction must lie in (0, 1]");
   if (std::isnan(options.placement_margin))
     throw ParameterError("placement margin must be a number");
+  if (!std::isfinite(options.global_stage))
+    throw ParameterError("global stage factor must be a finite number");
+  if (options.global_k < 0) throw ParameterError("global k must be >= 0");
   const Index n0 = input.num_vertices();
   const Index target = resolve_target(n0, options_in);
 
@@ -345,8 +348,28 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
               ? options.partitions
               : std::max<int>(1, static_cast<int>(std::lround(double(n0) / per_part)));
   p = std::clamp<int>(p, 1, std::max<Index>(1, n0 / std::max<Index>(1, floor)));
+  // Global stage (fast engine, partitioned meshes): the partitions stop at
+  // global_stage x target, and one partition over the whole mesh, with global_k
+  // eigenvalues, takes it to the target, so that the low spectrum of the whole mesh
+  // (not only each partition's) is what the last collapses keep.
+  const bool global_stage =
+      options.method == SimplifyMethod::Fast && p > 1 && options.global_stage > 1.0;
+  const Index stage_target =
+      global_stage ? std::clamp<Index>(static_cast<Index>(std::llround(options.global_stage * target)),
+                                       target, n0 - 1)
+                   : target;
+  SimplifyOptions global_options = options;
+  if (global_stage) {
+    global_options.k = options.global_k > 0
+                           ? options.global_k
+                           : std::clamp<int>(static_cast<int>(target / kGlobalVerticesPerEigenvalue),
+                                             options.k, kGlobalMaxK);
+    global_options.k = std::max<int>(1, std::min<Index>(global_options.k, target / 3));
+  }
+  result.global_k = global_stage ? global_options.k : 0;
   int levels = 1;
-  while ((p >> (levels - 1)) > 1 && static_cast<Index>(p >> (levels - 1)) * floor > target) ++levels;
+  while ((p >> (levels - 1)) > 1 && static_cast<Index>(p >> (levels - 1)) * floor > stage_target)
+    ++levels;
   const int coarsest = std::max(1, p >> (levels - 1));
 
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
@@ -366,15 +389,26 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   int level = 0;
   int parts_now = hierarchy.parts[0];
   Index alive = n0;
+  bool global_done = false;
   while (alive > target) {
-    const bool planned = level < levels;
-    if (!planned && parts_now <= 1) break;  // already tried the whole mesh as one partition
+    bool final_stage = global_stage && !global_done && alive <= stage_target;
+    bool planned = !final_stage && level < levels;
+    if (!final_stage && !planned && parts_now <= 1) {
+      if (!global_stage || global_done) break;  // already tried the whole mesh as one partition
+      final_stage = true;
+    }
+    const Index goal = final_stage ? target : stage_target;
+    const SimplifyOptions& level_options = final_stage ? global_options : options;
     t0 = Clock::now();
     std::vector<Index> ids;  // alive kernel vertices, the graph's vertices
     const Graph g = compact_graph(mesh, ids);
     int parts = 0;
     std::vector<int> part_of;  // per graph vertex
-    if (planned) {
+    if (final_stage) {
+      parts = 1;
+      part_of.assign(ids.size(), 0);
+      global_done = true;
+    } else if (planned) {
       parts = hierarchy.parts[level];
       part_of.resize(ids.size());
       for (size_t i = 0; i < ids.size(); ++i) part_of[i] = hierarchy.labels[level][ids[i]];
@@ -391,10 +425,12 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
 
     LevelReport report;
     report.partitions = parts;
+    report.k = level_options.k;
+    report.global = final_stage;
     report.batches = static_cast<int>(batches.size());
     report.vertices_before = alive;
     const bool last = planned ? level == levels - 1 : true;
-    report.target = last ? target : std::max(target, static_cast<Index>(parts) * floor);
+    report.target = last ? goal : std::max(goal, static_cast<Index>(parts) * floor);
     const auto t_level = Clock::now();
 
     std::vector<PartitionWork> works(static_cast<size_t>(parts));
@@ -416,7 +452,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     for (auto& w : works) {
       w.alive = static_cast<Index>(w.vertices.size());
       // One partition covering everything may go down to the target itself.
-      w.floor = parts == 1 ? std::min(floor, target) : floor;
+      w.floor = parts == 1 ? std::min<Index>(3 * level_options.k, target) : floor;
       report.partition_sizes.push_back(w.alive);
     }
     const Index needed = alive - report.target;
@@ -448,7 +484,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
       arena.execute([&] {
         tbb::parallel_for(size_t(0), works.size(), [&](size_t i) {
           PartitionWork& w = works[i];
-          if (w.done < w.budget) run_fast_partition(mesh, tracker, labels, options, w);
+          if (w.done < w.budget) run_fast_partition(mesh, tracker, labels, level_options, w);
         }, tbb::simple_partitioner());
       });
       for (size_t i = 0; i < works.size(); ++i) {
@@ -468,7 +504,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
             PartitionWork& w = works[batch[i]];
             if (w.done >= w.budget || w.exhausted) return;
             if (options.method == SimplifyMethod::Fast) {
-              run_fast_partition(mesh, tracker, labels, options, w);
+              run_fast_partition(mesh, tracker, labels, level_options, w);
             } else {
               PartitionSimplifier worker(mesh, tracker, labels, options);
               worker.run(w);

@@ -1,0 +1,54 @@
+#!/usr/bin/env python3
+"""Writes one OFF mesh holding several shared meshes side by side (separate components):
+the "several components" case of bench/quality.sh.
+usage: make_multi.py OUT.off MESH [MESH ...]   (OBJ or OFF, triangles)
+Each mesh is scaled to unit bounding-box diagonal and placed on a line, 1.5 apart."""
+import sys
+
+import numpy as np
+
+
+def read(path):
+    V, F = [], []
+    with open(path) as f:
+        if path.lower().endswith(".off"):
+            tokens = f.read().split()
+            nv, nf = int(tokens[1]), int(tokens[2])
+            V = np.array(tokens[4:4 + 3 * nv], float).reshape(nv, 3)
+            rest = tokens[4 + 3 * nv:]
+            i = 0
+            for _ in range(nf):
+                k = int(rest[i])
+                F.append([int(x) for x in rest[i + 1:i + 1 + k]])
+                i += 1 + k
+            return V, F
+        for line in f:
+            p = line.split()
+            if p and p[0] == "v":
+                V.append([float(x) for x in p[1:4]])
+            elif p and p[0] == "f":
+                F.append([int(x.split("/")[0]) - 1 for x in p[1:]])
+    return np.array(V), F
+
+
+def main():
+    out, paths = sys.argv[1], sys.argv[2:]
+    Vs, Fs, offset = [], [], 0
+    for i, path in enumerate(paths):
+        V, F = read(path)
+        V = V - V.min(axis=0)
+        V = V / np.linalg.norm(V.max(axis=0)) + np.array([1.5 * i, 0, 0])
+        Vs.append(V)
+        Fs += [[c + offset for c in face] for face in F]
+        offset += len(V)
+    V = np.vstack(Vs)
+    with open(out, "w") as f:
+        f.write(f"OFF\n{len(V)} {len(Fs)} 0\n")
+        for p in V:
+            f.write(f"{p[0]:.17g} {p[1]:.17g} {p[2]:.17g}\n")
+        for face in Fs:
+            f.write(f"{len(face)} " + " ".join(map(str, face)) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Issue 15: spectral quality of every method on the thesis set and on a "real-scan" set
+# (large and partitioned, strong reductions, open boundaries and holes, several
+# components), side by side (`specsimp compare`: each output evaluated like
+# `specsimp eval`, unit area, k_eval 100, with the method's own P and the closest-point P).
+#   usage: bench/quality.sh [BUILD] [MESHDIR] [WORK_DIR]
+#   env:   SET=real|thesis  METHODS=fast,qem,lowpass  CASES="mesh:target ..." (overrides SET)
+# Writes bench/results/quality-$SET.md. The real set builds two inputs in WORK_DIR:
+# armadillo Loop-subdivided once (build/bench/subdivide, ~200k vertices) and
+# multi.off (bench/make_multi.py: bunny, cactus, camel, teddy and lion side by side).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD="${1:-build}"
+MESHES="$(cd "${2:-../shared/meshes}" && pwd)"
+WORK="${3:-/tmp/specsimp-quality}"
+SET="${SET:-real}"
+METHODS="${METHODS:-fast,qem,lowpass}"
+mkdir -p "$WORK/inputs"
+case "$SET" in
+  real)
+    [ -f "$WORK/inputs/armadillo_loop1.off" ] ||
+      "$BUILD/bench/subdivide" "$MESHES/armadillo.off" "$WORK/inputs/armadillo_loop1.off" 1
+    [ -f "$WORK/inputs/multi.off" ] ||
+      /usr/bin/python3 bench/make_multi.py "$WORK/inputs/multi.off" "$MESHES/bunny.off" \
+        "$MESHES/cactus.obj" "$MESHES/camel.off" "$MESHES/teddy.off" "$MESHES/lion.off"
+    DEFAULT_CASES="$MESHES/armadillo.off:1500 $MESHES/armadillo.off:3000
+      $WORK/inputs/armadillo_loop1.off:5000 $MESHES/stanford_bunny.obj:1000
+      $MESHES/beetle.off:1000 $MESHES/plane_holes.obj:500 $MESHES/camelhead.off:600
+      $MESHES/cactus.obj:420 $WORK/inputs/multi.off:2000" ;;
+  thesis)
+    DEFAULT_CASES="$MESHES/bunny.off:600 $MESHES/camel.off:800 $MESHES/falcon_statue.obj:2000
+      $MESHES/armadillo.off:3000" ;;
+  *) echo "SET must be real or thesis" >&2; exit 2 ;;
+esac
+CASES="${CASES:-$DEFAULT_CASES}"
+dirs=""
+for c in $CASES; do
+  mesh="${c%%:*}"; target="${c##*:}"; name="$(basename "${mesh%.*}")_$target"
+  echo "== $name ($METHODS)" >&2
+  "$BUILD/specsimp" compare "$mesh" --target "$target" --methods "$METHODS" \
+    --out "$WORK/$SET/$name" --no-plots --quiet || echo "   (exit $?)" >&2
+done
+/usr/bin/python3 bench/summarize_compare.py "$WORK/$SET" "bench/results/quality-$SET.md" \
+  "SET=$SET METHODS=$METHODS bench/quality.sh $BUILD $MESHES" "Spectral quality ($SET set)"
