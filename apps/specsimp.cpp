@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -190,6 +191,7 @@ struct SimplifyArgs {
   bool quiet = false;
   bool verbose = false;
   bool repair = false;
+  bool no_surface_check = false, no_screening = false, no_local_correction = false;
 };
 
 /// Reads a mesh for simplification and makes what can be repaired without guessing
@@ -304,6 +306,9 @@ class ProgressBar {
 
 int run_simplify(SimplifyArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
+  args.options.legality.check_input_surface = !args.no_surface_check;
+  args.options.screening = !args.no_screening;
+  args.options.local_correction = !args.no_local_correction;
   args.options.method = method_from_name(args.method);
   args.options.cost = args.cost == "l2" ? SpectralCost::L2 : SpectralCost::Levd;
   check_writable(args.output, {".obj", ".off", ".ply"}, "-o", "the output mesh");
@@ -353,19 +358,31 @@ int run_simplify(SimplifyArgs& args) {
     json j = {
         {"input", args.input},
         {"output", args.output},
+        // What ran: defaults resolved (k, partitions, threads), every engine option.
         {"parameters",
          {{"method", args.method},
           {"target", r.target_vertices},
           {"k", r.k},
-          {"global_stage", o.global_stage},
-          {"global_k", r.global_k},
-          {"partitions", o.partitions},
-          {"similar", o.similar},
-          {"candidates", o.candidates},
+          {"partitions", r.levels.empty() ? 0 : r.levels.front().partitions},
+          {"threads", o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency())},
           {"cost", args.cost},
-          {"threads", o.threads},
           {"max_dihedral_degrees", o.legality.max_dihedral_degrees},
-          {"surface_check", o.legality.check_input_surface}}},
+          {"surface_check", o.legality.check_input_surface},
+          {"repair", args.repair},
+          {"eval_k", args.no_eval ? 0 : args.eval_k}}},
+        {"engine",
+         o.method == SimplifyMethod::Fast
+             ? json{{"placements", o.placements},
+                    {"refresh_fraction", o.refresh_fraction},
+                    {"placement_margin", o.placement_margin},
+                    {"screening", o.screening},
+                    {"local_correction", o.local_correction},
+                    {"rescore_every", o.rescore_every},
+                    {"global_stage", r.global_k > 0 ? o.global_stage : 0.0},
+                    {"global_k", r.global_k}}
+         : o.method == SimplifyMethod::Exact
+             ? json{{"similar", o.similar}, {"candidates", o.candidates}}
+             : json::object()},
         {"input_vertices", r.input_vertices},
         {"output_vertices", r.mesh.num_vertices()},
         {"output_faces", r.mesh.num_faces()},
@@ -387,13 +404,16 @@ int run_simplify(SimplifyArgs& args) {
     TerminationDeferred deferred;  // Ctrl-C or kill now waits until the outputs are renamed
     write_files_atomic(outputs);
   }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (!r.reached_target)
     std::fprintf(stderr, "specsimp: warning: %s\n", r.message.c_str());
   if (!args.quiet) {
-    std::printf("%s: %d -> %d vertices in %.2f s (simplify %.2f s, %ld eigensolves)\n",
-                args.output.c_str(), r.input_vertices, r.mesh.num_vertices(), r.seconds_total,
-                r.seconds_simplify, r.eigensolves);
+    std::printf("%s: %d -> %d vertices in %.2f s wall (reading and repair %.2f s, simplify "
+                "%.2f s, evaluation %.2f s, %ld eigensolves)\n",
+                args.output.c_str(), r.input_vertices, r.mesh.num_vertices(), wall,
+                total - r.seconds_total - eval_seconds, r.seconds_total, eval_seconds,
+                r.eigensolves);
     if (args.verbose)
       for (const LevelReport& l : r.levels)
         std::printf("  level: %d partitions, %d batches, %d -> %d vertices, %ld eigensolves, %.2f s\n",
@@ -414,6 +434,7 @@ int main(int argc, char** argv) {
   for (int sig : kTerminationSignals) signal(sig, on_termination);
   CLI::App app{"specsimp: spectrum-preserving triangle mesh simplification"};
   app.require_subcommand(1);
+  app.option_defaults()->always_capture_default();
   app.set_version_flag("--version", "specsimp 0.1.0");
 
   InfoArgs info;
@@ -438,7 +459,7 @@ int main(int argc, char** argv) {
 
   SimplifyArgs simp;
   CLI::App* simp_cmd = app.add_subcommand(
-      "simplify", "Simplify a mesh, preserving its Laplacian spectrum (thesis method)");
+      "simplify", "Simplify a mesh, preserving its Laplacian spectrum (default: the fast engine)");
   simp_cmd->add_option("input", simp.input, "Input mesh (.obj .off .ply .stl)")->required();
   simp_cmd->add_option("-o,--output", simp.output, "Output mesh (.obj .off .ply)")->required();
   auto* target_opt = simp_cmd->add_option("--target", simp.options.target_vertices,
@@ -474,7 +495,7 @@ int main(int argc, char** argv) {
   simp_cmd->add_option("--max-dihedral", simp.options.legality.max_dihedral_degrees,
                        "Dihedral-angle limit in degrees (legality rule 4)")
       ->check(real_in(0.0, 180.0));
-  simp_cmd->add_flag("!--no-surface-check", simp.options.legality.check_input_surface,
+  simp_cmd->add_flag("--no-surface-check", simp.no_surface_check,
                      "Allow collapses that turn a triangle against the input surface where "
                      "it lies (legality rule 5 off; every method)");
   simp_cmd->add_option("--placements", simp.options.placements,
@@ -498,10 +519,10 @@ int main(int argc, char** argv) {
   simp_cmd->add_option("--rescore-every", simp.options.rescore_every,
                        "fast: re-estimate all candidates after this many collapses (0: local only)")
       ->check(integer_in(0, 1000000000));
-  simp_cmd->add_flag("!--no-screening", simp.options.screening,
+  simp_cmd->add_flag("--no-screening", simp.no_screening,
                      "fast: correct every candidate's estimate, not only the one at the top "
                      "of the queue (slower, slightly better)");
-  simp_cmd->add_flag("!--no-local-correction", simp.options.local_correction,
+  simp_cmd->add_flag("--no-local-correction", simp.no_local_correction,
                      "fast: plain first-order estimates (no local enrichment)");
   simp_cmd->add_option("--P", simp.P, "Write the projection P (Matrix Market .mtx)");
   simp_cmd->add_option("--report", simp.report, "Write a JSON report");
@@ -517,6 +538,10 @@ int main(int argc, char** argv) {
   specsimp::cli::CompareArgs compare;
   CLI::App* compare_cmd = specsimp::cli::add_compare_command(app, compare);
 
+  if (const std::string problem = specsimp::cli::check_command(app, argc, argv); !problem.empty()) {
+    std::fprintf(stderr, "specsimp: usage error: %s (see --help)\n", problem.c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
     if (*simp_cmd && simp.options.target_vertices == 0 && simp.options.ratio == 0.0)
@@ -528,7 +553,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::string msg = e.what();
+    std::string msg = specsimp::cli::explain_parse_error(app, e);
     for (char& c : msg)
       if (c == '\n') c = ' ';
     std::fprintf(stderr, "specsimp: usage error: %s (see --help)\n", msg.c_str());

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <thread>
 
 namespace specsimp::cli {
@@ -93,6 +94,71 @@ void check_writable(const std::string& path, const std::vector<std::string>& ext
 std::string naming(const std::string& path, const std::string& message) {
   if (message.find(path) != std::string::npos) return message;
   return path + ": " + message;
+}
+
+namespace {
+
+/// Levenshtein distance.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string command_list(const CLI::App& app) {
+  std::string list;
+  const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
+  for (std::size_t i = 0; i < subs.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == subs.size() ? " or " : ", ") + subs[i]->get_name();
+  return list;
+}
+
+}  // namespace
+
+std::string check_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return "give a command: " + command_list(app);
+  const std::string first = argv[1];
+  if (first.empty() || first[0] == '-') return "";  // --help, --version, or CLI11's own error
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (sub->get_name() == first) return "";
+  return "unknown command '" + first + "' (commands: " + command_list(app) + ")";
+}
+
+std::string explain_parse_error(const CLI::App& app, const CLI::ParseError& error) {
+  std::string msg = error.what();
+  for (char& c : msg)
+    if (c == '\n') c = ' ';
+  if (!dynamic_cast<const CLI::ExtrasError*>(&error)) return msg;
+  // Which subcommand was given, and the closest of its options to each unknown one.
+  const CLI::App* given = nullptr;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (sub->parsed()) given = sub;
+  if (!given) return msg;
+  std::string hints;
+  std::istringstream words(msg.substr(msg.find(':') + 1));
+  for (std::string word; words >> word;) {
+    if (word.size() < 3 || word.rfind("--", 0) != 0) continue;
+    std::string best;
+    std::size_t best_distance = 3;  // suggest only close names
+    for (const CLI::Option* o : given->get_options()) {
+      for (const std::string& name : o->get_lnames()) {
+        const std::size_t d = edit_distance(word.substr(2), name);
+        if (d < best_distance) best_distance = d, best = "--" + name;
+      }
+    }
+    hints += "unknown option " + word + (best.empty() ? "" : " (did you mean " + best + "?)") + "; ";
+  }
+  if (hints.empty()) return msg;
+  return hints.substr(0, hints.size() - 2);
 }
 
 int capped_threads(int requested, bool quiet) {

@@ -43,6 +43,14 @@ auto naming_file(const std::string& path, F&& f) -> decltype(f()) {
   }
 }
 
+/// "" if argv names a subcommand of `app` (or asks for help or the version); otherwise
+/// one line: "give a command: ..." or "unknown command 'x' (commands: ...)".
+std::string check_command(const CLI::App& app, int argc, char** argv);
+
+/// The message of a parse error, one line, with "did you mean --target?" for an unknown
+/// option close to a known one of the subcommand that was given.
+std::string explain_parse_error(const CLI::App& app, const CLI::ParseError& error);
+
 /// The number of worker threads to use for `requested` (0: all cores): at most the
 /// machine's cores, with one warning line (unless `quiet`) when more were asked for.
 int capped_threads(int requested, bool quiet);

@@ -160,3 +160,38 @@ TEST(CliRobustness, FindingsSimplify) {
 
 }  // namespace
 }  // namespace specsimp
+
+namespace specsimp {
+namespace {
+
+// Issue 16: messages that guide (exact texts).
+TEST(CliGuidance, CommandsAndOptionsAreNamed) {
+  const auto none = run_cli("");
+  expect_one_line(none, 2, {"give a command: info, eval, simplify or compare"});
+  const auto unknown = run_cli("frobnicate x");
+  expect_one_line(unknown, 2, {"unknown command 'frobnicate' (commands: info, eval, simplify or compare)"});
+  const auto typo = run_cli("simplify " + data_path("sphere.obj") + " -o /tmp/x.obj --targte 100");
+  expect_one_line(typo, 2, {"unknown option --targte (did you mean --target?)"});
+  const auto help = run_cli("simplify --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("--refresh FLOAT:in [0.001, 1]=0.3"), std::string::npos) << "defaults shown";
+  EXPECT_EQ(help.out.find("{false}"), std::string::npos) << help.out;
+  EXPECT_EQ(help.out.find("thesis method"), std::string::npos);
+}
+
+TEST(CliGuidance, ReportRecordsWhatRan) {
+  const fs::path dir = test::fresh_dir("cli_report");
+  const std::string report = (dir / "r.json").string();
+  const auto r = run_cli("simplify " + data_path("bunny.off") + " -o " + (dir / "o.obj").string() +
+                         " --target 600 --partitions 3 --no-eval --report " + report);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string j = test::slurp(report);
+  for (const char* resolved : {"\"partitions\": 3", "\"k\": 30", "\"global_k\": 30", "\"global\": true",
+                               "\"refresh_fraction\": 0.3", "\"placements\""})
+    EXPECT_NE(j.find(resolved), std::string::npos) << resolved << "\n" << j;
+  EXPECT_EQ(j.find("\"threads\": 0"), std::string::npos) << "threads resolved";
+  EXPECT_NE(r.out.find("s wall (reading and repair"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace specsimp
