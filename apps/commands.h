@@ -12,6 +12,13 @@
 
 namespace specsimp::cli {
 
+/// Reads a mesh for simplification and makes what can be repaired without guessing
+/// manifold and oriented (repair_mesh), with one warning line on stderr saying what
+/// changed. `split_non_manifold`: also split non-manifold elements (--repair); otherwise
+/// non-manifold input is refused naming the first offending element by its index in the
+/// file. Throws InputError naming the file.
+Mesh prepare_input(const std::string& path, bool split_non_manifold);
+
 /// The values of `--method` (method_name() of every SimplifyMethod).
 inline const std::vector<std::string> kMethodNames = {"fast", "partition", "qem", "lowpass",
                                                       "uniform"};
@@ -48,13 +55,20 @@ struct CompareArgs {
   std::string out_dir;
   int target = 0;
   std::vector<std::string> methods = {"fast", "partition", "qem", "lowpass", "uniform"};
+  bool methods_given = false;  ///< --methods was on the command line
   int k_eval = 100;
   int threads = 0;
   double hks_t = 0.01;
   int hks_vertex = -1;   ///< -1: the vertex farthest from the area centroid
   bool no_plots = false;
   bool quiet = false;
+  bool repair = false;
 };
+
+/// Inputs above this size leave the thesis engine (`partition`, one eigensolve per trial
+/// collapse) out of compare's default methods: it takes ~95 s on 3,485 -> 600 vertices
+/// and grows with the size; --methods can still ask for it.
+inline constexpr Index kExactDefaultMaxVertices = 5000;
 
 /// Registers `compare` on the app.
 CLI::App* add_compare_command(CLI::App& app, CompareArgs& args);

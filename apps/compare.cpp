@@ -95,11 +95,12 @@ ChildRun run_child(std::vector<std::string> argv_s, const fs::path& log) {
   return run;
 }
 
-/// Runs `specsimp simplify` for one method in a child process, its stdout and stderr
+/// Runs `specsimp simplify` on `input` (compare's prepared copy) for one method in a child process, its stdout and stderr
 /// going to DIR/<method>/log.txt; measures wall time, CPU time and the child's peak RSS.
-MethodRun run_method(const CompareArgs& args, const std::string& method, const fs::path& dir) {
+MethodRun run_method(const CompareArgs& args, const std::string& input, const std::string& method,
+                     const fs::path& dir) {
   const fs::path log = dir / "log.txt";
-  const ChildRun child = run_child({self_executable(), "simplify", args.input,
+  const ChildRun child = run_child({self_executable(), "simplify", input,
                                     "-o", (dir / "mesh.off").string(),
                                     "--P", (dir / "P.mtx").string(),
                                     "--report", (dir / "simplify.json").string(),
@@ -166,7 +167,7 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
         "closest-point P. HKS error: relative M~-norm difference between the output's heat "
         "kernel signature and the input's carried by the closest-point P (t = "
      << args.hks_t << ").\n\n";
-  md << "| method | vertices | wall s | cpu s | peak MB | P | ||C||_L | ||C||_D | L_evd 1-15 | err 1-15 "
+  md << "| method | vertices | wall s | cpu s | peak MB | P | ‖C‖_L | ‖C‖_D | L_evd 1-15 | err 1-15 "
         "| err 1-100 | HKS err |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const json& m : report["methods"]) {
@@ -206,9 +207,13 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {
       ->required()
       ->check(integer_in(1, std::numeric_limits<int>::max()));
   cmd->add_option("--methods", args.methods,
-                  "Comma-separated: fast, partition, qem, lowpass, uniform (default: all)")
+                  "Comma-separated: fast, partition, qem, lowpass, uniform (default: all; "
+                  "partition only up to 5000 input vertices)")
       ->delimiter(',')
-      ->check(CLI::IsMember(kMethodNames));
+      ->check(CLI::IsMember(kMethodNames))
+      ->each([&args](const std::string&) { args.methods_given = true; });
+  cmd->add_flag("--repair", args.repair,
+                "Split non-manifold edges and vertices (as simplify --repair)");
   cmd->add_option("--out", args.out_dir, "Output directory (created if missing)")->required();
   cmd->add_option("--k-eval", args.k_eval, "Eigenvectors in the functional maps")
       ->check(integer_in(2, 2000));
@@ -232,19 +237,32 @@ int run_compare(const CompareArgs& args) {
   if (ec || !fs::is_directory(out))
     throw InputError("cannot create output directory " + args.out_dir);
   check_writable((out / "report.json").string(), {".json"}, "--out", "the report");
-  std::vector<std::string> methods;  // in the given order, each once
-  for (const std::string& m : args.methods)
-    if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
-
-  const Mesh input = read_mesh(args.input);
+  // The input as every method sees it: repaired as simplify repairs it, written once, so
+  // that all outputs and projections refer to the same vertices.
+  const Mesh input = prepare_input(args.input, args.repair);
   const Index n0 = input.num_vertices();
+  std::vector<std::string> methods;  // in the given order, each once
+  for (const std::string& m : args.methods) {
+    if (std::find(methods.begin(), methods.end(), m) != methods.end()) continue;
+    if (m == "partition" && !args.methods_given && n0 > kExactDefaultMaxVertices) {
+      if (!args.quiet)
+        std::fprintf(stderr,
+                     "compare: the thesis engine (partition) is left out above %d vertices "
+                     "(one eigensolve per trial collapse: ~95 s for 3,485 -> 600); ask for it "
+                     "with --methods\n",
+                     static_cast<int>(kExactDefaultMaxVertices));
+      continue;
+    }
+    methods.push_back(m);
+  }
   if (args.target >= n0)
     throw ParameterError("target " + std::to_string(args.target) + " is not below the input's " +
                          std::to_string(n0) + " vertices");
   if (args.hks_vertex >= n0)
     throw ParameterError("--hks-vertex " + std::to_string(args.hks_vertex) +
                          " is not a vertex of the input (it has " + std::to_string(n0) + ")");
-  write_mesh((out / "input.off").string(), input);
+  const std::string input_copy = (out / "input.off").string();
+  write_mesh(input_copy, input);
 
   // The methods run first: a child's peak RSS, as the kernel reports it, includes the
   // memory of this process at the time of the spawn, which stays small until here.
@@ -252,7 +270,7 @@ int run_compare(const CompareArgs& args) {
   for (const std::string& method : methods) {
     fs::create_directories(out / method, ec);
     if (!args.quiet) std::fprintf(stderr, "compare: %s ...\n", method.c_str());
-    runs.push_back(run_method(args, method, out / method));
+    runs.push_back(run_method(args, input_copy, method, out / method));
   }
 
   // Input spectrum and heat kernel, once.
@@ -354,6 +372,10 @@ int run_compare(const CompareArgs& args) {
     }
   }
   write_file_atomic((out / "report.json").string(), report.dump(2) + "\n");
+  if (!runs.empty() && std::none_of(runs.begin(), runs.end(),
+                   [](const MethodRun& r) { return r.exit_code == 0 || r.exit_code == 3; }))
+    throw InputError(args.input + ": every method failed (" + runs.front().name + ": " +
+                     runs.front().message + ")");
   const std::string md = markdown_report(args, report);
   write_file_atomic((out / "report.md").string(), md);
   if (!args.quiet) std::fputs(md.c_str(), stdout);

@@ -30,6 +30,68 @@
 #include <vector>
 
 
+namespace specsimp::cli {
+
+/// Reads a mesh for simplification and makes what can be repaired without guessing
+/// manifold and oriented (repair_mesh), with one warning line saying what changed.
+/// `split_non_manifold`: also split non-manifold elements (--repair); otherwise
+/// non-manifold input is refused naming the first offending element by its index in
+/// the file.
+Mesh prepare_input(const std::string& path, bool split_non_manifold) {
+  ReadInfo read_info;
+  Mesh mesh = read_mesh(path, &read_info);
+  naming_file(path, [&] { check_far_outlier(mesh, read_info.file_to_mesh); });
+  RepairOptions options;
+  options.split_non_manifold = split_non_manifold;
+  const RepairReport repair = repair_mesh(mesh, options);
+  std::string changes;
+  if (read_info.triangulated_polygons > 0)
+    changes = "triangulated " + std::to_string(read_info.triangulated_polygons) + " polygons";
+  if (read_info.dropped_unreferenced > 0)
+    changes += (changes.empty() ? "" : ", ") + std::string("dropped ") +
+               std::to_string(read_info.dropped_unreferenced) + " unreferenced vertices of the file";
+  if (repair.changed() || repair.unmerged_coincident > 0)
+    changes += (changes.empty() ? "" : ", ") + repair.summary();
+
+  MeshStats stats = mesh_stats(mesh);
+  if (!stats.manifold) {
+    // Name the elements by their vertex index in the file.
+    std::vector<Index> to_file(static_cast<size_t>(mesh.num_vertices()), -1);
+    for (size_t i = read_info.file_to_mesh.size(); i-- > 0;) {
+      const Index m = read_info.file_to_mesh[i];
+      if (m >= 0 && repair.old_to_new[m] >= 0) to_file[repair.old_to_new[m]] = static_cast<Index>(i);
+    }
+    for (Index* v : {&stats.first_non_manifold_edge[0], &stats.first_non_manifold_edge[1],
+                     &stats.first_non_manifold_vertex})
+      if (*v >= 0) *v = to_file[*v];
+    throw InputError(path + ": " + describe_non_manifold(stats) +
+                     " (0-based vertex indices of the file; --repair splits it into a manifold mesh)");
+  }
+  if (!repair.orientable)
+    throw InputError(path + ": mesh is not orientable (a component is a Moebius strip or similar)");
+  if (repair.zero_area_faces > 0) {
+    // A vertex with no area around it has no mass: the eigenproblem would be singular.
+    std::vector<double> area(static_cast<size_t>(mesh.num_vertices()), 0.0);
+    for (Index f = 0; f < mesh.num_faces(); ++f)
+      for (int c = 0; c < 3; ++c) area[mesh.F(f, c)] += face_area(mesh, f);
+    for (Index v = 0; v < mesh.num_vertices(); ++v)
+      if (area[v] == 0.0)
+        throw InputError(path + ": vertex " + std::to_string(v) +
+                         " of the repaired mesh has only zero-area faces (" +
+                         std::to_string(repair.zero_area_faces) + " zero-area faces in all)");
+  }
+  // Warnings only for accepted input: a refusal is the one line on stderr.
+  if (repair.zero_area_faces > 0)
+    changes += (changes.empty() ? "" : "; ") + std::to_string(repair.zero_area_faces) +
+               " faces have zero area (first: face " + std::to_string(repair.first_zero_area_face) +
+               " of the repaired mesh), kept";
+  if (!changes.empty())
+    std::fprintf(stderr, "specsimp: warning: %s: %s\n", path.c_str(), changes.c_str());
+  return mesh;
+}
+
+}  // namespace specsimp::cli
+
 namespace {
 
 using json = nlohmann::json;
@@ -194,63 +256,6 @@ struct SimplifyArgs {
   bool no_surface_check = false, no_screening = false, no_local_correction = false;
 };
 
-/// Reads a mesh for simplification and makes what can be repaired without guessing
-/// manifold and oriented (repair_mesh), with one warning line saying what changed.
-/// `split_non_manifold`: also split non-manifold elements (--repair); otherwise
-/// non-manifold input is refused naming the first offending element by its index in
-/// the file.
-Mesh prepare_input(const std::string& path, bool split_non_manifold) {
-  ReadInfo read_info;
-  Mesh mesh = read_mesh(path, &read_info);
-  naming_file(path, [&] { check_far_outlier(mesh, read_info.file_to_mesh); });
-  RepairOptions options;
-  options.split_non_manifold = split_non_manifold;
-  const RepairReport repair = repair_mesh(mesh, options);
-  std::string changes;
-  if (read_info.triangulated_polygons > 0)
-    changes = "triangulated " + std::to_string(read_info.triangulated_polygons) + " polygons";
-  if (read_info.dropped_unreferenced > 0)
-    changes += (changes.empty() ? "" : ", ") + std::string("dropped ") +
-               std::to_string(read_info.dropped_unreferenced) + " unreferenced vertices of the file";
-  if (repair.changed() || repair.unmerged_coincident > 0)
-    changes += (changes.empty() ? "" : ", ") + repair.summary();
-
-  MeshStats stats = mesh_stats(mesh);
-  if (!stats.manifold) {
-    // Name the elements by their vertex index in the file.
-    std::vector<Index> to_file(static_cast<size_t>(mesh.num_vertices()), -1);
-    for (size_t i = read_info.file_to_mesh.size(); i-- > 0;) {
-      const Index m = read_info.file_to_mesh[i];
-      if (m >= 0 && repair.old_to_new[m] >= 0) to_file[repair.old_to_new[m]] = static_cast<Index>(i);
-    }
-    for (Index* v : {&stats.first_non_manifold_edge[0], &stats.first_non_manifold_edge[1],
-                     &stats.first_non_manifold_vertex})
-      if (*v >= 0) *v = to_file[*v];
-    throw InputError(path + ": " + describe_non_manifold(stats) +
-                     " (0-based vertex indices of the file; --repair splits it into a manifold mesh)");
-  }
-  if (!repair.orientable)
-    throw InputError(path + ": mesh is not orientable (a component is a Moebius strip or similar)");
-  if (repair.zero_area_faces > 0) {
-    // A vertex with no area around it has no mass: the eigenproblem would be singular.
-    std::vector<double> area(static_cast<size_t>(mesh.num_vertices()), 0.0);
-    for (Index f = 0; f < mesh.num_faces(); ++f)
-      for (int c = 0; c < 3; ++c) area[mesh.F(f, c)] += face_area(mesh, f);
-    for (Index v = 0; v < mesh.num_vertices(); ++v)
-      if (area[v] == 0.0)
-        throw InputError(path + ": vertex " + std::to_string(v) +
-                         " of the repaired mesh has only zero-area faces (" +
-                         std::to_string(repair.zero_area_faces) + " zero-area faces in all)");
-  }
-  // Warnings only for accepted input: a refusal is the one line on stderr.
-  if (repair.zero_area_faces > 0)
-    changes += (changes.empty() ? "" : "; ") + std::to_string(repair.zero_area_faces) +
-               " faces have zero area (first: face " + std::to_string(repair.first_zero_area_face) +
-               " of the repaired mesh), kept";
-  if (!changes.empty())
-    std::fprintf(stderr, "specsimp: warning: %s: %s\n", path.c_str(), changes.c_str());
-  return mesh;
-}
 
 /// Signals that end the process (Ctrl-C, kill, hang-up, quit).
 constexpr int kTerminationSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
@@ -316,7 +321,7 @@ int run_simplify(SimplifyArgs& args) {
   if (!args.report.empty()) check_writable(args.report, {".json"}, "--report", "the report");
   args.options.threads = specsimp::cli::capped_threads(args.options.threads, args.quiet);
 
-  Mesh input = prepare_input(args.input, args.repair);
+  Mesh input = specsimp::cli::prepare_input(args.input, args.repair);
   resolve_target(input.num_vertices(), args.options);  // validate before any work
   ProgressBar bar(input.num_vertices(), !args.quiet);
   args.options.progress = [&bar](Index current, Index target) { bar.update(current, target); };

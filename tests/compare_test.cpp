@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -55,6 +56,24 @@ TEST(Compare, BunnyWritesEveryFileAndPicture) {
   json report;
   std::ifstream(dir / "report.json") >> report;
   EXPECT_TRUE(report["pictures"].get<bool>());
+  // report.md's table is a Markdown table: every row has the header's number of cells
+  // (no unescaped '|' inside a cell, as '||C||_L' was).
+  {
+    std::ifstream md(dir / "report.md");
+    std::string line;
+    int header_cells = -1, rows = 0;
+    while (std::getline(md, line)) {
+      if (line.empty() || line[0] != '|') continue;
+      const int cells = static_cast<int>(std::count(line.begin(), line.end(), '|')) - 1;
+      if (header_cells < 0) {
+        header_cells = cells;
+        EXPECT_NE(line.find("‖C‖_L"), std::string::npos) << line;
+      }
+      EXPECT_EQ(cells, header_cells) << line;
+      ++rows;
+    }
+    EXPECT_EQ(rows, 2 + 2 * static_cast<int>(methods.size()));  // header, rule, own + closest
+  }
   ASSERT_EQ(report["methods"].size(), methods.size());
   for (size_t i = 0; i < methods.size(); ++i) {
     const std::string& m = methods[i];
