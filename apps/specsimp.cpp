@@ -130,15 +130,31 @@ int run_info(const InfoArgs& args) {
   } else {
     eig_note = s.manifold ? "too few vertices" : "not computed (non-manifold)";
   }
+  // What simplify sees: the same counting after its automatic repairs (repair_mesh with
+  // the default options), so that info and simplify agree on what is refused.
+  Mesh repaired = mesh;
+  const RepairReport repair = naming_file(args.input, [&] { return repair_mesh(repaired); });
+  const MeshStats after = mesh_stats(repaired);
+  const std::string verdict =
+      after.manifold && repair.orientable
+          ? (repair.changed() ? "accepted after repairs: " + repair.summary() : "accepted as is")
+          : !after.manifold
+              ? "refused without --repair: " + describe_non_manifold(after) + " after the automatic repairs"
+              : "refused: not orientable";
   if (args.json) {
     json j = {{"file", args.input},
+              {"simplify", {{"verdict", verdict},
+                            {"manifold_after_repair", after.manifold},
+                            {"non_manifold_edges_after_repair", after.non_manifold_edges},
+                            {"non_manifold_vertices_after_repair", after.non_manifold_vertices}}},
               {"vertices", s.vertices},
               {"faces", s.faces},
               {"edges", s.edges},
               {"components", s.components},
               {"boundary_loops", s.boundary_loops},
               {"boundary_edges", s.boundary_edges},
-              {"genus", s.genus},
+              {"genus", s.genus_defined ? json(s.genus) : json(nullptr)},
+              {"orientable", s.orientable},
               {"euler_characteristic", s.euler_characteristic},
               {"manifold", s.manifold},
               {"oriented", s.oriented},
@@ -160,13 +176,17 @@ int run_info(const InfoArgs& args) {
   std::printf("edges:           %d\n", s.edges);
   std::printf("components:      %d\n", s.components);
   std::printf("boundary loops:  %d\n", s.boundary_loops);
-  std::printf("genus:           %d\n", s.genus);
+  if (s.genus_defined)
+    std::printf("genus:           %d\n", s.genus);
+  else
+    std::printf("genus:           not defined (%s)\n", s.manifold ? "not orientable" : "not manifold");
   std::printf("euler char.:     %d\n", s.euler_characteristic);
   std::printf("manifold:        %s", s.manifold ? "yes" : "no");
   if (!s.manifold)
     std::printf(" (%d non-manifold edges, %d non-manifold vertices)", s.non_manifold_edges,
                 s.non_manifold_vertices);
   std::printf("\noriented:        %s\n", s.oriented ? "yes" : "no");
+  std::printf("simplify:        %s\n", verdict.c_str());
   std::printf("area:            %.10g\n", s.area);
   if (read_info.dropped_unreferenced)
     std::printf("dropped:         %d unreferenced vertices\n", read_info.dropped_unreferenced);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCore>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -191,6 +192,69 @@ TEST(CliGuidance, ReportRecordsWhatRan) {
     EXPECT_NE(j.find(resolved), std::string::npos) << resolved << "\n" << j;
   EXPECT_EQ(j.find("\"threads\": 0"), std::string::npos) << "threads resolved";
   EXPECT_NE(r.out.find("s wall (reading and repair"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace specsimp
+
+namespace specsimp {
+namespace {
+
+/// A Klein bottle (8 x 8 grid, one side glued with a flip), immersed in 3D.
+std::string write_klein_bottle(const fs::path& dir) {
+  constexpr int n = 8;
+  const double pi = std::acos(-1.0);
+  const std::string path = (dir / "klein.obj").string();
+  std::ofstream out(path);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double u = 2 * pi * i / n, v = 2 * pi * j / n;
+      const double r = 3 + std::cos(v / 2) * std::sin(u) - std::sin(v / 2) * std::sin(2 * u);
+      out << "v " << r * std::cos(v) << " " << r * std::sin(v) << " "
+          << std::sin(v / 2) * std::sin(u) + std::cos(v / 2) * std::sin(2 * u) << "\n";
+    }
+  auto id = [](int i, int j) { return j == n ? ((n - i % n) % n) + 1 : (i % n) + n * j + 1; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      out << "f " << a << " " << b << " " << c << "\nf " << a << " " << c << " " << d << "\n";
+    }
+  return path;
+}
+
+// Issue 16: one counting of topology, shared by info and simplify.
+TEST(CliTopology, GenusOnlyWhereDefined) {
+  const fs::path dir = test::fresh_dir("cli_klein");
+  const auto r = run_cli("info --json " + write_klein_bottle(dir));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"genus\": null"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"orientable\": false"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("refused: not orientable"), std::string::npos) << r.out;
+  const auto torus = run_cli("info --json " + data_path("tiny_torus.obj"));
+  EXPECT_NE(torus.out.find("\"genus\": 1"), std::string::npos) << torus.out;
+}
+
+TEST(CliTopology, InfoSaysWhatSimplifyWillDo) {
+  // A triangle soup: non-manifold at every vertex as read, manifold once merged.
+  const Mesh sphere = read_mesh(data_path("sphere.obj"));
+  const fs::path dir = test::fresh_dir("cli_soup_info");
+  const std::string soup = (dir / "soup.obj").string();
+  {
+    std::ofstream out(soup);
+    for (Index f = 0; f < sphere.num_faces(); ++f)
+      for (int c = 0; c < 3; ++c)
+        out << "v " << sphere.V(sphere.F(f, c), 0) << " " << sphere.V(sphere.F(f, c), 1) << " "
+            << sphere.V(sphere.F(f, c), 2) << "\n";
+    for (Index f = 0; f < sphere.num_faces(); ++f)
+      out << "f " << 3 * f + 1 << " " << 3 * f + 2 << " " << 3 * f + 3 << "\n";
+  }
+  const auto info = run_cli("info " + soup);
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_NE(info.out.find("simplify:        accepted after repairs: merged"), std::string::npos)
+      << info.out;
+  EXPECT_EQ(run_cli("simplify " + soup + " -o " + (dir / "o.obj").string() + " --target 300 -q --no-eval")
+                .code,
+            0);
 }
 
 }  // namespace

@@ -42,7 +42,12 @@ struct MeshStats {
   bool manifold = true;             ///< no non-manifold edge or vertex
   bool oriented = true;             ///< every interior edge used once in each direction
   int euler_characteristic = 0;     ///< V - E + F over referenced vertices
-  int genus = 0;                    ///< sum over components of (2 - chi_c - b_c) / 2
+  /// Every component can be oriented (checked on manifold meshes; false otherwise).
+  bool orientable = true;
+  /// Sum over components of (2 - chi_c - b_c) / 2; meaningful only when genus_defined.
+  int genus = 0;
+  /// The genus is defined: the mesh is manifold and orientable (a Klein bottle has none).
+  bool genus_defined = true;
   double area = 0.0;
   Eigen::Vector3d bbox_min = Eigen::Vector3d::Zero();
   Eigen::Vector3d bbox_max = Eigen::Vector3d::Zero();

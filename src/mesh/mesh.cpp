@@ -189,6 +189,13 @@ MeshStats mesh_stats(const Mesh& mesh) {
     s.euler_characteristic = static_cast<int>(total_chi);
     s.genus = static_cast<int>(genus);
   }
+  if (s.manifold) {
+    Mesh copy = mesh;
+    s.orientable = orient_consistently(copy) >= 0;
+  } else {
+    s.orientable = false;
+  }
+  s.genus_defined = s.manifold && s.orientable;
 
   s.area = surface_area(mesh);
   if (s.vertices > 0) {
