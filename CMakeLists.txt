@@ -13,11 +13,14 @@ option(SPECSIMP_WERROR "Treat warnings as errors" OFF)
 option(SPECSIMP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SPECSIMP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ASan + UBSan)" OFF)
 
-# Instruction set: the fast engine's O(k) vector updates gain 10-15 % from AVX2 + FMA
-# (camel -> 250 vertices, bench/results/speed.md notes). "auto": -march=x86-64-v3 when the
-# compiler takes it and the build machine runs it (the binary then needs such a CPU);
-# "native", "none", or any other -march value.
+# Instruction set of the library's own code: the fast engine's O(k) vector updates gain
+# 10-15 % from AVX2 + FMA (camel -> 250 vertices, bench/results/speed.md notes). "auto":
+# -march=x86-64-v3 when the compiler takes it and the build machine runs it (the library
+# then needs such a CPU); "native", "none", or any other -march value. The flag is PRIVATE
+# to libspecsimp: the CLI, the tests and a consumer's code are compiled without it, and
+# what crosses the API is safe whatever flags they use (see "Eigen's memory layout" below).
 set(SPECSIMP_ARCH "auto" CACHE STRING "Target instruction set: auto, native, none or a -march value")
+set(SPECSIMP_ARCH_FLAGS "")
 if(SPECSIMP_ARCH STREQUAL "auto")
   include(CheckCXXCompilerFlag)
   include(CheckCXXSourceRuns)
@@ -31,10 +34,10 @@ if(SPECSIMP_ARCH STREQUAL "auto")
       }]=] SPECSIMP_HOST_RUNS_X86_64_V3)
   endif()
   if(SPECSIMP_HAVE_X86_64_V3_FLAG AND SPECSIMP_HOST_RUNS_X86_64_V3)
-    add_compile_options(-march=x86-64-v3)
+    set(SPECSIMP_ARCH_FLAGS -march=x86-64-v3)
   endif()
 elseif(NOT SPECSIMP_ARCH STREQUAL "none")
-  add_compile_options(-march=${SPECSIMP_ARCH})
+  set(SPECSIMP_ARCH_FLAGS -march=${SPECSIMP_ARCH})
 endif()
 
 # ---- dependencies (all from Debian packages; see scripts/install-deps) ----
@@ -69,6 +72,11 @@ if(SPECSIMP_FUZZ)
 endif()
 
 # ---- the library ----
+# libspecsimp is a shared library: its private dependencies (TBB, CGAL with GMP and MPFR,
+# METIS, CHOLMOD, OpenMesh) are linked into it, so a consumer links libspecsimp and Eigen
+# only and the installed package finds nothing but Eigen again. (A static libspecsimp
+# would make every consumer link and find each of those itself.)
+set(BUILD_SHARED_LIBS ON)
 add_library(specsimp
   src/mesh/mesh.cpp
   src/mesh/repair.cpp
@@ -95,9 +103,32 @@ target_include_directories(specsimp
 target_link_libraries(specsimp
   PUBLIC Eigen3::Eigen
   PRIVATE OpenMeshCore TBB::tbb CGAL::CGAL ${METIS_LIBRARY} ${CHOLMOD_LIBRARY})
-target_compile_options(specsimp PRIVATE ${SPECSIMP_WARNINGS})
-# CGAL warns about Release builds without NDEBUG-style flags; keep its asserts off.
-target_compile_definitions(specsimp PRIVATE CGAL_NDEBUG)
+# -fno-semantic-interposition: a shared library's own functions may be inlined into each
+# other, as in a static one (nothing outside it replaces them: src/exports.map).
+target_compile_options(specsimp PRIVATE ${SPECSIMP_WARNINGS} ${SPECSIMP_ARCH_FLAGS}
+                                        -fno-semantic-interposition)
+# Only the API (namespace specsimp) is exported. The library's calls into its Eigen, CGAL and
+# TBB template code then stay inside it: a consumer's copies of the same templates, compiled
+# with its own flags (-O0, no -march), never replace them.
+target_link_options(specsimp PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/exports.map)
+set_property(TARGET specsimp APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/exports.map)
+# Eigen's memory layout, the same on both sides of the API whatever the flags. Left to
+# itself Eigen 3.4 aligns heap blocks and fixed-size members to 16 bytes in SSE2 code, 32
+# under -mavx and 64 under -mavx512f, and allocates with plain malloc only at 16 bytes
+# without -fsanitize=address (otherwise with its own allocator, which stores the block's
+# start before it): a matrix that a -march=x86-64-v3 libspecsimp allocated and a consumer
+# built without it freed was a "double free or corruption". Here, on every side: heap
+# blocks 64-aligned through Eigen's allocator (freeing or resizing a block the other side
+# allocated is then safe), fixed-size members 16-aligned (SSE2's layout).
+# EIGEN_MAX_ALIGN_BYTES=16 would not do: AVX code still allocates 32-aligned blocks with
+# Eigen's allocator then. include/specsimp/abi.h refuses a consumer compiled without these.
+set(SPECSIMP_EIGEN_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=64 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+# CGAL warns about Release builds without NDEBUG-style flags; CGAL_NDEBUG keeps its asserts off.
+target_compile_definitions(specsimp PUBLIC ${SPECSIMP_EIGEN_DEFINITIONS} PRIVATE CGAL_NDEBUG)
+target_compile_features(specsimp PUBLIC cxx_std_17)
+set_target_properties(specsimp PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})  # 0.x: a minor release may break the ABI
 
 # ---- the command-line tool ----
 add_executable(specsimp_cli apps/specsimp.cpp apps/compare.cpp)

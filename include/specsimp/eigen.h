@@ -4,6 +4,8 @@
 /// with L sparse symmetric positive semi-definite and M diagonal positive.
 /// Knows sparse matrices, not meshes.
 
+#include <specsimp/abi.h>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 

@@ -2,6 +2,8 @@
 /// @file mesh.h
 /// The plain triangle mesh (vertex and face matrices) and its topology queries.
 
+#include <specsimp/abi.h>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
