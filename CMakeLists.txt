@@ -97,8 +97,11 @@ add_library(specsimp
   src/baselines/qem.cpp
 )
 add_library(specsimp::specsimp ALIAS specsimp)
+target_sources(specsimp PRIVATE src/version.cpp)
+configure_file(include/specsimp/version.h.in ${PROJECT_BINARY_DIR}/include/specsimp/version.h @ONLY)
 target_include_directories(specsimp
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${SPECTRA_INCLUDE_DIR} ${METIS_INCLUDE_DIR} ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(specsimp
   PUBLIC Eigen3::Eigen

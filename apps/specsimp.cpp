@@ -10,6 +10,7 @@
 #include <specsimp/operators.h>
 #include <specsimp/projection.h>
 #include <specsimp/simplify.h>
+#include <specsimp/version.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -405,7 +406,7 @@ int main(int argc, char** argv) {
   for (int sig : kTerminationSignals) signal(sig, on_termination);
   CLI::App app{"specsimp: spectrum-preserving triangle mesh simplification"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "specsimp 0.1.0");
+  app.set_version_flag("--version", std::string("specsimp ") + specsimp::version());
 
   InfoArgs info;
   CLI::App* info_cmd = app.add_subcommand("info", "Print topology, area and first eigenvalues");

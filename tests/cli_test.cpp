@@ -1,5 +1,6 @@
 // End-to-end tests of the specsimp command-line tool (exit codes, messages, JSON).
 #include <specsimp/io.h>
+#include <specsimp/version.h>
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -55,6 +56,18 @@ int count_lines(const std::string& s) {
 std::string data(const std::string& name) { return specsimp::test::data_path(name); }
 
 }  // namespace
+
+TEST(Cli, VersionIsTheLibrarysAndTheHeaders) {
+  const CliRun r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, std::string("specsimp ") + specsimp::version() + "\n");
+  EXPECT_STREQ(specsimp::version(), SPECSIMP_VERSION_STRING);
+  EXPECT_EQ(SPECSIMP_VERSION_STRING, std::to_string(SPECSIMP_VERSION_MAJOR) + "." +
+                                         std::to_string(SPECSIMP_VERSION_MINOR) + "." +
+                                         std::to_string(SPECSIMP_VERSION_PATCH));
+  EXPECT_EQ(SPECSIMP_VERSION, SPECSIMP_VERSION_MAJOR * 10000 + SPECSIMP_VERSION_MINOR * 100 +
+                                  SPECSIMP_VERSION_PATCH);
+}
 
 TEST(Cli, HelpEverywhere) {
   for (const char* cmd : {"--help", "info --help", "eval --help"}) {

@@ -1,0 +1,7 @@
+#include <specsimp/version.h>
+
+namespace specsimp {
+
+const char* version() { return SPECSIMP_VERSION_STRING; }
+
+}  // namespace specsimp
