@@ -4,6 +4,7 @@ project(specsimp VERSION 0.1.0 LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -102,10 +103,16 @@ configure_file(include/specsimp/version.h.in ${PROJECT_BINARY_DIR}/include/specs
 target_include_directories(specsimp
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${SPECTRA_INCLUDE_DIR} ${METIS_INCLUDE_DIR} ${CHOLMOD_INCLUDE_DIR})
+# The PUBLIC packages are found again by the installed package's specsimpConfig.cmake and
+# required by specsimp.pc: keep SPECSIMP_PUBLIC_PACKAGES and SPECSIMP_PC_REQUIRES in step
+# with this line.
 target_link_libraries(specsimp
   PUBLIC Eigen3::Eigen
   PRIVATE OpenMeshCore TBB::tbb CGAL::CGAL ${METIS_LIBRARY} ${CHOLMOD_LIBRARY})
+set(SPECSIMP_PUBLIC_PACKAGES "Eigen3 3.3 NO_MODULE")  # find_dependency() arguments, one per entry
+set(SPECSIMP_PC_REQUIRES "eigen3 >= 3.3")
 # -fno-semantic-interposition: a shared library's own functions may be inlined into each
 # other, as in a static one (nothing outside it replaces them: src/exports.map).
 target_compile_options(specsimp PRIVATE ${SPECSIMP_WARNINGS} ${SPECSIMP_ARCH_FLAGS}
@@ -135,12 +142,52 @@ set_target_properties(specsimp PROPERTIES
 
 # ---- the command-line tool ----
 add_executable(specsimp_cli apps/specsimp.cpp apps/compare.cpp)
-# `compare` draws its pictures with this script (python3-matplotlib).
+# `compare` draws its pictures with scripts/specsimp_plots.py (python3-matplotlib): the
+# source tree's when the executable runs from this build directory, else the installed
+# copy at this path relative to the executable.
+file(RELATIVE_PATH SPECSIMP_PLOTS_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/specsimp/specsimp_plots.py)
 target_compile_definitions(specsimp_cli PRIVATE
-  SPECSIMP_PLOTS_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/specsimp_plots.py")
-set_target_properties(specsimp_cli PROPERTIES OUTPUT_NAME specsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  SPECSIMP_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  SPECSIMP_SOURCE_PLOTS_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/specsimp_plots.py"
+  SPECSIMP_INSTALLED_PLOTS_SCRIPT="${SPECSIMP_PLOTS_FROM_BINDIR}")
+# Installed, the CLI finds libspecsimp relative to itself, wherever the prefix is.
+file(RELATIVE_PATH SPECSIMP_LIBDIR_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(specsimp_cli PROPERTIES
+  OUTPUT_NAME specsimp
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+  INSTALL_RPATH "$ORIGIN/${SPECSIMP_LIBDIR_FROM_BINDIR}")
 target_link_libraries(specsimp_cli PRIVATE specsimp::specsimp CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(specsimp_cli PRIVATE ${SPECSIMP_WARNINGS})
+
+# ---- installation: cmake --install BUILD [--prefix DIR] (README, "Using the library") ----
+include(CMakePackageConfigHelpers)
+set(SPECSIMP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/specsimp)
+install(TARGETS specsimp EXPORT specsimpTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS specsimp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/specsimp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${PROJECT_BINARY_DIR}/include/specsimp/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/specsimp)
+install(PROGRAMS scripts/specsimp_plots.py DESTINATION ${CMAKE_INSTALL_DATADIR}/specsimp)
+install(EXPORT specsimpTargets NAMESPACE specsimp:: DESTINATION ${SPECSIMP_CMAKE_DIR})
+set(SPECSIMP_FIND_DEPENDENCIES "")
+foreach(package IN LISTS SPECSIMP_PUBLIC_PACKAGES)
+  string(APPEND SPECSIMP_FIND_DEPENDENCIES "find_dependency(${package})\n")
+endforeach()
+configure_package_config_file(cmake/specsimpConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/specsimpConfig.cmake INSTALL_DESTINATION ${SPECSIMP_CMAKE_DIR})
+# 0.x: a minor release may change the API, so only the same minor version is compatible.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/specsimpConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/specsimpConfig.cmake
+              ${PROJECT_BINARY_DIR}/specsimpConfigVersion.cmake
+  DESTINATION ${SPECSIMP_CMAKE_DIR})
+list(TRANSFORM SPECSIMP_EIGEN_DEFINITIONS PREPEND "-D" OUTPUT_VARIABLE SPECSIMP_PC_CFLAGS)
+list(JOIN SPECSIMP_PC_CFLAGS " " SPECSIMP_PC_CFLAGS)
+file(RELATIVE_PATH SPECSIMP_PREFIX_FROM_PCDIR ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+configure_file(cmake/specsimp.pc.in ${PROJECT_BINARY_DIR}/specsimp.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/specsimp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # ---- tests ----
 if(SPECSIMP_BUILD_TESTS)

@@ -143,14 +143,15 @@ std::string fmt(double v, const char* f = "%.4g") {
   return buf;
 }
 
-/// The plots script: $SPECSIMP_PLOTS, else beside the executable's source tree.
+/// The plots script: $SPECSIMP_PLOTS; else, for the executable in its build directory,
+/// the source tree's scripts/specsimp_plots.py; else (installed) the one installed with it,
+/// <bindir>/../share/specsimp/specsimp_plots.py.
 std::string plots_script() {
   if (const char* env = std::getenv("SPECSIMP_PLOTS")) return env;
-#ifdef SPECSIMP_PLOTS_SCRIPT
-  return SPECSIMP_PLOTS_SCRIPT;
-#else
-  return "";
-#endif
+  const fs::path exe_dir = fs::path(self_executable()).parent_path();
+  std::error_code ec;
+  if (fs::equivalent(exe_dir, SPECSIMP_BUILD_DIR, ec)) return SPECSIMP_SOURCE_PLOTS_SCRIPT;
+  return (exe_dir / SPECSIMP_INSTALLED_PLOTS_SCRIPT).lexically_normal().string();
 }
 
 std::string markdown_report(const CompareArgs& args, const json& report) {
@@ -340,9 +341,9 @@ int run_compare(const CompareArgs& args) {
   const std::string script = plots_script();
   report["pictures"] = false;
   if (!args.no_plots) {
-    if (script.empty() || !fs::exists(script) || access("/usr/bin/python3", X_OK) != 0) {
+    if (!fs::exists(script) || access("/usr/bin/python3", X_OK) != 0) {
       std::fprintf(stderr, "compare: warning: pictures skipped (no /usr/bin/python3 or no "
-                           "plots script; set SPECSIMP_PLOTS)\n");
+                           "plots script %s; set SPECSIMP_PLOTS)\n", script.c_str());
     } else {
       if (run_child({"/usr/bin/python3", script, out.string()}, out / "plots_log.txt").exit_code == 0)
         report["pictures"] = true;
