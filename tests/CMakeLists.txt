@@ -37,3 +37,24 @@ add_test(NAME plots_test
   COMMAND ${SPECSIMP_PLOTS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.py
           --script ${PROJECT_SOURCE_DIR}/scripts/specsimp_plots.py)
 set_tests_properties(plots_test PROPERTIES TIMEOUT 600)
+
+# The installed package as a new user meets it (package/package_test.sh): install into
+# a temporary prefix, out-of-tree consumers through find_package and pkg-config, one
+# under ASan, the installed CLI. Not in sanitizer or fuzz builds: a consumer of their
+# instrumented library would need the sanitizer runtimes.
+if(NOT SPECSIMP_SANITIZE AND NOT SPECSIMP_FUZZ)
+  set(SPECSIMP_PACKAGE_STEPS install cmake pkgconfig asan cli)
+  foreach(step IN LISTS SPECSIMP_PACKAGE_STEPS)
+    add_test(NAME package_${step}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh ${step}
+              ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package ${PROJECT_VERSION})
+    set_tests_properties(package_${step} PROPERTIES LABELS package TIMEOUT 300
+                                                    FIXTURES_REQUIRED specsimp_package)
+  endforeach()
+  set_tests_properties(package_install PROPERTIES FIXTURES_SETUP specsimp_package
+                                                  FIXTURES_REQUIRED "")
+endif()
+# The README's library example is tests/package/main.cpp, verbatim.
+add_test(NAME package_readme_example
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/readme_example_test.sh)
+set_tests_properties(package_readme_example PROPERTIES LABELS package)
