@@ -1,17 +1,24 @@
 # specsimp: every set-up step lives here and in scripts/install-deps.
-BUILD ?= build
-JOBS  ?= $(shell nproc 2>/dev/null || echo 2)
+BUILD  ?= build
+JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
+PREFIX ?= /usr/local
 
-.PHONY: all deps build test sanitize fuzz-short demo clean
+.PHONY: all deps configure cli build test sanitize fuzz-short demo install clean
 
 all: build
 
 deps:
 	./scripts/install-deps
 
-build: deps
+configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+# The library and the command-line tool only (no tests, no benchmarks).
+cli: configure
+	cmake --build $(BUILD) -j $(JOBS) --target specsimp_cli
+
+build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 test: build
@@ -25,8 +32,13 @@ sanitize: deps
 fuzz-short: deps
 	./scripts/fuzz -s 10
 
-demo: build
+demo: cli
 	./scripts/demo $(BUILD)
+
+# Headers, libspecsimp.so, the CLI, its plots script, the CMake package and specsimp.pc
+# (README, "Using the library").
+install: cli
+	cmake --install $(BUILD) --prefix $(PREFIX)
 
 clean:
 	rm -rf $(BUILD)
