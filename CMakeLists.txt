@@ -4,6 +4,7 @@ project(specsimp VERSION 0.1.0 LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -13,11 +14,14 @@ option(SPECSIMP_WERROR "Treat warnings as errors" OFF)
 option(SPECSIMP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SPECSIMP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ASan + UBSan)" OFF)
 
-# Instruction set: the fast engine's O(k) vector updates gain 10-15 % from AVX2 + FMA
-# (camel -> 250 vertices, bench/results/speed.md notes). "auto": -march=x86-64-v3 when the
-# compiler takes it and the build machine runs it (the binary then needs such a CPU);
-# "native", "none", or any other -march value.
+# Instruction set of the library's own code: the fast engine's O(k) vector updates gain
+# 10-15 % from AVX2 + FMA (camel -> 250 vertices, bench/results/speed.md notes). "auto":
+# -march=x86-64-v3 when the compiler takes it and the build machine runs it (the library
+# then needs such a CPU); "native", "none", or any other -march value. The flag is PRIVATE
+# to libspecsimp: the CLI, the tests and a consumer's code are compiled without it, and
+# what crosses the API is safe whatever flags they use (see "Eigen's memory layout" below).
 set(SPECSIMP_ARCH "auto" CACHE STRING "Target instruction set: auto, native, none or a -march value")
+set(SPECSIMP_ARCH_FLAGS "")
 if(SPECSIMP_ARCH STREQUAL "auto")
   include(CheckCXXCompilerFlag)
   include(CheckCXXSourceRuns)
@@ -31,10 +35,10 @@ if(SPECSIMP_ARCH STREQUAL "auto")
       }]=] SPECSIMP_HOST_RUNS_X86_64_V3)
   endif()
   if(SPECSIMP_HAVE_X86_64_V3_FLAG AND SPECSIMP_HOST_RUNS_X86_64_V3)
-    add_compile_options(-march=x86-64-v3)
+    set(SPECSIMP_ARCH_FLAGS -march=x86-64-v3)
   endif()
 elseif(NOT SPECSIMP_ARCH STREQUAL "none")
-  add_compile_options(-march=${SPECSIMP_ARCH})
+  set(SPECSIMP_ARCH_FLAGS -march=${SPECSIMP_ARCH})
 endif()
 
 # ---- dependencies (all from Debian packages; see scripts/install-deps) ----
@@ -69,6 +73,11 @@ if(SPECSIMP_FUZZ)
 endif()
 
 # ---- the library ----
+# libspecsimp is a shared library: its private dependencies (TBB, CGAL with GMP and MPFR,
+# METIS, CHOLMOD) are linked into it, so a consumer links libspecsimp and Eigen
+# only and the installed package finds nothing but Eigen again. (A static libspecsimp
+# would make every consumer link and find each of those itself.)
+set(BUILD_SHARED_LIBS ON)
 add_library(specsimp
   src/mesh/mesh.cpp
   src/mesh/repair.cpp
@@ -95,24 +104,97 @@ add_library(specsimp
   src/baselines/qem.cpp
 )
 add_library(specsimp::specsimp ALIAS specsimp)
+target_sources(specsimp PRIVATE src/version.cpp)
+configure_file(include/specsimp/version.h.in ${PROJECT_BINARY_DIR}/include/specsimp/version.h @ONLY)
 target_include_directories(specsimp
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${SPECTRA_INCLUDE_DIR} ${METIS_INCLUDE_DIR} ${CHOLMOD_INCLUDE_DIR})
+# The PUBLIC packages are found again by the installed package's specsimpConfig.cmake and
+# required by specsimp.pc: keep SPECSIMP_PUBLIC_PACKAGES and SPECSIMP_PC_REQUIRES in step
+# with this line.
 target_link_libraries(specsimp
   PUBLIC Eigen3::Eigen
   PRIVATE TBB::tbb CGAL::CGAL ${METIS_LIBRARY} ${CHOLMOD_LIBRARY})
-target_compile_options(specsimp PRIVATE ${SPECSIMP_WARNINGS})
-# CGAL warns about Release builds without NDEBUG-style flags; keep its asserts off.
-target_compile_definitions(specsimp PRIVATE CGAL_NDEBUG)
+set(SPECSIMP_PUBLIC_PACKAGES "Eigen3 3.3 NO_MODULE")  # find_dependency() arguments, one per entry
+set(SPECSIMP_PC_REQUIRES "eigen3 >= 3.3")
+# -fno-semantic-interposition: a shared library's own functions may be inlined into each
+# other, as in a static one (nothing outside it replaces them: src/exports.map).
+target_compile_options(specsimp PRIVATE ${SPECSIMP_WARNINGS} ${SPECSIMP_ARCH_FLAGS}
+                                        -fno-semantic-interposition)
+# Only the API (namespace specsimp) is exported. The library's calls into its Eigen, CGAL and
+# TBB template code then stay inside it: a consumer's copies of the same templates, compiled
+# with its own flags (-O0, no -march), never replace them.
+target_link_options(specsimp PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/exports.map)
+set_property(TARGET specsimp APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/exports.map)
+# Eigen's memory layout, the same on both sides of the API whatever the flags. Left to
+# itself Eigen 3.4 aligns heap blocks and fixed-size members to 16 bytes in SSE2 code, 32
+# under -mavx and 64 under -mavx512f, and allocates with plain malloc only at 16 bytes
+# without -fsanitize=address (otherwise with its own allocator, which stores the block's
+# start before it): a matrix that a -march=x86-64-v3 libspecsimp allocated and a consumer
+# built without it freed was a "double free or corruption". Here, on every side: heap
+# blocks 64-aligned through Eigen's allocator (freeing or resizing a block the other side
+# allocated is then safe), fixed-size members 16-aligned (SSE2's layout).
+# EIGEN_MAX_ALIGN_BYTES=16 would not do: AVX code still allocates 32-aligned blocks with
+# Eigen's allocator then. include/specsimp/abi.h refuses a consumer compiled without these.
+set(SPECSIMP_EIGEN_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=64 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+# CGAL warns about Release builds without NDEBUG-style flags; CGAL_NDEBUG keeps its asserts off.
+target_compile_definitions(specsimp PUBLIC ${SPECSIMP_EIGEN_DEFINITIONS} PRIVATE CGAL_NDEBUG)
+target_compile_features(specsimp PUBLIC cxx_std_17)
+set_target_properties(specsimp PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})  # 0.x: a minor release may break the ABI
 
 # ---- the command-line tool ----
 add_executable(specsimp_cli apps/specsimp.cpp apps/compare.cpp apps/validators.cpp)
-# `compare` draws its pictures with this script (python3-matplotlib).
+# `compare` draws its pictures with scripts/specsimp_plots.py (python3-matplotlib): the
+# source tree's when the executable runs from this build directory, else the installed
+# copy at this path relative to the executable.
+file(RELATIVE_PATH SPECSIMP_PLOTS_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/specsimp/specsimp_plots.py)
 target_compile_definitions(specsimp_cli PRIVATE
-  SPECSIMP_PLOTS_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/specsimp_plots.py")
-set_target_properties(specsimp_cli PROPERTIES OUTPUT_NAME specsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  SPECSIMP_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  SPECSIMP_SOURCE_PLOTS_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/specsimp_plots.py"
+  SPECSIMP_INSTALLED_PLOTS_SCRIPT="${SPECSIMP_PLOTS_FROM_BINDIR}")
+# Installed, the CLI finds libspecsimp relative to itself, wherever the prefix is.
+file(RELATIVE_PATH SPECSIMP_LIBDIR_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(specsimp_cli PROPERTIES
+  OUTPUT_NAME specsimp
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+  INSTALL_RPATH "$ORIGIN/${SPECSIMP_LIBDIR_FROM_BINDIR}")
 target_link_libraries(specsimp_cli PRIVATE specsimp::specsimp CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(specsimp_cli PRIVATE ${SPECSIMP_WARNINGS})
+
+# ---- installation: cmake --install BUILD [--prefix DIR] (README, "Using the library") ----
+include(CMakePackageConfigHelpers)
+set(SPECSIMP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/specsimp)
+install(TARGETS specsimp EXPORT specsimpTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS specsimp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/specsimp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${PROJECT_BINARY_DIR}/include/specsimp/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/specsimp)
+install(PROGRAMS scripts/specsimp_plots.py DESTINATION ${CMAKE_INSTALL_DATADIR}/specsimp)
+install(EXPORT specsimpTargets NAMESPACE specsimp:: DESTINATION ${SPECSIMP_CMAKE_DIR})
+set(SPECSIMP_FIND_DEPENDENCIES "")
+foreach(package IN LISTS SPECSIMP_PUBLIC_PACKAGES)
+  string(APPEND SPECSIMP_FIND_DEPENDENCIES "find_dependency(${package})\n")
+endforeach()
+configure_package_config_file(cmake/specsimpConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/specsimpConfig.cmake INSTALL_DESTINATION ${SPECSIMP_CMAKE_DIR})
+# 0.x: a minor release may change the API, so only the same minor version is compatible.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/specsimpConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/specsimpConfig.cmake
+              ${PROJECT_BINARY_DIR}/specsimpConfigVersion.cmake
+  DESTINATION ${SPECSIMP_CMAKE_DIR})
+list(TRANSFORM SPECSIMP_EIGEN_DEFINITIONS PREPEND "-D" OUTPUT_VARIABLE SPECSIMP_PC_CFLAGS)
+list(JOIN SPECSIMP_PC_CFLAGS " " SPECSIMP_PC_CFLAGS)
+file(RELATIVE_PATH SPECSIMP_PREFIX_FROM_PCDIR ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+string(REGEX REPLACE "/$" "" SPECSIMP_PREFIX_FROM_PCDIR "${SPECSIMP_PREFIX_FROM_PCDIR}")  # "../../" -> "../.."
+configure_file(cmake/specsimp.pc.in ${PROJECT_BINARY_DIR}/specsimp.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/specsimp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # ---- tests ----
 if(SPECSIMP_BUILD_TESTS)
