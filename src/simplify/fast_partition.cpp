@@ -48,6 +48,7 @@ struct Candidate {
   bool valid = false;      ///< some placement is legal and the edge exists
   bool corrected = false;  ///< shifts include the local correction (or it is off)
   unsigned version = 0;    ///< bumped at every re-estimate; older heap entries are stale
+  unsigned stamp = 0;      ///< its ends' star stamps (summed) when it was estimated
 };
 
 struct HeapEntry {
@@ -110,6 +111,35 @@ struct LocalTriangle {
   std::array<int, 3> in;
 };
 
+/// Small integers keyed by partition slot, emptied in O(1) (a stamp per use): the
+/// local ids of a star's vertices without a linear search, which a vertex of valence
+/// n would make O(n^2) per estimate.
+class SlotMap {
+ public:
+  /// Empties the map and makes room for `slots` keys.
+  void clear(size_t slots) {
+    if (stamp_.size() < slots) {
+      stamp_.resize(slots, 0);
+      value_.resize(slots);
+    }
+    if (++epoch_ == 0) {  // wrapped: forget every old stamp
+      std::fill(stamp_.begin(), stamp_.end(), 0u);
+      epoch_ = 1;
+    }
+  }
+  /// The value at `slot`, or -1 when it has none.
+  int find(int slot) const { return stamp_[slot] == epoch_ ? value_[slot] : -1; }
+  void set(int slot, int value) {
+    stamp_[slot] = epoch_;
+    value_[slot] = value;
+  }
+
+ private:
+  std::vector<unsigned> stamp_;
+  std::vector<int> value_;
+  unsigned epoch_ = 0;
+};
+
 /// Per-thread work space of the estimators.
 struct Scratch {
   /// Cached topology of the last (u, v) (valid until the mesh changes).
@@ -129,9 +159,13 @@ struct Scratch {
     int rim;                ///< the edge opposite it (kept faces), index into rim
   };
   std::vector<StarFace> star;
+  bool partial = false;  ///< only the faces a placement changes (FastPartition::changed_end)
   std::vector<Index> verts;                ///< by local id
   std::vector<const double*> rows;         ///< Ritz rows by local id (into the ritz() cache)
   std::vector<std::pair<int, int>> rim;    ///< edges of the kept faces away from u and v
+  SlotMap star_id;                         ///< local id of a star vertex, by slot
+  std::vector<int> rim_head, rim_next;     ///< rim edges by their lower local id (lists)
+  SlotMap in_S;                            ///< index in the local system's S, by slot
   // Before the collapse: weights of the edges (u, c) (c = 1: the edge (u, v)) and (v, c),
   // of the rim edges, and lumped masses, by local id.
   std::vector<double> spoke_u0, spoke_v0, rim_w0, mass0;
@@ -155,6 +189,21 @@ struct Scratch {
 /// Relative gap below which consecutive eigenvalues are treated as one eigenspace.
 constexpr double kClusterGap = 1e-3;
 
+/// A vertex with more alive faces than this has a high valence. Every collapse next
+/// to one changes the star of all its edges, and an edge's estimate sums over its
+/// star, so the eager scheme costs O(valence^2) per collapse (a 5,000-valence fan
+/// disk: hours). At such a vertex instead (issue 12 item 7; near-linear: that fan
+/// halves in 2 s):
+///  - its edges are re-estimated when they reach the top of the queue with a changed
+///    star (a stamp per vertex), not after every collapse nearby;
+///  - only the placement leaving it in place is tried, whose estimate sums over the
+///    faces of the other end alone (changed_end());
+///  - no local correction (its dense system would have the size of the ring), and it
+///    stays out of the neighbours' local systems.
+/// Ordinary meshes stay below it, and their results do not change (sphere.obj -> 200
+/// reaches valence 37).
+constexpr int kHighValence = 64;
+
 class FastPartition {
  public:
   FastPartition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
@@ -176,13 +225,19 @@ class FastPartition {
       work_.exhausted = true;
       return;
     }
+    star_stamp_.assign(work_.vertices.size(), 0u);
     rebuild_candidates();
     while (work_.done < work_.budget && work_.alive > work_.floor) {
       Index u = -1, v = -1;
       double alpha = 0.5;
       if (!select(u, v, alpha)) {
-        work_.exhausted = true;
-        return;
+        // Lazily handled edges that were refused may have become legal since.
+        if (!lazy_since_rebuild_) {
+          work_.exhausted = true;
+          return;
+        }
+        rebuild_candidates();
+        continue;
       }
       commit(u, v, alpha);
       if (options_.rescore_every > 0 && ++since_rescore_ >= options_.rescore_every) {
@@ -228,6 +283,40 @@ class FastPartition {
     if (work_.slot_of) return (*work_.slot_of)[v];
     return static_cast<int>(std::lower_bound(work_.vertices.begin(), work_.vertices.end(), v) -
                             work_.vertices.begin());
+  }
+
+  /// More than kHighValence alive faces at v (counts at most that many).
+  bool high_valence(Index v) const {
+    int faces = 0;
+    for (Index f : mesh_.star(v))
+      if (mesh_.face_alive(f) && ++faces > kHighValence) return true;
+    return false;
+  }
+  bool high_valence_edge(Index u, Index v) const { return high_valence(u) || high_valence(v); }
+  /// Changes whenever the star of u or of v changes (commit() bumps the stamps).
+  unsigned star_stamp(Index u, Index v) const {
+    return star_stamp_[slot(u)] + star_stamp_[slot(v)];
+  }
+
+  /// mesh_.neighbors(v, out), in the same order, in O(valence) rather than its
+  /// O(valence^2) at a high-valence vertex.
+  void neighbors(Index v, std::vector<Index>& out) {
+    if (!high_valence(v)) {
+      mesh_.neighbors(v, out);
+      return;
+    }
+    out.clear();
+    if (seen_.size() < static_cast<size_t>(mesh_.vertex_capacity()))
+      seen_.assign(static_cast<size_t>(mesh_.vertex_capacity()), 0);
+    for (Index f : mesh_.star(v)) {
+      if (!mesh_.face_alive(f)) continue;
+      for (Index w : mesh_.face(f))
+        if (w != v && !seen_[w]) {
+          seen_[w] = 1;
+          out.push_back(w);
+        }
+    }
+    for (Index w : out) seen_[w] = 0;
   }
 
   /// Exact eigenpairs of the current partition operator; Phi rows by slot.
@@ -324,13 +413,30 @@ class FastPartition {
     return options_.cost == SpectralCost::Levd ? levd(a, b) : l2_distance(a, b);
   }
 
-  /// Faces of the partition around u and v (each once).
-  void star_faces(Index u, Index v, std::vector<Index>& out) const {
+  /// For a collapse (u, v, alpha) that leaves a high-valence end where it is (alpha 0
+  /// keeps u's position and Ritz row, 1 keeps v's) while the other end has an ordinary
+  /// valence: that other end. Only the faces around it change, so the star's terms
+  /// (differences after - before) may be summed over them alone, in O(its valence)
+  /// instead of O(the high valence). -1 otherwise.
+  Index changed_end(Index u, Index v, double alpha) const {
+    if (alpha == 0.0 && high_valence(u) && !high_valence(v)) return v;
+    if (alpha == 1.0 && high_valence(v) && !high_valence(u)) return u;
+    return -1;
+  }
+
+  /// Faces of the partition around u and v (each once): u's, then those of v without
+  /// u (an alive face with u is in u's list). With only >= 0 (u or v, changed_end()):
+  /// the faces around it.
+  void star_faces(Index u, Index v, std::vector<Index>& out, Index only = -1) const {
     out.clear();
-    for (Index c : {u, v})
-      for (Index f : mesh_.star(c))
-        if (mesh_.face_alive(f) && inside_face(f) && std::find(out.begin(), out.end(), f) == out.end())
-          out.push_back(f);
+    for (Index f : mesh_.star(only >= 0 ? only : u))
+      if (mesh_.face_alive(f) && inside_face(f)) out.push_back(f);
+    if (only >= 0) return;
+    for (Index f : mesh_.star(v)) {
+      if (!mesh_.face_alive(f) || !inside_face(f)) continue;
+      const auto& t = mesh_.face(f);
+      if (t[0] != u && t[1] != u && t[2] != u) out.push_back(f);
+    }
   }
 
   /// Adds the change of the projected matrices, (Q Phi)^T L' (Q Phi) - Phi^T L Phi and
@@ -338,7 +444,7 @@ class FastPartition {
   /// u and v.
   void accumulate_projected(Index u, Index v, double alpha, Scratch& sc, Eigen::MatrixXd& A,
                             Eigen::MatrixXd& B) const {
-    prepare_star(u, v, sc, false);
+    prepare_star(u, v, sc, false, changed_end(u, v, alpha));
     collapsed_star(u, v, alpha, sc);
     add_terms(sc, 0, lambda_.size(), A, B);
   }
@@ -381,18 +487,37 @@ class FastPartition {
 
   /// The partition faces around u and v (each once) as local vertex ids, the star's
   /// edge weights and masses before the collapse, and (with diagonal) the terms of the
-  /// first-order estimates that every placement shares.
-  void prepare_star(Index u, Index v, Scratch& sc, bool diagonal) const {
+  /// first-order estimates that every placement shares. only: see star_faces() (the
+  /// placements must then be those of changed_end()).
+  void prepare_star(Index u, Index v, Scratch& sc, bool diagonal, Index only = -1) const {
     const Eigen::Index k = lambda_.size();
-    star_faces(u, v, sc.faces);
+    star_faces(u, v, sc.faces, only);
+    sc.partial = only >= 0;
     sc.star.clear();
     sc.verts.assign({u, v});
     sc.rim.clear();
+    sc.rim_next.clear();
+    sc.star_id.clear(work_.vertices.size());
+    sc.star_id.set(slot(u), 0);
+    sc.star_id.set(slot(v), 1);
     auto local = [&](Index w) {
-      for (size_t i = 0; i < sc.verts.size(); ++i)
-        if (sc.verts[i] == w) return static_cast<int>(i);
+      const int s = slot(w), id = sc.star_id.find(s);
+      if (id >= 0) return id;
+      sc.star_id.set(s, static_cast<int>(sc.verts.size()));
       sc.verts.push_back(w);
+      sc.rim_head.push_back(-1);
       return static_cast<int>(sc.verts.size() - 1);
+    };
+    sc.rim_head.assign(2, -1);
+    // Index of the rim edge (a, b) in sc.rim, appended when new.
+    auto rim_edge = [&](int a, int b) {
+      const std::pair<int, int> e(std::min(a, b), std::max(a, b));
+      for (int r = sc.rim_head[e.first]; r >= 0; r = sc.rim_next[r])
+        if (sc.rim[r] == e) return r;
+      sc.rim.push_back(e);
+      sc.rim_next.push_back(sc.rim_head[e.first]);
+      sc.rim_head[e.first] = static_cast<int>(sc.rim.size() - 1);
+      return static_cast<int>(sc.rim.size() - 1);
     };
     for (Index f : sc.faces) {
       Scratch::StarFace sf;
@@ -408,11 +533,7 @@ class FastPartition {
       sf.removed = has_u && has_v;
       sf.rim = -1;
       if (!sf.removed) {
-        const int a = sf.id[(sf.merged_corner + 1) % 3], b = sf.id[(sf.merged_corner + 2) % 3];
-        const std::pair<int, int> e(std::min(a, b), std::max(a, b));
-        const auto it = std::find(sc.rim.begin(), sc.rim.end(), e);
-        sf.rim = static_cast<int>(it - sc.rim.begin());
-        if (it == sc.rim.end()) sc.rim.push_back(e);
+        sf.rim = rim_edge(sf.id[(sf.merged_corner + 1) % 3], sf.id[(sf.merged_corner + 2) % 3]);
       }
       sc.star.push_back(sf);
     }
@@ -570,7 +691,7 @@ class FastPartition {
       sc.lx_u.segment(start, len) = (out.rotations[ci].transpose() * sc.lx_u.segment(start, len).matrix()).array();
     }
     out.screen = out.est;
-    if (m_u > 0)
+    if (m_u > 0 && !sc.partial)  // a partial star lacks most of the merged vertex's row
       for (Eigen::Index i = 0; i < k; ++i) {
         const double l = out.est[i], den = d_u - l * m_u;
         if (!(den > 0) || !(b[i] > 0)) continue;
@@ -632,6 +753,8 @@ class FastPartition {
   }
 
   /// Builds the LocalSystem of the collapse (u <- v, alpha) without touching the mesh.
+  /// S leaves out high-valence ring vertices: their hat functions would bring in all
+  /// their faces (a smaller enrichment, the same kind of correction).
   /// The topology and the terms of the triangles away from the merged vertex do not
   /// depend on alpha: they are kept in sc (sc.base) for the other placements of (u, v).
   void assemble_local(Index u, Index v, double alpha, Scratch& sc, LocalSystem& ls) const {
@@ -641,18 +764,18 @@ class FastPartition {
       auto ren = [u, v](Index w) { return w == v ? u : w; };
       base.S.clear();
       base.S.push_back(u);
+      sc.in_S.clear(work_.vertices.size());
+      sc.in_S.set(slot(u), 0);
       for (Index c : {u, v})
         for (Index f : mesh_.star(c)) {
           if (!mesh_.face_alive(f)) continue;
           for (Index w : mesh_.face(f))
-            if (w != u && w != v && inside(w) && std::find(base.S.begin(), base.S.end(), w) == base.S.end())
+            if (w != u && w != v && inside(w) && sc.in_S.find(slot(w)) < 0 && !high_valence(w)) {
+              sc.in_S.set(slot(w), static_cast<int>(base.S.size()));
               base.S.push_back(w);
+            }
         }
-      auto index_in_S = [&](Index w) {
-        for (size_t i = 0; i < base.S.size(); ++i)
-          if (base.S[i] == w) return static_cast<int>(i);
-        return -1;
-      };
+      auto index_in_S = [&](Index w) { return inside(w) ? sc.in_S.find(slot(w)) : -1; };
       // Faces touching S after the collapse (u's star includes v's).
       sc.local_faces.clear();
       for (Index a : base.S)
@@ -773,6 +896,7 @@ class FastPartition {
     c.delta.resize(k, static_cast<Eigen::Index>(alphas.size()));
     c.legal.assign(alphas.size(), 0);
     c.valid = false;
+    c.stamp = star_stamp(u, v);
     c.corrected = with_correction || !options_.local_correction;
     // A screening estimate skips the legality checks (a good part of its cost): the
     // candidate is checked when it reaches the top of the queue and is corrected.
@@ -782,16 +906,23 @@ class FastPartition {
     const Eigen::Index np = static_cast<Eigen::Index>(alphas.size());
     sc.placements.resize(alphas.size());
     if (check && mesh_.check_topology(u, v, cheap_legality_) != CollapseCheck::Legal) return;
+    // At a high-valence end: only the placement leaving it in place, if there is one
+    // (its estimate costs O(the other end's valence), changed_end()).
+    Index only = -1;
+    for (double a : alphas)
+      if (only < 0) only = changed_end(u, v, a);
     for (size_t j = 0; j < alphas.size(); ++j) {
+      if (only >= 0 && changed_end(u, v, alphas[j]) != only) continue;
       if (check && mesh_.check_placement(u, v, alphas[j], cheap_legality_) != CollapseCheck::Legal)
         continue;
-      if (!c.valid) prepare_star(u, v, sc, true);
+      if (!c.valid) prepare_star(u, v, sc, true, only);
       first_order(u, v, alphas[j], sc, sc.placements[j]);
       c.legal[j] = 1;
       c.valid = true;
     }
     if (!c.valid) return;
-    const bool correction = options_.local_correction && with_correction;
+    const bool correction =
+        options_.local_correction && with_correction && !high_valence_edge(u, v);
     if (!correction) {
       for (Eigen::Index j = 0; j < np; ++j)
         if (c.legal[j]) set_shifts(c.delta.col(j), sc.placements[j].screen);
@@ -846,6 +977,7 @@ class FastPartition {
   /// Estimates every edge of the partition, in parallel (the estimates only read the
   /// mesh; each thread has its own Scratch), then fills the heap in edge order.
   void rebuild_candidates() {
+    lazy_since_rebuild_ = false;
     cands_.clear();
     index_.clear();
     heap_ = {};
@@ -897,7 +1029,12 @@ class FastPartition {
       heap_.pop();
       Candidate& c = cands_[top.index];
       if (!c.valid || c.version != top.version) continue;  // superseded
-
+      if (c.stamp != star_stamp(c.u, c.v)) {  // a high-valence edge whose star changed
+        estimate_candidate(c.u, c.v, c, scratch_, !options_.screening);
+        ++c.version;
+        if (c.valid) push(top.index);
+        continue;
+      }
       if (!c.corrected) {  // screened by first order: correct it now, queue again
         estimate_candidate(c.u, c.v, c, scratch_, true);
         ++c.version;
@@ -943,7 +1080,7 @@ class FastPartition {
     sc.topo_valid = false;
     Eigen::MatrixXd Af = A, Bf = B;
     Eigen::MatrixXd W;  // Z = -W, |S| x k
-    if (options_.local_correction) {
+    if (options_.local_correction && !high_valence_edge(u, v)) {
       assemble_local(u, v, alpha, sc, sc.local);
       const LocalSystem& ls = sc.local;
       const Eigen::LDLT<Eigen::MatrixXd> ldlt(ls.D);
@@ -959,7 +1096,7 @@ class FastPartition {
       }
     }
     const Eigen::Index m = W.rows();
-    mesh_.neighbors(v, rec_neighbors_v_);
+    neighbors(v, rec_neighbors_v_);
     phi_.row(su) = (1.0 - alpha) * phi_.row(su) + alpha * phi_.row(sv);
     phi_.row(sv).setZero();
     basis_changed();
@@ -1001,17 +1138,29 @@ class FastPartition {
       }
     }
     // Re-estimate the edges around the merged vertex and its ring (their faces
-    // changed); a lazier variant (mark them, re-estimate on pop) measured worse.
+    // changed); a lazier variant (mark them, re-estimate on pop) measured worse. It
+    // serves the edges at high-valence vertices (kHighValence): their stamps change.
     std::vector<Index>& ring = ring_;
-    mesh_.neighbors(u, ring);
+    neighbors(u, ring);
     ring.push_back(u);
+    ++star_stamp_[slot(v)];
     std::vector<std::pair<Index, Index>>& edges = edges_;
     edges.clear();
     for (Index a : ring) {
       if (!inside(a)) continue;
-      mesh_.neighbors(a, around_);
-      for (Index b : around_)
-        if (eligible(a, b)) edges.emplace_back(std::min(a, b), std::max(a, b));
+      ++star_stamp_[slot(a)];
+      if (!high_valence(a)) {
+        mesh_.neighbors(a, around_);
+        for (Index b : around_)
+          if (eligible(a, b) && !high_valence(b)) edges.emplace_back(std::min(a, b), std::max(a, b));
+        continue;
+      }
+      lazy_since_rebuild_ = true;
+      // Only u gains edges, those to v's neighbours: they have no candidate yet.
+      if (a == u)
+        for (Index b : rec_neighbors_v_)
+          if (b != u && eligible(u, b) && index_.find(key(u, b)) == index_.end())
+            edges.emplace_back(std::min(u, b), std::max(u, b));
     }
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
@@ -1133,6 +1282,9 @@ class FastPartition {
   std::unordered_map<uint64_t, int> index_;
   std::priority_queue<HeapEntry, std::vector<HeapEntry>, std::greater<HeapEntry>> heap_;
   std::vector<Index> rec_neighbors_v_;
+  std::vector<unsigned> star_stamp_;  ///< per slot, bumped when the vertex's star changes
+  std::vector<char> seen_;            ///< per kernel vertex, neighbors() at high valence
+  bool lazy_since_rebuild_ = false;   ///< some edge was left to its stamp since the rebuild
   // commit()'s buffers (kept between collapses)
   std::vector<Index> ring_, around_;
   std::vector<std::pair<Index, Index>> edges_;
