@@ -46,6 +46,22 @@ const char* method_name(SimplifyMethod method);
 /// Inverse of method_name; throws ParameterError for an unknown name.
 SimplifyMethod method_from_name(const std::string& name);
 
+/// The exact engine's estimate of a run's remaining time. Cost model: a collapse in a
+/// partition of n vertices scores its ~3n edges with one eigensolve each, O(n) apiece,
+/// shared by the 1 + `similar` collapses of a sweep, so a partition going from a to b
+/// vertices costs ~c (a^3 - b^3) / (1 + similar), c measured on the sweeps so far
+/// (levels still to come included). Rough: within a factor of 2 on sphere.obj.
+struct ProgressEstimate {
+  Index current = 0;          ///< vertices now
+  Index target = 0;
+  double seconds_elapsed = 0;  ///< since simplify() started
+  double seconds_left = -1;    ///< estimate; negative while unknown (before the first sweep)
+};
+
+/// Estimated run time above which a front end should suggest a faster setting (the
+/// fast engine, or more partitions for the exact one).
+constexpr double kSlowRunSeconds = 60.0;
+
 struct SimplifyOptions {
   SimplifyMethod method = SimplifyMethod::Fast;
   /// Vertices wanted in the output. 0: use `ratio`.
@@ -102,8 +118,14 @@ struct SimplifyOptions {
   int threads = 0;
   /// Legality checks of every collapse (§3.1.5).
   LegalityOptions legality;
-  /// Called from the calling thread after every batch with (current, target) vertices.
+  /// Called from the calling thread after every batch with (current, target) vertices,
+  /// and by the exact engine also every `progress_seconds` while a batch runs.
   std::function<void(Index current, Index target)> progress;
+  /// Exact engine: called with `progress` (while a batch runs), with an estimate of
+  /// the time left once the first sweep is done (ProgressEstimate).
+  std::function<void(const ProgressEstimate&)> estimate;
+  /// Exact engine: seconds between progress calls while a batch runs.
+  double progress_seconds = 0.5;
 };
 
 /// One step of the multi-step simplification (§3.1.2).

@@ -16,9 +16,14 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
 #include <numeric>
+#include <thread>
 #include <tuple>
 
 namespace specsimp {
@@ -65,9 +70,11 @@ struct Candidate {
 /// not neighbours run concurrently.
 class PartitionSimplifier {
  public:
+  /// collapsed: counts the collapses of every partition (read while they run, by the
+  /// progress reports).
   PartitionSimplifier(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
-                      const SimplifyOptions& options)
-      : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options) {}
+                      const SimplifyOptions& options, std::atomic<Index>& collapsed)
+      : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options), collapsed_(collapsed) {}
 
   void run(PartitionWork& work) {
     work_ = &work;
@@ -140,6 +147,7 @@ class PartitionSimplifier {
     tracker_.apply(rec);
     ++work_->done;
     --work_->alive;
+    collapsed_.fetch_add(1, std::memory_order_relaxed);
   }
 
   /// First k eigenvalues of the Laplacian built on the partition's faces alone.
@@ -158,8 +166,78 @@ class PartitionSimplifier {
   ProjectionTracker& tracker_;
   const std::vector<int>& labels_;
   const SimplifyOptions& options_;
+  std::atomic<Index>& collapsed_;
   PartitionWork* work_ = nullptr;
   std::vector<int> local_;
+};
+
+/// Runs `work` on a helper thread (which enters the task arena) while the calling
+/// thread calls `report` every `interval` seconds: an exact engine's batch can run
+/// for minutes, and the progress callbacks belong to the calling thread.
+template <class Work, class Report>
+void run_reporting(double interval, Work&& work, Report&& report) {
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false;
+  std::exception_ptr error;
+  std::thread runner([&] {
+    try {
+      work();
+    } catch (...) {
+      error = std::current_exception();
+    }
+    const std::lock_guard<std::mutex> lock(mutex);
+    done = true;
+    finished.notify_one();
+  });
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    const auto period = std::chrono::duration<double>(std::max(interval, 0.01));
+    while (!finished.wait_for(lock, period, [&] { return done; })) {
+      lock.unlock();
+      report();
+      lock.lock();
+    }
+  }
+  runner.join();
+  if (error) std::rethrow_exception(error);
+}
+
+/// The exact engine's time estimate (ProgressEstimate's cost model): a partition of
+/// a vertices going down to b costs c (a^3 - b^3) / (1 + similar) seconds, p equal
+/// partitions p times that of a / p -> b / p; c is calibrated on the collapses so far.
+class TimeEstimate {
+ public:
+  explicit TimeEstimate(int similar) : sweep_(1.0 + std::max(0, similar)) {}
+
+  /// Cost units of a level of `parts` partitions from `from` to `to` vertices in all.
+  double units(int parts, Index from, Index to) const {
+    const double p = std::max(1, parts), a = double(from) / p, b = double(std::min(from, to)) / p;
+    return p * (a * a * a - b * b * b) / sweep_;
+  }
+  /// Starts a level; `later` are the units of the planned levels after it.
+  void start_level(int parts, Index from, Index to, double later) {
+    done_before_ += level_done_;
+    level_done_ = 0;
+    parts_ = parts;
+    from_ = from;
+    to_ = to;
+    later_ = later;
+  }
+  /// Seconds left after `done` collapses of the current level and `seconds` of work
+  /// (negative until a sweep's worth of collapses gives c).
+  double seconds_left(Index done, Index total_done, double seconds) {
+    level_done_ = units(parts_, from_, from_ - done);
+    const double so_far = done_before_ + level_done_;
+    if (total_done < sweep_ || !(so_far > 0)) return -1.0;
+    return seconds / so_far * (units(parts_, from_ - done, to_) + later_);
+  }
+
+ private:
+  double sweep_;
+  double done_before_ = 0, level_done_ = 0, later_ = 0;
+  int parts_ = 1;
+  Index from_ = 0, to_ = 0;
 };
 
 /// Shares `needed` collapses among partitions as equally as their capacities allow
@@ -351,6 +429,13 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
                   "input kernel has dead vertices");
   result.seconds_partition += seconds_since(t0);
 
+  // Exact engine: collapses counted while partitions run, and the time estimate.
+  std::atomic<Index> collapsed{0};
+  TimeEstimate time_estimate(options.similar);
+  auto level_target = [&](int parts, bool last) {
+    return last ? target : std::max(target, static_cast<Index>(parts) * floor);
+  };
+
   // Extra levels when the planned ones cannot reach the target: re-partition the
   // current mesh with half as many parts, down to one.
   int level = 0;
@@ -384,7 +469,18 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     report.batches = static_cast<int>(batches.size());
     report.vertices_before = alive;
     const bool last = planned ? level == levels - 1 : true;
-    report.target = last ? target : std::max(target, static_cast<Index>(parts) * floor);
+    report.target = level_target(parts, last);
+    if (options.method == SimplifyMethod::Exact) {
+      double later = 0;  // the planned levels after this one
+      Index from = report.target;
+      for (int l = level + 1; l < levels; ++l) {
+        const Index to = level_target(hierarchy.parts[l], l == levels - 1);
+        later += time_estimate.units(hierarchy.parts[l], from, to);
+        from = to;
+      }
+      time_estimate.start_level(parts, alive, report.target, later);
+    }
+    const Index collapsed_before = collapsed.load();
     const auto t_level = Clock::now();
 
     std::vector<PartitionWork> works(static_cast<size_t>(parts));
@@ -416,8 +512,20 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
       for (const auto& w : works) done += w.done;
       return done;
     };
+    // During an exact engine's batch (from the counter its workers update) or after one.
     auto report_progress = [&] {
-      if (options.progress) options.progress(report.vertices_before - collapses_done(), target);
+      const bool exact = options.method == SimplifyMethod::Exact;
+      const Index done = exact ? collapsed.load() - collapsed_before : collapses_done();
+      const Index current = report.vertices_before - done;
+      if (options.progress) options.progress(current, target);
+      if (exact && options.estimate) {
+        ProgressEstimate e;
+        e.current = current;
+        e.target = target;
+        e.seconds_elapsed = seconds_since(t_start);
+        e.seconds_left = time_estimate.seconds_left(done, collapsed.load(), e.seconds_elapsed);
+        options.estimate(e);
+      }
     };
 
     // Fast engine, several partitions: first every partition at once, away from its
@@ -453,18 +561,24 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     for (int round = 0; round < 64; ++round) {
       ++report.rounds;
       for (const auto& batch : batches) {
-        arena.execute([&] {
-          tbb::parallel_for(size_t(0), batch.size(), [&](size_t i) {
-            PartitionWork& w = works[batch[i]];
-            if (w.done >= w.budget || w.exhausted) return;
-            if (options.method == SimplifyMethod::Fast) {
-              run_fast_partition(mesh, tracker, labels, options, w);
-            } else {
-              PartitionSimplifier worker(mesh, tracker, labels, options);
-              worker.run(w);
-            }
-          }, tbb::simple_partitioner());
-        });
+        auto run_batch = [&] {
+          arena.execute([&] {
+            tbb::parallel_for(size_t(0), batch.size(), [&](size_t i) {
+              PartitionWork& w = works[batch[i]];
+              if (w.done >= w.budget || w.exhausted) return;
+              if (options.method == SimplifyMethod::Fast) {
+                run_fast_partition(mesh, tracker, labels, options, w);
+              } else {
+                PartitionSimplifier worker(mesh, tracker, labels, options, collapsed);
+                worker.run(w);
+              }
+            }, tbb::simple_partitioner());
+          });
+        };
+        if (options.method == SimplifyMethod::Exact && (options.progress || options.estimate))
+          run_reporting(options.progress_seconds, run_batch, report_progress);
+        else
+          run_batch();
         report_progress();
       }
       const Index done = collapses_done();
