@@ -242,12 +242,12 @@ class TimeEstimate {
 
 /// Shares `needed` collapses among partitions as equally as their capacities allow
 /// (water filling, deterministic). Adds to each work's budget.
-Index distribute(std::vector<PartitionWork>& works, Index needed) {
+Index distribute(const std::vector<PartitionWork*>& works, Index needed) {
   Index given = 0;
   while (needed > given) {
     std::vector<PartitionWork*> open;
-    for (auto& w : works)
-      if (!w.exhausted && w.alive - (w.budget - w.done) > w.floor) open.push_back(&w);
+    for (PartitionWork* w : works)
+      if (!w->exhausted && w->alive - (w->budget - w->done) > w->floor) open.push_back(w);
     if (open.empty()) break;
     const Index share = std::max<Index>(1, (needed - given) / static_cast<Index>(open.size()));
     bool progressed = false;
@@ -263,6 +263,59 @@ Index distribute(std::vector<PartitionWork>& works, Index needed) {
     if (!progressed) break;
   }
   return given;
+}
+
+/// A component keeps at least this many vertices (or all it has): a tetrahedron, the
+/// fewest a closed surface can have, where the link condition stops anyway.
+constexpr Index kMinComponentVertices = 4;
+
+/// Vertices per component for `total` in all (issue 12 item 8, issue 15 item 3): in
+/// proportion to `weight` (the component's area: by Weyl's law its share of the
+/// eigenvalues below any bound, so of a spectrum kept up to a frequency), at least
+/// min(kMinComponentVertices, alive) and at most `alive` each; the largest fractional
+/// parts get the rounding remainder (ties: lower index). Deterministic.
+std::vector<Index> component_targets(const std::vector<double>& weight,
+                                     const std::vector<Index>& alive, Index total) {
+  const size_t n = weight.size();
+  std::vector<double> lo(n), hi(n);
+  double lo_sum = 0, hi_sum = 0;
+  for (size_t c = 0; c < n; ++c) {
+    lo[c] = static_cast<double>(std::min(kMinComponentVertices, alive[c]));
+    hi[c] = static_cast<double>(alive[c]);
+    lo_sum += lo[c];
+    hi_sum += hi[c];
+  }
+  auto share = [&](double scale, size_t c) { return std::clamp(scale * weight[c], lo[c], hi[c]); };
+  std::vector<double> x = total <= lo_sum ? lo : hi;
+  if (total > lo_sum && total < hi_sum) {
+    // Bisection on the scale: sum_c clamp(scale w_c, lo_c, hi_c) = total.
+    double a = 0, b = 1;
+    auto sum = [&](double scale) {
+      double t = 0;
+      for (size_t c = 0; c < n; ++c) t += share(scale, c);
+      return t;
+    };
+    while (sum(b) < total) b *= 2;
+    for (int i = 0; i < 200 && a < b; ++i) {
+      const double m = 0.5 * (a + b);
+      (sum(m) < total ? a : b) = m;
+    }
+    for (size_t c = 0; c < n; ++c) x[c] = share(b, c);
+  }
+  std::vector<Index> t(n);
+  Index given = 0;
+  for (size_t c = 0; c < n; ++c) given += t[c] = static_cast<Index>(std::floor(x[c]));
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return x[a] - std::floor(x[a]) > x[b] - std::floor(x[b]);
+  });
+  for (size_t i = 0; given < total && i < n; ++i)
+    if (t[order[i]] < alive[order[i]]) {
+      ++t[order[i]];
+      ++given;
+    }
+  return t;
 }
 
 }  // namespace
@@ -429,6 +482,20 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
                   "input kernel has dead vertices");
   result.seconds_partition += seconds_since(t0);
 
+  // Components (issue 12 item 8): partitions are split by component and each
+  // component's collapses are budgeted by its share of the area (component_targets).
+  Index num_components = 0;
+  const std::vector<Index> component = component_labels(input, &num_components);
+  const int C = static_cast<int>(num_components);
+  std::vector<double> component_area(static_cast<size_t>(C), 0.0);
+  if (C > 1) {
+    const Eigen::VectorXd mass = barycentric_mass(input);
+    for (Index v = 0; v < n0; ++v) component_area[component[v]] += mass[v];
+  }
+  auto component_goals = [&](const std::vector<Index>& alive_per, Index total) {
+    return C > 1 ? component_targets(component_area, alive_per, total) : std::vector<Index>{total};
+  };
+
   // Exact engine: collapses counted while partitions run, and the time estimate.
   std::atomic<Index> collapsed{0};
   TimeEstimate time_estimate(options.similar);
@@ -457,15 +524,30 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
       parts = std::max(1, parts_now / 2);
       part_of = partition_graph(g, parts);
     }
+    parts_now = parts;
+    // Pieces: the partitions split by component (the partitions themselves with one).
+    int pieces = parts;
+    std::vector<int> piece_component(static_cast<size_t>(parts), 0);
+    if (C > 1) {
+      std::vector<long> key(ids.size());
+      for (size_t i = 0; i < ids.size(); ++i) key[i] = long(part_of[i]) * C + component[ids[i]];
+      std::vector<long> keys = key;
+      std::sort(keys.begin(), keys.end());
+      keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+      for (size_t i = 0; i < ids.size(); ++i)
+        part_of[i] = static_cast<int>(std::lower_bound(keys.begin(), keys.end(), key[i]) - keys.begin());
+      pieces = static_cast<int>(keys.size());
+      piece_component.resize(keys.size());
+      for (size_t j = 0; j < keys.size(); ++j) piece_component[j] = static_cast<int>(keys[j] % C);
+    }
     std::vector<int> labels(static_cast<size_t>(mesh.vertex_capacity()), -1);
     for (size_t i = 0; i < ids.size(); ++i) labels[ids[i]] = part_of[i];
-    parts_now = parts;
-    const auto adjacency = part_adjacency(g, part_of, parts);
+    const auto adjacency = part_adjacency(g, part_of, pieces);
     const auto batches = color_batches(adjacency);
     result.seconds_partition += seconds_since(t0);
 
     LevelReport report;
-    report.partitions = parts;
+    report.partitions = pieces;
     report.batches = static_cast<int>(batches.size());
     report.vertices_before = alive;
     const bool last = planned ? level == levels - 1 : true;
@@ -483,8 +565,8 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     const Index collapsed_before = collapsed.load();
     const auto t_level = Clock::now();
 
-    std::vector<PartitionWork> works(static_cast<size_t>(parts));
-    for (int i = 0; i < parts; ++i) works[i].id = i;
+    std::vector<PartitionWork> works(static_cast<size_t>(pieces));
+    for (int i = 0; i < pieces; ++i) works[i].id = i;
     std::vector<int> slot_of(static_cast<size_t>(mesh.vertex_capacity()), -1);
     for (Index v = 0; v < mesh.vertex_capacity(); ++v)
       if (mesh.vertex_alive(v)) {
@@ -499,14 +581,26 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
       if (labels[t[0]] == labels[t[1]] && labels[t[1]] == labels[t[2]])
         works[labels[t[0]]].faces.push_back(f);
     }
+    // Budgets by component: its goal at this level, the collapses its pieces share.
+    std::vector<std::vector<PartitionWork*>> members(static_cast<size_t>(C));
+    std::vector<PartitionWork*> all;
+    std::vector<Index> component_alive(static_cast<size_t>(C), 0);
     for (auto& w : works) {
       w.alive = static_cast<Index>(w.vertices.size());
-      // One partition covering everything may go down to the target itself.
-      w.floor = parts == 1 ? std::min(floor, target) : floor;
+      members[piece_component[w.id]].push_back(&w);
+      all.push_back(&w);
+      component_alive[piece_component[w.id]] += w.alive;
       report.partition_sizes.push_back(w.alive);
     }
+    const std::vector<Index> goal = component_goals(component_alive, report.target);
+    const std::vector<Index> final_goal = component_goals(component_alive, target);
+    for (auto& w : works) {
+      // A component's only piece may go down to the component's own final goal.
+      const int c = piece_component[w.id];
+      w.floor = members[c].size() == 1 ? std::min(floor, final_goal[c]) : floor;
+    }
     const Index needed = alive - report.target;
-    distribute(works, needed);
+    for (int c = 0; c < C; ++c) distribute(members[c], component_alive[c] - goal[c]);
     auto collapses_done = [&works] {
       Index done = 0;
       for (const auto& w : works) done += w.done;
@@ -533,7 +627,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     // share of its budget its interior holds; then the colour batches below finish the
     // borders and the rest. Same passes for any thread count: the output does not
     // depend on it.
-    if (options.method == SimplifyMethod::Fast && parts > 1) {
+    if (options.method == SimplifyMethod::Fast && pieces > 1) {
       std::vector<Index> full_budget(works.size());
       for (size_t i = 0; i < works.size(); ++i) {
         PartitionWork& w = works[i];
@@ -583,9 +677,18 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
       }
       const Index done = collapses_done();
       if (done >= needed) break;
-      // Hand the remainder of stuck partitions to the others (§3.1.1).
+      // Hand the remainder of stuck partitions to the others (§3.1.1): of the same
+      // component first; at the last level then to any (the target comes before the
+      // balance; an intermediate level's target is only a waypoint).
       for (auto& w : works) w.budget = w.done;
-      if (distribute(works, needed - done) == 0) break;
+      Index given = 0;
+      for (int c = 0; c < C; ++c) {
+        Index left = component_alive[c] - goal[c];
+        for (const PartitionWork* w : members[c]) left -= w->done;
+        if (left > 0) given += distribute(members[c], left);
+      }
+      if (last && given < needed - done) given += distribute(all, needed - done - given);
+      if (given == 0) break;
     }
     for (const auto& w : works) report.eigensolves += w.eigensolves;
     alive -= collapses_done();

@@ -1,0 +1,206 @@
+// Issue 12, valid but adversarial inputs.
+// Item 7: vertices of very high valence made the default engine quadratic (or worse)
+// in the valence; the exact engine ran for minutes without a word.
+// Item 8 (and issue 15 item 3): a mesh of several components spreads its vertex
+// budget over them by their share of the area (of the spectrum, by Weyl's law):
+// identical components end alike, none vanishes, a tiny one is not over-refined.
+#include <specsimp/edit_mesh.h>
+#include <specsimp/io.h>
+#include <specsimp/simplify.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include "test_meshes.h"
+
+using namespace specsimp;
+
+namespace {
+
+/// Two apexes joined to one ring of `ring` vertices: closed, genus 0; the apexes have
+/// valence `ring`.
+Mesh bicone(int ring) {
+  Mesh m;
+  m.V.resize(ring + 2, 3);
+  m.V.row(0) << 0, 0, 1;
+  m.V.row(1) << 0, 0, -1;
+  for (int i = 0; i < ring; ++i) {
+    const double a = 2.0 * M_PI * i / ring;
+    m.V.row(i + 2) << std::cos(a), std::sin(a), 0;
+  }
+  m.F.resize(2 * ring, 3);
+  for (int i = 0; i < ring; ++i) {
+    const int a = i + 2, b = (i + 1) % ring + 2;
+    m.F.row(2 * i) << 0, a, b;
+    m.F.row(2 * i + 1) << 1, b, a;
+  }
+  return m;
+}
+
+// Valence 2,000 took hours before (valence 500: 120 s); now about a second. The bound
+// leaves room for a loaded machine.
+constexpr int kValence = 2000;
+constexpr double kMaxSeconds = 20.0;
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+
+/// Simplifies with 1 and 2 threads, each within `max_seconds`: the same valid output,
+/// with no folds. Returns the one-thread result.
+SimplifyResult simplify_checked(const Mesh& mesh, SimplifyOptions o, double max_seconds) {
+  SimplifyResult runs[2];
+  for (int threads : {1, 2}) {
+    o.threads = threads;
+    const auto t0 = std::chrono::steady_clock::now();
+    runs[threads - 1] = simplify(mesh, o);
+    EXPECT_LT(seconds_since(t0), max_seconds) << threads << " thread(s)";
+  }
+  const SimplifyResult& r = runs[0];
+  EXPECT_TRUE(r.reached_target) << r.message;
+  EXPECT_EQ(r.mesh.V, runs[1].mesh.V);
+  EXPECT_EQ(r.mesh.F, runs[1].mesh.F);
+  EditMesh check(r.mesh);
+  std::string why;
+  EXPECT_TRUE(check.validate(&why)) << why;
+  EXPECT_EQ(test::count_folded_faces(mesh, r.mesh), 0);
+  return runs[0];
+}
+
+/// `a` and a copy of `b` scaled by `scale` and moved 3 units along x, one mesh.
+Mesh two_components(const Mesh& a, const Mesh& b, double scale) {
+  Mesh m;
+  m.V.resize(a.num_vertices() + b.num_vertices(), 3);
+  m.F.resize(a.num_faces() + b.num_faces(), 3);
+  m.V.topRows(a.num_vertices()) = a.V;
+  m.V.bottomRows(b.num_vertices()) = scale * b.V;
+  m.V.bottomRows(b.num_vertices()).col(0).array() += 3.0;
+  m.F.topRows(a.num_faces()) = a.F;
+  m.F.bottomRows(b.num_faces()) = b.F.array() + a.num_vertices();
+  return m;
+}
+
+/// Vertices per component of simplify_checked's output, in the order of the input's
+/// components (the output keeps the vertex order).
+std::vector<Index> simplify_components(const Mesh& mesh, const SimplifyOptions& o) {
+  Index count = 0;
+  const std::vector<Index> label = component_labels(simplify_checked(mesh, o, kMaxSeconds).mesh, &count);
+  std::vector<Index> per(static_cast<size_t>(count), 0);
+  for (Index c : label) ++per[c];
+  return per;
+}
+
+}  // namespace
+
+/// The exact engine on one partition.
+SimplifyOptions exact_one_partition(int k, Index target) {
+  SimplifyOptions o;
+  o.method = SimplifyMethod::Exact;
+  o.partitions = 1;
+  o.k = k;
+  o.target_vertices = target;
+  return o;
+}
+
+SimplifyOptions halving() {
+  SimplifyOptions o;
+  o.ratio = 0.5;
+  return o;
+}
+
+TEST(SimplifyHighValence, FanDiskIsFast) {
+  simplify_checked(test::vertex_onering(kValence), halving(), kMaxSeconds);
+}
+
+TEST(SimplifyHighValence, BiconeIsFast) { simplify_checked(bicone(kValence), halving(), kMaxSeconds); }
+
+// The exact engine scores every edge with an eigensolve, so one partition of a few
+// hundred vertices runs for minutes: it reports progress while a batch runs, from the
+// calling thread, and an estimate of the time left once a sweep is done.
+TEST(SimplifyExact, ReportsProgressAndEstimateWhileABatchRuns) {
+  const Mesh sphere = test::icosphere(2);  // 162 vertices
+  SimplifyOptions o = exact_one_partition(4, 120);
+  o.threads = 2;
+  o.progress_seconds = 0.02;
+  const std::thread::id caller = std::this_thread::get_id();
+  int progress_calls = 0;
+  bool other_thread = false;
+  Index last = sphere.num_vertices() + 1;
+  o.progress = [&](Index current, Index target) {
+    ++progress_calls;
+    other_thread |= std::this_thread::get_id() != caller;
+    EXPECT_LE(current, last);  // never goes back
+    EXPECT_EQ(target, 120);
+    last = current;
+  };
+  std::vector<ProgressEstimate> estimates;
+  o.estimate = [&](const ProgressEstimate& e) {
+    other_thread |= std::this_thread::get_id() != caller;
+    estimates.push_back(e);
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const SimplifyResult r = simplify(sphere, o);
+  const double total = seconds_since(t0);
+  ASSERT_TRUE(r.reached_target) << r.message;
+  EXPECT_FALSE(other_thread);
+  EXPECT_GT(progress_calls, 2);  // more than once per batch (there is one batch)
+  // Known from the first sweep on, and not far off: the first estimate of the total
+  // against the measured total (the model is rough; a loaded machine skews it).
+  const auto first = std::find_if(estimates.begin(), estimates.end(),
+                                  [](const ProgressEstimate& e) { return e.seconds_left >= 0; });
+  ASSERT_NE(first, estimates.end());
+  EXPECT_LT(first->current, sphere.num_vertices());
+  EXPECT_GT(first->current, 130);  // early: within the first quarter of the collapses
+  const double predicted = first->seconds_elapsed + first->seconds_left;
+  EXPECT_GT(predicted, total / 4) << total;
+  EXPECT_LT(predicted, total * 4) << total;
+  EXPECT_NEAR(estimates.back().seconds_left, 0.0, 0.25 * total);
+  // Reporting changes nothing.
+  SimplifyOptions quiet = o;
+  quiet.progress = nullptr;
+  quiet.estimate = nullptr;
+  const SimplifyResult q = simplify(sphere, quiet);
+  EXPECT_EQ(q.mesh.V, r.mesh.V);
+  EXPECT_EQ(q.mesh.F, r.mesh.F);
+}
+
+// Before: 60 + 4 (one sphere a tetrahedron).
+TEST(SimplifyComponents, TwoIdenticalSpheresEndAlike) {
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  SimplifyOptions o;
+  o.ratio = 0.05;
+  const std::vector<Index> per = simplify_components(two_components(sphere, sphere, 1.0), o);
+  ASSERT_EQ(per.size(), 2u);
+  EXPECT_LE(std::abs(per[0] - per[1]), 1) << per[0] << " + " << per[1];
+}
+
+// A sphere of a hundredth of the other's area holds a hundredth of its low spectrum:
+// it keeps a few vertices (never vanishes), not half of them.
+TEST(SimplifyComponents, TinyComponentIsKeptButNotOverRefined) {
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  SimplifyOptions o;
+  o.ratio = 0.1;  // 128 vertices
+  const std::vector<Index> per = simplify_components(two_components(sphere, sphere, 0.1), o);
+  ASSERT_EQ(per.size(), 2u);
+  EXPECT_GE(per[1], 4);
+  EXPECT_LE(per[1], 8) << per[0] << " + " << per[1];
+}
+
+// The exact engine follows the same budgets (small spheres: an eigensolve per trial).
+TEST(SimplifyComponents, ExactEngineSharesAlike) {
+  const Mesh small = test::icosphere(1);  // 42 vertices
+  const SimplifyOptions o = exact_one_partition(2, 24);
+  const std::vector<Index> same = simplify_components(two_components(small, small, 1.0), o);
+  ASSERT_EQ(same.size(), 2u);
+  EXPECT_LE(std::abs(same[0] - same[1]), 1) << same[0] << " + " << same[1];
+  const std::vector<Index> tiny = simplify_components(two_components(small, small, 0.1), o);
+  ASSERT_EQ(tiny.size(), 2u);
+  EXPECT_GE(tiny[1], 4);
+  EXPECT_LE(tiny[1], 6) << tiny[0] << " + " << tiny[1];
+}
