@@ -16,10 +16,15 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
 #include <numeric>
+#include <thread>
 #include <tuple>
 
 namespace specsimp {
@@ -66,9 +71,11 @@ struct Candidate {
 /// not neighbours run concurrently.
 class PartitionSimplifier {
  public:
+  /// collapsed: counts the collapses of every partition (read while they run, by the
+  /// progress reports).
   PartitionSimplifier(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
-                      const SimplifyOptions& options)
-      : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options) {}
+                      const SimplifyOptions& options, std::atomic<Index>& collapsed)
+      : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options), collapsed_(collapsed) {}
 
   void run(PartitionWork& work) {
     work_ = &work;
@@ -141,6 +148,7 @@ class PartitionSimplifier {
     tracker_.apply(rec);
     ++work_->done;
     --work_->alive;
+    collapsed_.fetch_add(1, std::memory_order_relaxed);
   }
 
   /// First k eigenvalues of the Laplacian built on the partition's faces alone.
@@ -159,18 +167,88 @@ class PartitionSimplifier {
   ProjectionTracker& tracker_;
   const std::vector<int>& labels_;
   const SimplifyOptions& options_;
+  std::atomic<Index>& collapsed_;
   PartitionWork* work_ = nullptr;
   std::vector<int> local_;
 };
 
+/// Runs `work` on a helper thread (which enters the task arena) while the calling
+/// thread calls `report` every `interval` seconds: an exact engine's batch can run
+/// for minutes, and the progress callbacks belong to the calling thread.
+template <class Work, class Report>
+void run_reporting(double interval, Work&& work, Report&& report) {
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false;
+  std::exception_ptr error;
+  std::thread runner([&] {
+    try {
+      work();
+    } catch (...) {
+      error = std::current_exception();
+    }
+    const std::lock_guard<std::mutex> lock(mutex);
+    done = true;
+    finished.notify_one();
+  });
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    const auto period = std::chrono::duration<double>(std::max(interval, 0.01));
+    while (!finished.wait_for(lock, period, [&] { return done; })) {
+      lock.unlock();
+      report();
+      lock.lock();
+    }
+  }
+  runner.join();
+  if (error) std::rethrow_exception(error);
+}
+
+/// The exact engine's time estimate (ProgressEstimate's cost model): a partition of
+/// a vertices going down to b costs c (a^3 - b^3) / (1 + similar) seconds, p equal
+/// partitions p times that of a / p -> b / p; c is calibrated on the collapses so far.
+class TimeEstimate {
+ public:
+  explicit TimeEstimate(int similar) : sweep_(1.0 + std::max(0, similar)) {}
+
+  /// Cost units of a level of `parts` partitions from `from` to `to` vertices in all.
+  double units(int parts, Index from, Index to) const {
+    const double p = std::max(1, parts), a = double(from) / p, b = double(std::min(from, to)) / p;
+    return p * (a * a * a - b * b * b) / sweep_;
+  }
+  /// Starts a level; `later` are the units of the planned levels after it.
+  void start_level(int parts, Index from, Index to, double later) {
+    done_before_ += level_done_;
+    level_done_ = 0;
+    parts_ = parts;
+    from_ = from;
+    to_ = to;
+    later_ = later;
+  }
+  /// Seconds left after `done` collapses of the current level and `seconds` of work
+  /// (negative until a sweep's worth of collapses gives c).
+  double seconds_left(Index done, Index total_done, double seconds) {
+    level_done_ = units(parts_, from_, from_ - done);
+    const double so_far = done_before_ + level_done_;
+    if (total_done < sweep_ || !(so_far > 0)) return -1.0;
+    return seconds / so_far * (units(parts_, from_ - done, to_) + later_);
+  }
+
+ private:
+  double sweep_;
+  double done_before_ = 0, level_done_ = 0, later_ = 0;
+  int parts_ = 1;
+  Index from_ = 0, to_ = 0;
+};
+
 /// Shares `needed` collapses among partitions as equally as their capacities allow
 /// (water filling, deterministic). Adds to each work's budget.
-Index distribute(std::vector<PartitionWork>& works, Index needed) {
+Index distribute(const std::vector<PartitionWork*>& works, Index needed) {
   Index given = 0;
   while (needed > given) {
     std::vector<PartitionWork*> open;
-    for (auto& w : works)
-      if (!w.exhausted && w.alive - (w.budget - w.done) > w.floor) open.push_back(&w);
+    for (PartitionWork* w : works)
+      if (!w->exhausted && w->alive - (w->budget - w->done) > w->floor) open.push_back(w);
     if (open.empty()) break;
     const Index share = std::max<Index>(1, (needed - given) / static_cast<Index>(open.size()));
     bool progressed = false;
@@ -186,6 +264,59 @@ Index distribute(std::vector<PartitionWork>& works, Index needed) {
     if (!progressed) break;
   }
   return given;
+}
+
+/// A component keeps at least this many vertices (or all it has): a tetrahedron, the
+/// fewest a closed surface can have, where the link condition stops anyway.
+constexpr Index kMinComponentVertices = 4;
+
+/// Vertices per component for `total` in all (issue 12 item 8, issue 15 item 3): in
+/// proportion to `weight` (the component's area: by Weyl's law its share of the
+/// eigenvalues below any bound, so of a spectrum kept up to a frequency), at least
+/// min(kMinComponentVertices, alive) and at most `alive` each; the largest fractional
+/// parts get the rounding remainder (ties: lower index). Deterministic.
+std::vector<Index> component_targets(const std::vector<double>& weight,
+                                     const std::vector<Index>& alive, Index total) {
+  const size_t n = weight.size();
+  std::vector<double> lo(n), hi(n);
+  double lo_sum = 0, hi_sum = 0;
+  for (size_t c = 0; c < n; ++c) {
+    lo[c] = static_cast<double>(std::min(kMinComponentVertices, alive[c]));
+    hi[c] = static_cast<double>(alive[c]);
+    lo_sum += lo[c];
+    hi_sum += hi[c];
+  }
+  auto share = [&](double scale, size_t c) { return std::clamp(scale * weight[c], lo[c], hi[c]); };
+  std::vector<double> x = total <= lo_sum ? lo : hi;
+  if (total > lo_sum && total < hi_sum) {
+    // Bisection on the scale: sum_c clamp(scale w_c, lo_c, hi_c) = total.
+    double a = 0, b = 1;
+    auto sum = [&](double scale) {
+      double t = 0;
+      for (size_t c = 0; c < n; ++c) t += share(scale, c);
+      return t;
+    };
+    while (sum(b) < total) b *= 2;
+    for (int i = 0; i < 200 && a < b; ++i) {
+      const double m = 0.5 * (a + b);
+      (sum(m) < total ? a : b) = m;
+    }
+    for (size_t c = 0; c < n; ++c) x[c] = share(b, c);
+  }
+  std::vector<Index> t(n);
+  Index given = 0;
+  for (size_t c = 0; c < n; ++c) given += t[c] = static_cast<Index>(std::floor(x[c]));
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return x[a] - std::floor(x[a]) > x[b] - std::floor(x[b]);
+  });
+  for (size_t i = 0; given < total && i < n; ++i)
+    if (t[order[i]] < alive[order[i]]) {
+      ++t[order[i]];
+      ++given;
+    }
+  return t;
 }
 
 }  // namespace
@@ -349,9 +480,9 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
               : std::max<int>(1, static_cast<int>(std::lround(double(n0) / per_part)));
   p = std::clamp<int>(p, 1, std::max<Index>(1, n0 / std::max<Index>(1, floor)));
   // Global stage (fast engine, partitioned meshes): the partitions stop at
-  // global_stage x target, and one partition over the whole mesh, with global_k
-  // eigenvalues, takes it to the target, so that the low spectrum of the whole mesh
-  // (not only each partition's) is what the last collapses keep.
+  // global_stage x target, and one partition over the whole mesh (one per component),
+  // with global_k eigenvalues, takes it to the target, so that the low spectrum of the
+  // whole mesh (not only each partition's) is what the last collapses keep.
   const bool global_stage =
       options.method == SimplifyMethod::Fast && p > 1 && options.global_stage > 1.0;
   const Index stage_target =
@@ -384,6 +515,27 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
                   "input kernel has dead vertices");
   result.seconds_partition += seconds_since(t0);
 
+  // Components (issue 12 item 8): partitions are split by component and each
+  // component's collapses are budgeted by its share of the area (component_targets).
+  Index num_components = 0;
+  const std::vector<Index> component = component_labels(input, &num_components);
+  const int C = static_cast<int>(num_components);
+  std::vector<double> component_area(static_cast<size_t>(C), 0.0);
+  if (C > 1) {
+    const Eigen::VectorXd mass = barycentric_mass(input);
+    for (Index v = 0; v < n0; ++v) component_area[component[v]] += mass[v];
+  }
+  auto component_goals = [&](const std::vector<Index>& alive_per, Index total) {
+    return C > 1 ? component_targets(component_area, alive_per, total) : std::vector<Index>{total};
+  };
+
+  // Exact engine: collapses counted while partitions run, and the time estimate.
+  std::atomic<Index> collapsed{0};
+  TimeEstimate time_estimate(options.similar);
+  auto level_target = [&](int parts, bool last, Index goal) {
+    return last ? goal : std::max(goal, static_cast<Index>(parts) * floor);
+  };
+
   // Extra levels when the planned ones cannot reach the target: re-partition the
   // current mesh with half as many parts, down to one.
   int level = 0;
@@ -392,12 +544,12 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   bool global_done = false;
   while (alive > target) {
     bool final_stage = global_stage && !global_done && alive <= stage_target;
-    bool planned = !final_stage && level < levels;
+    const bool planned = !final_stage && level < levels;
     if (!final_stage && !planned && parts_now <= 1) {
       if (!global_stage || global_done) break;  // already tried the whole mesh as one partition
       final_stage = true;
     }
-    const Index goal = final_stage ? target : stage_target;
+    const Index level_goal = final_stage ? target : stage_target;
     const SimplifyOptions& level_options = final_stage ? global_options : options;
     t0 = Clock::now();
     std::vector<Index> ids;  // alive kernel vertices, the graph's vertices
@@ -416,25 +568,51 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
       parts = std::max(1, parts_now / 2);
       part_of = partition_graph(g, parts);
     }
+    parts_now = parts;
+    // Pieces: the partitions split by component (the partitions themselves with one).
+    int pieces = parts;
+    std::vector<int> piece_component(static_cast<size_t>(parts), 0);
+    if (C > 1) {
+      std::vector<long> key(ids.size());
+      for (size_t i = 0; i < ids.size(); ++i) key[i] = long(part_of[i]) * C + component[ids[i]];
+      std::vector<long> keys = key;
+      std::sort(keys.begin(), keys.end());
+      keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+      for (size_t i = 0; i < ids.size(); ++i)
+        part_of[i] = static_cast<int>(std::lower_bound(keys.begin(), keys.end(), key[i]) - keys.begin());
+      pieces = static_cast<int>(keys.size());
+      piece_component.resize(keys.size());
+      for (size_t j = 0; j < keys.size(); ++j) piece_component[j] = static_cast<int>(keys[j] % C);
+    }
     std::vector<int> labels(static_cast<size_t>(mesh.vertex_capacity()), -1);
     for (size_t i = 0; i < ids.size(); ++i) labels[ids[i]] = part_of[i];
-    parts_now = parts;
-    const auto adjacency = part_adjacency(g, part_of, parts);
+    const auto adjacency = part_adjacency(g, part_of, pieces);
     const auto batches = color_batches(adjacency);
     result.seconds_partition += seconds_since(t0);
 
     LevelReport report;
-    report.partitions = parts;
+    report.partitions = pieces;
     report.k = level_options.k;
     report.global = final_stage;
     report.batches = static_cast<int>(batches.size());
     report.vertices_before = alive;
     const bool last = planned ? level == levels - 1 : true;
-    report.target = last ? goal : std::max(goal, static_cast<Index>(parts) * floor);
+    report.target = level_target(parts, last || final_stage, level_goal);
+    if (options.method == SimplifyMethod::Exact) {
+      double later = 0;  // the planned levels after this one
+      Index from = report.target;
+      for (int l = level + 1; l < levels; ++l) {
+        const Index to = level_target(hierarchy.parts[l], l == levels - 1, level_goal);
+        later += time_estimate.units(hierarchy.parts[l], from, to);
+        from = to;
+      }
+      time_estimate.start_level(parts, alive, report.target, later);
+    }
+    const Index collapsed_before = collapsed.load();
     const auto t_level = Clock::now();
 
-    std::vector<PartitionWork> works(static_cast<size_t>(parts));
-    for (int i = 0; i < parts; ++i) works[i].id = i;
+    std::vector<PartitionWork> works(static_cast<size_t>(pieces));
+    for (int i = 0; i < pieces; ++i) works[i].id = i;
     std::vector<int> slot_of(static_cast<size_t>(mesh.vertex_capacity()), -1);
     for (Index v = 0; v < mesh.vertex_capacity(); ++v)
       if (mesh.vertex_alive(v)) {
@@ -449,21 +627,45 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
       if (labels[t[0]] == labels[t[1]] && labels[t[1]] == labels[t[2]])
         works[labels[t[0]]].faces.push_back(f);
     }
+    // Budgets by component: its goal at this level, the collapses its pieces share.
+    std::vector<std::vector<PartitionWork*>> members(static_cast<size_t>(C));
+    std::vector<PartitionWork*> all;
+    std::vector<Index> component_alive(static_cast<size_t>(C), 0);
     for (auto& w : works) {
       w.alive = static_cast<Index>(w.vertices.size());
-      // One partition covering everything may go down to the target itself.
-      w.floor = parts == 1 ? std::min<Index>(3 * level_options.k, target) : floor;
+      members[piece_component[w.id]].push_back(&w);
+      all.push_back(&w);
+      component_alive[piece_component[w.id]] += w.alive;
       report.partition_sizes.push_back(w.alive);
     }
+    const std::vector<Index> goal = component_goals(component_alive, report.target);
+    const std::vector<Index> final_goal = component_goals(component_alive, target);
+    for (auto& w : works) {
+      // A component's only piece may go down to the component's own final goal.
+      const int c = piece_component[w.id];
+      w.floor = members[c].size() == 1 ? std::min(floor, final_goal[c]) : floor;
+    }
     const Index needed = alive - report.target;
-    distribute(works, needed);
+    for (int c = 0; c < C; ++c) distribute(members[c], component_alive[c] - goal[c]);
     auto collapses_done = [&works] {
       Index done = 0;
       for (const auto& w : works) done += w.done;
       return done;
     };
+    // During an exact engine's batch (from the counter its workers update) or after one.
     auto report_progress = [&] {
-      if (options.progress) options.progress(report.vertices_before - collapses_done(), target);
+      const bool exact = options.method == SimplifyMethod::Exact;
+      const Index done = exact ? collapsed.load() - collapsed_before : collapses_done();
+      const Index current = report.vertices_before - done;
+      if (options.progress) options.progress(current, target);
+      if (exact && options.estimate) {
+        ProgressEstimate e;
+        e.current = current;
+        e.target = target;
+        e.seconds_elapsed = seconds_since(t_start);
+        e.seconds_left = time_estimate.seconds_left(done, collapsed.load(), e.seconds_elapsed);
+        options.estimate(e);
+      }
     };
 
     // Fast engine, several partitions: first every partition at once, away from its
@@ -471,7 +673,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     // share of its budget its interior holds; then the colour batches below finish the
     // borders and the rest. Same passes for any thread count: the output does not
     // depend on it.
-    if (options.method == SimplifyMethod::Fast && parts > 1) {
+    if (options.method == SimplifyMethod::Fast && pieces > 1) {
       std::vector<Index> full_budget(works.size());
       for (size_t i = 0; i < works.size(); ++i) {
         PartitionWork& w = works[i];
@@ -499,25 +701,40 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     for (int round = 0; round < 64; ++round) {
       ++report.rounds;
       for (const auto& batch : batches) {
-        arena.execute([&] {
-          tbb::parallel_for(size_t(0), batch.size(), [&](size_t i) {
-            PartitionWork& w = works[batch[i]];
-            if (w.done >= w.budget || w.exhausted) return;
-            if (options.method == SimplifyMethod::Fast) {
-              run_fast_partition(mesh, tracker, labels, level_options, w);
-            } else {
-              PartitionSimplifier worker(mesh, tracker, labels, options);
-              worker.run(w);
-            }
-          }, tbb::simple_partitioner());
-        });
+        auto run_batch = [&] {
+          arena.execute([&] {
+            tbb::parallel_for(size_t(0), batch.size(), [&](size_t i) {
+              PartitionWork& w = works[batch[i]];
+              if (w.done >= w.budget || w.exhausted) return;
+              if (options.method == SimplifyMethod::Fast) {
+                run_fast_partition(mesh, tracker, labels, level_options, w);
+              } else {
+                PartitionSimplifier worker(mesh, tracker, labels, options, collapsed);
+                worker.run(w);
+              }
+            }, tbb::simple_partitioner());
+          });
+        };
+        if (options.method == SimplifyMethod::Exact && (options.progress || options.estimate))
+          run_reporting(options.progress_seconds, run_batch, report_progress);
+        else
+          run_batch();
         report_progress();
       }
       const Index done = collapses_done();
       if (done >= needed) break;
-      // Hand the remainder of stuck partitions to the others (§3.1.1).
+      // Hand the remainder of stuck partitions to the others (§3.1.1): of the same
+      // component first; at the last level then to any (the target comes before the
+      // balance; an intermediate level's target is only a waypoint).
       for (auto& w : works) w.budget = w.done;
-      if (distribute(works, needed - done) == 0) break;
+      Index given = 0;
+      for (int c = 0; c < C; ++c) {
+        Index left = component_alive[c] - goal[c];
+        for (const PartitionWork* w : members[c]) left -= w->done;
+        if (left > 0) given += distribute(members[c], left);
+      }
+      if (last && given < needed - done) given += distribute(all, needed - done - given);
+      if (given == 0) break;
     }
     for (const auto& w : works) report.eigensolves += w.eigensolves;
     alive -= collapses_done();
