@@ -316,6 +316,7 @@ class ProgressBar {
     const int width = 40, filled = static_cast<int>(std::clamp(f, 0.0, 1.0) * width);
     std::fprintf(stderr, "\r[%s%s] %3d%%  %d vertices", std::string(filled, '#').c_str(),
                  std::string(width - filled, ' ').c_str(), static_cast<int>(100 * f), current);
+    if (seconds_left_ >= 0) std::fprintf(stderr, "  ~%.0f s left   ", seconds_left_);
     std::fflush(stderr);
     drawn_ = true;
   }
@@ -323,11 +324,14 @@ class ProgressBar {
     if (drawn_) std::fprintf(stderr, "\n");
     drawn_ = false;
   }
+  /// Shown after the count; negative: unknown.
+  void set_seconds_left(double seconds) { seconds_left_ = seconds; }
 
  private:
   Index start_;
   bool enabled_;
   bool drawn_ = false;
+  double seconds_left_ = -1;
 };
 
 int run_simplify(SimplifyArgs& args) {
@@ -346,6 +350,19 @@ int run_simplify(SimplifyArgs& args) {
   resolve_target(input.num_vertices(), args.options);  // validate before any work
   ProgressBar bar(input.num_vertices(), !args.quiet);
   args.options.progress = [&bar](Index current, Index target) { bar.update(current, target); };
+  // The exact engine estimates its time: the bar shows what is left, and one warning line
+  // suggests a faster setting when the run looks long.
+  bool warned_slow = false;
+  args.options.estimate = [&](const ProgressEstimate& e) {
+    bar.set_seconds_left(e.seconds_left);
+    if (warned_slow || args.quiet || e.seconds_left < kSlowRunSeconds) return;
+    warned_slow = true;
+    bar.finish();
+    std::fprintf(stderr,
+                 "specsimp: warning: the thesis engine needs about %.0f more minutes here; "
+                 "--method fast (the default) or more --partitions is much faster\n",
+                 std::ceil(e.seconds_left / 60.0));
+  };
   const SimplifyResult r = naming_file(args.input, [&] { return simplify(input, args.options); });
   bar.finish();
 
