@@ -65,8 +65,8 @@ CLI::Validator integer_in(long long lo, long long hi) {
         char* end = nullptr;
         errno = 0;
         const long long v = std::strtoll(text.c_str(), &end, 10);
-        const bool ok = !text.empty() && end == text.c_str() + text.size() && errno == 0 &&
-                        v >= lo && v <= hi;
+        const bool ok =
+            !text.empty() && end == text.c_str() + text.size() && errno == 0 && v >= lo && v <= hi;
         return ok ? std::string() : "expected an integer in " + range + ", got '" + text + "'";
       },
       "in " + range);
@@ -155,7 +155,8 @@ std::string explain_parse_error(const CLI::App& app, const CLI::ParseError& erro
         if (d < best_distance) best_distance = d, best = "--" + name;
       }
     }
-    hints += "unknown option " + word + (best.empty() ? "" : " (did you mean " + best + "?)") + "; ";
+    hints +=
+        "unknown option " + word + (best.empty() ? "" : " (did you mean " + best + "?)") + "; ";
   }
   if (hints.empty()) return msg;
   return hints.substr(0, hints.size() - 2);

@@ -71,28 +71,30 @@ TEST(CliRobustness, EvalChecksTheProjection) {
                 .code,
             0);
   Eigen::SparseMatrix<double> P = read_matrix_market(p);
-  ASSERT_EQ(run_cli("eval " + data_path("sphere.obj") + " " + mesh + " --P " + p + " --k 20").code, 0);
+  ASSERT_EQ(run_cli("eval " + data_path("sphere.obj") + " " + mesh + " --P " + p + " --k 20").code,
+            0);
   // Rows summing to 2, and an empty row.
   const std::string doubled = (dir / "doubled.mtx").string(), empty = (dir / "empty.mtx").string();
   write_matrix_market(doubled, Eigen::SparseMatrix<double>(2.0 * P));
   Eigen::SparseMatrix<double> E = P;
   E.prune([](Eigen::Index row, Eigen::Index, double) { return row != 7; });
   write_matrix_market(empty, E);
-  expect_one_line(run_cli("eval " + data_path("sphere.obj") + " " + mesh + " --P " + doubled),
-                  1, {doubled, "row 0 sums to 2"});
+  expect_one_line(run_cli("eval " + data_path("sphere.obj") + " " + mesh + " --P " + doubled), 1,
+                  {doubled, "row 0 sums to 2"});
   expect_one_line(run_cli("eval " + data_path("sphere.obj") + " " + mesh + " --P " + empty), 1,
                   {empty, "row 7 sums to 0"});
   Eigen::SparseMatrix<double> N = P;
   N.coeffs()[0] = -0.5;
   const std::string negative = (dir / "negative.mtx").string();
   write_matrix_market(negative, N);
-  expect_one_line(run_cli("eval " + data_path("sphere.obj") + " " + mesh + " --P " + negative),
-                  1, {negative, "non-negative"});
+  expect_one_line(run_cli("eval " + data_path("sphere.obj") + " " + mesh + " --P " + negative), 1,
+                  {negative, "non-negative"});
 }
 
 TEST(CliRobustness, ErrorsNameTheFile) {
   const std::string outlier = data_path("robust/nofilename_outlier_vertex_1e30.obj");
-  for (const std::string& cmd : {"info " + outlier, "simplify " + outlier + " -o /tmp/x.obj --ratio 0.5"})
+  for (const std::string& cmd :
+       {"info " + outlier, "simplify " + outlier + " -o /tmp/x.obj --ratio 0.5"})
     expect_one_line(run_cli(cmd), 1, {outlier, "vertex 0 of the file", "far from the rest"});
   // A collinear strip: no area at all.
   const fs::path dir = test::fresh_dir("cli_collinear");
@@ -115,8 +117,10 @@ TEST(CliRobustness, ParameterMessages) {
       {"--ratio nan", "--ratio: expected a number in (0, 1), got 'nan'"},
       {"--ratio 1.5", "--ratio: expected a number in (0, 1), got '1.5'"},
       {"--ratio 1e-9", "ratio 1e-09 keeps no vertex of the 642 (the smallest ratio for this mesh"},
-      {"--target 300 --max-dihedral nan", "--max-dihedral: expected a number in [0, 180], got 'nan'"},
-      {"--target 300 --partitions -1", "--partitions: expected an integer in [0, 1000000], got '-1'"},
+      {"--target 300 --max-dihedral nan",
+       "--max-dihedral: expected a number in [0, 180], got 'nan'"},
+      {"--target 300 --partitions -1",
+       "--partitions: expected an integer in [0, 1000000], got '-1'"},
       {"--target 300 --placement-margin inf", "expected a finite number, got 'inf'"},
       {"--target 300 --P " + (dir / "P.txt").string(),
        "cannot write '.txt' files; the projection can be written as .mtx"},
@@ -147,9 +151,9 @@ TEST(CliRobustness, QuietIsQuietWithTooManyThreads) {
 
 TEST(CliRobustness, FindingsSimplify) {
   const fs::path dir = test::fresh_dir("cli_findings");
-  for (const char* name : {"hang_ply_binary_vertex_list_int_facecount.ply",
-                           "oom_ply_binary_double_red_intcount.ply",
-                           "refused_valid_ply_ascii_texcoord_before_indices.ply"}) {
+  for (const char* name :
+       {"hang_ply_binary_vertex_list_int_facecount.ply", "oom_ply_binary_double_red_intcount.ply",
+        "refused_valid_ply_ascii_texcoord_before_indices.ply"}) {
     SCOPED_TRACE(name);
     const auto r = run_cli("simplify " + data_path(std::string("robust/") + name) + " -o " +
                            (dir / "o.off").string() + " --target 16 --no-eval -q");
@@ -170,12 +174,14 @@ TEST(CliGuidance, CommandsAndOptionsAreNamed) {
   const auto none = run_cli("");
   expect_one_line(none, 2, {"give a command: info, eval, simplify or compare"});
   const auto unknown = run_cli("frobnicate x");
-  expect_one_line(unknown, 2, {"unknown command 'frobnicate' (commands: info, eval, simplify or compare)"});
+  expect_one_line(unknown, 2,
+                  {"unknown command 'frobnicate' (commands: info, eval, simplify or compare)"});
   const auto typo = run_cli("simplify " + data_path("sphere.obj") + " -o /tmp/x.obj --targte 100");
   expect_one_line(typo, 2, {"unknown option --targte (did you mean --target?)"});
   const auto help = run_cli("simplify --help");
   EXPECT_EQ(help.code, 0);
-  EXPECT_NE(help.out.find("--refresh FLOAT:in [0.001, 1]=0.3"), std::string::npos) << "defaults shown";
+  EXPECT_NE(help.out.find("--refresh FLOAT:in [0.001, 1]=0.3"), std::string::npos)
+      << "defaults shown";
   EXPECT_EQ(help.out.find("{false}"), std::string::npos) << help.out;
   EXPECT_EQ(help.out.find("thesis method"), std::string::npos);
 }
@@ -187,8 +193,8 @@ TEST(CliGuidance, ReportRecordsWhatRan) {
                          " --target 600 --partitions 3 --no-eval --report " + report);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string j = test::slurp(report);
-  for (const char* resolved : {"\"partitions\": 3", "\"k\": 30", "\"global_k\": 30", "\"global\": true",
-                               "\"refresh_fraction\": 0.3", "\"placements\""})
+  for (const char* resolved : {"\"partitions\": 3", "\"k\": 30", "\"global_k\": 30",
+                               "\"global\": true", "\"refresh_fraction\": 0.3", "\"placements\""})
     EXPECT_NE(j.find(resolved), std::string::npos) << resolved << "\n" << j;
   EXPECT_EQ(j.find("\"threads\": 0"), std::string::npos) << "threads resolved";
   EXPECT_NE(r.out.find("s wall (reading and repair"), std::string::npos) << r.out;
@@ -252,9 +258,10 @@ TEST(CliTopology, InfoSaysWhatSimplifyWillDo) {
   ASSERT_EQ(info.code, 0) << info.err;
   EXPECT_NE(info.out.find("simplify:        accepted after repairs: merged"), std::string::npos)
       << info.out;
-  EXPECT_EQ(run_cli("simplify " + soup + " -o " + (dir / "o.obj").string() + " --target 300 -q --no-eval")
-                .code,
-            0);
+  EXPECT_EQ(
+      run_cli("simplify " + soup + " -o " + (dir / "o.obj").string() + " --target 300 -q --no-eval")
+          .code,
+      0);
 }
 
 }  // namespace

@@ -43,7 +43,8 @@ Eigen::VectorXd reference_eigenvalues(const Mesh& mesh) {
   for (Index f = 0; f < mesh.num_faces(); ++f) {
     double l2[3];  // squared length of the edge opposite corner c
     for (int c = 0; c < 3; ++c)
-      l2[c] = (mesh.V.row(mesh.F(f, (c + 1) % 3)) - mesh.V.row(mesh.F(f, (c + 2) % 3))).squaredNorm();
+      l2[c] =
+          (mesh.V.row(mesh.F(f, (c + 1) % 3)) - mesh.V.row(mesh.F(f, (c + 2) % 3))).squaredNorm();
     const double area = face_area(mesh, f);
     for (int c = 0; c < 3; ++c) mass[mesh.F(f, c)] += area / 3.0;
     if (area <= 1e-14 * (l2[0] + l2[1] + l2[2])) continue;
@@ -55,7 +56,7 @@ Eigen::VectorXd reference_eigenvalues(const Mesh& mesh) {
   }
   const Eigen::VectorXd s = mass.cwiseSqrt().cwiseInverse();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(s.asDiagonal() * L * s.asDiagonal(),
-                                                     Eigen::EigenvaluesOnly);
+                                                    Eigen::EigenvaluesOnly);
   return es.eigenvalues();
 }
 

@@ -102,7 +102,9 @@ TEST_F(FilesTest, AllOrNoneWhenOneOutputIsADirectory) {
   std::ofstream(path("a.txt")) << "old a\n";
   fs::create_directory(path("b.txt"));
   expect_input_error(
-      [&] { write_files_atomic({{path("a.txt"), "new a\n"}, {path("b.txt"), "new b\n"}}); },
+      [&] {
+        write_files_atomic({{path("a.txt"), "new a\n"}, {path("b.txt"), "new b\n"}});
+      },
       "is a directory");
   EXPECT_EQ(contents("a.txt"), "old a\n");
   EXPECT_EQ(names(), (std::vector<std::string>{"a.txt", "b.txt"}));
@@ -114,7 +116,8 @@ TEST_F(FilesTest, AllOrNoneWhenTheDiskFillsUp) {
   std::ofstream(path("P.mtx")) << "old P\n";
   struct rlimit old_limit {};
   ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
-  struct sigaction ignore {}, old_action {};
+  struct sigaction ignore {
+  }, old_action{};
   ignore.sa_handler = SIG_IGN;
   ASSERT_EQ(::sigaction(SIGXFSZ, &ignore, &old_action), 0);
   struct rlimit small = old_limit;
@@ -122,7 +125,8 @@ TEST_F(FilesTest, AllOrNoneWhenTheDiskFillsUp) {
   ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
   bool threw = false;
   try {
-    write_files_atomic({{path("mesh.obj"), "new mesh\n"}, {path("P.mtx"), std::string(100000, 'x')}});
+    write_files_atomic(
+        {{path("mesh.obj"), "new mesh\n"}, {path("P.mtx"), std::string(100000, 'x')}});
   } catch (const InputError& e) {
     threw = true;
     EXPECT_NE(std::string(e.what()).find("P.mtx"), std::string::npos) << e.what();

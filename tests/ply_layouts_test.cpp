@@ -35,21 +35,22 @@ struct Type {
   bool is_signed;
 };
 
-const Type kTypes[] = {{"char", 1, true, true},    {"uchar", 1, true, false},
-                       {"short", 2, true, true},   {"ushort", 2, true, false},
-                       {"int", 4, true, true},     {"uint", 4, true, false},
-                       {"float", 4, false, true},  {"double", 8, false, true},
-                       {"int8", 1, true, true},    {"uint8", 1, true, false},
-                       {"int16", 2, true, true},   {"uint16", 2, true, false},
-                       {"int32", 4, true, true},   {"uint32", 4, true, false},
-                       {"float32", 4, false, true}, {"float64", 8, false, true}};
+const Type kTypes[] = {
+    {"char", 1, true, true},    {"uchar", 1, true, false},  {"short", 2, true, true},
+    {"ushort", 2, true, false}, {"int", 4, true, true},     {"uint", 4, true, false},
+    {"float", 4, false, true},  {"double", 8, false, true}, {"int8", 1, true, true},
+    {"uint8", 1, true, false},  {"int16", 2, true, true},   {"uint16", 2, true, false},
+    {"int32", 4, true, true},   {"uint32", 4, true, false}, {"float32", 4, false, true},
+    {"float64", 8, false, true}};
 
 /// Appends one value of `type` in `encoding` (ASCII: a token and a space).
 void put(std::string& out, const Type& type, double value, Encoding encoding) {
   if (encoding == Encoding::ascii) {
     char buffer[40];
-    if (type.integral) std::snprintf(buffer, sizeof buffer, "%lld ", static_cast<long long>(value));
-    else std::snprintf(buffer, sizeof buffer, "%.17g ", value);
+    if (type.integral)
+      std::snprintf(buffer, sizeof buffer, "%lld ", static_cast<long long>(value));
+    else
+      std::snprintf(buffer, sizeof buffer, "%.17g ", value);
     out += buffer;
     return;
   }
@@ -97,8 +98,8 @@ std::string ply_file(const Cube& cube, const Type& coord, const Type& count, con
   const Type& flt = kTypes[6];
   const Type& sint = kTypes[4];
   const std::string nv = std::to_string(cube.points.size()), nf = std::to_string(cube.faces.size());
-  std::string vertex_header, face_header, header = std::string("ply\nformat ") + format +
-                                                   " 1.0\ncomment generated layout\n";
+  std::string vertex_header, face_header,
+      header = std::string("ply\nformat ") + format + " 1.0\ncomment generated layout\n";
   switch (layout) {
     case Layout::plain:
     case Layout::leading_element:
@@ -168,7 +169,8 @@ std::string ply_file(const Cube& cube, const Type& coord, const Type& count, con
     for (int e = 0; e < 4; ++e) put(extra_element, sint, e, encoding);
     return header + "end_header\n" + vertices + extra_element + faces;
   }
-  if (layout == Layout::shuffled) return header + face_header + vertex_header + "end_header\n" + faces + vertices;
+  if (layout == Layout::shuffled)
+    return header + face_header + vertex_header + "end_header\n" + faces + vertices;
   if (layout == Layout::leading_element) {
     header += "element material 2\nproperty list uchar uchar name\nproperty float shininess\n";
     for (int m = 0; m < 2; ++m) {
@@ -191,8 +193,8 @@ void write_seed(int number, const std::string& bytes, const Type& coord, const T
   const char* encodings[] = {"ascii", "binle", "binbe"};
   const char* layouts[] = {"plain", "extras", "shuffled", "leading"};
   const std::string name = std::string("layout_") + encodings[static_cast<int>(encoding)] + "_" +
-                           layouts[static_cast<int>(layout)] + "_" + coord.name + "_" +
-                           count.name + "_" + index.name + ".ply";
+                           layouts[static_cast<int>(layout)] + "_" + coord.name + "_" + count.name +
+                           "_" + index.name + ".ply";
   std::ofstream(fs::path(dir) / name, std::ios::binary) << bytes;
 }
 
@@ -220,35 +222,35 @@ TEST_F(PlyLayouts, EveryTypeEncodingAndLayoutReadsTheSameCube) {
       triples.push_back({&kTypes[(n + i) % std::size(kTypes)], integral[n], integral[i]});
   int layouts = 0;
   for (const auto& [coord_type, count_type, index_type] : triples) {
-        const Type& coord = *coord_type;
-        const Type& count = *count_type;
-        const Type& index = *index_type;
-        for (Encoding encoding : {Encoding::ascii, Encoding::binary_le, Encoding::binary_be})
-          for (Layout layout :
-               {Layout::plain, Layout::extras, Layout::shuffled, Layout::leading_element}) {
-            const std::string bytes = ply_file(cube, coord, count, index, encoding, layout);
-            SCOPED_TRACE(std::string(coord.name) + " " + count.name + " " + index.name + " enc " +
-                         std::to_string(static_cast<int>(encoding)) + " layout " +
-                         std::to_string(static_cast<int>(layout)) + "\n" +
-                         bytes.substr(0, bytes.find("end_header")));
-            ReadInfo info;
-            Mesh m;
-            ASSERT_NO_THROW(m = read_mesh(write(bytes), &info));
-            write_seed(layouts, bytes, coord, count, index, encoding, layout);
-            ASSERT_EQ(m.num_vertices(), 8);
-            ASSERT_EQ(m.num_faces(), 12);
-            EXPECT_EQ(info.triangulated_polygons, 6);
-            for (Index v = 0; v < 8; ++v)
-              for (int k = 0; k < 3; ++k) ASSERT_EQ(m.V(v, k), cube.points[v][k]);
-            for (std::size_t f = 0; f < cube.faces.size(); ++f)
-              for (int t = 0; t < 2; ++t) {  // fan (0 1 2), (0 2 3)
-                const Index row = static_cast<Index>(2 * f + t);
-                ASSERT_EQ(m.F(row, 0), cube.faces[f][0]);
-                ASSERT_EQ(m.F(row, 1), cube.faces[f][1 + t]);
-                ASSERT_EQ(m.F(row, 2), cube.faces[f][2 + t]);
-              }
-            ++layouts;
+    const Type& coord = *coord_type;
+    const Type& count = *count_type;
+    const Type& index = *index_type;
+    for (Encoding encoding : {Encoding::ascii, Encoding::binary_le, Encoding::binary_be})
+      for (Layout layout :
+           {Layout::plain, Layout::extras, Layout::shuffled, Layout::leading_element}) {
+        const std::string bytes = ply_file(cube, coord, count, index, encoding, layout);
+        SCOPED_TRACE(std::string(coord.name) + " " + count.name + " " + index.name + " enc " +
+                     std::to_string(static_cast<int>(encoding)) + " layout " +
+                     std::to_string(static_cast<int>(layout)) + "\n" +
+                     bytes.substr(0, bytes.find("end_header")));
+        ReadInfo info;
+        Mesh m;
+        ASSERT_NO_THROW(m = read_mesh(write(bytes), &info));
+        write_seed(layouts, bytes, coord, count, index, encoding, layout);
+        ASSERT_EQ(m.num_vertices(), 8);
+        ASSERT_EQ(m.num_faces(), 12);
+        EXPECT_EQ(info.triangulated_polygons, 6);
+        for (Index v = 0; v < 8; ++v)
+          for (int k = 0; k < 3; ++k) ASSERT_EQ(m.V(v, k), cube.points[v][k]);
+        for (std::size_t f = 0; f < cube.faces.size(); ++f)
+          for (int t = 0; t < 2; ++t) {  // fan (0 1 2), (0 2 3)
+            const Index row = static_cast<Index>(2 * f + t);
+            ASSERT_EQ(m.F(row, 0), cube.faces[f][0]);
+            ASSERT_EQ(m.F(row, 1), cube.faces[f][1 + t]);
+            ASSERT_EQ(m.F(row, 2), cube.faces[f][2 + t]);
           }
+        ++layouts;
+      }
   }
   EXPECT_EQ(layouts, (16 * 12 + 12 * 12) * 3 * 4);
 }

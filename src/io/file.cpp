@@ -147,7 +147,9 @@ class PendingFile {
   PendingFile(const PendingFile&) = delete;
   PendingFile& operator=(const PendingFile&) = delete;
   PendingFile(PendingFile&& o) noexcept
-      : path_(std::move(o.path_)), target_(std::move(o.target_)), temp_(std::move(o.temp_)),
+      : path_(std::move(o.path_)),
+        target_(std::move(o.target_)),
+        temp_(std::move(o.temp_)),
         fd_(o.fd_) {
     o.fd_ = -1;
     o.temp_.clear();

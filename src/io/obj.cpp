@@ -31,8 +31,9 @@ PolygonSoup read_obj(const std::string& path, std::string_view text) {
     } else if (tokens[0] == "f") {
       const std::size_t fi = soup.num_faces();
       auto malformed = [&](std::string_view corner) {
-        fail_at(path, ln, "face " + std::to_string(fi) +
-                              " has a malformed vertex reference " + quoted(corner));
+        fail_at(
+            path, ln,
+            "face " + std::to_string(fi) + " has a malformed vertex reference " + quoted(corner));
       };
       if (tokens.size() < 4)
         fail_at(path, ln, "face " + std::to_string(fi) + " has fewer than 3 vertices");
@@ -61,9 +62,9 @@ PolygonSoup read_obj(const std::string& path, std::string_view text) {
         } else if (ref < 0) {
           index = static_cast<long long>(soup.points.size()) + ref;
           if (index < 0)
-            fail_at(path, ln, "face " + std::to_string(fi) + " refers to vertex " +
-                                  std::to_string(ref) + " but only " +
-                                  std::to_string(soup.points.size()) + " vertices precede it");
+            fail_at(path, ln,
+                    "face " + std::to_string(fi) + " refers to vertex " + std::to_string(ref) +
+                        " but only " + std::to_string(soup.points.size()) + " vertices precede it");
         } else {
           fail_at(path, ln,
                   "face " + std::to_string(fi) + " refers to vertex 0 (OBJ indices start at 1)");
@@ -72,8 +73,9 @@ PolygonSoup read_obj(const std::string& path, std::string_view text) {
       }
       check_distinct_corners(path, ln, fi, corners);
       if (max_index > std::numeric_limits<int>::max())
-        fail_at(path, ln, "face " + std::to_string(fi) + " refers to vertex " +
-                              std::to_string(max_index + 1) + " (too large)");
+        fail_at(path, ln,
+                "face " + std::to_string(fi) + " refers to vertex " +
+                    std::to_string(max_index + 1) + " (too large)");
       soup.add_face(corners.begin(), corners.end());
     }
   }

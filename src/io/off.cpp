@@ -58,7 +58,8 @@ PolygonSoup read_off(const std::string& path, std::string_view text) {
   soup.face_start.reserve(bounded(nf, 8, rest) + 1);
   for (long long i = 0; i < nv; ++i) {
     if (!cursor.next_content(&line, '#'))
-      fail(path, "file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices");
+      fail(path,
+           "file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices");
     const std::size_t ln = cursor.line_number();
     split(line, tokens);
     if (tokens.size() < 3)
@@ -86,7 +87,8 @@ PolygonSoup read_off(const std::string& path, std::string_view text) {
     for (long long c = 1; c <= k; ++c) {
       const std::string_view token = tokens[static_cast<std::size_t>(c)];
       long long index = 0;
-      if (!parse_integer(token, &index)) face_error("has a malformed vertex index " + quoted(token));
+      if (!parse_integer(token, &index))
+        face_error("has a malformed vertex index " + quoted(token));
       if (index < 0 || index >= nv)
         face_error("refers to vertex " + std::to_string(index) + " but the file has only " +
                    std::to_string(nv) + " vertices");

@@ -20,11 +20,11 @@ enum class PlyType { int8, uint8, int16, uint16, int32, uint32, float32, float64
 
 bool ply_type_from_name(std::string_view name, PlyType* type) {
   static const std::pair<const char*, PlyType> kTypes[] = {
-      {"char", PlyType::int8},     {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
-      {"uint8", PlyType::uint8},   {"short", PlyType::int16},     {"int16", PlyType::int16},
-      {"ushort", PlyType::uint16}, {"uint16", PlyType::uint16},   {"int", PlyType::int32},
-      {"int32", PlyType::int32},   {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
-      {"float", PlyType::float32}, {"float32", PlyType::float32}, {"double", PlyType::float64},
+      {"char", PlyType::int8},      {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
+      {"uint8", PlyType::uint8},    {"short", PlyType::int16},     {"int16", PlyType::int16},
+      {"ushort", PlyType::uint16},  {"uint16", PlyType::uint16},   {"int", PlyType::int32},
+      {"int32", PlyType::int32},    {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
+      {"float", PlyType::float32},  {"float32", PlyType::float32}, {"double", PlyType::float64},
       {"float64", PlyType::float64}};
   for (const auto& [n, t] : kTypes)
     if (name == n) {
@@ -37,13 +37,17 @@ bool ply_type_from_name(std::string_view name, PlyType* type) {
 std::size_t ply_type_size(PlyType t) {
   switch (t) {
     case PlyType::int8:
-    case PlyType::uint8: return 1;
+    case PlyType::uint8:
+      return 1;
     case PlyType::int16:
-    case PlyType::uint16: return 2;
+    case PlyType::uint16:
+      return 2;
     case PlyType::int32:
     case PlyType::uint32:
-    case PlyType::float32: return 4;
-    case PlyType::float64: return 8;
+    case PlyType::float32:
+      return 4;
+    case PlyType::float64:
+      return 8;
   }
   return 1;
 }
@@ -52,7 +56,7 @@ bool is_integral(PlyType t) { return t != PlyType::float32 && t != PlyType::floa
 
 struct PlyProperty {
   std::string name;
-  PlyType type = PlyType::float32;      ///< scalar type, or list entry type
+  PlyType type = PlyType::float32;  ///< scalar type, or list entry type
   bool is_list = false;
   PlyType count_type = PlyType::uint8;  ///< list length type
 };
@@ -70,12 +74,12 @@ enum class PlyEncoding { ascii, binary_le, binary_be };
 struct PlyHeader {
   PlyEncoding encoding = PlyEncoding::ascii;
   std::vector<PlyElement> elements;
-  std::size_t body = 0;          ///< byte offset of the data
-  std::size_t body_line = 0;     ///< line number of the header's last line
+  std::size_t body = 0;       ///< byte offset of the data
+  std::size_t body_line = 0;  ///< line number of the header's last line
   std::size_t vertex_element = 0;
-  int xyz[3] = {-1, -1, -1};     ///< property index of x, y, z
+  int xyz[3] = {-1, -1, -1};  ///< property index of x, y, z
   std::size_t face_element = 0;
-  int face_list = -1;            ///< property index of vertex_indices
+  int face_list = -1;  ///< property index of vertex_indices
 };
 
 PlyProperty parse_property(const std::string& path, std::size_t ln,
@@ -122,10 +126,14 @@ PlyHeader parse_header(const std::string& path, std::string_view text) {
     }
     if (key == "format") {
       if (tokens.size() != 3) fail_at(path, ln, "malformed PLY format line");
-      if (tokens[1] == "ascii") h.encoding = PlyEncoding::ascii;
-      else if (tokens[1] == "binary_little_endian") h.encoding = PlyEncoding::binary_le;
-      else if (tokens[1] == "binary_big_endian") h.encoding = PlyEncoding::binary_be;
-      else fail_at(path, ln, "unknown PLY format " + quoted(tokens[1]));
+      if (tokens[1] == "ascii")
+        h.encoding = PlyEncoding::ascii;
+      else if (tokens[1] == "binary_little_endian")
+        h.encoding = PlyEncoding::binary_le;
+      else if (tokens[1] == "binary_big_endian")
+        h.encoding = PlyEncoding::binary_be;
+      else
+        fail_at(path, ln, "unknown PLY format " + quoted(tokens[1]));
       if (tokens[2] != "1.0") fail_at(path, ln, "unsupported PLY version " + quoted(tokens[2]));
       have_format = true;
     } else if (key == "element") {
@@ -185,8 +193,9 @@ PlyHeader parse_header(const std::string& path, std::string_view text) {
       fail_at(path, el.line, "PLY element '" + el.name + "' has no properties");
     long double per_item = 0;
     for (const PlyProperty& p : el.properties)
-      per_item += binary ? static_cast<long double>(ply_type_size(p.is_list ? p.count_type : p.type))
-                         : 2.0L;
+      per_item += binary
+                      ? static_cast<long double>(ply_type_size(p.is_list ? p.count_type : p.type))
+                      : 2.0L;
     const std::string what = el.name == "vertex" ? "vertices"
                              : el.name == "face" ? "faces"
                                                  : "'" + el.name + "' elements";
@@ -295,12 +304,18 @@ class BinaryValues {
       u |= static_cast<std::uint64_t>(data_[pos_ + (big_endian_ ? n - 1 - i : i)]) << (8 * i);
     pos_ += n;
     switch (t) {
-      case PlyType::int8: return static_cast<std::int8_t>(u);
-      case PlyType::uint8: return static_cast<std::uint8_t>(u);
-      case PlyType::int16: return static_cast<std::int16_t>(u);
-      case PlyType::uint16: return static_cast<std::uint16_t>(u);
-      case PlyType::int32: return static_cast<std::int32_t>(u);
-      case PlyType::uint32: return static_cast<std::uint32_t>(u);
+      case PlyType::int8:
+        return static_cast<std::int8_t>(u);
+      case PlyType::uint8:
+        return static_cast<std::uint8_t>(u);
+      case PlyType::int16:
+        return static_cast<std::int16_t>(u);
+      case PlyType::uint16:
+        return static_cast<std::uint16_t>(u);
+      case PlyType::int32:
+        return static_cast<std::int32_t>(u);
+      case PlyType::uint32:
+        return static_cast<std::uint32_t>(u);
       case PlyType::float32: {
         const std::uint32_t u32 = static_cast<std::uint32_t>(u);
         float f;
@@ -352,8 +367,8 @@ void read_body(const std::string& path, const PlyHeader& h, Values& values, Poly
           }
           set_type(values, prop.type);
           if (!values.number(&point[axis]))
-            values.error("vertex " + std::to_string(i) + " has a non-finite or malformed coordinate " +
-                         values.shown());
+            values.error("vertex " + std::to_string(i) +
+                         " has a non-finite or malformed coordinate " + values.shown());
           continue;
         }
         long long length = 0;
@@ -362,8 +377,8 @@ void read_body(const std::string& path, const PlyHeader& h, Values& values, Poly
           values.error("'" + el.name + "' " + std::to_string(i) + " has a malformed list length " +
                        values.shown());
         if (static_cast<std::size_t>(length) > values.max_list(prop.type))
-          values.error("file ends in '" + el.name + "' " + std::to_string(i) + " (its list claims " +
-                       std::to_string(length) + " entries)");
+          values.error("file ends in '" + el.name + "' " + std::to_string(i) +
+                       " (its list claims " + std::to_string(length) + " entries)");
         if (!(is_face && static_cast<int>(p) == h.face_list)) {
           values.skip(prop.type, static_cast<std::size_t>(length));
           continue;

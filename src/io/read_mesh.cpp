@@ -122,11 +122,16 @@ Mesh read_mesh(const std::string& path, ReadInfo* info) {
   const std::string ext = extension_of(path);
   const std::string e = to_lower(ext);
   PolygonSoup (*reader)(const std::string&, std::string_view) = nullptr;
-  if (e == ".obj") reader = read_obj;
-  else if (e == ".off") reader = read_off;
-  else if (e == ".ply") reader = read_ply;
-  else if (e == ".stl") reader = read_stl;
-  else fail(path, "unknown mesh format '" + ext + "' (expected .obj, .off, .ply or .stl)");
+  if (e == ".obj")
+    reader = read_obj;
+  else if (e == ".off")
+    reader = read_off;
+  else if (e == ".ply")
+    reader = read_ply;
+  else if (e == ".stl")
+    reader = read_stl;
+  else
+    fail(path, "unknown mesh format '" + ext + "' (expected .obj, .off, .ply or .stl)");
 
   const std::string bytes = read_file_bytes(path);
   if (bytes.empty()) fail(path, "file is empty");

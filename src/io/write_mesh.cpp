@@ -25,8 +25,8 @@ void check_writable_mesh(const std::string& path, const Mesh& mesh) {
     for (int k = 0; k < 3; ++k)
       if (mesh.F(f, k) < 0 || mesh.F(f, k) >= nv)
         throw InputError("cannot write " + path + ": face " + std::to_string(f) +
-                         " refers to vertex " + std::to_string(mesh.F(f, k)) + " but the mesh has " +
-                         std::to_string(nv) + " vertices");
+                         " refers to vertex " + std::to_string(mesh.F(f, k)) +
+                         " but the mesh has " + std::to_string(nv) + " vertices");
 }
 
 std::size_t size_hint(const Mesh& mesh, std::size_t per_vertex) {
