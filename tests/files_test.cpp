@@ -12,7 +12,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -63,9 +62,8 @@ TEST_F(FilesTest, DevicesFifosAndDirectoriesAreNotRead) {
   expect_input_error([&] { read_mesh(zero); }, "not a regular file");
   const std::string fifo = path("fifo.off");
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const auto start = std::chrono::steady_clock::now();
-  expect_input_error([&] { read_mesh(fifo); }, "not a regular file");  // no writer: must not block
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  // No writer: a blocking open would hang here (until the test's timeout).
+  expect_input_error([&] { read_mesh(fifo); }, "not a regular file");
   fs::create_directory(path("dir.ply"));
   expect_input_error([&] { read_mesh(path("dir.ply")); }, "is a directory");
   expect_input_error([&] { read_matrix_market(zero); }, "not a regular file");

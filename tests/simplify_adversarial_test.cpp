@@ -42,25 +42,18 @@ Mesh bicone(int ring) {
   return m;
 }
 
-// Valence 2,000 took hours before (valence 500: 120 s); now about a second. The bound
-// leaves room for a loaded machine.
+// Valence 2,000 took hours before (valence 500: 120 s); now about a second. Tests do not
+// assert on timings: a return of the quadratic cost exceeds the 600 s test timeout
+// (tests/CMakeLists.txt), and bench/adversarial_meshes.py measures it.
 constexpr int kValence = 2000;
-constexpr double kMaxSeconds = 20.0;
 
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-
-/// Simplifies with 1 and 2 threads, each within `max_seconds`: the same valid output,
-/// with no folds. Returns the one-thread result.
-SimplifyResult simplify_checked(const Mesh& mesh, SimplifyOptions o, double max_seconds) {
+/// Simplifies with 1 and 2 threads: the same valid output, with no folds. Returns the
+/// one-thread result.
+SimplifyResult simplify_checked(const Mesh& mesh, SimplifyOptions o) {
   SimplifyResult runs[2];
   for (int threads : {1, 2}) {
     o.threads = threads;
-    const auto t0 = std::chrono::steady_clock::now();
     runs[threads - 1] = simplify(mesh, o);
-    EXPECT_LT(seconds_since(t0), max_seconds) << threads << " thread(s)";
   }
   const SimplifyResult& r = runs[0];
   EXPECT_TRUE(r.reached_target) << r.message;
@@ -90,7 +83,7 @@ Mesh two_components(const Mesh& a, const Mesh& b, double scale) {
 /// components (the output keeps the vertex order).
 std::vector<Index> simplify_components(const Mesh& mesh, const SimplifyOptions& o) {
   Index count = 0;
-  const std::vector<Index> label = component_labels(simplify_checked(mesh, o, kMaxSeconds).mesh, &count);
+  const std::vector<Index> label = component_labels(simplify_checked(mesh, o).mesh, &count);
   std::vector<Index> per(static_cast<size_t>(count), 0);
   for (Index c : label) ++per[c];
   return per;
@@ -115,10 +108,10 @@ SimplifyOptions halving() {
 }
 
 TEST(SimplifyHighValence, FanDiskIsFast) {
-  simplify_checked(test::vertex_onering(kValence), halving(), kMaxSeconds);
+  simplify_checked(test::vertex_onering(kValence), halving());
 }
 
-TEST(SimplifyHighValence, BiconeIsFast) { simplify_checked(bicone(kValence), halving(), kMaxSeconds); }
+TEST(SimplifyHighValence, BiconeIsFast) { simplify_checked(bicone(kValence), halving()); }
 
 // The exact engine scores every edge with an eigensolve, so one partition of a few
 // hundred vertices runs for minutes: it reports progress while a batch runs, from the
@@ -146,20 +139,20 @@ TEST(SimplifyExact, ReportsProgressAndEstimateWhileABatchRuns) {
   };
   const auto t0 = std::chrono::steady_clock::now();
   const SimplifyResult r = simplify(sphere, o);
-  const double total = seconds_since(t0);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(r.reached_target) << r.message;
   EXPECT_FALSE(other_thread);
   EXPECT_GT(progress_calls, 2);  // more than once per batch (there is one batch)
-  // Known from the first sweep on, and not far off: the first estimate of the total
-  // against the measured total (the model is rough; a loaded machine skews it).
+  // Known from the first sweep on (its accuracy against the clock is not asserted: tests
+  // do not depend on timings; on icosphere(2) the first estimate was within 2x).
   const auto first = std::find_if(estimates.begin(), estimates.end(),
                                   [](const ProgressEstimate& e) { return e.seconds_left >= 0; });
   ASSERT_NE(first, estimates.end());
   EXPECT_LT(first->current, sphere.num_vertices());
   EXPECT_GT(first->current, 130);  // early: within the first quarter of the collapses
-  const double predicted = first->seconds_elapsed + first->seconds_left;
-  EXPECT_GT(predicted, total / 4) << total;
-  EXPECT_LT(predicted, total * 4) << total;
+  EXPECT_TRUE(std::isfinite(first->seconds_left));
+  // The model's remaining work goes to zero with the collapses left.
+  EXPECT_LE(estimates.back().seconds_left, first->seconds_left);
   EXPECT_NEAR(estimates.back().seconds_left, 0.0, 0.25 * total);
   // Reporting changes nothing.
   SimplifyOptions quiet = o;
