@@ -93,14 +93,18 @@ std::pair<std::string, std::string> split_path(const std::string& path) {
 std::string resolve_output(const std::string& path) {
   const auto [dir, base] = split_path(path);
   if (base.empty() || base == "." || base == "..") throw write_error(path, "is a directory");
+  const std::string directory = dir.empty() ? "." : dir;
+  auto check_directory_writable = [&] {
+    if (::access(directory.c_str(), W_OK) != 0)
+      throw write_error(path, "directory is not writable");
+  };
   struct stat lst {};
   if (::lstat(path.c_str(), &lst) != 0) {
     if (errno != ENOENT) throw write_error(path, errno_message(errno));
-    const std::string d = dir.empty() ? "." : dir;
     struct stat dst {};
-    if (::stat(d.c_str(), &dst) != 0 || !S_ISDIR(dst.st_mode))
+    if (::stat(directory.c_str(), &dst) != 0 || !S_ISDIR(dst.st_mode))
       throw write_error(path, "no such directory");
-    if (::access(d.c_str(), W_OK) != 0) throw write_error(path, "directory is not writable");
+    check_directory_writable();
     return path;
   }
   struct stat st {};
@@ -109,8 +113,7 @@ std::string resolve_output(const std::string& path) {
   if (!S_ISREG(st.st_mode))
     throw write_error(path, "exists and is not a regular file (a device, FIFO or socket)");
   if (!S_ISLNK(lst.st_mode)) {
-    const std::string d = dir.empty() ? "." : dir;
-    if (::access(d.c_str(), W_OK) != 0) throw write_error(path, "directory is not writable");
+    check_directory_writable();
     return path;
   }
   char* real = ::realpath(path.c_str(), nullptr);

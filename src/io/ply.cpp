@@ -240,6 +240,8 @@ class AsciiValues {
   [[noreturn]] void error(const std::string& what) const {
     fail_at(path_, cursor_.line_number(), what);
   }
+  /// Line of the current value, for check_distinct_corners.
+  std::size_t line() const { return cursor_.line_number(); }
   std::string shown() const { return quoted(token_); }
 
  private:
@@ -286,6 +288,8 @@ class BinaryValues {
     name_ = name, index_ = index, count_ = count;
   }
   [[noreturn]] void error(const std::string& what) const { fail(path_, what); }
+  /// No lines in binary data (0: check_distinct_corners names none).
+  std::size_t line() const { return 0; }
   std::string shown() const { return "value"; }
 
  private:
@@ -399,11 +403,7 @@ void read_body(const std::string& path, const PlyHeader& h, Values& values, Poly
                          " vertices");
           corners.push_back(index);
         }
-        for (std::size_t a = 1; a < corners.size(); ++a)
-          for (std::size_t b = 0; b < a; ++b)
-            if (corners[a] == corners[b])
-              values.error("face " + std::to_string(i) + " uses vertex " +
-                           std::to_string(corners[a]) + " twice");
+        check_distinct_corners(path, values.line(), static_cast<std::size_t>(i), corners);
         soup.add_face(corners.begin(), corners.end());
       }
       if (is_vertex) soup.points.push_back(point);

@@ -189,11 +189,13 @@ MeshStats mesh_stats(const Mesh& mesh) {
     s.euler_characteristic = static_cast<int>(total_chi);
     s.genus = static_cast<int>(genus);
   }
-  if (s.manifold) {
+  // A consistently oriented manifold is orientable; only otherwise is a copy oriented
+  // to find out (this keeps the pass off simplify()'s set-up on ordinary input).
+  if (s.manifold && !s.oriented) {
     Mesh copy = mesh;
     s.orientable = orient_consistently(copy) >= 0;
   } else {
-    s.orientable = false;
+    s.orientable = s.manifold;
   }
   s.genus_defined = s.manifold && s.orientable;
 
@@ -338,7 +340,10 @@ void check_far_outlier(const Mesh& mesh, const std::vector<Index>& file_to_mesh)
   if (v < 0) return;
   Index shown = v;
   for (std::size_t i = 0; i < file_to_mesh.size(); ++i)
-    if (file_to_mesh[i] == v) shown = static_cast<Index>(i);
+    if (file_to_mesh[i] == v) {
+      shown = static_cast<Index>(i);
+      break;
+    }
   char buffer[240];
   std::snprintf(buffer, sizeof buffer,
                 "vertex %d%s at (%.6g, %.6g, %.6g) is far from the rest of the mesh (an edge %.3g "
