@@ -99,6 +99,7 @@ add_library(specsimp
   src/metrics/projection.cpp
   src/partition/partition.cpp
   src/simplify/partition_simplify.cpp
+  src/simplify/component_budget.cpp
   src/simplify/fast_partition.cpp
   src/baselines/greedy.cpp
   src/baselines/qem.cpp

@@ -5,6 +5,7 @@
 // budget over them by their share of the area (of the spectrum, by Weyl's law):
 // identical components end alike, none vanishes, a tiny one is not over-refined.
 #include <specsimp/edit_mesh.h>
+#include <specsimp/errors.h>
 #include <specsimp/io.h>
 #include <specsimp/simplify.h>
 
@@ -13,9 +14,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <thread>
 #include <vector>
 
+#include "../src/simplify/component_budget.h"
 #include "test_meshes.h"
 
 using namespace specsimp;
@@ -196,4 +199,50 @@ TEST(SimplifyComponents, ExactEngineSharesAlike) {
   ASSERT_EQ(tiny.size(), 2u);
   EXPECT_GE(tiny[1], 4);
   EXPECT_LE(tiny[1], 6) << tiny[0] << " + " << tiny[1];
+}
+
+// A fuzz finding (fuzz/corpus/fuzz_simplify/zero-area-components): after repair split a
+// non-manifold vertex, components of zero area (coincident vertices) made a share
+// 0 * inf, a NaN cast to a vertex count. Every count is now in range and they sum to the
+// total whenever the components can hold it.
+TEST(ComponentTargets, ZeroAreaComponentsGetTheMinimum) {
+  const std::vector<double> area = {20.1876, 0.0, 1.91009, 0.0};  // the finding's
+  const std::vector<Index> alive = {15, 12, 4, 3};
+  const std::vector<Index> t = detail::component_targets(area, alive, 21);
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(t[1], 4);  // zero area: the minimum, not a NaN
+  EXPECT_EQ(t[3], 3);  // zero area and fewer than the minimum: all it has
+  EXPECT_EQ(t[0] + t[1] + t[2] + t[3], 21);
+  for (size_t c = 0; c < t.size(); ++c) {
+    EXPECT_GE(t[c], std::min<Index>(detail::kMinComponentVertices, alive[c]));
+    EXPECT_LE(t[c], alive[c]);
+  }
+}
+
+TEST(ComponentTargets, PositiveAreaComponentsTakeWhatZeroAreaOnesCannot) {
+  // The areas alone would put 36 - 8 vertices on component 0, which holds 15.
+  const std::vector<Index> t = detail::component_targets({5.0, 0.0, 0.0}, {15, 12, 12}, 36);
+  EXPECT_EQ(t[0] + t[1] + t[2], 36);
+  EXPECT_EQ(t[0], 15);
+}
+
+TEST(ComponentTargets, AllZeroOrNonFiniteAreasShareByVertexCount) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const std::vector<double>& area : {std::vector<double>{0.0, 0.0},
+                                          std::vector<double>{nan, 0.0},
+                                          std::vector<double>{HUGE_VAL, HUGE_VAL}}) {
+    const std::vector<Index> t = detail::component_targets(area, {30, 10}, 20);
+    EXPECT_EQ(t[0], 15);
+    EXPECT_EQ(t[1], 5);
+  }
+}
+
+TEST(ComponentTargets, SharesFollowTheArea) {
+  const std::vector<Index> t = detail::component_targets({3.0, 1.0}, {100, 100}, 40);
+  EXPECT_EQ(t[0], 30);
+  EXPECT_EQ(t[1], 10);
+  // Far below the minima: each keeps its minimum.
+  const std::vector<Index> low = detail::component_targets({3.0, 1.0}, {100, 100}, 2);
+  EXPECT_EQ(low[0], 4);
+  EXPECT_EQ(low[1], 4);
 }

@@ -7,6 +7,7 @@
 #include <specsimp/projection.h>
 #include <specsimp/simplify.h>
 
+#include "component_budget.h"
 #include "partition_work.h"
 #include "baselines/baselines.h"
 
@@ -266,59 +267,6 @@ Index distribute(const std::vector<PartitionWork*>& works, Index needed) {
   return given;
 }
 
-/// A component keeps at least this many vertices (or all it has): a tetrahedron, the
-/// fewest a closed surface can have, where the link condition stops anyway.
-constexpr Index kMinComponentVertices = 4;
-
-/// Vertices per component for `total` in all (issue 12 item 8, issue 15 item 3): in
-/// proportion to `weight` (the component's area: by Weyl's law its share of the
-/// eigenvalues below any bound, so of a spectrum kept up to a frequency), at least
-/// min(kMinComponentVertices, alive) and at most `alive` each; the largest fractional
-/// parts get the rounding remainder (ties: lower index). Deterministic.
-std::vector<Index> component_targets(const std::vector<double>& weight,
-                                     const std::vector<Index>& alive, Index total) {
-  const size_t n = weight.size();
-  std::vector<double> lo(n), hi(n);
-  double lo_sum = 0, hi_sum = 0;
-  for (size_t c = 0; c < n; ++c) {
-    lo[c] = static_cast<double>(std::min(kMinComponentVertices, alive[c]));
-    hi[c] = static_cast<double>(alive[c]);
-    lo_sum += lo[c];
-    hi_sum += hi[c];
-  }
-  auto share = [&](double scale, size_t c) { return std::clamp(scale * weight[c], lo[c], hi[c]); };
-  std::vector<double> x = total <= lo_sum ? lo : hi;
-  if (total > lo_sum && total < hi_sum) {
-    // Bisection on the scale: sum_c clamp(scale w_c, lo_c, hi_c) = total.
-    double a = 0, b = 1;
-    auto sum = [&](double scale) {
-      double t = 0;
-      for (size_t c = 0; c < n; ++c) t += share(scale, c);
-      return t;
-    };
-    while (sum(b) < total) b *= 2;
-    for (int i = 0; i < 200 && a < b; ++i) {
-      const double m = 0.5 * (a + b);
-      (sum(m) < total ? a : b) = m;
-    }
-    for (size_t c = 0; c < n; ++c) x[c] = share(b, c);
-  }
-  std::vector<Index> t(n);
-  Index given = 0;
-  for (size_t c = 0; c < n; ++c) given += t[c] = static_cast<Index>(std::floor(x[c]));
-  std::vector<size_t> order(n);
-  std::iota(order.begin(), order.end(), size_t(0));
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return x[a] - std::floor(x[a]) > x[b] - std::floor(x[b]);
-  });
-  for (size_t i = 0; given < total && i < n; ++i)
-    if (t[order[i]] < alive[order[i]]) {
-      ++t[order[i]];
-      ++given;
-    }
-  return t;
-}
-
 }  // namespace
 
 namespace {
@@ -526,7 +474,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     for (Index v = 0; v < n0; ++v) component_area[component[v]] += mass[v];
   }
   auto component_goals = [&](const std::vector<Index>& alive_per, Index total) {
-    return C > 1 ? component_targets(component_area, alive_per, total) : std::vector<Index>{total};
+    return C > 1 ? detail::component_targets(component_area, alive_per, total) : std::vector<Index>{total};
   };
 
   // Exact engine: collapses counted while partitions run, and the time estimate.

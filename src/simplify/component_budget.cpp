@@ -1,0 +1,66 @@
+// How a mesh of several components shares its vertex budget (component_budget.h).
+#include "component_budget.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace specsimp::detail {
+
+std::vector<Index> component_targets(const std::vector<double>& area,
+                                     const std::vector<Index>& alive, Index total) {
+  const size_t n = area.size();
+  std::vector<double> weight(n), lo(n), hi(n);
+  double lo_sum = 0, hi_sum = 0, weight_sum = 0;
+  for (size_t c = 0; c < n; ++c) {
+    weight[c] = std::isfinite(area[c]) && area[c] > 0 ? area[c] : 0.0;
+    weight_sum += weight[c];
+    lo[c] = static_cast<double>(std::min(kMinComponentVertices, alive[c]));
+    hi[c] = static_cast<double>(alive[c]);
+    lo_sum += lo[c];
+    hi_sum += hi[c];
+  }
+  if (!(weight_sum > 0) || !std::isfinite(weight_sum))
+    for (size_t c = 0; c < n; ++c) weight[c] = static_cast<double>(alive[c]);
+  auto share = [&](double scale, size_t c) { return std::clamp(scale * weight[c], lo[c], hi[c]); };
+  std::vector<double> x = total <= lo_sum ? lo : hi;
+  if (total > lo_sum && total < hi_sum) {
+    // Bisection on the scale: sum_c clamp(scale w_c, lo_c, hi_c) = total.
+    double a = 0, b = 1;
+    auto sum = [&](double scale) {
+      double t = 0;
+      for (size_t c = 0; c < n; ++c) t += share(scale, c);
+      return t;
+    };
+    // Bounded: components of zero weight stay at their minimum, so the sum may never
+    // reach the total (the remainder below places the rest).
+    constexpr double kMaxScale = 1e300;
+    while (sum(b) < total && b < kMaxScale) b *= 2;
+    for (int i = 0; i < 200 && a < b; ++i) {
+      const double m = 0.5 * (a + b);
+      (sum(m) < total ? a : b) = m;
+    }
+    for (size_t c = 0; c < n; ++c) x[c] = share(b, c);
+  }
+  std::vector<Index> t(n);
+  Index given = 0;
+  for (size_t c = 0; c < n; ++c) given += t[c] = static_cast<Index>(std::floor(x[c]));
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return x[a] - std::floor(x[a]) > x[b] - std::floor(x[b]);
+  });
+  for (size_t i = 0; given < total && i < n; ++i)
+    if (t[order[i]] < alive[order[i]]) {
+      ++t[order[i]];
+      ++given;
+    }
+  for (size_t c = 0; given < total && c < n; ++c) {
+    const Index more = std::min(alive[c] - t[c], total - given);
+    t[c] += more;
+    given += more;
+  }
+  return t;
+}
+
+}  // namespace specsimp::detail
