@@ -100,6 +100,7 @@ add_library(specsimp
   src/partition/partition.cpp
   src/simplify/partition_simplify.cpp
   src/simplify/component_budget.cpp
+  src/simplify/progress.cpp
   src/simplify/fast_partition.cpp
   src/baselines/greedy.cpp
   src/baselines/qem.cpp

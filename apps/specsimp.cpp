@@ -349,19 +349,22 @@ int run_simplify(SimplifyArgs& args) {
   Mesh input = specsimp::cli::prepare_input(args.input, args.repair);
   resolve_target(input.num_vertices(), args.options);  // validate before any work
   ProgressBar bar(input.num_vertices(), !args.quiet);
-  args.options.progress = [&bar](Index current, Index target) { bar.update(current, target); };
-  // The exact engine estimates its time: the bar shows what is left, and one warning line
-  // suggests a faster setting when the run looks long.
+  // The bar shows the share done and, for the exact engine (whose cost model is worth
+  // showing), the time left; one warning line suggests a faster setting when that run
+  // looks long.
+  const bool exact = args.options.method == SimplifyMethod::Exact;
   bool warned_slow = false;
-  args.options.estimate = [&](const ProgressEstimate& e) {
-    bar.set_seconds_left(e.seconds_left);
-    if (warned_slow || args.quiet || e.seconds_left < kSlowRunSeconds) return;
+  args.options.progress = [&](const SimplifyProgress& p) {
+    if (exact) bar.set_seconds_left(p.seconds_left);
+    bar.update(p.vertices, p.target);
+    if (!exact || warned_slow || args.quiet || p.seconds_left < kSlowRunSeconds) return true;
     warned_slow = true;
     bar.finish();
     std::fprintf(stderr,
                  "specsimp: warning: the thesis engine needs about %.0f more minutes here; "
                  "--method fast (the default) or more --partitions is much faster\n",
-                 std::ceil(e.seconds_left / 60.0));
+                 std::ceil(p.seconds_left / 60.0));
+    return true;
   };
   const SimplifyResult r = naming_file(args.input, [&] { return simplify(input, args.options); });
   bar.finish();

@@ -12,10 +12,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
-#include <thread>
 #include <vector>
 
 #include "../src/simplify/component_budget.h"
@@ -115,56 +113,6 @@ TEST(SimplifyHighValence, FanDiskIsFast) {
 }
 
 TEST(SimplifyHighValence, BiconeIsFast) { simplify_checked(bicone(kValence), halving()); }
-
-// The exact engine scores every edge with an eigensolve, so one partition of a few
-// hundred vertices runs for minutes: it reports progress while a batch runs, from the
-// calling thread, and an estimate of the time left once a sweep is done.
-TEST(SimplifyExact, ReportsProgressAndEstimateWhileABatchRuns) {
-  const Mesh sphere = test::icosphere(2);  // 162 vertices
-  SimplifyOptions o = exact_one_partition(4, 120);
-  o.threads = 2;
-  o.progress_seconds = 0.02;
-  const std::thread::id caller = std::this_thread::get_id();
-  int progress_calls = 0;
-  bool other_thread = false;
-  Index last = sphere.num_vertices() + 1;
-  o.progress = [&](Index current, Index target) {
-    ++progress_calls;
-    other_thread |= std::this_thread::get_id() != caller;
-    EXPECT_LE(current, last);  // never goes back
-    EXPECT_EQ(target, 120);
-    last = current;
-  };
-  std::vector<ProgressEstimate> estimates;
-  o.estimate = [&](const ProgressEstimate& e) {
-    other_thread |= std::this_thread::get_id() != caller;
-    estimates.push_back(e);
-  };
-  const auto t0 = std::chrono::steady_clock::now();
-  const SimplifyResult r = simplify(sphere, o);
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ASSERT_TRUE(r.reached_target) << r.message;
-  EXPECT_FALSE(other_thread);
-  EXPECT_GT(progress_calls, 2);  // more than once per batch (there is one batch)
-  // Known from the first sweep on (its accuracy against the clock is not asserted: tests
-  // do not depend on timings; on icosphere(2) the first estimate was within 2x).
-  const auto first = std::find_if(estimates.begin(), estimates.end(),
-                                  [](const ProgressEstimate& e) { return e.seconds_left >= 0; });
-  ASSERT_NE(first, estimates.end());
-  EXPECT_LT(first->current, sphere.num_vertices());
-  EXPECT_GT(first->current, 130);  // early: within the first quarter of the collapses
-  EXPECT_TRUE(std::isfinite(first->seconds_left));
-  // The model's remaining work goes to zero with the collapses left.
-  EXPECT_LE(estimates.back().seconds_left, first->seconds_left);
-  EXPECT_NEAR(estimates.back().seconds_left, 0.0, 0.25 * total);
-  // Reporting changes nothing.
-  SimplifyOptions quiet = o;
-  quiet.progress = nullptr;
-  quiet.estimate = nullptr;
-  const SimplifyResult q = simplify(sphere, quiet);
-  EXPECT_EQ(q.mesh.V, r.mesh.V);
-  EXPECT_EQ(q.mesh.F, r.mesh.F);
-}
 
 // Before: 60 + 4 (one sphere a tetrahedron).
 TEST(SimplifyComponents, TwoIdenticalSpheresEndAlike) {

@@ -35,6 +35,13 @@ class NumericalError : public Error {
   using Error::Error;
 };
 
+/// The caller cancelled the run (SimplifyOptions::progress returned false). Nothing
+/// the run would have returned exists.
+class Cancelled : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace specsimp
 
 /// Internal invariant check; compiled out when SPECSIMP_NO_ASSERT is defined.

@@ -46,16 +46,35 @@ const char* method_name(SimplifyMethod method);
 /// Inverse of method_name; throws ParameterError for an unknown name.
 SimplifyMethod method_from_name(const std::string& name);
 
-/// The exact engine's estimate of a run's remaining time. Cost model: a collapse in a
-/// partition of n vertices scores its ~3n edges with one eigensolve each, O(n) apiece,
-/// shared by the 1 + `similar` collapses of a sweep, so a partition going from a to b
-/// vertices costs ~c (a^3 - b^3) / (1 + similar), c measured on the sweeps so far
-/// (levels still to come included). Rough: within a factor of 2 on sphere.obj.
-struct ProgressEstimate {
-  Index current = 0;          ///< vertices now
+/// What simplify() is doing when it reports progress (SimplifyOptions::progress).
+enum class SimplifyPhase {
+  Preparing,     ///< checking the input and the options, planning partitions and levels
+  Partitioning,  ///< METIS and the colouring of a level
+  Collapsing,    ///< collapses in the partitions of a level (SimplifyProgress::level)
+  GlobalStage,   ///< the fast engine's last stage: one partition over the whole mesh
+  Finishing,     ///< building the output mesh and P
+};
+
+/// Lower-case name of a phase: "preparing", "partitioning", "collapsing", "global stage",
+/// "finishing".
+const char* phase_name(SimplifyPhase phase);
+
+/// A progress report. `fraction` is the share of the collapses done (never decreasing,
+/// 1 when the output is built). The exact engine's `seconds_left` comes from a cost
+/// model: a collapse in a partition of n vertices scores its ~3n edges with one
+/// eigensolve each, O(n) apiece, shared by the 1 + `similar` collapses of a sweep, so a
+/// partition going from a to b vertices costs ~c (a^3 - b^3) / (1 + similar), c measured
+/// on the sweeps so far (levels still to come included; within a factor of 2 on
+/// sphere.obj). The fast engine's is elapsed time x (1 - fraction) / fraction.
+struct SimplifyProgress {
+  SimplifyPhase phase = SimplifyPhase::Preparing;
+  double fraction = 0;
+  Index vertices = 0;          ///< vertices now
   Index target = 0;
+  int level = 0;               ///< 0-based level of Collapsing and GlobalStage...
+  int levels = 0;              ///< ...of this many planned (a run may add levels)
   double seconds_elapsed = 0;  ///< since simplify() started
-  double seconds_left = -1;    ///< estimate; negative while unknown (before the first sweep)
+  double seconds_left = -1;    ///< estimate; negative while unknown
 };
 
 /// Estimated run time above which a front end should suggest a faster setting (the
@@ -127,13 +146,16 @@ struct SimplifyOptions {
   int threads = 0;
   /// Legality checks of every collapse (§3.1.5).
   LegalityOptions legality;
-  /// Called from the calling thread after every batch with (current, target) vertices,
-  /// and by the exact engine also every `progress_seconds` while a batch runs.
-  std::function<void(Index current, Index target)> progress;
-  /// Exact engine: called with `progress` (while a batch runs), with an estimate of
-  /// the time left once the first sweep is done (ProgressEstimate).
-  std::function<void(const ProgressEstimate&)> estimate;
-  /// Exact engine: seconds between progress calls while a batch runs.
+  /// Progress and cancellation. Called on the calling thread, one call at a time: at
+  /// every phase and level, after every batch and, while the fast or exact engine
+  /// collapses (the work then runs on a helper thread), every `progress_seconds`. Return
+  /// false to cancel: the engines stop within about `progress_seconds` (the exact
+  /// engine: after the trial collapse under way) and simplify() throws Cancelled. An
+  /// exception the callback throws cancels the same way and simplify() rethrows it. The
+  /// baselines (Qem, Lowpass, Uniform) report at the start and the end only. The output
+  /// does not depend on whether a callback is set.
+  std::function<bool(const SimplifyProgress&)> progress;
+  /// Seconds between progress calls while collapses run.
   double progress_seconds = 0.5;
 };
 

@@ -5,22 +5,27 @@
 // the result; simplify() fills the rest.
 #include <specsimp/simplify.h>
 
+#include "simplify/progress.h"
+
 namespace specsimp::detail {
 
-/// Calls options.progress every 64 collapses and at the target.
+/// Counts a baseline's collapses into its progress reports (every `progress_seconds`,
+/// looked at every kCollapsesPerClockRead collapses); throws Cancelled (or the
+/// callback's exception) out of the collapse loop when the run is cancelled.
 class ProgressEvery {
  public:
-  ProgressEvery(const SimplifyOptions& options, Index start, Index target)
-      : options_(options), current_(start), target_(target) {}
+  static constexpr Index kCollapsesPerClockRead = 64;
+  ProgressEvery(ProgressReporter& reporter, Index start) : reporter_(reporter), current_(start) {}
   void step() {
     --current_;
-    if (options_.progress && (current_ % 64 == 0 || current_ == target_))
-      options_.progress(current_, target_);
+    if (current_ % kCollapsesPerClockRead != 0) return;
+    if (!reporter_.report_if_due(SimplifyPhase::Collapsing, current_))
+      reporter_.throw_if_cancelled();
   }
 
  private:
-  const SimplifyOptions& options_;
-  Index current_, target_;
+  ProgressReporter& reporter_;
+  Index current_;
 };
 
 
@@ -28,11 +33,11 @@ class ProgressEvery {
 /// Surface_mesh_simplification, bounded normal change). P row of a merged vertex:
 /// the weights of the closest point on the collapsed edge to the placed point.
 void simplify_qem(const Mesh& input, Index target, const SimplifyOptions& options,
-                  SimplifyResult& result);
+                  ProgressReporter& progress, SimplifyResult& result);
 
 /// Shortest edge first, midpoint, the library's legality checks.
 void simplify_uniform(const Mesh& input, Index target, const SimplifyOptions& options,
-                      SimplifyResult& result);
+                      ProgressReporter& progress, SimplifyResult& result);
 
 /// Lescoat et al. 2020, "Spectral Mesh Simplification", from the paper's description:
 /// F = first k eigenvectors, Z = M^-1 L F; both are restricted through every collapse
@@ -40,6 +45,6 @@ void simplify_uniform(const Mesh& input, Index target, const SimplifyOptions& op
 /// sum_w m~_w |(P Z)_w - (M~^-1 L~ P F)_w|^2 over the merged vertex and its ring,
 /// midpoint placement, lazily updated priority queue with local updates.
 void simplify_lowpass(const Mesh& input, Index target, const SimplifyOptions& options,
-                      SimplifyResult& result);
+                      ProgressReporter& progress, SimplifyResult& result);
 
 }  // namespace specsimp::detail

@@ -203,12 +203,12 @@ class LowpassCost {
 }  // namespace
 
 void simplify_uniform(const Mesh& input, Index target, const SimplifyOptions& options,
-                      SimplifyResult& result) {
+                      ProgressReporter& reporter, SimplifyResult& result) {
   const auto t0 = Clock::now();
   EditMesh mesh(input);
   ProjectionTracker tracker(input.num_vertices());
   GreedyCollapser greedy(mesh, tracker, options.legality, /*check_on_push=*/false);
-  ProgressEvery progress(options, input.num_vertices(), target);
+  ProgressEvery progress(reporter, input.num_vertices());
   greedy.run(
       input.num_vertices() - target,
       [&](Index u, Index v) { return (mesh.position(u) - mesh.position(v)).squaredNorm(); },
@@ -218,7 +218,7 @@ void simplify_uniform(const Mesh& input, Index target, const SimplifyOptions& op
 }
 
 void simplify_lowpass(const Mesh& input, Index target, const SimplifyOptions& options,
-                      SimplifyResult& result) {
+                      ProgressReporter& reporter, SimplifyResult& result) {
   const auto t0 = Clock::now();
   const int k = options.k;  // simplify() resolved the default (15)
   if (k >= input.num_vertices())
@@ -233,7 +233,7 @@ void simplify_lowpass(const Mesh& input, Index target, const SimplifyOptions& op
   ProjectionTracker tracker(input.num_vertices());
   LowpassCost cost(mesh, eig.vectors, std::move(Z));
   GreedyCollapser greedy(mesh, tracker, options.legality, /*check_on_push=*/true);
-  ProgressEvery progress(options, input.num_vertices(), target);
+  ProgressEvery progress(reporter, input.num_vertices());
   greedy.run(
       input.num_vertices() - target, [&](Index u, Index v) { return cost(u, v); },
       [&](const CollapseRecord& r) {

@@ -87,7 +87,7 @@ class SurfaceFilter {
 }  // namespace
 
 void simplify_qem(const Mesh& input, Index target, const SimplifyOptions& options,
-                  SimplifyResult& result) {
+                  ProgressReporter& reporter, SimplifyResult& result) {
   const auto t0 = std::chrono::steady_clock::now();
   SurfaceMesh sm;
   std::vector<VertexIndex> vs;
@@ -98,7 +98,7 @@ void simplify_qem(const Mesh& input, Index target, const SimplifyOptions& option
     sm.add_face(vs[input.F(f, 0)], vs[input.F(f, 1)], vs[input.F(f, 2)]);
 
   ProjectionTracker tracker(input.num_vertices());
-  ProgressEvery progress(options, input.num_vertices(), target);
+  ProgressEvery progress(reporter, input.num_vertices());
   TrackingVisitor visitor;
   visitor.sm = &sm;
   visitor.tracker = &tracker;

@@ -228,7 +228,7 @@ class FastPartition {
     }
     star_stamp_.assign(work_.vertices.size(), 0u);
     rebuild_candidates();
-    while (work_.done < work_.budget && work_.alive > work_.floor) {
+    while (work_.done < work_.budget && work_.alive > work_.floor && !work_.stopped()) {
       Index u = -1, v = -1;
       double alpha = 0.5;
       if (!select(u, v, alpha)) {
@@ -1103,8 +1103,7 @@ class FastPartition {
     basis_changed();
     const CollapseRecord rec = mesh_.collapse(u, v, alpha);
     tracker_.apply(rec);
-    ++work_.done;
-    --work_.alive;
+    work_.count_collapse();
     Eigen::VectorXd lambda_rr;
     Eigen::MatrixXd Yc;
     const bool solved = solve_rayleigh_ritz(Af, Bf, lambda_rr, Yc);

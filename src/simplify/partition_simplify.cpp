@@ -9,6 +9,7 @@
 
 #include "component_budget.h"
 #include "partition_work.h"
+#include "progress.h"
 #include "baselines/baselines.h"
 
 #include <tbb/global_control.h>
@@ -72,11 +73,9 @@ struct Candidate {
 /// not neighbours run concurrently.
 class PartitionSimplifier {
  public:
-  /// collapsed: counts the collapses of every partition (read while they run, by the
-  /// progress reports).
   PartitionSimplifier(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
-                      const SimplifyOptions& options, std::atomic<Index>& collapsed)
-      : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options), collapsed_(collapsed) {}
+                      const SimplifyOptions& options)
+      : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options) {}
 
   void run(PartitionWork& work) {
     work_ = &work;
@@ -86,7 +85,7 @@ class PartitionSimplifier {
     }
     const int n = std::max(1, options_.candidates);
     const int x = std::max(0, options_.similar);
-    while (work.done < work.budget && work.alive > work.floor) {
+    while (work.done < work.budget && work.alive > work.floor && !work.stopped()) {
       // Full sweep: every legal edge of the partition (Algorithm 2).
       std::vector<Candidate> all = score(edges());
       if (all.empty()) {
@@ -132,6 +131,7 @@ class PartitionSimplifier {
     std::vector<Candidate> out;
     out.reserve(pairs.size());
     for (const auto& [u, v] : pairs) {
+      if (work_->stopped()) return {};
       if (!mesh_.vertex_alive(u) || !mesh_.vertex_alive(v)) continue;
       if (mesh_.check_collapse(u, v, 0.5, options_.legality) != CollapseCheck::Legal) continue;
       const CollapseRecord rec = mesh_.collapse(u, v, 0.5);
@@ -147,9 +147,7 @@ class PartitionSimplifier {
   void commit(Index u, Index v) {
     const CollapseRecord rec = mesh_.collapse(u, v, 0.5);
     tracker_.apply(rec);
-    ++work_->done;
-    --work_->alive;
-    collapsed_.fetch_add(1, std::memory_order_relaxed);
+    work_->count_collapse();
   }
 
   /// First k eigenvalues of the Laplacian built on the partition's faces alone.
@@ -168,14 +166,14 @@ class PartitionSimplifier {
   ProjectionTracker& tracker_;
   const std::vector<int>& labels_;
   const SimplifyOptions& options_;
-  std::atomic<Index>& collapsed_;
   PartitionWork* work_ = nullptr;
   std::vector<int> local_;
 };
 
 /// Runs `work` on a helper thread (which enters the task arena) while the calling
-/// thread calls `report` every `interval` seconds: an exact engine's batch can run
-/// for minutes, and the progress callbacks belong to the calling thread.
+/// thread calls `report` every `interval` seconds, until it returns false (cancelled:
+/// the work then stops by itself): an exact engine's batch can run for minutes, and the
+/// progress callbacks belong to the calling thread.
 template <class Work, class Report>
 void run_reporting(double interval, Work&& work, Report&& report) {
   std::mutex mutex;
@@ -195,9 +193,11 @@ void run_reporting(double interval, Work&& work, Report&& report) {
   {
     std::unique_lock<std::mutex> lock(mutex);
     const auto period = std::chrono::duration<double>(std::max(interval, 0.01));
+    bool reporting = true;
     while (!finished.wait_for(lock, period, [&] { return done; })) {
+      if (!reporting) continue;
       lock.unlock();
-      report();
+      reporting = report();
       lock.lock();
     }
   }
@@ -402,16 +402,28 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   result.input_vertices = n0;
   result.target_vertices = target;
   result.k = options.k;
+  detail::ProgressReporter reporter(options, n0, target, t_start);
+  // Every report below that finds the run cancelled ends it here.
+  auto report_or_stop = [&](SimplifyPhase phase, Index vertices, double seconds_left = -1) {
+    if (!reporter.report(phase, vertices, seconds_left)) reporter.throw_if_cancelled();
+  };
+  auto finish = [&] {
+    finish_result(result);
+    result.seconds_total = seconds_since(t_start);
+    reporter.set_level(0, 0);
+    reporter.complete();
+    report_or_stop(SimplifyPhase::Finishing, result.mesh.num_vertices(), 0.0);
+  };
+  report_or_stop(SimplifyPhase::Preparing, n0);
 
   if (options.method != SimplifyMethod::Fast && options.method != SimplifyMethod::Exact) {
     if (options.method == SimplifyMethod::Qem)
-      detail::simplify_qem(input, target, options, result);
+      detail::simplify_qem(input, target, options, reporter, result);
     else if (options.method == SimplifyMethod::Lowpass)
-      detail::simplify_lowpass(input, target, options, result);
+      detail::simplify_lowpass(input, target, options, reporter, result);
     else
-      detail::simplify_uniform(input, target, options, result);
-    finish_result(result);
-    result.seconds_total = seconds_since(t_start);
+      detail::simplify_uniform(input, target, options, reporter, result);
+    finish();
     return result;
   }
 
@@ -454,6 +466,9 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   tbb::task_arena arena(threads);
 
+  const int planned_levels = levels + (global_stage ? 1 : 0);
+  reporter.set_level(0, planned_levels);
+  report_or_stop(SimplifyPhase::Partitioning, n0);
   auto t0 = Clock::now();
   std::vector<Index> alive_ids;
   const PartitionHierarchy hierarchy =
@@ -477,7 +492,8 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     return C > 1 ? detail::component_targets(component_area, alive_per, total) : std::vector<Index>{total};
   };
 
-  // Exact engine: collapses counted while partitions run, and the time estimate.
+  // Collapses counted while partitions run (progress), and the exact engine's time
+  // estimate.
   std::atomic<Index> collapsed{0};
   TimeEstimate time_estimate(options.similar);
   auto level_target = [&](int parts, bool last, Index goal) {
@@ -499,6 +515,9 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     }
     const Index level_goal = final_stage ? target : stage_target;
     const SimplifyOptions& level_options = final_stage ? global_options : options;
+    const SimplifyPhase phase = final_stage ? SimplifyPhase::GlobalStage : SimplifyPhase::Collapsing;
+    reporter.set_level(level, std::max(planned_levels, level + 1));
+    if (level > 0) report_or_stop(SimplifyPhase::Partitioning, alive);
     t0 = Clock::now();
     std::vector<Index> ids;  // alive kernel vertices, the graph's vertices
     const Graph g = compact_graph(mesh, ids);
@@ -568,7 +587,11 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
         slot_of[v] = static_cast<int>(verts.size());
         verts.push_back(v);
       }
-    for (auto& w : works) w.slot_of = &slot_of;
+    for (auto& w : works) {
+      w.slot_of = &slot_of;
+      w.collapsed = &collapsed;
+      w.stop = &reporter.stop_flag();
+    }
     for (Index f = 0; f < mesh.face_capacity(); ++f) {
       if (!mesh.face_alive(f)) continue;
       const auto& t = mesh.face(f);
@@ -600,21 +623,25 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
       for (const auto& w : works) done += w.done;
       return done;
     };
-    // During an exact engine's batch (from the counter its workers update) or after one.
+    // During a batch (from the counter the workers update) or after one; false once
+    // cancelled.
     auto report_progress = [&] {
-      const bool exact = options.method == SimplifyMethod::Exact;
-      const Index done = exact ? collapsed.load() - collapsed_before : collapses_done();
-      const Index current = report.vertices_before - done;
-      if (options.progress) options.progress(current, target);
-      if (exact && options.estimate) {
-        ProgressEstimate e;
-        e.current = current;
-        e.target = target;
-        e.seconds_elapsed = seconds_since(t_start);
-        e.seconds_left = time_estimate.seconds_left(done, collapsed.load(), e.seconds_elapsed);
-        options.estimate(e);
-      }
+      const Index done = collapsed.load() - collapsed_before;
+      const double seconds_left =
+          options.method == SimplifyMethod::Exact
+              ? time_estimate.seconds_left(done, collapsed.load(), seconds_since(t_start))
+              : -1.0;
+      return reporter.report(phase, report.vertices_before - done, seconds_left);
     };
+    // Runs one pass of partitions, reporting while it runs; ends the run if cancelled.
+    auto run_pass = [&](auto&& pass) {
+      if (reporter.active())
+        run_reporting(options.progress_seconds, pass, report_progress);
+      else
+        pass();
+      if (reporter.cancelled() || !report_progress()) reporter.throw_if_cancelled();
+    };
+    if (!report_progress()) reporter.throw_if_cancelled();
 
     // Fast engine, several partitions: first every partition at once, away from its
     // border (an interior-only pass touches nothing another partition reads), with the
@@ -631,18 +658,19 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
         w.budget = w.alive > 0 ? w.budget * interior / w.alive : 0;
         w.interior_only = true;
       }
-      arena.execute([&] {
-        tbb::parallel_for(size_t(0), works.size(), [&](size_t i) {
-          PartitionWork& w = works[i];
-          if (w.done < w.budget) run_fast_partition(mesh, tracker, labels, level_options, w);
-        }, tbb::simple_partitioner());
+      run_pass([&] {
+        arena.execute([&] {
+          tbb::parallel_for(size_t(0), works.size(), [&](size_t i) {
+            PartitionWork& w = works[i];
+            if (w.done < w.budget) run_fast_partition(mesh, tracker, labels, level_options, w);
+          }, tbb::simple_partitioner());
+        });
       });
       for (size_t i = 0; i < works.size(); ++i) {
         works[i].budget = full_budget[i];
         works[i].interior_only = false;
         works[i].exhausted = false;
       }
-      report_progress();
     }
 
     // Rounds over the batches until the level's target is met or nobody can move.
@@ -657,17 +685,13 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
               if (options.method == SimplifyMethod::Fast) {
                 run_fast_partition(mesh, tracker, labels, level_options, w);
               } else {
-                PartitionSimplifier worker(mesh, tracker, labels, options, collapsed);
+                PartitionSimplifier worker(mesh, tracker, labels, options);
                 worker.run(w);
               }
             }, tbb::simple_partitioner());
           });
         };
-        if (options.method == SimplifyMethod::Exact && (options.progress || options.estimate))
-          run_reporting(options.progress_seconds, run_batch, report_progress);
-        else
-          run_batch();
-        report_progress();
+        run_pass(run_batch);
       }
       const Index done = collapses_done();
       if (done >= needed) break;
@@ -694,11 +718,12 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     ++level;
   }
 
+  reporter.set_level(0, 0);
+  report_or_stop(SimplifyPhase::Finishing, alive);
   std::vector<Index> old_to_new;
   result.mesh = mesh.to_mesh(&old_to_new);
   result.P = tracker.matrix(old_to_new);
-  finish_result(result);
-  result.seconds_total = seconds_since(t_start);
+  finish();
   return result;
 }
 

@@ -6,6 +6,7 @@
 #include <specsimp/simplify.h>
 
 #include <Eigen/Core>
+#include <atomic>
 #include <vector>
 
 namespace specsimp::detail {
@@ -30,6 +31,19 @@ struct PartitionWork {
   bool has_reference = false;
   Eigen::VectorXd lambda_in;    ///< Algorithm 1: first k eigenvalues at the start
   long eigensolves = 0;
+  /// Shared by the partitions of a run (null: none): the collapses of all partitions,
+  /// read by the progress reports while they run, and the cancellation flag, checked
+  /// before every collapse (and every trial collapse of the exact engine).
+  std::atomic<Index>* collapsed = nullptr;
+  const std::atomic<bool>* stop = nullptr;
+
+  bool stopped() const { return stop && stop->load(std::memory_order_relaxed); }
+  /// Counts one collapse of this partition.
+  void count_collapse() {
+    ++done;
+    --alive;
+    if (collapsed) collapsed->fetch_add(1, std::memory_order_relaxed);
+  }
 };
 
 /// True when every neighbour of v has v's label: collapsing two such vertices of one
