@@ -95,13 +95,18 @@ add_library(specsimp
   src/operators/operators.cpp
   src/eigen/eigen.cpp
   src/metrics/metrics.cpp
+  src/metrics/spectral_distance.cpp
   src/metrics/closest_point.cpp
   src/metrics/projection.cpp
   src/partition/partition.cpp
   src/simplify/partition_simplify.cpp
+  src/simplify/partition_work.cpp
+  src/simplify/exact/exact_partition.cpp
   src/simplify/component_budget.cpp
   src/simplify/progress.cpp
-  src/simplify/fast_partition.cpp
+  src/simplify/fast/fast_partition.cpp
+  src/simplify/fast/ritz_basis.cpp
+  src/simplify/fast/estimator.cpp
   src/baselines/greedy.cpp
   src/baselines/qem.cpp
 )

@@ -54,8 +54,8 @@ void expect_well_formed(const Recorder& r, Index start, Index target) {
     EXPECT_LE(p.vertices, q.vertices) << i;
     EXPECT_GE(p.seconds_elapsed, q.seconds_elapsed) << i;
     // Phases go forward, except that each level partitions and then collapses again.
-    const bool back_to_partitioning = p.phase == SimplifyPhase::Partitioning &&
-                                      q.phase == SimplifyPhase::Collapsing;
+    const bool back_to_partitioning =
+        p.phase == SimplifyPhase::Partitioning && q.phase == SimplifyPhase::Collapsing;
     EXPECT_TRUE(static_cast<int>(p.phase) >= static_cast<int>(q.phase) || back_to_partitioning)
         << phase_name(q.phase) << " then " << phase_name(p.phase);
   }

@@ -3,20 +3,12 @@
 /// Spectral quality of a coarse mesh against its fine original (thesis §4.1).
 
 #include <specsimp/mesh.h>
+#include <specsimp/spectral_distance.h>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 namespace specsimp {
-
-/// Eq. 3.1: L_evd = 1/2 sum_i (|a_i|^1/2 - |b_i|^1/2)^2 / (|a_i|^1/2 + |b_i|^1/2) over the
-/// first min(a.size(), b.size()) entries; a term whose denominator is 0 counts 0, and
-/// entries below 1e-10 times the largest magnitude count as exactly 0.
-double levd(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
-
-/// Sum of squared differences of the first min(a.size(), b.size()) entries (the
-/// thesis's "L2" alternative cost).
-double l2_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
 /// Eigenvalues within this fraction of the largest magnitude count as zero.
 inline constexpr double kZeroEigenvalue = 1e-9;

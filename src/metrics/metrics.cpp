@@ -9,28 +9,6 @@
 
 namespace specsimp {
 
-double levd(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  // Eq. 3.1
-  const Eigen::Index k = std::min(a.size(), b.size());
-  if (k == 0) return 0.0;
-  // Eigenvalues at round-off level (the zero eigenvalue of each component) count as 0:
-  // the square root would otherwise turn 1e-14 noise into 1e-7.
-  const double scale = std::max(a.head(k).cwiseAbs().maxCoeff(), b.head(k).cwiseAbs().maxCoeff());
-  auto clean = [scale](double x) { return std::abs(x) <= 1e-10 * scale ? 0.0 : std::abs(x); };
-  double sum = 0.0;
-  for (Eigen::Index i = 0; i < k; ++i) {
-    const double sa = std::sqrt(clean(a[i])), sb = std::sqrt(clean(b[i]));
-    const double den = sa + sb;
-    if (den > 0) sum += (sa - sb) * (sa - sb) / den;
-  }
-  return 0.5 * sum;
-}
-
-double l2_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  const Eigen::Index k = std::min(a.size(), b.size());
-  return (a.head(k) - b.head(k)).squaredNorm();
-}
-
 double mean_relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int count) {
   const Eigen::Index k = std::min<Eigen::Index>({a.size(), b.size(), count});
   if (k <= 0) return 0.0;

@@ -1,13 +1,12 @@
 // The thesis's method: partitioned greedy L_evd simplification (chapter 3).
-#include <specsimp/eigen.h>
 #include <specsimp/errors.h>
-#include <specsimp/metrics.h>
 #include <specsimp/operators.h>
 #include <specsimp/partition.h>
 #include <specsimp/projection.h>
 #include <specsimp/simplify.h>
 
 #include "component_budget.h"
+#include "exact/time_estimate.h"
 #include "partition_work.h"
 #include "progress.h"
 #include "baselines/baselines.h"
@@ -33,142 +32,16 @@ namespace specsimp {
 namespace {
 
 using detail::PartitionWork;
+using detail::compact_graph;
+using detail::distribute;
+using detail::run_exact_partition;
 using detail::run_fast_partition;
+using detail::TimeEstimate;
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
-
-/// Graph on the alive vertices only, with the map back to kernel indices.
-Graph compact_graph(const EditMesh& mesh, std::vector<Index>& alive) {
-  alive.clear();
-  std::vector<int> local(static_cast<size_t>(mesh.vertex_capacity()), -1);
-  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-    if (mesh.vertex_alive(v)) {
-      local[v] = static_cast<int>(alive.size());
-      alive.push_back(v);
-    }
-  Graph g;
-  g.xadj.push_back(0);
-  for (Index v : alive) {
-    std::vector<Index> nb = mesh.neighbors(v);
-    std::vector<int> loc;
-    for (Index w : nb) loc.push_back(local[w]);
-    std::sort(loc.begin(), loc.end());
-    g.adjncy.insert(g.adjncy.end(), loc.begin(), loc.end());
-    g.xadj.push_back(static_cast<int>(g.adjncy.size()));
-  }
-  return g;
-}
-
-struct Candidate {
-  double cost;
-  Index u, v;
-  bool operator<(const Candidate& o) const { return std::tie(cost, u, v) < std::tie(o.cost, o.u, o.v); }
-};
-
-/// Runs Algorithms 1 (inner loop) and 2 on one partition. Touches only the partition's
-/// vertices, the faces around them and their projection rows, so partitions that are
-/// not neighbours run concurrently.
-class PartitionSimplifier {
- public:
-  PartitionSimplifier(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
-                      const SimplifyOptions& options)
-      : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options) {}
-
-  void run(PartitionWork& work) {
-    work_ = &work;
-    if (!work.has_reference) {
-      work.lambda_in = spectrum();
-      work.has_reference = true;
-    }
-    const int n = std::max(1, options_.candidates);
-    const int x = std::max(0, options_.similar);
-    while (work.done < work.budget && work.alive > work.floor && !work.stopped()) {
-      // Full sweep: every legal edge of the partition (Algorithm 2).
-      std::vector<Candidate> all = score(edges());
-      if (all.empty()) {
-        work.exhausted = true;
-        break;
-      }
-      std::sort(all.begin(), all.end());
-      std::vector<Candidate> best(all.begin(), all.begin() + std::min<size_t>(all.size(), n));
-      commit(best[0].u, best[0].v);
-      best.erase(best.begin());
-      // x similar collapses among the best n, re-scored each time (§3.1.3).
-      for (int i = 0; i < x && work.done < work.budget && work.alive > work.floor; ++i) {
-        std::vector<std::pair<Index, Index>> pairs;
-        for (const Candidate& c : best) pairs.emplace_back(c.u, c.v);
-        std::vector<Candidate> rescored = score(pairs);
-        if (rescored.empty()) break;
-        const Candidate pick = *std::min_element(rescored.begin(), rescored.end());
-        commit(pick.u, pick.v);
-        best.erase(std::remove_if(best.begin(), best.end(),
-                                  [&](const Candidate& c) { return c.u == pick.u && c.v == pick.v; }),
-                   best.end());
-      }
-    }
-  }
-
- private:
-  bool inside(Index v) const { return labels_[v] == work_->id; }
-
-  /// Edges with both ends in the partition, (u < v), in a deterministic order.
-  std::vector<std::pair<Index, Index>> edges() const {
-    std::vector<std::pair<Index, Index>> result;
-    for (Index u : work_->vertices) {
-      if (!mesh_.vertex_alive(u)) continue;
-      for (Index w : mesh_.neighbors(u))
-        if (w > u && inside(w)) result.emplace_back(u, w);
-    }
-    std::sort(result.begin(), result.end());
-    return result;
-  }
-
-  /// Trial collapse of each legal edge, scored against Lambda_in, then undone.
-  std::vector<Candidate> score(const std::vector<std::pair<Index, Index>>& pairs) {
-    std::vector<Candidate> out;
-    out.reserve(pairs.size());
-    for (const auto& [u, v] : pairs) {
-      if (work_->stopped()) return {};
-      if (!mesh_.vertex_alive(u) || !mesh_.vertex_alive(v)) continue;
-      if (mesh_.check_collapse(u, v, 0.5, options_.legality) != CollapseCheck::Legal) continue;
-      const CollapseRecord rec = mesh_.collapse(u, v, 0.5);
-      const Eigen::VectorXd lambda_out = spectrum();
-      mesh_.undo(rec);
-      const double cost = options_.cost == SpectralCost::Levd ? levd(work_->lambda_in, lambda_out)
-                                                              : l2_distance(work_->lambda_in, lambda_out);
-      out.push_back({cost, u, v});
-    }
-    return out;
-  }
-
-  void commit(Index u, Index v) {
-    const CollapseRecord rec = mesh_.collapse(u, v, 0.5);
-    tracker_.apply(rec);
-    work_->count_collapse();
-  }
-
-  /// First k eigenvalues of the Laplacian built on the partition's faces alone.
-  Eigen::VectorXd spectrum() {
-    const Mesh sub = detail::partition_submesh(mesh_, *work_, local_);
-    const int n = sub.num_vertices();
-    if (n < 2) return Eigen::VectorXd::Zero(0);
-    const int k = std::min(options_.k, n - 1);
-    EigenSolverOptions eo;
-    eo.compute_vectors = false;
-    ++work_->eigensolves;
-    return generalized_eigs(cotan_laplacian(sub), barycentric_mass(sub), k, eo).values;
-  }
-
-  EditMesh& mesh_;
-  ProjectionTracker& tracker_;
-  const std::vector<int>& labels_;
-  const SimplifyOptions& options_;
-  PartitionWork* work_ = nullptr;
-  std::vector<int> local_;
-};
 
 /// Runs `work` on a helper thread (which enters the task arena) while the calling
 /// thread calls `report` every `interval` seconds, until it returns false (cancelled:
@@ -203,68 +76,6 @@ void run_reporting(double interval, Work&& work, Report&& report) {
   }
   runner.join();
   if (error) std::rethrow_exception(error);
-}
-
-/// The exact engine's time estimate (ProgressEstimate's cost model): a partition of
-/// a vertices going down to b costs c (a^3 - b^3) / (1 + similar) seconds, p equal
-/// partitions p times that of a / p -> b / p; c is calibrated on the collapses so far.
-class TimeEstimate {
- public:
-  explicit TimeEstimate(int similar) : sweep_(1.0 + std::max(0, similar)) {}
-
-  /// Cost units of a level of `parts` partitions from `from` to `to` vertices in all.
-  double units(int parts, Index from, Index to) const {
-    const double p = std::max(1, parts), a = double(from) / p, b = double(std::min(from, to)) / p;
-    return p * (a * a * a - b * b * b) / sweep_;
-  }
-  /// Starts a level; `later` are the units of the planned levels after it.
-  void start_level(int parts, Index from, Index to, double later) {
-    done_before_ += level_done_;
-    level_done_ = 0;
-    parts_ = parts;
-    from_ = from;
-    to_ = to;
-    later_ = later;
-  }
-  /// Seconds left after `done` collapses of the current level and `seconds` of work
-  /// (negative until a sweep's worth of collapses gives c).
-  double seconds_left(Index done, Index total_done, double seconds) {
-    level_done_ = units(parts_, from_, from_ - done);
-    const double so_far = done_before_ + level_done_;
-    if (total_done < sweep_ || !(so_far > 0)) return -1.0;
-    return seconds / so_far * (units(parts_, from_ - done, to_) + later_);
-  }
-
- private:
-  double sweep_;
-  double done_before_ = 0, level_done_ = 0, later_ = 0;
-  int parts_ = 1;
-  Index from_ = 0, to_ = 0;
-};
-
-/// Shares `needed` collapses among partitions as equally as their capacities allow
-/// (water filling, deterministic). Adds to each work's budget.
-Index distribute(const std::vector<PartitionWork*>& works, Index needed) {
-  Index given = 0;
-  while (needed > given) {
-    std::vector<PartitionWork*> open;
-    for (PartitionWork* w : works)
-      if (!w->exhausted && w->alive - (w->budget - w->done) > w->floor) open.push_back(w);
-    if (open.empty()) break;
-    const Index share = std::max<Index>(1, (needed - given) / static_cast<Index>(open.size()));
-    bool progressed = false;
-    for (PartitionWork* w : open) {
-      if (given >= needed) break;
-      const Index capacity = w->alive - (w->budget - w->done) - w->floor;
-      const Index take = std::min({share, capacity, needed - given});
-      if (take <= 0) continue;
-      w->budget += take;
-      given += take;
-      progressed = true;
-    }
-    if (!progressed) break;
-  }
-  return given;
 }
 
 }  // namespace
@@ -304,37 +115,6 @@ Index resolve_target(Index input_vertices, const SimplifyOptions& options) {
                          std::to_string(input_vertices) + " vertices");
   return target;
 }
-
-namespace detail {
-
-Mesh partition_submesh(const EditMesh& mesh, const PartitionWork& work,
-                       std::vector<int>& slot_to_local) {
-  const auto& verts = work.vertices;
-  slot_to_local.assign(verts.size(), -1);
-  std::vector<Eigen::Vector3i> tris;
-  tris.reserve(work.faces.size());
-  int n = 0;
-  for (Index f : work.faces) {
-    if (!mesh.face_alive(f)) continue;
-    Eigen::Vector3i t;
-    for (int c = 0; c < 3; ++c) {
-      const auto s = static_cast<size_t>(
-          std::lower_bound(verts.begin(), verts.end(), mesh.face(f)[c]) - verts.begin());
-      if (slot_to_local[s] < 0) slot_to_local[s] = n++;
-      t[c] = slot_to_local[s];
-    }
-    tris.push_back(t);
-  }
-  Mesh sub;
-  sub.V.resize(n, 3);
-  sub.F.resize(static_cast<Index>(tris.size()), 3);
-  for (size_t i = 0; i < verts.size(); ++i)
-    if (slot_to_local[i] >= 0) sub.V.row(slot_to_local[i]) = mesh.position(verts[i]).transpose();
-  for (size_t i = 0; i < tris.size(); ++i) sub.F.row(static_cast<Index>(i)) = tris[i];
-  return sub;
-}
-
-}  // namespace detail
 
 const char* method_name(SimplifyMethod method) {
   switch (method) {
@@ -685,8 +465,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
               if (options.method == SimplifyMethod::Fast) {
                 run_fast_partition(mesh, tracker, labels, level_options, w);
               } else {
-                PartitionSimplifier worker(mesh, tracker, labels, options);
-                worker.run(w);
+                run_exact_partition(mesh, tracker, labels, options, w);
               }
             }, tbb::simple_partitioner());
           });

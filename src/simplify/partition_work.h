@@ -2,6 +2,7 @@
 // Private to the simplify module: the state of one partition at one level, shared by
 // the exact (thesis) and the fast per-partition engines.
 #include <specsimp/edit_mesh.h>
+#include <specsimp/partition.h>
 #include <specsimp/projection.h>
 #include <specsimp/simplify.h>
 
@@ -62,7 +63,21 @@ inline bool interior_vertex(const EditMesh& mesh, const std::vector<int>& labels
 Mesh partition_submesh(const EditMesh& mesh, const PartitionWork& work,
                        std::vector<int>& slot_to_local);
 
-/// The fast engine (issue 5): Rayleigh-Ritz / first-order eigenvalue estimates on the
+/// Graph on the alive vertices only; alive[i] is graph vertex i's kernel index.
+Graph compact_graph(const EditMesh& mesh, std::vector<Index>& alive);
+
+/// Shares `needed` collapses among partitions as equally as their capacities allow
+/// (water filling, deterministic). Adds to each work's budget; returns what it gave.
+Index distribute(const std::vector<PartitionWork*>& works, Index needed);
+
+/// The thesis's engine (exact/exact_partition.cpp): collapses in `work` until its
+/// budget is met, its floor reached or no legal collapse is left (exhausted). Touches
+/// only the partition's vertices, the faces around them and their projection rows, so
+/// partitions that are not neighbours run concurrently.
+void run_exact_partition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
+                         const SimplifyOptions& options, PartitionWork& work);
+
+/// The fast engine (issue 5, fast/): Rayleigh-Ritz / first-order eigenvalue estimates on the
 /// partition's tracked eigenbasis, a lazily updated priority queue, and the best of
 /// several merged positions. Same contract as the exact engine.
 void run_fast_partition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,

@@ -9,11 +9,16 @@ namespace specsimp {
 
 const char* phase_name(SimplifyPhase phase) {
   switch (phase) {
-    case SimplifyPhase::Preparing: return "preparing";
-    case SimplifyPhase::Partitioning: return "partitioning";
-    case SimplifyPhase::Collapsing: return "collapsing";
-    case SimplifyPhase::GlobalStage: return "global stage";
-    case SimplifyPhase::Finishing: return "finishing";
+    case SimplifyPhase::Preparing:
+      return "preparing";
+    case SimplifyPhase::Partitioning:
+      return "partitioning";
+    case SimplifyPhase::Collapsing:
+      return "collapsing";
+    case SimplifyPhase::GlobalStage:
+      return "global stage";
+    case SimplifyPhase::Finishing:
+      return "finishing";
   }
   return "?";
 }

@@ -1,0 +1,30 @@
+#pragma once
+// Private to the library: the terms of L_evd (Eq. 3.1), shared by levd() and the fast
+// engine's allocation-free cost of shifted eigenvalues (simplify/fast/spectral_cost.h),
+// so both count the same pairs the same way.
+#include <Eigen/Core>
+
+#include <cmath>
+
+namespace specsimp::detail {
+
+/// Entries within this fraction of the largest magnitude count as exactly 0: the square
+/// root would otherwise turn round-off (a component's zero eigenvalue at 1e-14) into 1e-7.
+inline constexpr double kLevdZero = 1e-10;
+
+/// L_evd over k pairs whose magnitudes are abs_a(i) and abs_b(i), `scale` the largest of
+/// them all; sqrt_a(i) is sqrt(abs_a(i)) (a caller may cache it).
+template <class AbsA, class SqrtA, class AbsB>
+double levd_terms(Eigen::Index k, double scale, AbsA abs_a, SqrtA sqrt_a, AbsB abs_b) {
+  const double tiny = kLevdZero * scale;
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const double b = abs_b(i);
+    const double sa = abs_a(i) <= tiny ? 0.0 : sqrt_a(i), sb = b <= tiny ? 0.0 : std::sqrt(b);
+    const double den = sa + sb;
+    if (den > 0) sum += (sa - sb) * (sa - sb) / den;
+  }
+  return 0.5 * sum;
+}
+
+}  // namespace specsimp::detail

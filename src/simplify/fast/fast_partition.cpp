@@ -1,0 +1,493 @@
+// Fast per-partition engine (issue 5; thesis chapter 5's two future-work items).
+//
+// The partition's first k eigenpairs (Lambda, Phi) are computed exactly once, then
+// carried through the collapses: a collapse (u <- v, alpha) restricts the basis with
+// its Q (row u' = (1-alpha) Phi_u + alpha Phi_v) and changes L and M only on the
+// faces around u and v. In the M-orthonormal Ritz basis the new projected matrices
+// are diag(Lambda) + dA and I + dB with dA, dB sums over the star's edges (cotangent
+// weights) and vertices (masses), so
+//  - screening a trial collapse uses the first-order estimate
+//      lambda_i' ~ lambda_i + dA_ii - lambda_i dB_ii     (O(k) per star edge)
+//    plus a one-vertex Schur step at the merged vertex,
+//  - a candidate reaching the top of the queue is corrected over the hat functions
+//    of the merged vertex and its ring (a Schur-complement step per eigenvalue),
+//  - committing one solves a k x k Rayleigh-Ritz problem on Q Phi plus one local
+//    correction per eigenvector (by first-order perturbation when its rotations are
+//    small) and rotates Phi,
+//  - an exact eigensolve refreshes (Lambda, Phi) every `refresh_fraction` collapses.
+// Candidates live in a priority queue keyed by the marginal L_evd increase; an entry
+// is re-keyed when popped (lazy update) and edges around a collapse are re-estimated.
+//
+// This file is the driver (candidate selection, commits, refreshes); its parts:
+// star.h (a trial collapse's neighbourhood), ritz_basis.h (the tracked eigenbasis),
+// estimator.h (first order, Schur correction, the commit's Rayleigh-Ritz problem),
+// marginal_cost.h (the queue's key) and candidates.h (the queue).
+#include <specsimp/eigen.h>
+#include <specsimp/errors.h>
+#include <specsimp/operators.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "../partition_work.h"
+#include "candidates.h"
+#include "estimator.h"
+#include "marginal_cost.h"
+#include "ritz_basis.h"
+#include "star.h"
+
+namespace specsimp::detail {
+namespace {
+
+/// Edges estimated per parallel task when every candidate is rebuilt...
+constexpr size_t kRebuildGrain = 32;
+/// ...and when the edges around a commit are re-estimated; fewer edges than
+/// kParallelRescoreMin are re-estimated serially.
+constexpr size_t kRescoreGrain = 4;
+constexpr size_t kParallelRescoreMin = 8;
+/// A popped entry is still the cheapest unless its fresh key exceeds the next one's by
+/// more than this relative round-off (which would make equal keys trade places forever).
+constexpr double kKeyTolerance = 1e-15;
+
+class FastPartition {
+ public:
+  FastPartition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
+                const SimplifyOptions& options, PartitionWork& work)
+      : mesh_(mesh),
+        tracker_(tracker),
+        options_(options),
+        work_(work),
+        view_{mesh, labels, work},
+        estimator_(mesh, view_, basis_),
+        cost_(options.cost, work.lambda_in, basis_.lambda()) {
+    cheap_legality_ = options.legality;
+    cheap_legality_.check_input_surface = false;
+  }
+
+  void run() {
+    mark_interior();
+    refresh();
+    if (!work_.has_reference) {
+      work_.lambda_in = basis_.lambda();
+      work_.has_reference = true;
+      cost_.update(true);
+    }
+    if (basis_.k() == 0) {
+      work_.exhausted = true;
+      return;
+    }
+    star_stamp_.assign(work_.vertices.size(), 0u);
+    rebuild_candidates();
+    while (work_.done < work_.budget && work_.alive > work_.floor && !work_.stopped()) {
+      Index u = -1, v = -1;
+      double alpha = 0.5;
+      if (!select(u, v, alpha)) {
+        // Lazily handled edges that were refused may have become legal since.
+        if (!lazy_since_rebuild_) {
+          work_.exhausted = true;
+          return;
+        }
+        rebuild_candidates();
+        continue;
+      }
+      commit(u, v, alpha);
+      if (options_.rescore_every > 0 && ++since_rescore_ >= options_.rescore_every) {
+        since_rescore_ = 0;
+        rebuild_candidates();
+      }
+      if (work_.alive <= refresh_at_ && work_.done < work_.budget && work_.alive > work_.floor) {
+        refresh();
+        if (basis_.k() == 0) {
+          work_.exhausted = true;
+          return;
+        }
+        // Re-estimate everything in the fresh basis (keeping the old shifts and only
+        // re-keying is cheaper but was measured worse in session 2).
+        rebuild_candidates();
+      }
+    }
+  }
+
+ private:
+  bool inside(Index v) const { return view_.inside(v); }
+  int slot(Index v) const { return view_.slot(v); }
+  bool high_valence_edge(Index u, Index v) const {
+    return high_valence(mesh_, u) || high_valence(mesh_, v);
+  }
+  /// May (a, b) be collapsed here: both inside and, in an interior-only pass, both
+  /// away from the partition's border (all their neighbours inside).
+  bool eligible(Index a, Index b) const {
+    return inside(a) && inside(b) &&
+           (!work_.interior_only || (interior_[slot(a)] && interior_[slot(b)]));
+  }
+
+  /// Interior-only passes: marks the vertices whose neighbours all lie inside. A
+  /// collapse of two such vertices keeps the merged one interior and touches nothing
+  /// outside, so partitions in such a pass can run side by side, adjacent or not.
+  void mark_interior() {
+    if (!work_.interior_only) return;
+    interior_.assign(work_.vertices.size(), 0);
+    for (size_t i = 0; i < work_.vertices.size(); ++i) {
+      const Index v = work_.vertices[i];
+      interior_[i] = mesh_.vertex_alive(v) && interior_vertex(mesh_, view_.labels, v);
+    }
+  }
+
+  /// Changes whenever the star of u or of v changes (commit() bumps the stamps).
+  unsigned star_stamp(Index u, Index v) const {
+    return star_stamp_[slot(u)] + star_stamp_[slot(v)];
+  }
+
+  /// mesh_.neighbors(v, out), in the same order, in O(valence) rather than its
+  /// O(valence^2) at a high-valence vertex.
+  void neighbors(Index v, std::vector<Index>& out) {
+    if (!high_valence(mesh_, v)) {
+      mesh_.neighbors(v, out);
+      return;
+    }
+    out.clear();
+    if (seen_.size() < static_cast<size_t>(mesh_.vertex_capacity()))
+      seen_.assign(static_cast<size_t>(mesh_.vertex_capacity()), 0);
+    for (Index f : mesh_.star(v)) {
+      if (!mesh_.face_alive(f)) continue;
+      for (Index w : mesh_.face(f))
+        if (w != v && !seen_[w]) {
+          seen_[w] = 1;
+          out.push_back(w);
+        }
+    }
+    for (Index w : out) seen_[w] = 0;
+  }
+
+  /// Exact eigenpairs of the current partition operator; Phi rows by slot.
+  void refresh() {
+    std::vector<int> local;
+    const Mesh sub = partition_submesh(mesh_, work_, local);
+    const int n = sub.num_vertices();
+    basis_.clear(static_cast<Eigen::Index>(work_.vertices.size()));
+    refresh_at_ = static_cast<Index>(std::floor((1.0 - options_.refresh_fraction) * work_.alive));
+    if (n < 3) return;
+    const int k = std::min(options_.k, n - 1);
+    const EigenPairs e = generalized_eigs(cotan_laplacian(sub), barycentric_mass(sub), k);
+    ++work_.eigensolves;
+    basis_.reset(e.values, e.vectors, local);
+    if (work_.has_reference && work_.lambda_in.size() > k) work_.lambda_in.conservativeResize(k);
+    cost_.update(work_.has_reference);
+  }
+
+  /// Legality and estimated eigenvalue shifts of every placement of edge (u < v);
+  /// with_correction false: first order only (screening). Reads the mesh only, so
+  /// candidates can be estimated in parallel.
+  void estimate_candidate(Index u, Index v, Candidate& c, Scratch& sc, bool with_correction) const {
+    sc.topo_valid = false;  // the mesh may have changed since the last candidate
+    c.u = u;
+    c.v = v;
+    const Eigen::Index k = basis_.k();
+    const auto& alphas = options_.placements;
+    c.delta.resize(k, static_cast<Eigen::Index>(alphas.size()));
+    c.legal.assign(alphas.size(), 0);
+    c.valid = false;
+    c.stamp = star_stamp(u, v);
+    c.corrected = with_correction || !options_.local_correction;
+    // A screening estimate skips the legality checks (a good part of its cost): the
+    // candidate is checked when it reaches the top of the queue and is corrected.
+    // The cheap rules here; the input-surface rule (closest-point queries) only for the
+    // placement about to be committed (select()).
+    const bool check = c.corrected;
+    const Eigen::Index np = static_cast<Eigen::Index>(alphas.size());
+    sc.placements.resize(alphas.size());
+    if (check && mesh_.check_topology(u, v, cheap_legality_) != CollapseCheck::Legal) return;
+    // At a high-valence end: only the placement leaving it in place, if there is one
+    // (its estimate costs O(the other end's valence), StarEstimator::changed_end()).
+    Index only = -1;
+    for (double a : alphas)
+      if (only < 0) only = estimator_.changed_end(u, v, a);
+    for (size_t j = 0; j < alphas.size(); ++j) {
+      if (only >= 0 && estimator_.changed_end(u, v, alphas[j]) != only) continue;
+      if (check && mesh_.check_placement(u, v, alphas[j], cheap_legality_) != CollapseCheck::Legal)
+        continue;
+      if (!c.valid) estimator_.prepare_star(u, v, sc, true, only);
+      estimator_.first_order(u, v, alphas[j], sc, sc.placements[j]);
+      c.legal[j] = 1;
+      c.valid = true;
+    }
+    if (!c.valid) return;
+    const bool correction =
+        options_.local_correction && with_correction && !high_valence_edge(u, v);
+    if (!correction) {
+      for (Eigen::Index j = 0; j < np; ++j)
+        if (c.legal[j]) set_shifts(c.delta.col(j), sc.placements[j].screen);
+      return;
+    }
+    // Correct only the placements whose screened cost is near the best one: the others
+    // are set aside until the edge is estimated again.
+    const double margin = options_.placement_margin;
+    if (margin >= 0 && np > 1) {
+      double best = std::numeric_limits<double>::infinity();
+      sc.placement_cost.assign(alphas.size(), best);
+      for (Eigen::Index j = 0; j < np; ++j)
+        if (c.legal[j]) {
+          sc.sorted = sc.placements[j].screen;
+          std::sort(sc.sorted.data(), sc.sorted.data() + sc.sorted.size());
+          best = std::min(best, sc.placement_cost[j] = cost_.of_estimate(sc.sorted));
+        }
+      for (Eigen::Index j = 0; j < np; ++j)
+        if (c.legal[j] && sc.placement_cost[j] - best > margin * std::abs(best)) c.legal[j] = 0;
+    }
+    for (Eigen::Index j = 0; j < np; ++j)
+      if (c.legal[j]) {
+        estimator_.correct(u, v, alphas[j], sc.placements[j], sc);
+        set_shifts(c.delta.col(j), sc.placements[j].est);
+      }
+  }
+
+  /// shifts = sorted(estimate) - lambda, without temporaries.
+  void set_shifts(Eigen::Ref<Eigen::VectorXd> shifts, const Eigen::VectorXd& estimate) const {
+    shifts = estimate;
+    std::sort(shifts.data(), shifts.data() + shifts.size());
+    shifts -= basis_.lambda();
+  }
+
+  /// (Re)computes the eigenvalue shifts of every legal placement of edge (u, v).
+  void score_edge(Index u, Index v) {
+    if (u > v) std::swap(u, v);
+    const int index = queue_.find_or_add(u, v);
+    Candidate& c = queue_.at(index);
+    const unsigned version = c.version + 1;
+    estimate_candidate(u, v, c, scratch_, !options_.screening);
+    c.version = version;
+    if (c.valid) push(index);
+  }
+
+  /// Estimates every edge of the partition, in parallel (the estimates only read the
+  /// mesh; each thread has its own Scratch), then fills the heap in edge order.
+  void rebuild_candidates() {
+    lazy_since_rebuild_ = false;
+    queue_.clear();
+    std::vector<std::pair<Index, Index>> edges;
+    for (Index u : work_.vertices) {
+      if (!mesh_.vertex_alive(u)) continue;
+      for (Index w : mesh_.neighbors(u))
+        if (w > u && eligible(u, w)) edges.emplace_back(u, w);
+    }
+    basis_.warm_cache();
+    estimate_edges(edges, queue_.all(), kRebuildGrain);
+    for (size_t i = 0; i < edges.size(); ++i) {
+      queue_.name(edges[i].first, edges[i].second, static_cast<int>(i));
+      if (queue_.at(static_cast<int>(i)).valid) push(static_cast<int>(i));
+    }
+  }
+
+  /// Best placement of a candidate against the current spectrum: the marginal cost
+  /// L_evd(Lambda_in, Lambda + delta) - L_evd(Lambda_in, Lambda), O(k) per placement.
+  double key_of(const Candidate& c, int& best_j) const {
+    double best = std::numeric_limits<double>::infinity();
+    best_j = -1;
+    for (size_t j = 0; j < c.legal.size(); ++j) {
+      if (!c.legal[j]) continue;
+      const double cost = cost_.of_shifts(c.delta.col(static_cast<Eigen::Index>(j)).data());
+      if (cost < best) {
+        best = cost;
+        best_j = static_cast<int>(j);
+      }
+    }
+    return best;
+  }
+
+  void push(int index) {
+    const Candidate& c = queue_.at(index);
+    int j = -1;
+    const double key = key_of(c, j);
+    if (j >= 0) queue_.push({key, c.u, c.v, index, c.version});
+  }
+
+  /// Lazy greedy (thesis chapter 5, first item): the stored eigenvalue shifts are
+  /// local, but their L_evd weighting moves with the partition's spectrum, so a popped
+  /// entry is re-keyed against the current spectrum and pushed back when it is no
+  /// longer the cheapest. Shifts are re-estimated only around each collapse.
+  bool select(Index& u, Index& v, double& alpha) {
+    const auto& alphas = options_.placements;
+    while (!queue_.empty()) {
+      const HeapEntry top = queue_.top();
+      queue_.pop();
+      Candidate& c = queue_.at(top.index);
+      if (!c.valid || c.version != top.version) continue;  // superseded
+      if (c.stamp != star_stamp(c.u, c.v)) {               // a high-valence edge whose star changed
+        estimate_candidate(c.u, c.v, c, scratch_, !options_.screening);
+        ++c.version;
+        if (c.valid) push(top.index);
+        continue;
+      }
+      if (!c.corrected) {  // screened by first order: correct it now, queue again
+        estimate_candidate(c.u, c.v, c, scratch_, true);
+        ++c.version;
+        if (c.valid) push(top.index);
+        continue;
+      }
+      int j = -1;
+      const double key = key_of(c, j);
+      if (j < 0) continue;
+      if (!queue_.empty() && key > queue_.top().key + kKeyTolerance * (1.0 + std::abs(key))) {
+        queue_.push({key, c.u, c.v, top.index, c.version});
+        continue;
+      }
+      if (mesh_.vertex_alive(c.u) && mesh_.vertex_alive(c.v) &&
+          mesh_.check_collapse(c.u, c.v, alphas[j], options_.legality) == CollapseCheck::Legal) {
+        u = c.u;
+        v = c.v;
+        alpha = alphas[j];
+        c.valid = false;
+        return true;
+      }
+      c.legal[j] = 0;  // illegal now: changed since scored, or the input-surface rule
+      c.valid = std::find(c.legal.begin(), c.legal.end(), 1) != c.legal.end();
+      if (c.valid) push(top.index);
+    }
+    return false;
+  }
+
+  /// Collapses, updates the Ritz basis exactly (k x k Rayleigh-Ritz, enriched by the
+  /// local correction: StarEstimator::commit_system) and re-queues the edges whose cost
+  /// changed.
+  void commit(Index u, Index v, double alpha) {
+    Scratch& sc = scratch_;
+    Eigen::MatrixXd Af, Bf, W;
+    estimator_.commit_system(u, v, alpha, options_.local_correction, sc, Af, Bf, W);
+    neighbors(v, rec_neighbors_v_);
+    basis_.merge_rows(slot(u), slot(v), alpha);
+    const CollapseRecord rec = mesh_.collapse(u, v, alpha);
+    tracker_.apply(rec);
+    work_.count_collapse();
+    Eigen::VectorXd lambda_rr;
+    Eigen::MatrixXd Yc;
+    if (basis_.solve_rayleigh_ritz(Af, Bf, lambda_rr, Yc)) {
+      hat_slots_.clear();
+      for (Eigen::Index i = 0; i < W.rows(); ++i) hat_slots_.push_back(slot(sc.local.S[i]));
+      basis_.rotate(lambda_rr, Yc, W, hat_slots_);
+      cost_.update(work_.has_reference);
+    } else {
+      refresh_at_ = work_.alive + 1;  // basis broke down: refresh right away
+    }
+    // Drop the edges of v; re-score the edges around the merged vertex and its ring
+    // (their faces changed).
+    for (Index w : rec_neighbors_v_) {
+      const int index = queue_.find(v, w);
+      if (index >= 0) {
+        queue_.at(index).valid = false;
+        ++queue_.at(index).version;
+      }
+    }
+    // Re-estimate the edges around the merged vertex and its ring (their faces
+    // changed); a lazier variant (mark them, re-estimate on pop) measured worse. It
+    // serves the edges at high-valence vertices (kHighValence): their stamps change.
+    std::vector<Index>& ring = ring_;
+    neighbors(u, ring);
+    ring.push_back(u);
+    ++star_stamp_[slot(v)];
+    std::vector<std::pair<Index, Index>>& edges = edges_;
+    edges.clear();
+    for (Index a : ring) {
+      if (!inside(a)) continue;
+      ++star_stamp_[slot(a)];
+      if (!high_valence(mesh_, a)) {
+        mesh_.neighbors(a, around_);
+        for (Index b : around_)
+          if (eligible(a, b) && !high_valence(mesh_, b))
+            edges.emplace_back(std::min(a, b), std::max(a, b));
+        continue;
+      }
+      lazy_since_rebuild_ = true;
+      // Only u gains edges, those to v's neighbours: they have no candidate yet.
+      if (a == u)
+        for (Index b : rec_neighbors_v_)
+          if (b != u && eligible(u, b) && queue_.find(u, b) < 0)
+            edges.emplace_back(std::min(u, b), std::max(u, b));
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    rescore(edges);
+  }
+
+  /// Estimates edges (u < v) into out[i] in parallel, per-thread Scratch, in edge
+  /// order (deterministic). The Ritz rows the estimates read must be cached first:
+  /// ritz() refuses to write while they run.
+  void estimate_edges(const std::vector<std::pair<Index, Index>>& edges,
+                      std::vector<Candidate>& out, size_t grain) {
+    out.resize(edges.size());
+    basis_.set_read_only(true);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), grain),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        Scratch& sc = tls_.local();
+                        for (size_t i = range.begin(); i != range.end(); ++i)
+                          estimate_candidate(edges[i].first, edges[i].second, out[i], sc,
+                                             !options_.screening);
+                      });
+    basis_.set_read_only(false);
+  }
+
+  /// Re-estimates the given edges (u < v) in parallel: the estimates read the mesh
+  /// and the Ritz rows of the edges' stars, which are cached first so the
+  /// parallel part only reads. Results are stored in edge order (deterministic).
+  void rescore(const std::vector<std::pair<Index, Index>>& edges) {
+    if (edges.size() < kParallelRescoreMin) {
+      for (const auto& [a, b] : edges) score_edge(a, b);
+      return;
+    }
+    // Warm the cache: the edges' ends and their neighbours (the stars' vertices);
+    // ritz() fills a row once per basis change, so repeated vertices cost a check.
+    for (const auto& [a, b] : edges)
+      for (Index c : {a, b})
+        for (Index f : mesh_.star(c))
+          if (mesh_.face_alive(f))
+            for (Index w : mesh_.face(f))
+              if (inside(w)) basis_.ritz(slot(w));
+    estimate_edges(edges, fresh_, kRescoreGrain);
+    for (size_t i = 0; i < edges.size(); ++i) {
+      const int index = queue_.find_or_add(edges[i].first, edges[i].second);
+      Candidate& c = queue_.at(index);
+      const unsigned version = c.version + 1;
+      std::swap(c, fresh_[i]);
+      c.version = version;
+      if (c.valid) push(index);
+    }
+  }
+
+  EditMesh& mesh_;
+  ProjectionTracker& tracker_;
+  const SimplifyOptions& options_;
+  PartitionWork& work_;
+  PartitionView view_;
+  RitzBasis basis_;
+  StarEstimator estimator_;
+  MarginalCost cost_;
+  LegalityOptions cheap_legality_;  ///< options_.legality without the input-surface rule
+  Scratch scratch_;                 ///< for the serial parts
+  tbb::enumerable_thread_specific<Scratch> tls_;  ///< for the parallel parts
+  std::vector<Candidate> fresh_;
+  std::vector<char> interior_;  ///< per slot, interior-only passes
+  Index refresh_at_ = 0;
+  int since_rescore_ = 0;
+  CandidateQueue queue_;
+  std::vector<Index> rec_neighbors_v_;
+  std::vector<unsigned> star_stamp_;  ///< per slot, bumped when the vertex's star changes
+  std::vector<char> seen_;            ///< per kernel vertex, neighbors() at high valence
+  bool lazy_since_rebuild_ = false;   ///< some edge was left to its stamp since the rebuild
+  // commit()'s buffers (kept between collapses)
+  std::vector<Index> ring_, around_;
+  std::vector<std::pair<Index, Index>> edges_;
+  std::vector<int> hat_slots_;
+};
+
+}  // namespace
+
+void run_fast_partition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
+                        const SimplifyOptions& options, PartitionWork& work) {
+  FastPartition(mesh, tracker, labels, options, work).run();
+}
+
+}  // namespace specsimp::detail

@@ -1,0 +1,90 @@
+#pragma once
+// Private to the fast engine: the partition's tracked eigenbasis (Ritz values and
+// vectors), carried through the collapses between exact eigensolves.
+#include <specsimp/mesh.h>
+
+#include <Eigen/Core>
+#include <utility>
+#include <vector>
+
+#include "star.h"
+
+namespace specsimp::detail {
+
+/// Relative gap below which consecutive eigenvalues are treated as one eigenspace...
+inline constexpr double kClusterGap = 1e-3;
+/// ...relative to the larger of the pair, or to this fraction of the largest eigenvalue
+/// when that is smaller (the zero eigenvalues of a partition's components).
+inline constexpr double kClusterGapFloor = 1e-12;
+/// A commit's k x k problem is solved by first-order perturbation theory when every
+/// rotation it gives is at most this (solve_rayleigh_ritz()).
+inline constexpr double kFirstOrderRotation = 1e-3;
+/// The accumulated rotation is applied to the stored rows after at least this many
+/// commits (more in larger partitions: #slots / k)...
+inline constexpr int kMinFlushInterval = 32;
+
+/// Ritz values lambda (ascending) and Ritz vectors phi Y, one row per partition slot.
+/// phi is not rotated at every commit, which would cost O(#slots k^2): the k x k Y
+/// accumulates the rotations and is applied to phi every flush interval. Rows of phi Y
+/// are cached until the basis changes (a commit touches O(1) rows but rotates all).
+class RitzBasis {
+ public:
+  /// No basis (k = 0) over `slots` rows.
+  void clear(Eigen::Index slots);
+  /// The exact eigenpairs of the partition: `values` and, per slot s, row local[s] of
+  /// `vectors` (a zero row where local[s] < 0, a vertex outside the submesh).
+  void reset(const Eigen::VectorXd& values, const Eigen::MatrixXd& vectors,
+             const std::vector<int>& local);
+
+  Eigen::Index k() const { return lambda_.size(); }
+  const Eigen::VectorXd& lambda() const { return lambda_; }
+  /// (first index, size) of each group of repeated eigenvalues (kClusterGap).
+  const std::vector<std::pair<int, int>>& clusters() const { return clusters_; }
+
+  /// The Ritz vector entries at slot s (cached; see set_read_only()).
+  Eigen::Ref<const Eigen::RowVectorXd> ritz(int s) const;
+  /// Fills the cache for every slot, so that ritz() only reads.
+  void warm_cache() const;
+  /// While set (parallel estimates), ritz() of a row not cached is an internal error.
+  void set_read_only(bool read_only) { read_only_ = read_only; }
+
+  /// The collapse of slot sv into su at alpha: row su becomes (1 - alpha) row su +
+  /// alpha row sv, row sv zero (the restriction Q Phi).
+  void merge_rows(int su, int sv, double alpha);
+  /// The eigenpairs of a commit's k x k problem Af y = l Bf y, near (diag(lambda), I):
+  /// first-order perturbation theory,
+  ///   y_j = e_j (1 - dB_jj / 2) + sum_i e_i (A_ij - l_j B_ij) / (l_j - l_i),
+  ///   l_j' = A_jj - l_j dB_jj,
+  /// when every rotation z_ij it gives is at most kFirstOrderRotation (B-orthonormal and
+  /// Ritz to first order, errors O(z^2) until the next refresh; camel -> 250: 9 % fewer
+  /// instructions, L_evd and ||C|| within +-5 % on bunny, camel, fat_dragon), Eigen's
+  /// dense solver otherwise (clusters of close eigenvalues, larger changes). False when
+  /// that fails (the basis broke down).
+  bool solve_rayleigh_ritz(const Eigen::MatrixXd& Af, const Eigen::MatrixXd& Bf,
+                           Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const;
+  /// After merge_rows(): the basis becomes [phi Y, E] [Yc; -W Yc] with Ritz values
+  /// `values`, E the hat functions of the slots `hat_slots` (W has one row per slot,
+  /// none without a local correction).
+  void rotate(const Eigen::VectorXd& values, const Eigen::MatrixXd& Yc, const Eigen::MatrixXd& W,
+              const std::vector<int>& hat_slots);
+
+ private:
+  void basis_changed();
+  /// Applies the accumulated rotation to the stored rows.
+  void flush();
+  /// Groups of consecutive eigenvalues closer than kClusterGap (one eigenspace).
+  void update_clusters();
+
+  RowMatrix phi_;
+  Eigen::MatrixXd Y_;  ///< k x k accumulated Rayleigh-Ritz rotation
+  int since_flush_ = 0;
+  int flush_every_ = kMinFlushInterval;
+  mutable RowMatrix cache_;  ///< ritz() rows, valid where stamp == epoch_
+  mutable std::vector<unsigned> cache_stamp_;
+  unsigned epoch_ = 1;
+  bool read_only_ = false;
+  Eigen::VectorXd lambda_;
+  std::vector<std::pair<int, int>> clusters_;
+};
+
+}  // namespace specsimp::detail
