@@ -13,6 +13,8 @@ option(SPECSIMP_BUILD_TESTS "Build the unit tests" ON)
 option(SPECSIMP_WERROR "Treat warnings as errors" OFF)
 option(SPECSIMP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SPECSIMP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ASan + UBSan)" OFF)
+option(SPECSIMP_BUILD_PYTHON
+       "Build the Python module (pybind11; skipped when pybind11 or the interpreter is missing)" ON)
 
 # Instruction set of the library's own code: the fast engine's O(k) vector updates gain
 # 10-15 % from AVX2 + FMA (camel -> 250 vertices, bench/results/speed.md notes). "auto":
@@ -147,6 +149,15 @@ set_target_properties(specsimp PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})  # 0.x: a minor release may break the ABI
 
+# ---- what the command-line tool and the Python module share ----
+# The --report and eval --json documents and the input preparation of `simplify`: one
+# source for both front ends, so that they give the same content.
+add_library(specsimp_app_support STATIC apps/report_json.cpp)
+set_target_properties(specsimp_app_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(specsimp_app_support PUBLIC specsimp::specsimp nlohmann_json::nlohmann_json)
+target_include_directories(specsimp_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps)
+target_compile_options(specsimp_app_support PRIVATE ${SPECSIMP_WARNINGS})
+
 # ---- the command-line tool ----
 add_executable(specsimp_cli apps/specsimp.cpp apps/compare.cpp apps/validators.cpp)
 # `compare` draws its pictures with scripts/specsimp_plots.py (python3-matplotlib): the
@@ -164,7 +175,8 @@ set_target_properties(specsimp_cli PROPERTIES
   OUTPUT_NAME specsimp
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
   INSTALL_RPATH "$ORIGIN/${SPECSIMP_LIBDIR_FROM_BINDIR}")
-target_link_libraries(specsimp_cli PRIVATE specsimp::specsimp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(specsimp_cli PRIVATE specsimp::specsimp specsimp_app_support CLI11::CLI11
+                                           nlohmann_json::nlohmann_json)
 target_compile_options(specsimp_cli PRIVATE ${SPECSIMP_WARNINGS})
 
 # ---- installation: cmake --install BUILD [--prefix DIR] (README, "Using the library") ----
@@ -196,6 +208,13 @@ file(RELATIVE_PATH SPECSIMP_PREFIX_FROM_PCDIR ${CMAKE_INSTALL_FULL_LIBDIR}/pkgco
 string(REGEX REPLACE "/$" "" SPECSIMP_PREFIX_FROM_PCDIR "${SPECSIMP_PREFIX_FROM_PCDIR}")  # "../../" -> "../.."
 configure_file(cmake/specsimp.pc.in ${PROJECT_BINARY_DIR}/specsimp.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/specsimp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# ---- the Python module (python/README section of README.md, "Python") ----
+# Not in sanitizer or fuzz builds: an interpreter cannot load an ASan-instrumented
+# extension without LD_PRELOAD of the sanitizer runtime.
+if(SPECSIMP_BUILD_PYTHON AND NOT SPECSIMP_SANITIZE AND NOT SPECSIMP_FUZZ)
+  add_subdirectory(python)
+endif()
 
 # ---- tests ----
 if(SPECSIMP_BUILD_TESTS)

@@ -1,6 +1,8 @@
 #pragma once
 // The specsimp subcommands that live outside apps/specsimp.cpp, and the helpers they
 // share with it.
+#include "report_json.h"
+
 #include <specsimp/metrics.h>
 
 #include <CLI/CLI.hpp>
@@ -22,32 +24,6 @@ Mesh prepare_input(const std::string& path, bool split_non_manifold);
 /// The values of `--method` (method_name() of every SimplifyMethod).
 inline const std::vector<std::string> kMethodNames = {"fast", "partition", "qem", "lowpass",
                                                       "uniform"};
-
-inline std::vector<double> to_vector(const Eigen::VectorXd& v) {
-  return std::vector<double>(v.data(), v.data() + v.size());
-}
-
-/// Eigenvalues with round-off around each zero eigenvalue (one per component) set to 0.
-inline Eigen::VectorXd zero_round_off(Eigen::VectorXd values) {
-  const int zeros = leading_zero_count(values);
-  values.head(zeros).setZero();
-  return values;
-}
-
-/// The metrics of an evaluation as JSON: k_eval, CL, CD, levd15, eig_rel_err_15 and
-/// eig_rel_err_100 (the keys of `eval --json`, the simplify report and compare).
-inline nlohmann::json metrics_json(const SpectralEvaluation& e) {
-  return {{"k_eval", e.k_used},
-          {"CL", e.CL},
-          {"CD", e.CD},
-          {"levd15", e.levd15},
-          {"k_levd", e.k_levd_used},
-          {"compared_eigenvalues", e.compared},
-          {"fine_zero_eigenvalues", e.fine_zero_eigenvalues},
-          {"coarse_zero_eigenvalues", e.coarse_zero_eigenvalues},
-          {"eig_rel_err_15", e.eig_rel_err_15},
-          {"eig_rel_err_100", e.eig_rel_err_100}};
-}
 
 // ---- compare ------------------------------------------------------------------------
 struct CompareArgs {

@@ -42,50 +42,16 @@ Mesh prepare_input(const std::string& path, bool split_non_manifold) {
   ReadInfo read_info;
   Mesh mesh = read_mesh(path, &read_info);
   naming_file(path, [&] { check_far_outlier(mesh, read_info.file_to_mesh); });
-  RepairOptions options;
-  options.split_non_manifold = split_non_manifold;
-  const RepairReport repair = repair_mesh(mesh, options);
   std::string changes;
   if (read_info.triangulated_polygons > 0)
     changes = "triangulated " + std::to_string(read_info.triangulated_polygons) + " polygons";
   if (read_info.dropped_unreferenced > 0)
     changes += (changes.empty() ? "" : ", ") + std::string("dropped ") +
                std::to_string(read_info.dropped_unreferenced) + " unreferenced vertices of the file";
-  if (repair.changed() || repair.unmerged_coincident > 0)
-    changes += (changes.empty() ? "" : ", ") + repair.summary();
-
-  MeshStats stats = mesh_stats(mesh);
-  if (!stats.manifold) {
-    // Name the elements by their vertex index in the file.
-    std::vector<Index> to_file(static_cast<size_t>(mesh.num_vertices()), -1);
-    for (size_t i = read_info.file_to_mesh.size(); i-- > 0;) {
-      const Index m = read_info.file_to_mesh[i];
-      if (m >= 0 && repair.old_to_new[m] >= 0) to_file[repair.old_to_new[m]] = static_cast<Index>(i);
-    }
-    for (Index* v : {&stats.first_non_manifold_edge[0], &stats.first_non_manifold_edge[1],
-                     &stats.first_non_manifold_vertex})
-      if (*v >= 0) *v = to_file[*v];
-    throw InputError(path + ": " + describe_non_manifold(stats) +
-                     " (0-based vertex indices of the file; --repair splits it into a manifold mesh)");
-  }
-  if (!repair.orientable)
-    throw InputError(path + ": mesh is not orientable (a component is a Moebius strip or similar)");
-  if (repair.zero_area_faces > 0) {
-    // A vertex with no area around it has no mass: the eigenproblem would be singular.
-    std::vector<double> area(static_cast<size_t>(mesh.num_vertices()), 0.0);
-    for (Index f = 0; f < mesh.num_faces(); ++f)
-      for (int c = 0; c < 3; ++c) area[mesh.F(f, c)] += face_area(mesh, f);
-    for (Index v = 0; v < mesh.num_vertices(); ++v)
-      if (area[v] == 0.0)
-        throw InputError(path + ": vertex " + std::to_string(v) +
-                         " of the repaired mesh has only zero-area faces (" +
-                         std::to_string(repair.zero_area_faces) + " zero-area faces in all)");
-  }
-  // Warnings only for accepted input: a refusal is the one line on stderr.
-  if (repair.zero_area_faces > 0)
-    changes += (changes.empty() ? "" : "; ") + std::to_string(repair.zero_area_faces) +
-               " faces have zero area (first: face " + std::to_string(repair.first_zero_area_face) +
-               " of the repaired mesh), kept";
+  changes = prepare_mesh(mesh, split_non_manifold, path, read_info.file_to_mesh,
+                         "0-based vertex indices of the file",
+                         "--repair splits it into a manifold mesh", changes)
+                .changes;
   if (!changes.empty())
     std::fprintf(stderr, "specsimp: warning: %s: %s\n", path.c_str(), changes.c_str());
   return mesh;
@@ -236,15 +202,9 @@ int run_eval(const EvalArgs& args) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (args.json) {
-    json j = {{"fine", args.fine},
-              {"coarse", args.coarse},
-              {"P", p_source},
-              {"fine_vertices", fine.num_vertices()},
-              {"coarse_vertices", coarse.num_vertices()},
-              {"fine_eigenvalues", to_vector(specsimp::cli::zero_round_off(e.fine_values))},
-              {"coarse_eigenvalues", to_vector(specsimp::cli::zero_round_off(e.coarse_values))},
-              {"seconds", seconds}};
-    j.update(metrics_json(e));
+    json j = specsimp::cli::eval_json(args.fine, args.coarse, p_source, fine.num_vertices(),
+                                      coarse.num_vertices(), e);
+    j["seconds"] = seconds;
     std::cout << j.dump(2) << "\n";
     return 0;
   }
@@ -383,64 +343,18 @@ int run_simplify(SimplifyArgs& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (!args.report.empty()) {
-    json levels = json::array();
-    for (const LevelReport& l : r.levels)
-      levels.push_back({{"partitions", l.partitions},
-                        {"batches", l.batches},
-                        {"rounds", l.rounds},
-                        {"vertices_before", l.vertices_before},
-                        {"target", l.target},
-                        {"vertices_after", l.vertices_after},
-                        {"collapses", l.vertices_before - l.vertices_after},
-                        {"eigensolves", l.eigensolves},
-                        {"seconds", l.seconds},
-                        {"partition_sizes", l.partition_sizes},
-                        {"k", l.k},
-                        {"global", l.global}});
-    const SimplifyOptions& o = args.options;
-    json j = {
-        {"input", args.input},
-        {"output", args.output},
-        // What ran: defaults resolved (k, partitions, threads), every engine option.
-        {"parameters",
-         {{"method", args.method},
-          {"target", r.target_vertices},
-          {"k", r.k},
-          {"partitions", r.levels.empty() ? 0 : r.levels.front().partitions},
-          {"threads", o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency())},
-          {"cost", args.cost},
-          {"max_dihedral_degrees", o.legality.max_dihedral_degrees},
-          {"surface_check", o.legality.check_input_surface},
-          {"repair", args.repair},
-          {"eval_k", args.no_eval ? 0 : args.eval_k}}},
-        {"engine",
-         o.method == SimplifyMethod::Fast
-             ? json{{"placements", o.placements},
-                    {"refresh_fraction", o.refresh_fraction},
-                    {"placement_margin", o.placement_margin},
-                    {"screening", o.screening},
-                    {"local_correction", o.local_correction},
-                    {"rescore_every", o.rescore_every},
-                    {"global_stage", r.global_k > 0 ? o.global_stage : 0.0},
-                    {"global_k", r.global_k}}
-         : o.method == SimplifyMethod::Exact
-             ? json{{"similar", o.similar}, {"candidates", o.candidates}}
-             : json::object()},
-        {"input_vertices", r.input_vertices},
-        {"output_vertices", r.mesh.num_vertices()},
-        {"output_faces", r.mesh.num_faces()},
-        {"reached_target", r.reached_target},
-        {"message", r.message},
-        {"levels", levels},
-        {"eigensolves", r.eigensolves},
-        {"seconds",
-         {{"partition", r.seconds_partition},
-          {"simplify", r.seconds_simplify},
-          {"library_total", r.seconds_total},
-          {"evaluation", eval_seconds},
-          {"wall_total", total}}}};
-    if (!args.no_eval)
-      j["metrics"] = metrics_json(e);
+    specsimp::cli::ReportInputs in;
+    in.input = args.input;
+    in.output = args.output;
+    in.method = args.method;
+    in.cost = args.cost;
+    in.options = &args.options;
+    in.repair = args.repair;
+    in.eval_k = args.no_eval ? 0 : args.eval_k;
+    in.evaluation = &e;
+    in.eval_seconds = eval_seconds;
+    in.wall_seconds = total;
+    const json j = specsimp::cli::simplify_report_json(r, in);
     outputs.push_back({args.report, j.dump(2) + "\n"});
   }
   {

@@ -1,0 +1,290 @@
+"""specsimp: spectrum-preserving triangle mesh simplification (numpy in, numpy/scipy out).
+
+Meshes are a pair (V, F): V an n x 3 array of vertex positions, F an m x 3 array of
+0-based vertex indices per triangle (counter-clockwise seen from outside). Inputs may
+have any real numeric dtype and any memory layout (C or Fortran order, strided views):
+each is checked, then converted once into the library's matrices. Outputs are float64
+positions, int32 faces and scipy.sparse.csr_matrix operators.
+
+Errors raise InputError, ParameterError or NumericalError (ValueError / RuntimeError
+subclasses) with the library's message. simplify() releases the GIL while it works;
+Ctrl-C stops it within a second with KeyboardInterrupt.
+"""
+
+import json
+import os
+import warnings
+
+import numpy as np
+import scipy.sparse
+
+from . import _arrays
+from ._errors import Cancelled, Error, InputError, NumericalError, ParameterError
+from . import _specsimp
+
+__all__ = [
+    "Cancelled", "Error", "InputError", "NumericalError", "ParameterError", "Result",
+    "eigs", "evaluate", "functional_map", "heat_kernel_signature", "laplacian",
+    "read_matrix_market", "read_mesh", "repair", "simplify", "version", "write_matrix_market",
+    "write_mesh",
+]
+
+METHODS = ("fast", "partition", "qem", "lowpass", "uniform")
+
+
+def version():
+    """The version of the libspecsimp the module runs with."""
+    return _specsimp.version()
+
+
+def read_mesh(path):
+    """Reads a triangle mesh (.obj .off .ply .stl) as (V, F): float64 n x 3 and int32
+    m x 3. Polygons are fan-triangulated and unreferenced vertices dropped, as the CLI
+    reads. Raises InputError."""
+    return _specsimp.read_mesh(os.fspath(path))
+
+
+def write_mesh(path, V, F):
+    """Writes (V, F) to .obj, .off or .ply (by extension; 17 significant digits),
+    atomically, exactly as the CLI writes its output mesh. Raises InputError."""
+    V, F = _arrays.mesh(V, F)
+    _specsimp.write_mesh(os.fspath(path), V, F)
+
+
+def repair(V, F, split_nonmanifold=False):
+    """The library's repair_mesh: removes degenerate and duplicate faces, merges
+    coincident vertices (where that stays manifold), orients every component
+    consistently, drops unreferenced vertices; with split_nonmanifold=True also splits
+    non-manifold edges and vertices. Returns (V, F, info): info is a dict of the counts
+    of each repair, "orientable", "zero_area_faces", "changed", "summary" (one line) and
+    "old_to_new" (int32 array: input vertex -> output vertex, -1 removed)."""
+    V, F = _arrays.mesh(V, F)
+    return _specsimp.repair(V, F, bool(split_nonmanifold))
+
+
+def _csr(parts):
+    data, indices, indptr, shape = parts
+    return scipy.sparse.csr_matrix((data, indices, indptr), shape=shape)
+
+
+def _csr_parts(P, rows, cols, name="P"):
+    if not scipy.sparse.issparse(P):
+        P = np.asarray(P)
+        if P.dtype.kind not in "iuf" or P.ndim != 2:
+            raise InputError(f"{name}: expected a 2-d sparse or dense real matrix")
+    P = scipy.sparse.csr_matrix(P)
+    if P.shape != (rows, cols):
+        raise InputError(f"{name}: expected shape ({rows}, {cols}), got {P.shape}")
+    if P.dtype.kind not in "iuf":
+        raise InputError(f"{name}: expected real entries, got dtype {P.dtype}")
+    if not np.isfinite(P.data).all():
+        raise InputError(f"{name}: an entry is not finite")
+    return (P.data.astype(np.float64, copy=False), P.indices.astype(np.int32, copy=False),
+            P.indptr.astype(np.int32, copy=False))
+
+
+def write_matrix_market(path, P):
+    """Writes a sparse matrix as the CLI's --P does (Matrix Market coordinate real
+    general, 1-based, 17 significant digits), atomically."""
+    P = scipy.sparse.csr_matrix(P)
+    data, indices, indptr = _csr_parts(P, *P.shape)
+    _specsimp.write_matrix_market(os.fspath(path), data, indices, indptr, *P.shape)
+
+
+def read_matrix_market(path):
+    """Reads a Matrix Market coordinate real matrix as a scipy.sparse.csr_matrix."""
+    return _csr(_specsimp.read_matrix_market(os.fspath(path)))
+
+
+class Result:
+    """What simplify() returns.
+
+    V       m x 3 float64 positions of the simplified mesh
+    F       int32 triangles of the simplified mesh
+    P       scipy.sparse.csr_matrix, m x n: the projection from the (prepared) input's
+            vertices to the output's (rows sum to 1); f_coarse = P @ f_fine
+    report  dict, the content of the CLI's `simplify --report` JSON ("input" and
+            "output" are None: there are no files)
+    input_V, input_F  the input as simplified: after the automatic repairs the CLI
+            makes too (identical to the given arrays for a clean mesh); P's columns
+            are its vertices
+    old_to_new  int32, given vertex -> input_V vertex (-1: removed by the repairs)
+    """
+
+    def __init__(self, V, F, P, report, input_V, input_F, old_to_new):
+        self.V, self.F, self.P, self.report = V, F, P, report
+        self.input_V, self.input_F, self.old_to_new = input_V, input_F, old_to_new
+
+    def __repr__(self):
+        return (f"specsimp.Result({self.input_V.shape[0]} -> {self.V.shape[0]} vertices, "
+                f"reached_target={self.report['reached_target']})")
+
+
+def _check_range(name, value, lo, hi, kind=int, open_low=False, open_high=False):
+    """The CLI's range check of an option, as ParameterError."""
+    if kind is int:
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            raise ParameterError(f"{name}: expected an integer, got {value!r}")
+    else:
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise ParameterError(f"{name}: expected a number, got {value!r}")
+        if not np.isfinite(value):
+            raise ParameterError(f"{name}: expected a finite number, got {value!r}")
+    if lo is None:
+        return kind(value)
+    below = value <= lo if open_low else value < lo
+    above = value >= hi if open_high else value > hi
+    if below or above:
+        brackets = ("(" if open_low else "[", ")" if open_high else "]")
+        raise ParameterError(f"{name}: expected a value in {brackets[0]}{lo}, {hi}{brackets[1]},"
+                             f" got {value!r}")
+    return kind(value)
+
+
+def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None, *,
+             partitions=0, vertices_per_partition=0, similar=4, candidates=20, cost="levd",
+             placements=(0.5, 0.0, 1.0), refresh_fraction=0.3, local_correction=True,
+             screening=True, placement_margin=1.0, global_stage=2.0, global_k=0,
+             rescore_every=0, max_dihedral=150.0, surface_check=True,
+             split_nonmanifold=False, eval_k=100, evaluate=True, progress=None):
+    """Simplifies (V, F) to `target` vertices (or `ratio` of them), preserving the
+    Laplace-Beltrami spectrum; returns a Result (.V, .F, .P, .report).
+
+    Does what `specsimp simplify` does with the same options (defaults identical): the
+    input is first repaired as the CLI repairs what it reads (repair() with default
+    options; split_nonmanifold=True is --repair) and refused if it is non-manifold,
+    not orientable or has a vertex with only zero-area faces (InputError); a warning
+    (warnings.warn) says what was repaired. With evaluate=True (the CLI's default) the
+    result is evaluated against the input with eval_k eigenvectors, and report["metrics"]
+    holds CL, CD, levd15 and the errors.
+
+    Keywords mirror SimplifyOptions (include/specsimp/simplify.h) and the CLI's options:
+    method ("fast", "partition" = the thesis's exact engine, "qem", "lowpass",
+    "uniform"), k (None: the engine's default), threads (None or 0: all cores; capped
+    at the machine's), partitions (--partitions), similar, candidates, cost ("levd",
+    "l2"), placements, refresh_fraction (--refresh), placement_margin, global_stage,
+    global_k, rescore_every, local_correction and screening (--no-local-correction,
+    --no-screening), max_dihedral (degrees), surface_check (--no-surface-check).
+
+    progress: a callable receiving (phase, fraction) on the calling thread ("preparing",
+    "partitioning", "collapsing", "global stage", "finishing"; fraction in [0, 1]);
+    returning False cancels (Cancelled). Ctrl-C raises KeyboardInterrupt within a second;
+    nothing is left half-done (the inputs are never modified).
+    """
+    V, F = _arrays.mesh(V, F)
+    if (target is None) == (ratio is None):
+        raise ParameterError("give target or ratio (one of them)")
+    if method not in METHODS:
+        raise ParameterError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+    if cost not in ("levd", "l2"):
+        raise ParameterError(f"cost: expected 'levd' or 'l2', got {cost!r}")
+    if progress is not None and not callable(progress):
+        raise ParameterError("progress: expected a callable or None")
+    if threads is None:
+        threads = 0
+    threads = _check_range("threads", threads, 0, 1024)
+    cores = os.cpu_count() or 1
+    if threads > cores:
+        warnings.warn(f"threads={threads} is more than the {cores} cores; using {cores}")
+        threads = cores
+    opts = dict(_specsimp.default_options())
+    opts.update(
+        method=method, cost=cost, threads=threads,
+        target=0 if target is None else _check_range("target", target, 1, 2**31 - 1),
+        ratio=0.0 if ratio is None else _check_range("ratio", ratio, 0.0, 1.0, float, True, True),
+        k=0 if k is None else _check_range("k", k, 1, 500),
+        partitions=_check_range("partitions", partitions, 0, 1000000),
+        vertices_per_partition=_check_range("vertices_per_partition", vertices_per_partition,
+                                            0, 2**31 - 1),
+        similar=_check_range("similar", similar, 0, 1000),
+        candidates=_check_range("candidates", candidates, 1, 100000),
+        placements=[_check_range("placements", a, 0.0, 1.0, float) for a in placements],
+        refresh_fraction=_check_range("refresh_fraction", refresh_fraction, 0.001, 1.0, float),
+        local_correction=bool(local_correction), screening=bool(screening),
+        placement_margin=_check_range("placement_margin", placement_margin, None, None, float),
+        global_stage=_check_range("global_stage", global_stage, 0.0, 1000.0, float),
+        global_k=_check_range("global_k", global_k, 0, 500),
+        rescore_every=_check_range("rescore_every", rescore_every, 0, 1000000000),
+        max_dihedral_degrees=_check_range("max_dihedral", max_dihedral, 0.0, 180.0, float),
+        surface_check=bool(surface_check))
+    eval_k = _check_range("eval_k", eval_k, 1, 2000) if evaluate else 0
+    if not opts["placements"]:
+        raise ParameterError("placements: expected at least one value")
+    (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin) = _specsimp.simplify(
+        V, F, opts, progress, bool(split_nonmanifold), eval_k)
+    if changes:
+        warnings.warn(f"specsimp: mesh: {changes}", stacklevel=2)
+    report = json.loads(report)
+    report["input"] = report["output"] = None
+    return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new)
+
+
+def laplacian(V, F):
+    """The cotangent Laplacian L (n x n, symmetric positive semi-definite: L_ii =
+    sum_j w_ij, L_ij = -w_ij) and the barycentric mass matrix M (n x n diagonal), both
+    scipy.sparse.csr_matrix, of the generalized eigenproblem L v = lambda M v."""
+    V, F = _arrays.mesh(V, F)
+    L_parts, mass = _specsimp.laplacian(V, F)
+    return _csr(L_parts), scipy.sparse.diags(mass, format="csr")
+
+
+def eigs(V, F, k, unit_area=False):
+    """The k smallest eigenpairs of L v = lambda M v: (lam, phi), lam ascending (k,),
+    phi n x k M-orthonormal (phi.T @ M @ phi = I), signs fixed (the largest-magnitude
+    entry of each vector is positive). unit_area=True: of the mesh scaled to surface
+    area 1, as evaluate() uses. Raises ParameterError unless 1 <= k < n."""
+    V, F = _arrays.mesh(V, F)
+    k = _check_range("k", k, 1, max(1, V.shape[0] - 1))
+    return _specsimp.eigs(V, F, k, bool(unit_area))
+
+
+def evaluate(V, F, Vc, Fc, P=None, k=100, k_levd=15):
+    """Spectral quality of a coarse mesh (Vc, Fc) against the fine (V, F), as
+    `specsimp eval --json`: a dict with CL and CD (||C||_L, ||C||_D over k_eval
+    eigenvectors), levd15, eig_rel_err_15, eig_rel_err_100, both spectra (unit area,
+    zero round-off removed) and the counts, plus "C", the k_eval x k_eval functional map
+    (numpy; rows: coarse basis, columns: fine basis). P: the coarse x fine projection
+    (sparse or dense; None: the closest-point projection, as the CLI without --P).
+    "fine" and "coarse" are None, "P" is "given" or "closest-point"."""
+    V, F = _arrays.mesh(V, F)
+    Vc, Fc = _arrays.mesh(Vc, Fc, "coarse ")
+    k = _check_range("k", k, 1, 2000)
+    k_levd = _check_range("k_levd", k_levd, 1, 2000)
+    parts = None if P is None else _csr_parts(P, Vc.shape[0], V.shape[0])
+    text, C = _specsimp.evaluate(V, F, Vc, Fc, parts, k, k_levd)
+    out = json.loads(text)
+    out["fine"] = out["coarse"] = None
+    out["C"] = C
+    return out
+
+
+def functional_map(V, F, Vc, Fc, P=None, k=100):
+    """The k x k functional map C = Phi~^T M~ P Phi between the fine and the coarse mesh
+    (unit area, Eq. 4.1 of the thesis): evaluate(...)["C"]."""
+    return evaluate(V, F, Vc, Fc, P, k)["C"]
+
+
+def heat_kernel_signature(V, F, t, k=100, reference=None, unit_area=True, eig=None):
+    """Heat kernel signature over the first k eigenpairs (of the unit-area mesh when
+    unit_area, as `specsimp compare` draws it).
+
+    reference None: the classic HKS(x, t) = sum_i exp(-lambda_i t) phi_i(x)^2, one value
+    per vertex; t may be a sequence of times (then an n x len(t) array).
+    reference a vertex index: the library's heat_kernel_signature, k_t(reference, x) =
+    sum_i exp(-lambda_i t) phi_i(reference) phi_i(x) (thesis §4.2.6), t a number.
+    eig: precomputed (lam, phi) to use instead of computing k eigenpairs."""
+    V, F = _arrays.mesh(V, F)
+    if eig is None:
+        lam, phi = eigs(V, F, min(k, V.shape[0] - 1), unit_area=unit_area)
+    else:
+        lam, phi = (np.asarray(a, dtype=np.float64) for a in eig)
+    times = np.atleast_1d(np.asarray(t, dtype=np.float64))
+    if times.ndim != 1 or not np.isfinite(times).all() or (times < 0).any():
+        raise ParameterError(f"t: expected finite times >= 0, got {t!r}")
+    if reference is not None:
+        if times.size != 1:
+            raise ParameterError("t: one time with a reference vertex")
+        ref = _check_range("reference", reference, 0, V.shape[0] - 1)
+        return _specsimp.hks_reference(lam, np.asfortranarray(phi), ref, float(times[0]))
+    h = (phi ** 2) @ np.exp(-np.outer(lam, times))
+    return h[:, 0] if np.ndim(t) == 0 else h

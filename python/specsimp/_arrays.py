@@ -1,0 +1,58 @@
+"""Checks of the arrays handed to specsimp. Each returns a numpy array (the given one
+when it already is one: nothing is copied here) or raises InputError; the compiled
+part then converts it once, straight into the library's matrices."""
+
+import numpy as np
+
+from ._errors import InputError
+
+_NUMERIC_KINDS = "iuf"  # signed, unsigned, floating point
+
+
+def _as_array(a, name):
+    try:
+        arr = np.asarray(a)
+    except (ValueError, TypeError) as e:  # ragged nested lists and the like
+        raise InputError(f"{name}: not an array ({e})") from None
+    if arr.dtype.kind not in _NUMERIC_KINDS:
+        raise InputError(f"{name}: expected a real numeric array, got dtype {arr.dtype}")
+    return arr
+
+
+def _as_rows3(a, name, what):
+    arr = _as_array(a, name)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise InputError(f"{name}: expected an n x 3 array of {what}, got shape {arr.shape}")
+    if arr.shape[0] == 0:
+        raise InputError(f"{name}: no {what}")
+    return arr
+
+
+def vertices(V, name="V"):
+    """V as an n x 3 real array with finite values, n >= 1."""
+    arr = _as_rows3(V, name, "vertex positions")
+    if arr.dtype.kind == "f" and not np.isfinite(arr).all():
+        bad = int(np.argwhere(~np.isfinite(arr))[0][0])
+        raise InputError(f"{name}: vertex {bad} has a coordinate that is not finite")
+    return arr
+
+
+def faces(F, num_vertices, name="F"):
+    """F as an m x 3 integer-valued array with indices in [0, num_vertices), m >= 1."""
+    arr = _as_rows3(F, name, "faces")
+    if arr.dtype.kind == "f":
+        if not np.isfinite(arr).all() or not (arr == np.round(arr)).all():
+            raise InputError(f"{name}: face indices must be integers")
+    lo, hi = arr.min(), arr.max()
+    if lo < 0:
+        raise InputError(f"{name}: negative vertex index {lo}")
+    if hi >= num_vertices:
+        raise InputError(f"{name}: vertex index {hi} out of range (the mesh has "
+                         f"{num_vertices} vertices)")
+    return arr
+
+
+def mesh(V, F, prefix=""):
+    """(V, F) checked together."""
+    Varr = vertices(V, prefix + "V")
+    return Varr, faces(F, Varr.shape[0], prefix + "F")
