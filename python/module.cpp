@@ -143,15 +143,19 @@ void set_progress(SimplifyOptions& options, const py::object& callable) {
     return r.ptr() != Py_False;
   };
 #else
-  // The library before SimplifyProgress: (current, target) after every batch.
+  // The library before SimplifyProgress: (current, target) after every batch, and no
+  // cancellation (an exception must not leave the callback): a Python error is kept
+  // and raised when simplify() returns.
   auto start = std::make_shared<Index>(-1);
   options.progress = [&callable, start](Index current, Index target) {
     py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    if (PyErr_Occurred()) return;  // kept for the end of the run
+    if (PyErr_CheckSignals() != 0) return;
     if (*start < 0) *start = current + 1;
     if (callable.is_none()) return;
     const double f = *start > target ? double(*start - current) / double(*start - target) : 1.0;
-    callable("collapsing", f);
+    const py::object r = py::reinterpret_steal<py::object>(
+        PyObject_CallFunction(callable.ptr(), "sd", "collapsing", f));
   };
 #endif
 }
@@ -182,6 +186,12 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
                              "split_nonmanifold=True splits it into a manifold mesh");
     resolve_target(input.num_vertices(), options);  // validate before any work
     r = simplify(input, options);
+#ifndef SPECSIMP_PYTHON_PHASED_PROGRESS
+    {
+      py::gil_scoped_acquire gil;
+      if (PyErr_Occurred()) throw py::error_already_set();
+    }
+#endif
     if (eval_k > 0) {
       const auto te = Clock::now();
       EvaluationOptions eo;
@@ -324,4 +334,9 @@ PYBIND11_MODULE(_specsimp, m) {
   m.def("write_matrix_market", &write_matrix_market_py);
   m.def("read_matrix_market", &read_matrix_market_py);
   m.def("version", [] { return std::string(sp::version()); });
+#ifdef SPECSIMP_PYTHON_PHASED_PROGRESS
+  m.attr("phased_progress") = true;
+#else
+  m.attr("phased_progress") = false;
+#endif
 }

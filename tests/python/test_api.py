@@ -1,0 +1,183 @@
+"""The functions of the specsimp module: what they return and the properties it has."""
+
+import threading
+import warnings
+
+import numpy as np
+import pytest
+import scipy.sparse
+
+import specsimp
+from conftest import data, octahedron
+
+
+def test_read_write_roundtrip(tmp_path, bunny):
+    V, F = bunny
+    assert V.shape == (3485, 3) and V.dtype == np.float64 and F.dtype == np.int32
+    for ext in ("off", "obj", "ply"):
+        specsimp.write_mesh(tmp_path / f"b.{ext}", V, F)
+        V2, F2 = specsimp.read_mesh(tmp_path / f"b.{ext}")
+        assert np.array_equal(V, V2) and np.array_equal(F, F2)
+
+
+def test_read_errors(tmp_path):
+    with pytest.raises(specsimp.InputError, match="nothing.off"):
+        specsimp.read_mesh(tmp_path / "nothing.off")
+    (tmp_path / "bad.off").write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n")
+    with pytest.raises(specsimp.InputError):
+        specsimp.read_mesh(tmp_path / "bad.off")
+    with pytest.raises(ValueError):  # InputError is a ValueError
+        specsimp.write_mesh(tmp_path / "x.xyz", *octahedron())
+
+
+def test_laplacian_properties(sphere):
+    V, F = sphere
+    L, M = specsimp.laplacian(V, F)
+    assert isinstance(L, scipy.sparse.csr_matrix) and L.shape == (V.shape[0],) * 2
+    assert abs(L - L.T).max() < 1e-12
+    assert np.abs(L @ np.ones(V.shape[0])).max() < 1e-9
+    assert L.diagonal().min() > 0
+    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
+                                axis=1).sum()
+    assert M.diagonal().sum() == pytest.approx(area, rel=1e-12)
+    assert M.nnz == V.shape[0]
+
+
+def test_eigs_solve_the_generalized_problem(sphere):
+    V, F = sphere
+    L, M = specsimp.laplacian(V, F)
+    lam, phi = specsimp.eigs(V, F, 10)
+    assert lam.shape == (10,) and phi.shape == (V.shape[0], 10)
+    assert np.all(np.diff(lam) >= -1e-9) and abs(lam[0]) < 1e-8
+    assert np.abs(phi.T @ (M @ phi) - np.eye(10)).max() < 1e-8
+    residual = L @ phi - (M @ phi) * lam
+    assert np.abs(residual).max() < 1e-6 * lam[-1]
+    # The sphere's first non-zero eigenvalue has multiplicity 3.
+    assert lam[1:4] == pytest.approx(np.full(3, lam[2]), rel=1e-3)
+    lam_u, _ = specsimp.eigs(V, F, 10, unit_area=True)
+    assert lam_u[1:] == pytest.approx(lam[1:] * M.diagonal().sum(), rel=1e-8)
+    with pytest.raises(specsimp.ParameterError):
+        specsimp.eigs(V, F, V.shape[0])
+
+
+def test_repair_reports_what_it_did():
+    V, F = octahedron()
+    F2 = np.vstack([F, F[:1], [[0, 0, 1]]])          # a duplicate and a degenerate face
+    F2[1] = F2[1, ::-1]                              # one face flipped
+    V2 = np.vstack([V, [[5.0, 5.0, 5.0]]])           # an unreferenced vertex
+    Vr, Fr, info = specsimp.repair(V2, F2)
+    assert Vr.shape == (6, 3) and Fr.shape == (8, 3)
+    assert info["duplicate_faces"] == 1 and info["degenerate_faces"] == 1
+    assert info["flipped_faces"] == 1 and info["unreferenced_vertices"] == 1
+    assert info["changed"] and info["orientable"] and "duplicate" in info["summary"]
+    assert list(info["old_to_new"]) == [0, 1, 2, 3, 4, 5, -1]
+
+
+def test_simplify_result(bunny):
+    V, F = bunny
+    r = specsimp.simplify(V, F, target=300, evaluate=False)
+    n, m = V.shape[0], r.V.shape[0]
+    assert m == 300 and r.report["reached_target"] and "metrics" not in r.report
+    assert isinstance(r.P, scipy.sparse.csr_matrix) and r.P.shape == (m, n)
+    assert np.abs(np.asarray(r.P.sum(axis=1)).ravel() - 1).max() < 1e-12
+    assert r.F.min() >= 0 and r.F.max() < m
+    assert np.array_equal(r.input_V, V) and np.array_equal(r.old_to_new, np.arange(n))
+    assert r.report["parameters"]["method"] == "fast" and r.report["parameters"]["eval_k"] == 0
+
+
+def test_simplify_repairs_as_the_cli_does():
+    V, F = specsimp.read_mesh(data("sphere.obj"))
+    F2 = F.copy()
+    F2[5] = F2[5, ::-1]  # against its neighbours (the first face sets the orientation)
+    with pytest.warns(UserWarning, match="flipped 1 faces"):
+        r = specsimp.simplify(V, F2, target=200, evaluate=False)
+    assert np.array_equal(np.delete(r.input_F, 5, 0), np.delete(F, 5, 0))
+    assert any(np.array_equal(np.roll(r.input_F[5], s), F[5]) for s in range(3))
+    assert r.V.shape[0] == 200
+
+
+def test_simplify_refuses_non_manifold():
+    V, F = octahedron()
+    V2 = np.vstack([V, [[0.5, 0.5, 2.0]]])
+    F2 = np.vstack([F, [[0, 2, 6]]])                 # a third face on edge 0-2
+    with pytest.raises(specsimp.InputError, match="split_nonmanifold=True"):
+        specsimp.simplify(V2, F2, target=5, evaluate=False)
+
+
+def test_parameter_errors(bunny):
+    V, F = bunny
+    for kwargs in ({}, {"target": 10, "ratio": 0.5}, {"target": 0}, {"target": 3485},
+                   {"ratio": 1.0}, {"target": 10, "method": "best"}, {"target": 10, "k": 0},
+                   {"target": 10, "threads": -1}, {"target": 10, "placements": [2.0]},
+                   {"target": 10, "cost": "l1"}, {"target": 10, "max_dihedral": float("nan")},
+                   {"target": 10, "k": 2.5}, {"target": 10, "progress": 3}):
+        with pytest.raises(specsimp.ParameterError):
+            specsimp.simplify(V, F, **kwargs)
+    with pytest.raises(TypeError):
+        specsimp.simplify(V, F, target=10, no_such_option=1)
+
+
+def test_evaluate_identity_is_perfect(sphere):
+    V, F = sphere
+    P = scipy.sparse.identity(V.shape[0], format="csr")
+    e = specsimp.evaluate(V, F, V, F, P, k=20)
+    assert e["k_eval"] == 20 and e["C"].shape == (20, 20)
+    assert e["levd15"] == 0 and e["eig_rel_err_100"] == 0
+    assert e["fine_eigenvalues"] == e["coarse_eigenvalues"]
+    assert np.abs(np.abs(np.diag(e["C"])) - 1).max() < 0.05 or e["CD"] < 1e-6
+    with pytest.raises(specsimp.InputError):
+        specsimp.evaluate(V, F, V, F, P[:10], k=20)
+
+
+def test_heat_kernel_signature(sphere):
+    V, F = sphere
+    lam, phi = specsimp.eigs(V, F, 50, unit_area=True)
+    h = specsimp.heat_kernel_signature(V, F, 0.01, k=50)
+    assert h.shape == (V.shape[0],)
+    assert np.allclose(h, (phi ** 2) @ np.exp(-lam * 0.01), rtol=1e-10)
+    hs = specsimp.heat_kernel_signature(V, F, [0.001, 0.01], k=50, eig=(lam, phi))
+    assert hs.shape == (V.shape[0], 2) and np.allclose(hs[:, 1], h, rtol=1e-12)
+    assert np.all(hs[:, 0] >= hs[:, 1])       # heat leaves every point as t grows
+    ref = specsimp.heat_kernel_signature(V, F, 0.01, reference=7, eig=(lam, phi))
+    assert np.allclose(ref, phi @ (np.exp(-lam * 0.01) * phi[7]), rtol=1e-10)
+    with pytest.raises(specsimp.ParameterError):
+        specsimp.heat_kernel_signature(V, F, -1.0, eig=(lam, phi))
+    with pytest.raises(specsimp.ParameterError):
+        specsimp.heat_kernel_signature(V, F, 0.1, reference=V.shape[0], eig=(lam, phi))
+
+
+def test_progress_and_exceptions_from_it(bunny):
+    V, F = bunny
+    calls = []
+    specsimp.simplify(V, F, target=1000, evaluate=False,
+                      progress=lambda phase, f: calls.append((phase, f)))
+    assert calls and all(0 <= f <= 1 for _, f in calls)
+    assert [f for _, f in calls] == sorted(f for _, f in calls)
+    assert calls[-1][1] == 1.0
+
+    def boom(phase, f):
+        raise ZeroDivisionError("from the callback")
+    with pytest.raises(ZeroDivisionError, match="from the callback"):
+        specsimp.simplify(V, F, target=1000, evaluate=False, progress=boom)
+
+
+@pytest.mark.skipif(not specsimp._specsimp.phased_progress, reason="needs phased progress")
+def test_progress_returning_false_cancels(bunny):
+    V, F = bunny
+    with pytest.raises(specsimp.Cancelled):
+        specsimp.simplify(V, F, target=1000, evaluate=False, progress=lambda p, f: False)
+
+
+def test_gil_is_released(bunny):
+    V, F = bunny
+    box = {}
+    worker = threading.Thread(target=lambda: box.update(
+        r=specsimp.simplify(V, F, target=300, evaluate=False)))
+    spins = 0
+    worker.start()
+    while worker.is_alive():
+        spins += 1
+        worker.join(0.001)
+    assert box["r"].V.shape[0] == 300
+    # With the GIL held for the whole run this thread could not have looped meanwhile.
+    assert spins > 50

@@ -1,0 +1,81 @@
+"""Python results equal the CLI's byte for byte for the same options."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+import specsimp
+from conftest import data, run_cli
+
+# Keys of the report that depend on the run (time) or the front end (file names).
+VOLATILE = {"seconds", "input", "output"}
+
+
+def strip(report):
+    out = {k: v for k, v in report.items() if k not in VOLATILE}
+    out["levels"] = [{k: v for k, v in l.items() if k != "seconds"} for l in report["levels"]]
+    return out
+
+
+@pytest.mark.parametrize("name,target,cli_flags,extra", [
+    ("bunny.off", 600, [], {}),
+    # Without the evaluation (k = 100 on 11,381 vertices): the report has no metrics then.
+    ("camelhead.off", 4000, ["--no-eval"], {"evaluate": False}),
+    ("bunny.off", 400, ["--method", "qem", "--k", "10"], {"method": "qem", "k": 10}),
+])
+def test_simplify_equals_cli(cli, tmp_path, name, target, cli_flags, extra):
+    out, p, rep = tmp_path / "cli.off", tmp_path / "cli.mtx", tmp_path / "cli.json"
+    args = ["simplify", data(name), "-o", out, "--P", p, "--report", rep, "--target", target,
+            "-q", *cli_flags]
+    run_cli(cli, *args)
+
+    V, F = specsimp.read_mesh(data(name))
+    r = specsimp.simplify(V, F, target=target, **extra)
+    specsimp.write_mesh(tmp_path / "py.off", r.V, r.F)
+    specsimp.write_matrix_market(tmp_path / "py.mtx", r.P)
+    assert (tmp_path / "py.off").read_bytes() == out.read_bytes()
+    assert (tmp_path / "py.mtx").read_bytes() == p.read_bytes()
+    cli_report = json.loads(rep.read_text())
+    assert strip(r.report) == strip(cli_report)
+    assert r.report["input"] is None and set(r.report["seconds"]) == set(cli_report["seconds"])
+    assert r.P.shape == (r.V.shape[0], V.shape[0])
+    assert r.V.dtype == np.float64 and r.F.dtype == np.int32
+
+
+def test_evaluate_equals_cli_eval(cli, tmp_path, bunny):
+    V, F = bunny
+    r = specsimp.simplify(V, F, target=500, evaluate=False)
+    specsimp.write_mesh(tmp_path / "c.off", r.V, r.F)
+    specsimp.write_matrix_market(tmp_path / "c.mtx", r.P)
+    for P, extra in ((r.P, ["--P", tmp_path / "c.mtx"]), (None, [])):
+        p = run_cli(cli, "eval", data("bunny.off"), tmp_path / "c.off", "--json", *extra)
+        want = json.loads(p.stdout)
+        got = specsimp.evaluate(V, F, r.V, r.F, P)
+        assert got["C"].shape == (want["k_eval"], want["k_eval"])
+        for key in want:
+            if key not in ("seconds", "fine", "coarse", "P"):
+                assert got[key] == want[key], key
+        assert got["P"] == ("given" if P is not None else "closest-point")
+
+
+def test_defaults_are_the_library_defaults():
+    import inspect
+    lib = specsimp._specsimp.default_options()
+    sig = inspect.signature(specsimp.simplify).parameters
+    names = {"max_dihedral": "max_dihedral_degrees"}
+    for p in sig.values():
+        key = names.get(p.name, p.name)
+        if key in lib and p.default is not None:
+            want = lib[key]
+            got = list(p.default) if isinstance(p.default, tuple) else p.default
+            assert got == want, p.name
+    assert sig["eval_k"].default == 100 and sig["evaluate"].default is True
+
+
+def test_ratio_equals_target(bunny):
+    V, F = bunny
+    a = specsimp.simplify(V, F, ratio=0.1, evaluate=False)
+    b = specsimp.simplify(V, F, target=a.report["parameters"]["target"], evaluate=False)
+    assert np.array_equal(a.V, b.V) and np.array_equal(a.F, b.F)

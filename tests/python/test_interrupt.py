@@ -1,0 +1,57 @@
+"""Ctrl-C stops a long simplify() with KeyboardInterrupt, promptly and cleanly."""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+import specsimp
+from conftest import data
+
+# A run of minutes: the thesis's exact engine (one eigensolve per trial collapse) on the
+# bunny. The child reports its first progress call, then waits to be interrupted.
+CHILD = textwrap.dedent("""
+    import sys, time
+    import specsimp
+    V, F = specsimp.read_mesh(sys.argv[1])
+    started = []
+    def progress(phase, fraction):
+        if not started:
+            started.append(1)
+            print("started", flush=True)
+    t0 = time.monotonic()
+    try:
+        specsimp.simplify(V, F, target=300, method="partition", evaluate=False,
+                          progress=progress)
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+        sys.exit(42)
+    print("finished", flush=True)
+""")
+
+
+@pytest.mark.skipif(not specsimp._specsimp.phased_progress,
+                    reason="the library before SimplifyProgress cannot cancel")
+def test_sigint_raises_keyboard_interrupt():
+    child = subprocess.Popen([sys.executable, "-c", CHILD, data("bunny.off")],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             env=os.environ.copy())
+    try:
+        assert child.stdout.readline().strip() == "started"
+        # Well inside the run (a few minutes in all): a wait, not a measurement.
+        try:
+            child.wait(timeout=1.0)
+        except subprocess.TimeoutExpired:
+            pass
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=20)  # stopped: far less than the run
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+    assert child.returncode == 42, (out, err)
+    assert out.strip() == "interrupted"
+    assert "Traceback" not in err
