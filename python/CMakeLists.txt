@@ -30,12 +30,6 @@ set(SPECSIMP_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/specsimp)
 pybind11_add_module(_specsimp MODULE NO_EXTRAS module.cpp convert.cpp)
 target_link_libraries(_specsimp PRIVATE specsimp::specsimp specsimp_app_support)
 target_compile_options(_specsimp PRIVATE ${SPECSIMP_WARNINGS})
-# Until the library's phased progress (SimplifyProgress) is merged: the older callback.
-file(STRINGS ${PROJECT_SOURCE_DIR}/include/specsimp/simplify.h SPECSIMP_PHASED_PROGRESS
-     REGEX "struct SimplifyProgress")
-if(SPECSIMP_PHASED_PROGRESS)
-  target_compile_definitions(_specsimp PRIVATE SPECSIMP_PYTHON_PHASED_PROGRESS)
-endif()
 file(RELATIVE_PATH SPECSIMP_LIBDIR_FROM_PYTHON
      ${CMAKE_INSTALL_PREFIX}/${SPECSIMP_PYTHON_INSTALL_DIR}/specsimp ${CMAKE_INSTALL_FULL_LIBDIR})
 set_target_properties(_specsimp PROPERTIES

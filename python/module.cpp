@@ -134,7 +134,6 @@ constexpr double kProgressSeconds = 0.2;
 /// `callable` must outlive the run.
 void set_progress(SimplifyOptions& options, const py::object& callable) {
   options.progress_seconds = kProgressSeconds;
-#ifdef SPECSIMP_PYTHON_PHASED_PROGRESS
   options.progress = [&callable](const SimplifyProgress& p) -> bool {
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -142,22 +141,6 @@ void set_progress(SimplifyOptions& options, const py::object& callable) {
     const py::object r = callable(phase_name(p.phase), p.fraction);
     return r.ptr() != Py_False;
   };
-#else
-  // The library before SimplifyProgress: (current, target) after every batch, and no
-  // cancellation (an exception must not leave the callback): a Python error is kept
-  // and raised when simplify() returns.
-  auto start = std::make_shared<Index>(-1);
-  options.progress = [&callable, start](Index current, Index target) {
-    py::gil_scoped_acquire gil;
-    if (PyErr_Occurred()) return;  // kept for the end of the run
-    if (PyErr_CheckSignals() != 0) return;
-    if (*start < 0) *start = current + 1;
-    if (callable.is_none()) return;
-    const double f = *start > target ? double(*start - current) / double(*start - target) : 1.0;
-    const py::object r = py::reinterpret_steal<py::object>(
-        PyObject_CallFunction(callable.ptr(), "sd", "collapsing", f));
-  };
-#endif
 }
 
 /// simplify() as `specsimp simplify` runs it: the input prepared (automatic repairs,
@@ -186,12 +169,6 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
                              "split_nonmanifold=True splits it into a manifold mesh");
     resolve_target(input.num_vertices(), options);  // validate before any work
     r = simplify(input, options);
-#ifndef SPECSIMP_PYTHON_PHASED_PROGRESS
-    {
-      py::gil_scoped_acquire gil;
-      if (PyErr_Occurred()) throw py::error_already_set();
-    }
-#endif
     if (eval_k > 0) {
       const auto te = Clock::now();
       EvaluationOptions eo;
@@ -313,15 +290,12 @@ PYBIND11_MODULE(_specsimp, m) {
       PyErr_SetString(parameter_error.ptr(), e.what());
     } catch (const sp::NumericalError& e) {
       PyErr_SetString(numerical_error.ptr(), e.what());
-#ifdef SPECSIMP_PYTHON_PHASED_PROGRESS
     } catch (const sp::Cancelled& e) {
       PyErr_SetString(cancelled.ptr(), e.what());
-#endif
     } catch (const sp::Error& e) {
       PyErr_SetString(error.ptr(), e.what());
     }
   });
-  (void)cancelled;
   m.def("read_mesh", &read_mesh_py);
   m.def("write_mesh", &write_mesh_py);
   m.def("repair", &repair_py);
@@ -334,9 +308,5 @@ PYBIND11_MODULE(_specsimp, m) {
   m.def("write_matrix_market", &write_matrix_market_py);
   m.def("read_matrix_market", &read_matrix_market_py);
   m.def("version", [] { return std::string(sp::version()); });
-#ifdef SPECSIMP_PYTHON_PHASED_PROGRESS
-  m.attr("phased_progress") = true;
-#else
-  m.attr("phased_progress") = false;
-#endif
+
 }

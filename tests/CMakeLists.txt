@@ -50,6 +50,14 @@ add_test(NAME plots_test
           --script ${PROJECT_SOURCE_DIR}/scripts/specsimp_plots.py)
 set_tests_properties(plots_test PROPERTIES TIMEOUT 600)
 
+# The Python module (python/): its pytest suite, against the module of this build tree.
+if(TARGET _specsimp)
+  add_test(NAME python_test
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_test PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SPECSIMP_CLI=$<TARGET_FILE:specsimp_cli>;SPECSIMP_BUILD_DIR=${PROJECT_BINARY_DIR};SPECSIMP_PYTHON_INSTALL_DIR=${SPECSIMP_PYTHON_INSTALL_DIR}")
+endif()
+
 # The installed package as a new user meets it (package/package_test.sh): install into
 # a temporary prefix, out-of-tree consumers through find_package and pkg-config, one
 # under ASan, the installed CLI. Not in sanitizer or fuzz builds: a consumer of their

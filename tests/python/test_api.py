@@ -161,7 +161,6 @@ def test_progress_and_exceptions_from_it(bunny):
         specsimp.simplify(V, F, target=1000, evaluate=False, progress=boom)
 
 
-@pytest.mark.skipif(not specsimp._specsimp.phased_progress, reason="needs phased progress")
 def test_progress_returning_false_cancels(bunny):
     V, F = bunny
     with pytest.raises(specsimp.Cancelled):

@@ -6,9 +6,6 @@ import subprocess
 import sys
 import textwrap
 
-import pytest
-
-import specsimp
 from conftest import data
 
 # A run of minutes: the thesis's exact engine (one eigensolve per trial collapse) on the
@@ -33,8 +30,6 @@ CHILD = textwrap.dedent("""
 """)
 
 
-@pytest.mark.skipif(not specsimp._specsimp.phased_progress,
-                    reason="the library before SimplifyProgress cannot cancel")
 def test_sigint_raises_keyboard_interrupt():
     child = subprocess.Popen([sys.executable, "-c", CHILD, data("bunny.off")],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
