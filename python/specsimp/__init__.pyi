@@ -1,1 +1,75 @@
-# stub
+# Type stubs of the specsimp package (docstrings: python/specsimp/__init__.py).
+from os import PathLike
+from typing import Any, Callable, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+import scipy.sparse
+
+from ._errors import Cancelled as Cancelled
+from ._errors import Error as Error
+from ._errors import InputError as InputError
+from ._errors import NumericalError as NumericalError
+from ._errors import ParameterError as ParameterError
+
+_Path = Union[str, PathLike[str]]
+_Array = npt.ArrayLike
+_F64 = npt.NDArray[np.float64]
+_I32 = npt.NDArray[np.int32]
+
+METHODS: Tuple[str, ...]
+
+def version() -> str: ...
+def read_mesh(path: _Path) -> Tuple[_F64, _I32]: ...
+def write_mesh(path: _Path, V: _Array, F: _Array) -> None: ...
+def repair(V: _Array, F: _Array, split_nonmanifold: bool = ...) -> Tuple[_F64, _I32, dict]: ...
+def write_matrix_market(path: _Path, P: Any) -> None: ...
+def read_matrix_market(path: _Path) -> scipy.sparse.csr_matrix: ...
+
+class Result:
+    V: _F64
+    F: _I32
+    P: scipy.sparse.csr_matrix
+    report: dict
+    input_V: _F64
+    input_F: _I32
+    old_to_new: _I32
+
+def simplify(
+    V: _Array,
+    F: _Array,
+    target: Optional[int] = ...,
+    ratio: Optional[float] = ...,
+    method: str = ...,
+    k: Optional[int] = ...,
+    threads: Optional[int] = ...,
+    *,
+    partitions: int = ...,
+    vertices_per_partition: int = ...,
+    similar: int = ...,
+    candidates: int = ...,
+    cost: str = ...,
+    placements: Sequence[float] = ...,
+    refresh_fraction: float = ...,
+    local_correction: bool = ...,
+    screening: bool = ...,
+    placement_margin: float = ...,
+    global_stage: float = ...,
+    global_k: int = ...,
+    rescore_every: int = ...,
+    max_dihedral: float = ...,
+    surface_check: bool = ...,
+    split_nonmanifold: bool = ...,
+    eval_k: int = ...,
+    evaluate: bool = ...,
+    progress: Optional[Callable[[str, float], Optional[bool]]] = ...,
+) -> Result: ...
+def laplacian(V: _Array, F: _Array) -> Tuple[scipy.sparse.csr_matrix, scipy.sparse.csr_matrix]: ...
+def eigs(V: _Array, F: _Array, k: int, unit_area: bool = ...) -> Tuple[_F64, _F64]: ...
+def evaluate(V: _Array, F: _Array, Vc: _Array, Fc: _Array, P: Any = ..., k: int = ...,
+             k_levd: int = ...) -> dict: ...
+def functional_map(V: _Array, F: _Array, Vc: _Array, Fc: _Array, P: Any = ...,
+                   k: int = ...) -> _F64: ...
+def heat_kernel_signature(V: _Array, F: _Array, t: Union[float, Sequence[float]], k: int = ...,
+                          reference: Optional[int] = ..., unit_area: bool = ...,
+                          eig: Optional[Tuple[_Array, _Array]] = ...) -> _F64: ...

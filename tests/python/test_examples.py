@@ -1,0 +1,21 @@
+"""The scripts of examples/ run and write their pictures."""
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+from conftest import HERE, data
+
+EXAMPLES = os.path.join(HERE, "..", "..", "examples")
+
+
+@pytest.mark.parametrize("script", ["transfer_function.py", "functional_map.py"])
+def test_example_writes_a_png(tmp_path, script):
+    out = tmp_path / "out.png"
+    p = subprocess.run([sys.executable, os.path.join(EXAMPLES, script), data("sphere.obj"),
+                        "--target", "200", "--out", str(out)],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
