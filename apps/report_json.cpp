@@ -57,47 +57,46 @@ json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
                       {"k", l.k},
                       {"global", l.global}});
   const SimplifyOptions& o = *in.options;
-  json j = {
-      {"input", in.input},
-      {"output", in.output},
-      // What ran: defaults resolved (k, partitions, threads), every engine option.
-      {"parameters",
-       {{"method", in.method},
-        {"target", r.target_vertices},
-        {"k", r.k},
-        {"partitions", r.levels.empty() ? 0 : r.levels.front().partitions},
-        {"threads",
-         o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency())},
-        {"cost", in.cost},
-        {"max_dihedral_degrees", o.legality.max_dihedral_degrees},
-        {"surface_check", o.legality.check_input_surface},
-        {"repair", in.repair},
-        {"eval_k", in.eval_k}}},
-      {"engine", o.method == SimplifyMethod::Fast
-                     ? json{{"placements", o.placements},
-                            {"refresh_fraction", o.refresh_fraction},
-                            {"placement_margin", o.placement_margin},
-                            {"screening", o.screening},
-                            {"local_correction", o.local_correction},
-                            {"rescore_every", o.rescore_every},
-                            {"global_stage", r.global_k > 0 ? o.global_stage : 0.0},
-                            {"global_k", r.global_k}}
-                 : o.method == SimplifyMethod::Exact
-                     ? json{{"similar", o.similar}, {"candidates", o.candidates}}
-                     : json::object()},
-      {"input_vertices", r.input_vertices},
-      {"output_vertices", r.mesh.num_vertices()},
-      {"output_faces", r.mesh.num_faces()},
-      {"reached_target", r.reached_target},
-      {"message", r.message},
-      {"levels", levels},
-      {"eigensolves", r.eigensolves},
-      {"seconds",
-       {{"partition", r.seconds_partition},
-        {"simplify", r.seconds_simplify},
-        {"library_total", r.seconds_total},
-        {"evaluation", in.eval_seconds},
-        {"wall_total", in.wall_seconds}}}};
+  json j = {{"input", in.input},
+            {"output", in.output},
+            // What ran: defaults resolved (k, partitions, threads), every engine option.
+            {"parameters",
+             {{"method", in.method},
+              {"target", r.target_vertices},
+              {"k", r.k},
+              {"partitions", r.levels.empty() ? 0 : r.levels.front().partitions},
+              {"threads",
+               o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency())},
+              {"cost", in.cost},
+              {"max_dihedral_degrees", o.legality.max_dihedral_degrees},
+              {"surface_check", o.legality.check_input_surface},
+              {"repair", in.repair},
+              {"eval_k", in.eval_k}}},
+            {"engine", o.method == SimplifyMethod::Fast
+                           ? json{{"placements", o.placements},
+                                  {"refresh_fraction", o.refresh_fraction},
+                                  {"placement_margin", o.placement_margin},
+                                  {"screening", o.screening},
+                                  {"local_correction", o.local_correction},
+                                  {"rescore_every", o.rescore_every},
+                                  {"global_stage", r.global_k > 0 ? o.global_stage : 0.0},
+                                  {"global_k", r.global_k}}
+                       : o.method == SimplifyMethod::Exact
+                           ? json{{"similar", o.similar}, {"candidates", o.candidates}}
+                           : json::object()},
+            {"input_vertices", r.input_vertices},
+            {"output_vertices", r.mesh.num_vertices()},
+            {"output_faces", r.mesh.num_faces()},
+            {"reached_target", r.reached_target},
+            {"message", r.message},
+            {"levels", levels},
+            {"eigensolves", r.eigensolves},
+            {"seconds",
+             {{"partition", r.seconds_partition},
+              {"simplify", r.seconds_simplify},
+              {"library_total", r.seconds_total},
+              {"evaluation", in.eval_seconds},
+              {"wall_total", in.wall_seconds}}}};
   if (in.eval_k > 0 && in.evaluation) j["metrics"] = metrics_json(*in.evaluation);
   return j;
 }
@@ -119,7 +118,8 @@ Preparation prepare_mesh(Mesh& mesh, bool split_non_manifold, const std::string&
     const size_t sources = to_source.empty() ? static_cast<size_t>(before) : to_source.size();
     for (size_t i = sources; i-- > 0;) {
       const Index m = to_source.empty() ? static_cast<Index>(i) : to_source[i];
-      if (m >= 0 && repair.old_to_new[m] >= 0) to_user[repair.old_to_new[m]] = static_cast<Index>(i);
+      if (m >= 0 && repair.old_to_new[m] >= 0)
+        to_user[repair.old_to_new[m]] = static_cast<Index>(i);
     }
     for (Index* v : {&stats.first_non_manifold_edge[0], &stats.first_non_manifold_edge[1],
                      &stats.first_non_manifold_vertex})

@@ -28,16 +28,16 @@ nlohmann::json metrics_json(const SpectralEvaluation& e);
 /// names or descriptions of the fine mesh, the coarse mesh and P, both sizes, both
 /// spectra with zero round-off removed, and metrics_json().
 nlohmann::json eval_json(const std::string& fine, const std::string& coarse,
-                         const std::string& p_source, Index fine_vertices,
-                         Index coarse_vertices, const SpectralEvaluation& e);
+                         const std::string& p_source, Index fine_vertices, Index coarse_vertices,
+                         const SpectralEvaluation& e);
 
 /// What a `simplify --report` describes besides the SimplifyResult.
 struct ReportInputs {
-  std::string input, output;   ///< file names as given
-  std::string method, cost;    ///< command-line names ("fast", "levd")
+  std::string input, output;                 ///< file names as given
+  std::string method, cost;                  ///< command-line names ("fast", "levd")
   const SimplifyOptions* options = nullptr;  ///< the options that ran
-  bool repair = false;         ///< non-manifold splitting asked for
-  int eval_k = 0;              ///< 0: no evaluation (then `evaluation` is ignored)
+  bool repair = false;                       ///< non-manifold splitting asked for
+  int eval_k = 0;                            ///< 0: no evaluation (then `evaluation` is ignored)
   const SpectralEvaluation* evaluation = nullptr;
   double eval_seconds = 0, wall_seconds = 0;
 };

@@ -16,6 +16,9 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
+# For tests/CMakeLists.txt (python_test): the interpreter the module is built for.
+set(SPECSIMP_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "")
+
 # Relative to the install prefix: where the interpreter looks for packages of that prefix
 # (Debian: lib/python3.X/dist-packages, which /usr/local's python3 searches).
 execute_process(

@@ -180,9 +180,9 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
     in.wall_seconds = seconds_since(t0);
     report = cli::simplify_report_json(r, in).dump(2);
   }
-  return py::make_tuple(vertices_array(r.mesh.V), faces_array(r.mesh.F), csr_parts(r.P),
-                        report, prep.changes, index_array(prep.old_to_new),
-                        vertices_array(input.V), faces_array(input.F));
+  return py::make_tuple(vertices_array(r.mesh.V), faces_array(r.mesh.F), csr_parts(r.P), report,
+                        prep.changes, index_array(prep.old_to_new), vertices_array(input.V),
+                        faces_array(input.F));
 }
 
 py::tuple laplacian_py(const py::array& V, const py::array& F) {
@@ -308,5 +308,4 @@ PYBIND11_MODULE(_specsimp, m) {
   m.def("write_matrix_market", &write_matrix_market_py);
   m.def("read_matrix_market", &read_matrix_market_py);
   m.def("version", [] { return std::string(sp::version()); });
-
 }

@@ -53,7 +53,7 @@ set_tests_properties(plots_test PROPERTIES TIMEOUT 600)
 # The Python module (python/): its pytest suite, against the module of this build tree.
 if(TARGET _specsimp)
   add_test(NAME python_test
-    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    COMMAND ${SPECSIMP_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_test PROPERTIES TIMEOUT 600 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SPECSIMP_CLI=$<TARGET_FILE:specsimp_cli>;SPECSIMP_BUILD_DIR=${PROJECT_BINARY_DIR};SPECSIMP_PYTHON_INSTALL_DIR=${SPECSIMP_PYTHON_INSTALL_DIR}")
 endif()
