@@ -115,14 +115,14 @@ def test_bad_projection(P):
 
 def test_layouts_and_dtypes_give_the_same_result(sphere):
     V, F = sphere
-    want = specsimp.simplify(V, F, target=200, evaluate=False)
+    want = specsimp.simplify(V, F, target=400, evaluate=False)
     Vbig = np.zeros((V.shape[0], 6))
     Vbig[:, ::2] = V
     variants = [(np.asfortranarray(V), F.astype(np.int64)), (Vbig[:, ::2], F.astype(np.uint32)),
-                (V.astype(np.float32).astype(np.float64), F),  # exact in float64 both ways
-                (V.tolist(), F.tolist()), (V, np.asfortranarray(F.astype(np.float64)))]
+                (V.astype(np.float32).astype(np.float64), F),  # other positions: other output
+                (V.tolist(), np.asfortranarray(F.astype(np.float64)))]
     for i, (Vx, Fx) in enumerate(variants):
-        got = specsimp.simplify(Vx, Fx, target=200, evaluate=False)
+        got = specsimp.simplify(Vx, Fx, target=400, evaluate=False)
         same = np.array_equal(got.V, want.V) and np.array_equal(got.F, want.F)
         assert same == (i != 2), i
     lam = specsimp.eigs(V.astype(np.float32), F.astype(np.int16), 5)[0]

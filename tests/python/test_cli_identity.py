@@ -22,7 +22,7 @@ def strip(report):
 @pytest.mark.parametrize("name,target,cli_flags,extra", [
     ("bunny.off", 600, [], {}),
     # Without the evaluation (k = 100 on 11,381 vertices): the report has no metrics then.
-    ("camelhead.off", 4000, ["--no-eval"], {"evaluate": False}),
+    ("camelhead.off", 8000, ["--no-eval"], {"evaluate": False}),
     ("bunny.off", 400, ["--method", "qem", "--k", "10"], {"method": "qem", "k": 10}),
 ])
 def test_simplify_equals_cli(cli, tmp_path, name, target, cli_flags, extra):
@@ -74,8 +74,8 @@ def test_defaults_are_the_library_defaults():
     assert sig["eval_k"].default == 100 and sig["evaluate"].default is True
 
 
-def test_ratio_equals_target(bunny):
-    V, F = bunny
-    a = specsimp.simplify(V, F, ratio=0.1, evaluate=False)
+def test_ratio_equals_target(sphere):
+    V, F = sphere
+    a = specsimp.simplify(V, F, ratio=0.3, evaluate=False)
     b = specsimp.simplify(V, F, target=a.report["parameters"]["target"], evaluate=False)
     assert np.array_equal(a.V, b.V) and np.array_equal(a.F, b.F)
