@@ -8,7 +8,7 @@ positions, int32 faces and scipy.sparse.csr_matrix operators.
 
 Errors raise InputError, ParameterError or NumericalError (ValueError / RuntimeError
 subclasses) with the library's message. simplify() releases the GIL while it works;
-Ctrl-C stops it within a second with KeyboardInterrupt.
+Ctrl-C stops it with KeyboardInterrupt at the engine's next collapse or trial.
 """
 
 import json
@@ -168,8 +168,10 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
 
     progress: a callable receiving (phase, fraction) on the calling thread ("preparing",
     "partitioning", "collapsing", "global stage", "finishing"; fraction in [0, 1]);
-    returning False cancels (Cancelled). Ctrl-C raises KeyboardInterrupt within a second;
-    nothing is left half-done (the inputs are never modified).
+    returning False cancels (Cancelled). Ctrl-C raises KeyboardInterrupt (looked for at
+    every progress call, every 0.2 s while the engines collapse; the run stops at the
+    engine's next collapse or trial); nothing is left half-done (the inputs are never
+    modified). The evaluation (evaluate=True) is not interruptible.
     """
     V, F = _arrays.mesh(V, F)
     if (target is None) == (ratio is None):
