@@ -2,13 +2,16 @@
 // phases in order from the calling thread, with a share done that never goes back and
 // ends at 1; returning false (or throwing) cancels the run, which then throws Cancelled
 // (or the callback's exception) and calls back no more. Reporting changes no output.
+#include <specsimp/eigen.h>
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
+#include <specsimp/operators.h>
 #include <specsimp/simplify.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -191,4 +194,18 @@ TEST(Progress, ACallbackExceptionCancelsAndIsRethrown) {
     EXPECT_EQ(phases.back(), SimplifyPhase::Collapsing);
     EXPECT_EQ(std::count(phases.begin(), phases.end(), SimplifyPhase::Collapsing), 1);
   }
+}
+
+// A large partition's eigensolve (seconds at 10^5 vertices) is cut short too: the
+// solver checks the stop flag before each factorization and Lanczos step.
+TEST(Progress, AStopFlagCancelsAnEigensolve) {
+  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
+  const auto L = cotan_laplacian(bunny);
+  const Eigen::VectorXd M = barycentric_mass(bunny);
+  std::atomic<bool> stop{true};
+  EigenSolverOptions o;
+  o.stop = &stop;
+  EXPECT_THROW(generalized_eigs(L, M, 10, o), Cancelled);
+  stop = false;
+  EXPECT_EQ(generalized_eigs(L, M, 10, o).values.size(), 10);
 }

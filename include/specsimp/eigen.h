@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <atomic>
 
 namespace specsimp {
 
@@ -20,6 +21,9 @@ struct EigenSolverOptions {
   int max_iterations = 1000;  ///< Lanczos restarts
   int ncv = 0;                ///< Lanczos subspace size; 0 chooses max(2k+1, k+20)
   bool compute_vectors = true;
+  /// When set, checked before each factorization and Lanczos step: once it is true the
+  /// solve stops and throws Cancelled (a cancelled simplify(), SimplifyOptions::progress).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// The first k eigenpairs.

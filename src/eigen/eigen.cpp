@@ -25,8 +25,8 @@ class ShiftInvertOp {
  public:
   using Scalar = double;
 
-  ShiftInvertOp(const SpMat& L, const Eigen::VectorXd& mass)
-      : L_(L), mass_(mass), sqrt_mass_(mass.cwiseSqrt()) {}
+  ShiftInvertOp(const SpMat& L, const Eigen::VectorXd& mass, const std::atomic<bool>* stop)
+      : L_(L), mass_(mass), sqrt_mass_(mass.cwiseSqrt()), stop_(stop) {}
 
   Eigen::Index rows() const { return L_.rows(); }
   Eigen::Index cols() const { return L_.cols(); }
@@ -37,6 +37,7 @@ class ShiftInvertOp {
   /// Number of eigenvalues below tau (Sylvester inertia of L - tau M via LDL^T),
   /// or -1 when the factorization fails.
   int count_below(double tau) const {
+    check_stop();
     SpMat A = L_;
     for (Eigen::Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= tau * mass_[i];
     Eigen::SimplicialLDLT<SpMat> ldlt(A);
@@ -48,6 +49,7 @@ class ShiftInvertOp {
 
   void set_shift(double sigma) {
     if (factored_ && sigma == sigma_) return;
+    check_stop();
     sigma_ = sigma;
     factored_ = true;
     SpMat A = L_;
@@ -67,6 +69,7 @@ class ShiftInvertOp {
   }
 
   void perform_op(const double* x_in, double* y_out) const {
+    check_stop();
     Eigen::Map<const Eigen::VectorXd> x(x_in, rows());
     Eigen::Map<Eigen::VectorXd> y(y_out, rows());
     Eigen::VectorXd xin = x;
@@ -80,11 +83,16 @@ class ShiftInvertOp {
   }
 
  private:
+  void check_stop() const {
+    if (stop_ && stop_->load(std::memory_order_relaxed)) throw Cancelled("eigensolve cancelled");
+  }
+
   static constexpr Eigen::Index kCholmodMinSize = 20000;
   const SpMat& L_;
   const Eigen::VectorXd& mass_;
   Eigen::VectorXd sqrt_mass_;
   const Eigen::MatrixXd* deflate_ = nullptr;
+  const std::atomic<bool>* stop_ = nullptr;
   double sigma_ = 0;
   bool factored_ = false;
   std::unique_ptr<Eigen::SimplicialLDLT<SpMat>> ldlt_;
@@ -145,7 +153,7 @@ EigenPairs solve_block(const SpMat& L, const Eigen::VectorXd& mass, int k,
   ratio /= n;
   const double sigma = -1e-6 * std::max(ratio, 1e-300);
 
-  ShiftInvertOp op(L, mass);
+  ShiftInvertOp op(L, mass, options.stop);
   int ncv = options.ncv > 0 ? options.ncv : std::max(2 * k + 1, k + 20);
   ncv = std::min(ncv, n);
 

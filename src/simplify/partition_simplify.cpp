@@ -415,10 +415,14 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     };
     // Runs one pass of partitions, reporting while it runs; ends the run if cancelled.
     auto run_pass = [&](auto&& pass) {
-      if (reporter.active())
-        run_reporting(options.progress_seconds, pass, report_progress);
-      else
-        pass();
+      try {
+        if (reporter.active())
+          run_reporting(options.progress_seconds, pass, report_progress);
+        else
+          pass();
+      } catch (const Cancelled&) {  // an eigensolve stopped by the cancellation
+        if (!reporter.cancelled()) throw;
+      }
       if (reporter.cancelled() || !report_progress()) reporter.throw_if_cancelled();
     };
     if (!report_progress()) reporter.throw_if_cancelled();

@@ -115,6 +115,7 @@ class PartitionSimplifier {
     const int k = std::min(options_.k, n - 1);
     EigenSolverOptions eo;
     eo.compute_vectors = false;
+    eo.stop = work_->stop;
     ++work_->eigensolves;
     return generalized_eigs(cotan_laplacian(sub), barycentric_mass(sub), k, eo).values;
   }

@@ -173,7 +173,9 @@ class FastPartition {
     refresh_at_ = static_cast<Index>(std::floor((1.0 - options_.refresh_fraction) * work_.alive));
     if (n < 3) return;
     const int k = std::min(options_.k, n - 1);
-    const EigenPairs e = generalized_eigs(cotan_laplacian(sub), barycentric_mass(sub), k);
+    EigenSolverOptions eo;
+    eo.stop = work_.stop;  // a cancelled run does not wait for a large partition's solve
+    const EigenPairs e = generalized_eigs(cotan_laplacian(sub), barycentric_mass(sub), k, eo);
     ++work_.eigensolves;
     basis_.reset(e.values, e.vectors, local);
     if (work_.has_reference && work_.lambda_in.size() > k) work_.lambda_in.conservativeResize(k);
