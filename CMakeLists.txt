@@ -148,16 +148,49 @@ set_target_properties(specsimp PROPERTIES
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})  # 0.x: a minor release may break the ABI
 
 # ---- the command-line tool ----
-add_executable(specsimp_cli apps/specsimp.cpp apps/compare.cpp apps/validators.cpp)
+add_executable(specsimp_cli apps/specsimp.cpp apps/compare.cpp apps/validators.cpp
+  apps/report_html.cpp)
 # `compare` draws its pictures with scripts/specsimp_plots.py (python3-matplotlib): the
 # source tree's when the executable runs from this build directory, else the installed
 # copy at this path relative to the executable.
 file(RELATIVE_PATH SPECSIMP_PLOTS_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_DATADIR}/specsimp/specsimp_plots.py)
+# The HTML report's template (apps/report_html.h): web/src with three.js and uPlot, bundled
+# by web/build.mjs (node, esbuild) from web/node_modules, which only scripts/install-deps
+# fills (npm ci, versions pinned by web/package-lock.json): nothing is fetched here. Without
+# web/node_modules the CLI writes everything but report.html, saying so in one line.
+set(SPECSIMP_REPORT_TEMPLATE ${PROJECT_BINARY_DIR}/report_template.html)
+file(RELATIVE_PATH SPECSIMP_REPORT_TEMPLATE_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/specsimp/report_template.html)
+find_program(SPECSIMP_NODE node)
+set(SPECSIMP_WEB_MODULES ${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules)
+if(SPECSIMP_NODE AND EXISTS ${SPECSIMP_WEB_MODULES}/.package-lock.json)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SPECSIMP_WEB_MODULES}/.package-lock.json)
+  add_custom_command(OUTPUT ${SPECSIMP_REPORT_TEMPLATE}
+    COMMAND ${SPECSIMP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/build.mjs ${SPECSIMP_REPORT_TEMPLATE}
+    DEPENDS web/build.mjs web/src/report.js web/src/report.css web/src/template.html
+            web/package-lock.json ${SPECSIMP_WEB_MODULES}/.package-lock.json
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/web
+    COMMENT "Bundling the HTML report template (web/build.mjs)" VERBATIM)
+  add_custom_target(specsimp_report_template ALL DEPENDS ${SPECSIMP_REPORT_TEMPLATE})
+  add_dependencies(specsimp_cli specsimp_report_template)
+  install(FILES ${SPECSIMP_REPORT_TEMPLATE} DESTINATION ${CMAKE_INSTALL_DATADIR}/specsimp)
+  install(FILES ${SPECSIMP_WEB_MODULES}/three/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/specsimp/licenses
+          RENAME three.js-LICENSE)
+  install(FILES ${SPECSIMP_WEB_MODULES}/uplot/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/specsimp/licenses
+          RENAME uPlot-LICENSE)
+  set(SPECSIMP_HAVE_REPORT_TEMPLATE ON)
+else()
+  message(WARNING "web/node_modules or node missing: `specsimp compare` and `simplify "
+                  "--report-html` will not write report.html (run scripts/install-deps)")
+  set(SPECSIMP_HAVE_REPORT_TEMPLATE OFF)
+endif()
 target_compile_definitions(specsimp_cli PRIVATE
   SPECSIMP_BUILD_DIR="${PROJECT_BINARY_DIR}"
   SPECSIMP_SOURCE_PLOTS_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/specsimp_plots.py"
-  SPECSIMP_INSTALLED_PLOTS_SCRIPT="${SPECSIMP_PLOTS_FROM_BINDIR}")
+  SPECSIMP_INSTALLED_PLOTS_SCRIPT="${SPECSIMP_PLOTS_FROM_BINDIR}"
+  SPECSIMP_BUILD_REPORT_TEMPLATE="${SPECSIMP_REPORT_TEMPLATE}"
+  SPECSIMP_INSTALLED_REPORT_TEMPLATE="${SPECSIMP_REPORT_TEMPLATE_FROM_BINDIR}")
 # Installed, the CLI finds libspecsimp relative to itself, wherever the prefix is.
 file(RELATIVE_PATH SPECSIMP_LIBDIR_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
 set_target_properties(specsimp_cli PROPERTIES

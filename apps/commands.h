@@ -19,6 +19,9 @@ namespace specsimp::cli {
 /// file. Throws InputError naming the file.
 Mesh prepare_input(const std::string& path, bool split_non_manifold);
 
+/// Path of the running specsimp executable (/proc/self/exe); throws Error if unknown.
+std::string self_executable();
+
 /// The values of `--method` (method_name() of every SimplifyMethod).
 inline const std::vector<std::string> kMethodNames = {"fast", "partition", "qem", "lowpass",
                                                       "uniform"};

@@ -1,5 +1,6 @@
 // `specsimp compare`: every method side by side on one input (issue 4).
 #include "commands.h"
+#include "report_html.h"
 #include "validators.h"
 
 #include <specsimp/eigen.h>
@@ -45,13 +46,6 @@ struct MethodRun {
   double cpu_seconds = 0;  ///< user + system time of the child
   std::string message;  ///< last line of the child's stderr when it failed
 };
-
-std::string self_executable() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw Error("cannot locate the specsimp executable (/proc/self/exe)");
-  return p.string();
-}
 
 std::string last_line(const fs::path& file) {
   std::ifstream in(file);
@@ -200,6 +194,13 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
 
 }  // namespace
 
+std::string self_executable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw Error("cannot locate the specsimp executable (/proc/self/exe)");
+  return p.string();
+}
+
 CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {
   CLI::App* cmd = app.add_subcommand(
       "compare", "Run several methods on one mesh; metrics, report and pictures");
@@ -297,6 +298,7 @@ int run_compare(const CompareArgs& args) {
                 {"k_eval", k},
                 {"methods", json::array()}};
   bool all_ok = true;
+  std::vector<HtmlMethodView> html_views;
   for (const MethodRun& run : runs) {
     const std::string& method = run.name;
     const fs::path dir = out / method;
@@ -310,6 +312,9 @@ int run_compare(const CompareArgs& args) {
     if (run.exit_code != 0 && run.exit_code != 3) {
       all_ok = false;
       report["methods"].push_back(m);
+      html_views.emplace_back();
+      html_views.back().name = method;
+      html_views.back().error = run.message.empty() ? "failed" : run.message;
       std::fprintf(stderr, "compare: warning: %s failed: %s\n", method.c_str(),
                    run.message.c_str());
       continue;
@@ -354,6 +359,7 @@ int run_compare(const CompareArgs& args) {
                                 {"C", {{"own", method + "/C_own.mtx"},
                                        {"closest", method + "/C_closest.mtx"}}},
                                 {"hks", method + "/hks.txt"}});
+    html_views.push_back({method, "", coarse, e_cp, P_cp, cref});
   }
   write_file_atomic((out / "compare.json").string(), plots.dump(1) + "\n");
 
@@ -372,6 +378,23 @@ int run_compare(const CompareArgs& args) {
                      last_line(out / "plots_log.txt").c_str());
     }
   }
+  // The interactive report (report_html.h); a missing template is a warning.
+  HtmlReport html;
+  html.title = "specsimp compare: " + fs::path(args.input).filename().string() + " -> " +
+               std::to_string(args.target) + " vertices";
+  html.subtitle = "Metrics with k_eval " + std::to_string(k) +
+                  " on unit-area meshes (tr M = 1); eigenfunctions, heat kernel signature (from "
+                  "input vertex " + std::to_string(ref) + ") and curvature on unit-area meshes.";
+  html.input_name = fs::path(args.input).filename().string();
+  html.input = input;
+  html.fine = fine;
+  html.hks_reference = ref;
+  html.hks_t = args.hks_t;
+  html.methods = std::move(html_views);
+  html.table = metrics_table(report["methods"]);
+  html.table_note = "own: the method's own P; closest: the closest-point P. Wall time, CPU time "
+                    "and peak memory are those of the `specsimp simplify` child process.";
+  report["html"] = write_report_html((out / "report.html").string(), html, "compare");
   write_file_atomic((out / "report.json").string(), report.dump(2) + "\n");
   if (!runs.empty() && std::none_of(runs.begin(), runs.end(),
                    [](const MethodRun& r) { return r.exit_code == 0 || r.exit_code == 3; }))

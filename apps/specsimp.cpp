@@ -1,6 +1,7 @@
 // specsimp command-line tool: parse -> options struct -> library call -> exit code.
 // Exit codes: 0 success, 1 input/numerical error, 2 usage error.
 #include "commands.h"
+#include "report_html.h"
 #include "validators.h"
 
 #include <specsimp/eigen.h>
@@ -266,6 +267,7 @@ int run_eval(const EvalArgs& args) {
 // ---- simplify ---------------------------------------------------------------------
 struct SimplifyArgs {
   std::string input, output, P, report;
+  std::string report_html;  ///< --report-html FILE (report_html.h)
   std::string method = "fast";
   std::string cost = "levd";
   SimplifyOptions options;
@@ -344,6 +346,8 @@ int run_simplify(SimplifyArgs& args) {
   check_writable(args.output, {".obj", ".off", ".ply"}, "-o", "the output mesh");
   if (!args.P.empty()) check_writable(args.P, {".mtx"}, "--P", "the projection");
   if (!args.report.empty()) check_writable(args.report, {".json"}, "--report", "the report");
+  if (!args.report_html.empty())
+    check_writable(args.report_html, {".html"}, "--report-html", "the HTML report");
   args.options.threads = specsimp::cli::capped_threads(args.options.threads, args.quiet);
 
   Mesh input = specsimp::cli::prepare_input(args.input, args.repair);
@@ -442,6 +446,11 @@ int run_simplify(SimplifyArgs& args) {
     if (!args.no_eval)
       j["metrics"] = metrics_json(e);
     outputs.push_back({args.report, j.dump(2) + "\n"});
+  }
+  if (!args.report_html.empty()) {
+    const std::string page = specsimp::cli::simplify_report_html(
+        args.input, input, args.method, r.mesh, r.P, args.eval_k, total);
+    if (!page.empty()) outputs.push_back({args.report_html, page});
   }
   {
     TerminationDeferred deferred;  // Ctrl-C or kill now waits until the outputs are renamed
@@ -569,6 +578,8 @@ int main(int argc, char** argv) {
                      "fast: plain first-order estimates (no local enrichment)");
   simp_cmd->add_option("--P", simp.P, "Write the projection P (Matrix Market .mtx)");
   simp_cmd->add_option("--report", simp.report, "Write a JSON report");
+  simp_cmd->add_option("--report-html", simp.report_html,
+                       "Write an interactive HTML report: input and output side by side");
   simp_cmd->add_option("--eval-k", simp.eval_k, "Eigenvectors in the evaluation's functional map")
       ->check(integer_in(1, 2000));
   simp_cmd->add_flag("--no-eval", simp.no_eval, "Skip the spectral evaluation");

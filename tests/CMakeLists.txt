@@ -49,6 +49,18 @@ add_test(NAME plots_test
           --script ${PROJECT_SOURCE_DIR}/scripts/specsimp_plots.py)
 set_tests_properties(plots_test PROPERTIES TIMEOUT 600)
 
+# The HTML report in a real browser (web/test/report_test.mjs): headless Chromium
+# (Debian's chromium, SwiftShader WebGL) driven by playwright-core from web/node_modules,
+# both installed by scripts/install-deps. Needs the report template (see the top-level
+# CMakeLists.txt); not in sanitizer or fuzz builds (the browser is not what they check).
+if(SPECSIMP_HAVE_REPORT_TEMPLATE AND NOT SPECSIMP_SANITIZE AND NOT SPECSIMP_FUZZ)
+  add_test(NAME report_html_test
+    COMMAND ${SPECSIMP_NODE} ${PROJECT_SOURCE_DIR}/web/test/report_test.mjs
+            --cli $<TARGET_FILE:specsimp_cli> --data ${SPECSIMP_TEST_DATA_DIR}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/report_html_test)
+  set_tests_properties(report_html_test PROPERTIES TIMEOUT 180)
+endif()
+
 # The installed package as a new user meets it (package/package_test.sh): install into
 # a temporary prefix, out-of-tree consumers through find_package and pkg-config, one
 # under ASan, the installed CLI. Not in sanitizer or fuzz builds: a consumer of their

@@ -1,0 +1,357 @@
+// The interactive HTML report: the data (meshes, per-vertex fields, spectra, maps, table)
+// as JSON inside the prebuilt template of web/build.mjs. See report_html.h.
+#include "report_html.h"
+
+#include "commands.h"
+
+#include <specsimp/errors.h>
+#include <specsimp/io.h>
+#include <specsimp/operators.h>
+#include <specsimp/projection.h>
+#include <specsimp/simplify.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <sys/resource.h>
+
+namespace specsimp::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+/// Base64 of raw bytes (the report's float32 and uint32 arrays, little-endian).
+std::string base64(const void* data, size_t size) {
+  static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((size + 2) / 3 * 4);
+  for (size_t i = 0; i < size; i += 3) {
+    const unsigned v = (p[i] << 16) | (i + 1 < size ? p[i + 1] << 8 : 0) |
+                       (i + 2 < size ? p[i + 2] : 0);
+    out += kDigits[(v >> 18) & 63];
+    out += kDigits[(v >> 12) & 63];
+    out += i + 1 < size ? kDigits[(v >> 6) & 63] : '=';
+    out += i + 2 < size ? kDigits[v & 63] : '=';
+  }
+  return out;
+}
+
+/// A field as base64 float32 (non-finite values become NaN: grey in the view).
+std::string floats(const Eigen::VectorXd& v) {
+  std::vector<float> f(static_cast<size_t>(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    f[i] = std::isfinite(v[i]) ? static_cast<float>(v[i]) : std::numeric_limits<float>::quiet_NaN();
+  return base64(f.data(), f.size() * sizeof(float));
+}
+
+/// The heat kernel times offered: half-decade steps around t.
+std::vector<double> hks_times(double t) {
+  std::vector<double> ts;
+  for (int e = -2; e <= 2; ++e) ts.push_back(t * std::pow(10.0, 0.5 * e));
+  return ts;
+}
+
+/// Mean curvature H = (M^-1 L V) . n / 2 (L the positive semi-definite cotan Laplacian,
+/// n the area-weighted vertex normal): positive on a sphere with outward normals.
+Eigen::VectorXd mean_curvature(const Mesh& mesh) {
+  const Eigen::MatrixXd LV = cotan_laplacian(mesh) * Eigen::MatrixXd(mesh.V);
+  const Eigen::VectorXd mass = barycentric_mass(mesh);
+  Eigen::MatrixXd normals = Eigen::MatrixXd::Zero(mesh.V.rows(), 3);
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                          c = mesh.V.row(mesh.F(f, 2));
+    const Eigen::RowVector3d n = (b - a).cross(c - a).transpose();
+    for (int j = 0; j < 3; ++j) normals.row(mesh.F(f, j)) += n;
+  }
+  Eigen::VectorXd H(mesh.V.rows());
+  for (Eigen::Index i = 0; i < H.size(); ++i) {
+    const double len = normals.row(i).norm();
+    H[i] = mass[i] > 0 && len > 0 ? 0.5 * LV.row(i).dot(normals.row(i)) / (len * mass[i])
+                                  : std::numeric_limits<double>::quiet_NaN();
+  }
+  return H;
+}
+
+/// The per-vertex fields of one mesh, by the menu's keys.
+using Fields = std::vector<std::pair<std::string, Eigen::VectorXd>>;
+
+/// One view's JSON: the mesh (simplified for display above kDisplayMaxVertices, the
+/// fields carried along by the closest-point projection) and its fields.
+json view_json(const std::string& name, const std::string& label, const Mesh& mesh,
+               const Fields& fields, std::vector<std::string>& decimated) {
+  Mesh shown = mesh;
+  Eigen::SparseMatrix<double> to_shown;
+  if (mesh.num_vertices() > kDisplayMaxVertices) {
+    SimplifyOptions so;
+    so.method = SimplifyMethod::Qem;
+    so.target_vertices = kDisplayMaxVertices;
+    shown = simplify(mesh, so).mesh;
+    to_shown = closest_point_projection(mesh, shown.V);
+    decimated.push_back(name + " (" + std::to_string(mesh.num_vertices()) + " -> " +
+                        std::to_string(shown.num_vertices()) + " vertices)");
+  }
+  std::vector<float> pos(static_cast<size_t>(shown.V.size()));
+  for (Index i = 0; i < shown.num_vertices(); ++i)
+    for (int c = 0; c < 3; ++c) pos[3 * i + c] = static_cast<float>(shown.V(i, c));
+  std::vector<uint32_t> tri(static_cast<size_t>(shown.F.size()));
+  for (Index f = 0; f < shown.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) tri[3 * f + c] = static_cast<uint32_t>(shown.F(f, c));
+  json fj = json::object();
+  for (const auto& [key, values] : fields)
+    fj[key] = floats(to_shown.size() ? Eigen::VectorXd(to_shown * values) : values);
+  return {{"name", name},
+          {"label", label},
+          {"ok", true},
+          {"vertices", mesh.num_vertices()},
+          {"display_vertices", shown.num_vertices()},
+          {"positions", base64(pos.data(), pos.size() * sizeof(float))},
+          {"faces", base64(tri.data(), tri.size() * sizeof(uint32_t))},
+          {"fields", fj}};
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read the report template " + path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// JSON safe inside <script>: every '<' (only in strings) escaped, so no closing tag.
+std::string script_safe(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char ch : s) {
+    if (ch == '<')
+      out += "\\u003c";
+    else
+      out += ch;
+  }
+  return out;
+}
+
+}  // namespace
+
+HtmlMethodView make_method_view(const std::string& name, const Mesh& input,
+                                const EigenPairs& fine, Index hks_reference, Mesh output) {
+  HtmlMethodView v;
+  v.name = name;
+  v.P = closest_point_projection(input, output.V);
+  EvaluationOptions eo;
+  eo.k_eval = static_cast<int>(fine.values.size());
+  v.eval = evaluate_spectral(fine.values, fine.vectors, output, v.P, eo);
+  const Eigen::Vector3d p = input.V.row(hks_reference).transpose();
+  (output.V.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&v.hks_reference);
+  v.mesh = std::move(output);
+  return v;
+}
+
+json metrics_table(const json& methods) {
+  json columns = json::array();
+  auto col = [&](const char* key, const char* label, bool lower, const char* format) {
+    columns.push_back({{"key", key}, {"label", label}, {"lower_is_better", lower}, {"format", format}});
+  };
+  col("method", "method", false, "text");
+  col("P", "P", false, "text");
+  col("vertices", "vertices", false, "int");
+  col("wall_seconds", "wall s", true, "real");
+  col("cpu_seconds", "cpu s", true, "real");
+  col("peak_mb", "peak MB", true, "real");
+  col("CL", "‖C‖_L", true, "real");
+  col("CD", "‖C‖_D", true, "real");
+  col("levd15", "L_evd 1-15", true, "real");
+  col("eig_rel_err_15", "err 1-15", true, "real");
+  col("eig_rel_err_100", "err 1-100", true, "real");
+  col("hks_rel_err", "HKS err", true, "real");
+  json rows = json::array();
+  for (const json& m : methods) {
+    json base = {{"method", m.at("name")}};
+    for (const char* key : {"wall_seconds", "cpu_seconds", "peak_mb"})
+      if (m.contains(key)) base[key] = m[key];
+    if (!m.contains("metrics")) {
+      base["P"] = "failed";
+      base["message"] = m.value("message", "");
+      rows.push_back(base);
+      continue;
+    }
+    for (const char* kind : {"own", "closest"}) {
+      if (!m["metrics"].contains(kind)) continue;
+      json r = base;
+      r["P"] = kind;
+      r["vertices"] = m.at("vertices");
+      for (const char* key : {"CL", "CD", "levd15", "eig_rel_err_15", "eig_rel_err_100"})
+        r[key] = m["metrics"][kind].at(key);
+      if (m.contains("hks_rel_err")) r["hks_rel_err"] = m["hks_rel_err"];
+      rows.push_back(r);
+    }
+  }
+  return {{"columns", columns}, {"rows", rows}};
+}
+
+std::string report_template_path() {
+  if (const char* env = std::getenv("SPECSIMP_REPORT_TEMPLATE")) return env;
+  const fs::path exe_dir = fs::path(self_executable()).parent_path();
+  std::error_code ec;
+  if (fs::equivalent(exe_dir, SPECSIMP_BUILD_DIR, ec)) return SPECSIMP_BUILD_REPORT_TEMPLATE;
+  return (exe_dir / SPECSIMP_INSTALLED_REPORT_TEMPLATE).lexically_normal().string();
+}
+
+std::string render_report_html(const HtmlReport& r) {
+  const std::string page = read_text(report_template_path());
+  const std::vector<double> ts = hks_times(r.hks_t);
+  const int m = std::min<int>(kReportEigenfunctions, static_cast<int>(r.fine.values.size()));
+  const Mesh unit_in = unit_area_copy(r.input);
+  const double scale_in = std::sqrt(std::max(surface_area(r.input), 1e-300));
+  std::vector<Eigen::VectorXd> hks_in;
+  for (double t : ts)
+    hks_in.push_back(heat_kernel_signature(r.fine.values, r.fine.vectors, r.hks_reference, t));
+
+  std::vector<std::string> decimated;
+  json views = json::array(), spectra = json::array(), maps = json::array();
+  const Eigen::VectorXd zeros = Eigen::VectorXd::Zero(r.input.num_vertices());
+  {
+    Fields f;
+    for (int i = 0; i < m; ++i) f.emplace_back("eig" + std::to_string(i), r.fine.vectors.col(i));
+    for (size_t j = 0; j < ts.size(); ++j) {
+      f.emplace_back("hks" + std::to_string(j), hks_in[j]);
+      f.emplace_back("hkserr" + std::to_string(j), zeros);
+    }
+    f.emplace_back("curv", mean_curvature(unit_in));
+    f.emplace_back("dist", zeros);
+    json v = view_json("input", "input: " + r.input_name + " (" +
+                                    std::to_string(r.input.num_vertices()) + " vertices)",
+                       r.input, f, decimated);
+    Eigen::Vector3d lo = r.input.V.colwise().minCoeff(), hi = r.input.V.colwise().maxCoeff();
+    v["centre"] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+    v["radius"] = std::max(0.5 * (hi - lo).norm(), 1e-300);
+    views.push_back(v);
+    spectra.push_back({{"name", "input"}, {"values", to_vector(zero_round_off(r.fine.values))}});
+  }
+  for (const HtmlMethodView& mv : r.methods) {
+    if (!mv.error.empty()) {
+      views.push_back({{"name", mv.name}, {"label", mv.name}, {"ok", false}, {"message", mv.error}});
+      continue;
+    }
+    const SpectralEvaluation& e = mv.eval;
+    const int k = e.k_used;
+    Fields f;
+    for (int i = 0; i < std::min(m, k); ++i) {
+      const double sign = e.C(i, i) < 0 ? -1.0 : 1.0;  // align with the input's eigenfunction
+      f.emplace_back("eig" + std::to_string(i), sign * e.coarse_vectors.col(i));
+    }
+    for (size_t j = 0; j < ts.size(); ++j) {
+      const Eigen::VectorXd h =
+          heat_kernel_signature(e.coarse_values, e.coarse_vectors, mv.hks_reference, ts[j]);
+      const Eigen::VectorXd carried = mv.P * hks_in[j];
+      const double nj = std::max(hks_in[j].cwiseAbs().maxCoeff(), 1e-300);
+      f.emplace_back("hks" + std::to_string(j), h);
+      f.emplace_back("hkserr" + std::to_string(j), (h - carried).cwiseAbs() / nj);
+    }
+    f.emplace_back("curv", mean_curvature(unit_area_copy(mv.mesh)));
+    const Eigen::MatrixXd on_input = mv.P * Eigen::MatrixXd(r.input.V);
+    f.emplace_back("dist", (Eigen::MatrixXd(mv.mesh.V) - on_input).rowwise().norm() / scale_in);
+    views.push_back(view_json(mv.name, mv.name + " (" + std::to_string(mv.mesh.num_vertices()) +
+                                           " vertices)",
+                              mv.mesh, f, decimated));
+    spectra.push_back({{"name", mv.name}, {"values", to_vector(zero_round_off(e.coarse_values))}});
+    const int ks = std::min(k, kReportMapSize);
+    std::vector<float> C(static_cast<size_t>(ks) * ks);
+    for (int i = 0; i < ks; ++i)
+      for (int j = 0; j < ks; ++j) C[static_cast<size_t>(i) * ks + j] = static_cast<float>(e.C(i, j));
+    maps.push_back({{"name", mv.name}, {"k", ks}, {"C", base64(C.data(), C.size() * sizeof(float))}});
+  }
+  std::string note;
+  if (!decimated.empty()) {
+    note = "Shown simplified for display only (QEM, at most " +
+           std::to_string(kDisplayMaxVertices) + " vertices; fields carried by the closest-point " +
+           "projection; every number is computed on the full mesh): ";
+    for (size_t i = 0; i < decimated.size(); ++i) note += (i ? ", " : "") + decimated[i];
+    note += ".";
+  }
+  json hks = {{"t", ts}, {"default_index", 2}, {"reference_vertex", r.hks_reference}};
+  const json data = {{"title", r.title},      {"subtitle", r.subtitle}, {"display_note", note},
+                     {"eigenfunctions", m},   {"hks", hks},            {"views", views},
+                     {"spectra", spectra},    {"maps", maps},          {"table", r.table},
+                     {"table_note", r.table_note}};
+  const std::string marker = "@SPECSIMP_REPORT_DATA@";
+  const size_t at = page.find(marker);
+  if (at == std::string::npos) throw Error("the report template has no data marker");
+  return page.substr(0, at) + script_safe(data.dump()) + page.substr(at + marker.size());
+}
+
+bool write_report_html(const std::string& path, const HtmlReport& report, const char* command) {
+  const std::string tmpl = report_template_path();
+  if (!fs::exists(tmpl)) {
+    std::fprintf(stderr,
+                 "%s: warning: %s not written: no report template %s (run scripts/install-deps, "
+                 "then rebuild; or set SPECSIMP_REPORT_TEMPLATE)\n",
+                 command, path.c_str(), tmpl.c_str());
+    return false;
+  }
+  write_file_atomic(path, render_report_html(report));
+  return true;
+}
+
+std::string simplify_report_html(const std::string& input_path, const Mesh& input,
+                                 const std::string& method, const Mesh& output,
+                                 const Eigen::SparseMatrix<double>& P_own, int k_eval,
+                                 double wall_seconds) {
+  const std::string tmpl = report_template_path();
+  if (!fs::exists(tmpl)) {
+    std::fprintf(stderr,
+                 "specsimp: warning: the HTML report is not written: no report template %s "
+                 "(run scripts/install-deps, then rebuild; or set SPECSIMP_REPORT_TEMPLATE)\n",
+                 tmpl.c_str());
+    return "";
+  }
+  HtmlReport html;
+  html.input_name = fs::path(input_path).filename().string();
+  html.title = "specsimp simplify: " + html.input_name + " -> " +
+               std::to_string(output.num_vertices()) + " vertices (" + method + ")";
+  html.input = input;
+  const Mesh unit = unit_area_copy(input);
+  const int k = std::min<int>(k_eval, static_cast<int>(input.num_vertices()) - 1);
+  html.fine = generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), k);
+  unit.V.rowwise().squaredNorm().maxCoeff(&html.hks_reference);  // a tip (as compare)
+  html.subtitle = "Metrics with k_eval " + std::to_string(k) +
+                  " on unit-area meshes (tr M = 1); heat kernel signature from input vertex " +
+                  std::to_string(html.hks_reference) + ".";
+  HtmlMethodView view = make_method_view(method, input, html.fine, html.hks_reference, output);
+  EvaluationOptions eo;
+  eo.k_eval = k;
+  const SpectralEvaluation own = evaluate_spectral(html.fine.values, html.fine.vectors, output, P_own, eo);
+  // The relative M~-norm error of the transferred heat kernel signature, as compare's.
+  const Eigen::VectorXd h_in = heat_kernel_signature(html.fine.values, html.fine.vectors,
+                                                     html.hks_reference, html.hks_t);
+  const Eigen::VectorXd h = heat_kernel_signature(view.eval.coarse_values, view.eval.coarse_vectors,
+                                                  view.hks_reference, html.hks_t);
+  const Eigen::VectorXd carried = view.P * h_in;
+  const Eigen::VectorXd mass = barycentric_mass(unit_area_copy(output));
+  const double hks_err = std::sqrt(mass.dot((h - carried).cwiseAbs2()) /
+                                   std::max(mass.dot(carried.cwiseAbs2()), 1e-300));
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const json entry = {{"name", method},
+                      {"vertices", output.num_vertices()},
+                      {"wall_seconds", wall_seconds},
+                      {"peak_mb", usage.ru_maxrss / 1024.0},
+                      {"hks_rel_err", hks_err},
+                      {"metrics", {{"own", metrics_json(own)}, {"closest", metrics_json(view.eval)}}}};
+  html.table = metrics_table(json::array({entry}));
+  html.table_note = "own: the method's own P; closest: the closest-point P. Wall time: this "
+                    "simplify run up to its outputs (reading the input included); peak memory: "
+                    "this process's.";
+  html.methods.push_back(std::move(view));
+  return render_report_html(html);
+}
+
+}  // namespace specsimp::cli

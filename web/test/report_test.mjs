@@ -1,0 +1,180 @@
+// Browser test of the HTML report (issue 19), run by ctest (tests/CMakeLists.txt):
+// `specsimp compare` and `specsimp simplify --report-html` write reports of the test
+// meshes; headless Chromium (Debian's /usr/bin/chromium, driven by playwright-core, WebGL
+// by SwiftShader) opens each from disk and checks that
+//   - the page raises no console error and reports itself ready;
+//   - every mesh view is drawn (pixel statistics of a screenshot), a failed method shows
+//     its one-line error instead;
+//   - switching the colour field changes the pixels;
+//   - the metrics table's best cells are the lowest values of report.json.
+// Usage: node report_test.mjs --cli build/specsimp --data tests/data --work DIR
+//        [--chromium /usr/bin/chromium] [--images docs/images] [--mesh FILE --target N]
+import {chromium} from 'playwright-core';
+import {execFileSync} from 'node:child_process';
+import {mkdirSync, readFileSync, rmSync, writeFileSync, existsSync} from 'node:fs';
+import {join, resolve} from 'node:path';
+import {pathToFileURL} from 'node:url';
+import assert from 'node:assert/strict';
+
+const opt = {chromium: '/usr/bin/chromium'};
+for (let i = 2; i < process.argv.length; i += 2) opt[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
+for (const k of ['cli', 'data', 'work']) if (!opt[k]) throw new Error(`missing --${k}`);
+if (!existsSync(opt.chromium)) throw new Error(`no Chromium at ${opt.chromium} (run scripts/install-deps)`);
+rmSync(opt.work, {recursive: true, force: true});
+mkdirSync(opt.work, {recursive: true});
+
+function run(args) {
+  try {
+    execFileSync(resolve(opt.cli), args, {stdio: ['ignore', 'ignore', 'pipe']});
+    return 0;
+  } catch (e) {
+    if (e.status === 3) return 3;  // a method failed or missed its target: still reported
+    throw new Error(`specsimp ${args.join(' ')} failed (${e.status}): ${e.stderr}`);
+  }
+}
+
+const browser = await chromium.launch({
+  executablePath: opt.chromium,
+  args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist',
+         '--disable-gpu-sandbox', '--allow-file-access-from-files'],
+});
+
+/** Opens a report; returns the page and how long it took to become ready (ms). */
+async function open(file) {
+  const page = await browser.newPage({viewport: {width: 1400, height: 1000}});
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  const t0 = Date.now();
+  await page.goto(pathToFileURL(resolve(file)).href);
+  await page.waitForFunction(() => document.body.dataset.ready !== undefined, null, {timeout: 30000});
+  const ms = Date.now() - t0;
+  assert.equal(await page.evaluate(() => document.body.dataset.ready), 'true', `${file}: ${errors}`);
+  return {page, errors, ms};
+}
+
+/** Pixel statistics of a screenshot of each canvas: decoded by the browser itself. */
+async function canvasStats(page) {
+  const handles = await page.$$('canvas.view-canvas');
+  const stats = [];
+  for (const h of handles) {
+    const png = (await h.screenshot()).toString('base64');
+    stats.push(await page.evaluate(async (b64) => {
+      const img = new Image();
+      img.src = `data:image/png;base64,${b64}`;
+      await img.decode();
+      const c = document.createElement('canvas');
+      c.width = img.width; c.height = img.height;
+      const ctx = c.getContext('2d');
+      ctx.drawImage(img, 0, 0);
+      const d = ctx.getImageData(0, 0, c.width, c.height).data;
+      let drawn = 0;
+      const colours = new Set();
+      for (let i = 0; i < d.length; i += 4) {
+        if (d[i] < 245 || d[i + 1] < 245 || d[i + 2] < 245) ++drawn;
+        colours.add((d[i] >> 3) << 10 | (d[i + 1] >> 3) << 5 | d[i + 2] >> 3);
+      }
+      return {drawn: drawn / (d.length / 4), colours: colours.size, pixels: Array.from(d)};
+    }, png));
+  }
+  return stats;
+}
+
+function meanDifference(a, b) {
+  let s = 0;
+  for (let i = 0; i < a.length; ++i) s += Math.abs(a[i] - b[i]);
+  return s / a.length;
+}
+
+/** Checks views, field switching and the table of one report against its report.json. */
+async function checkReport(file, reportJson, expectFailed = []) {
+  const {page, errors, ms} = await open(file);
+  const before = await canvasStats(page);
+  const failed = await page.$$eval('.view-error', (els) => els.map((e) => e.textContent));
+  assert.equal(failed.length, expectFailed.length, `${file}: failed views ${failed}`);
+  for (const name of expectFailed) assert.ok(failed.some((t) => t.startsWith(`${name} failed:`)), `${file}: ${name}`);
+  assert.ok(before.length >= 2, `${file}: ${before.length} views`);
+  before.forEach((s, i) => {
+    assert.ok(s.drawn > 0.05, `${file}: view ${i} blank (${(100 * s.drawn).toFixed(1)} % drawn)`);
+    assert.ok(s.colours > 20, `${file}: view ${i} has ${s.colours} colours`);
+  });
+  await page.selectOption('#field', 'hks');
+  const after = await canvasStats(page);
+  after.forEach((s, i) => {
+    const d = meanDifference(before[i].pixels, s.pixels);
+    assert.ok(d > 2, `${file}: view ${i} unchanged by the colour field (${d})`);
+  });
+  await page.selectOption('#field', 'eig');
+  if (reportJson) checkTable(await tableBest(page), reportJson, file);
+  assert.deepEqual(errors, [], `${file}: console errors`);
+  return {page, ms};
+}
+
+/** The marked cells: {column: ["method/P", ...]}. */
+function tableBest(page) {
+  return page.$$eval('#metrics tbody tr', (rows) => {
+    const best = {};
+    for (const tr of rows) {
+      const cells = Object.fromEntries(Array.from(tr.cells).map((td) => [td.dataset.col, td]));
+      for (const td of tr.querySelectorAll('td.best'))
+        (best[td.dataset.col] ??= []).push(`${cells.method.textContent}/${cells.P.textContent}`);
+    }
+    return best;
+  });
+}
+
+/** The lowest value of each column from report.json itself, and the rows holding it. */
+function checkTable(best, report, file) {
+  const rows = [];
+  for (const m of report.methods) {
+    if (!m.metrics) continue;
+    for (const kind of ['own', 'closest']) {
+      rows.push({id: `${m.name}/${kind}`, wall_seconds: m.wall_seconds, cpu_seconds: m.cpu_seconds,
+                 peak_mb: m.peak_mb, hks_rel_err: m.hks_rel_err, ...m.metrics[kind]});
+    }
+  }
+  for (const m of report.methods) if (!m.metrics) rows.push({id: `${m.name}/failed`, wall_seconds: m.wall_seconds, cpu_seconds: m.cpu_seconds, peak_mb: m.peak_mb});
+  for (const col of ['wall_seconds', 'cpu_seconds', 'peak_mb', 'CL', 'CD', 'levd15',
+                     'eig_rel_err_15', 'eig_rel_err_100', 'hks_rel_err']) {
+    const values = rows.filter((r) => typeof r[col] === 'number');
+    const low = Math.min(...values.map((r) => r[col]));
+    const want = values.filter((r) => r[col] === low).map((r) => r.id).sort();
+    assert.deepEqual((best[col] ?? []).sort(), want, `${file}: best of ${col}`);
+  }
+}
+
+const timings = {};
+const t0 = Date.now();
+// compare: the thesis bunny with three methods, one of them failing (see below).
+const bunny = join(opt.work, 'bunny');
+run(['compare', opt.mesh ?? join(opt.data, 'bunny.off'), '--target', opt.target ?? '300',
+     '--methods', 'fast,qem,uniform', '--k-eval', '30', '--no-plots', '--quiet', '--out', bunny]);
+const bunnyReport = JSON.parse(readFileSync(join(bunny, 'report.json'), 'utf8'));
+const {page, ms} = await checkReport(join(bunny, 'report.html'), bunnyReport);
+timings.bunny_open_ms = ms;
+if (opt.images) {
+  mkdirSync(opt.images, {recursive: true});
+  await page.screenshot({path: join(opt.images, 'report_html.png'), fullPage: false});
+}
+// simplify --report-html: one run (input vs output).
+const sphereHtml = join(opt.work, 'sphere.html');
+run(['simplify', join(opt.data, 'sphere.obj'), '-o', join(opt.work, 'sphere_out.off'),
+     '--target', '150', '--eval-k', '20', '--quiet', '--report-html', sphereHtml]);
+timings.sphere_open_ms = (await checkReport(sphereHtml, null)).ms;
+// An open mesh and a multi-component one; on the latter a target below what the thesis
+// engine (partition) can reach makes that method fail: its error replaces its view.
+const camel = join(opt.work, 'camelhead');
+run(['compare', join(opt.data, 'camelhead.off'), '--target', '800', '--methods', 'fast,qem',
+     '--k-eval', '20', '--no-plots', '--quiet', '--out', camel]);
+timings.camelhead_open_ms = (await checkReport(join(camel, 'report.html'),
+    JSON.parse(readFileSync(join(camel, 'report.json'), 'utf8')))).ms;
+const multi = join(opt.work, 'multi');
+run(['compare', join(opt.data, 'multiple_objects.off'), '--target', '30', '--methods', 'fast,qem',
+     '--k-eval', '10', '--no-plots', '--quiet', '--out', multi]);
+const multiReport = JSON.parse(readFileSync(join(multi, 'report.json'), 'utf8'));
+const failing = multiReport.methods.filter((m) => !m.metrics).map((m) => m.name);
+timings.multi_open_ms = (await checkReport(join(multi, 'report.html'), multiReport, failing)).ms;
+await browser.close();
+timings.total_s = (Date.now() - t0) / 1000;
+writeFileSync(join(opt.work, 'timings.json'), JSON.stringify(timings, null, 1));
+console.log(`report_test: ok ${JSON.stringify(timings)}`);
