@@ -103,12 +103,21 @@ case $STEP in
       fail "specsimp --version says '$("$PREFIX/bin/specsimp" --version)'"
     # Pictures need the installed plots script: the installed CLI never looks in the
     # source tree, and SPECSIMP_PLOTS (the override) must not be set here.
-    env -u SPECSIMP_PLOTS "$PREFIX/bin/specsimp" compare "$MESH" --target "$TARGET" \
+    env -u SPECSIMP_PLOTS -u SPECSIMP_REPORT_TEMPLATE "$PREFIX/bin/specsimp" compare "$MESH" --target "$TARGET" \
       --methods uniform --out "$WORK/compare" -q 2>"$WORK/compare.err" ||
       fail "compare exited with $? ($(tail -n 1 "$WORK/compare.err"))"
     grep -q '"pictures": true' "$WORK/compare/report.json" ||
       fail "compare drew no pictures: $(cat "$WORK/compare.err")"
     [ -s "$WORK/compare/fmap_all.png" ] || fail "no fmap_all.png"
+    # The HTML report needs the installed template (share/specsimp/report_template.html)
+    # when the build made one (web/node_modules present, see CMakeLists.txt).
+    if [ -f "$BUILD/report_template.html" ]; then
+      [ -f "$PREFIX/share/specsimp/report_template.html" ] || fail "no installed report template"
+      [ -f "$PREFIX/share/specsimp/licenses/three.js-LICENSE" ] || fail "no three.js licence"
+      grep -q '"html": true' "$WORK/compare/report.json" ||
+        fail "compare wrote no report.html: $(cat "$WORK/compare.err")"
+      grep -q 'id="specsimp-data"' "$WORK/compare/report.html" || fail "report.html has no data"
+    fi
     echo "cli: specsimp $VERSION; compare drew its pictures with the installed script"
     ;;
   *)

@@ -23,10 +23,14 @@ const VIRIDIS = [[68, 1, 84], [72, 40, 120], [62, 74, 137], [49, 104, 142], [38,
                  [31, 158, 137], [53, 183, 121], [109, 205, 89], [180, 222, 44], [253, 231, 37]];
 const DIVERGING = [[59, 76, 192], [124, 159, 249], [192, 212, 245], [242, 242, 242],
                    [242, 203, 183], [238, 132, 104], [180, 4, 38]];
-function colormap(table, s, out, o) {
+/** sRGB colour of s in [0, 1] into out[o..o+2] (0-1); linear: for three.js vertex colours. */
+function colormap(table, s, out, o, linear = false) {
   const x = Math.min(Math.max(s, 0), 1) * (table.length - 1);
   const i = Math.min(Math.floor(x), table.length - 2), f = x - i;
-  for (let c = 0; c < 3; ++c) out[o + c] = (table[i][c] * (1 - f) + table[i + 1][c] * f) / 255;
+  for (let c = 0; c < 3; ++c) {
+    const v = (table[i][c] * (1 - f) + table[i + 1][c] * f) / 255;
+    out[o + c] = !linear ? v : v <= 0.04045 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4;
+  }
 }
 function cssColor(table, s) {
   const c = [0, 0, 0];
@@ -49,13 +53,20 @@ const camera = new THREE.PerspectiveCamera(35, 1, 0.01, 100);
 const target = new THREE.Vector3(0, 0, 0);
 camera.position.set(0, 0, 3.2);
 let wireframe = false;
+// One WebGL context for all views (browsers limit their number and each costs start-up
+// time): each view is drawn off screen, then copied into its own 2D canvas.
+let renderer = null;
 
 /** Renders every view with the shared camera. */
 function renderAll() {
   for (const v of views) {
-    if (!v.renderer) continue;
+    if (!v.scene) continue;
+    const w = v.canvas.width, h = v.canvas.height;
+    renderer.setSize(w, h, false);
     v.light.position.copy(camera.position);
-    v.renderer.render(v.scene, camera);
+    renderer.render(v.scene, camera);
+    v.ctx.clearRect(0, 0, w, h);
+    v.ctx.drawImage(renderer.domElement, 0, 0, w, h);
   }
 }
 
@@ -78,9 +89,12 @@ function buildView(view, container, centre, scale) {
   const canvas = document.createElement('canvas');
   canvas.className = 'view-canvas';
   box.appendChild(canvas);
-  const renderer = new THREE.WebGLRenderer({canvas, antialias: true, preserveDrawingBuffer: true});
-  renderer.setPixelRatio(1);
-  renderer.setClearColor(0xffffff, 1);
+  if (!renderer) {
+    renderer = new THREE.WebGLRenderer({antialias: true, preserveDrawingBuffer: true});
+    renderer.setPixelRatio(1);
+    renderer.setClearColor(0xffffff, 1);
+  }
+  const ctx = canvas.getContext('2d');
   const positions = decode(view.positions, Float32Array);
   for (let i = 0; i < positions.length; i += 3)
     for (let c = 0; c < 3; ++c) positions[i + c] = (positions[i + c] - centre[c]) * scale;
@@ -100,8 +114,8 @@ function buildView(view, container, centre, scale) {
       {color: 0x000000, wireframe: true, transparent: true, opacity: 0.35}));
   wire.visible = wireframe;
   scene.add(wire);
-  scene.add(new THREE.AmbientLight(0xffffff, 1.2));
-  const light = new THREE.DirectionalLight(0xffffff, 2.0);  // a head light, see renderAll
+  scene.add(new THREE.AmbientLight(0xffffff, 1.0));
+  const light = new THREE.DirectionalLight(0xffffff, 1.8);  // a head light, see renderAll
   scene.add(light);
   const controls = new OrbitControls(camera, canvas);
   controls.target = target;
@@ -109,7 +123,7 @@ function buildView(view, container, centre, scale) {
   controls.addEventListener('change', renderAll);
   const fields = {};
   for (const [k, b64] of Object.entries(view.fields)) fields[k] = b64;
-  views.push({view, renderer, scene, light, geometry, colors, wire, controls, canvas, fields, cache: {}});
+  views.push({view, ctx, scene, light, geometry, colors, wire, controls, canvas, fields, cache: {}});
 }
 
 function fieldValues(v, key) {
@@ -122,7 +136,7 @@ function fieldValues(v, key) {
 function sharedRange(key, diverging) {
   const all = [];
   for (const v of views) {
-    if (!v.renderer) continue;
+    if (!v.scene) continue;
     const f = fieldValues(v, key);
     if (!f) continue;
     const step = Math.max(1, Math.floor(f.length / 20000));
@@ -144,11 +158,11 @@ function applyField(kind, index) {
   const [lo, hi] = sharedRange(key, diverging);
   currentRange = [lo, hi];
   for (const v of views) {
-    if (!v.renderer) continue;
+    if (!v.scene) continue;
     const f = fieldValues(v, key);
     for (let i = 0; i < v.colors.length / 3; ++i) {
-      if (f && Number.isFinite(f[i])) colormap(table, (f[i] - lo) / (hi - lo), v.colors, 3 * i);
-      else v.colors.fill(0.6, 3 * i, 3 * i + 3);
+      if (f && Number.isFinite(f[i])) colormap(table, (f[i] - lo) / (hi - lo), v.colors, 3 * i, true);
+      else v.colors.fill(0.3, 3 * i, 3 * i + 3);
     }
     v.geometry.attributes.color.needsUpdate = true;
   }
@@ -164,9 +178,9 @@ function applyField(kind, index) {
 
 function resize() {
   for (const v of views) {
-    if (!v.renderer) continue;
-    const w = v.canvas.clientWidth, h = v.canvas.clientHeight;
-    v.renderer.setSize(w, h, false);
+    if (!v.scene) continue;
+    v.canvas.width = v.canvas.clientWidth;
+    v.canvas.height = v.canvas.clientHeight;
   }
   camera.aspect = 1;
   camera.updateProjectionMatrix();
@@ -306,19 +320,24 @@ function buildTable() {
 
 // ---- page --------------------------------------------------------------------------------
 function main() {
+  const t0 = performance.now();
   document.getElementById('title').textContent = data.title;
   document.getElementById('subtitle').textContent = data.subtitle;
   document.getElementById('display-note').textContent = data.display_note;
   document.getElementById('table-note').textContent = data.table_note;
   const input = data.views[0];
   const container = document.getElementById('views');
-  for (const view of data.views) buildView(view, container, input.centre, 1 / input.radius);
-  buildControls();
-  buildCharts();
-  buildMaps();
-  buildTable();
+  const stage = (name, f) => { const t = performance.now(); f(); timings[name] = Math.round(performance.now() - t); };
+  const timings = {};
+  stage('views', () => { for (const view of data.views) buildView(view, container, input.centre, 1 / input.radius); });
+  stage('controls', buildControls);
+  stage('charts', buildCharts);
+  stage('maps', buildMaps);
+  stage('table', buildTable);
   window.addEventListener('resize', resize);
-  resize();
+  stage('render', resize);
+  document.body.dataset.timings = JSON.stringify(timings);
+  document.body.dataset.setupMs = String(Math.round(performance.now() - t0));
   document.body.dataset.ready = 'true';
 }
 

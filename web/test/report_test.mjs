@@ -23,9 +23,12 @@ if (!existsSync(opt.chromium)) throw new Error(`no Chromium at ${opt.chromium} (
 rmSync(opt.work, {recursive: true, force: true});
 mkdirSync(opt.work, {recursive: true});
 
+const runSeconds = {};
 function run(args) {
+  const t = Date.now();
   try {
     execFileSync(resolve(opt.cli), args, {stdio: ['ignore', 'ignore', 'pipe']});
+    runSeconds[`${args[0]} ${args[1].split('/').pop()}`] = (Date.now() - t) / 1000;
     return 0;
   } catch (e) {
     if (e.status === 3) return 3;  // a method failed or missed its target: still reported
@@ -35,8 +38,9 @@ function run(args) {
 
 const browser = await chromium.launch({
   executablePath: opt.chromium,
-  args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist',
-         '--disable-gpu-sandbox', '--allow-file-access-from-files'],
+  // WebGL without a GPU: ANGLE on SwiftShader (--use-angle=swiftshader alone takes ~2 s
+  // to make a context here, swiftshader-webgl ~40 ms).
+  args: ['--use-gl=angle', '--use-angle=swiftshader-webgl', '--enable-unsafe-swiftshader'],
 });
 
 /** Opens a report; returns the page and how long it took to become ready (ms). */
@@ -161,8 +165,7 @@ const sphereHtml = join(opt.work, 'sphere.html');
 run(['simplify', join(opt.data, 'sphere.obj'), '-o', join(opt.work, 'sphere_out.off'),
      '--target', '150', '--eval-k', '20', '--quiet', '--report-html', sphereHtml]);
 timings.sphere_open_ms = (await checkReport(sphereHtml, null)).ms;
-// An open mesh and a multi-component one; on the latter a target below what the thesis
-// engine (partition) can reach makes that method fail: its error replaces its view.
+// An open mesh and a multi-component one.
 const camel = join(opt.work, 'camelhead');
 run(['compare', join(opt.data, 'camelhead.off'), '--target', '800', '--methods', 'fast,qem',
      '--k-eval', '20', '--no-plots', '--quiet', '--out', camel]);
@@ -172,9 +175,19 @@ const multi = join(opt.work, 'multi');
 run(['compare', join(opt.data, 'multiple_objects.off'), '--target', '30', '--methods', 'fast,qem',
      '--k-eval', '10', '--no-plots', '--quiet', '--out', multi]);
 const multiReport = JSON.parse(readFileSync(join(multi, 'report.json'), 'utf8'));
-const failing = multiReport.methods.filter((m) => !m.metrics).map((m) => m.name);
-timings.multi_open_ms = (await checkReport(join(multi, 'report.html'), multiReport, failing)).ms;
+timings.multi_open_ms = (await checkReport(join(multi, 'report.html'), multiReport)).ms;
+// A failed method (no test mesh makes one fail: compare's failures are the child's, e.g.
+// out of memory) as compare writes it, {ok: false, message}: its error replaces its view.
+const page2 = readFileSync(join(multi, 'report.html'), 'utf8');
+const marker = '<script type="application/json" id="specsimp-data">';
+const at = page2.indexOf(marker) + marker.length, end = page2.indexOf('</script>', at);
+const data = JSON.parse(page2.slice(at, end));
+data.views[2] = {name: 'qem', label: 'qem', ok: false, message: 'specsimp: out of memory'};
+const failedHtml = join(multi, 'report_failed.html');
+writeFileSync(failedHtml, page2.slice(0, at) + JSON.stringify(data).replaceAll('<', '\\u003c') + page2.slice(end));
+await checkReport(failedHtml, multiReport, ['qem']);
 await browser.close();
 timings.total_s = (Date.now() - t0) / 1000;
+timings.cli_s = runSeconds;
 writeFileSync(join(opt.work, 'timings.json'), JSON.stringify(timings, null, 1));
 console.log(`report_test: ok ${JSON.stringify(timings)}`);
