@@ -22,6 +22,12 @@ Mesh prepare_input(const std::string& path, bool split_non_manifold);
 /// Path of the running specsimp executable (/proc/self/exe); throws Error if unknown.
 std::string self_executable();
 
+/// A file the CLI ships: $env_var if set; else, for the executable in its build
+/// directory, `in_build`; else (installed) `installed`, a path relative to the
+/// executable's directory (<bindir>/../share/specsimp/...).
+std::string data_file(const char* env_var, const std::string& in_build,
+                      const std::string& installed);
+
 /// The values of `--method` (method_name() of every SimplifyMethod).
 inline const std::vector<std::string> kMethodNames = {"fast", "partition", "qem", "lowpass",
                                                       "uniform"};

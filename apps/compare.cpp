@@ -144,11 +144,7 @@ std::string fmt(double v, const char* f = "%.4g") {
 /// the source tree's scripts/specsimp_plots.py; else (installed) the one installed with it,
 /// <bindir>/../share/specsimp/specsimp_plots.py.
 std::string plots_script() {
-  if (const char* env = std::getenv("SPECSIMP_PLOTS")) return env;
-  const fs::path exe_dir = fs::path(self_executable()).parent_path();
-  std::error_code ec;
-  if (fs::equivalent(exe_dir, SPECSIMP_BUILD_DIR, ec)) return SPECSIMP_SOURCE_PLOTS_SCRIPT;
-  return (exe_dir / SPECSIMP_INSTALLED_PLOTS_SCRIPT).lexically_normal().string();
+  return data_file("SPECSIMP_PLOTS", SPECSIMP_SOURCE_PLOTS_SCRIPT, SPECSIMP_INSTALLED_PLOTS_SCRIPT);
 }
 
 std::string markdown_report(const CompareArgs& args, const json& report) {
@@ -199,6 +195,15 @@ std::string self_executable() {
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw Error("cannot locate the specsimp executable (/proc/self/exe)");
   return p.string();
+}
+
+std::string data_file(const char* env_var, const std::string& in_build,
+                      const std::string& installed) {
+  if (const char* env = std::getenv(env_var)) return env;
+  const fs::path exe_dir = fs::path(self_executable()).parent_path();
+  std::error_code ec;
+  if (fs::equivalent(exe_dir, SPECSIMP_BUILD_DIR, ec)) return in_build;
+  return (exe_dir / installed).lexically_normal().string();
 }
 
 CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {

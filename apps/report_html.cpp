@@ -35,8 +35,8 @@ std::string base64(const void* data, size_t size) {
   std::string out;
   out.reserve((size + 2) / 3 * 4);
   for (size_t i = 0; i < size; i += 3) {
-    const unsigned v = (p[i] << 16) | (i + 1 < size ? p[i + 1] << 8 : 0) |
-                       (i + 2 < size ? p[i + 2] : 0);
+    const unsigned v =
+        (p[i] << 16) | (i + 1 < size ? p[i + 1] << 8 : 0) | (i + 2 < size ? p[i + 2] : 0);
     out += kDigits[(v >> 18) & 63];
     out += kDigits[(v >> 12) & 63];
     out += i + 1 < size ? kDigits[(v >> 6) & 63] : '=';
@@ -45,12 +45,19 @@ std::string base64(const void* data, size_t size) {
   return out;
 }
 
-/// A field as base64 float32 (non-finite values become NaN: grey in the view).
-std::string floats(const Eigen::VectorXd& v) {
-  std::vector<float> f(static_cast<size_t>(v.size()));
+/// A field for display, quantized to 16 bits (half the size of float32, far finer than a
+/// colour map): {lo, hi, q} with value = lo + q (hi - lo) / 65534, q = 65535 for a
+/// non-finite value (grey in the view); q base64 uint16.
+json quantized(const Eigen::VectorXd& v) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double x : v)
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  if (!(lo <= hi)) lo = hi = 0;
+  const double step = hi > lo ? (hi - lo) / 65534.0 : 1.0;
+  std::vector<uint16_t> q(static_cast<size_t>(v.size()));
   for (Eigen::Index i = 0; i < v.size(); ++i)
-    f[i] = std::isfinite(v[i]) ? static_cast<float>(v[i]) : std::numeric_limits<float>::quiet_NaN();
-  return base64(f.data(), f.size() * sizeof(float));
+    q[i] = std::isfinite(v[i]) ? static_cast<uint16_t>(std::lround((v[i] - lo) / step)) : 65535;
+  return {{"lo", lo}, {"hi", hi}, {"q", base64(q.data(), q.size() * sizeof(uint16_t))}};
 }
 
 /// The heat kernel times offered: half-decade steps around t.
@@ -107,7 +114,7 @@ json view_json(const std::string& name, const std::string& label, const Mesh& me
     for (int c = 0; c < 3; ++c) tri[3 * f + c] = static_cast<uint32_t>(shown.F(f, c));
   json fj = json::object();
   for (const auto& [key, values] : fields)
-    fj[key] = floats(to_shown.size() ? Eigen::VectorXd(to_shown * values) : values);
+    fj[key] = quantized(to_shown.size() ? Eigen::VectorXd(to_shown * values) : values);
   return {{"name", name},
           {"label", label},
           {"ok", true},
@@ -141,8 +148,8 @@ std::string script_safe(const std::string& s) {
 
 }  // namespace
 
-HtmlMethodView make_method_view(const std::string& name, const Mesh& input,
-                                const EigenPairs& fine, Index hks_reference, Mesh output) {
+HtmlMethodView make_method_view(const std::string& name, const Mesh& input, const EigenPairs& fine,
+                                Index hks_reference, Mesh output) {
   HtmlMethodView v;
   v.name = name;
   v.P = closest_point_projection(input, output.V);
@@ -158,7 +165,8 @@ HtmlMethodView make_method_view(const std::string& name, const Mesh& input,
 json metrics_table(const json& methods) {
   json columns = json::array();
   auto col = [&](const char* key, const char* label, bool lower, const char* format) {
-    columns.push_back({{"key", key}, {"label", label}, {"lower_is_better", lower}, {"format", format}});
+    columns.push_back(
+        {{"key", key}, {"label", label}, {"lower_is_better", lower}, {"format", format}});
   };
   col("method", "method", false, "text");
   col("P", "P", false, "text");
@@ -198,11 +206,8 @@ json metrics_table(const json& methods) {
 }
 
 std::string report_template_path() {
-  if (const char* env = std::getenv("SPECSIMP_REPORT_TEMPLATE")) return env;
-  const fs::path exe_dir = fs::path(self_executable()).parent_path();
-  std::error_code ec;
-  if (fs::equivalent(exe_dir, SPECSIMP_BUILD_DIR, ec)) return SPECSIMP_BUILD_REPORT_TEMPLATE;
-  return (exe_dir / SPECSIMP_INSTALLED_REPORT_TEMPLATE).lexically_normal().string();
+  return data_file("SPECSIMP_REPORT_TEMPLATE", SPECSIMP_BUILD_REPORT_TEMPLATE,
+                   SPECSIMP_INSTALLED_REPORT_TEMPLATE);
 }
 
 std::string render_report_html(const HtmlReport& r) {
@@ -227,9 +232,10 @@ std::string render_report_html(const HtmlReport& r) {
     }
     f.emplace_back("curv", mean_curvature(unit_in));
     f.emplace_back("dist", zeros);
-    json v = view_json("input", "input: " + r.input_name + " (" +
-                                    std::to_string(r.input.num_vertices()) + " vertices)",
-                       r.input, f, decimated);
+    json v = view_json(
+        "input",
+        "input: " + r.input_name + " (" + std::to_string(r.input.num_vertices()) + " vertices)",
+        r.input, f, decimated);
     Eigen::Vector3d lo = r.input.V.colwise().minCoeff(), hi = r.input.V.colwise().maxCoeff();
     v["centre"] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
     v["radius"] = std::max(0.5 * (hi - lo).norm(), 1e-300);
@@ -238,7 +244,8 @@ std::string render_report_html(const HtmlReport& r) {
   }
   for (const HtmlMethodView& mv : r.methods) {
     if (!mv.error.empty()) {
-      views.push_back({{"name", mv.name}, {"label", mv.name}, {"ok", false}, {"message", mv.error}});
+      views.push_back(
+          {{"name", mv.name}, {"label", mv.name}, {"ok", false}, {"message", mv.error}});
       continue;
     }
     const SpectralEvaluation& e = mv.eval;
@@ -259,15 +266,17 @@ std::string render_report_html(const HtmlReport& r) {
     f.emplace_back("curv", mean_curvature(unit_area_copy(mv.mesh)));
     const Eigen::MatrixXd on_input = mv.P * Eigen::MatrixXd(r.input.V);
     f.emplace_back("dist", (Eigen::MatrixXd(mv.mesh.V) - on_input).rowwise().norm() / scale_in);
-    views.push_back(view_json(mv.name, mv.name + " (" + std::to_string(mv.mesh.num_vertices()) +
-                                           " vertices)",
-                              mv.mesh, f, decimated));
+    views.push_back(
+        view_json(mv.name, mv.name + " (" + std::to_string(mv.mesh.num_vertices()) + " vertices)",
+                  mv.mesh, f, decimated));
     spectra.push_back({{"name", mv.name}, {"values", to_vector(zero_round_off(e.coarse_values))}});
     const int ks = std::min(k, kReportMapSize);
     std::vector<float> C(static_cast<size_t>(ks) * ks);
     for (int i = 0; i < ks; ++i)
-      for (int j = 0; j < ks; ++j) C[static_cast<size_t>(i) * ks + j] = static_cast<float>(e.C(i, j));
-    maps.push_back({{"name", mv.name}, {"k", ks}, {"C", base64(C.data(), C.size() * sizeof(float))}});
+      for (int j = 0; j < ks; ++j)
+        C[static_cast<size_t>(i) * ks + j] = static_cast<float>(e.C(i, j));
+    maps.push_back(
+        {{"name", mv.name}, {"k", ks}, {"C", base64(C.data(), C.size() * sizeof(float))}});
   }
   std::string note;
   if (!decimated.empty()) {
@@ -278,10 +287,11 @@ std::string render_report_html(const HtmlReport& r) {
     note += ".";
   }
   json hks = {{"t", ts}, {"default_index", 2}, {"reference_vertex", r.hks_reference}};
-  const json data = {{"title", r.title},      {"subtitle", r.subtitle}, {"display_note", note},
-                     {"eigenfunctions", m},   {"hks", hks},            {"views", views},
-                     {"spectra", spectra},    {"maps", maps},          {"table", r.table},
-                     {"table_note", r.table_note}};
+  const json data = {{"title", r.title},     {"subtitle", r.subtitle},
+                     {"display_note", note}, {"eigenfunctions", m},
+                     {"hks", hks},           {"views", views},
+                     {"spectra", spectra},   {"maps", maps},
+                     {"table", r.table},     {"table_note", r.table_note}};
   const std::string marker = "@SPECSIMP_REPORT_DATA@";
   const size_t at = page.find(marker);
   if (at == std::string::npos) throw Error("the report template has no data marker");
@@ -328,10 +338,11 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
   HtmlMethodView view = make_method_view(method, input, html.fine, html.hks_reference, output);
   EvaluationOptions eo;
   eo.k_eval = k;
-  const SpectralEvaluation own = evaluate_spectral(html.fine.values, html.fine.vectors, output, P_own, eo);
+  const SpectralEvaluation own =
+      evaluate_spectral(html.fine.values, html.fine.vectors, output, P_own, eo);
   // The relative M~-norm error of the transferred heat kernel signature, as compare's.
-  const Eigen::VectorXd h_in = heat_kernel_signature(html.fine.values, html.fine.vectors,
-                                                     html.hks_reference, html.hks_t);
+  const Eigen::VectorXd h_in =
+      heat_kernel_signature(html.fine.values, html.fine.vectors, html.hks_reference, html.hks_t);
   const Eigen::VectorXd h = heat_kernel_signature(view.eval.coarse_values, view.eval.coarse_vectors,
                                                   view.hks_reference, html.hks_t);
   const Eigen::VectorXd carried = view.P * h_in;
@@ -340,16 +351,18 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
                                    std::max(mass.dot(carried.cwiseAbs2()), 1e-300));
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  const json entry = {{"name", method},
-                      {"vertices", output.num_vertices()},
-                      {"wall_seconds", wall_seconds},
-                      {"peak_mb", usage.ru_maxrss / 1024.0},
-                      {"hks_rel_err", hks_err},
-                      {"metrics", {{"own", metrics_json(own)}, {"closest", metrics_json(view.eval)}}}};
+  const json entry = {
+      {"name", method},
+      {"vertices", output.num_vertices()},
+      {"wall_seconds", wall_seconds},
+      {"peak_mb", usage.ru_maxrss / 1024.0},
+      {"hks_rel_err", hks_err},
+      {"metrics", {{"own", metrics_json(own)}, {"closest", metrics_json(view.eval)}}}};
   html.table = metrics_table(json::array({entry}));
-  html.table_note = "own: the method's own P; closest: the closest-point P. Wall time: this "
-                    "simplify run up to its outputs (reading the input included); peak memory: "
-                    "this process's.";
+  html.table_note =
+      "own: the method's own P; closest: the closest-point P. Wall time: this "
+      "simplify run up to its outputs (reading the input included); peak memory: "
+      "this process's.";
   html.methods.push_back(std::move(view));
   return render_report_html(html);
 }

@@ -19,7 +19,7 @@ namespace specsimp::cli {
 /// Meshes above this many vertices are simplified (QEM) for display only; their fields
 /// are carried to the display mesh by the closest-point projection. Keeps a large input
 /// quick to open in a browser.
-inline constexpr Index kDisplayMaxVertices = 50000;
+inline constexpr Index kDisplayMaxVertices = 30000;
 
 /// Eigenfunctions offered in the report's colour menu (the first ones).
 inline constexpr int kReportEigenfunctions = 10;
@@ -30,11 +30,11 @@ inline constexpr int kReportMapSize = 100;
 /// A method's output for the report, or its failure.
 struct HtmlMethodView {
   std::string name;
-  std::string error;               ///< non-empty: the method failed (one line)
-  Mesh mesh;                       ///< the output, in the input's coordinates
-  SpectralEvaluation eval;         ///< against the input through the closest-point P
-  Eigen::SparseMatrix<double> P;   ///< closest-point projection, #output by #input
-  Index hks_reference = 0;         ///< output vertex nearest the input's reference vertex
+  std::string error;              ///< non-empty: the method failed (one line)
+  Mesh mesh;                      ///< the output, in the input's coordinates
+  SpectralEvaluation eval;        ///< against the input through the closest-point P
+  Eigen::SparseMatrix<double> P;  ///< closest-point projection, #output by #input
+  Index hks_reference = 0;        ///< output vertex nearest the input's reference vertex
 };
 
 /// Everything the report shows.
@@ -43,9 +43,9 @@ struct HtmlReport {
   std::string subtitle;
   std::string input_name;
   Mesh input;
-  EigenPairs fine;           ///< first k eigenpairs of the unit-area input
-  Index hks_reference = 0;   ///< input vertex of the heat kernel signature
-  double hks_t = 0.01;       ///< the middle of the times offered (unit-area meshes)
+  EigenPairs fine;          ///< first k eigenpairs of the unit-area input
+  Index hks_reference = 0;  ///< input vertex of the heat kernel signature
+  double hks_t = 0.01;      ///< the middle of the times offered (unit-area meshes)
   std::vector<HtmlMethodView> methods;
   /// The metrics table: {"columns": [{key, label, lower_is_better, format}], "rows":
   /// [{key: value}]}; see metrics_table().
@@ -55,8 +55,8 @@ struct HtmlReport {
 
 /// A method view evaluated here: the closest-point P onto the input, the output's
 /// eigenpairs and C (k = fine's size), the heat kernel reference nearest the input's.
-HtmlMethodView make_method_view(const std::string& name, const Mesh& input,
-                                const EigenPairs& fine, Index hks_reference, Mesh output);
+HtmlMethodView make_method_view(const std::string& name, const Mesh& input, const EigenPairs& fine,
+                                Index hks_reference, Mesh output);
 
 /// The metrics table from method entries as compare's report.json holds them (name,
 /// vertices, wall_seconds, cpu_seconds, peak_mb, hks_rel_err, metrics.own / .closest;

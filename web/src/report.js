@@ -128,7 +128,13 @@ function buildView(view, container, centre, scale) {
 
 function fieldValues(v, key) {
   if (!(key in v.fields)) return null;
-  if (!(key in v.cache)) v.cache[key] = decode(v.fields[key], Float32Array);
+  if (!(key in v.cache)) {  // 16-bit quantized (report_html.cpp): lo + q (hi - lo) / 65534
+    const {lo, hi, q} = v.fields[key];
+    const raw = decode(q, Uint16Array), f = new Float32Array(raw.length);
+    const step = hi > lo ? (hi - lo) / 65534 : 0;
+    for (let i = 0; i < raw.length; ++i) f[i] = raw[i] === 65535 ? NaN : lo + raw[i] * step;
+    v.cache[key] = f;
+  }
   return v.cache[key];
 }
 
@@ -176,7 +182,8 @@ function applyField(kind, index) {
   renderAll();
 }
 
-function resize() {
+/** Fits each canvas's pixels to its displayed size; renders unless told not to. */
+function resize(render = true) {
   for (const v of views) {
     if (!v.scene) continue;
     v.canvas.width = v.canvas.clientWidth;
@@ -184,7 +191,7 @@ function resize() {
   }
   camera.aspect = 1;
   camera.updateProjectionMatrix();
-  renderAll();
+  if (render) renderAll();
 }
 
 // ---- controls: field menu, eigenfunction index, HKS time, wireframe -------------------
@@ -330,12 +337,12 @@ function main() {
   const stage = (name, f) => { const t = performance.now(); f(); timings[name] = Math.round(performance.now() - t); };
   const timings = {};
   stage('views', () => { for (const view of data.views) buildView(view, container, input.centre, 1 / input.radius); });
-  stage('controls', buildControls);
+  resize(false);
+  stage('controls', buildControls);  // colours the views and draws them
   stage('charts', buildCharts);
   stage('maps', buildMaps);
   stage('table', buildTable);
-  window.addEventListener('resize', resize);
-  stage('render', resize);
+  window.addEventListener('resize', () => resize());
   document.body.dataset.timings = JSON.stringify(timings);
   document.body.dataset.setupMs = String(Math.round(performance.now() - t0));
   document.body.dataset.ready = 'true';

@@ -109,7 +109,17 @@ async function checkReport(file, reportJson, expectFailed = []) {
     assert.ok(d > 2, `${file}: view ${i} unchanged by the colour field (${d})`);
   });
   await page.selectOption('#field', 'eig');
+  await page.check('#wireframe');
+  const wired = await canvasStats(page);
+  wired.forEach((s, i) => assert.ok(meanDifference(before[i].pixels, s.pixels) > 0.5,
+                                    `${file}: view ${i} unchanged by the wireframe`));
+  await page.uncheck('#wireframe');
   if (reportJson) checkTable(await tableBest(page), reportJson, file);
+  // Sorting: a click on the ‖C‖_L header orders the rows by it.
+  await page.click('#metrics th[data-col="CL"]');
+  const cl = await page.$$eval('#metrics tbody td[data-col="CL"]',
+                               (tds) => tds.filter((td) => td.dataset.value).map((td) => Number(td.dataset.value)));
+  assert.deepEqual(cl, [...cl].sort((x, y) => x - y), `${file}: sorted by ‖C‖_L`);
   assert.deepEqual(errors, [], `${file}: console errors`);
   return {page, ms};
 }
