@@ -40,6 +40,10 @@ target_link_libraries(compare_test PRIVATE PNG::PNG nlohmann_json::nlohmann_json
 add_dependencies(compare_test specsimp_cli)
 add_dependencies(cli_test specsimp_cli)
 add_dependencies(cli_robustness_test specsimp_cli)
+specsimp_add_test(report_html_cli_test)
+add_dependencies(report_html_cli_test specsimp_cli)
+target_compile_definitions(report_html_cli_test PRIVATE
+  SPECSIMP_TEST_REPORT_TEMPLATE=$<BOOL:${SPECSIMP_HAVE_REPORT_TEMPLATE}>)
 
 # The picture script of `specsimp compare` (Python: numpy, scipy, matplotlib).
 set(SPECSIMP_PLOTS_PYTHON /usr/bin/python3 CACHE FILEPATH

@@ -57,43 +57,53 @@ async function open(file) {
   return {page, errors, ms};
 }
 
-/** Pixel statistics of a screenshot of each canvas: decoded by the browser itself. */
-async function canvasStats(page) {
-  const handles = await page.$$('canvas.view-canvas');
-  const stats = [];
-  for (const h of handles) {
-    const png = (await h.screenshot()).toString('base64');
-    stats.push(await page.evaluate(async (b64) => {
-      const img = new Image();
-      img.src = `data:image/png;base64,${b64}`;
-      await img.decode();
-      const c = document.createElement('canvas');
-      c.width = img.width; c.height = img.height;
-      const ctx = c.getContext('2d');
-      ctx.drawImage(img, 0, 0);
-      const d = ctx.getImageData(0, 0, c.width, c.height).data;
+/**
+ * Pixel statistics of each view in one screenshot of the page, decoded by the browser
+ * itself: the fraction of non-white pixels and the number of colours (5 bits a channel).
+ * The pixels stay in the page under `tag`; difference() compares two tags.
+ */
+async function canvasStats(page, tag) {
+  const png = (await page.screenshot()).toString('base64');
+  return page.evaluate(async ([b64, tag]) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const shots = (window.testShots ??= {});
+    shots[tag] = [];
+    return Array.from(document.querySelectorAll('canvas.view-canvas')).map((view) => {
+      const r = view.getBoundingClientRect();
+      const d = ctx.getImageData(Math.round(r.left), Math.round(r.top), Math.round(r.width),
+                                 Math.round(r.height)).data;
+      shots[tag].push(d);
       let drawn = 0;
       const colours = new Set();
       for (let i = 0; i < d.length; i += 4) {
         if (d[i] < 245 || d[i + 1] < 245 || d[i + 2] < 245) ++drawn;
         colours.add((d[i] >> 3) << 10 | (d[i + 1] >> 3) << 5 | d[i + 2] >> 3);
       }
-      return {drawn: drawn / (d.length / 4), colours: colours.size, pixels: Array.from(d)};
-    }, png));
-  }
-  return stats;
+      return {drawn: drawn / (d.length / 4), colours: colours.size};
+    });
+  }, [png, tag]);
 }
 
-function meanDifference(a, b) {
-  let s = 0;
-  for (let i = 0; i < a.length; ++i) s += Math.abs(a[i] - b[i]);
-  return s / a.length;
+/** Mean absolute difference per view between the screenshots of two tags. */
+function difference(page, a, b) {
+  return page.evaluate(([a, b]) => window.testShots[a].map((x, i) => {
+    const y = window.testShots[b][i];
+    let s = 0;
+    for (let j = 0; j < x.length; ++j) s += Math.abs(x[j] - y[j]);
+    return s / x.length;
+  }), [a, b]);
 }
 
 /** Checks views, field switching and the table of one report against its report.json. */
 async function checkReport(file, reportJson, expectFailed = []) {
   const {page, errors, ms} = await open(file);
-  const before = await canvasStats(page);
+  const before = await canvasStats(page, 'eig');
   const failed = await page.$$eval('.view-error', (els) => els.map((e) => e.textContent));
   assert.equal(failed.length, expectFailed.length, `${file}: failed views ${failed}`);
   for (const name of expectFailed) assert.ok(failed.some((t) => t.startsWith(`${name} failed:`)), `${file}: ${name}`);
@@ -103,16 +113,14 @@ async function checkReport(file, reportJson, expectFailed = []) {
     assert.ok(s.colours > 20, `${file}: view ${i} has ${s.colours} colours`);
   });
   await page.selectOption('#field', 'hks');
-  const after = await canvasStats(page);
-  after.forEach((s, i) => {
-    const d = meanDifference(before[i].pixels, s.pixels);
-    assert.ok(d > 2, `${file}: view ${i} unchanged by the colour field (${d})`);
-  });
+  await canvasStats(page, 'hks');
+  (await difference(page, 'eig', 'hks')).forEach((d, i) =>
+    assert.ok(d > 2, `${file}: view ${i} unchanged by the colour field (${d})`));
   await page.selectOption('#field', 'eig');
   await page.check('#wireframe');
-  const wired = await canvasStats(page);
-  wired.forEach((s, i) => assert.ok(meanDifference(before[i].pixels, s.pixels) > 0.5,
-                                    `${file}: view ${i} unchanged by the wireframe`));
+  await canvasStats(page, 'wire');
+  (await difference(page, 'eig', 'wire')).forEach((d, i) =>
+    assert.ok(d > 0.5, `${file}: view ${i} unchanged by the wireframe (${d})`));
   await page.uncheck('#wireframe');
   if (reportJson) checkTable(await tableBest(page), reportJson, file);
   // Sorting: a click on the ‖C‖_L header orders the rows by it.
@@ -168,7 +176,11 @@ const {page, ms} = await checkReport(join(bunny, 'report.html'), bunnyReport);
 timings.bunny_open_ms = ms;
 if (opt.images) {
   mkdirSync(opt.images, {recursive: true});
-  await page.screenshot({path: join(opt.images, 'report_html.png'), fullPage: false});
+  await page.reload();
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await page.fill('#eig-index', '3');
+  await page.dispatchEvent('#eig-index', 'input');
+  await page.screenshot({path: join(opt.images, 'report_html.png'), fullPage: true});
 }
 // simplify --report-html: one run (input vs output).
 const sphereHtml = join(opt.work, 'sphere.html');
