@@ -239,6 +239,7 @@ std::string render_report_html(const HtmlReport& r) {
     Eigen::Vector3d lo = r.input.V.colwise().minCoeff(), hi = r.input.V.colwise().maxCoeff();
     v["centre"] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
     v["radius"] = std::max(0.5 * (hi - lo).norm(), 1e-300);
+    v["extent"] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
     views.push_back(v);
     spectra.push_back({{"name", "input"}, {"values", to_vector(zero_round_off(r.fine.values))}});
   }

@@ -334,6 +334,14 @@ function main() {
   document.getElementById('table-note').textContent = data.table_note;
   const input = data.views[0];
   const container = document.getElementById('views');
+  // Look along the axis in which the input is thinnest (its broadest side faces the
+  // camera), with y up unless that is the viewing axis.
+  const ext = input.extent, axis = ext.indexOf(Math.min(...ext));
+  const dir = [0, 0, 0];
+  dir[axis] = 3.2;
+  camera.position.set(...dir);
+  if (axis === 1) camera.up.set(0, 0, 1);
+  camera.lookAt(target);
   const stage = (name, f) => { const t = performance.now(); f(); timings[name] = Math.round(performance.now() - t); };
   const timings = {};
   stage('views', () => { for (const view of data.views) buildView(view, container, input.centre, 1 / input.radius); });
