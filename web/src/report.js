@@ -46,6 +46,20 @@ function fieldKey(kind, index) {
   return kind;
 }
 const DIVERGING_KINDS = new Set(['eig', 'curv']);
+// Fields spanning orders of magnitude (the heat kernel decays away from its source):
+// coloured by log10, clamped at 1e-2 of the largest value over all views (below, the
+// truncated eigenbasis rings).
+const LOG_KINDS = new Set(['hks', 'hkserr']);
+
+/** The largest finite value of a field over all views. */
+function sharedMax(key) {
+  let m = -Infinity;
+  for (const v of views) {
+    const f = v.scene && fieldValues(v, key);
+    if (f) for (const x of f) if (x > m) m = x;
+  }
+  return m;
+}
 
 // ---- views -----------------------------------------------------------------------------
 const views = [];
@@ -161,13 +175,18 @@ function applyField(kind, index) {
   const key = fieldKey(kind, index);
   const diverging = DIVERGING_KINDS.has(kind);
   const table = diverging ? DIVERGING : VIRIDIS;
-  const [lo, hi] = sharedRange(key, diverging);
+  const log = LOG_KINDS.has(kind);
+  const floor = log ? Math.max(sharedMax(key), 1e-300) * 1e-2 : 0;
+  const value = log ? (x) => Math.log10(Math.max(x, floor)) : (x) => x;
+  let [lo, hi] = sharedRange(key, diverging);
+  if (log) [lo, hi] = [value(Math.max(lo, floor)), value(Math.max(hi, floor))];
+  if (!(hi > lo)) hi = lo + 1e-12;
   currentRange = [lo, hi];
   for (const v of views) {
     if (!v.scene) continue;
     const f = fieldValues(v, key);
     for (let i = 0; i < v.colors.length / 3; ++i) {
-      if (f && Number.isFinite(f[i])) colormap(table, (f[i] - lo) / (hi - lo), v.colors, 3 * i, true);
+      if (f && Number.isFinite(f[i])) colormap(table, (value(f[i]) - lo) / (hi - lo), v.colors, 3 * i, true);
       else v.colors.fill(0.3, 3 * i, 3 * i + 3);
     }
     v.geometry.attributes.color.needsUpdate = true;
@@ -176,8 +195,9 @@ function applyField(kind, index) {
   const stops = [];
   for (let s = 0; s <= 10; ++s) stops.push(`${cssColor(table, s / 10)} ${s * 10}%`);
   bar.style.background = `linear-gradient(to right, ${stops.join(',')})`;
-  document.getElementById('colorbar-lo').textContent = lo.toPrecision(3);
-  document.getElementById('colorbar-hi').textContent = hi.toPrecision(3);
+  const label = (x) => (log ? `${(10 ** x).toPrecision(3)}` : x.toPrecision(3));
+  document.getElementById('colorbar-lo').textContent = label(lo);
+  document.getElementById('colorbar-hi').textContent = label(hi) + (log ? ' (log scale)' : '');
   document.body.dataset.field = key;
   renderAll();
 }
