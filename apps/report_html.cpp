@@ -109,9 +109,17 @@ json view_json(const std::string& name, const std::string& label, const Mesh& me
   std::vector<float> pos(static_cast<size_t>(shown.V.size()));
   for (Index i = 0; i < shown.num_vertices(); ++i)
     for (int c = 0; c < 3; ++c) pos[3 * i + c] = static_cast<float>(shown.V(i, c));
-  std::vector<uint32_t> tri(static_cast<size_t>(shown.F.size()));
+  // Vertex indices as uint16 when they fit (a display mesh always does), else uint32.
+  const bool narrow = shown.num_vertices() <= 65536;
+  std::vector<uint16_t> tri16;
+  std::vector<uint32_t> tri32;
   for (Index f = 0; f < shown.num_faces(); ++f)
-    for (int c = 0; c < 3; ++c) tri[3 * f + c] = static_cast<uint32_t>(shown.F(f, c));
+    for (int c = 0; c < 3; ++c) {
+      if (narrow)
+        tri16.push_back(static_cast<uint16_t>(shown.F(f, c)));
+      else
+        tri32.push_back(static_cast<uint32_t>(shown.F(f, c)));
+    }
   json fj = json::object();
   for (const auto& [key, values] : fields)
     fj[key] = quantized(to_shown.size() ? Eigen::VectorXd(to_shown * values) : values);
@@ -121,7 +129,9 @@ json view_json(const std::string& name, const std::string& label, const Mesh& me
           {"vertices", mesh.num_vertices()},
           {"display_vertices", shown.num_vertices()},
           {"positions", base64(pos.data(), pos.size() * sizeof(float))},
-          {"faces", base64(tri.data(), tri.size() * sizeof(uint32_t))},
+          {"faces", narrow ? base64(tri16.data(), tri16.size() * sizeof(uint16_t))
+                           : base64(tri32.data(), tri32.size() * sizeof(uint32_t))},
+          {"index_bytes", narrow ? 2 : 4},
           {"fields", fj}};
 }
 

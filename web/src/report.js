@@ -104,7 +104,7 @@ function buildView(view, container, centre, scale) {
   canvas.className = 'view-canvas';
   box.appendChild(canvas);
   if (!renderer) {
-    renderer = new THREE.WebGLRenderer({antialias: true, preserveDrawingBuffer: true});
+    renderer = new THREE.WebGLRenderer({antialias: false, preserveDrawingBuffer: true});
     renderer.setPixelRatio(1);
     renderer.setClearColor(0xffffff, 1);
   }
@@ -112,7 +112,7 @@ function buildView(view, container, centre, scale) {
   const positions = decode(view.positions, Float32Array);
   for (let i = 0; i < positions.length; i += 3)
     for (let c = 0; c < 3; ++c) positions[i + c] = (positions[i + c] - centre[c]) * scale;
-  const index = decode(view.faces, Uint32Array);
+  const index = decode(view.faces, view.index_bytes === 2 ? Uint16Array : Uint32Array);
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
   geometry.setIndex(new THREE.BufferAttribute(index, 1));
