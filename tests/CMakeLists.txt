@@ -42,6 +42,10 @@ target_link_libraries(compare_test PRIVATE PNG::PNG nlohmann_json::nlohmann_json
 add_dependencies(compare_test specsimp_cli)
 add_dependencies(cli_test specsimp_cli)
 add_dependencies(cli_robustness_test specsimp_cli)
+specsimp_add_test(report_html_cli_test)
+add_dependencies(report_html_cli_test specsimp_cli)
+target_compile_definitions(report_html_cli_test PRIVATE
+  SPECSIMP_TEST_REPORT_TEMPLATE=$<BOOL:${SPECSIMP_HAVE_REPORT_TEMPLATE}>)
 
 # The picture script of `specsimp compare` (Python: numpy, scipy, matplotlib).
 set(SPECSIMP_PLOTS_PYTHON /usr/bin/python3 CACHE FILEPATH
@@ -57,6 +61,18 @@ if(TARGET _specsimp)
     COMMAND ${SPECSIMP_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_test PROPERTIES TIMEOUT 600 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SPECSIMP_CLI=$<TARGET_FILE:specsimp_cli>;SPECSIMP_BUILD_DIR=${PROJECT_BINARY_DIR};SPECSIMP_PYTHON_INSTALL_DIR=${SPECSIMP_PYTHON_INSTALL_DIR}")
+endif()
+
+# The HTML report in a real browser (web/test/report_test.mjs): headless Chromium
+# (Debian's chromium, SwiftShader WebGL) driven by playwright-core from web/node_modules,
+# both installed by scripts/install-deps. Needs the report template (see the top-level
+# CMakeLists.txt); not in sanitizer or fuzz builds (the browser is not what they check).
+if(SPECSIMP_HAVE_REPORT_TEMPLATE AND NOT SPECSIMP_SANITIZE AND NOT SPECSIMP_FUZZ)
+  add_test(NAME report_html_test
+    COMMAND ${SPECSIMP_NODE} ${PROJECT_SOURCE_DIR}/web/test/report_test.mjs
+            --cli $<TARGET_FILE:specsimp_cli> --data ${SPECSIMP_TEST_DATA_DIR}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/report_html_test)
+  set_tests_properties(report_html_test PROPERTIES TIMEOUT 180)
 endif()
 
 # The installed package as a new user meets it (package/package_test.sh): install into
