@@ -165,7 +165,8 @@ target_include_directories(specsimp_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_compile_options(specsimp_app_support PRIVATE ${SPECSIMP_WARNINGS})
 
 # ---- the command-line tool ----
-add_executable(specsimp_cli apps/specsimp.cpp apps/compare.cpp apps/validators.cpp
+add_executable(specsimp_cli apps/specsimp.cpp apps/info.cpp apps/eval.cpp apps/simplify_command.cpp
+  apps/compare.cpp apps/validators.cpp
   apps/report_html.cpp)
 # `compare` draws its pictures with scripts/specsimp_plots.py (python3-matplotlib): the
 # source tree's when the executable runs from this build directory, else the installed

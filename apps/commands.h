@@ -1,9 +1,10 @@
 #pragma once
-// The specsimp subcommands that live outside apps/specsimp.cpp, and the helpers they
-// share with it.
+// The specsimp subcommands, one file each (info.cpp, eval.cpp, simplify_command.cpp,
+// compare.cpp; main() in specsimp.cpp), and the helpers they share.
 #include "report_json.h"
 
 #include <specsimp/metrics.h>
+#include <specsimp/simplify.h>
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
@@ -33,6 +34,58 @@ std::string data_file(const char* env_var, const std::string& in_build,
 /// The values of `--method` (method_name() of every SimplifyMethod).
 inline const std::vector<std::string> kMethodNames = {"fast", "partition", "qem", "lowpass",
                                                       "uniform"};
+
+// ---- info ---------------------------------------------------------------------------
+struct InfoArgs {
+  std::string input;
+  int k = 10;
+  bool json = false;
+};
+
+/// Registers `info` on the app.
+CLI::App* add_info_command(CLI::App& app, InfoArgs& args);
+/// Prints the mesh's topology, area, first eigenvalues (unit area) and simplify's verdict
+/// (text or --json). Returns 0.
+int run_info(const InfoArgs& args);
+
+// ---- eval ---------------------------------------------------------------------------
+struct EvalArgs {
+  std::string fine, coarse, P;
+  int k = 100;
+  int k_levd = 15;
+  bool json = false;
+};
+
+/// Registers `eval` on the app.
+CLI::App* add_eval_command(CLI::App& app, EvalArgs& args);
+/// Prints ||C||_L, ||C||_D, L_evd and the eigenvalue errors of COARSE against FINE, with
+/// --P or the closest-point projection. Returns 0.
+int run_eval(const EvalArgs& args);
+
+// ---- simplify -----------------------------------------------------------------------
+struct SimplifyArgs {
+  std::string input, output, P, report;
+  std::string report_html;  ///< --report-html FILE (report_html.h)
+  std::string method = "fast";
+  std::string cost = "levd";
+  SimplifyOptions options;
+  int eval_k = 100;
+  bool no_eval = false;
+  bool quiet = false;
+  bool verbose = false;
+  bool repair = false;
+  bool no_surface_check = false, no_screening = false, no_local_correction = false;
+};
+
+/// Registers `simplify` on the app (the check that --target or --ratio is given is
+/// main()'s, after parsing).
+CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args);
+/// Simplifies, evaluates and writes the mesh, --P, --report and --report-html, all or
+/// none. Returns 0, or 3 when the target was not reached.
+int run_simplify(SimplifyArgs& args);
+/// Termination signals (Ctrl-C, kill, hang-up, quit) end the process, except while
+/// run_simplify renames its outputs into place: then they wait until it is done.
+void install_termination_handlers();
 
 // ---- compare ------------------------------------------------------------------------
 struct CompareArgs {

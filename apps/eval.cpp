@@ -1,0 +1,99 @@
+// `specsimp eval`: spectral metrics of a coarse mesh against a fine one.
+#include "commands.h"
+#include "validators.h"
+
+#include <specsimp/eigen.h>
+#include <specsimp/errors.h>
+#include <specsimp/io.h>
+#include <specsimp/mesh.h>
+#include <specsimp/metrics.h>
+#include <specsimp/operators.h>
+#include <specsimp/projection.h>
+#include <specsimp/simplify.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+namespace specsimp::cli {
+namespace {
+using json = nlohmann::json;
+using namespace specsimp;
+using specsimp::cli::check_writable;
+using specsimp::cli::finite_real;
+using specsimp::cli::integer_in;
+using specsimp::cli::metrics_json;
+using specsimp::cli::naming;
+using specsimp::cli::naming_file;
+using specsimp::cli::real_in;
+using specsimp::cli::to_vector;
+}  // namespace
+
+CLI::App* add_eval_command(CLI::App& app, EvalArgs& args) {
+  CLI::App* eval_cmd =
+      app.add_subcommand("eval", "Spectral metrics of a coarse mesh against a fine one");
+  eval_cmd->add_option("fine", args.fine, "Fine (original) mesh")->required();
+  eval_cmd->add_option("coarse", args.coarse, "Coarse (simplified) mesh")->required();
+  eval_cmd->add_option("--P", args.P,
+                       "Projection, Matrix Market (coarse rows x fine columns); "
+                       "default: closest-point projection");
+  eval_cmd->add_option("--k", args.k, "Eigenvectors in the functional map")
+      ->check(integer_in(1, 2000));
+  eval_cmd->add_option("--k-levd", args.k_levd, "Eigenvalues in L_evd and the first error")
+      ->check(integer_in(1, 2000));
+  eval_cmd->add_flag("--json", args.json, "Print JSON");
+  return eval_cmd;
+}
+
+int run_eval(const EvalArgs& args) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ReadInfo fine_info, coarse_info;
+  const Mesh fine = read_mesh(args.fine, &fine_info);
+  const Mesh coarse = read_mesh(args.coarse, &coarse_info);
+  naming_file(args.fine, [&] { check_far_outlier(fine, fine_info.file_to_mesh); });
+  naming_file(args.coarse, [&] { check_far_outlier(coarse, coarse_info.file_to_mesh); });
+  Eigen::SparseMatrix<double> P;
+  std::string p_source;
+  if (!args.P.empty()) {
+    P = read_matrix_market(args.P);
+    naming_file(args.P, [&] { check_projection(P, coarse.num_vertices(), fine.num_vertices()); });
+    p_source = args.P;
+  } else {
+    P = closest_point_projection(fine, coarse.V);
+    p_source = "closest-point";
+  }
+  EvaluationOptions eo;
+  eo.k_eval = args.k;
+  eo.k_levd = args.k_levd;
+  const SpectralEvaluation e = naming_file(args.coarse + " against " + args.fine,
+                                           [&] { return evaluate_spectral(fine, coarse, P, eo); });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (args.json) {
+    json j = specsimp::cli::eval_json(args.fine, args.coarse, p_source, fine.num_vertices(),
+                                      coarse.num_vertices(), e);
+    j["seconds"] = seconds;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("fine:    %s (%d vertices)\n", args.fine.c_str(), fine.num_vertices());
+  std::printf("coarse:  %s (%d vertices)\n", args.coarse.c_str(), coarse.num_vertices());
+  std::printf("P:       %s\n", p_source.c_str());
+  std::printf("||C||_L (k=%d):              %.6g\n", e.k_used, e.CL);
+  std::printf("||C||_D (k=%d):              %.6g\n", e.k_used, e.CD);
+  if (e.fine_zero_eigenvalues > 1 || e.coarse_zero_eigenvalues > 1)
+    std::printf(
+        "components (zero eigenvalues): fine %d, coarse %d; compared: one zero and "
+        "the next %d eigenvalues\n",
+        e.fine_zero_eigenvalues, e.coarse_zero_eigenvalues, e.compared - 1);
+  std::printf("L_evd (first %d):            %.6g\n", e.k_levd_used, e.levd15);
+  std::printf("mean rel. eig. error 1-%d:   %.6g\n", e.k_levd_used, e.eig_rel_err_15);
+  std::printf("mean rel. eig. error 1-%d:  %.6g\n", e.compared, e.eig_rel_err_100);
+  return 0;
+}
+
+}  // namespace specsimp::cli

@@ -1,0 +1,324 @@
+// `specsimp simplify`: read, repair, simplify, evaluate, write every output or none.
+#include "commands.h"
+#include "report_html.h"
+#include "validators.h"
+
+#include <specsimp/eigen.h>
+#include <specsimp/errors.h>
+#include <specsimp/io.h>
+#include <specsimp/mesh.h>
+#include <specsimp/metrics.h>
+#include <specsimp/operators.h>
+#include <specsimp/projection.h>
+#include <specsimp/simplify.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace specsimp::cli {
+
+/// Reads a mesh for simplification and makes what can be repaired without guessing
+/// manifold and oriented (repair_mesh), with one warning line saying what changed.
+/// `split_non_manifold`: also split non-manifold elements (--repair); otherwise
+/// non-manifold input is refused naming the first offending element by its index in
+/// the file.
+Mesh prepare_input(const std::string& path, bool split_non_manifold) {
+  ReadInfo read_info;
+  Mesh mesh = read_mesh(path, &read_info);
+  naming_file(path, [&] { check_far_outlier(mesh, read_info.file_to_mesh); });
+  std::string changes;
+  if (read_info.triangulated_polygons > 0)
+    changes = "triangulated " + std::to_string(read_info.triangulated_polygons) + " polygons";
+  if (read_info.dropped_unreferenced > 0)
+    changes += (changes.empty() ? "" : ", ") + std::string("dropped ") +
+               std::to_string(read_info.dropped_unreferenced) +
+               " unreferenced vertices of the file";
+  changes = prepare_mesh(mesh, split_non_manifold, path, read_info.file_to_mesh,
+                         "0-based vertex indices of the file",
+                         "--repair splits it into a manifold mesh", changes)
+                .changes;
+  if (!changes.empty())
+    std::fprintf(stderr, "specsimp: warning: %s: %s\n", path.c_str(), changes.c_str());
+  return mesh;
+}
+
+namespace {
+using json = nlohmann::json;
+using namespace specsimp;
+using specsimp::cli::check_writable;
+using specsimp::cli::finite_real;
+using specsimp::cli::integer_in;
+using specsimp::cli::metrics_json;
+using specsimp::cli::naming;
+using specsimp::cli::naming_file;
+using specsimp::cli::real_in;
+using specsimp::cli::to_vector;
+
+/// Signals that end the process (Ctrl-C, kill, hang-up, quit).
+constexpr int kTerminationSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+volatile sig_atomic_t g_writing = 0;  // outputs are being written
+volatile sig_atomic_t g_pending = 0;  // signal received meanwhile (0: none)
+
+void on_termination(int sig) {
+  if (g_writing) {
+    g_pending = sig;
+    return;
+  }
+  signal(sig, SIG_DFL);  // the default action: terminate, with the usual status
+  raise(sig);
+}
+
+/// While alive, a termination signal waits until the outputs are written and renamed,
+/// so an interrupted run never leaves a temporary output behind (each output is a
+/// temporary file renamed into place; interrupted before the writes, nothing is left).
+class TerminationDeferred {
+ public:
+  TerminationDeferred() { g_writing = 1; }
+  ~TerminationDeferred() {
+    g_writing = 0;
+    if (g_pending) on_termination(g_pending);
+  }
+  TerminationDeferred(const TerminationDeferred&) = delete;
+  TerminationDeferred& operator=(const TerminationDeferred&) = delete;
+};
+
+/// Progress bar on stderr, only when stderr is a terminal.
+class ProgressBar {
+ public:
+  ProgressBar(Index start, bool enabled) : start_(start), enabled_(enabled && isatty(2)) {}
+  void update(Index current, Index target) {
+    if (!enabled_) return;
+    const double f = start_ > target ? double(start_ - current) / double(start_ - target) : 1.0;
+    const int width = 40, filled = static_cast<int>(std::clamp(f, 0.0, 1.0) * width);
+    std::fprintf(stderr, "\r[%s%s] %3d%%  %d vertices", std::string(filled, '#').c_str(),
+                 std::string(width - filled, ' ').c_str(), static_cast<int>(100 * f), current);
+    if (seconds_left_ >= 0) std::fprintf(stderr, "  ~%.0f s left   ", seconds_left_);
+    std::fflush(stderr);
+    drawn_ = true;
+  }
+  void finish() {
+    if (drawn_) std::fprintf(stderr, "\n");
+    drawn_ = false;
+  }
+  /// Shown after the count; negative: unknown.
+  void set_seconds_left(double seconds) { seconds_left_ = seconds; }
+
+ private:
+  Index start_;
+  bool enabled_;
+  bool drawn_ = false;
+  double seconds_left_ = -1;
+};
+
+}  // namespace
+
+void install_termination_handlers() {
+  for (int sig : kTerminationSignals) signal(sig, on_termination);
+}
+
+CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
+  CLI::App* simp_cmd = app.add_subcommand(
+      "simplify", "Simplify a mesh, preserving its Laplacian spectrum (default: the fast engine)");
+  simp_cmd->add_option("input", args.input, "Input mesh (.obj .off .ply .stl)")->required();
+  simp_cmd->add_option("-o,--output", args.output, "Output mesh (.obj .off .ply)")->required();
+  auto* target_opt =
+      simp_cmd->add_option("--target", args.options.target_vertices, "Vertices to keep")
+          ->check(integer_in(1, std::numeric_limits<Index>::max()));
+  auto* ratio_opt =
+      simp_cmd->add_option("--ratio", args.options.ratio, "Fraction of vertices to keep, in (0, 1)")
+          ->check(real_in(0.0, 1.0, true, true));
+  target_opt->excludes(ratio_opt);
+  simp_cmd
+      ->add_option("--method", args.method,
+                   "fast (default: estimated eigenvalues, priority queue), partition "
+                   "(the thesis: exact eigensolve per trial collapse), or a baseline: "
+                   "qem (Garland-Heckbert), lowpass (Lescoat et al. 2020), uniform "
+                   "(shortest edge)")
+      ->check(CLI::IsMember(specsimp::cli::kMethodNames));
+  simp_cmd
+      ->add_option("--k", args.options.k,
+                   "Eigenvalues preserved per partition (default: 30 for fast, 15 for "
+                   "partition)")
+      ->check(integer_in(1, 500));
+  simp_cmd
+      ->add_option("--partitions", args.options.partitions,
+                   "Partitions at the finest level (default: one per 10000 vertices "
+                   "for fast, 200 for partition)")
+      ->check(integer_in(0, 1000000));
+  simp_cmd
+      ->add_option("--similar", args.options.similar, "Similar collapses after each full sweep (x)")
+      ->check(integer_in(0, 1000));
+  simp_cmd
+      ->add_option("--candidates", args.options.candidates,
+                   "Candidate set for the similar collapses (n)")
+      ->check(integer_in(1, 100000));
+  simp_cmd->add_option("--cost", args.cost, "Eigenvalue distance")
+      ->check(CLI::IsMember({"levd", "l2"}));
+  simp_cmd->add_option("--threads", args.options.threads, "Worker threads (0: all cores)")
+      ->check(integer_in(0, 1024));
+  simp_cmd
+      ->add_option("--max-dihedral", args.options.legality.max_dihedral_degrees,
+                   "Dihedral-angle limit in degrees (legality rule 4)")
+      ->check(real_in(0.0, 180.0));
+  simp_cmd->add_flag("--no-surface-check", args.no_surface_check,
+                     "Allow collapses that turn a triangle against the input surface where "
+                     "it lies (legality rule 5 off; every method)");
+  simp_cmd
+      ->add_option("--placements", args.options.placements,
+                   "fast: merged positions tried, as alpha in (1-alpha) u + alpha v")
+      ->delimiter(',')
+      ->check(real_in(0.0, 1.0));
+  simp_cmd
+      ->add_option("--refresh", args.options.refresh_fraction,
+                   "fast: exact eigensolve after losing this fraction of a partition")
+      ->check(real_in(0.001, 1.0));
+  simp_cmd
+      ->add_option("--placement-margin", args.options.placement_margin,
+                   "fast: correct only the placements whose screened cost is within this "
+                   "relative margin of the best one (negative: all)")
+      ->check(finite_real());
+  simp_cmd
+      ->add_option("--global-stage", args.options.global_stage,
+                   "fast, partitioned meshes: the partitions stop at this many times the "
+                   "target and one partition over the whole mesh finishes (<= 1: none)")
+      ->check(real_in(0.0, 1000.0));
+  simp_cmd
+      ->add_option("--global-k", args.options.global_k,
+                   "fast: eigenvalues of the global stage (0: target/20, in [k, 100])")
+      ->check(integer_in(0, 500));
+  simp_cmd
+      ->add_option("--rescore-every", args.options.rescore_every,
+                   "fast: re-estimate all candidates after this many collapses (0: local only)")
+      ->check(integer_in(0, 1000000000));
+  simp_cmd->add_flag("--no-screening", args.no_screening,
+                     "fast: correct every candidate's estimate, not only the one at the top "
+                     "of the queue (slower, slightly better)");
+  simp_cmd->add_flag("--no-local-correction", args.no_local_correction,
+                     "fast: plain first-order estimates (no local enrichment)");
+  simp_cmd->add_option("--P", args.P, "Write the projection P (Matrix Market .mtx)");
+  simp_cmd->add_option("--report", args.report, "Write a JSON report");
+  simp_cmd->add_option("--report-html", args.report_html,
+                       "Write an interactive HTML report: input and output side by side");
+  simp_cmd->add_option("--eval-k", args.eval_k, "Eigenvectors in the evaluation's functional map")
+      ->check(integer_in(1, 2000));
+  simp_cmd->add_flag("--no-eval", args.no_eval, "Skip the spectral evaluation");
+  simp_cmd->add_flag("--repair", args.repair,
+                     "Split non-manifold edges and vertices into a manifold mesh (otherwise "
+                     "non-manifold input is refused)");
+  simp_cmd->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
+  simp_cmd->add_flag("-v,--verbose", args.verbose, "Print per-level details");
+  return simp_cmd;
+}
+
+int run_simplify(SimplifyArgs& args) {
+  const auto t0 = std::chrono::steady_clock::now();
+  args.options.legality.check_input_surface = !args.no_surface_check;
+  args.options.screening = !args.no_screening;
+  args.options.local_correction = !args.no_local_correction;
+  args.options.method = method_from_name(args.method);
+  args.options.cost = args.cost == "l2" ? SpectralCost::L2 : SpectralCost::Levd;
+  check_writable(args.output, {".obj", ".off", ".ply"}, "-o", "the output mesh");
+  if (!args.P.empty()) check_writable(args.P, {".mtx"}, "--P", "the projection");
+  if (!args.report.empty()) check_writable(args.report, {".json"}, "--report", "the report");
+  if (!args.report_html.empty())
+    check_writable(args.report_html, {".html"}, "--report-html", "the HTML report");
+  args.options.threads = specsimp::cli::capped_threads(args.options.threads, args.quiet);
+
+  Mesh input = specsimp::cli::prepare_input(args.input, args.repair);
+  resolve_target(input.num_vertices(), args.options);  // validate before any work
+  ProgressBar bar(input.num_vertices(), !args.quiet);
+  // The bar shows the share done and, for the exact engine (whose cost model is worth
+  // showing), the time left; one warning line suggests a faster setting when that run
+  // looks long.
+  const bool exact = args.options.method == SimplifyMethod::Exact;
+  bool warned_slow = false;
+  args.options.progress = [&](const SimplifyProgress& p) {
+    if (exact) bar.set_seconds_left(p.seconds_left);
+    bar.update(p.vertices, p.target);
+    if (!exact || warned_slow || args.quiet || p.seconds_left < kSlowRunSeconds) return true;
+    warned_slow = true;
+    bar.finish();
+    std::fprintf(stderr,
+                 "specsimp: warning: the thesis engine needs about %.0f more minutes here; "
+                 "--method fast (the default) or more --partitions is much faster\n",
+                 std::ceil(p.seconds_left / 60.0));
+    return true;
+  };
+  const SimplifyResult r = naming_file(args.input, [&] { return simplify(input, args.options); });
+  bar.finish();
+
+  SpectralEvaluation e;
+  double eval_seconds = 0;
+  if (!args.no_eval) {
+    const auto te = std::chrono::steady_clock::now();
+    EvaluationOptions eo;
+    eo.k_eval = args.eval_k;
+    e = naming_file(args.input, [&] { return evaluate_spectral(input, r.mesh, r.P, eo); });
+    eval_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
+  }
+
+  // Every output is made in memory first, then all are written together: all or none.
+  std::vector<FileContents> outputs{{args.output, mesh_file_contents(args.output, r.mesh)}};
+  if (!args.P.empty()) outputs.push_back({args.P, matrix_market_contents(args.P, r.P)});
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  if (!args.report.empty()) {
+    specsimp::cli::ReportInputs in;
+    in.input = args.input;
+    in.output = args.output;
+    in.method = args.method;
+    in.cost = args.cost;
+    in.options = &args.options;
+    in.repair = args.repair;
+    in.eval_k = args.no_eval ? 0 : args.eval_k;
+    in.evaluation = &e;
+    in.eval_seconds = eval_seconds;
+    in.wall_seconds = total;
+    const json j = specsimp::cli::simplify_report_json(r, in);
+    outputs.push_back({args.report, j.dump(2) + "\n"});
+  }
+  if (!args.report_html.empty()) {
+    const std::string page = specsimp::cli::simplify_report_html(args.input, input, args.method,
+                                                                 r.mesh, r.P, args.eval_k, total);
+    if (!page.empty()) outputs.push_back({args.report_html, page});
+  }
+  {
+    TerminationDeferred deferred;  // Ctrl-C or kill now waits until the outputs are renamed
+    write_files_atomic(outputs);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  if (!r.reached_target) std::fprintf(stderr, "specsimp: warning: %s\n", r.message.c_str());
+  if (!args.quiet) {
+    std::printf(
+        "%s: %d -> %d vertices in %.2f s wall (reading and repair %.2f s, simplify "
+        "%.2f s, evaluation %.2f s, %ld eigensolves)\n",
+        args.output.c_str(), r.input_vertices, r.mesh.num_vertices(), wall,
+        total - r.seconds_total - eval_seconds, r.seconds_total, eval_seconds, r.eigensolves);
+    if (args.verbose)
+      for (const LevelReport& l : r.levels)
+        std::printf(
+            "  level: %d partitions, %d batches, %d -> %d vertices, %ld eigensolves, %.2f s\n",
+            l.partitions, l.batches, l.vertices_before, l.vertices_after, l.eigensolves, l.seconds);
+    if (!args.no_eval)
+      std::printf(
+          "||C||_L %.6g  ||C||_D %.6g  (k=%d)  L_evd(1-%d) %.6g  eig. rel. err. 1-%d %.4g  "
+          "1-%d %.4g\n",
+          e.CL, e.CD, e.k_used, e.k_levd_used, e.levd15, e.k_levd_used, e.eig_rel_err_15,
+          e.compared, e.eig_rel_err_100);
+  }
+  return r.reached_target ? 0 : 3;
+}
+
+}  // namespace specsimp::cli
