@@ -4,7 +4,7 @@ JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 PREFIX ?= /usr/local
 
-.PHONY: all deps configure cli build test sanitize fuzz-short demo install clean
+.PHONY: all deps configure cli build test test-quick sanitize fuzz-short demo install clean
 
 all: build
 
@@ -23,6 +23,10 @@ build: configure
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# The edit-build-test loop: every test but those labelled slow (tests/CMakeLists.txt).
+test-quick: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) -LE slow
 
 # ASan + UBSan build of the tests (build-asan/), see scripts/ci-sanitize.
 sanitize: deps

@@ -11,10 +11,16 @@ target_compile_definitions(specsimp_test_support PUBLIC
   SPECSIMP_TEST_DATA_DIR="${SPECSIMP_TEST_DATA_DIR}"
   SPECSIMP_CLI="$<TARGET_FILE:specsimp_cli>")
 
+# specsimp_add_test(NAME [SLOW]): one gtest executable from NAME.cpp. SLOW labels its tests
+# `slow` (seconds each): `make test-quick` (ctest -LE slow) leaves them out.
 function(specsimp_add_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE specsimp_test_support GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if("SLOW" IN_LIST ARGN)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slow)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 specsimp_add_test(mesh_test)
@@ -29,15 +35,15 @@ specsimp_add_test(eigen_test)
 specsimp_add_test(metrics_test)
 specsimp_add_test(closest_point_test)
 specsimp_add_test(partition_test)
-specsimp_add_test(simplify_test)
-specsimp_add_test(global_stage_test)
-specsimp_add_test(simplify_adversarial_test)
-specsimp_add_test(progress_test)
+specsimp_add_test(simplify_test SLOW)
+specsimp_add_test(global_stage_test SLOW)
+specsimp_add_test(simplify_adversarial_test SLOW)
+specsimp_add_test(progress_test SLOW)
 specsimp_add_test(fast_estimators_test)
 specsimp_add_test(baselines_test)
 specsimp_add_test(cli_test)
 specsimp_add_test(cli_robustness_test)
-specsimp_add_test(compare_test)
+specsimp_add_test(compare_test SLOW)
 target_link_libraries(compare_test PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 add_dependencies(compare_test specsimp_cli)
 add_dependencies(cli_test specsimp_cli)
@@ -53,13 +59,13 @@ set(SPECSIMP_PLOTS_PYTHON /usr/bin/python3 CACHE FILEPATH
 add_test(NAME plots_test
   COMMAND ${SPECSIMP_PLOTS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.py
           --script ${PROJECT_SOURCE_DIR}/scripts/specsimp_plots.py)
-set_tests_properties(plots_test PROPERTIES TIMEOUT 600)
+set_tests_properties(plots_test PROPERTIES TIMEOUT 600 LABELS slow)
 
 # The Python module (python/): its pytest suite, against the module of this build tree.
 if(TARGET _specsimp)
   add_test(NAME python_test
     COMMAND ${SPECSIMP_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python_test PROPERTIES TIMEOUT 600 ENVIRONMENT
+  set_tests_properties(python_test PROPERTIES TIMEOUT 600 LABELS slow ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SPECSIMP_CLI=$<TARGET_FILE:specsimp_cli>;SPECSIMP_BUILD_DIR=${PROJECT_BINARY_DIR};SPECSIMP_PYTHON_INSTALL_DIR=${SPECSIMP_PYTHON_INSTALL_DIR}")
 endif()
 
@@ -72,7 +78,7 @@ if(SPECSIMP_HAVE_REPORT_TEMPLATE AND NOT SPECSIMP_SANITIZE AND NOT SPECSIMP_FUZZ
     COMMAND ${SPECSIMP_NODE} ${PROJECT_SOURCE_DIR}/web/test/report_test.mjs
             --cli $<TARGET_FILE:specsimp_cli> --data ${SPECSIMP_TEST_DATA_DIR}
             --work ${CMAKE_CURRENT_BINARY_DIR}/report_html_test)
-  set_tests_properties(report_html_test PROPERTIES TIMEOUT 180)
+  set_tests_properties(report_html_test PROPERTIES TIMEOUT 180 LABELS slow)
 endif()
 
 # The installed package as a new user meets it (package/package_test.sh): install into
@@ -85,7 +91,7 @@ if(NOT SPECSIMP_SANITIZE AND NOT SPECSIMP_FUZZ)
     add_test(NAME package_${step}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh ${step}
               ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package ${PROJECT_VERSION})
-    set_tests_properties(package_${step} PROPERTIES LABELS package TIMEOUT 300
+    set_tests_properties(package_${step} PROPERTIES LABELS "package;slow" TIMEOUT 300
                                                     FIXTURES_REQUIRED specsimp_package)
   endforeach()
   set_tests_properties(package_install PROPERTIES FIXTURES_SETUP specsimp_package
