@@ -20,18 +20,7 @@
 #include <string>
 
 namespace specsimp::cli {
-namespace {
 using json = nlohmann::json;
-using namespace specsimp;
-using specsimp::cli::check_writable;
-using specsimp::cli::finite_real;
-using specsimp::cli::integer_in;
-using specsimp::cli::metrics_json;
-using specsimp::cli::naming;
-using specsimp::cli::naming_file;
-using specsimp::cli::real_in;
-using specsimp::cli::to_vector;
-}  // namespace
 
 CLI::App* add_eval_command(CLI::App& app, EvalArgs& args) {
   CLI::App* eval_cmd =

@@ -53,17 +53,9 @@ Mesh prepare_input(const std::string& path, bool split_non_manifold) {
   return mesh;
 }
 
-namespace {
 using json = nlohmann::json;
-using namespace specsimp;
-using specsimp::cli::check_writable;
-using specsimp::cli::finite_real;
-using specsimp::cli::integer_in;
-using specsimp::cli::metrics_json;
-using specsimp::cli::naming;
-using specsimp::cli::naming_file;
-using specsimp::cli::real_in;
-using specsimp::cli::to_vector;
+
+namespace {
 
 /// Signals that end the process (Ctrl-C, kill, hang-up, quit).
 constexpr int kTerminationSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
