@@ -5,15 +5,13 @@
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
-#include <unordered_set>
+
+#include "topology.h"
 
 namespace specsimp {
 namespace {
 
-inline uint64_t edge_key(Index a, Index b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
-}
+using detail::edge_key;
 
 inline bool contains(const std::array<Index, 3>& f, Index v) {
   return f[0] == v || f[1] == v || f[2] == v;
@@ -30,8 +28,8 @@ inline Eigen::Vector3d tri_normal(const Eigen::Vector3d& a, const Eigen::Vector3
 
 /// True if the (unnormalised) normal n of a triangle with the given edge vectors is
 /// degenerate relative to the triangle's size.
-inline bool degenerate(const Eigen::Vector3d& n, const Eigen::Vector3d& a,
-                       const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+inline bool degenerate(const Eigen::Vector3d& n, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                       const Eigen::Vector3d& c) {
   const double scale = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
   return !(n.norm() > 1e-10 * scale);
 }
@@ -48,13 +46,13 @@ inline double spoke_cosine(const Eigen::Vector3d& n1, const Eigen::Vector3d& n2)
 /// Largest normal angle over the spoke edges (center, w) of a set of triangles that
 /// all contain `center`. corners[i] are the triangle's positions with center first.
 double max_spoke_angle(const std::vector<std::array<Index, 3>>& tris,
-                       const std::vector<std::array<Eigen::Vector3d, 3>>& corners,
-                       Index center) {
+                       const std::vector<std::array<Eigen::Vector3d, 3>>& corners, Index center) {
   // The largest angle is the arccosine of the smallest cosine (a degenerate pair
   // counts as opposite normals, see spoke_cosine()).
   thread_local std::vector<Eigen::Vector3d> normal;
   normal.resize(tris.size());
-  for (size_t i = 0; i < tris.size(); ++i) normal[i] = tri_normal(corners[i][0], corners[i][1], corners[i][2]);
+  for (size_t i = 0; i < tris.size(); ++i)
+    normal[i] = tri_normal(corners[i][0], corners[i][1], corners[i][2]);
   bool any = false;
   double lowest = 1.0;
   for (size_t i = 0; i < tris.size(); ++i)
@@ -74,13 +72,20 @@ double max_spoke_angle(const std::vector<std::array<Index, 3>>& tris,
 
 const char* to_string(CollapseCheck check) {
   switch (check) {
-    case CollapseCheck::Legal: return "legal";
-    case CollapseCheck::NotAnEdge: return "not an edge";
-    case CollapseCheck::Boundary: return "boundary rule";
-    case CollapseCheck::Link: return "link condition";
-    case CollapseCheck::NormalFlip: return "normal flip";
-    case CollapseCheck::Dihedral: return "dihedral angle";
-    case CollapseCheck::SurfaceFold: return "surface fold";
+    case CollapseCheck::Legal:
+      return "legal";
+    case CollapseCheck::NotAnEdge:
+      return "not an edge";
+    case CollapseCheck::Boundary:
+      return "boundary rule";
+    case CollapseCheck::Link:
+      return "link condition";
+    case CollapseCheck::NormalFlip:
+      return "normal flip";
+    case CollapseCheck::Dihedral:
+      return "dihedral angle";
+    case CollapseCheck::SurfaceFold:
+      return "surface fold";
   }
   return "?";
 }
@@ -99,8 +104,8 @@ EditMesh::EditMesh(const Mesh& mesh) {
     for (int c = 0; c < 3; ++c) {
       const Index v = mesh.F(f, c);
       if (v < 0 || v >= nv)
-        throw InputError("face " + std::to_string(f) + " has vertex index " +
-                         std::to_string(v) + " out of range [0, " + std::to_string(nv) + ")");
+        throw InputError("face " + std::to_string(f) + " has vertex index " + std::to_string(v) +
+                         " out of range [0, " + std::to_string(nv) + ")");
       faces_[f][c] = v;
     }
     const auto& t = faces_[f];
@@ -177,8 +182,8 @@ bool EditMesh::is_boundary_vertex(Index v) const {
     if (!face_alive_[f]) continue;
     for (Index w : faces_[f]) {
       if (w == v) continue;
-      auto it = std::find_if(spokes.begin(), spokes.end(),
-                             [w](const auto& s) { return s.first == w; });
+      auto it =
+          std::find_if(spokes.begin(), spokes.end(), [w](const auto& s) { return s.first == w; });
       if (it == spokes.end())
         spokes.emplace_back(w, 1);
       else
@@ -263,8 +268,7 @@ bool EditMesh::surface_ok(Index u, Index v, const Eigen::Vector3d& p, double min
   return true;
 }
 
-bool EditMesh::dihedral_ok(Index u, Index v, const Eigen::Vector3d& p,
-                           double max_degrees) const {
+bool EditMesh::dihedral_ok(Index u, Index v, const Eigen::Vector3d& p, double max_degrees) const {
   const double limit = max_degrees * M_PI / 180.0;
   // Before: spoke angles around u and around v.
   double before = 0.0;
@@ -385,7 +389,6 @@ bool EditMesh::validate(std::string* why) const {
   };
   const Index nv = vertex_capacity(), nf = face_capacity();
   std::unordered_map<uint64_t, std::vector<Index>> edge_faces;
-  std::unordered_set<uint64_t> seen_tri;  // sorted triple hash (exact, via 21-bit packs)
   std::vector<std::array<Index, 3>> sorted_tris;
   for (Index f = 0; f < nf; ++f) {
     if (!face_alive_[f]) continue;
@@ -396,8 +399,7 @@ bool EditMesh::validate(std::string* why) const {
         return fail("face " + std::to_string(f) + " uses dead vertex " + std::to_string(t[c]));
       const auto& s = star_[t[c]];
       if (std::find(s.begin(), s.end(), f) == s.end())
-        return fail("face " + std::to_string(f) + " missing from star of " +
-                    std::to_string(t[c]));
+        return fail("face " + std::to_string(f) + " missing from star of " + std::to_string(t[c]));
       edge_faces[edge_key(t[c], t[(c + 1) % 3])].push_back(f);
     }
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
@@ -423,7 +425,7 @@ bool EditMesh::validate(std::string* why) const {
       if (dir(fs[0]) == dir(fs[1])) return fail(name + " has inconsistently oriented faces");
     }
   }
-  std::vector<Index> around;
+  std::vector<Index> around, fan;
   for (Index v = 0; v < nv; ++v) {
     if (!vertex_alive_[v]) continue;
     if (!pos_[v].allFinite()) return fail("vertex " + std::to_string(v) + " not finite");
@@ -433,28 +435,11 @@ bool EditMesh::validate(std::string* why) const {
       if (!contains(faces_[f], v))
         return fail("star of " + std::to_string(v) + " lists face " + std::to_string(f) +
                     " without it");
-    // Single fan: walk faces connected through spokes.
-    std::vector<char> reached(around.size(), 0);
-    std::vector<size_t> stack = {0};
-    reached[0] = 1;
-    size_t count = 1;
-    while (!stack.empty()) {
-      const size_t i = stack.back();
-      stack.pop_back();
-      for (size_t j = 0; j < around.size(); ++j) {
-        if (reached[j]) continue;
-        bool share = false;
-        for (Index w : faces_[around[i]])
-          if (w != v && contains(faces_[around[j]], w)) share = true;
-        if (share) {
-          reached[j] = 1;
-          ++count;
-          stack.push_back(j);
-        }
-      }
-    }
-    if (count != around.size())
-      return fail("vertex " + std::to_string(v) + " is non-manifold (several fans)");
+    // One fan: the faces around v joined through the edges (v, w) they share.
+    const Index fans = detail::vertex_fans_of([this](Index f, int c) { return faces_[f][c]; }, v,
+                                              around.data(), static_cast<Index>(around.size()), fan,
+                                              [](Index, Index) { return true; });
+    if (fans != 1) return fail("vertex " + std::to_string(v) + " is non-manifold (several fans)");
   }
   return true;
 }

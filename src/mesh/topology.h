@@ -1,7 +1,7 @@
 #pragma once
 /// @file topology.h
-/// Private helpers shared by mesh.cpp and repair.cpp: union-find, undirected edge keys,
-/// per-vertex face lists and the fans of faces around a vertex.
+/// Private helpers shared by mesh.cpp, repair.cpp and edit_mesh.cpp: union-find, undirected edge
+/// keys, per-vertex face lists and the fans of faces around a vertex.
 
 #include <specsimp/errors.h>
 #include <specsimp/mesh.h>
@@ -40,8 +40,9 @@ inline void check_face_indices(const Mesh& mesh) {
   for (Index f = 0; f < nf; ++f)
     for (int c = 0; c < 3; ++c)
       if (mesh.F(f, c) < 0 || mesh.F(f, c) >= n)
-        throw InputError("face " + std::to_string(f) + " has vertex index " + std::to_string(mesh.F(f, c)) +
-                         " out of range [0, " + std::to_string(n) + ")");
+        throw InputError("face " + std::to_string(f) + " has vertex index " +
+                         std::to_string(mesh.F(f, c)) + " out of range [0, " + std::to_string(n) +
+                         ")");
 }
 
 /// Faces incident to each vertex, in increasing face order, as one array with offsets
@@ -70,12 +71,13 @@ inline VertexFaces vertex_faces(const Mesh& mesh) {
 }
 
 /// Splits `faces` (the n faces around v) into fans: two faces are in one fan when they
-/// are joined through edges (v, w) they share. `crosses(f, w)` may forbid face f from
-/// joining across the edge (v, w). On return fan[i] is the fan of faces[i], numbered
-/// 0, 1, ... in order of first appearance; returns the number of fans.
-template <class Crosses>
-Index vertex_fans(const Mesh& mesh, Index v, const Index* faces, Index n, std::vector<Index>& fan,
-                  Crosses crosses) {
+/// are joined through edges (v, w) they share. corner(f, c) is vertex c of face f;
+/// `crosses(f, w)` may forbid face f from joining across the edge (v, w). On return
+/// fan[i] is the fan of faces[i], numbered 0, 1, ... in order of first appearance;
+/// returns the number of fans. (Mesh and EditMesh faces alike: see the overloads.)
+template <class Corner, class Crosses>
+Index vertex_fans_of(Corner corner, Index v, const Index* faces, Index n, std::vector<Index>& fan,
+                     Crosses crosses) {
   DisjointSets sets(n);
   // (w, local face index) per edge (v, w) a face may join across; faces sharing w are
   // adjacent after sorting.
@@ -83,7 +85,7 @@ Index vertex_fans(const Mesh& mesh, Index v, const Index* faces, Index n, std::v
   spokes.reserve(static_cast<size_t>(2 * n));
   for (Index i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) {
-      const Index w = mesh.F(faces[i], c);
+      const Index w = corner(faces[i], c);
       if (w != v && crosses(faces[i], w)) spokes.emplace_back(w, i);
     }
   std::sort(spokes.begin(), spokes.end());
@@ -98,6 +100,14 @@ Index vertex_fans(const Mesh& mesh, Index v, const Index* faces, Index n, std::v
     fan[i] = root_fan[r];
   }
   return fans;
+}
+
+/// vertex_fans_of() on a Mesh's faces.
+template <class Crosses>
+Index vertex_fans(const Mesh& mesh, Index v, const Index* faces, Index n, std::vector<Index>& fan,
+                  Crosses crosses) {
+  return vertex_fans_of([&mesh](Index f, int c) { return mesh.F(f, c); }, v, faces, n, fan,
+                        crosses);
 }
 
 /// vertex_fans() with every shared edge joining.
