@@ -3,10 +3,12 @@
 #include <specsimp/mesh.h>
 
 #include <gtest/gtest.h>
+#include <array>
 #include <cmath>
 
 #include <map>
 
+#include "../src/mesh/topology.h"
 #include "test_meshes.h"
 
 using namespace specsimp;
@@ -170,4 +172,28 @@ TEST(Mesh, MoebiusStripIsNotOrientable) {
   const Mesh before = m;
   EXPECT_EQ(orient_consistently(m), -1);
   EXPECT_EQ(m.F, before.F);
+}
+
+// The fan count shared by mesh_stats(), repair_mesh() and EditMesh::validate(), on any
+// face accessor: a bowtie (two triangles touching at vertex 0) has two fans there, a
+// disk one.
+TEST(Topology, VertexFansOfAnyFaceAccessor) {
+  const std::vector<std::array<Index, 3>> bowtie = {{0, 1, 2}, {0, 3, 4}};
+  const std::vector<std::array<Index, 3>> disk = {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}};
+  const std::vector<Index> two = {0, 1}, three = {0, 1, 2};
+  std::vector<Index> fan;
+  auto all = [](Index, Index) { return true; };
+  auto corner = [](const std::vector<std::array<Index, 3>>& faces) {
+    return [&faces](Index f, int c) { return faces[f][c]; };
+  };
+  EXPECT_EQ(detail::vertex_fans_of(corner(bowtie), 0, two.data(), 2, fan, all), 2);
+  EXPECT_EQ(fan, (std::vector<Index>{0, 1}));
+  EXPECT_EQ(detail::vertex_fans_of(corner(disk), 0, three.data(), 3, fan, all), 1);
+  // An edge no face may cross splits the disk at it.
+  EXPECT_EQ(detail::vertex_fans_of(corner(disk), 0, three.data(), 3, fan,
+                                   [](Index, Index w) { return w != 2; }),
+            1);
+  EXPECT_EQ(detail::vertex_fans_of(corner(disk), 0, three.data(), 3, fan,
+                                   [](Index, Index w) { return w == 1; }),
+            2);
 }
