@@ -147,6 +147,43 @@ std::string plots_script() {
   return data_file("SPECSIMP_PLOTS", SPECSIMP_SOURCE_PLOTS_SCRIPT, SPECSIMP_INSTALLED_PLOTS_SCRIPT);
 }
 
+/// The end of report.md (issue 16 item 9): what each number means, which values are
+/// good (measured on the thesis set, bench/results/quality.md) and how to read the
+/// pictures.
+constexpr const char* kReadingTheNumbers = R"(
+## Reading the numbers
+
+Lower is better in every column; 0 is a perfect copy of the input's spectrum.
+
+- **‖C‖_L** (Eq. 4.6): how far the functional map C = Φ̃ᵀ M̃ P Φ is from commuting with
+  the two Laplacians, relative to |C|.
+- **‖C‖_D**: how far C is from orthonormal, |CᵀC − I|. Entries of −1 on C's diagonal
+  are fine: an eigenvector's sign is arbitrary, and a sign flip changes neither norm.
+- **L_evd 1-15** (Eq. 3.1, the simplifiers' objective) and **err 1-15**: the first 15
+  eigenvalues, the low frequencies that heat kernels, diffusion distances and shape
+  descriptors rest on. **err 1-100**: the mean relative error up to k_eval, mostly the
+  higher frequencies, where a coarse mesh must lose most.
+- **HKS err**: the relative difference between the output's heat kernel signature and
+  the input's carried over by P (t as above).
+- `own` and `closest` differ only in P; the eigenvalue columns do not depend on it.
+
+Typical values (unit area, closest-point P, k_eval 100; bench/results/quality.md):
+
+| mesh | method | ‖C‖_L | ‖C‖_D | L_evd 1-15 | err 1-15 | err 1-100 |
+|---|---|---|---|---|---|---|
+| bunny 3,485 -> 600 | fast | 92 | 2.0 | 0.00047 | 0.0073 | 0.062 |
+| bunny 3,485 -> 600 | qem | 121 | 2.4 | 0.0027 | 0.015 | 0.078 |
+| camel 9,757 -> 800 | fast | 91 | 2.1 | 0.0008 | 0.012 | 0.059 |
+| camel 9,757 -> 800 | qem | 135 | 3.1 | 0.0068 | 0.032 | 0.055 |
+
+Pictures: `fmap_*.png` show C (red positive, blue negative; a good map is a diagonal
+band, a blurred or broken band is where the spectra part); `eigenvalues.png` the first
+k_eval eigenvalues of each mesh over the input's; `hks_*.png` the heat kernel signatures
+from one reference vertex on one colour scale (HKS err says how far each is from the
+input's).
+`report.html` shows the same fields on the meshes, in 3D.
+)";
+
 std::string markdown_report(const CompareArgs& args, const json& report) {
   std::ostringstream md;
   md << "# specsimp compare: " << fs::path(args.input).filename().string() << " ("
@@ -185,6 +222,7 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
   md << "\nWall time, CPU time (user + system, all threads) and peak memory are those of "
         "the `specsimp simplify` child process (reading the input included, evaluation "
         "excluded).\n";
+  md << kReadingTheNumbers;
   return md.str();
 }
 

@@ -60,10 +60,14 @@ TEST(Compare, BunnyWritesEveryFileAndPicture) {
   // (no unescaped '|' inside a cell, as '||C||_L' was).
   {
     std::ifstream md(dir / "report.md");
-    std::string line;
+    std::string line, text;
     int header_cells = -1, rows = 0;
     while (std::getline(md, line)) {
-      if (line.empty() || line[0] != '|') continue;
+      text += line + "\n";
+      if (line.empty() || line[0] != '|') {
+        if (rows > 0) break;  // the metrics table ends here (the typical values follow)
+        continue;
+      }
       const int cells = static_cast<int>(std::count(line.begin(), line.end(), '|')) - 1;
       if (header_cells < 0) {
         header_cells = cells;
@@ -73,6 +77,11 @@ TEST(Compare, BunnyWritesEveryFileAndPicture) {
       ++rows;
     }
     EXPECT_EQ(rows, 2 + 2 * static_cast<int>(methods.size()));  // header, rule, own + closest
+    for (std::string rest; std::getline(md, rest);) text += rest + "\n";
+    // How to read it (issue 16 item 9).
+    for (const char* phrase : {"## Reading the numbers", "Lower is better in every column",
+                               "sign is arbitrary", "Typical values"})
+      EXPECT_NE(text.find(phrase), std::string::npos) << phrase;
   }
   ASSERT_EQ(report["methods"].size(), methods.size());
   for (size_t i = 0; i < methods.size(); ++i) {
