@@ -109,8 +109,8 @@ add_library(specsimp
   src/simplify/fast/fast_partition.cpp
   src/simplify/fast/ritz_basis.cpp
   src/simplify/fast/estimator.cpp
-  src/baselines/greedy.cpp
-  src/baselines/qem.cpp
+  src/simplify/baselines/greedy.cpp
+  src/simplify/baselines/qem.cpp
 )
 add_library(specsimp::specsimp ALIAS specsimp)
 target_sources(specsimp PRIVATE src/version.cpp)

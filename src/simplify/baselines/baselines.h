@@ -5,7 +5,7 @@
 // the result; simplify() fills the rest.
 #include <specsimp/simplify.h>
 
-#include "../simplify/progress.h"
+#include "../progress.h"
 
 namespace specsimp::detail {
 

@@ -1,6 +1,6 @@
 // QEM baseline: CGAL's Garland-Heckbert plane-quadric edge collapse, with the
 // projection P tracked through its collapses.
-#include "baselines/baselines.h"
+#include "baselines.h"
 
 #include <specsimp/input_surface.h>
 #include <specsimp/projection.h>

@@ -1,7 +1,7 @@
 // Greedy midpoint edge collapse with a lazily updated priority queue, and the two
 // baselines built on it: shortest edge first ("uniform") and the eigenvector residual
 // cost of Lescoat et al. 2020 ("lowpass").
-#include "baselines/baselines.h"
+#include "baselines.h"
 
 #include <specsimp/eigen.h>
 #include <specsimp/errors.h>
