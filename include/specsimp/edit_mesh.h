@@ -35,10 +35,11 @@ struct CollapseRecord {
   std::vector<Index> old_star_u;     ///< u's incident-face list before
 };
 
-/// Thresholds of the legality checks.
+/// Thresholds of the legality checks. Rule 2 of §3.1.5, the link condition, is not an
+/// option: it is always checked, since a collapse that fails it makes the mesh
+/// non-manifold.
 struct LegalityOptions {
   bool check_boundary = true;   ///< §3.1.5 rule 1
-  bool check_link = true;       ///< §3.1.5 rule 2 (always needed for a manifold result)
   bool check_normals = true;    ///< §3.1.5 rule 3: no normal flip, no degenerate triangle
   bool check_dihedral = true;   ///< §3.1.5 rule 4
   /// Largest allowed angle (degrees) between the normals of two triangles sharing an
