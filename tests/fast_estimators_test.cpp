@@ -64,11 +64,10 @@ class Partition {
   /// `stride`-th of them.
   std::vector<std::pair<Index, Index>> edges(size_t stride) const {
     std::vector<std::pair<Index, Index>> all;
-    EditMesh probe = mesh_;
     for (Index u : work_.vertices)
-      for (Index v : probe.neighbors(u))
+      for (Index v : mesh_.neighbors(u))
         if (v > u && labels_[v] == 0 &&
-            probe.check_collapse(u, v, 0.5, LegalityOptions{}) == CollapseCheck::Legal)
+            mesh_.check_collapse(u, v, 0.5, LegalityOptions{}) == CollapseCheck::Legal)
           all.emplace_back(u, v);
     std::vector<std::pair<Index, Index>> picked;
     for (size_t i = 0; i < all.size(); i += stride) picked.push_back(all[i]);
@@ -156,14 +155,8 @@ std::vector<int> all_inside(const Mesh& m) { return std::vector<int>(m.num_verti
 /// border where the operator is the partition's own, as in the engine).
 Partition bunny_patch(int k) {
   const Mesh bunny = read_mesh(test::data_path("bunny.off"));
-  const EditMesh edit(bunny);
-  Graph g;
-  g.xadj.push_back(0);
-  for (Index v = 0; v < bunny.num_vertices(); ++v) {
-    for (Index w : edit.neighbors(v)) g.adjncy.push_back(static_cast<int>(w));
-    g.xadj.push_back(static_cast<int>(g.adjncy.size()));
-  }
-  return Partition(bunny, partition_graph(g, 8), k);
+  std::vector<Index> ids;  // every vertex is alive: graph vertex i is vertex i
+  return Partition(bunny, partition_graph(compact_graph(EditMesh(bunny), ids), 8), k);
 }
 
 /// first_ratio: the first-order estimates' error at most this fraction of the error of
@@ -216,8 +209,8 @@ TEST(FastEstimators, IcosphereEstimatesTrackExactEigenvalues) {
 
 TEST(FastEstimators, BunnyPatchEstimatesTrackExactEigenvalues) {
   const Partition p = bunny_patch(12);
-  // Measured (2026-12-16): before 4.3e-4, first order 1.2e-4, screening 5.4e-5,
-  // corrected 1.3e-5.
+  // Measured (2026-12-16): before 6.4e-4, first order 1.7e-4, screening 9.6e-5,
+  // corrected 2.9e-5.
   expect_estimates_track_exact(p, p.edges(29), 0.5, 0.25);
 }
 

@@ -398,15 +398,12 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
     }
     const Index needed = alive - report.target;
     for (int c = 0; c < C; ++c) distribute(members[c], component_alive[c] - goal[c]);
-    auto collapses_done = [&works] {
-      Index done = 0;
-      for (const auto& w : works) done += w.done;
-      return done;
-    };
+    // Collapses of this level so far (every collapse of either engine counts itself).
+    auto collapses_done = [&] { return collapsed.load() - collapsed_before; };
     // During a batch (from the counter the workers update) or after one; false once
     // cancelled.
     auto report_progress = [&] {
-      const Index done = collapsed.load() - collapsed_before;
+      const Index done = collapses_done();
       const double seconds_left =
           options.method == SimplifyMethod::Exact
               ? time_estimate.seconds_left(done, collapsed.load(), seconds_since(t_start))
@@ -423,7 +420,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
       } catch (const Cancelled&) {  // an eigensolve stopped by the cancellation
         if (!reporter.cancelled()) throw;
       }
-      if (reporter.cancelled() || !report_progress()) reporter.throw_if_cancelled();
+      if (!report_progress()) reporter.throw_if_cancelled();  // false once cancelled
     };
     if (!report_progress()) reporter.throw_if_cancelled();
 

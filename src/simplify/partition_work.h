@@ -5,6 +5,7 @@
 #include <specsimp/partition.h>
 #include <specsimp/projection.h>
 #include <specsimp/simplify.h>
+#include <specsimp/spectral_distance.h>
 
 #include <Eigen/Core>
 #include <atomic>
@@ -24,13 +25,13 @@ struct PartitionWork {
   /// Fast engine: collapse only edges whose ends have all their neighbours inside
   /// (such passes run every partition of a level at once).
   bool interior_only = false;
-  Index alive = 0;              ///< alive vertices now
-  Index floor = 0;              ///< never fewer vertices than this (3k)
-  Index budget = 0;             ///< collapses asked of it so far (cumulative)
-  Index done = 0;               ///< collapses performed
-  bool exhausted = false;       ///< no legal collapse left
+  Index alive = 0;         ///< alive vertices now
+  Index floor = 0;         ///< never fewer vertices than this (3k)
+  Index budget = 0;        ///< collapses asked of it so far (cumulative)
+  Index done = 0;          ///< collapses performed
+  bool exhausted = false;  ///< no legal collapse left
   bool has_reference = false;
-  Eigen::VectorXd lambda_in;    ///< Algorithm 1: first k eigenvalues at the start
+  Eigen::VectorXd lambda_in;  ///< Algorithm 1: first k eigenvalues at the start
   long eigensolves = 0;
   /// Shared by the partitions of a run (null: none): the collapses of all partitions,
   /// read by the progress reports while they run, and the cancellation flag, checked
@@ -62,6 +63,12 @@ inline bool interior_vertex(const EditMesh& mesh, const std::vector<int>& labels
 /// work.vertices[i], or -1 when that vertex lies in no such face.
 Mesh partition_submesh(const EditMesh& mesh, const PartitionWork& work,
                        std::vector<int>& slot_to_local);
+
+/// The partition's spectral cost of `b` against the reference `a`: L_evd (Eq. 3.1) or
+/// the L2 alternative, as SimplifyOptions::cost says.
+inline double spectral_cost(SpectralCost cost, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return cost == SpectralCost::Levd ? levd(a, b) : l2_distance(a, b);
+}
 
 /// Graph on the alive vertices only; alive[i] is graph vertex i's kernel index.
 Graph compact_graph(const EditMesh& mesh, std::vector<Index>& alive);

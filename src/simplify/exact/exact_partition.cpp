@@ -93,9 +93,7 @@ class PartitionSimplifier {
       const CollapseRecord rec = mesh_.collapse(u, v, 0.5);
       const Eigen::VectorXd lambda_out = spectrum();
       mesh_.undo(rec);
-      const double cost = options_.cost == SpectralCost::Levd
-                              ? levd(work_->lambda_in, lambda_out)
-                              : l2_distance(work_->lambda_in, lambda_out);
+      const double cost = spectral_cost(options_.cost, work_->lambda_in, lambda_out);
       out.push_back({cost, u, v});
     }
     return out;

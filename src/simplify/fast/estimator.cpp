@@ -441,7 +441,7 @@ void StarEstimator::commit_system(Index u, Index v, double alpha, bool local_cor
   Af = A;
   Bf = B;
   W.resize(0, 0);
-  if (local_correction && !high_valence(mesh_, u) && !high_valence(mesh_, v)) {
+  if (local_correction && !high_valence_edge(mesh_, u, v)) {
     assemble_local(u, v, alpha, sc, sc.local);
     const LocalSystem& ls = sc.local;
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(ls.D);

@@ -116,9 +116,6 @@ class FastPartition {
  private:
   bool inside(Index v) const { return view_.inside(v); }
   int slot(Index v) const { return view_.slot(v); }
-  bool high_valence_edge(Index u, Index v) const {
-    return high_valence(mesh_, u) || high_valence(mesh_, v);
-  }
   /// May (a, b) be collapsed here: both inside and, in an interior-only pass, both
   /// away from the partition's border (all their neighbours inside).
   bool eligible(Index a, Index b) const {
@@ -220,7 +217,7 @@ class FastPartition {
     }
     if (!c.valid) return;
     const bool correction =
-        options_.local_correction && with_correction && !high_valence_edge(u, v);
+        options_.local_correction && with_correction && !high_valence_edge(mesh_, u, v);
     if (!correction) {
       for (Eigen::Index j = 0; j < np; ++j)
         if (c.legal[j]) set_shifts(c.delta.col(j), sc.placements[j].screen);

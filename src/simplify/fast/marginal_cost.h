@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "../../metrics/levd_terms.h"
+#include "../partition_work.h"
 
 namespace specsimp::detail {
 
@@ -28,7 +29,7 @@ class MarginalCost {
   }
 
   double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
-    return cost_ == SpectralCost::Levd ? levd(a, b) : l2_distance(a, b);
+    return spectral_cost(cost_, a, b);
   }
 
   /// distance(lambda_in, estimate) - distance(lambda_in, lambda).

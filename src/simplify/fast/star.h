@@ -62,6 +62,11 @@ inline bool high_valence(const EditMesh& mesh, Index v) {
   return false;
 }
 
+/// Either end of (u, v) has a high valence.
+inline bool high_valence_edge(const EditMesh& mesh, Index u, Index v) {
+  return high_valence(mesh, u) || high_valence(mesh, v);
+}
+
 /// One partition as the fast engine's parts see it: which vertices and faces are inside,
 /// and each vertex's slot (its index in work.vertices, the row of its Ritz vector).
 struct PartitionView {
