@@ -106,6 +106,7 @@ add_library(specsimp
   src/simplify/exact/exact_partition.cpp
   src/simplify/component_budget.cpp
   src/simplify/progress.cpp
+  src/simplify/quadrics.cpp
   src/simplify/fast/fast_partition.cpp
   src/simplify/fast/ritz_basis.cpp
   src/simplify/fast/estimator.cpp

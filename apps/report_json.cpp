@@ -79,6 +79,7 @@ json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
                                   {"screening", o.screening},
                                   {"local_correction", o.local_correction},
                                   {"rescore_every", o.rescore_every},
+                                  {"geometric_weight", o.geometric_weight},
                                   {"global_stage", r.global_k > 0 ? o.global_stage : 0.0},
                                   {"global_k", r.global_k}}
                        : o.method == SimplifyMethod::Exact

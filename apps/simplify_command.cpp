@@ -190,6 +190,11 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
                    "fast: eigenvalues of the global stage (0: target/20, in [k, 100])")
       ->check(integer_in(0, 500));
   simp_cmd
+      ->add_option("--geometric-weight", args.options.geometric_weight,
+                   "fast: weight of the plane-quadric (shape) error beside the spectral cost "
+                   "in a collapse's key (0: spectral cost alone)")
+      ->check(real_in(0.0, 1e12));
+  simp_cmd
       ->add_option("--rescore-every", args.options.rescore_every,
                    "fast: re-estimate all candidates after this many collapses (0: local only)")
       ->check(integer_in(0, 1000000000));

@@ -92,6 +92,7 @@ py::dict default_options() {
   d["placement_margin"] = o.placement_margin;
   d["global_stage"] = o.global_stage;
   d["global_k"] = o.global_k;
+  d["geometric_weight"] = o.geometric_weight;
   d["rescore_every"] = o.rescore_every;
   d["threads"] = o.threads;
   d["max_dihedral_degrees"] = o.legality.max_dihedral_degrees;
@@ -117,6 +118,7 @@ SimplifyOptions options_from(const py::dict& d) {
   o.placement_margin = d["placement_margin"].cast<double>();
   o.global_stage = d["global_stage"].cast<double>();
   o.global_k = d["global_k"].cast<int>();
+  o.geometric_weight = d["geometric_weight"].cast<double>();
   o.rescore_every = d["rescore_every"].cast<int>();
   o.threads = d["threads"].cast<int>();
   o.legality.max_dihedral_degrees = d["max_dihedral_degrees"].cast<double>();

@@ -75,6 +75,16 @@ TEST(Simplify, SameOutputForOneAndTwoThreads) {
   expect_thread_independent(sphere, o);
 }
 
+TEST(Simplify, SameOutputForOneAndTwoThreadsWithTheGeometricTerm) {
+  // Four partitions: the interior-only passes merge the vertex quadrics of several
+  // partitions at once, then the global stage reads them.
+  SimplifyOptions o;
+  o.target_vertices = 500;
+  o.partitions = 4;
+  o.geometric_weight = 300;
+  expect_thread_independent(read_mesh(test::data_path("bunny.off")), o);
+}
+
 TEST(Simplify, BudgetsAddUpAndOutputIsValid) {
   const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
   SimplifyOptions o;

@@ -138,6 +138,17 @@ struct SimplifyOptions {
   /// most 100 (and at most target / 3): the eigenvalues beyond the first k are what
   /// the functional map's quality (||C||, errors 1-100) rests on.
   int global_k = 0;
+  /// Fast engine: weight of the geometric term of a candidate's key, the plane-quadric
+  /// error (Garland-Heckbert: area-weighted squared distances to the input faces the
+  /// merged vertex stands for, and to planes through the boundary) of its placement,
+  /// made scale-free by the input's area (error / A^2.5, an inverse length as L_evd
+  /// is). The spectral cost sees only the first k eigenvalues; the shape keeps those
+  /// beyond them and the functional map. 300: on the partitioned real scans of
+  /// bench/results/quality-real.md (armadillo -> 1500, five components -> 2000) lower
+  /// L_evd 1-15, error 1-100 and ||C||_D than 0; on meshes the spectral cost alone
+  /// already keeps well (lion, bunny) a higher L_evd 1-15, still several times below
+  /// QEM's. 0: the spectral cost alone.
+  double geometric_weight = 300.0;
   /// Fast engine: re-estimate every candidate of the partition after this many
   /// collapses (0: only those around each collapse, and at refreshes).
   int rescore_every = 0;

@@ -56,6 +56,7 @@ def simplify(
     placement_margin: float = ...,
     global_stage: float = ...,
     global_k: int = ...,
+    geometric_weight: float = ...,
     rescore_every: int = ...,
     max_dihedral: float = ...,
     surface_check: bool = ...,

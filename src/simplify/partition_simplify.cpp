@@ -9,6 +9,7 @@
 #include "exact/time_estimate.h"
 #include "partition_work.h"
 #include "progress.h"
+#include "quadrics.h"
 #include "baselines/baselines.h"
 
 #include <tbb/global_control.h>
@@ -175,6 +176,8 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   if (!std::isfinite(options.global_stage))
     throw ParameterError("global stage factor must be a finite number");
   if (options.global_k < 0) throw ParameterError("global k must be >= 0");
+  if (!(options.geometric_weight >= 0.0 && std::isfinite(options.geometric_weight)))
+    throw ParameterError("geometric weight must be a finite number >= 0");
   const Index n0 = input.num_vertices();
   const Index target = resolve_target(n0, options_in);
 
@@ -209,6 +212,11 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
 
   EditMesh mesh(input);
   ProjectionTracker tracker(n0);
+  detail::QuadricField quadrics;
+  if (options.method == SimplifyMethod::Fast && options.geometric_weight > 0.0) {
+    quadrics = detail::QuadricField(input);
+    quadrics.set_weight(options.geometric_weight);
+  }
   const Index floor = 3 * options.k;  // §3.1.1: at least 3k vertices per partition
 
   // Partitions and levels (§3.1.1-3.1.2).
@@ -371,6 +379,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
       w.slot_of = &slot_of;
       w.collapsed = &collapsed;
       w.stop = &reporter.stop_flag();
+      if (!quadrics.empty()) w.quadrics = &quadrics;
     }
     for (Index f = 0; f < mesh.face_capacity(); ++f) {
       if (!mesh.face_alive(f)) continue;

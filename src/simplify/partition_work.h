@@ -13,6 +13,8 @@
 
 namespace specsimp::detail {
 
+class QuadricField;
+
 /// One partition at one level: its vertices, the faces entirely inside it, its
 /// budget of collapses and its reference spectrum Lambda_in.
 struct PartitionWork {
@@ -38,6 +40,9 @@ struct PartitionWork {
   /// before every collapse (and every trial collapse of the exact engine).
   std::atomic<Index>* collapsed = nullptr;
   const std::atomic<bool>* stop = nullptr;
+  /// Fast engine with a geometric term (SimplifyOptions::geometric_weight): the run's
+  /// vertex quadrics, merged at every collapse (null: no geometric term).
+  QuadricField* quadrics = nullptr;
 
   bool stopped() const { return stop && stop->load(std::memory_order_relaxed); }
   /// Counts one collapse of this partition.

@@ -35,6 +35,7 @@
 #include <limits>
 
 #include "../partition_work.h"
+#include "../quadrics.h"
 #include "candidates.h"
 #include "estimator.h"
 #include "marginal_cost.h"
@@ -190,6 +191,7 @@ class FastPartition {
     const auto& alphas = options_.placements;
     c.delta.resize(k, static_cast<Eigen::Index>(alphas.size()));
     c.legal.assign(alphas.size(), 0);
+    c.geo.assign(alphas.size(), 0.0);
     c.valid = false;
     c.stamp = star_stamp(u, v);
     c.corrected = with_correction || !options_.local_correction;
@@ -212,6 +214,9 @@ class FastPartition {
         continue;
       if (!c.valid) estimator_.prepare_star(u, v, sc, true, only);
       estimator_.first_order(u, v, alphas[j], sc, sc.placements[j]);
+      if (work_.quadrics)
+        c.geo[j] = work_.quadrics->scale() *
+                   work_.quadrics->error(u, v, mesh_.merged_position(u, v, alphas[j]));
       c.legal[j] = 1;
       c.valid = true;
     }
@@ -233,7 +238,7 @@ class FastPartition {
         if (c.legal[j]) {
           sc.sorted = sc.placements[j].screen;
           std::sort(sc.sorted.data(), sc.sorted.data() + sc.sorted.size());
-          best = std::min(best, sc.placement_cost[j] = cost_.of_estimate(sc.sorted));
+          best = std::min(best, sc.placement_cost[j] = cost_.of_estimate(sc.sorted) + c.geo[j]);
         }
       for (Eigen::Index j = 0; j < np; ++j)
         if (c.legal[j] && sc.placement_cost[j] - best > margin * std::abs(best)) c.legal[j] = 0;
@@ -289,7 +294,8 @@ class FastPartition {
     best_j = -1;
     for (size_t j = 0; j < c.legal.size(); ++j) {
       if (!c.legal[j]) continue;
-      const double cost = cost_.of_shifts(c.delta.col(static_cast<Eigen::Index>(j)).data());
+      const double cost =
+          cost_.of_shifts(c.delta.col(static_cast<Eigen::Index>(j)).data()) + c.geo[j];
       if (cost < best) {
         best = cost;
         best_j = static_cast<int>(j);
@@ -361,6 +367,7 @@ class FastPartition {
     basis_.merge_rows(slot(u), slot(v), alpha);
     const CollapseRecord rec = mesh_.collapse(u, v, alpha);
     tracker_.apply(rec);
+    if (work_.quadrics) work_.quadrics->merge(u, v);
     work_.count_collapse();
     Eigen::VectorXd lambda_rr;
     Eigen::MatrixXd Yc;

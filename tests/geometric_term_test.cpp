@@ -1,0 +1,95 @@
+// The fast engine's geometric term (SimplifyOptions::geometric_weight): the vertex
+// quadrics themselves, and what the term does to an output.
+#include <specsimp/errors.h>
+#include <specsimp/input_surface.h>
+#include <specsimp/io.h>
+#include <specsimp/simplify.h>
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "../src/simplify/quadrics.h"
+#include "test_meshes.h"
+
+using namespace specsimp;
+using specsimp::detail::QuadricField;
+
+namespace {
+
+Eigen::Vector3d position(const Mesh& m, Index v) { return m.V.row(v).transpose(); }
+
+/// Mean squared distance from the output's vertices to the input surface.
+double mean_squared_distance(const Mesh& input, const Mesh& output) {
+  const InputSurface surface(input);
+  double sum = 0.0;
+  for (Index v = 0; v < output.num_vertices(); ++v) {
+    const Eigen::Vector3d q = position(output, v);
+    const SurfacePoint s = surface.closest(q);
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int i = 0; i < s.count; ++i) p += s.weight[i] * position(input, s.vertex[i]);
+    sum += (q - p).squaredNorm();
+  }
+  return sum / output.num_vertices();
+}
+
+}  // namespace
+
+TEST(Quadrics, FlatGridMeasuresAreaTimesSquaredHeight) {
+  const Mesh m = test::grid(4, 4);  // unit squares, z = 0
+  const QuadricField q(m);
+  const Index center = 2 * 5 + 2;  // interior: six faces of area 1/2 around it
+  const Eigen::Vector3d p = position(m, center);
+  EXPECT_NEAR(q.error(center, center, p), 0.0, 1e-12);
+  const Eigen::Vector3d up = p + Eigen::Vector3d(0.3, -0.2, 0.5);
+  // Both "ends" are the centre: its quadric counted twice, 2 * 3 * 0.5^2.
+  EXPECT_NEAR(q.error(center, center, up), 2 * 3.0 * 0.25, 1e-12);
+  // In the plane, away from the boundary: no error.
+  EXPECT_NEAR(q.error(center, center + 1, p + Eigen::Vector3d(0.5, 0.5, 0)), 0.0, 1e-12);
+}
+
+TEST(Quadrics, BoundaryPlanesKeepTheOutline) {
+  const Mesh m = test::grid(4, 4);
+  const QuadricField q(m);
+  const Index edge_vertex = 2;  // on the boundary y = 0, between (1,0) and (3,0)
+  const Eigen::Vector3d p = position(m, edge_vertex);
+  EXPECT_NEAR(q.error(edge_vertex, edge_vertex, p), 0.0, 1e-12);
+  // Along the boundary line: still on every plane.
+  EXPECT_NEAR(q.error(edge_vertex, edge_vertex, p + Eigen::Vector3d(0.4, 0, 0)), 0.0, 1e-12);
+  // Off the outline, in the mesh's plane: the boundary planes see it.
+  EXPECT_GT(q.error(edge_vertex, edge_vertex, p + Eigen::Vector3d(0, 0.4, 0)), 0.1);
+}
+
+TEST(Quadrics, ClosedSurfaceVerticesLieOnTheirPlanes) {
+  const Mesh m = test::icosphere(2);
+  const QuadricField q(m);
+  for (Index v = 0; v < m.num_vertices(); ++v) {
+    EXPECT_NEAR(q.error(v, v, position(m, v)), 0.0, 1e-12);
+    EXPECT_GT(q.error(v, v, 1.1 * position(m, v)), 0.0);
+  }
+}
+
+TEST(GeometricTerm, KeepsTheOutputCloserToTheInputSurface) {
+  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
+  SimplifyOptions o;
+  o.target_vertices = 400;
+  o.geometric_weight = 0.0;
+  const SimplifyResult spectral = simplify(bunny, o);
+  o.geometric_weight = 1e4;
+  const SimplifyResult shaped = simplify(bunny, o);
+  ASSERT_TRUE(spectral.reached_target && shaped.reached_target);
+  // Measured 0.27 of the spectral cost's mean squared distance (bunny -> 400).
+  EXPECT_LT(mean_squared_distance(bunny, shaped.mesh),
+            0.5 * mean_squared_distance(bunny, spectral.mesh));
+}
+
+TEST(GeometricTerm, RefusesBadWeights) {
+  const Mesh m = test::icosphere(2);
+  SimplifyOptions o;
+  o.target_vertices = 100;
+  for (double w :
+       {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    o.geometric_weight = w;
+    EXPECT_THROW(simplify(m, o), ParameterError) << w;
+  }
+}
