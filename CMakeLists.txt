@@ -168,7 +168,8 @@ target_compile_options(specsimp_app_support PRIVATE ${SPECSIMP_WARNINGS})
 add_executable(specsimp_cli apps/specsimp.cpp apps/info.cpp apps/eval.cpp apps/simplify_command.cpp
   apps/compare.cpp apps/validators.cpp
   apps/report_html.cpp)
-# `compare` draws its pictures with scripts/specsimp_plots.py (python3-matplotlib): the
+# `compare` draws its pictures with scripts/specsimp_plots.py (python3-matplotlib; the
+# entry point of the package scripts/specsimp_plots/, installed beside it): the
 # source tree's when the executable runs from this build directory, else the installed
 # copy at this path relative to the executable.
 file(RELATIVE_PATH SPECSIMP_PLOTS_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR}
@@ -228,7 +229,10 @@ install(TARGETS specsimp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/specsimp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(FILES ${PROJECT_BINARY_DIR}/include/specsimp/version.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/specsimp)
+# The plots entry point and its package beside it (scripts/specsimp_plots/).
 install(PROGRAMS scripts/specsimp_plots.py DESTINATION ${CMAKE_INSTALL_DATADIR}/specsimp)
+install(DIRECTORY scripts/specsimp_plots DESTINATION ${CMAKE_INSTALL_DATADIR}/specsimp
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 install(EXPORT specsimpTargets NAMESPACE specsimp:: DESTINATION ${SPECSIMP_CMAKE_DIR})
 set(SPECSIMP_FIND_DEPENDENCIES "")
 foreach(package IN LISTS SPECSIMP_PUBLIC_PACKAGES)

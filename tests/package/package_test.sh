@@ -50,6 +50,7 @@ case $STEP in
     (cd "$PREFIX" && find . -type f -o -type l | sort) >"$WORK/installed.txt"
     for f in bin/specsimp include/specsimp/simplify.h include/specsimp/version.h \
              include/specsimp/abi.h share/specsimp/specsimp_plots.py \
+             share/specsimp/specsimp_plots/__init__.py share/specsimp/specsimp_plots/figures.py \
              cmake/specsimp/specsimpConfig.cmake cmake/specsimp/specsimpConfigVersion.cmake \
              cmake/specsimp/specsimpTargets.cmake pkgconfig/specsimp.pc libspecsimp.so; do
       grep -q "/$f\$" "$WORK/installed.txt" || fail "not installed: $f"
