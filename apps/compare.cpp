@@ -1,5 +1,6 @@
 // `specsimp compare`: every method side by side on one input (issue 4).
 #include "commands.h"
+#include "hks_colors.h"
 #include "report_html.h"
 #include "validators.h"
 
@@ -325,6 +326,12 @@ int run_compare(const CompareArgs& args) {
   const Index ref = args.hks_vertex >= 0 ? args.hks_vertex : default_hks_vertex(unit);
   const Eigen::VectorXd hks_in = heat_kernel_signature(fine.values, fine.vectors, ref, args.hks_t);
   write_values(out / "input_hks.txt", hks_in);
+  // hks_<input|method>.ply: the meshes coloured by HKS on the input's scale, with pictures.
+  const HksScale hks_scale_in = hks_scale(hks_in);
+  if (!args.no_plots) {
+    const Eigen::MatrixXd rgb = hks_colors(hks_scale_in, hks_in);
+    write_mesh((out / "hks_input.ply").string(), input, &rgb);
+  }
 
   json report = {{"input", {{"file", args.input}, {"vertices", n0}, {"faces", input.num_faces()}}},
                  {"target", args.target},
@@ -379,6 +386,10 @@ int run_compare(const CompareArgs& args) {
     const Eigen::VectorXd hks =
         heat_kernel_signature(e_cp.coarse_values, e_cp.coarse_vectors, cref, args.hks_t);
     write_values(dir / "hks.txt", hks);
+    if (!args.no_plots) {
+      const Eigen::MatrixXd rgb = hks_colors(hks_scale_in, hks);
+      write_mesh((out / ("hks_" + method + ".ply")).string(), coarse, &rgb);
+    }
     const Eigen::VectorXd carried = P_cp * hks_in;
     const Eigen::VectorXd mass = barycentric_mass(unit_area_copy(coarse));
     const double hks_err = std::sqrt(mass.dot((hks - carried).cwiseAbs2()) /

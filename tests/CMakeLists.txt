@@ -53,12 +53,14 @@ add_dependencies(report_html_cli_test specsimp_cli)
 target_compile_definitions(report_html_cli_test PRIVATE
   SPECSIMP_TEST_REPORT_TEMPLATE=$<BOOL:${SPECSIMP_HAVE_REPORT_TEMPLATE}>)
 
-# The picture script of `specsimp compare` (Python: numpy, scipy, matplotlib).
+# The picture script of `specsimp compare` and its package scripts/specsimp_plots/
+# (Python: numpy, scipy, matplotlib), alone and run by the CLI's compare.
 set(SPECSIMP_PLOTS_PYTHON /usr/bin/python3 CACHE FILEPATH
     "Python interpreter with numpy, scipy and matplotlib, for scripts/specsimp_plots.py")
 add_test(NAME plots_test
   COMMAND ${SPECSIMP_PLOTS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.py
-          --script ${PROJECT_SOURCE_DIR}/scripts/specsimp_plots.py)
+          --script ${PROJECT_SOURCE_DIR}/scripts/specsimp_plots.py
+          --cli $<TARGET_FILE:specsimp_cli>)
 set_tests_properties(plots_test PROPERTIES TIMEOUT 600 LABELS slow)
 
 # The Python module (python/): its pytest suite, against the module of this build tree.

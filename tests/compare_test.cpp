@@ -99,6 +99,8 @@ TEST(Compare, BunnyWritesEveryFileAndPicture) {
                                 "hks_" + m + ".png", "hks_" + m + ".ply"})
       EXPECT_TRUE(fs::exists(dir / f)) << f;
     EXPECT_EQ(specsimp::read_mesh((dir / m / "mesh.off").string()).num_vertices(), 1500);
+    // The HKS-coloured copy, written by compare itself (plots_test checks its colours).
+    EXPECT_EQ(specsimp::read_mesh((dir / ("hks_" + m + ".ply")).string()).num_vertices(), 1500);
     const auto P = specsimp::read_matrix_market((dir / m / "P.mtx").string());
     EXPECT_EQ(P.rows(), 1500);
     EXPECT_EQ(P.cols(), 3485);

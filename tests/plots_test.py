@@ -1,13 +1,25 @@
 #!/usr/bin/python3
-"""Tests of scripts/specsimp_plots.py (plain Python + numpy/scipy/matplotlib).
+"""Tests of scripts/specsimp_plots.py and its package (numpy/scipy/matplotlib).
 
-    /usr/bin/python3 tests/plots_test.py [--script PATH/specsimp_plots.py] [-v]
+    /usr/bin/python3 tests/plots_test.py [--script PATH/specsimp_plots.py]
+                                         [--cli PATH/specsimp] [-v]
 
-The script path may also come from SPECSIMP_PLOTS_SCRIPT; default
-../scripts/specsimp_plots.py next to this file. Every case runs the script as a
-subprocess in a fresh temporary directory, the way `specsimp compare` does.
+The script path may also come from SPECSIMP_PLOTS_SCRIPT (default
+../scripts/specsimp_plots.py next to this file), the CLI from SPECSIMP_CLI (without
+one, the test against `specsimp compare` is skipped).
+
+What runs how (each drawing costs seconds, so each is made once):
+  * one synthetic compare directory drawn by the script in a subprocess, the way
+    `specsimp compare` runs it; every picture of that run is checked;
+  * `specsimp compare` on the bunny with this script: its coloured PLYs (written by
+    the C++ writer) agree with the pictures' colour scale;
+  * the rest calls the package in this process (main(argv) for exit status and
+    message, draw_compare with small renders for file sets and determinism); two
+    bad-input cases also run as subprocesses, to see exactly one stderr line.
 """
 
+import contextlib
+import io
 import json
 import os
 import shutil
@@ -20,30 +32,47 @@ import unittest
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.environ.get("SPECSIMP_PLOTS_SCRIPT",
                         os.path.join(HERE, "..", "scripts", "specsimp_plots.py"))
+CLI = os.environ.get("SPECSIMP_CLI", "")
 BUNNY = os.path.join(HERE, "data", "bunny.off")
 PYTHON = sys.executable
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+SMALL_RENDER = 120          # render size (pixels) where the render's content is not checked
 
 sys.path.insert(0, HERE)
 import plots_fixture  # noqa: E402
 
+plots = None                # the package under test, imported in main()
+
 
 def run(*args):
-    """Runs the script; returns (exit status, stdout, stderr)."""
+    """Runs the script in a subprocess; returns (exit status, stdout, stderr)."""
     p = subprocess.run([PYTHON, SCRIPT, *args], capture_output=True, text=True,
                        timeout=600)
     return p.returncode, p.stdout, p.stderr
 
 
-def expected_files(doc):
-    """Every picture and PLY the contract promises for a compare.json document."""
+def call(*args):
+    """Runs the script's main(argv) in this process; returns (status, stdout, stderr)."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = plots.main(list(args))
+    return code, out.getvalue(), err.getvalue()
+
+
+def expected_pictures(doc):
+    """Every picture the contract promises for a compare.json document."""
     names = ["fmap_all.png", "eigenvalues.png", "eigenvalue_errors.png",
-             "hks_all.png", "hks_input.png", "hks_input.ply"]
+             "hks_all.png", "hks_input.png"]
     for m in doc["methods"]:
         names += [f"fmap_{m['name']}_{kind}.png" for kind in ("own", "closest")
                   if kind in m["C"]]
-        names += [f"hks_{m['name']}.png", f"hks_{m['name']}.ply"]
+        names.append(f"hks_{m['name']}.png")
     return names
+
+
+def outputs(root):
+    """The PNG and PLY files in `root`, sorted."""
+    return sorted(n for n in os.listdir(root) if n.endswith((".png", ".ply")))
 
 
 def png_size(path):
@@ -77,47 +106,29 @@ def read_ply(path):
     return props, vertex_rows, face_rows
 
 
-class PlotsTestCase(unittest.TestCase):
+def read_bytes(root, name):
+    with open(os.path.join(root, name), "rb") as f:
+        return f.read()
+
+
+def edit_json(root, edit):
+    path = os.path.join(root, "compare.json")
+    with open(path) as f:
+        doc = json.load(f)
+    edit(doc)
+    with open(path, "w") as f:
+        json.dump(doc, f)
+
+
+class TempDirCase(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.mkdtemp(prefix="specsimp_plots_test_")
 
     def tearDown(self):
         shutil.rmtree(self.dir, ignore_errors=True)
 
-    def assert_pictures(self, doc):
-        """Checks every expected PNG decodes and every PLY matches its mesh."""
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.image
-        for name in expected_files(doc):
-            path = os.path.join(self.dir, name)
-            self.assertTrue(os.path.isfile(path), f"missing {name}")
-            if name.endswith(".png"):
-                w, h = png_size(path)
-                self.assertTrue(400 <= w <= 2000 and 300 <= h <= 2000, (name, w, h))
-                image = matplotlib.image.imread(path)
-                self.assertEqual(image.shape[:2], (h, w), name)
-                self.assertGreater(float(image.std()), 0.0, f"{name} is blank")
-        shapes = [("input", doc["input"])] + [(m["name"], m) for m in doc["methods"]]
-        for key, entry in shapes:
-            props, vrows, frows = read_ply(os.path.join(self.dir, f"hks_{key}.ply"))
-            self.assertEqual(props, [("float", "x"), ("float", "y"), ("float", "z"),
-                                     ("uchar", "red"), ("uchar", "green"),
-                                     ("uchar", "blue")])
-            self.assertEqual(len(vrows), entry["vertices"])
-            for row in vrows:
-                self.assertEqual(len(row), 6)
-                self.assertTrue(all(0 <= int(c) <= 255 for c in row[3:]), row)
-            self.assertTrue(all(len(r) == 4 and r[0] == "3" for r in frows))
-            self.assertLess(max(int(i) for r in frows for i in r[1:]), len(vrows))
-        # No fmap picture for a P that does not exist.
-        for m in doc["methods"]:
-            if "own" not in m["C"]:
-                self.assertFalse(os.path.exists(
-                    os.path.join(self.dir, f"fmap_{m['name']}_own.png")))
-
-    def assert_bad_input(self, *args, mention=None):
-        code, out, err = run(*args)
+    def assert_bad_input(self, *args, mention=None, subprocess=False):
+        code, out, err = (run if subprocess else call)(*args)
         self.assertEqual(code, 1, err)
         lines = err.splitlines()
         self.assertEqual(len(lines), 1, err)
@@ -125,52 +136,60 @@ class PlotsTestCase(unittest.TestCase):
         if mention:
             self.assertIn(mention, lines[0])
 
-    def read_bytes(self, name):
-        with open(os.path.join(self.dir, name), "rb") as f:
-            return f.read()
 
-    def edit_json(self, edit):
-        path = os.path.join(self.dir, "compare.json")
-        with open(path) as f:
-            doc = json.load(f)
-        edit(doc)
-        with open(path, "w") as f:
-            json.dump(doc, f)
+class ScriptRunTest(unittest.TestCase):
+    """The synthetic tori drawn once by the script in a subprocess, at full size."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="specsimp_plots_test_")
+        cls.doc = plots_fixture.make_synthetic(cls.dir)
+        cls.code, cls.out, cls.err = run(cls.dir, "--timings")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def test_exit_status_and_output(self):
+        self.assertEqual(self.code, 0, self.err)
+        self.assertEqual(self.err, "")
+        names = expected_pictures(self.doc)
+        self.assertEqual(outputs(self.dir), sorted(names))   # no PLY: compare writes those
+        lines = self.out.splitlines()
+        self.assertEqual(lines[-1], f"specsimp_plots: wrote {len(names)} files")
+        self.assertEqual(len(lines), 1 + 1 + len(self.doc["methods"]))  # one per render
+        self.assertTrue(lines[0].startswith("specsimp_plots: render hks_input: 2304 faces"),
+                        lines[0])
+
+    def test_every_picture_decodes(self):
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.image
+        for name in expected_pictures(self.doc):
+            path = os.path.join(self.dir, name)
+            w, h = png_size(path)
+            self.assertTrue(400 <= w <= 2000 and 300 <= h <= 2000, (name, w, h))
+            image = matplotlib.image.imread(path)
+            self.assertEqual(image.shape[:2], (h, w), name)
+            self.assertGreater(float(image.std()), 0.0, f"{name} is blank")
 
 
-class CompareTest(PlotsTestCase):
-    def test_synthetic_tori(self):
-        doc = plots_fixture.make_synthetic(self.dir)
-        code, out, err = run(self.dir)
-        self.assertEqual(code, 0, err)
-        self.assertEqual(err, "")
-        self.assert_pictures(doc)
+class DrawTest(TempDirCase):
+    """draw_compare in this process, with small renders."""
 
     def test_output_is_deterministic(self):
+        """Two draws of the input and "qem" (own and closest P) give the same bytes."""
         plots_fixture.make_synthetic(self.dir)
-        self.assertEqual(run(self.dir)[0], 0)
-        names = ["hks_input.ply", "hks_qem.png", "fmap_all.png", "eigenvalues.png"]
-        first = {n: self.read_bytes(n) for n in names}
-        self.assertEqual(run(self.dir)[0], 0)
+        edit_json(self.dir, lambda d: d.update(
+            methods=[m for m in d["methods"] if m["name"] == "qem"]))
+        first_dir = os.path.join(self.dir, "first")
+        shutil.copytree(self.dir, first_dir)
+        plots.draw_compare(first_dir, render_size=SMALL_RENDER)
+        plots.draw_compare(self.dir, render_size=SMALL_RENDER)
+        names = outputs(first_dir)
+        self.assertEqual(outputs(self.dir), names)
         for n in names:
-            self.assertEqual(self.read_bytes(n), first[n], n)
-
-    def test_bunny_as_input_and_method(self):
-        import numpy as np
-        sys.path.insert(0, os.path.dirname(os.path.abspath(SCRIPT)))
-        import specsimp_plots
-        v, f = specsimp_plots.read_off(BUNNY)
-        self.assertEqual(len(v), 3485)
-        doc = plots_fixture.make_from_mesh(self.dir, v, f, "bunny", 123)
-        code, out, err = run(self.dir, "--timings")
-        self.assertEqual(code, 0, err)
-        self.assert_pictures(doc)
-        # The PLY keeps the coordinates (as float) and the input has the colours of
-        # its own scale: the reference vertex (hottest) maps to the top of viridis.
-        props, vrows, _ = read_ply(os.path.join(self.dir, "hks_input.ply"))
-        xyz = np.array([[float(c) for c in r[:3]] for r in vrows])
-        self.assertTrue(np.allclose(xyz, v, rtol=0, atol=1e-6))
-        self.assertEqual([int(c) for c in vrows[123][3:]], [253, 231, 37])
+            self.assertEqual(read_bytes(self.dir, n), read_bytes(first_dir, n), n)
 
     def test_own_p_optional_and_polygons(self):
         """A method without "own" and an OFF file with a quad (fan-triangulated)."""
@@ -182,32 +201,83 @@ class CompareTest(PlotsTestCase):
         quad = {"name": "quad", "mesh": "quad.off", "vertices": 4,
                 "eigenvalues": [0.0, 1.0, None], "hks": "quad_hks.txt",
                 "C": {"closest": doc["methods"][0]["C"]["closest"]}}
-        self.edit_json(lambda d: d["methods"].append(quad))
-        doc["methods"].append(quad)
-        code, out, err = run(self.dir)
-        self.assertEqual(code, 0, err)
-        self.assertEqual(len(read_ply(os.path.join(self.dir, "hks_quad.ply"))[2]), 2)
-        self.assertTrue(os.path.isfile(os.path.join(self.dir, "fmap_quad_closest.png")))
+        # Only the methods without "own" (uniform and quad): the others are drawn above.
+        doc["methods"] = [m for m in doc["methods"] if "own" not in m["C"]] + [quad]
+        edit_json(self.dir, lambda d: d.update(methods=doc["methods"]))
+        self.assertEqual(len(plots.read_off(os.path.join(self.dir, "quad.off"))[1]), 2)
+        timings = []
+        plots.draw_compare(self.dir, timings, render_size=SMALL_RENDER)
+        self.assertEqual(outputs(self.dir), sorted(expected_pictures(doc)))
+        self.assertIn(("quad", 2), [(key, faces) for key, faces, _ in timings])
+        self.assertIn("fmap_quad_closest.png", outputs(self.dir))
         self.assertFalse(os.path.exists(os.path.join(self.dir, "fmap_quad_own.png")))
-
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "fmap_uniform_own.png")))
 
     def test_no_methods(self):
         """Only the input: its HKS pictures and the (input-only) eigenvalue plots;
         also the optional "view"."""
-        doc = plots_fixture.make_synthetic(self.dir)
-        self.edit_json(lambda d: d.update(methods=[], view={
+        plots_fixture.make_synthetic(self.dir)
+        edit_json(self.dir, lambda d: d.update(methods=[], view={
             "azimuth": 180, "elevation": -10, "up": "z"}))
-        doc["methods"] = []
-        code, out, err = run(self.dir)
-        self.assertEqual(code, 0, err)
-        names = sorted(n for n in os.listdir(self.dir) if n.endswith((".png", ".ply")))
-        self.assertEqual(names, ["eigenvalue_errors.png", "eigenvalues.png",
-                                 "hks_all.png", "hks_input.ply", "hks_input.png"])
+        plots.draw_compare(self.dir, render_size=SMALL_RENDER)
+        self.assertEqual(outputs(self.dir), ["eigenvalue_errors.png", "eigenvalues.png",
+                                             "hks_all.png", "hks_input.png"])
 
 
-class BadInputTest(PlotsTestCase):
+class CompareCliTest(unittest.TestCase):
+    """`specsimp compare` with this script: the PLYs it writes (the library's PLY
+    writer) carry the colours of the pictures' scale, on the meshes drawn."""
+
+    def setUp(self):
+        if not CLI or not os.access(CLI, os.X_OK):
+            self.skipTest("no specsimp CLI (--cli or SPECSIMP_CLI)")
+        self.dir = tempfile.mkdtemp(prefix="specsimp_plots_test_")
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def test_bunny_ply_colours_match_the_pictures(self):
+        import numpy as np
+        import matplotlib
+        matplotlib.use("Agg")
+        from specsimp_plots import figures
+        out = os.path.join(self.dir, "out")
+        env = dict(os.environ, SPECSIMP_PLOTS=SCRIPT)
+        p = subprocess.run([CLI, "compare", BUNNY, "--target", "1200", "--methods",
+                            "uniform", "--k-eval", "30", "--hks-vertex", "123",
+                            "--out", out, "--quiet"],
+                           capture_output=True, text=True, timeout=600, env=env)
+        self.assertIn(p.returncode, (0, 3), p.stderr)
+        with open(os.path.join(out, "report.json")) as f:
+            self.assertTrue(json.load(f)["pictures"], p.stderr)
+        with open(os.path.join(out, "compare.json")) as f:
+            doc = json.load(f)
+        self.assertEqual(outputs(out), sorted(["hks_input.ply", "hks_uniform.ply"] +
+                                              expected_pictures(doc)))
+        cmp = plots.load_compare(out)
+        norm = figures.hks_norm(cmp.input.hks)
+        cmap = matplotlib.colormaps[figures.HKS_CMAP]
+        for shape in [cmp.input] + cmp.methods:
+            props, vrows, frows = read_ply(os.path.join(out, f"hks_{shape.key}.ply"))
+            self.assertEqual(props, [("double", "x"), ("double", "y"), ("double", "z"),
+                                     ("uchar", "red"), ("uchar", "green"),
+                                     ("uchar", "blue")])
+            xyz = np.array([[float(c) for c in r[:3]] for r in vrows])
+            self.assertTrue(np.array_equal(xyz, shape.vertices), shape.key)
+            faces = np.array([[int(i) for i in r[1:]] for r in frows])
+            self.assertTrue(all(r[0] == "3" for r in frows))
+            self.assertTrue(np.array_equal(faces, shape.faces), shape.key)
+            rgb = np.array([[int(c) for c in r[3:]] for r in vrows])
+            expected = np.round(cmap(figures.hks01(norm, shape.hks))[:, :3] * 255)
+            self.assertTrue(np.array_equal(rgb, expected.astype(np.int64)), shape.key)
+        # The reference vertex is the hottest: the top of viridis.
+        props, vrows, _ = read_ply(os.path.join(out, "hks_input.ply"))
+        self.assertEqual([int(c) for c in vrows[123][3:]], [253, 231, 37])
+
+
+class BadInputTest(TempDirCase):
     def test_missing_compare_json(self):
-        self.assert_bad_input(self.dir, mention="compare.json")
+        self.assert_bad_input(self.dir, mention="compare.json", subprocess=True)
 
     def test_missing_directory(self):
         self.assert_bad_input(os.path.join(self.dir, "nope"), mention="not a directory")
@@ -218,7 +288,7 @@ class BadInputTest(PlotsTestCase):
         self.assert_bad_input(self.dir, mention="malformed JSON")
 
     def test_no_arguments(self):
-        self.assert_bad_input()
+        self.assert_bad_input(subprocess=True)
 
     def test_contract_violations(self):
         cases = [
@@ -239,7 +309,7 @@ class BadInputTest(PlotsTestCase):
         for what, edit, mention in cases:
             with self.subTest(what):
                 plots_fixture.make_synthetic(self.dir)
-                self.edit_json(edit)
+                edit_json(self.dir, edit)
                 self.assert_bad_input(self.dir, mention=mention)
 
     def test_bad_data_files(self):
@@ -257,7 +327,7 @@ class BadInputTest(PlotsTestCase):
                 self.assert_bad_input(self.dir, mention=mention)
 
 
-class StudyTest(PlotsTestCase):
+class StudyTest(TempDirCase):
     def write_csv(self, text):
         path = os.path.join(self.dir, "study.csv")
         with open(path, "w") as f:
@@ -270,8 +340,8 @@ class StudyTest(PlotsTestCase):
             "bunny,8,1.5,0.02\nbunny,4,1.0,0.05\nbunny,16,2.5,\n"
             "teddy,4,3.0,0.04\nteddy,8,4.5,0.01\n")
         out = os.path.join(self.dir, "study.png")
-        code, _, err = run("--study", csv_path, out, "--x", "partitions",
-                           "--y", "time_s,error", "--logy", "--group", "mesh")
+        code, _, err = call("--study", csv_path, out, "--x", "partitions",
+                            "--y", "time_s,error", "--logy", "--group", "mesh")
         self.assertEqual(code, 0, err)
         w, h = png_size(out)
         self.assertGreater(w * h, 0)
@@ -287,16 +357,24 @@ class StudyTest(PlotsTestCase):
 
 
 def main():
-    global SCRIPT
+    global SCRIPT, CLI, plots
     argv = sys.argv[1:]
-    if "--script" in argv:
-        i = argv.index("--script")
-        SCRIPT = argv[i + 1]
-        del argv[i:i + 2]
+    for flag in ("--script", "--cli"):
+        if flag in argv:
+            i = argv.index(flag)
+            if flag == "--script":
+                SCRIPT = argv[i + 1]
+            else:
+                CLI = argv[i + 1]
+            del argv[i:i + 2]
     SCRIPT = os.path.abspath(SCRIPT)
     if not os.path.isfile(SCRIPT):
         print(f"plots_test: no script at {SCRIPT}", file=sys.stderr)
         return 1
+    sys.dont_write_bytecode = True
+    sys.path.insert(0, os.path.dirname(SCRIPT))
+    import specsimp_plots
+    plots = specsimp_plots
     program = unittest.main(argv=[sys.argv[0]] + argv, exit=False)
     return 0 if program.result.wasSuccessful() else 1
 

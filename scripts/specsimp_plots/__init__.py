@@ -64,9 +64,6 @@ Compare mode: output (PNG, into DIR)
   eigenvalues.png                  first k_eval eigenvalues, input in black.
   eigenvalue_errors.png            |l_out - l_in| / l_in per index, log y; indices
                                    where l_in <= 1e-8 max(l_in) (index 0) skipped.
-  hks_<input|method>.ply           ASCII PLY: x y z (float) red green blue (uchar)
-                                   per vertex, "3 a b c" faces; colour = HKS on
-                                   the shared colour scale, unshaded.
   hks_<input|method>.png           render of the mesh coloured by HKS, Lambert
                                    shaded, same camera for all (framing the
                                    projected bounding box of the input); the
@@ -75,7 +72,9 @@ Compare mode: output (PNG, into DIR)
   hks_all.png                      all renders side by side, one colour bar.
 The HKS colour scale is the input's: [min, max] of the input's values, on a log
 scale (LogNorm) when max / (smallest positive value, floored at 1e-6 max) > 100,
-values outside clipped to the ends. Colormap viridis.
+values outside clipped to the ends. Colormap viridis. `specsimp compare` itself
+writes the meshes coloured by this rule, hks_<input|method>.ply, with the library's
+PLY writer (apps/hks_colors.h; plots_test checks that the two agree).
 
 Study mode
 ----------

@@ -123,27 +123,9 @@ def hks_norm(values):
     return Normalize(vmin=vmin, vmax=vmax, clip=True)
 
 
-def _hks01(norm, values):
+def hks01(norm, values):
     """HKS values mapped to 0..1 by the shared scale (masked values -> 0)."""
     return np.clip(np.ma.filled(norm(values), 0.0), 0.0, 1.0).astype(np.float64)
-
-
-def write_ply(path, vertices, faces, rgb, comment):
-    """ASCII PLY with float x y z, uchar red green blue per vertex and triangles."""
-    with open(path, "w", encoding="ascii") as f:
-        f.write("ply\nformat ascii 1.0\n")
-        f.write(f"comment {comment}\n")
-        f.write(f"element vertex {len(vertices)}\n")
-        f.write("property float x\nproperty float y\nproperty float z\n")
-        f.write("property uchar red\nproperty uchar green\nproperty uchar blue\n")
-        f.write(f"element face {len(faces)}\n")
-        f.write("property list uchar int vertex_indices\nend_header\n")
-        rows = ["%.9g %.9g %.9g %d %d %d" % (p[0], p[1], p[2], c[0], c[1], c[2])
-                for p, c in zip(vertices.tolist(), rgb.tolist())]
-        f.write("\n".join(rows))
-        f.write("\n")
-        f.write("\n".join("3 %d %d %d" % tuple(t) for t in faces.tolist()))
-        f.write("\n")
 
 
 def _hks_colorbar(fig, norm, cmap, t, **kwargs):
@@ -168,7 +150,7 @@ def _show_render(ax, render, title):
 
 
 def plot_hks(cmp, out_dir, written, timings=None, render_size=RENDER_SIZE):
-    """hks_<key>.ply and hks_<key>.png per shape, and hks_all.png; renders of
+    """hks_<key>.png per shape and hks_all.png; renders of
     `render_size` pixels square. `timings` (a list) receives (key, faces, seconds)
     per render."""
     plt = pyplot()
@@ -178,12 +160,7 @@ def plot_hks(cmp, out_dir, written, timings=None, render_size=RENDER_SIZE):
     shapes = [cmp.input] + cmp.methods
     renders = []
     for shape in shapes:
-        colors01 = _hks01(norm, shape.hks)
-        rgb8 = np.round(cmap(colors01)[:, :3] * 255).astype(np.int64)
-        ply = os.path.join(out_dir, f"hks_{shape.key}.ply")
-        write_ply(ply, shape.vertices, shape.faces, rgb8,
-                  f"specsimp HKS t={cmp.hks_t:g} {shape.name}")
-        written.append(ply)
+        colors01 = hks01(norm, shape.hks)
         start = time.perf_counter()
         mark = cmp.reference_vertex if shape is cmp.input else None
         render = render_mesh(shape.vertices, shape.faces, colors01, camera, cmap, mark)
