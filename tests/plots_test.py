@@ -36,7 +36,7 @@ CLI = os.environ.get("SPECSIMP_CLI", "")
 BUNNY = os.path.join(HERE, "data", "bunny.off")
 PYTHON = sys.executable
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-SMALL_RENDER = 120          # render size (pixels) where the render's content is not checked
+SMALL_RENDER = 120          # render size (pixels) where renders are not looked at
 
 sys.path.insert(0, HERE)
 import plots_fixture  # noqa: E402
@@ -52,7 +52,7 @@ def run(*args):
 
 
 def call(*args):
-    """Runs the script's main(argv) in this process; returns (status, stdout, stderr)."""
+    """Runs main(argv) in this process; returns (exit status, stdout, stderr)."""
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         code = plots.main(list(args))
@@ -154,12 +154,12 @@ class ScriptRunTest(unittest.TestCase):
         self.assertEqual(self.code, 0, self.err)
         self.assertEqual(self.err, "")
         names = expected_pictures(self.doc)
-        self.assertEqual(outputs(self.dir), sorted(names))   # no PLY: compare writes those
+        self.assertEqual(outputs(self.dir), sorted(names))  # no PLY: compare writes it
         lines = self.out.splitlines()
         self.assertEqual(lines[-1], f"specsimp_plots: wrote {len(names)} files")
-        self.assertEqual(len(lines), 1 + 1 + len(self.doc["methods"]))  # one per render
-        self.assertTrue(lines[0].startswith("specsimp_plots: render hks_input: 2304 faces"),
-                        lines[0])
+        self.assertEqual(len(lines), 2 + len(self.doc["methods"]))  # a line per render
+        first = "specsimp_plots: render hks_input: 2304 faces"
+        self.assertTrue(lines[0].startswith(first), lines[0])
 
     def test_every_picture_decodes(self):
         import matplotlib

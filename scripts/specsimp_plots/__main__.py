@@ -1,4 +1,4 @@
-"""python3 -m specsimp_plots (with scripts/ on the path): the same as specsimp_plots.py."""
+"""python3 -m specsimp_plots (scripts/ on the path): the same as specsimp_plots.py."""
 
 import sys
 
