@@ -236,26 +236,30 @@ class CompareCliTest(unittest.TestCase):
     def tearDown(self):
         shutil.rmtree(self.dir, ignore_errors=True)
 
-    def test_bunny_ply_colours_match_the_pictures(self):
+    def compare(self, script, *options):
+        """Runs compare on the bunny (uniform, 1200 vertices) with SPECSIMP_PLOTS =
+        `script`; returns (output directory, stderr, report.json)."""
+        out = os.path.join(self.dir, "out")
+        shutil.rmtree(out, ignore_errors=True)
+        p = subprocess.run([CLI, "compare", BUNNY, "--target", "1200", "--methods",
+                            "uniform", "--k-eval", "30", "--hks-vertex", "123",
+                            "--out", out, "--quiet", *options],
+                           capture_output=True, text=True, timeout=600,
+                           env=dict(os.environ, SPECSIMP_PLOTS=script))
+        self.assertIn(p.returncode, (0, 3), p.stderr)
+        with open(os.path.join(out, "report.json")) as f:
+            return out, p.stderr, json.load(f)
+
+    def assert_ply_colours(self, out, log_scale):
+        """Each hks_*.ply: the mesh drawn, coloured as the pictures colour it."""
         import numpy as np
         import matplotlib
         matplotlib.use("Agg")
+        from matplotlib.colors import LogNorm
         from specsimp_plots import figures
-        out = os.path.join(self.dir, "out")
-        env = dict(os.environ, SPECSIMP_PLOTS=SCRIPT)
-        p = subprocess.run([CLI, "compare", BUNNY, "--target", "1200", "--methods",
-                            "uniform", "--k-eval", "30", "--hks-vertex", "123",
-                            "--out", out, "--quiet"],
-                           capture_output=True, text=True, timeout=600, env=env)
-        self.assertIn(p.returncode, (0, 3), p.stderr)
-        with open(os.path.join(out, "report.json")) as f:
-            self.assertTrue(json.load(f)["pictures"], p.stderr)
-        with open(os.path.join(out, "compare.json")) as f:
-            doc = json.load(f)
-        self.assertEqual(outputs(out), sorted(["hks_input.ply", "hks_uniform.ply"] +
-                                              expected_pictures(doc)))
         cmp = plots.load_compare(out)
         norm = figures.hks_norm(cmp.input.hks)
+        self.assertEqual(isinstance(norm, LogNorm), log_scale)
         cmap = matplotlib.colormaps[figures.HKS_CMAP]
         for shape in [cmp.input] + cmp.methods:
             props, vrows, frows = read_ply(os.path.join(out, f"hks_{shape.key}.ply"))
@@ -270,9 +274,29 @@ class CompareCliTest(unittest.TestCase):
             rgb = np.array([[int(c) for c in r[3:]] for r in vrows])
             expected = np.round(cmap(figures.hks01(norm, shape.hks))[:, :3] * 255)
             self.assertTrue(np.array_equal(rgb, expected.astype(np.int64)), shape.key)
-        # The reference vertex is the hottest: the top of viridis.
+        # The input's hottest vertex has the top of viridis.
         props, vrows, _ = read_ply(os.path.join(out, "hks_input.ply"))
-        self.assertEqual([int(c) for c in vrows[123][3:]], [253, 231, 37])
+        hottest = int(np.argmax(cmp.input.hks))
+        self.assertEqual([int(c) for c in vrows[hottest][3:]], [253, 231, 37])
+
+    def test_bunny_with_pictures(self):
+        """The default t = 0.01: a log colour scale; every picture drawn."""
+        out, err, report = self.compare(SCRIPT)
+        self.assertTrue(report["pictures"], err)
+        with open(os.path.join(out, "compare.json")) as f:
+            doc = json.load(f)
+        self.assertEqual(outputs(out), sorted(["hks_input.ply", "hks_uniform.ply"] +
+                                              expected_pictures(doc)))
+        self.assert_ply_colours(out, log_scale=True)
+
+    def test_bunny_plys_without_the_script(self):
+        """t = 1: a linear scale; no script, so no pictures, but still the PLYs."""
+        missing = os.path.join(self.dir, "no_such_script.py")
+        out, err, report = self.compare(missing, "--hks-t", "1")
+        self.assertFalse(report["pictures"])
+        self.assertIn("pictures skipped", err)
+        self.assertEqual(outputs(out), ["hks_input.ply", "hks_uniform.ply"])
+        self.assert_ply_colours(out, log_scale=False)
 
 
 class BadInputTest(TempDirCase):
