@@ -11,8 +11,8 @@ one, the test against `specsimp compare` is skipped).
 What runs how (each drawing costs seconds, so each is made once):
   * one synthetic compare directory drawn by the script in a subprocess, the way
     `specsimp compare` runs it; every picture of that run is checked;
-  * `specsimp compare` on the bunny with this script: its coloured PLYs (written by
-    the C++ writer) agree with the pictures' colour scale;
+  * `specsimp compare` on the bunny: its coloured PLYs (written by the C++ writer)
+    agree with the pictures' colour scale, log and linear;
   * the rest calls the package in this process (main(argv) for exit status and
     message, draw_compare with small renders for file sets and determinism); two
     bad-input cases also run as subprocesses, to see exactly one stderr line.
@@ -225,8 +225,8 @@ class DrawTest(TempDirCase):
 
 
 class CompareCliTest(unittest.TestCase):
-    """`specsimp compare` with this script: the PLYs it writes (the library's PLY
-    writer) carry the colours of the pictures' scale, on the meshes drawn."""
+    """`specsimp compare`'s PLYs (the library's PLY writer) carry the colours of the
+    pictures' scale (figures.hks_norm), on the meshes the pictures draw."""
 
     def setUp(self):
         if not CLI or not os.access(CLI, os.X_OK):
@@ -279,24 +279,18 @@ class CompareCliTest(unittest.TestCase):
         hottest = int(np.argmax(cmp.input.hks))
         self.assertEqual([int(c) for c in vrows[hottest][3:]], [253, 231, 37])
 
-    def test_bunny_with_pictures(self):
-        """The default t = 0.01: a log colour scale; every picture drawn."""
-        out, err, report = self.compare(SCRIPT)
-        self.assertTrue(report["pictures"], err)
-        with open(os.path.join(out, "compare.json")) as f:
-            doc = json.load(f)
-        self.assertEqual(outputs(out), sorted(["hks_input.ply", "hks_uniform.ply"] +
-                                              expected_pictures(doc)))
-        self.assert_ply_colours(out, log_scale=True)
-
-    def test_bunny_plys_without_the_script(self):
-        """t = 1: a linear scale; no script, so no pictures, but still the PLYs."""
+    def test_bunny_plys(self):
+        """The PLYs are compare's, drawn or not: the script is left out here (compare
+        running it is compare_test's and package_test's); t = 0.01 gives a log colour
+        scale, t = 1 a linear one."""
         missing = os.path.join(self.dir, "no_such_script.py")
-        out, err, report = self.compare(missing, "--hks-t", "1")
-        self.assertFalse(report["pictures"])
-        self.assertIn("pictures skipped", err)
-        self.assertEqual(outputs(out), ["hks_input.ply", "hks_uniform.ply"])
-        self.assert_ply_colours(out, log_scale=False)
+        for t, log_scale in (("0.01", True), ("1", False)):
+            with self.subTest(t=t):
+                out, err, report = self.compare(missing, "--hks-t", t)
+                self.assertFalse(report["pictures"])
+                self.assertIn("pictures skipped", err)
+                self.assertEqual(outputs(out), ["hks_input.ply", "hks_uniform.ply"])
+                self.assert_ply_colours(out, log_scale)
 
 
 class BadInputTest(TempDirCase):
