@@ -12,6 +12,7 @@ constexpr double kLogRange = 100.0;  // log scale above this max / min ratio (fi
 constexpr double kLogFloor = 1e-6;   // smallest value of a log scale, relative to the max
 
 /// matplotlib's viridis (its 256 colours, 0..255).
+// clang-format off
 constexpr unsigned char kViridis[256][3] = {
     {68, 1, 84}, {68, 2, 86}, {69, 4, 87}, {69, 5, 89}, {70, 7, 90}, {70, 8, 92},
     {70, 10, 93}, {70, 11, 94}, {71, 13, 96}, {71, 14, 97}, {71, 16, 99}, {71, 17, 100},
@@ -57,6 +58,7 @@ constexpr unsigned char kViridis[256][3] = {
     {231, 228, 25}, {234, 229, 26}, {236, 229, 27}, {239, 229, 28}, {241, 229, 29}, {244, 230, 30},
     {246, 230, 32}, {248, 230, 33}, {251, 231, 35}, {253, 231, 37},
 };
+// clang-format on
 
 }  // namespace
 
