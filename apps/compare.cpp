@@ -271,7 +271,7 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {
                   "Reference vertex of the heat kernel signature (default: the vertex "
                   "farthest from the centroid)")
       ->check(integer_in(0, std::numeric_limits<int>::max()));
-  cmd->add_flag("--no-plots", args.no_plots, "Do not draw the PNG pictures");
+  cmd->add_flag("--no-plots", args.no_plots, "Do not draw the PNG pictures nor write hks_*.ply");
   cmd->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
   return cmd;
 }
