@@ -109,7 +109,9 @@ def plot_eigenvalues(cmp, out_dir, written):
 
 
 def hks_norm(values):
-    """The shared HKS colour scale from the input's values (see the module doc)."""
+    """The shared HKS colour scale from the input's values (see the package doc).
+    compare's hks_*.ply use the same rule in C++ (apps/hks_colors.cpp): change both;
+    plots_test compares them."""
     from matplotlib.colors import LogNorm, Normalize
     vmax = float(np.max(values))
     vmin = float(np.min(values))
