@@ -84,6 +84,7 @@ add_library(specsimp
   src/mesh/mesh.cpp
   src/mesh/repair.cpp
   src/mesh/edit_mesh.cpp
+  src/mesh/projection_tracker.cpp
   src/mesh/input_surface.cpp
   src/io/text.cpp
   src/io/file.cpp

@@ -1,7 +1,8 @@
 #pragma once
 /// @file edit_mesh.h
 /// The mesh kernel for simplification: a triangle mesh that supports edge collapse,
-/// its exact undo (vertex split) and the legality predicates of thesis §3.1.5.
+/// its exact undo (vertex split) and the legality predicates of thesis §3.1.5, and the
+/// projection P that its collapses build (ProjectionTracker).
 ///
 /// Storage: positions, faces and per-vertex incident-face lists, with "alive" flags.
 /// Nothing is compacted and no shared counter is touched while collapsing, so
@@ -15,10 +16,12 @@
 #include <specsimp/mesh.h>
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <array>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace specsimp {
@@ -175,6 +178,30 @@ class EditMesh {
   std::vector<char> face_alive_;
   std::vector<Eigen::Vector3d> reference_normal_;  ///< unit normal at construction (0: degenerate)
   std::shared_ptr<const InputSurface> input_surface_;
+};
+
+/// Tracks P = Q_n ... Q_1 (Eq. 4.5) through a sequence of collapses.
+/// Stored as one sparse row per (fine-indexed) vertex: a collapse (u <- v, alpha) sets
+/// row_u = (1-alpha) row_u + alpha row_v (Eq. 4.3 for alpha = 1/2) and drops row_v.
+/// Rows of different vertices are independent, so collapses in separate regions may be
+/// applied concurrently.
+class ProjectionTracker {
+ public:
+  explicit ProjectionTracker(Index num_fine_vertices);
+
+  /// Applies the restriction Q of one collapse.
+  void apply(const CollapseRecord& record);
+
+  /// Current row of vertex v as (fine index, weight) pairs, sorted by index.
+  const std::vector<std::pair<Index, double>>& row(Index v) const { return rows_[v]; }
+
+  /// Assembles P for the compacted coarse mesh.
+  /// @param old_to_new  from EditMesh::to_mesh: kernel vertex -> coarse vertex or -1
+  /// @return #coarse by #fine sparse matrix, rows summing to 1
+  Eigen::SparseMatrix<double> matrix(const std::vector<Index>& old_to_new) const;
+
+ private:
+  std::vector<std::vector<std::pair<Index, double>>> rows_;
 };
 
 }  // namespace specsimp

@@ -2,7 +2,7 @@
 #include <specsimp/errors.h>
 #include <specsimp/operators.h>
 #include <specsimp/partition.h>
-#include <specsimp/projection.h>
+#include <specsimp/edit_mesh.h>
 #include <specsimp/simplify.h>
 
 #include "component_budget.h"

@@ -3,7 +3,6 @@
 // the exact (thesis) and the fast per-partition engines.
 #include <specsimp/edit_mesh.h>
 #include <specsimp/partition.h>
-#include <specsimp/projection.h>
 #include <specsimp/simplify.h>
 #include <specsimp/spectral_distance.h>
 

@@ -6,7 +6,7 @@
 #include <specsimp/eigen.h>
 #include <specsimp/errors.h>
 #include <specsimp/operators.h>
-#include <specsimp/projection.h>
+#include <specsimp/edit_mesh.h>
 
 #include <Eigen/Core>
 #include <algorithm>

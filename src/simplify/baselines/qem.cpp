@@ -3,7 +3,7 @@
 #include "baselines.h"
 
 #include <specsimp/input_surface.h>
-#include <specsimp/projection.h>
+#include <specsimp/edit_mesh.h>
 
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
