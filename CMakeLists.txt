@@ -83,6 +83,7 @@ set(BUILD_SHARED_LIBS ON)
 add_library(specsimp
   src/mesh/mesh.cpp
   src/mesh/repair.cpp
+  src/mesh/prepare.cpp
   src/mesh/edit_mesh.cpp
   src/mesh/input_surface.cpp
   src/io/text.cpp

@@ -32,6 +32,9 @@ struct ReadInfo {
   Index dropped_unreferenced = 0;   ///< vertices used by no face, removed
   /// file vertex index -> mesh vertex index, or -1 for a dropped vertex
   std::vector<Index> file_to_mesh;
+  /// mesh face index -> file face index (a polygon's triangles share it; STL counts
+  /// every facet, the degenerate ones it drops included)
+  std::vector<Index> face_to_file;
 };
 
 /// Reads a triangle mesh. Throws InputError (unreadable, unknown extension, empty,

@@ -1,6 +1,7 @@
 #pragma once
 /// @file mesh.h
-/// The plain triangle mesh (vertex and face matrices) and its topology queries.
+/// The plain triangle mesh (vertex and face matrices) and its topology queries. The
+/// repairs (repair_mesh, prepare_mesh) are in repair.h, included at the end.
 
 #include <specsimp/abi.h>
 
@@ -97,66 +98,10 @@ Index orient_consistently(Mesh& mesh);
 /// vertex ("" for a manifold mesh), for error messages.
 std::string describe_non_manifold(const MeshStats& stats);
 
-/// Which repairs repair_mesh() may make. The defaults are the repairs that need no
-/// guess: each one keeps the surface the mesh describes.
-struct RepairOptions {
-  /// Faces that use a vertex twice (no area, no orientation) are removed.
-  bool remove_degenerate_faces = true;
-  /// Vertices at exactly the same position are merged into the lowest index, except
-  /// where merging would make an edge or vertex non-manifold (two surfaces touching
-  /// at a point or along a line stay apart).
-  bool merge_coincident_vertices = true;
-  /// Faces with the same three vertices as an earlier face (in either orientation)
-  /// are removed.
-  bool remove_duplicate_faces = true;
-  /// Non-manifold input is split into a manifold mesh: an edge with more than two
-  /// faces keeps two of them (the first face and the first face oriented against it)
-  /// and the others are detached, then every vertex whose faces form several fans
-  /// gets one copy per extra fan (same position). Off by default: it changes the
-  /// topology, which a user should ask for.
-  bool split_non_manifold = false;
-  /// Faces are flipped to agree with their neighbours (orient_consistently()).
-  bool orient = true;
-  /// Vertices used by no face are removed (indices are compacted).
-  bool remove_unreferenced_vertices = true;
-};
-
-/// What repair_mesh() changed.
-struct RepairReport {
-  Index degenerate_faces = 0;       ///< faces removed because a vertex repeats
-  Index merged_vertices = 0;        ///< vertices merged into a coincident one
-  Index unmerged_coincident = 0;    ///< coincident vertices kept apart (merging was non-manifold)
-  Index duplicate_faces = 0;        ///< faces removed as duplicates
-  Index detached_faces = 0;         ///< faces detached from an edge with more than two faces
-  Index split_vertices = 0;         ///< vertex copies added to split non-manifold vertices
-  Index flipped_faces = 0;          ///< faces flipped to orient consistently
-  Index unreferenced_vertices = 0;  ///< vertices removed because no face uses them
-  /// False when a component cannot be oriented (a Moebius strip) or an edge still has
-  /// more than two faces; the orientation is left as it was then.
-  bool orientable = true;
-  /// Faces of exactly zero area with three distinct vertices. They are kept: removing
-  /// one opens a hole and replacing it needs a guess (a new triangulation).
-  Index zero_area_faces = 0;
-  Index first_zero_area_face = -1;  ///< smallest such face index in the repaired mesh
-  /// Input vertex index -> output vertex index (-1: removed). A split vertex maps to
-  /// the copy that kept the original index's first fan.
-  std::vector<Index> old_to_new;
-
-  /// True when the mesh was modified.
-  bool changed() const;
-  /// The changes as one comma-separated phrase ("merged 2 coincident vertices,
-  /// removed 1 duplicate face"), or "" when nothing changed.
-  std::string summary() const;
-};
-
-/// Repairs what can be repaired without guessing (see RepairOptions), in this order:
-/// degenerate faces, coincident vertices, duplicate faces, non-manifold splitting,
-/// orientation, unreferenced vertices. Throws InputError when a face index is out of
-/// range or a coordinate is not finite (nothing is changed then).
-RepairReport repair_mesh(Mesh& mesh, const RepairOptions& options = {});
-
 /// Scales the mesh about its area-weighted centroid so its surface area is 1.
 /// Returns the scale factor applied. Throws InputError for zero area.
 double normalize_unit_area(Mesh& mesh);
 
 }  // namespace specsimp
+
+#include <specsimp/repair.h>  // repair_mesh() and prepare_mesh(), declared with Mesh

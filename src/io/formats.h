@@ -24,6 +24,8 @@ struct PolygonSoup {
   std::vector<std::size_t> face_start{0};
   /// Faces in the file (STL: facets, degenerate ones included).
   std::size_t file_faces = 0;
+  /// Face f is file face file_face[f]; empty when every file face is a face here.
+  std::vector<std::size_t> file_face;
 
   std::size_t num_faces() const { return face_start.size() - 1; }
   /// Appends a face whose corners the reader has checked.

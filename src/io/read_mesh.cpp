@@ -93,11 +93,15 @@ Mesh mesh_from_soup(const std::string& path, const PolygonSoup& soup, ReadInfo* 
   for (std::size_t i = 0; i < nv; ++i)
     if (file_to_mesh[i] >= 0) mesh.V.row(file_to_mesh[i]) = soup.points[i].transpose();
   mesh.F.resize(static_cast<Eigen::Index>(triangles), 3);
+  std::vector<Index> face_to_file;
+  if (info) face_to_file.resize(triangles);
   Eigen::Index row = 0;
   for (std::size_t f = 0; f < face_count; ++f) {
     const std::size_t first = soup.face_start[f], end = soup.face_start[f + 1];
     const Index a = file_to_mesh[static_cast<std::size_t>(soup.corners[first])];
+    const Index file_face = static_cast<Index>(soup.file_face.empty() ? f : soup.file_face[f]);
     for (std::size_t c = first + 1; c + 1 < end; ++c) {
+      if (info) face_to_file[static_cast<std::size_t>(row)] = file_face;
       mesh.F(row, 0) = a;
       mesh.F(row, 1) = file_to_mesh[static_cast<std::size_t>(soup.corners[c])];
       mesh.F(row, 2) = file_to_mesh[static_cast<std::size_t>(soup.corners[c + 1])];
@@ -111,6 +115,7 @@ Mesh mesh_from_soup(const std::string& path, const PolygonSoup& soup, ReadInfo* 
     info->triangulated_polygons = polygons;
     info->dropped_unreferenced = static_cast<Index>(nv) - kept;
     info->file_to_mesh = std::move(file_to_mesh);
+    info->face_to_file = std::move(face_to_file);
   }
   return mesh;
 }

@@ -121,6 +121,7 @@ PolygonSoup merge_corners(const std::vector<Eigen::Vector3d>& positions) {
     if (a == b || b == c || a == c) continue;
     const int corners[3] = {a, b, c};
     soup.add_face(corners, corners + 3);
+    soup.file_face.push_back(t);
   }
   return soup;
 }

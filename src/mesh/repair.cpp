@@ -20,10 +20,12 @@ using Face = std::array<Index, 3>;
 
 bool repeats_vertex(const Face& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
 
-/// The working state: positions (copies of split vertices are appended) and faces.
+/// The working state: positions (copies of split vertices are appended), faces and the
+/// input face each one comes from.
 struct Work {
   std::vector<Eigen::Vector3d> V;
   std::vector<Face> F;
+  std::vector<Index> origin;
 
   Mesh to_mesh() const {
     Mesh m;
@@ -36,16 +38,25 @@ struct Work {
   }
 };
 
-/// Removes the faces for which `drop(face)` holds; returns how many.
+/// Removes the faces f for which `drop(f)` holds (in order, with their origin); returns
+/// how many.
 template <class Drop>
-Index remove_faces(std::vector<Face>& faces, Drop drop) {
-  const size_t before = faces.size();
-  faces.erase(std::remove_if(faces.begin(), faces.end(), drop), faces.end());
-  return static_cast<Index>(before - faces.size());
+Index remove_faces(Work& w, Drop drop) {
+  size_t kept = 0;
+  for (size_t f = 0; f < w.F.size(); ++f)
+    if (!drop(static_cast<Index>(f))) {
+      w.F[kept] = w.F[f];
+      if (!w.origin.empty()) w.origin[kept] = w.origin[f];
+      ++kept;
+    }
+  const Index removed = static_cast<Index>(w.F.size() - kept);
+  w.F.resize(kept);
+  if (!w.origin.empty()) w.origin.resize(kept);
+  return removed;
 }
 
-/// Removes faces whose vertex set repeats an earlier face's; returns how many.
-Index remove_duplicates(std::vector<Face>& faces) {
+/// Per face: its vertex set repeats an earlier face's.
+std::vector<char> duplicate_faces(const std::vector<Face>& faces) {
   // Sorted corners with the face index: equal vertex sets are adjacent after sorting,
   // the first of a run being the earliest face.
   std::vector<std::pair<Face, Index>> sorted(faces.size());
@@ -58,13 +69,13 @@ Index remove_duplicates(std::vector<Face>& faces) {
   std::vector<char> repeat(faces.size(), 0);
   for (size_t i = 1; i < sorted.size(); ++i)
     if (sorted[i].first == sorted[i - 1].first) repeat[sorted[i].second] = 1;
-  std::vector<Face> kept;
-  kept.reserve(faces.size());
-  for (size_t f = 0; f < faces.size(); ++f)
-    if (!repeat[f]) kept.push_back(faces[f]);
-  const Index removed = static_cast<Index>(faces.size() - kept.size());
-  faces = std::move(kept);
-  return removed;
+  return repeat;
+}
+
+/// Removes faces whose vertex set repeats an earlier face's; returns how many.
+Index remove_duplicates(Work& w) {
+  const std::vector<char> repeat = duplicate_faces(w.F);
+  return remove_faces(w, [&](Index f) { return repeat[f] != 0; });
 }
 
 /// Vertices on a non-manifold element: non-manifold vertices and the ends of edges
@@ -108,16 +119,13 @@ void merge_coincident(Work& w, std::vector<Index>& rep, RepairReport& report) {
     }
   if (!any) return;
 
-  std::vector<Face> merged;
+  auto merge = [&](const Face& t) -> Face { return {target[t[0]], target[t[1]], target[t[2]]}; };
   for (;;) {
-    merged.clear();
-    for (const Face& t : w.F) {
-      const Face m = {target[t[0]], target[t[1]], target[t[2]]};
-      if (!repeats_vertex(m)) merged.push_back(m);
-    }
     // Judge manifoldness as it will be after duplicate removal.
-    Work probe{w.V, merged};
-    remove_duplicates(probe.F);
+    Work probe{w.V, {}, {}};
+    for (const Face& t : w.F)
+      if (!repeats_vertex(merge(t))) probe.F.push_back(merge(t));
+    remove_duplicates(probe);
     const std::vector<char> bad = non_manifold_vertices(probe.to_mesh());
     // Undo the merges whose representative ends up on a non-manifold element.
     std::vector<char> undo(static_cast<size_t>(n), 0);
@@ -133,37 +141,61 @@ void merge_coincident(Work& w, std::vector<Index>& rep, RepairReport& report) {
     if (!undone) break;
   }
   for (Index v = 0; v < n; ++v) report.merged_vertices += target[v] != v;
-  report.degenerate_faces += static_cast<Index>(w.F.size() - merged.size());
-  w.F = std::move(merged);
+  for (Face& t : w.F) t = merge(t);
+  report.degenerate_faces += remove_faces(w, [&](Index f) { return repeats_vertex(w.F[f]); });
   for (Index& r : rep) r = target[r];
 }
 
-/// Appends a copy of vertex v; returns its index.
-Index copy_vertex(Work& w, Index v, RepairReport& report) {
+/// Appends a copy of vertex v and counts it in `copies`; returns its index.
+Index copy_vertex(Work& w, Index v, Index& copies) {
   w.V.push_back(w.V[v]);
-  ++report.split_vertices;
+  ++copies;
   return static_cast<Index>(w.V.size()) - 1;
 }
 
-/// Gives every fan but the first of each vertex its own copy of the vertex. Faces do not
-/// join across an edge (v, u) when `detached` holds (face, edge key).
-void split_fans(Work& w, const std::unordered_set<uint64_t>& detached, RepairReport& report) {
+/// Gives every fan but the first of each vertex v with `consider(v)` its own copy of v
+/// (counted in `copies`). Faces f do not join across the edge (v, u) where
+/// `crosses(v, f, u)` is false. Returns the number of vertices split.
+template <class Consider, class Crosses>
+Index split_fans(Work& w, Consider consider, Crosses crosses, Index& copies) {
   const Mesh m = w.to_mesh();
   const auto vf = detail::vertex_faces(m);
   std::vector<Index> fan;
+  Index split = 0;
   for (Index v = 0; v < m.num_vertices(); ++v) {
-    if (vf.size(v) < 2) continue;
-    auto crosses = [&](Index f, Index u) {
-      return detached.count((static_cast<uint64_t>(f) << 32) ^ edge_key(v, u)) == 0;
-    };
-    const Index fans = detail::vertex_fans(m, v, vf.begin(v), vf.size(v), fan, crosses);
+    if (vf.size(v) < 2 || !consider(v)) continue;
+    const Index fans = detail::vertex_fans(m, v, vf.begin(v), vf.size(v), fan,
+                                           [&](Index f, Index u) { return crosses(v, f, u); });
     if (fans < 2) continue;
+    ++split;
     std::vector<Index> copy(static_cast<size_t>(fans), v);
-    for (Index k = 1; k < fans; ++k) copy[k] = copy_vertex(w, v, report);
+    for (Index k = 1; k < fans; ++k) copy[k] = copy_vertex(w, v, copies);
     for (Index i = 0; i < vf.size(v); ++i)
       for (Index& c : w.F[vf.begin(v)[i]])
         if (c == v) c = copy[fan[i]];
   }
+  return split;
+}
+
+/// Faces per undirected edge.
+std::unordered_map<uint64_t, Index> edge_face_counts(const std::vector<Face>& faces) {
+  std::unordered_map<uint64_t, Index> count;
+  count.reserve(faces.size() * 2);
+  for (const Face& t : faces)
+    for (int c = 0; c < 3; ++c) ++count[edge_key(t[c], t[(c + 1) % 3])];
+  return count;
+}
+
+/// split_non_manifold_vertices: the vertices where several fans meet, none of whose
+/// edges has more than two faces, get a copy per extra fan.
+void split_non_manifold_vertices(Work& w, RepairReport& report) {
+  std::vector<char> on_full_edge(w.V.size(), 0);
+  for (const auto& [key, n] : edge_face_counts(w.F))
+    if (n > 2) on_full_edge[key >> 32] = on_full_edge[key & 0xffffffffu] = 1;
+  Index copies = 0;
+  report.split_fan_vertices = split_fans(
+      w, [&](Index v) { return !on_full_edge[v]; }, [](Index, Index, Index) { return true; },
+      copies);
 }
 
 /// Per edge with more than two faces: the faces beyond the kept pair (the first face
@@ -205,23 +237,132 @@ void split_non_manifold(Work& w, RepairReport& report) {
     detached.insert((static_cast<uint64_t>(f) << 32) ^ key);
     if (counted.insert(f).second) ++report.detached_faces;
   }
-  split_fans(w, detached, report);
+  auto all = [](Index) { return true; };
+  split_fans(
+      w, all,
+      [&](Index v, Index f, Index u) {
+        return detached.count((static_cast<uint64_t>(f) << 32) ^ edge_key(v, u)) == 0;
+      },
+      report.split_vertices);
   extra = extra_faces(w.F);
   if (extra.empty()) return;
   for (const auto& [f, key] : extra) {
     const Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xffffffffu);
     for (Index& c : w.F[f])
-      if (c == a || c == b) c = copy_vertex(w, c, report);
+      if (c == a || c == b) c = copy_vertex(w, c, report.split_vertices);
     if (counted.insert(f).second) ++report.detached_faces;
   }
-  split_fans(w, {}, report);
+  split_fans(w, all, [](Index, Index, Index) { return true; }, report.split_vertices);
+}
+
+/// Does face t traverse the directed edge a -> b?
+bool traverses(const Face& t, Index a, Index b) {
+  for (int c = 0; c < 3; ++c)
+    if (t[c] == a && t[(c + 1) % 3] == b) return true;
+  return false;
+}
+
+/// The components that cannot be oriented, found and then refused, cut or dropped as
+/// options.non_orientable says. Only when every edge has at most two faces (otherwise the
+/// mesh is left as it is, not orientable).
+void repair_non_orientable(Work& w, const RepairOptions& options, RepairReport& report) {
+  report.orientable = false;
+  const Index nf = static_cast<Index>(w.F.size());
+  // The two faces of each edge (-1: none yet).
+  std::unordered_map<uint64_t, std::array<Index, 2>> of;
+  of.reserve(w.F.size() * 2);
+  for (Index f = 0; f < nf; ++f)
+    for (int c = 0; c < 3; ++c) {
+      auto [it, fresh] = of.try_emplace(edge_key(w.F[f][c], w.F[f][(c + 1) % 3]),
+                                        std::array<Index, 2>{f, -1});
+      if (fresh) continue;
+      if (it->second[1] >= 0) return;  // a third face: orientation is not defined
+      it->second[1] = f;
+    }
+
+  // Breadth-first walk per component from its first face: each face reached is turned
+  // to agree with the face it is reached from; an edge whose faces then disagree is on
+  // the seam (and its component is not orientable).
+  std::vector<Face> G = w.F;
+  std::vector<Index> component(static_cast<size_t>(nf), -1);
+  std::vector<char> bad;        // per component
+  std::vector<Index> size;      // per component
+  std::unordered_set<uint64_t> seam;
+  std::vector<Index> queue;
+  for (Index start = 0; start < nf; ++start) {
+    if (component[start] >= 0) continue;
+    const Index id = static_cast<Index>(bad.size());
+    bad.push_back(0);
+    size.push_back(0);
+    component[start] = id;
+    queue.assign(1, start);
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const Index f = queue[head];
+      ++size[id];
+      for (int c = 0; c < 3; ++c) {
+        const Index a = G[f][c], b = G[f][(c + 1) % 3];
+        const uint64_t key = edge_key(a, b);
+        const auto& pair = of.at(key);
+        const Index g = pair[0] == f ? pair[1] : pair[0];
+        if (g < 0) continue;
+        const bool agrees = !traverses(G[g], a, b);
+        if (component[g] >= 0) {
+          if (!agrees) {
+            seam.insert(key);
+            bad[id] = 1;
+          }
+          continue;
+        }
+        if (!agrees) std::swap(G[g][1], G[g][2]);
+        component[g] = id;
+        queue.push_back(g);
+      }
+    }
+    if (bad[id]) {
+      if (report.non_orientable_components++ == 0) {
+        report.first_non_orientable_component = id;
+        report.first_non_orientable_faces = size[id];
+        report.first_non_orientable_face = w.origin[start];
+      }
+    }
+  }
+  if (report.non_orientable_components == 0) {  // cannot happen: orient_consistently failed
+    report.orientable = true;
+    return;
+  }
+  switch (options.non_orientable) {
+    case NonOrientable::Refuse:
+      return;
+    case NonOrientable::Drop:
+      for (Index id = 0; id < static_cast<Index>(bad.size()); ++id)
+        if (bad[id]) ++report.dropped_components;
+      report.dropped_faces = remove_faces(w, [&](Index f) { return bad[component[f]] != 0; });
+      break;
+    case NonOrientable::Cut: {
+      for (Index f = 0; f < nf; ++f)
+        if (bad[component[f]] && G[f] != w.F[f]) {
+          w.F[f] = G[f];
+          ++report.flipped_faces;
+        }
+      std::vector<char> on_seam(w.V.size(), 0);
+      for (uint64_t key : seam) on_seam[key >> 32] = on_seam[key & 0xffffffffu] = 1;
+      report.cut_edges = static_cast<Index>(seam.size());
+      split_fans(
+          w, [&](Index v) { return on_seam[v] != 0; },
+          [&](Index v, Index, Index u) { return seam.count(edge_key(v, u)) == 0; },
+          report.cut_vertices);
+      break;
+    }
+  }
+  report.orientable = true;
 }
 
 }  // namespace
 
 bool RepairReport::changed() const {
-  return degenerate_faces + merged_vertices + duplicate_faces + detached_faces + split_vertices +
-             flipped_faces + unreferenced_vertices > 0;
+  return degenerate_faces + merged_vertices + duplicate_faces + split_fan_vertices +
+             detached_faces + split_vertices + cut_edges + dropped_faces + flipped_faces +
+             unreferenced_vertices > 0;
 }
 
 std::string RepairReport::summary() const {
@@ -235,8 +376,14 @@ std::string RepairReport::summary() const {
   add_phrase(merged_vertices, "merged ", " coincident vertices");
   add_phrase(unmerged_coincident, "kept ", " coincident vertices apart (merging them is non-manifold)");
   add_phrase(duplicate_faces, "removed ", " duplicate faces");
+  add_phrase(split_fan_vertices, "split ", " non-manifold vertices");
   add_phrase(detached_faces, "detached ", " faces from non-manifold edges");
   add_phrase(split_vertices, "added ", " vertex copies to split non-manifold vertices");
+  add_phrase(cut_edges > 0 ? non_orientable_components : 0, "cut ",
+             " non-orientable components open along " + std::to_string(cut_edges) +
+                 " seam edges");
+  add_phrase(dropped_components, "dropped ",
+             " non-orientable components (" + std::to_string(dropped_faces) + " faces)");
   add_phrase(flipped_faces, "flipped ", " faces to orient the mesh consistently");
   add_phrase(unreferenced_vertices, "removed ", " unreferenced vertices");
   return s;
@@ -260,19 +407,34 @@ RepairReport repair_mesh(Mesh& mesh, const RepairOptions& options) {
   for (Index v = 0; v < n0; ++v) w.V[v] = mesh.V.row(v).transpose();
   w.F.resize(static_cast<size_t>(mesh.num_faces()));
   for (Index f = 0; f < mesh.num_faces(); ++f) w.F[f] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
+  w.origin.resize(w.F.size());
+  std::iota(w.origin.begin(), w.origin.end(), 0);
   std::vector<Index> rep(static_cast<size_t>(n0));  // input vertex -> working vertex
   std::iota(rep.begin(), rep.end(), 0);
 
-  if (options.remove_degenerate_faces) report.degenerate_faces += remove_faces(w.F, repeats_vertex);
+  if (options.remove_degenerate_faces)
+    report.degenerate_faces += remove_faces(w, [&](Index f) { return repeats_vertex(w.F[f]); });
   if (options.merge_coincident_vertices) merge_coincident(w, rep, report);
-  if (options.remove_duplicate_faces) report.duplicate_faces = remove_duplicates(w.F);
+  if (options.remove_duplicate_faces) report.duplicate_faces = remove_duplicates(w);
+  if (options.split_non_manifold_vertices) split_non_manifold_vertices(w, report);
   if (options.split_non_manifold) split_non_manifold(w, report);
 
   Mesh out = w.to_mesh();
-  if (options.orient) {
-    const Index flipped = orient_consistently(out);
-    report.orientable = flipped >= 0;
-    report.flipped_faces = std::max<Index>(flipped, 0);
+  if (options.orient || options.non_orientable != NonOrientable::Refuse) {
+    // orient_consistently() leaves the mesh as it is when a component is not orientable;
+    // without `orient` it only tells whether one is.
+    Mesh probe;
+    if (!options.orient) probe = out;
+    Index flipped = orient_consistently(options.orient ? out : probe);
+    if (flipped < 0) {
+      repair_non_orientable(w, options, report);
+      if (report.orientable) {
+        out = w.to_mesh();
+        flipped = options.orient ? orient_consistently(out) : 0;
+        SPECSIMP_ASSERT(flipped >= 0, "a cut or dropped mesh is orientable");
+      }
+    }
+    if (options.orient) report.flipped_faces += std::max<Index>(flipped, 0);
   }
 
   if (options.remove_unreferenced_vertices) {
@@ -302,6 +464,7 @@ RepairReport repair_mesh(Mesh& mesh, const RepairOptions& options) {
       ++report.zero_area_faces;
     }
   report.old_to_new = std::move(rep);
+  report.face_origin = std::move(w.origin);
   mesh = std::move(out);
   return report;
 }
