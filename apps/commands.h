@@ -3,7 +3,9 @@
 // compare.cpp; main() in specsimp.cpp), and the helpers they share.
 #include "report_json.h"
 
+#include <specsimp/io.h>
 #include <specsimp/metrics.h>
+#include <specsimp/repair.h>
 #include <specsimp/simplify.h>
 
 #include <CLI/CLI.hpp>
@@ -15,12 +17,24 @@
 
 namespace specsimp::cli {
 
-/// Reads a mesh for simplification and makes what can be repaired without guessing
-/// manifold and oriented (repair_mesh), with one warning line on stderr saying what
-/// changed. `split_non_manifold`: also split non-manifold elements (--repair); otherwise
-/// non-manifold input is refused naming the first offending element by its index in the
-/// file. Throws InputError naming the file.
-Mesh prepare_input(const std::string& path, bool split_non_manifold);
+/// The repairs of the command line: the default ones (repair_mesh's, non-manifold vertices
+/// split); `repair` (--repair) also splits non-manifold edges and cuts non-orientable
+/// components open; `drop_nonorientable` (--drop-nonorientable) removes those instead.
+RepairOptions repair_options(bool repair, bool drop_nonorientable);
+
+/// "refuse", "cut" or "drop": what `repair` does with a non-orientable component.
+std::string nonorientable_name(const RepairOptions& repair);
+
+/// prepare_mesh()'s options for the mesh read from `path`: messages start with `name`
+/// and name vertices and faces by their index in the file, the hints by CLI flags; the
+/// reader's changes (triangulation, unreferenced vertices) begin the warning line.
+PrepareOptions file_prepare_options(const std::string& name, const ReadInfo& read_info,
+                                    const RepairOptions& repair);
+
+/// Reads a mesh for simplification and prepares it (prepare_mesh(): the repairs, then
+/// the refusal of what simplify cannot take, naming elements by their index in the file),
+/// with one warning line on stderr saying what changed. Throws InputError naming the file.
+Mesh prepare_input(const std::string& path, const RepairOptions& repair);
 
 /// Path of the running specsimp executable (/proc/self/exe); throws Error if unknown.
 std::string self_executable();
@@ -74,6 +88,7 @@ struct SimplifyArgs {
   bool quiet = false;
   bool verbose = false;
   bool repair = false;
+  bool drop_nonorientable = false;  ///< --drop-nonorientable
   bool no_surface_check = false, no_screening = false, no_local_correction = false;
 };
 
@@ -101,6 +116,7 @@ struct CompareArgs {
   bool no_plots = false;
   bool quiet = false;
   bool repair = false;
+  bool drop_nonorientable = false;  ///< --drop-nonorientable
 };
 
 /// Inputs above this size leave the thesis engine (`partition`, one eigensolve per trial

@@ -258,7 +258,11 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {
       ->check(CLI::IsMember(kMethodNames))
       ->each([&args](const std::string&) { args.methods_given = true; });
   cmd->add_flag("--repair", args.repair,
-                "Split non-manifold edges and vertices (as simplify --repair)");
+                "Split non-manifold edges, cut non-orientable components open (as simplify "
+                "--repair)");
+  cmd->add_flag("--drop-nonorientable", args.drop_nonorientable,
+                "Remove the components that cannot be oriented (as simplify "
+                "--drop-nonorientable)");
   cmd->add_option("--out", args.out_dir, "Output directory (created if missing)")->required();
   cmd->add_option("--k-eval", args.k_eval, "Eigenvectors in the functional maps")
       ->check(integer_in(2, 2000));
@@ -284,7 +288,7 @@ int run_compare(const CompareArgs& args) {
   check_writable((out / "report.json").string(), {".json"}, "--out", "the report");
   // The input as every method sees it: repaired as simplify repairs it, written once, so
   // that all outputs and projections refer to the same vertices.
-  const Mesh input = prepare_input(args.input, args.repair);
+  const Mesh input = prepare_input(args.input, repair_options(args.repair, args.drop_nonorientable));
   const Index n0 = input.num_vertices();
   std::vector<std::string> methods;  // in the given order, each once
   for (const std::string& m : args.methods) {

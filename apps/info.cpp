@@ -46,17 +46,18 @@ int run_info(const InfoArgs& args) {
   } else {
     eig_note = s.manifold ? "too few vertices" : "not computed (non-manifold)";
   }
-  // What simplify sees: the same counting after its automatic repairs (repair_mesh with
-  // the default options), so that info and simplify agree on what is refused.
+  // What simplify does with the file: prepare_mesh() with its default options (the
+  // automatic repairs, then the refusals), so that info and simplify agree.
   Mesh repaired = mesh;
-  const RepairReport repair = naming_file(args.input, [&] { return repair_mesh(repaired); });
-  const MeshStats after = mesh_stats(repaired);
-  const std::string verdict =
-      after.manifold && repair.orientable
-          ? (repair.changed() ? "accepted after repairs: " + repair.summary() : "accepted as is")
-      : !after.manifold ? "refused without --repair: " + describe_non_manifold(after) +
-                              " after the automatic repairs"
-                        : "refused: not orientable";
+  std::string verdict;
+  try {
+    const Preparation p =
+        prepare_mesh(repaired, file_prepare_options("", read_info, repair_options(false, false)));
+    verdict = p.changes.empty() ? "accepted as is" : "accepted after repairs: " + p.changes;
+  } catch (const InputError& e) {
+    verdict = std::string("refused: ") + e.what();
+  }
+  const MeshStats after = naming_file(args.input, [&] { return mesh_stats(repaired); });
   if (args.json) {
     json j = {{"file", args.input},
               {"simplify",

@@ -1,4 +1,4 @@
-// The JSON documents and the input preparation shared by the CLI and the Python module.
+// The JSON documents shared by the CLI and the Python module.
 #include "report_json.h"
 
 #include <specsimp/errors.h>
@@ -71,6 +71,7 @@ json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
               {"max_dihedral_degrees", o.legality.max_dihedral_degrees},
               {"surface_check", o.legality.check_input_surface},
               {"repair", in.repair},
+              {"nonorientable", in.nonorientable},
               {"eval_k", in.eval_k}}},
             {"engine", o.method == SimplifyMethod::Fast
                            ? json{{"placements", o.placements},
@@ -99,51 +100,6 @@ json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
               {"wall_total", in.wall_seconds}}}};
   if (in.eval_k > 0 && in.evaluation) j["metrics"] = metrics_json(*in.evaluation);
   return j;
-}
-
-Preparation prepare_mesh(Mesh& mesh, bool split_non_manifold, const std::string& name,
-                         const std::vector<Index>& to_source, const std::string& index_note,
-                         const std::string& split_hint, std::string changes) {
-  const Index before = mesh.num_vertices();
-  RepairOptions options;
-  options.split_non_manifold = split_non_manifold;
-  const RepairReport repair = repair_mesh(mesh, options);
-  if (repair.changed() || repair.unmerged_coincident > 0)
-    changes += (changes.empty() ? "" : ", ") + repair.summary();
-
-  MeshStats stats = mesh_stats(mesh);
-  if (!stats.manifold) {
-    // Name the elements by the indices the user knows.
-    std::vector<Index> to_user(static_cast<size_t>(mesh.num_vertices()), -1);
-    const size_t sources = to_source.empty() ? static_cast<size_t>(before) : to_source.size();
-    for (size_t i = sources; i-- > 0;) {
-      const Index m = to_source.empty() ? static_cast<Index>(i) : to_source[i];
-      if (m >= 0 && repair.old_to_new[m] >= 0)
-        to_user[repair.old_to_new[m]] = static_cast<Index>(i);
-    }
-    for (Index* v : {&stats.first_non_manifold_edge[0], &stats.first_non_manifold_edge[1],
-                     &stats.first_non_manifold_vertex})
-      if (*v >= 0) *v = to_user[*v];
-    throw InputError(name + ": " + describe_non_manifold(stats) + " (" + index_note + "; " +
-                     split_hint + ")");
-  }
-  if (!repair.orientable)
-    throw InputError(name + ": mesh is not orientable (a component is a Moebius strip or similar)");
-  if (repair.zero_area_faces > 0) {
-    // A vertex with no area around it has no mass: the eigenproblem would be singular.
-    std::vector<double> area(static_cast<size_t>(mesh.num_vertices()), 0.0);
-    for (Index f = 0; f < mesh.num_faces(); ++f)
-      for (int c = 0; c < 3; ++c) area[mesh.F(f, c)] += face_area(mesh, f);
-    for (Index v = 0; v < mesh.num_vertices(); ++v)
-      if (area[v] == 0.0)
-        throw InputError(name + ": vertex " + std::to_string(v) +
-                         " of the repaired mesh has only zero-area faces (" +
-                         std::to_string(repair.zero_area_faces) + " zero-area faces in all)");
-    changes += (changes.empty() ? "" : "; ") + std::to_string(repair.zero_area_faces) +
-               " faces have zero area (first: face " + std::to_string(repair.first_zero_area_face) +
-               " of the repaired mesh), kept";
-  }
-  return {changes, repair.old_to_new};
 }
 
 }  // namespace specsimp::cli

@@ -1,7 +1,6 @@
 #pragma once
 // What the CLI and the Python module share: the JSON of `simplify --report` and of
-// `eval --json`, and the preparation of an input mesh for simplification (the automatic
-// repairs and refusals of `simplify`). Compiled into specsimp_app_support, a static
+// `eval --json` (the preparation of an input, prepare_mesh(), is the library's). Compiled into specsimp_app_support, a static
 // library linked by the CLI and the Python module, so both give the same content.
 #include <specsimp/metrics.h>
 #include <specsimp/simplify.h>
@@ -37,6 +36,8 @@ struct ReportInputs {
   std::string method, cost;                  ///< command-line names ("fast", "levd")
   const SimplifyOptions* options = nullptr;  ///< the options that ran
   bool repair = false;                       ///< non-manifold splitting asked for
+  /// What was done with non-orientable components: "refuse", "cut" or "drop".
+  std::string nonorientable = "refuse";
   int eval_k = 0;                            ///< 0: no evaluation (then `evaluation` is ignored)
   const SpectralEvaluation* evaluation = nullptr;
   double eval_seconds = 0, wall_seconds = 0;
@@ -44,24 +45,5 @@ struct ReportInputs {
 
 /// The `simplify --report` document.
 nlohmann::json simplify_report_json(const SimplifyResult& r, const ReportInputs& in);
-
-/// The outcome of prepare_mesh: what was changed, for one warning line.
-struct Preparation {
-  std::string changes;  ///< "" when nothing changed
-  /// The repairs' index map: input vertex -> prepared vertex (-1: removed).
-  std::vector<Index> old_to_new;
-};
-
-/// Makes `mesh` manifold and oriented where that needs no guess (repair_mesh with the
-/// default options, plus non-manifold splitting when `split_non_manifold`) and refuses
-/// what simplify cannot take: non-manifold (after the repairs), non-orientable, or a
-/// vertex with only zero-area faces. `name` starts every message; `to_source` maps the
-/// mesh's vertices to the indices the user knows (ReadInfo::file_to_mesh; empty: the
-/// mesh's own); `index_note` and `split_hint` complete the non-manifold message.
-/// `changes`: what was changed before (the reader's triangulation...), continued.
-/// Throws InputError.
-Preparation prepare_mesh(Mesh& mesh, bool split_non_manifold, const std::string& name,
-                         const std::vector<Index>& to_source, const std::string& index_note,
-                         const std::string& split_hint, std::string changes = "");
 
 }  // namespace specsimp::cli

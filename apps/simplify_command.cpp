@@ -28,26 +28,55 @@
 
 namespace specsimp::cli {
 
-/// Reads a mesh for simplification and makes what can be repaired without guessing
-/// manifold and oriented (repair_mesh), with one warning line saying what changed.
-/// `split_non_manifold`: also split non-manifold elements (--repair); otherwise
-/// non-manifold input is refused naming the first offending element by its index in
-/// the file.
-Mesh prepare_input(const std::string& path, bool split_non_manifold) {
+RepairOptions repair_options(bool repair, bool drop_nonorientable) {
+  RepairOptions options;
+  options.split_non_manifold = repair;
+  options.non_orientable = drop_nonorientable ? NonOrientable::Drop
+                           : repair           ? NonOrientable::Cut
+                                              : NonOrientable::Refuse;
+  return options;
+}
+
+std::string nonorientable_name(const RepairOptions& repair) {
+  switch (repair.non_orientable) {
+    case NonOrientable::Cut:
+      return "cut";
+    case NonOrientable::Drop:
+      return "drop";
+    case NonOrientable::Refuse:
+      break;
+  }
+  return "refuse";
+}
+
+PrepareOptions file_prepare_options(const std::string& name, const ReadInfo& read_info,
+                                    const RepairOptions& repair) {
+  PrepareOptions o;
+  o.repair = repair;
+  o.name = name;
+  o.source_to_mesh = read_info.file_to_mesh;
+  o.face_to_source = read_info.face_to_file;
+  o.index_note = "0-based vertex indices of the file";
+  o.face_source = "the file";
+  o.split_hint = "--repair splits it into a manifold mesh";
+  o.non_orientable_hint = "--repair cuts it open along a seam, --drop-nonorientable removes it";
+  o.all_dropped_hint = "--repair cuts them open instead";
+  if (read_info.triangulated_polygons > 0)
+    o.earlier_changes =
+        "triangulated " + std::to_string(read_info.triangulated_polygons) + " polygons";
+  if (read_info.dropped_unreferenced > 0)
+    o.earlier_changes += (o.earlier_changes.empty() ? "" : ", ") + std::string("dropped ") +
+                         std::to_string(read_info.dropped_unreferenced) +
+                         " unreferenced vertices of the file";
+  return o;
+}
+
+Mesh prepare_input(const std::string& path, const RepairOptions& repair) {
   ReadInfo read_info;
   Mesh mesh = read_mesh(path, &read_info);
   naming_file(path, [&] { check_far_outlier(mesh, read_info.file_to_mesh); });
-  std::string changes;
-  if (read_info.triangulated_polygons > 0)
-    changes = "triangulated " + std::to_string(read_info.triangulated_polygons) + " polygons";
-  if (read_info.dropped_unreferenced > 0)
-    changes += (changes.empty() ? "" : ", ") + std::string("dropped ") +
-               std::to_string(read_info.dropped_unreferenced) +
-               " unreferenced vertices of the file";
-  changes = prepare_mesh(mesh, split_non_manifold, path, read_info.file_to_mesh,
-                         "0-based vertex indices of the file",
-                         "--repair splits it into a manifold mesh", changes)
-                .changes;
+  const std::string changes =
+      prepare_mesh(mesh, file_prepare_options(path, read_info, repair)).changes;
   if (!changes.empty())
     std::fprintf(stderr, "specsimp: warning: %s: %s\n", path.c_str(), changes.c_str());
   return mesh;
@@ -206,8 +235,11 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
       ->check(integer_in(1, 2000));
   simp_cmd->add_flag("--no-eval", args.no_eval, "Skip the spectral evaluation");
   simp_cmd->add_flag("--repair", args.repair,
-                     "Split non-manifold edges and vertices into a manifold mesh (otherwise "
-                     "non-manifold input is refused)");
+                     "Split non-manifold edges into a manifold mesh and cut non-orientable "
+                     "components open along a seam (otherwise such input is refused)");
+  simp_cmd->add_flag("--drop-nonorientable", args.drop_nonorientable,
+                     "Remove the components that cannot be oriented (a Moebius strip) "
+                     "instead of refusing the mesh or cutting them open");
   simp_cmd->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
   simp_cmd->add_flag("-v,--verbose", args.verbose, "Print per-level details");
   return simp_cmd;
@@ -227,7 +259,8 @@ int run_simplify(SimplifyArgs& args) {
     check_writable(args.report_html, {".html"}, "--report-html", "the HTML report");
   args.options.threads = specsimp::cli::capped_threads(args.options.threads, args.quiet);
 
-  Mesh input = specsimp::cli::prepare_input(args.input, args.repair);
+  const RepairOptions repair = repair_options(args.repair, args.drop_nonorientable);
+  Mesh input = specsimp::cli::prepare_input(args.input, repair);
   resolve_target(input.num_vertices(), args.options);  // validate before any work
   ProgressBar bar(input.num_vertices(), !args.quiet);
   // The bar shows the share done and, for the exact engine (whose cost model is worth
@@ -273,6 +306,7 @@ int run_simplify(SimplifyArgs& args) {
     in.cost = args.cost;
     in.options = &args.options;
     in.repair = args.repair;
+    in.nonorientable = nonorientable_name(repair);
     in.eval_k = args.no_eval ? 0 : args.eval_k;
     in.evaluation = &e;
     in.eval_seconds = eval_seconds;

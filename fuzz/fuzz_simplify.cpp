@@ -1,4 +1,5 @@
-// libFuzzer target: repair_mesh + simplify on tiny meshes built from the input bytes
+// libFuzzer target: repair_mesh (every choice of its topology repairs: splits, cut or drop
+// of non-orientable components) + simplify on tiny meshes built from the input bytes
 // (fuzz/README.md). Coordinates lie on a coarse grid, so coincident vertices, zero-area
 // faces, duplicates and non-manifold configurations are frequent.
 #include <specsimp/edit_mesh.h>
@@ -33,11 +34,23 @@ void check_repaired(const Mesh& m, Index input_vertices, const RepairOptions& op
                     const RepairReport& report) {
   require(static_cast<Index>(report.old_to_new.size()) == input_vertices, "old_to_new size");
   for (Index v : report.old_to_new) require(v >= -1 && v < m.num_vertices(), "old_to_new range");
+  require(static_cast<Index>(report.face_origin.size()) == m.num_faces(), "face_origin size");
+  for (size_t f = 1; f < report.face_origin.size(); ++f)
+    require(report.face_origin[f - 1] < report.face_origin[f], "face_origin increasing");
   if (m.num_faces() == 0) return;
   require(m.F.minCoeff() >= 0 && m.F.maxCoeff() < m.num_vertices(), "indices in range");
   const MeshStats s = mesh_stats(m);
   require(s.unreferenced_vertices == 0, "repair leaves no unreferenced vertex");
   if (options.split_non_manifold) require(s.manifold, "split_non_manifold gives a manifold mesh");
+  if (options.split_non_manifold_vertices && s.non_manifold_edges == 0)
+    require(s.manifold, "split_non_manifold_vertices leaves no non-manifold vertex");
+  if (options.non_orientable != NonOrientable::Refuse && s.non_manifold_edges == 0) {
+    require(report.orientable, "cut or drop leaves an orientable mesh");
+    require(s.oriented, "cut or drop leaves an oriented mesh");
+    if (s.manifold) require(s.orientable, "a cut or dropped manifold mesh is orientable");
+  }
+  if (options.non_orientable == NonOrientable::Refuse && s.manifold)
+    require(report.orientable == s.orientable, "report.orientable is the mesh's");
   if (s.manifold && report.orientable) require(s.oriented, "a manifold orientable mesh is oriented");
 }
 
@@ -62,6 +75,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   FuzzedDataProvider in(data, size);
   RepairOptions repair;
   repair.split_non_manifold = in.ConsumeBool();
+  repair.split_non_manifold_vertices = in.ConsumeBool();
+  repair.non_orientable = in.PickValueInArray(
+      {NonOrientable::Refuse, NonOrientable::Cut, NonOrientable::Drop});
   SimplifyOptions options;
   options.method = in.ConsumeBool() ? SimplifyMethod::Exact : SimplifyMethod::Fast;
   options.k = in.ConsumeIntegralInRange<int>(1, 8);

@@ -45,10 +45,21 @@ void write_mesh_py(const std::string& path, const py::array& V, const py::array&
   write_mesh(path, mesh);
 }
 
-py::tuple repair_py(const py::array& V, const py::array& F, bool split_non_manifold) {
-  Mesh mesh = to_mesh(V, F);
+/// RepairOptions of the keywords split_nonmanifold and nonorientable ("refuse", "cut",
+/// "drop"; checked by specsimp/__init__.py).
+RepairOptions repair_options(bool split_non_manifold, const std::string& nonorientable) {
   RepairOptions options;
   options.split_non_manifold = split_non_manifold;
+  options.non_orientable = nonorientable == "cut"    ? NonOrientable::Cut
+                           : nonorientable == "drop" ? NonOrientable::Drop
+                                                     : NonOrientable::Refuse;
+  return options;
+}
+
+py::tuple repair_py(const py::array& V, const py::array& F, bool split_non_manifold,
+                    const std::string& nonorientable) {
+  Mesh mesh = to_mesh(V, F);
+  const RepairOptions options = repair_options(split_non_manifold, nonorientable);
   RepairReport r;
   {
     py::gil_scoped_release release;
@@ -59,8 +70,17 @@ py::tuple repair_py(const py::array& V, const py::array& F, bool split_non_manif
   info["merged_vertices"] = r.merged_vertices;
   info["unmerged_coincident"] = r.unmerged_coincident;
   info["duplicate_faces"] = r.duplicate_faces;
+  info["split_fan_vertices"] = r.split_fan_vertices;
   info["detached_faces"] = r.detached_faces;
   info["split_vertices"] = r.split_vertices;
+  info["non_orientable_components"] = r.non_orientable_components;
+  info["first_non_orientable_component"] = r.first_non_orientable_component;
+  info["first_non_orientable_faces"] = r.first_non_orientable_faces;
+  info["first_non_orientable_face"] = r.first_non_orientable_face;
+  info["cut_edges"] = r.cut_edges;
+  info["cut_vertices"] = r.cut_vertices;
+  info["dropped_components"] = r.dropped_components;
+  info["dropped_faces"] = r.dropped_faces;
   info["flipped_faces"] = r.flipped_faces;
   info["unreferenced_vertices"] = r.unreferenced_vertices;
   info["orientable"] = r.orientable;
@@ -69,6 +89,7 @@ py::tuple repair_py(const py::array& V, const py::array& F, bool split_non_manif
   info["changed"] = r.changed();
   info["summary"] = r.summary();
   info["old_to_new"] = index_array(r.old_to_new);
+  info["face_origin"] = index_array(r.face_origin);
   return py::make_tuple(vertices_array(mesh.V), faces_array(mesh.F), info);
 }
 
@@ -147,7 +168,8 @@ void set_progress(SimplifyOptions& options, const py::object& callable) {
 /// refusals), the library call, the evaluation unless eval_k is 0, the --report document.
 /// Returns (V, F, P parts, report JSON text, warning text, old_to_new, input V, input F).
 py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& opts,
-                      const py::object& progress, bool split_non_manifold, int eval_k) {
+                      const py::object& progress, bool split_non_manifold,
+                      const std::string& nonorientable, int eval_k) {
   const auto t0 = Clock::now();
   Mesh input = to_mesh(V, F);
   SimplifyOptions options = options_from(opts);
@@ -157,16 +179,24 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
   in.cost = opts["cost"].cast<std::string>();
   in.options = &options;
   in.repair = split_non_manifold;
+  in.nonorientable = nonorientable;
   in.eval_k = eval_k;
-  cli::Preparation prep;
+  PrepareOptions prepare;
+  prepare.repair = repair_options(split_non_manifold, nonorientable);
+  prepare.index_note = "0-based vertex indices of V";
+  prepare.face_source = "F";
+  prepare.split_hint = "split_nonmanifold=True splits it into a manifold mesh";
+  prepare.non_orientable_hint =
+      "nonorientable='cut' cuts it open along a seam, nonorientable='drop' removes it";
+  prepare.all_dropped_hint = "nonorientable='cut' cuts them open instead";
+  Preparation prep;
   SimplifyResult r;
   SpectralEvaluation e;
   std::string report;
   {
     py::gil_scoped_release release;
     check_far_outlier(input);
-    prep = cli::prepare_mesh(input, split_non_manifold, "mesh", {}, "0-based vertex indices of V",
-                             "split_nonmanifold=True splits it into a manifold mesh");
+    prep = prepare_mesh(input, prepare);
     resolve_target(input.num_vertices(), options);  // validate before any work
     r = simplify(input, options);
     if (eval_k > 0) {
@@ -181,7 +211,7 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
     report = cli::simplify_report_json(r, in).dump(2);
   }
   return py::make_tuple(vertices_array(r.mesh.V), faces_array(r.mesh.F), csr_parts(r.P), report,
-                        prep.changes, index_array(prep.old_to_new), vertices_array(input.V),
+                        prep.changes, index_array(prep.repair.old_to_new), vertices_array(input.V),
                         faces_array(input.F));
 }
 

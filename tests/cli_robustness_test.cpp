@@ -235,7 +235,11 @@ TEST(CliTopology, GenusOnlyWhereDefined) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("\"genus\": null"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"orientable\": false"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("refused: not orientable"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("refused: component 0 (128 faces, face 0 of the file among them) is not "
+                       "orientable (a Moebius strip or similar); --repair cuts it open along a "
+                       "seam, --drop-nonorientable removes it"),
+            std::string::npos)
+      << r.out;
   const auto torus = run_cli("info --json " + data_path("tiny_torus.obj"));
   EXPECT_NE(torus.out.find("\"genus\": 1"), std::string::npos) << torus.out;
 }
@@ -262,6 +266,115 @@ TEST(CliTopology, InfoSaysWhatSimplifyWillDo) {
       run_cli("simplify " + soup + " -o " + (dir / "o.obj").string() + " --target 300 -q --no-eval")
           .code,
       0);
+}
+
+// Issue 16 item 11: --repair never dead-ends on a mesh it can make manifold.
+
+/// `a` then `b` (b's vertices after a's), as one mesh.
+Mesh joined(const Mesh& a, const Mesh& b) {
+  Mesh m;
+  m.V.resize(a.num_vertices() + b.num_vertices(), 3);
+  m.V << a.V, b.V;
+  m.F.resize(a.num_faces() + b.num_faces(), 3);
+  m.F << a.F, (b.F.array() + a.num_vertices()).matrix();
+  return m;
+}
+
+TEST(CliRepair, NonOrientableIsNamedAndCutOrDropped) {
+  const fs::path dir = test::fresh_dir("cli_nonorientable");
+  const Mesh sphere = read_mesh(data_path("sphere.obj"));
+  Mesh strip = test::moebius_strip();
+  strip.V.array() += 5.0;
+  const std::string both = (dir / "both.off").string(), out = (dir / "o.off").string();
+  write_mesh(both, joined(sphere, strip));
+  const std::string faces = std::to_string(sphere.num_faces());
+  const std::string simplify = "simplify " + both + " -o " + out + " --target 300 -q --no-eval ";
+
+  const auto refused = run_cli(simplify);
+  EXPECT_EQ(refused.code, 1);
+  EXPECT_EQ(refused.err, "specsimp: error: " + both + ": component 1 (7 faces, face " + faces +
+                             " of the file among them) is not orientable (a Moebius strip or "
+                             "similar); --repair cuts it open along a seam, --drop-nonorientable "
+                             "removes it\n");
+  EXPECT_FALSE(fs::exists(out));
+
+  const auto dropped = run_cli(simplify + "--drop-nonorientable");
+  ASSERT_EQ(dropped.code, 0) << dropped.err;
+  EXPECT_EQ(dropped.err, "specsimp: warning: " + both +
+                             ": dropped 1 non-orientable components (7 faces), removed 7 "
+                             "unreferenced vertices\n");
+  Mesh o = read_mesh(out);
+  EXPECT_EQ(count_components(o), 1);
+  EXPECT_EQ(o.num_vertices(), 300);
+
+  const auto cut = run_cli(simplify + "--repair");
+  ASSERT_EQ(cut.code, 0) << cut.err;
+  EXPECT_EQ(cut.err.rfind("specsimp: warning: " + both +
+                              ": cut 1 non-orientable components open along 1 seam edges, "
+                              "flipped ",
+                          0),
+            0u)
+      << cut.err;
+  EXPECT_EQ(count_lines(cut.err), 1) << cut.err;
+  o = read_mesh(out);
+  const MeshStats s = mesh_stats(o);
+  EXPECT_TRUE(s.manifold && s.oriented && s.orientable);
+  EXPECT_EQ(s.components, 2);
+  EXPECT_EQ(s.boundary_loops, 1);  // the strip, cut open into a disk
+
+  const std::string alone = (dir / "strip.off").string();
+  write_mesh(alone, strip);
+  const auto none = run_cli("simplify " + alone + " -o " + out + " --target 5 --drop-nonorientable");
+  EXPECT_EQ(none.code, 1);
+  EXPECT_EQ(none.err, "specsimp: error: " + alone +
+                          ": no component is orientable (1 components, 7 faces, all dropped); "
+                          "--repair cuts them open instead\n");
+}
+
+TEST(CliRepair, KleinBottleIsCutOpenByRepair) {
+  const fs::path dir = test::fresh_dir("cli_klein_cut");
+  const std::string in = write_klein_bottle(dir), out = (dir / "o.off").string();
+  const auto r = run_cli("simplify " + in + " -o " + out + " --target 40 -q --no-eval --repair");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find(": cut 1 non-orientable components open along "), std::string::npos)
+      << r.err;
+  const MeshStats s = mesh_stats(read_mesh(out));
+  EXPECT_TRUE(s.manifold && s.oriented && s.orientable);
+  EXPECT_EQ(s.vertices, 40);
+}
+
+TEST(CliRepair, NonManifoldVertexIsSplitByDefaultWithOneWarning) {
+  // sphere.obj and a tetrahedron sharing the sphere's vertex 0 (its own vertex 0).
+  const Mesh sphere = read_mesh(data_path("sphere.obj"));
+  const Mesh tet = test::tetrahedron();
+  Mesh m = joined(sphere, tet);
+  const Index n = sphere.num_vertices();
+  // Turned to point outwards from the sphere, small: the two surfaces touch at a point.
+  const Eigen::Vector3d p0 = sphere.V.row(0).transpose(), t0 = tet.V.row(0).transpose();
+  const Eigen::Vector3d axis = tet.V.colwise().mean().transpose() - t0;
+  const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(axis, p0).toRotationMatrix();
+  for (int i = 0; i < 4; ++i)
+    m.V.row(n + i) = (p0 + 0.3 * R * (tet.V.row(i).transpose() - t0)).transpose();
+  for (Index f = sphere.num_faces(); f < m.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c)
+      if (m.F(f, c) == n) m.F(f, c) = 0;
+  m.V.row(n) << 9, 9, 9;  // now unused: dropped by the reader
+  const fs::path dir = test::fresh_dir("cli_bowtie");
+  const std::string in = (dir / "bowtie.off").string(), out = (dir / "o.off").string();
+  write_mesh(in, m);
+  const auto info = run_cli("info " + in);
+  EXPECT_NE(info.out.find("simplify:        accepted after repairs: dropped 1 unreferenced "
+                          "vertices of the file, split 1 non-manifold vertices\n"),
+            std::string::npos)
+      << info.out;
+  const auto r = run_cli("simplify " + in + " -o " + out + " --target 300 -q --no-eval");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "specsimp: warning: " + in +
+                       ": dropped 1 unreferenced vertices of the file, split 1 non-manifold "
+                       "vertices\n");
+  const MeshStats s = mesh_stats(read_mesh(out));
+  EXPECT_TRUE(s.manifold && s.oriented);
+  EXPECT_EQ(s.components, 2);
 }
 
 }  // namespace

@@ -99,7 +99,157 @@ TEST(Repair, MoebiusStripIsReportedNotOrientable) {
   const RepairReport r = repair_mesh(m);
   EXPECT_FALSE(r.orientable);
   EXPECT_EQ(r.flipped_faces, 0);
+  EXPECT_EQ(r.non_orientable_components, 1);
+  EXPECT_EQ(r.first_non_orientable_component, 0);
+  EXPECT_EQ(r.first_non_orientable_faces, 7);
+  EXPECT_EQ(r.first_non_orientable_face, 0);
+  EXPECT_FALSE(r.changed());
   EXPECT_EQ(m.F, before.F);
+}
+
+/// Every output vertex sits where its input vertex was (cut copies included).
+void expect_same_positions(const Mesh& before, const Mesh& after, const RepairReport& r) {
+  ASSERT_EQ(static_cast<Index>(r.face_origin.size()), after.num_faces());
+  for (Index f = 0; f < after.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      // The corners of a face are the input face's corners, possibly flipped.
+      const Index g = r.face_origin[f];
+      bool found = false;
+      for (int d = 0; d < 3; ++d) found |= after.V.row(after.F(f, c)) == before.V.row(before.F(g, d));
+      EXPECT_TRUE(found) << "face " << f << " corner " << c;
+    }
+}
+
+TEST(Repair, MoebiusStripIsCutOpenIntoADisk) {
+  Mesh m = test::moebius_strip();
+  const Mesh before = m;
+  RepairOptions cut;
+  cut.non_orientable = NonOrientable::Cut;
+  const RepairReport r = repair_mesh(m, cut);
+  EXPECT_TRUE(r.orientable);
+  EXPECT_EQ(r.non_orientable_components, 1);
+  EXPECT_EQ(r.cut_edges, 1);  // the walk meets itself once around the strip
+  EXPECT_EQ(r.cut_vertices, 2);
+  ASSERT_EQ(m.num_vertices(), 9);
+  EXPECT_EQ(m.num_faces(), 7);
+  const MeshStats s = mesh_stats(m);
+  EXPECT_TRUE(s.manifold);
+  EXPECT_TRUE(s.oriented);
+  EXPECT_TRUE(s.orientable);
+  EXPECT_EQ(s.boundary_loops, 1);  // a disk: the strip's boundary and both sides of the cut
+  EXPECT_EQ(s.boundary_edges, 9);
+  EXPECT_EQ(s.euler_characteristic, 1);
+  EXPECT_EQ(r.summary(),
+            "cut 1 non-orientable components open along 1 seam edges, flipped " +
+                std::to_string(r.flipped_faces) + " faces to orient the mesh consistently");
+  EXPECT_EQ(r.old_to_new, (std::vector<Index>{0, 1, 2, 3, 4, 5, 6}));
+  expect_same_positions(before, m, r);
+  valid_kernel(m);
+}
+
+TEST(Repair, KleinBottleIsCutOpenIntoAnOrientedManifold) {
+  Mesh m = test::klein_bottle(8);
+  ASSERT_FALSE(mesh_stats(m).orientable);
+  const Mesh before = m;
+  RepairOptions cut;
+  cut.non_orientable = NonOrientable::Cut;
+  const RepairReport r = repair_mesh(m, cut);
+  EXPECT_TRUE(r.orientable);
+  EXPECT_EQ(r.first_non_orientable_faces, 128);
+  EXPECT_GT(r.cut_edges, 0);
+  EXPECT_EQ(m.num_faces(), 128);
+  EXPECT_EQ(m.num_vertices(), 64 + r.cut_vertices);
+  const MeshStats s = mesh_stats(m);
+  EXPECT_TRUE(s.manifold && s.oriented && s.orientable);
+  EXPECT_GE(s.boundary_loops, 1);  // closed before: the seam is the only boundary
+  EXPECT_EQ(s.boundary_edges, 2 * r.cut_edges);
+  expect_same_positions(before, m, r);
+  valid_kernel(m);
+}
+
+TEST(Repair, NonOrientableComponentIsDroppedAndTheClosedOneKept) {
+  // A Moebius strip (faces 0-6) and a tetrahedron (faces 7-10) far from it.
+  const Mesh strip = test::moebius_strip(), tet = test::tetrahedron();
+  Mesh m;
+  m.V.resize(strip.num_vertices() + tet.num_vertices(), 3);
+  m.V << strip.V, (tet.V.array() + 5.0).matrix();
+  m.F.resize(strip.num_faces() + tet.num_faces(), 3);
+  m.F << (tet.F.array() + strip.num_vertices()).matrix(), strip.F;  // the tetrahedron first
+  RepairOptions drop;
+  drop.non_orientable = NonOrientable::Drop;
+  Mesh refused = m;
+  const RepairReport none = repair_mesh(refused);
+  EXPECT_FALSE(none.orientable);
+  EXPECT_EQ(none.first_non_orientable_component, 1);
+  EXPECT_EQ(none.first_non_orientable_face, 4);
+
+  const RepairReport r = repair_mesh(m, drop);
+  EXPECT_TRUE(r.orientable);
+  EXPECT_EQ(r.dropped_components, 1);
+  EXPECT_EQ(r.dropped_faces, 7);
+  EXPECT_EQ(r.unreferenced_vertices, 7);
+  EXPECT_EQ(m.V, MatrixX3d((tet.V.array() + 5.0).matrix()));
+  EXPECT_EQ(m.F, tet.F);
+  EXPECT_EQ(r.face_origin, (std::vector<Index>{0, 1, 2, 3}));
+  EXPECT_EQ(r.summary(),
+            "dropped 1 non-orientable components (7 faces), removed 7 unreferenced vertices");
+  const MeshStats s = mesh_stats(m);
+  EXPECT_TRUE(s.manifold && s.oriented && s.orientable);
+  EXPECT_EQ(s.boundary_loops, 0);
+}
+
+TEST(Repair, OrientableMeshIsTheSameWhateverTheNonOrientableChoice) {
+  for (NonOrientable choice : {NonOrientable::Cut, NonOrientable::Drop}) {
+    Mesh a = test::icosphere(2), b = a;
+    b.F.row(3) << b.F(3, 0), b.F(3, 2), b.F(3, 1);  // one face flipped
+    a = b;
+    RepairOptions o;
+    o.non_orientable = choice;
+    o.split_non_manifold = true;
+    const RepairReport ra = repair_mesh(a, o), rb = repair_mesh(b);
+    EXPECT_EQ(a.F, b.F);
+    EXPECT_EQ(a.V, b.V);
+    EXPECT_EQ(ra.summary(), rb.summary());
+  }
+}
+
+TEST(Repair, PrepareNamesTheNonOrientableComponent) {
+  const Mesh strip = test::moebius_strip(), tet = test::tetrahedron();
+  Mesh m;
+  m.V.resize(strip.num_vertices() + tet.num_vertices(), 3);
+  m.V << strip.V, (tet.V.array() + 5.0).matrix();
+  m.F.resize(strip.num_faces() + tet.num_faces(), 3);
+  m.F << (tet.F.array() + strip.num_vertices()).matrix(), strip.F;
+  PrepareOptions o;
+  o.name = "two.off";
+  o.face_to_source = {0, 1, 2, 3, 10, 11, 12, 13, 14, 15, 16};
+  o.face_source = "the file";
+  Mesh copy = m;
+  try {
+    prepare_mesh(copy, o);
+    ADD_FAILURE() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "two.off: component 1 (7 faces, face 10 of the file among them) is not orientable "
+              "(a Moebius strip or similar); NonOrientable::Cut cuts it open along a seam, "
+              "NonOrientable::Drop removes it");
+  }
+  o.repair.non_orientable = NonOrientable::Drop;
+  copy = m;
+  const Preparation p = prepare_mesh(copy, o);
+  EXPECT_EQ(p.changes,
+            "dropped 1 non-orientable components (7 faces), removed 7 unreferenced vertices");
+  EXPECT_EQ(copy.num_faces(), 4);
+
+  Mesh only_strip = strip;
+  try {
+    prepare_mesh(only_strip, o);
+    ADD_FAILURE() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "two.off: no component is orientable (1 components, 7 faces, all dropped); "
+              "NonOrientable::Cut cuts them open instead");
+  }
 }
 
 /// Two tetrahedra, the second translated so that its vertex 0 lands exactly on the
@@ -126,17 +276,19 @@ Mesh bowtie() {  // two triangles sharing only vertex 0
   return make({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}}, {{0, 1, 2}, {0, 3, 4}});
 }
 
-TEST(Repair, NonManifoldVertexIsSplitOnlyWhenAsked) {
+TEST(Repair, NonManifoldVertexIsSplitByDefault) {
   Mesh m = bowtie();
-  RepairReport r = repair_mesh(m);
+  RepairOptions keep;
+  keep.split_non_manifold_vertices = false;
+  RepairReport r = repair_mesh(m, keep);
   EXPECT_FALSE(r.changed());
   EXPECT_EQ(mesh_stats(m).first_non_manifold_vertex, 0);
 
-  RepairOptions split;
-  split.split_non_manifold = true;
-  r = repair_mesh(m, split);
-  EXPECT_EQ(r.split_vertices, 1);
+  r = repair_mesh(m);
+  EXPECT_EQ(r.split_fan_vertices, 1);
+  EXPECT_EQ(r.split_vertices, 0);
   EXPECT_EQ(r.detached_faces, 0);
+  EXPECT_EQ(r.summary(), "split 1 non-manifold vertices");
   ASSERT_EQ(m.num_vertices(), 6);
   EXPECT_EQ(m.V.row(5), m.V.row(0));
   EXPECT_EQ(m.F.row(1), Eigen::RowVector3i(5, 3, 4));
@@ -145,6 +297,17 @@ TEST(Repair, NonManifoldVertexIsSplitOnlyWhenAsked) {
   EXPECT_TRUE(s.manifold);
   EXPECT_EQ(s.components, 2);
   valid_kernel(m);
+}
+
+TEST(Repair, VertexOnANonManifoldEdgeIsLeftToSplitNonManifold) {
+  // Three triangles on edge (0, 1) and a fourth touching vertex 0 only: without
+  // split_non_manifold nothing is split (the refusal names the edge by its indices).
+  Mesh m = make({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {-1, 0, 0}, {-1, 0, 1}},
+                {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {0, 5, 6}});
+  const RepairReport r = repair_mesh(m);
+  EXPECT_FALSE(r.changed());
+  EXPECT_FALSE(r.orientable);
+  EXPECT_EQ(mesh_stats(m).non_manifold_edges, 1);
 }
 
 TEST(Repair, EdgeWithThreeFacesIsSplitIntoAManifold) {

@@ -103,6 +103,27 @@ Mesh moebius_strip() {
   return m;
 }
 
+Mesh klein_bottle(int n) {
+  Mesh m;
+  m.V.resize(n * n, 3);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double u = 2 * M_PI * i / n, v = 2 * M_PI * j / n;
+      const double r = 3 + std::cos(v / 2) * std::sin(u) - std::sin(v / 2) * std::sin(2 * u);
+      m.V.row(i + n * j) << r * std::cos(v), r * std::sin(v),
+          std::sin(v / 2) * std::sin(u) + std::cos(v / 2) * std::sin(2 * u);
+    }
+  auto id = [n](int i, int j) { return j == n ? (n - i % n) % n : i % n + n * j; };
+  m.F.resize(2 * n * n, 3);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      m.F.row(2 * (i + n * j)) << a, b, c;
+      m.F.row(2 * (i + n * j) + 1) << a, c, d;
+    }
+  return m;
+}
+
 Index count_folded_faces(const Mesh& input, const Mesh& output) {
   const InputSurface surface(input);
   Index folded = 0;

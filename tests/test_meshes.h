@@ -24,6 +24,10 @@ Mesh vertex_onering(int valence = 6);
 /// (not orientable).
 Mesh moebius_strip();
 
+/// A Klein bottle: an n by n grid of quads (two triangles each) around a torus-like
+/// immersion, the last row glued to the first with a flip. Closed, not orientable.
+Mesh klein_bottle(int n = 8);
+
 /// An nx by ny grid of unit squares in the z=0 plane, each split into two triangles.
 Mesh grid(int nx, int ny);
 

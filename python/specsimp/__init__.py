@@ -51,15 +51,37 @@ def write_mesh(path, V, F):
     _specsimp.write_mesh(os.fspath(path), V, F)
 
 
-def repair(V, F, split_nonmanifold=False):
+NONORIENTABLE = ("refuse", "cut", "drop")
+
+
+def _nonorientable(value, split_nonmanifold):
+    """The checked nonorientable keyword; None: "cut" with split_nonmanifold (as the CLI's
+    --repair), else "refuse"."""
+    if value is None:
+        return "cut" if split_nonmanifold else "refuse"
+    if value not in NONORIENTABLE:
+        raise ParameterError(
+            f"nonorientable: expected one of {', '.join(NONORIENTABLE)}, got {value!r}")
+    return value
+
+
+def repair(V, F, split_nonmanifold=False, nonorientable=None):
     """The library's repair_mesh: removes degenerate and duplicate faces, merges
-    coincident vertices (where that stays manifold), orients every component
-    consistently, drops unreferenced vertices; with split_nonmanifold=True also splits
-    non-manifold edges and vertices. Returns (V, F, info): info is a dict of the counts
-    of each repair, "orientable", "zero_area_faces", "changed", "summary" (one line) and
-    "old_to_new" (int32 array: input vertex -> output vertex, -1 removed)."""
+    coincident vertices (where that stays manifold), splits non-manifold vertices (fans
+    meeting at a vertex), orients every component consistently, drops unreferenced
+    vertices; with split_nonmanifold=True also splits non-manifold edges.
+    nonorientable says what is done with a component that cannot be oriented (a
+    Moebius strip): "refuse" (left as it is, info["orientable"] False), "cut" (cut open
+    along a seam: manifold and oriented, new boundary) or "drop" (removed); None: "cut"
+    with split_nonmanifold=True (the CLI's --repair), else "refuse".
+    Returns (V, F, info): info is a dict of the counts of each repair, "orientable",
+    "first_non_orientable_component" / "_faces" / "_face" (-1, 0, -1 when none),
+    "zero_area_faces", "changed", "summary" (one line), "old_to_new" (int32 array: input
+    vertex -> output vertex, -1 removed) and "face_origin" (output face -> input face)."""
     V, F = _arrays.mesh(V, F)
-    return _specsimp.repair(V, F, bool(split_nonmanifold))
+    split_nonmanifold = bool(split_nonmanifold)
+    return _specsimp.repair(V, F, split_nonmanifold,
+                            _nonorientable(nonorientable, split_nonmanifold))
 
 
 def _csr(parts):
@@ -146,13 +168,15 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
              placements=(0.5, 0.0, 1.0), refresh_fraction=0.3, local_correction=True,
              screening=True, placement_margin=1.0, global_stage=2.0, global_k=0,
              rescore_every=0, max_dihedral=150.0, surface_check=True,
-             split_nonmanifold=False, eval_k=100, evaluate=True, progress=None):
+             split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
+             progress=None):
     """Simplifies (V, F) to `target` vertices (or `ratio` of them), preserving the
     Laplace-Beltrami spectrum; returns a Result (.V, .F, .P, .report).
 
     Does what `specsimp simplify` does with the same options (defaults identical): the
     input is first repaired as the CLI repairs what it reads (repair() with default
-    options; split_nonmanifold=True is --repair) and refused if it is non-manifold,
+    options; split_nonmanifold=True is --repair, nonorientable as in repair():
+    nonorientable="drop" is --drop-nonorientable) and refused if it is non-manifold,
     not orientable or has a vertex with only zero-area faces (InputError); a warning
     (warnings.warn) says what was repaired. With evaluate=True (the CLI's default) the
     result is evaluated against the input with eval_k eigenvectors, and report["metrics"]
@@ -212,8 +236,10 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     eval_k = _check_range("eval_k", eval_k, 1, 2000) if evaluate else 0
     if not opts["placements"]:
         raise ParameterError("placements: expected at least one value")
+    split_nonmanifold = bool(split_nonmanifold)
+    nonorientable = _nonorientable(nonorientable, split_nonmanifold)
     (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin) = _specsimp.simplify(
-        V, F, opts, progress, bool(split_nonmanifold), eval_k)
+        V, F, opts, progress, split_nonmanifold, nonorientable, eval_k)
     if changes:
         warnings.warn(f"specsimp: mesh: {changes}", stacklevel=2)
     report = json.loads(report)

@@ -20,9 +20,11 @@ int main(int argc, char** argv) {
     specsimp::Mesh mesh = specsimp::read_mesh(argv[1]);  // OBJ, OFF, PLY or STL
     // Scans and models are often inconsistently oriented, repeat faces or are
     // non-manifold, which simplify() refuses: repair first (orientation, coincident
-    // vertices, duplicate faces; non-manifold edges and vertices are split).
+    // vertices, duplicate faces; non-manifold edges and vertices are split, Moebius-like
+    // components cut open along a seam).
     specsimp::RepairOptions repair;
     repair.split_non_manifold = true;
+    repair.non_orientable = specsimp::NonOrientable::Cut;
     specsimp::repair_mesh(mesh, repair);
 
     specsimp::SimplifyOptions options;

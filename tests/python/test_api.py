@@ -104,6 +104,57 @@ def test_simplify_refuses_non_manifold():
         specsimp.simplify(V2, F2, target=5, evaluate=False)
 
 
+def moebius():
+    """A closed strip of 7 triangles (i, i+1, i+2): a Moebius strip (tests/test_meshes.cpp)."""
+    a = 2 * np.pi * np.arange(7) / 7
+    V = np.column_stack([np.cos(a), np.sin(a), np.where(np.arange(7) % 2, 0.3, -0.3)])
+    F = np.array([[i, (i + 1) % 7, (i + 2) % 7] for i in range(7)], np.int32)
+    return V, F
+
+
+def test_repair_splits_a_bowtie_by_default():
+    V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [-1, 0, 0], [-1, -1, 0]], float)
+    F = np.array([[0, 1, 2], [0, 3, 4]], np.int32)
+    Vr, Fr, info = specsimp.repair(V, F)
+    assert info["split_fan_vertices"] == 1 and info["summary"] == "split 1 non-manifold vertices"
+    assert Vr.shape == (6, 3) and list(Fr[1]) == [5, 3, 4]
+
+
+def test_repair_cuts_or_drops_a_moebius_strip():
+    V, F = moebius()
+    _, _, info = specsimp.repair(V, F)
+    assert not info["orientable"] and info["first_non_orientable_faces"] == 7
+    Vc, Fc, info = specsimp.repair(V, F, nonorientable="cut")
+    assert info["orientable"] and info["cut_edges"] == 1 and Vc.shape == (9, 3)
+    assert set(map(tuple, Vc)) == set(map(tuple, V))           # the same positions
+    _, _, same = specsimp.repair(V, F, split_nonmanifold=True)  # None: cut, as --repair
+    assert same["cut_edges"] == 1
+    Vd, Fd, info = specsimp.repair(V, F, nonorientable="drop")
+    assert info["dropped_components"] == 1 and Fd.shape == (0, 3) and Vd.shape == (0, 3)
+    with pytest.raises(specsimp.ParameterError, match="nonorientable"):
+        specsimp.repair(V, F, nonorientable="glue")
+
+
+def test_simplify_names_or_repairs_a_non_orientable_component():
+    Vs, Fs = specsimp.read_mesh(data("sphere.obj"))
+    Vm, Fm = moebius()
+    V = np.vstack([Vs, Vm + 5.0])
+    F = np.vstack([Fs, Fm + Vs.shape[0]])
+    n = Fs.shape[0]
+    with pytest.raises(specsimp.InputError) as e:
+        specsimp.simplify(V, F, target=300, evaluate=False)
+    assert str(e.value) == (
+        f"mesh: component 1 (7 faces, face {n} of F among them) is not orientable (a Moebius "
+        "strip or similar); nonorientable='cut' cuts it open along a seam, "
+        "nonorientable='drop' removes it")
+    with pytest.warns(UserWarning, match="dropped 1 non-orientable components"):
+        r = specsimp.simplify(V, F, target=300, evaluate=False, nonorientable="drop")
+    assert r.input_F.shape == Fs.shape and r.report["parameters"]["nonorientable"] == "drop"
+    with pytest.warns(UserWarning, match="cut 1 non-orientable components open"):
+        r = specsimp.simplify(V, F, target=300, evaluate=False, split_nonmanifold=True)
+    assert r.input_V.shape[0] == V.shape[0] + 2 and r.V.shape[0] == 300
+
+
 def test_parameter_errors(bunny):
     V, F = bunny
     for kwargs in ({}, {"target": 10, "ratio": 0.5}, {"target": 0}, {"target": 3485},
