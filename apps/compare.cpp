@@ -288,7 +288,8 @@ int run_compare(const CompareArgs& args) {
   check_writable((out / "report.json").string(), {".json"}, "--out", "the report");
   // The input as every method sees it: repaired as simplify repairs it, written once, so
   // that all outputs and projections refer to the same vertices.
-  const Mesh input = prepare_input(args.input, repair_options(args.repair, args.drop_nonorientable));
+  const Mesh input =
+      prepare_input(args.input, repair_options(args.repair, args.drop_nonorientable));
   const Index n0 = input.num_vertices();
   std::vector<std::string> methods;  // in the given order, each once
   for (const std::string& m : args.methods) {

@@ -1,7 +1,8 @@
 #pragma once
 // What the CLI and the Python module share: the JSON of `simplify --report` and of
-// `eval --json` (the preparation of an input, prepare_mesh(), is the library's). Compiled into specsimp_app_support, a static
-// library linked by the CLI and the Python module, so both give the same content.
+// `eval --json` (the preparation of an input, prepare_mesh(), is the library's).
+// Compiled into specsimp_app_support, a static library linked by the CLI and the Python
+// module, so both give the same content.
 #include <specsimp/metrics.h>
 #include <specsimp/simplify.h>
 

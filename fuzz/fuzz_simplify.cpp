@@ -76,8 +76,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   RepairOptions repair;
   repair.split_non_manifold = in.ConsumeBool();
   repair.split_non_manifold_vertices = in.ConsumeBool();
-  repair.non_orientable = in.PickValueInArray(
-      {NonOrientable::Refuse, NonOrientable::Cut, NonOrientable::Drop});
+  repair.non_orientable =
+      in.PickValueInArray({NonOrientable::Refuse, NonOrientable::Cut, NonOrientable::Drop});
   SimplifyOptions options;
   options.method = in.ConsumeBool() ? SimplifyMethod::Exact : SimplifyMethod::Fast;
   options.k = in.ConsumeIntegralInRange<int>(1, 8);

@@ -324,7 +324,8 @@ TEST(CliRepair, NonOrientableIsNamedAndCutOrDropped) {
 
   const std::string alone = (dir / "strip.off").string();
   write_mesh(alone, strip);
-  const auto none = run_cli("simplify " + alone + " -o " + out + " --target 5 --drop-nonorientable");
+  const auto none =
+      run_cli("simplify " + alone + " -o " + out + " --target 5 --drop-nonorientable");
   EXPECT_EQ(none.code, 1);
   EXPECT_EQ(none.err, "specsimp: error: " + alone +
                           ": no component is orientable (1 components, 7 faces, all dropped); "

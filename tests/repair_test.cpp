@@ -115,7 +115,8 @@ void expect_same_positions(const Mesh& before, const Mesh& after, const RepairRe
       // The corners of a face are the input face's corners, possibly flipped.
       const Index g = r.face_origin[f];
       bool found = false;
-      for (int d = 0; d < 3; ++d) found |= after.V.row(after.F(f, c)) == before.V.row(before.F(g, d));
+      for (int d = 0; d < 3; ++d)
+        found |= after.V.row(after.F(f, c)) == before.V.row(before.F(g, d));
       EXPECT_TRUE(found) << "face " << f << " corner " << c;
     }
 }
@@ -139,9 +140,9 @@ TEST(Repair, MoebiusStripIsCutOpenIntoADisk) {
   EXPECT_EQ(s.boundary_loops, 1);  // a disk: the strip's boundary and both sides of the cut
   EXPECT_EQ(s.boundary_edges, 9);
   EXPECT_EQ(s.euler_characteristic, 1);
-  EXPECT_EQ(r.summary(),
-            "cut 1 non-orientable components open along 1 seam edges, flipped " +
-                std::to_string(r.flipped_faces) + " faces to orient the mesh consistently");
+  EXPECT_EQ(r.summary(), "cut 1 non-orientable components open along 1 seam edges, flipped " +
+                             std::to_string(r.flipped_faces) +
+                             " faces to orient the mesh consistently");
   EXPECT_EQ(r.old_to_new, (std::vector<Index>{0, 1, 2, 3, 4, 5, 6}));
   expect_same_positions(before, m, r);
   valid_kernel(m);

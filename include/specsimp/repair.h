@@ -58,13 +58,13 @@ struct RepairOptions {
 
 /// What repair_mesh() changed.
 struct RepairReport {
-  Index degenerate_faces = 0;       ///< faces removed because a vertex repeats
-  Index merged_vertices = 0;        ///< vertices merged into a coincident one
-  Index unmerged_coincident = 0;    ///< coincident vertices kept apart (merging was non-manifold)
-  Index duplicate_faces = 0;        ///< faces removed as duplicates
+  Index degenerate_faces = 0;     ///< faces removed because a vertex repeats
+  Index merged_vertices = 0;      ///< vertices merged into a coincident one
+  Index unmerged_coincident = 0;  ///< coincident vertices kept apart (merging was non-manifold)
+  Index duplicate_faces = 0;      ///< faces removed as duplicates
   /// Vertices split into one vertex per fan by split_non_manifold_vertices.
   Index split_fan_vertices = 0;
-  Index detached_faces = 0;         ///< faces detached from an edge with more than two faces
+  Index detached_faces = 0;  ///< faces detached from an edge with more than two faces
   /// Vertex copies added by split_non_manifold (around non-manifold edges).
   Index split_vertices = 0;
   /// Components that cannot be oriented, found (whatever non_orientable did with them).
@@ -74,12 +74,12 @@ struct RepairReport {
   Index first_non_orientable_component = -1;
   Index first_non_orientable_faces = 0;  ///< its number of faces
   Index first_non_orientable_face = -1;  ///< its smallest face, as an input face index
-  Index cut_edges = 0;               ///< seam edges cut open (NonOrientable::Cut)
-  Index cut_vertices = 0;            ///< vertex copies added along the seams
-  Index dropped_components = 0;      ///< components removed (NonOrientable::Drop)
-  Index dropped_faces = 0;           ///< their faces
-  Index flipped_faces = 0;           ///< faces flipped to orient consistently
-  Index unreferenced_vertices = 0;   ///< vertices removed because no face uses them
+  Index cut_edges = 0;                   ///< seam edges cut open (NonOrientable::Cut)
+  Index cut_vertices = 0;                ///< vertex copies added along the seams
+  Index dropped_components = 0;          ///< components removed (NonOrientable::Drop)
+  Index dropped_faces = 0;               ///< their faces
+  Index flipped_faces = 0;               ///< faces flipped to orient consistently
+  Index unreferenced_vertices = 0;       ///< vertices removed because no face uses them
   /// False when the result has a component that cannot be oriented (NonOrientable::Refuse)
   /// or an edge with more than two faces; the orientation is left as it was then.
   bool orientable = true;

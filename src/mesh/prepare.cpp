@@ -59,10 +59,11 @@ Preparation prepare_mesh(Mesh& mesh, const PrepareOptions& options) {
     const Index others = repair.non_orientable_components - 1;
     throw InputError(
         prefix + "component " + std::to_string(repair.first_non_orientable_component) + " (" +
-        std::to_string(repair.first_non_orientable_faces) + " faces, face " +
-        std::to_string(face) + " of " + options.face_source + " among them) is not orientable " +
+        std::to_string(repair.first_non_orientable_faces) + " faces, face " + std::to_string(face) +
+        " of " + options.face_source + " among them) is not orientable " +
         "(a Moebius strip or similar" +
-        (others > 0 ? "; " + std::to_string(others) + " other components are not orientable either" : "") +
+        (others > 0 ? "; " + std::to_string(others) + " other components are not orientable either"
+                    : "") +
         "); " + options.non_orientable_hint);
   }
   if (mesh.num_faces() == 0 && repair.dropped_components > 0)
@@ -80,11 +81,11 @@ Preparation prepare_mesh(Mesh& mesh, const PrepareOptions& options) {
         throw InputError(prefix + "vertex " + std::to_string(v) +
                          " of the repaired mesh has only zero-area faces (" +
                          std::to_string(repair.zero_area_faces) + " zero-area faces in all)");
-    p.changes = joined(p.changes,
-                       std::to_string(repair.zero_area_faces) + " faces have zero area (first: " +
-                           "face " + std::to_string(repair.first_zero_area_face) +
-                           " of the repaired mesh), kept",
-                       "; ");
+    p.changes =
+        joined(p.changes,
+               std::to_string(repair.zero_area_faces) + " faces have zero area (first: face " +
+                   std::to_string(repair.first_zero_area_face) + " of the repaired mesh), kept",
+               "; ");
   }
   return p;
 }

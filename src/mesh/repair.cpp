@@ -252,7 +252,8 @@ void split_non_manifold(Work& w, RepairReport& report) {
       if (c == a || c == b) c = copy_vertex(w, c, report.split_vertices);
     if (counted.insert(f).second) ++report.detached_faces;
   }
-  split_fans(w, all, [](Index, Index, Index) { return true; }, report.split_vertices);
+  split_fans(
+      w, all, [](Index, Index, Index) { return true; }, report.split_vertices);
 }
 
 /// Does face t traverse the directed edge a -> b?
@@ -273,8 +274,8 @@ void repair_non_orientable(Work& w, const RepairOptions& options, RepairReport& 
   of.reserve(w.F.size() * 2);
   for (Index f = 0; f < nf; ++f)
     for (int c = 0; c < 3; ++c) {
-      auto [it, fresh] = of.try_emplace(edge_key(w.F[f][c], w.F[f][(c + 1) % 3]),
-                                        std::array<Index, 2>{f, -1});
+      auto [it, fresh] =
+          of.try_emplace(edge_key(w.F[f][c], w.F[f][(c + 1) % 3]), std::array<Index, 2>{f, -1});
       if (fresh) continue;
       if (it->second[1] >= 0) return;  // a third face: orientation is not defined
       it->second[1] = f;
@@ -285,8 +286,8 @@ void repair_non_orientable(Work& w, const RepairOptions& options, RepairReport& 
   // the seam (and its component is not orientable).
   std::vector<Face> G = w.F;
   std::vector<Index> component(static_cast<size_t>(nf), -1);
-  std::vector<char> bad;        // per component
-  std::vector<Index> size;      // per component
+  std::vector<char> bad;    // per component
+  std::vector<Index> size;  // per component
   std::unordered_set<uint64_t> seam;
   std::vector<Index> queue;
   for (Index start = 0; start < nf; ++start) {
@@ -362,7 +363,8 @@ void repair_non_orientable(Work& w, const RepairOptions& options, RepairReport& 
 bool RepairReport::changed() const {
   return degenerate_faces + merged_vertices + duplicate_faces + split_fan_vertices +
              detached_faces + split_vertices + cut_edges + dropped_faces + flipped_faces +
-             unreferenced_vertices > 0;
+             unreferenced_vertices >
+         0;
 }
 
 std::string RepairReport::summary() const {
@@ -380,8 +382,7 @@ std::string RepairReport::summary() const {
   add_phrase(detached_faces, "detached ", " faces from non-manifold edges");
   add_phrase(split_vertices, "added ", " vertex copies to split non-manifold vertices");
   add_phrase(cut_edges > 0 ? non_orientable_components : 0, "cut ",
-             " non-orientable components open along " + std::to_string(cut_edges) +
-                 " seam edges");
+             " non-orientable components open along " + std::to_string(cut_edges) + " seam edges");
   add_phrase(dropped_components, "dropped ",
              " non-orientable components (" + std::to_string(dropped_faces) + " faces)");
   add_phrase(flipped_faces, "flipped ", " faces to orient the mesh consistently");
