@@ -153,9 +153,10 @@ Index copy_vertex(Work& w, Index v, Index& copies) {
   return static_cast<Index>(w.V.size()) - 1;
 }
 
-/// Gives every fan but the first of each vertex v with `consider(v)` its own copy of v
-/// (counted in `copies`). Faces f do not join across the edge (v, u) where
-/// `crosses(v, f, u)` is false. Returns the number of vertices split.
+/// Gives every fan but the first of each vertex v its own copy of v (counted in `copies`)
+/// where `consider(m, vf, v)` holds (m: the faces as a Mesh, vf: its vertex_faces();
+/// asked only of vertices with several fans). Faces f do not join across the edge (v, u)
+/// where `crosses(v, f, u)` is false. Returns the number of vertices split.
 template <class Consider, class Crosses>
 Index split_fans(Work& w, Consider consider, Crosses crosses, Index& copies) {
   const Mesh m = w.to_mesh();
@@ -163,10 +164,10 @@ Index split_fans(Work& w, Consider consider, Crosses crosses, Index& copies) {
   std::vector<Index> fan;
   Index split = 0;
   for (Index v = 0; v < m.num_vertices(); ++v) {
-    if (vf.size(v) < 2 || !consider(v)) continue;
+    if (vf.size(v) < 2) continue;
     const Index fans = detail::vertex_fans(m, v, vf.begin(v), vf.size(v), fan,
                                            [&](Index f, Index u) { return crosses(v, f, u); });
-    if (fans < 2) continue;
+    if (fans < 2 || !consider(m, vf, v)) continue;
     ++split;
     std::vector<Index> copy(static_cast<size_t>(fans), v);
     for (Index k = 1; k < fans; ++k) copy[k] = copy_vertex(w, v, copies);
@@ -177,25 +178,29 @@ Index split_fans(Work& w, Consider consider, Crosses crosses, Index& copies) {
   return split;
 }
 
-/// Faces per undirected edge.
-std::unordered_map<uint64_t, Index> edge_face_counts(const std::vector<Face>& faces) {
-  std::unordered_map<uint64_t, Index> count;
-  count.reserve(faces.size() * 2);
-  for (const Face& t : faces)
-    for (int c = 0; c < 3; ++c) ++count[edge_key(t[c], t[(c + 1) % 3])];
-  return count;
-}
+/// Every vertex: consider it.
+bool any_vertex(const Mesh&, const detail::VertexFaces&, Index) { return true; }
+
+/// Joins every face across every edge.
+bool always_crosses(Index, Index, Index) { return true; }
 
 /// split_non_manifold_vertices: the vertices where several fans meet, none of whose
 /// edges has more than two faces, get a copy per extra fan.
 void split_non_manifold_vertices(Work& w, RepairReport& report) {
-  std::vector<char> on_full_edge(w.V.size(), 0);
-  for (const auto& [key, n] : edge_face_counts(w.F))
-    if (n > 2) on_full_edge[key >> 32] = on_full_edge[key & 0xffffffffu] = 1;
+  // No edge (v, u) has more than two faces: u is a corner of at most two faces of v.
+  std::vector<Index> others;
+  auto manifold_edges = [&others](const Mesh& m, const detail::VertexFaces& vf, Index v) {
+    others.clear();
+    for (const Index* g = vf.begin(v); g != vf.end(v); ++g)
+      for (int c = 0; c < 3; ++c)
+        if (m.F(*g, c) != v) others.push_back(m.F(*g, c));
+    std::sort(others.begin(), others.end());
+    for (size_t i = 2; i < others.size(); ++i)
+      if (others[i] == others[i - 2]) return false;
+    return true;
+  };
   Index copies = 0;
-  report.split_fan_vertices = split_fans(
-      w, [&](Index v) { return !on_full_edge[v]; }, [](Index, Index, Index) { return true; },
-      copies);
+  report.split_fan_vertices = split_fans(w, manifold_edges, always_crosses, copies);
 }
 
 /// Per edge with more than two faces: the faces beyond the kept pair (the first face
@@ -237,9 +242,8 @@ void split_non_manifold(Work& w, RepairReport& report) {
     detached.insert((static_cast<uint64_t>(f) << 32) ^ key);
     if (counted.insert(f).second) ++report.detached_faces;
   }
-  auto all = [](Index) { return true; };
   split_fans(
-      w, all,
+      w, any_vertex,
       [&](Index v, Index f, Index u) {
         return detached.count((static_cast<uint64_t>(f) << 32) ^ edge_key(v, u)) == 0;
       },
@@ -252,8 +256,7 @@ void split_non_manifold(Work& w, RepairReport& report) {
       if (c == a || c == b) c = copy_vertex(w, c, report.split_vertices);
     if (counted.insert(f).second) ++report.detached_faces;
   }
-  split_fans(
-      w, all, [](Index, Index, Index) { return true; }, report.split_vertices);
+  split_fans(w, any_vertex, always_crosses, report.split_vertices);
 }
 
 /// Does face t traverse the directed edge a -> b?
@@ -349,7 +352,7 @@ void repair_non_orientable(Work& w, const RepairOptions& options, RepairReport& 
       for (uint64_t key : seam) on_seam[key >> 32] = on_seam[key & 0xffffffffu] = 1;
       report.cut_edges = static_cast<Index>(seam.size());
       split_fans(
-          w, [&](Index v) { return on_seam[v] != 0; },
+          w, [&](const Mesh&, const detail::VertexFaces&, Index v) { return on_seam[v] != 0; },
           [&](Index v, Index, Index u) { return seam.count(edge_key(v, u)) == 0; },
           report.cut_vertices);
       break;
