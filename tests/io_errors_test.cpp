@@ -79,13 +79,9 @@ TEST_F(IoTest, NonFiniteCoordinates) {
   Mesh m = test::tetrahedron();
   m.V(2, 1) = std::numeric_limits<double>::quiet_NaN();
   expect_read_error(write("nan.stl", binary_stl(m)), "non-finite");
-  std::string s =
-      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
-  for (int i = 0; i < 9; ++i)
-    put_f32(s, i == 4 ? std::numeric_limits<float>::infinity() : 0.5f * i);
-  s += '\3';
-  for (int k = 0; k < 3; ++k) put_u32(s, static_cast<std::uint32_t>(k));
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::string s =
+      binary_triangle_ply("int", {0, 0.5f, 1, 1.5f, inf, 2.5f, 3, 3.5f, 4}, {0, 1, 2});
   expect_read_error(write("inf.ply", s), "vertex 1");
 }
 
@@ -103,14 +99,8 @@ TEST_F(IoTest, FaceIndicesOutOfRange) {
             "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
             "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1000000\n"),
       "vertex 1000000");
-  std::string s =
-      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-      "property float z\nelement face 1\nproperty list uchar uint vertex_indices\nend_header\n";
-  for (int i = 0; i < 9; ++i) put_f32(s, 0.5f * i);
-  s += '\3';
-  put_u32(s, 0);
-  put_u32(s, 1);
-  put_u32(s, 0xfffffff0u);
+  const std::string s =
+      binary_triangle_ply("uint", {0, 0.5f, 1, 1.5f, 2, 2.5f, 3, 3.5f, 4}, {0, 1, 0xfffffff0u});
   expect_read_error(write("oor_bin.ply", s), "refers to vertex");
 }
 

@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -91,6 +92,21 @@ inline void put_u32_be(std::string& s, std::uint32_t v) {
 }
 
 /// Binary STL of the mesh's triangles (positions rounded to float).
+/// A binary little-endian PLY of three float vertices (`xyz`, 9 values) and one
+/// triangle whose indices are written as 32-bit `index_type` ("int" or "uint").
+inline std::string binary_triangle_ply(const std::string& index_type,
+                                       const std::array<float, 9>& xyz,
+                                       const std::array<std::uint32_t, 3>& indices) {
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar " +
+      index_type + " vertex_indices\nend_header\n";
+  for (float c : xyz) put_f32(s, c);
+  s += '\3';
+  for (std::uint32_t i : indices) put_u32(s, i);
+  return s;
+}
+
 inline std::string binary_stl(const Mesh& m) {
   std::string s(80, ' ');
   s.replace(0, 5, "solid");  // binary files may start with "solid" too
