@@ -45,9 +45,12 @@ std::string self_executable();
 std::string data_file(const char* env_var, const std::string& in_build,
                       const std::string& installed);
 
-/// The values of `--method` (method_name() of every SimplifyMethod).
-inline const std::vector<std::string> kMethodNames = {"fast", "partition", "qem", "lowpass",
-                                                      "uniform"};
+/// The values of `--method`: the names of simplify_methods(), the default first.
+std::vector<std::string> method_names();
+/// `--method`'s help: every method's name and summary (simplify_methods()).
+std::string methods_help();
+/// "30 for fast, 15 for partition and lowpass": a MethodInfo field's non-zero defaults.
+std::string method_defaults(int MethodInfo::*field);
 
 // ---- info ---------------------------------------------------------------------------
 struct InfoArgs {

@@ -252,11 +252,13 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {
   cmd->add_option("--target", args.target, "Vertices to keep")
       ->required()
       ->check(integer_in(1, std::numeric_limits<int>::max()));
+  std::string names;
+  for (const std::string& n : method_names()) names += (names.empty() ? "" : ", ") + n;
   cmd->add_option("--methods", args.methods,
-                  "Comma-separated: fast, partition, qem, lowpass, uniform (default: all; "
-                  "partition only up to 5000 input vertices)")
+                  "Comma-separated: " + names + " (default: all; partition only up to " +
+                      std::to_string(kExactDefaultMaxVertices) + " input vertices)")
       ->delimiter(',')
-      ->check(CLI::IsMember(kMethodNames))
+      ->check(CLI::IsMember(method_names()))
       ->each([&args](const std::string&) { args.methods_given = true; });
   cmd->add_flag("--repair", args.repair,
                 "Split non-manifold edges, cut non-orientable components open (as simplify "

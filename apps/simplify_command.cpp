@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace specsimp::cli {
@@ -144,6 +145,41 @@ class ProgressBar {
 
 }  // namespace
 
+std::vector<std::string> method_names() {
+  std::vector<std::string> names;
+  for (const MethodInfo& m : simplify_methods()) names.push_back(m.name);
+  return names;
+}
+
+std::string methods_help() {
+  std::string help;
+  for (const MethodInfo& m : simplify_methods())
+    help += (help.empty() ? "" : "; ") + std::string(m.name) + " (" +
+            (help.empty() ? "default: " : "") + m.summary + ")";
+  return help;
+}
+
+std::string method_defaults(int MethodInfo::*field) {
+  // Methods sharing a value are named together: "30 for fast, 15 for partition and lowpass".
+  std::vector<std::pair<int, std::vector<std::string>>> groups;
+  for (const MethodInfo& m : simplify_methods()) {
+    if (m.*field == 0) continue;
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const auto& g) { return g.first == m.*field; });
+    if (it == groups.end())
+      groups.push_back({m.*field, {m.name}});
+    else
+      it->second.push_back(m.name);
+  }
+  std::string text;
+  for (const auto& [value, names] : groups) {
+    text += (text.empty() ? "" : ", ") + std::to_string(value) + " for ";
+    for (size_t i = 0; i < names.size(); ++i)
+      text += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  }
+  return text;
+}
+
 void install_termination_handlers() {
   for (int sig : kTerminationSignals) signal(sig, on_termination);
 }
@@ -160,22 +196,17 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
       simp_cmd->add_option("--ratio", args.options.ratio, "Fraction of vertices to keep, in (0, 1)")
           ->check(real_in(0.0, 1.0, true, true));
   target_opt->excludes(ratio_opt);
-  simp_cmd
-      ->add_option("--method", args.method,
-                   "fast (default: estimated eigenvalues, priority queue), partition "
-                   "(the thesis: exact eigensolve per trial collapse), or a baseline: "
-                   "qem (Garland-Heckbert), lowpass (Lescoat et al. 2020), uniform "
-                   "(shortest edge)")
-      ->check(CLI::IsMember(specsimp::cli::kMethodNames));
+  simp_cmd->add_option("--method", args.method, methods_help())
+      ->check(CLI::IsMember(method_names()));
   simp_cmd
       ->add_option("--k", args.options.k,
-                   "Eigenvalues preserved per partition (default: 30 for fast, 15 for "
-                   "partition)")
+                   "Eigenvalues preserved per partition (default: " +
+                       method_defaults(&MethodInfo::default_k) + ")")
       ->check(integer_in(1, 500));
   simp_cmd
       ->add_option("--partitions", args.options.partitions,
-                   "Partitions at the finest level (default: one per 10000 vertices "
-                   "for fast, 200 for partition)")
+                   "Partitions at the finest level (default: one per N input vertices, N = " +
+                       method_defaults(&MethodInfo::vertices_per_partition) + ")")
       ->check(integer_in(0, 1000000));
   simp_cmd
       ->add_option("--similar", args.options.similar, "Similar collapses after each full sweep (x)")

@@ -93,6 +93,21 @@ py::tuple repair_py(const py::array& V, const py::array& F, bool split_non_manif
   return py::make_tuple(vertices_array(mesh.V), faces_array(mesh.F), info);
 }
 
+/// The table of methods (simplify_methods()): name, summary, default_k,
+/// vertices_per_partition per method, the default first.
+py::list methods_py() {
+  py::list out;
+  for (const MethodInfo& m : simplify_methods()) {
+    py::dict d;
+    d["name"] = m.name;
+    d["summary"] = m.summary;
+    d["default_k"] = m.default_k;
+    d["vertices_per_partition"] = m.vertices_per_partition;
+    out.append(d);
+  }
+  return out;
+}
+
 /// SimplifyOptions' defaults, under the keyword names of specsimp.simplify().
 py::dict default_options() {
   const SimplifyOptions o;
@@ -332,6 +347,7 @@ PYBIND11_MODULE(_specsimp, m) {
   m.def("write_mesh", &write_mesh_py);
   m.def("repair", &repair_py);
   m.def("default_options", &default_options);
+  m.def("methods", &methods_py);
   m.def("simplify", &simplify_py);
   m.def("laplacian", &laplacian_py);
   m.def("eigs", &eigs_py);

@@ -47,6 +47,22 @@ TEST(Baselines, MethodNamesRoundTrip) {
   EXPECT_THROW(method_from_name("qslim"), ParameterError);
 }
 
+TEST(Baselines, TheMethodsTableDrivesTheDefaults) {
+  const auto& table = simplify_methods();
+  ASSERT_EQ(table.size(), 5u);
+  EXPECT_EQ(table.front().method, SimplifyOptions{}.method);  // the default first
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));  // 642 vertices
+  for (const MethodInfo& m : table) {
+    EXPECT_EQ(&method_info(m.method), &m);
+    SimplifyOptions o;
+    o.method = m.method;
+    o.target_vertices = 300;
+    if (m.method == SimplifyMethod::Exact) o.target_vertices = 600;  // seconds, not minutes
+    const SimplifyResult r = simplify(sphere, o);
+    EXPECT_EQ(r.k, m.default_k) << m.name;  // 0 (none) for qem and uniform
+  }
+}
+
 TEST(Baselines, NoOutputFaceFoldsAgainstTheInputSurface) {
   // Legality rule 5 (CGAL filter for qem): bunny -> 600 had 1 (qem) and 4 (uniform)
   // faces facing against the input without it.

@@ -41,7 +41,25 @@ enum class SimplifyMethod {
   Uniform,
 };
 
-/// Command-line name of a method: "fast", "partition", "qem", "lowpass", "uniform".
+/// One row of the table of methods, which drives the command line's and the Python
+/// module's parsing, help and defaults, and simplify()'s defaults.
+struct MethodInfo {
+  SimplifyMethod method;
+  const char* name;     ///< command-line name: "fast", "partition", "qem", "lowpass", "uniform"
+  const char* summary;  ///< one line for help texts
+  /// SimplifyOptions::k when it is 0 (lowered to #vertices / 3 on small meshes); 0: the
+  /// method preserves no eigenvalues (k is not used).
+  int default_k;
+  /// SimplifyOptions::vertices_per_partition when it is 0; 0: the method does not
+  /// partition.
+  int vertices_per_partition;
+};
+
+/// Every method, the default (Fast) first.
+const std::vector<MethodInfo>& simplify_methods();
+/// The table's row of `method`.
+const MethodInfo& method_info(SimplifyMethod method);
+/// Command-line name of a method (method_info(method).name).
 const char* method_name(SimplifyMethod method);
 /// Inverse of method_name; throws ParameterError for an unknown name.
 SimplifyMethod method_from_name(const std::string& name);
@@ -87,21 +105,18 @@ struct SimplifyOptions {
   Index target_vertices = 0;
   /// Fraction of the input's vertices to keep when target_vertices is 0.
   double ratio = 0.0;
-  /// Eigenvalues preserved per partition (the thesis's k). 0: the engine's default,
-  /// 15 for Exact (the thesis) and Lowpass (Lescoat et al.'s setting) and 30 for Fast
-  /// (measured better on every metric of bench/results/quality.md, including L_evd over
-  /// the first 15), lowered to #vertices / 3 on smaller meshes. An explicit k needs at
-  /// least 3k vertices (ParameterError otherwise).
+  /// Eigenvalues preserved per partition (the thesis's k). 0: the method's default
+  /// (MethodInfo::default_k: 30 for Fast, 15 for Exact and Lowpass; Qem and Uniform use
+  /// none), lowered to #vertices / 3 on smaller meshes. An explicit k needs at least 3k
+  /// vertices (ParameterError otherwise).
   int k = 0;
   /// Partitions at the finest level (the thesis's p). 0: one per
   /// `vertices_per_partition` input vertices (at least 1). Lowered so that every
   /// partition has at least 3k vertices; more partitions than vertices is a
   /// ParameterError.
   int partitions = 0;
-  /// 0: the engine's default, 200 for Exact (the thesis's partition sizes: each trial
-  /// collapse costs an eigensolve of the partition) and 10000 for Fast (its cost per
-  /// collapse does not grow with the partition, and larger partitions see more of the
-  /// shape, §3.1.1; partitions remain for parallelism and bounded eigensolves).
+  /// 0: the method's default (MethodInfo::vertices_per_partition: 10000 for Fast, 200
+  /// for Exact).
   int vertices_per_partition = 0;
   /// Similar collapses after each full sweep (x, §3.1.3) and the candidate set they are
   /// chosen from (n > 3x).

@@ -29,7 +29,7 @@ __all__ = [
     "write_mesh",
 ]
 
-METHODS = ("fast", "partition", "qem", "lowpass", "uniform")
+METHODS = tuple(m["name"] for m in _specsimp.methods())
 
 
 def version():

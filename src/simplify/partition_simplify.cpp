@@ -117,33 +117,50 @@ Index resolve_target(Index input_vertices, const SimplifyOptions& options) {
   return target;
 }
 
-const char* method_name(SimplifyMethod method) {
-  switch (method) {
-    case SimplifyMethod::Fast: return "fast";
-    case SimplifyMethod::Exact: return "partition";
-    case SimplifyMethod::Qem: return "qem";
-    case SimplifyMethod::Lowpass: return "lowpass";
-    case SimplifyMethod::Uniform: return "uniform";
-  }
-  return "?";
+const std::vector<MethodInfo>& simplify_methods() {
+  // k: 30 for Fast (measured better on every metric of bench/results/quality.md than 15,
+  // including L_evd over the first 15), 15 for Exact (the thesis) and Lowpass (Lescoat et
+  // al.'s setting). Partitions: 10000 vertices for Fast (its cost per collapse does not
+  // grow with the partition), 200 for Exact (the thesis's: every trial collapse costs an
+  // eigensolve of the partition).
+  static const std::vector<MethodInfo> table = {
+      {SimplifyMethod::Fast, "fast", "estimated eigenvalues on a tracked eigenbasis, priority queue",
+       30, 10000},
+      {SimplifyMethod::Exact, "partition", "the thesis: an exact eigensolve per trial collapse", 15,
+       200},
+      {SimplifyMethod::Qem, "qem", "baseline: Garland-Heckbert plane quadrics, CGAL", 0, 0},
+      {SimplifyMethod::Lowpass, "lowpass", "baseline: Lescoat et al. 2020, restricted eigenvectors",
+       15, 0},
+      {SimplifyMethod::Uniform, "uniform", "baseline: shortest edge first, midpoint", 0, 0},
+  };
+  return table;
 }
 
+const MethodInfo& method_info(SimplifyMethod method) {
+  for (const MethodInfo& m : simplify_methods())
+    if (m.method == method) return m;
+  throw ParameterError("unknown method " + std::to_string(static_cast<int>(method)));
+}
+
+const char* method_name(SimplifyMethod method) { return method_info(method).name; }
+
 SimplifyMethod method_from_name(const std::string& name) {
-  for (SimplifyMethod m : {SimplifyMethod::Fast, SimplifyMethod::Exact, SimplifyMethod::Qem,
-                           SimplifyMethod::Lowpass, SimplifyMethod::Uniform})
-    if (name == method_name(m)) return m;
-  throw ParameterError("unknown method '" + name +
-                       "' (available: fast, partition, qem, lowpass, uniform)");
+  std::string names;
+  for (const MethodInfo& m : simplify_methods()) {
+    if (name == m.name) return m.method;
+    names += (names.empty() ? "" : ", ") + std::string(m.name);
+  }
+  throw ParameterError("unknown method '" + name + "' (available: " + names + ")");
 }
 
 SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   const auto t_start = Clock::now();
   SimplifyOptions options = options_in;
   const Index n_input = input.num_vertices();
-  if (options.k == 0) {
-    // The engine's default, capped so that the mesh has 3k vertices (§3.1.1).
-    options.k = options.method == SimplifyMethod::Fast ? 30 : 15;
-    options.k = std::max<int>(1, std::min<Index>(options.k, n_input / 3));
+  const MethodInfo& info = method_info(options.method);
+  if (options.k == 0 && info.default_k > 0) {
+    // The method's default, capped so that the mesh has 3k vertices (§3.1.1).
+    options.k = std::max<int>(1, std::min<Index>(info.default_k, n_input / 3));
   } else if (options.k > 0 && 3 * static_cast<long>(options.k) > n_input) {
     throw ParameterError("k = " + std::to_string(options.k) + " needs a mesh of at least 3k = " +
                          std::to_string(3L * options.k) + " vertices (thesis 3.1.1); this one has " +
@@ -220,9 +237,8 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   const Index floor = 3 * options.k;  // §3.1.1: at least 3k vertices per partition
 
   // Partitions and levels (§3.1.1-3.1.2).
-  const int per_part = options.vertices_per_partition > 0
-                           ? options.vertices_per_partition
-                           : (options.method == SimplifyMethod::Exact ? 200 : 10000);
+  const int per_part = options.vertices_per_partition > 0 ? options.vertices_per_partition
+                                                          : info.vertices_per_partition;
   int p = options.partitions > 0
               ? options.partitions
               : std::max<int>(1, static_cast<int>(std::lround(double(n0) / per_part)));
