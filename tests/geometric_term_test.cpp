@@ -37,7 +37,7 @@ double mean_squared_distance(const Mesh& input, const Mesh& output) {
 
 TEST(Quadrics, FlatGridMeasuresAreaTimesSquaredHeight) {
   const Mesh m = test::grid(4, 4);  // unit squares, z = 0
-  const QuadricField q(m);
+  const QuadricField q(m, 1.0);
   const Index center = 2 * 5 + 2;  // interior: six faces of area 1/2 around it
   const Eigen::Vector3d p = position(m, center);
   EXPECT_NEAR(q.error(center, center, p), 0.0, 1e-12);
@@ -50,7 +50,7 @@ TEST(Quadrics, FlatGridMeasuresAreaTimesSquaredHeight) {
 
 TEST(Quadrics, BoundaryPlanesKeepTheOutline) {
   const Mesh m = test::grid(4, 4);
-  const QuadricField q(m);
+  const QuadricField q(m, 1.0);
   const Index edge_vertex = 2;  // on the boundary y = 0, between (1,0) and (3,0)
   const Eigen::Vector3d p = position(m, edge_vertex);
   EXPECT_NEAR(q.error(edge_vertex, edge_vertex, p), 0.0, 1e-12);
@@ -62,7 +62,7 @@ TEST(Quadrics, BoundaryPlanesKeepTheOutline) {
 
 TEST(Quadrics, ClosedSurfaceVerticesLieOnTheirPlanes) {
   const Mesh m = test::icosphere(2);
-  const QuadricField q(m);
+  const QuadricField q(m, 1.0);
   for (Index v = 0; v < m.num_vertices(); ++v) {
     EXPECT_NEAR(q.error(v, v, position(m, v)), 0.0, 1e-12);
     EXPECT_GT(q.error(v, v, 1.1 * position(m, v)), 0.0);

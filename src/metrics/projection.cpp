@@ -8,7 +8,6 @@
 
 namespace specsimp {
 
-
 void check_projection(const Eigen::SparseMatrix<double>& P, Index coarse, Index fine) {
   constexpr double kRowSumTolerance = 1e-9;
   constexpr double kNegativeTolerance = 1e-12;

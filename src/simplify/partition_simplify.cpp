@@ -230,10 +230,8 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   EditMesh mesh(input);
   ProjectionTracker tracker(n0);
   detail::QuadricField quadrics;
-  if (options.method == SimplifyMethod::Fast && options.geometric_weight > 0.0) {
-    quadrics = detail::QuadricField(input);
-    quadrics.set_weight(options.geometric_weight);
-  }
+  if (options.method == SimplifyMethod::Fast && options.geometric_weight > 0.0)
+    quadrics = detail::QuadricField(input, options.geometric_weight);
   const Index floor = 3 * options.k;  // §3.1.1: at least 3k vertices per partition
 
   // Partitions and levels (§3.1.1-3.1.2).

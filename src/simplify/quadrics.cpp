@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <utility>
+#include <vector>
 
 #include "../mesh/topology.h"
 
@@ -16,53 +18,50 @@ Quadric Quadric::plane(const Eigen::Vector3d& n, double d, double weight) {
   return r;
 }
 
-QuadricField::QuadricField(const Mesh& input) {
+QuadricField::QuadricField(const Mesh& input, double weight) {
   q_.assign(static_cast<size_t>(input.num_vertices()), Quadric{});
-  // Directed edges (a, b, face), sorted by the undirected edge: an edge met once is on
-  // the boundary.
-  std::vector<std::pair<uint64_t, Index>> sides;
-  sides.reserve(static_cast<size_t>(3 * input.num_faces()));
+  auto point = [&](Index v) -> Eigen::Vector3d { return input.V.row(v).transpose(); };
+  auto corner = [&](Index f, int c) { return point(input.F(f, c)); };
+  // Twice the face's area times its unit normal.
+  auto face_cross = [&](Index f) -> Eigen::Vector3d {
+    return (corner(f, 1) - corner(f, 0)).cross(corner(f, 2) - corner(f, 0));
+  };
   for (Index f = 0; f < input.num_faces(); ++f) {
-    const Eigen::Vector3d p0 = input.V.row(input.F(f, 0)).transpose();
-    const Eigen::Vector3d p1 = input.V.row(input.F(f, 1)).transpose();
-    const Eigen::Vector3d p2 = input.V.row(input.F(f, 2)).transpose();
-    const Eigen::Vector3d cross = (p1 - p0).cross(p2 - p0);
+    const Eigen::Vector3d cross = face_cross(f);
     const double twice_area = cross.norm();
-    for (int c = 0; c < 3; ++c)
-      sides.emplace_back(edge_key(input.F(f, c), input.F(f, (c + 1) % 3)), f);
     if (!(twice_area > 0.0)) continue;  // a degenerate face has no plane
     const Eigen::Vector3d n = cross / twice_area;
     area_ += 0.5 * twice_area;
-    const Quadric face = Quadric::plane(n, -n.dot(p0), 0.5 * twice_area);
+    const Quadric face = Quadric::plane(n, -n.dot(corner(f, 0)), 0.5 * twice_area);
     for (int c = 0; c < 3; ++c) q_[input.F(f, c)] += face;
   }
-  std::sort(sides.begin(), sides.end());
-  for (size_t i = 0; i < sides.size();) {
-    size_t j = i + 1;
-    while (j < sides.size() && sides[j].first == sides[i].first) ++j;
-    if (j == i + 1) {
-      const Index f = sides[i].second;
-      const Index a = static_cast<Index>(sides[i].first >> 32),
-                  b = static_cast<Index>(sides[i].first & 0xffffffffu);
-      const Eigen::Vector3d pa = input.V.row(a).transpose(), pb = input.V.row(b).transpose();
-      const Eigen::Vector3d p0 = input.V.row(input.F(f, 0)).transpose();
-      const Eigen::Vector3d fn = (input.V.row(input.F(f, 1)).transpose() - p0)
-                                     .cross(input.V.row(input.F(f, 2)).transpose() - p0);
-      Eigen::Vector3d m = (pb - pa).cross(fn);
-      const double len = m.norm();
-      if (len > 0.0) {
-        m /= len;
-        const Quadric side =
-            Quadric::plane(m, -m.dot(pa), kBoundaryWeight * (pb - pa).squaredNorm());
-        q_[a] += side;
-        q_[b] += side;
-      }
+  // A side of face f that no other face shares is on the boundary; the faces around the
+  // end with fewer of them are searched (a high-valence vertex costs no more). Its plane
+  // is added in the order of the edges' keys.
+  const VertexFaces around = vertex_faces(input);
+  std::vector<std::pair<uint64_t, Index>> boundary;  // (edge_key, its face)
+  for (Index f = 0; f < input.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const Index a = input.F(f, c), b = input.F(f, (c + 1) % 3);
+      const Index end = around.size(a) <= around.size(b) ? a : b, other = end == a ? b : a;
+      const bool shared = std::any_of(around.begin(end), around.end(end), [&](Index g) {
+        return g != f &&
+               (input.F(g, 0) == other || input.F(g, 1) == other || input.F(g, 2) == other);
+      });
+      if (!shared) boundary.emplace_back(edge_key(a, b), f);
     }
-    i = j;
+  std::sort(boundary.begin(), boundary.end());
+  for (const auto& [key, f] : boundary) {
+    const Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xffffffffu);
+    Eigen::Vector3d m = (point(b) - point(a)).cross(face_cross(f));
+    const double len = m.norm();
+    if (!(len > 0.0)) continue;
+    m /= len;
+    const Quadric side =
+        Quadric::plane(m, -m.dot(point(a)), kBoundaryWeight * (point(b) - point(a)).squaredNorm());
+    q_[a] += side;
+    q_[b] += side;
   }
-}
-
-void QuadricField::set_weight(double weight) {
   scale_ = area_ > 0.0 ? weight / std::pow(area_, 2.5) : 0.0;
 }
 

@@ -37,14 +37,11 @@ class QuadricField {
  public:
   QuadricField() = default;
   /// The input's face planes (weight: face area) and boundary planes (weight: squared
-  /// edge length times kBoundaryWeight).
-  explicit QuadricField(const Mesh& input);
-
-  /// Errors are multiplied by weight / A^2.5, A the input's area: a quadric is an area
-  /// times a squared length, L_evd an inverse length, so the key's two terms scale
-  /// alike and the mesh's size does not change the ranking.
-  void set_weight(double weight);
-  double scale() const { return scale_; }
+  /// edge length times kBoundaryWeight). key_term() multiplies errors by
+  /// weight / A^2.5, A the input's area: a quadric is an area times a squared length,
+  /// L_evd an inverse length, so the key's two terms scale alike and the mesh's size
+  /// does not change the ranking.
+  QuadricField(const Mesh& input, double weight);
 
   bool empty() const { return q_.empty(); }
   /// Collapse u <- v: u stands for v's faces too.
@@ -54,6 +51,10 @@ class QuadricField {
     Quadric s = q_[u];
     s += q_[v];
     return s.at(p);
+  }
+  /// The geometric term of a candidate's key: error(u, v, p) x weight / A^2.5.
+  double key_term(Index u, Index v, const Eigen::Vector3d& p) const {
+    return scale_ * error(u, v, p);
   }
 
   /// Boundary planes weigh this much more than a face of the same squared size: an

@@ -215,8 +215,7 @@ class FastPartition {
       if (!c.valid) estimator_.prepare_star(u, v, sc, true, only);
       estimator_.first_order(u, v, alphas[j], sc, sc.placements[j]);
       if (work_.quadrics)
-        c.geo[j] = work_.quadrics->scale() *
-                   work_.quadrics->error(u, v, mesh_.merged_position(u, v, alphas[j]));
+        c.geo[j] = work_.quadrics->key_term(u, v, mesh_.merged_position(u, v, alphas[j]));
       c.legal[j] = 1;
       c.valid = true;
     }
