@@ -22,9 +22,6 @@ namespace specsimp::cli {
 /// components open; `drop_nonorientable` (--drop-nonorientable) removes those instead.
 RepairOptions repair_options(bool repair, bool drop_nonorientable);
 
-/// "refuse", "cut" or "drop": what `repair` does with a non-orientable component.
-std::string nonorientable_name(const RepairOptions& repair);
-
 /// prepare_mesh()'s options for the mesh read from `path`: messages start with `name`
 /// and name vertices and faces by their index in the file, the hints by CLI flags; the
 /// reader's changes (triangulation, unreferenced vertices) begin the warning line.

@@ -38,18 +38,6 @@ RepairOptions repair_options(bool repair, bool drop_nonorientable) {
   return options;
 }
 
-std::string nonorientable_name(const RepairOptions& repair) {
-  switch (repair.non_orientable) {
-    case NonOrientable::Cut:
-      return "cut";
-    case NonOrientable::Drop:
-      return "drop";
-    case NonOrientable::Refuse:
-      break;
-  }
-  return "refuse";
-}
-
 PrepareOptions file_prepare_options(const std::string& name, const ReadInfo& read_info,
                                     const RepairOptions& repair) {
   PrepareOptions o;
@@ -342,7 +330,7 @@ int run_simplify(SimplifyArgs& args) {
     in.cost = args.cost;
     in.options = &args.options;
     in.repair = args.repair;
-    in.nonorientable = nonorientable_name(repair);
+    in.nonorientable = non_orientable_name(repair.non_orientable);
     in.eval_k = args.no_eval ? 0 : args.eval_k;
     in.evaluation = &e;
     in.eval_seconds = eval_seconds;

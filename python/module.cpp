@@ -50,9 +50,7 @@ void write_mesh_py(const std::string& path, const py::array& V, const py::array&
 RepairOptions repair_options(bool split_non_manifold, const std::string& nonorientable) {
   RepairOptions options;
   options.split_non_manifold = split_non_manifold;
-  options.non_orientable = nonorientable == "cut"    ? NonOrientable::Cut
-                           : nonorientable == "drop" ? NonOrientable::Drop
-                                                     : NonOrientable::Refuse;
+  options.non_orientable = non_orientable_from_name(nonorientable);
   return options;
 }
 

@@ -31,6 +31,13 @@ bool valid_kernel(const Mesh& m) {
   return ok;
 }
 
+TEST(Repair, NonOrientableChoiceNamesRoundTrip) {
+  for (NonOrientable c : {NonOrientable::Refuse, NonOrientable::Cut, NonOrientable::Drop})
+    EXPECT_EQ(non_orientable_from_name(non_orientable_name(c)), c);
+  EXPECT_STREQ(non_orientable_name(NonOrientable::Cut), "cut");
+  EXPECT_THROW(non_orientable_from_name("glue"), ParameterError);
+}
+
 TEST(Repair, CleanMeshIsUntouched) {
   Mesh m = test::tetrahedron();
   const Mesh before = m;

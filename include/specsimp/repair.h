@@ -26,6 +26,11 @@ enum class NonOrientable {
   Drop,
 };
 
+/// "refuse", "cut" or "drop" (the Python keyword's values; the --report's "nonorientable").
+const char* non_orientable_name(NonOrientable choice);
+/// Inverse of non_orientable_name; throws ParameterError for an unknown name.
+NonOrientable non_orientable_from_name(const std::string& name);
+
 /// Which repairs repair_mesh() may make. The defaults are the repairs that need no
 /// guess: each one keeps the surface the mesh describes.
 struct RepairOptions {

@@ -90,7 +90,8 @@ std::vector<char> non_manifold_vertices(const Mesh& mesh) {
   const auto vf = detail::vertex_faces(mesh);
   std::vector<Index> fan;
   for (Index v = 0; v < mesh.num_vertices(); ++v)
-    if (vf.size(v) > 1 && detail::vertex_fans(mesh, v, vf.begin(v), vf.size(v), fan) > 1) bad[v] = 1;
+    if (vf.size(v) > 1 && detail::vertex_fans(mesh, v, vf.begin(v), vf.size(v), fan) > 1)
+      bad[v] = 1;
   return bad;
 }
 
@@ -370,6 +371,25 @@ bool RepairReport::changed() const {
          0;
 }
 
+const char* non_orientable_name(NonOrientable choice) {
+  switch (choice) {
+    case NonOrientable::Cut:
+      return "cut";
+    case NonOrientable::Drop:
+      return "drop";
+    case NonOrientable::Refuse:
+      break;
+  }
+  return "refuse";
+}
+
+NonOrientable non_orientable_from_name(const std::string& name) {
+  for (NonOrientable c : {NonOrientable::Refuse, NonOrientable::Cut, NonOrientable::Drop})
+    if (name == non_orientable_name(c)) return c;
+  throw ParameterError("unknown choice for non-orientable components '" + name +
+                       "' (available: refuse, cut, drop)");
+}
+
 std::string RepairReport::summary() const {
   std::string s;
   auto add_phrase = [&s](Index n, const std::string& before, const std::string& after) {
@@ -379,7 +399,8 @@ std::string RepairReport::summary() const {
   };
   add_phrase(degenerate_faces, "removed ", " faces that repeat a vertex");
   add_phrase(merged_vertices, "merged ", " coincident vertices");
-  add_phrase(unmerged_coincident, "kept ", " coincident vertices apart (merging them is non-manifold)");
+  add_phrase(unmerged_coincident, "kept ",
+             " coincident vertices apart (merging them is non-manifold)");
   add_phrase(duplicate_faces, "removed ", " duplicate faces");
   add_phrase(split_fan_vertices, "split ", " non-manifold vertices");
   add_phrase(detached_faces, "detached ", " faces from non-manifold edges");
@@ -398,12 +419,7 @@ RepairReport repair_mesh(Mesh& mesh, const RepairOptions& options) {
   for (Index v = 0; v < n0; ++v)
     if (!mesh.V.row(v).allFinite())
       throw InputError("vertex " + std::to_string(v) + " has a non-finite coordinate");
-  for (Index f = 0; f < mesh.num_faces(); ++f)
-    for (int c = 0; c < 3; ++c)
-      if (mesh.F(f, c) < 0 || mesh.F(f, c) >= n0)
-        throw InputError("face " + std::to_string(f) + " has vertex index " +
-                         std::to_string(mesh.F(f, c)) + " out of range [0, " +
-                         std::to_string(n0) + ")");
+  detail::check_face_indices(mesh);
 
   RepairReport report;
   Work w;
