@@ -249,3 +249,46 @@ TEST(FastEstimators, CommitProblemMatchesTheEnrichedProblemFromAbove) {
     EXPECT_GE(compared, 10);
   }
 }
+
+// solve_rayleigh_ritz() near (diag(lambda), I): first-order theory between weakly
+// coupled basis vectors, the exact solve inside each strongly coupled group (here the
+// pairs 2-3 and 6-7-8, close eigenvalues mixed by the perturbation). Its eigenpairs
+// must be those of the dense solve to second order in the perturbation.
+TEST(FastEstimators, RayleighRitzMatchesTheDenseSolveToSecondOrder) {
+  const int k = 12;
+  Eigen::VectorXd lambda(k);
+  lambda << 0, 1.0, 2.0, 2.001, 3.5, 4.0, 5.0, 5.002, 5.004, 6.5, 7.0, 8.0;
+  // The basis needs rows; their values do not matter here.
+  const Eigen::MatrixXd vectors = Eigen::MatrixXd::Identity(k, k);
+  std::vector<int> local(k);
+  for (int i = 0; i < k; ++i) local[i] = i;
+  RitzBasis basis;
+  basis.reset(lambda, vectors, local);
+  for (const double eps : {1e-5, 1e-6}) {
+    // A fixed symmetric perturbation of unit size, plus couplings inside the groups.
+    Eigen::MatrixXd E(k, k), F(k, k);
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j <= i; ++j) {
+        E(i, j) = E(j, i) = std::sin(1.0 + 3 * i + 7 * j);
+        F(i, j) = F(j, i) = 0.5 * std::cos(2.0 + 5 * i + 3 * j);
+      }
+    Eigen::MatrixXd A = Eigen::MatrixXd(lambda.asDiagonal()) + eps * E;
+    Eigen::MatrixXd B = Eigen::MatrixXd::Identity(k, k) + eps * F;
+    for (const auto& [i, j] : {std::pair{2, 3}, std::pair{6, 7}, std::pair{7, 8}}) {
+      A(i, j) += 1e-3;  // rotations ~ 0.5 and more: far from first order
+      A(j, i) += 1e-3;
+    }
+    Eigen::VectorXd values;
+    Eigen::MatrixXd Y;
+    ASSERT_TRUE(basis.solve_rayleigh_ritz(A, B, values, Y));
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dense(A, B);
+    for (int j = 0; j < k; ++j) {
+      EXPECT_NEAR(values[j], dense.eigenvalues()[j], 200 * eps * eps) << "eps " << eps << " j " << j;
+      // A Ritz pair: residual and B-orthonormality to second order.
+      const Eigen::VectorXd r = A * Y.col(j) - values[j] * B * Y.col(j);
+      EXPECT_LT(r.norm(), 200 * eps * eps) << "eps " << eps << " j " << j;
+    }
+    const Eigen::MatrixXd G = Y.transpose() * B * Y - Eigen::MatrixXd::Identity(k, k);
+    EXPECT_LT(G.cwiseAbs().maxCoeff(), 200 * eps * eps) << "eps " << eps;
+  }
+}

@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace specsimp::detail {
 
@@ -84,34 +85,92 @@ void RitzBasis::merge_rows(int su, int sv, double alpha) {
 bool RitzBasis::solve_rayleigh_ritz(const Eigen::MatrixXd& Af, const Eigen::MatrixXd& Bf,
                                     Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const {
   const Eigen::Index k = lambda_.size();
-  {
-    vectors.resize(k, k);
-    values.resize(k);
-    bool small = true;
-    for (Eigen::Index j = 0; j < k && small; ++j) {
-      const double lj = lambda_[j];
-      for (Eigen::Index i = 0; i < k; ++i) {
-        if (i == j) continue;
-        const double r = 0.5 * ((Af(i, j) + Af(j, i)) - lj * (Bf(i, j) + Bf(j, i)));
-        const double z = r / (lj - lambda_[i]);
-        if (!(std::abs(z) <= kFirstOrderRotation)) {
-          small = false;
-          break;
-        }
-        vectors(i, j) = z;
-      }
-      vectors(j, j) = 1.0 - 0.5 * (Bf(j, j) - 1.0);
-      values[j] = Af(j, j) - lj * (Bf(j, j) - 1.0);
-    }
-    if (small && std::is_sorted(values.data(), values.data() + k) && values.allFinite())
-      return true;
-  }
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> rr(0.5 * (Af + Af.transpose()),
-                                                               0.5 * (Bf + Bf.transpose()));
+  const Eigen::MatrixXd A = 0.5 * (Af + Af.transpose()), B = 0.5 * (Bf + Bf.transpose());
+  if (solve_near_diagonal(A, B, values, vectors)) return true;
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> rr(A, B);
   if (rr.info() != Eigen::Success || !rr.eigenvalues().allFinite()) return false;
   values = rr.eigenvalues().head(k);
   vectors = rr.eigenvectors();
   return true;
+}
+
+bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::MatrixXd& B_in,
+                                    Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const {
+  const Eigen::Index k = lambda_.size();
+  // Basis vectors i, j are coupled when the first-order rotation z_ij is large.
+  group_.resize(k);
+  std::iota(group_.begin(), group_.end(), 0);
+  const auto root = [&](Eigen::Index i) {
+    while (group_[i] != i) i = group_[i] = group_[group_[i]];
+    return i;
+  };
+  bool coupled = false;
+  for (Eigen::Index j = 0; j < k; ++j)
+    for (Eigen::Index i = 0; i < k; ++i)
+      if (i != j && !(std::abs((A_in(i, j) - lambda_[j] * B_in(i, j)) / (lambda_[j] - lambda_[i])) <=
+                      kFirstOrderRotation)) {
+        coupled = true;
+        const Eigen::Index a = root(i), b = root(j);
+        if (a != b) group_[std::max(a, b)] = std::min(a, b);
+      }
+  // Each coupled group G: its block solved exactly (Y_G^T A_GG Y_G = diag(mu),
+  // Y_G^T B_GG Y_G = I), and the problem rotated by T = blockdiag(Y_G), in which every
+  // remaining coupling is small; first-order theory there, then vectors = T Y'.
+  const Eigen::MatrixXd* A = &A_in;
+  const Eigen::MatrixXd* B = &B_in;
+  ell_ = lambda_;
+  blocks_.clear();
+  if (coupled) {
+    members_.clear();
+    for (Eigen::Index i = 0; i < k; ++i) members_.push_back({root(i), i});
+    std::sort(members_.begin(), members_.end());
+    rotated_A_ = A_in;
+    rotated_B_ = B_in;
+    for (size_t first = 0; first < members_.size();) {
+      size_t last = first + 1;
+      while (last < members_.size() && members_[last].first == members_[first].first) ++last;
+      const Eigen::Index g = static_cast<Eigen::Index>(last - first);
+      if (g > 1) {
+        Eigen::VectorXi idx(g);
+        for (Eigen::Index t = 0; t < g; ++t) idx[t] = static_cast<int>(members_[first + t].second);
+        const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> block(
+            rotated_A_(idx, idx), rotated_B_(idx, idx));
+        if (block.info() != Eigen::Success) return false;
+        const Eigen::MatrixXd& Y = block.eigenvectors();
+        rotated_A_(Eigen::all, idx) = (rotated_A_(Eigen::all, idx) * Y).eval();
+        rotated_A_(idx, Eigen::all) = (Y.transpose() * rotated_A_(idx, Eigen::all)).eval();
+        rotated_B_(Eigen::all, idx) = (rotated_B_(Eigen::all, idx) * Y).eval();
+        rotated_B_(idx, Eigen::all) = (Y.transpose() * rotated_B_(idx, Eigen::all)).eval();
+        ell_(idx) = block.eigenvalues();
+        blocks_.push_back({idx, Y});
+      }
+      first = last;
+    }
+    A = &rotated_A_;
+    B = &rotated_B_;
+  }
+  vectors.resize(k, k);
+  values.resize(k);
+  for (Eigen::Index j = 0; j < k; ++j) {
+    const double lj = ell_[j];
+    const Eigen::Index gj = root(j);
+    for (Eigen::Index i = 0; i < k; ++i) {
+      if (i == j) continue;
+      if (coupled && root(i) == gj) {  // inside a group: solved exactly
+        vectors(i, j) = 0;
+        continue;
+      }
+      const double z = ((*A)(i, j) - lj * (*B)(i, j)) / (lj - ell_[i]);
+      if (!(std::abs(z) <= kFirstOrderRotation)) return false;
+      vectors(i, j) = z;
+    }
+    vectors(j, j) = 1.0 - 0.5 * ((*B)(j, j) - 1.0);
+    values[j] = (*A)(j, j) - lj * ((*B)(j, j) - 1.0);
+  }
+  for (const auto& [idx, Y] : blocks_)
+    vectors(idx, Eigen::all) = (Y * vectors(idx, Eigen::all)).eval();
+  return std::is_sorted(values.data(), values.data() + k) && values.allFinite() &&
+         vectors.allFinite();
 }
 
 void RitzBasis::rotate(const Eigen::VectorXd& values, const Eigen::MatrixXd& Yc,
@@ -126,9 +185,10 @@ void RitzBasis::rotate(const Eigen::VectorXd& values, const Eigen::MatrixXd& Yc,
   if (m > 0) Yrr.bottomRows(m) = -W * Yc;
   Y_ = (Y_ * Yrr.topRows(k)).eval();
   if (m > 0) {
-    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Y_);
-    const Eigen::MatrixXd Yinv = lu.inverse();
-    for (Eigen::Index i = 0; i < m; ++i) phi_.row(hat_slots[i]) += Yrr.row(k + i) * Yinv;
+    // Rows X = Yrr_bottom Y^-1, from Y^T X^T = Yrr_bottom^T (m solves, not an inverse).
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Y_.transpose());
+    const Eigen::MatrixXd Xt = lu.solve(Yrr.bottomRows(m).transpose());
+    for (Eigen::Index i = 0; i < m; ++i) phi_.row(hat_slots[i]) += Xt.col(i).transpose();
   }
   basis_changed();
   if (++since_flush_ >= flush_every_ || !Y_.allFinite()) flush();

@@ -69,6 +69,11 @@ class RitzBasis {
               const std::vector<int>& hat_slots);
 
  private:
+  /// solve_rayleigh_ritz() on the symmetric parts A, B: first-order theory where the
+  /// rotations are small, the exact solve on each group of basis vectors coupled by a
+  /// rotation above kFirstOrderRotation. False when it does not apply.
+  bool solve_near_diagonal(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                           Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const;
   void basis_changed();
   /// Applies the accumulated rotation to the stored rows.
   void flush();
@@ -85,6 +90,13 @@ class RitzBasis {
   bool read_only_ = false;
   Eigen::VectorXd lambda_;
   std::vector<std::pair<int, int>> clusters_;
+  // solve_near_diagonal()'s work space: union-find parents, (group, index) pairs, the
+  // rotated problem, its diagonal and the rotation's blocks.
+  mutable std::vector<Eigen::Index> group_;
+  mutable std::vector<std::pair<Eigen::Index, Eigen::Index>> members_;
+  mutable Eigen::MatrixXd rotated_A_, rotated_B_;
+  mutable Eigen::VectorXd ell_;
+  mutable std::vector<std::pair<Eigen::VectorXi, Eigen::MatrixXd>> blocks_;
 };
 
 }  // namespace specsimp::detail
