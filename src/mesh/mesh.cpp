@@ -208,66 +208,8 @@ MeshStats mesh_stats(const Mesh& mesh) {
 }
 
 Index orient_consistently(Mesh& mesh) {
-  const Index nf = mesh.num_faces();
-  // The faces of the edge (a, b) are the faces around one end that contain the other;
-  // edge_faces() searches the end with fewer faces, in increasing face order.
-  const detail::VertexFaces vf = detail::vertex_faces(mesh);
-  auto contains = [](const MatrixX3i& F, Index g, Index b) {
-    return F(g, 0) == b || F(g, 1) == b || F(g, 2) == b;
-  };
-  auto edge_faces = [&](const MatrixX3i& F, Index a, Index b, std::array<Index, 3>& out) {
-    if (vf.size(b) < vf.size(a)) std::swap(a, b);
-    int n = 0;
-    for (const Index* g = vf.begin(a); g != vf.end(a) && n < 3; ++g)
-      if (contains(F, *g, b)) out[n++] = *g;
-    return n;
-  };
-  std::array<Index, 3> on_edge;
-  for (Index f = 0; f < nf; ++f)
-    for (int c = 0; c < 3; ++c)
-      if (edge_faces(mesh.F, mesh.F(f, c), mesh.F(f, (c + 1) % 3), on_edge) > 2)
-        return -1;  // non-manifold edge
-  // Does face g traverse the directed edge a -> b?
-  auto has_directed = [](const MatrixX3i& F, Index g, Index a, Index b) {
-    for (int c = 0; c < 3; ++c)
-      if (F(g, c) == a && F(g, (c + 1) % 3) == b) return true;
-    return false;
-  };
-  MatrixX3i F = mesh.F;
-  std::vector<char> seen(static_cast<size_t>(nf), 0);
-  Index flipped = 0;
-  std::vector<Index> stack;
-  for (Index start = 0; start < nf; ++start) {
-    if (seen[start]) continue;
-    seen[start] = 1;
-    stack.push_back(start);
-    while (!stack.empty()) {
-      const Index f = stack.back();
-      stack.pop_back();
-      for (int c = 0; c < 3; ++c) {
-        const Index a = F(f, c), b = F(f, (c + 1) % 3);
-        const int n = edge_faces(F, a, b, on_edge);
-        for (int i = 0; i < n; ++i) {
-          const Index g = on_edge[i];
-          if (g == f) continue;
-          // Consistent neighbours traverse the shared edge in opposite directions.
-          const bool agrees = has_directed(F, g, b, a);
-          if (seen[g]) {
-            if (!agrees) return -1;  // not orientable
-            continue;
-          }
-          if (!agrees) {
-            std::swap(F(g, 1), F(g, 2));
-            ++flipped;
-          }
-          seen[g] = 1;
-          stack.push_back(g);
-        }
-      }
-    }
-  }
-  mesh.F = F;
-  return flipped;
+  const detail::FaceOrientation o = detail::orient_faces(mesh);
+  return o.orientable() ? o.apply(mesh) : -1;
 }
 
 std::string describe_non_manifold(const MeshStats& stats) {
@@ -353,5 +295,77 @@ void check_far_outlier(const Mesh& mesh, const std::vector<Index>& file_to_mesh)
                 mesh.V(v, 1), mesh.V(v, 2), ratio);
   throw InputError(buffer);
 }
+
+namespace detail {
+
+FaceOrientation orient_faces(const Mesh& mesh) {
+  const Index nf = mesh.num_faces();
+  FaceOrientation o;
+  // The faces of the edge (a, b) are the faces around one end that contain the other;
+  // edge_faces() searches the end with fewer faces, in increasing face order.
+  const VertexFaces vf = vertex_faces(mesh);
+  auto contains = [&mesh](Index g, Index b) {
+    return mesh.F(g, 0) == b || mesh.F(g, 1) == b || mesh.F(g, 2) == b;
+  };
+  auto edge_faces = [&](Index a, Index b, std::array<Index, 3>& out) {
+    if (vf.size(b) < vf.size(a)) std::swap(a, b);
+    int n = 0;
+    for (const Index* g = vf.begin(a); g != vf.end(a) && n < 3; ++g)
+      if (contains(*g, b)) out[n++] = *g;
+    return n;
+  };
+  std::array<Index, 3> on_edge;
+  for (Index f = 0; f < nf; ++f)
+    for (int c = 0; c < 3; ++c)
+      if (edge_faces(mesh.F(f, c), mesh.F(f, (c + 1) % 3), on_edge) > 2) {
+        o.manifold = false;
+        return o;
+      }
+  // Corner c of face g as the walk has turned it (a flip swaps corners 1 and 2).
+  o.flip.assign(static_cast<size_t>(nf), 0);
+  auto corner = [&](Index g, int c) { return mesh.F(g, o.flip[g] ? (3 - c) % 3 : c); };
+  auto traverses = [&](Index g, Index a, Index b) {  // the directed edge a -> b
+    for (int c = 0; c < 3; ++c)
+      if (corner(g, c) == a && corner(g, (c + 1) % 3) == b) return true;
+    return false;
+  };
+  o.component.assign(static_cast<size_t>(nf), -1);
+  std::vector<Index> queue;
+  for (Index start = 0; start < nf; ++start) {
+    if (o.component[start] >= 0) continue;
+    const Index id = static_cast<Index>(o.first_face.size());
+    o.first_face.push_back(start);
+    o.faces.push_back(0);
+    std::vector<uint64_t>& seam = o.seam.emplace_back();
+    o.component[start] = id;
+    queue.assign(1, start);
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const Index f = queue[head];
+      ++o.faces[id];
+      for (int c = 0; c < 3; ++c) {
+        const Index a = corner(f, c), b = corner(f, (c + 1) % 3);
+        const int n = edge_faces(a, b, on_edge);
+        for (int i = 0; i < n; ++i) {
+          const Index g = on_edge[i];
+          if (g == f) continue;
+          // Consistent neighbours traverse the shared edge in opposite directions.
+          const bool agrees = traverses(g, b, a);
+          if (o.component[g] >= 0) {
+            if (!agrees) seam.push_back(edge_key(a, b));
+            continue;
+          }
+          o.flip[g] = !agrees;
+          o.component[g] = id;
+          queue.push_back(g);
+        }
+      }
+    }
+    std::sort(seam.begin(), seam.end());
+    seam.erase(std::unique(seam.begin(), seam.end()), seam.end());
+  }
+  return o;
+}
+
+}  // namespace detail
 
 }  // namespace specsimp

@@ -260,101 +260,47 @@ void split_non_manifold(Work& w, RepairReport& report) {
   split_fans(w, any_vertex, always_crosses, report.split_vertices);
 }
 
-/// Does face t traverse the directed edge a -> b?
-bool traverses(const Face& t, Index a, Index b) {
-  for (int c = 0; c < 3; ++c)
-    if (t[c] == a && t[(c + 1) % 3] == b) return true;
-  return false;
-}
-
-/// The components that cannot be oriented, found and then refused, cut or dropped as
-/// options.non_orientable says. Only when every edge has at most two faces (otherwise the
-/// mesh is left as it is, not orientable).
-void repair_non_orientable(Work& w, const RepairOptions& options, RepairReport& report) {
+/// The components that cannot be oriented (`o`: the walk of the faces, which found one),
+/// refused, cut along the walk's seam or dropped as options.non_orientable says. Only when
+/// every edge has at most two faces (otherwise the mesh is left as it is, not orientable).
+void repair_non_orientable(Work& w, const detail::FaceOrientation& o,
+                           const RepairOptions& options, RepairReport& report) {
   report.orientable = false;
-  const Index nf = static_cast<Index>(w.F.size());
-  // The two faces of each edge (-1: none yet).
-  std::unordered_map<uint64_t, std::array<Index, 2>> of;
-  of.reserve(w.F.size() * 2);
-  for (Index f = 0; f < nf; ++f)
-    for (int c = 0; c < 3; ++c) {
-      auto [it, fresh] =
-          of.try_emplace(edge_key(w.F[f][c], w.F[f][(c + 1) % 3]), std::array<Index, 2>{f, -1});
-      if (fresh) continue;
-      if (it->second[1] >= 0) return;  // a third face: orientation is not defined
-      it->second[1] = f;
+  if (!o.manifold) return;  // a third face on an edge: orientation is not defined
+  const Index nf = static_cast<Index>(w.F.size()), components = static_cast<Index>(o.seam.size());
+  std::vector<char> bad(static_cast<size_t>(components), 0);
+  for (Index id = 0; id < components; ++id) {
+    bad[id] = !o.seam[id].empty();
+    if (bad[id] && report.non_orientable_components++ == 0) {
+      report.first_non_orientable_component = id;
+      report.first_non_orientable_faces = o.faces[id];
+      report.first_non_orientable_face = w.origin[o.first_face[id]];
     }
-
-  // Breadth-first walk per component from its first face: each face reached is turned
-  // to agree with the face it is reached from; an edge whose faces then disagree is on
-  // the seam (and its component is not orientable).
-  std::vector<Face> G = w.F;
-  std::vector<Index> component(static_cast<size_t>(nf), -1);
-  std::vector<char> bad;    // per component
-  std::vector<Index> size;  // per component
-  std::unordered_set<uint64_t> seam;
-  std::vector<Index> queue;
-  for (Index start = 0; start < nf; ++start) {
-    if (component[start] >= 0) continue;
-    const Index id = static_cast<Index>(bad.size());
-    bad.push_back(0);
-    size.push_back(0);
-    component[start] = id;
-    queue.assign(1, start);
-    for (size_t head = 0; head < queue.size(); ++head) {
-      const Index f = queue[head];
-      ++size[id];
-      for (int c = 0; c < 3; ++c) {
-        const Index a = G[f][c], b = G[f][(c + 1) % 3];
-        const uint64_t key = edge_key(a, b);
-        const auto& pair = of.at(key);
-        const Index g = pair[0] == f ? pair[1] : pair[0];
-        if (g < 0) continue;
-        const bool agrees = !traverses(G[g], a, b);
-        if (component[g] >= 0) {
-          if (!agrees) {
-            seam.insert(key);
-            bad[id] = 1;
-          }
-          continue;
-        }
-        if (!agrees) std::swap(G[g][1], G[g][2]);
-        component[g] = id;
-        queue.push_back(g);
-      }
-    }
-    if (bad[id]) {
-      if (report.non_orientable_components++ == 0) {
-        report.first_non_orientable_component = id;
-        report.first_non_orientable_faces = size[id];
-        report.first_non_orientable_face = w.origin[start];
-      }
-    }
-  }
-  if (report.non_orientable_components == 0) {  // cannot happen: orient_consistently failed
-    report.orientable = true;
-    return;
   }
   switch (options.non_orientable) {
     case NonOrientable::Refuse:
       return;
     case NonOrientable::Drop:
-      for (Index id = 0; id < static_cast<Index>(bad.size()); ++id)
-        if (bad[id]) ++report.dropped_components;
-      report.dropped_faces = remove_faces(w, [&](Index f) { return bad[component[f]] != 0; });
+      for (char b : bad) report.dropped_components += b;
+      report.dropped_faces = remove_faces(w, [&](Index f) { return bad[o.component[f]] != 0; });
       break;
     case NonOrientable::Cut: {
       for (Index f = 0; f < nf; ++f)
-        if (bad[component[f]] && G[f] != w.F[f]) {
-          w.F[f] = G[f];
+        if (bad[o.component[f]] && o.flip[f]) {
+          std::swap(w.F[f][1], w.F[f][2]);
           ++report.flipped_faces;
         }
+      std::vector<uint64_t> seam;
+      for (const auto& edges : o.seam) seam.insert(seam.end(), edges.begin(), edges.end());
+      std::sort(seam.begin(), seam.end());
       std::vector<char> on_seam(w.V.size(), 0);
       for (uint64_t key : seam) on_seam[key >> 32] = on_seam[key & 0xffffffffu] = 1;
       report.cut_edges = static_cast<Index>(seam.size());
       split_fans(
           w, [&](const Mesh&, const detail::VertexFaces&, Index v) { return on_seam[v] != 0; },
-          [&](Index v, Index, Index u) { return seam.count(edge_key(v, u)) == 0; },
+          [&](Index v, Index, Index u) {
+            return !std::binary_search(seam.begin(), seam.end(), edge_key(v, u));
+          },
           report.cut_vertices);
       break;
     }
@@ -441,20 +387,17 @@ RepairReport repair_mesh(Mesh& mesh, const RepairOptions& options) {
 
   Mesh out = w.to_mesh();
   if (options.orient || options.non_orientable != NonOrientable::Refuse) {
-    // orient_consistently() leaves the mesh as it is when a component is not orientable;
-    // without `orient` it only tells whether one is.
-    Mesh probe;
-    if (!options.orient) probe = out;
-    Index flipped = orient_consistently(options.orient ? out : probe);
-    if (flipped < 0) {
-      repair_non_orientable(w, options, report);
+    // One walk tells whether every component is orientable and, with `orient`, what to flip.
+    detail::FaceOrientation o = detail::orient_faces(out);
+    if (!o.orientable()) {
+      repair_non_orientable(w, o, options, report);
       if (report.orientable) {
         out = w.to_mesh();
-        flipped = options.orient ? orient_consistently(out) : 0;
-        SPECSIMP_ASSERT(flipped >= 0, "a cut or dropped mesh is orientable");
+        if (options.orient) o = detail::orient_faces(out);
+        SPECSIMP_ASSERT(!options.orient || o.orientable(), "a cut or dropped mesh is orientable");
       }
     }
-    if (options.orient) report.flipped_faces += std::max<Index>(flipped, 0);
+    if (options.orient && o.orientable()) report.flipped_faces += o.apply(out);
   }
 
   if (options.remove_unreferenced_vertices) {

@@ -1,7 +1,7 @@
 #pragma once
 /// @file topology.h
 /// Private helpers shared by mesh.cpp, repair.cpp and edit_mesh.cpp: union-find, undirected edge
-/// keys, per-vertex face lists and the fans of faces around a vertex.
+/// keys, per-vertex face lists, the fans of faces around a vertex and the orientation walk.
 
 #include <specsimp/errors.h>
 #include <specsimp/mesh.h>
@@ -115,5 +115,39 @@ inline Index vertex_fans(const Mesh& mesh, Index v, const Index* faces, Index n,
                          std::vector<Index>& fan) {
   return vertex_fans(mesh, v, faces, n, fan, [](Index, Index) { return true; });
 }
+
+/// The orientation walk of orient_faces(): what orient_consistently() applies and
+/// repair_mesh() cuts along.
+struct FaceOrientation {
+  bool manifold = true;            ///< no edge has more than two faces (else the rest is empty)
+  std::vector<char> flip;          ///< per face: turned to agree with the face it is reached from
+  std::vector<Index> component;    ///< per face: its component, numbered by first face
+  std::vector<Index> first_face;   ///< per component: the face its walk starts from
+  std::vector<Index> faces;        ///< per component: its number of faces
+  /// Per component: the edges (edge_key(), sorted) whose two faces disagree after the walk;
+  /// empty when the component is orientable.
+  std::vector<std::vector<uint64_t>> seam;
+  /// Manifold and without a seam.
+  bool orientable() const {
+    return manifold && std::all_of(seam.begin(), seam.end(), [](const auto& s) { return s.empty(); });
+  }
+  /// Flips the faces of `mesh` (the walked mesh) marked in `flip`; returns how many.
+  Index apply(Mesh& mesh) const {
+    Index flipped = 0;
+    for (Index f = 0; f < mesh.num_faces(); ++f)
+      if (flip[f]) {
+        std::swap(mesh.F(f, 1), mesh.F(f, 2));
+        ++flipped;
+      }
+    return flipped;
+  }
+};
+
+/// Breadth-first walk per component (face adjacency through shared edges) from its first
+/// face: each face reached is flipped to agree with the face it is reached from, so the first
+/// face of each component keeps its orientation. Stops with `manifold` false when an edge has
+/// more than two faces (the faces around one end containing the other, counted with repeats).
+/// Throws InputError for a face index out of range.
+FaceOrientation orient_faces(const Mesh& mesh);
 
 }  // namespace specsimp::detail
