@@ -221,6 +221,23 @@ TEST(Repair, OrientableMeshIsTheSameWhateverTheNonOrientableChoice) {
   }
 }
 
+TEST(Repair, KeptFaceRepeatingAVertexIsNotANonOrientableComponent) {
+  // A Moebius strip and, apart, the face (7, 7, 8) kept by remove_degenerate_faces = false:
+  // its sides 7 -> 8 and 8 -> 7 are one face's, not a seam (as orient_consistently() says).
+  Mesh m = test::moebius_strip();
+  m.V.conservativeResize(9, 3);
+  m.V.bottomRows(2) << 5, 5, 5, 6, 5, 5;
+  m.F.conservativeResize(8, 3);
+  m.F.row(7) << 7, 7, 8;
+  RepairOptions drop;
+  drop.non_orientable = NonOrientable::Drop;
+  drop.remove_degenerate_faces = false;
+  const RepairReport r = repair_mesh(m, drop);
+  EXPECT_EQ(r.non_orientable_components, 1);
+  EXPECT_EQ(r.dropped_faces, 7);
+  EXPECT_EQ(m.F, (MatrixX3i(1, 3) << 0, 0, 1).finished());
+}
+
 TEST(Repair, PrepareNamesTheNonOrientableComponent) {
   const Mesh strip = test::moebius_strip(), tet = test::tetrahedron();
   Mesh m;
