@@ -57,9 +57,13 @@ class RitzBasis {
   ///   l_j' = A_jj - l_j dB_jj,
   /// when every rotation z_ij it gives is at most kFirstOrderRotation (B-orthonormal and
   /// Ritz to first order, errors O(z^2) until the next refresh; camel -> 250: 9 % fewer
-  /// instructions, L_evd and ||C|| within +-5 % on bunny, camel, fat_dragon), Eigen's
-  /// dense solver otherwise (clusters of close eigenvalues, larger changes). False when
-  /// that fails (the basis broke down).
+  /// instructions, L_evd and ||C|| within +-5 % on bunny, camel, fat_dragon). Where some
+  /// rotations are larger (close eigenvalues, larger changes), the basis vectors they
+  /// couple form groups: each group's block is solved exactly, and first-order theory
+  /// runs in the basis those blocks rotate to (solve_near_diagonal()); a dense k x k
+  /// solve only when that fails. The global stage's k = 100 had taken the dense solve at
+  /// almost every commit (falcon_statue 4,000 -> 2,000: 30 % less time). False when
+  /// that fails too (the basis broke down).
   bool solve_rayleigh_ritz(const Eigen::MatrixXd& Af, const Eigen::MatrixXd& Bf,
                            Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const;
   /// After merge_rows(): the basis becomes [phi Y, E] [Yc; -W Yc] with Ritz values
