@@ -74,17 +74,17 @@ json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
               {"nonorientable", in.nonorientable},
               {"eval_k", in.eval_k}}},
             {"engine", o.method == SimplifyMethod::Fast
-                           ? json{{"placements", o.placements},
-                                  {"refresh_fraction", o.refresh_fraction},
-                                  {"placement_margin", o.placement_margin},
-                                  {"screening", o.screening},
-                                  {"local_correction", o.local_correction},
-                                  {"rescore_every", o.rescore_every},
-                                  {"geometric_weight", o.geometric_weight},
-                                  {"global_stage", r.global_k > 0 ? o.global_stage : 0.0},
+                           ? json{{"placements", o.fast.placements},
+                                  {"refresh_fraction", o.fast.refresh_fraction},
+                                  {"placement_margin", o.fast.placement_margin},
+                                  {"screening", o.fast.screening},
+                                  {"local_correction", o.fast.local_correction},
+                                  {"rescore_every", o.fast.rescore_every},
+                                  {"geometric_weight", o.fast.geometric_weight},
+                                  {"global_stage", r.global_k > 0 ? o.fast.global_stage : 0.0},
                                   {"global_k", r.global_k}}
                        : o.method == SimplifyMethod::Exact
-                           ? json{{"similar", o.similar}, {"candidates", o.candidates}}
+                           ? json{{"similar", o.exact.similar}, {"candidates", o.exact.candidates}}
                            : json::object()},
             {"input_vertices", r.input_vertices},
             {"output_vertices", r.mesh.num_vertices()},

@@ -197,10 +197,10 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
                        method_defaults(&MethodInfo::vertices_per_partition) + ")")
       ->check(integer_in(0, 1000000));
   simp_cmd
-      ->add_option("--similar", args.options.similar, "Similar collapses after each full sweep (x)")
+      ->add_option("--similar", args.options.exact.similar, "Similar collapses after each full sweep (x)")
       ->check(integer_in(0, 1000));
   simp_cmd
-      ->add_option("--candidates", args.options.candidates,
+      ->add_option("--candidates", args.options.exact.candidates,
                    "Candidate set for the similar collapses (n)")
       ->check(integer_in(1, 100000));
   simp_cmd->add_option("--cost", args.cost, "Eigenvalue distance")
@@ -215,35 +215,35 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
                      "Allow collapses that turn a triangle against the input surface where "
                      "it lies (legality rule 5 off; every method)");
   simp_cmd
-      ->add_option("--placements", args.options.placements,
+      ->add_option("--placements", args.options.fast.placements,
                    "fast: merged positions tried, as alpha in (1-alpha) u + alpha v")
       ->delimiter(',')
       ->check(real_in(0.0, 1.0));
   simp_cmd
-      ->add_option("--refresh", args.options.refresh_fraction,
+      ->add_option("--refresh", args.options.fast.refresh_fraction,
                    "fast: exact eigensolve after losing this fraction of a partition")
       ->check(real_in(0.001, 1.0));
   simp_cmd
-      ->add_option("--placement-margin", args.options.placement_margin,
+      ->add_option("--placement-margin", args.options.fast.placement_margin,
                    "fast: correct only the placements whose screened cost is within this "
                    "relative margin of the best one (negative: all)")
       ->check(finite_real());
   simp_cmd
-      ->add_option("--global-stage", args.options.global_stage,
+      ->add_option("--global-stage", args.options.fast.global_stage,
                    "fast, partitioned meshes: the partitions stop at this many times the "
                    "target and one partition over the whole mesh finishes (<= 1: none)")
       ->check(real_in(0.0, 1000.0));
   simp_cmd
-      ->add_option("--global-k", args.options.global_k,
+      ->add_option("--global-k", args.options.fast.global_k,
                    "fast: eigenvalues of the global stage (0: target/20, in [k, 100])")
       ->check(integer_in(0, 500));
   simp_cmd
-      ->add_option("--geometric-weight", args.options.geometric_weight,
+      ->add_option("--geometric-weight", args.options.fast.geometric_weight,
                    "fast: weight of the plane-quadric (shape) error beside the spectral cost "
                    "in a collapse's key (0: spectral cost alone)")
       ->check(real_in(0.0, 1e12));
   simp_cmd
-      ->add_option("--rescore-every", args.options.rescore_every,
+      ->add_option("--rescore-every", args.options.fast.rescore_every,
                    "fast: re-estimate all candidates after this many collapses (0: local only)")
       ->check(integer_in(0, 1000000000));
   simp_cmd->add_flag("--no-screening", args.no_screening,
@@ -272,8 +272,8 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
 int run_simplify(SimplifyArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   args.options.legality.check_input_surface = !args.no_surface_check;
-  args.options.screening = !args.no_screening;
-  args.options.local_correction = !args.no_local_correction;
+  args.options.fast.screening = !args.no_screening;
+  args.options.fast.local_correction = !args.no_local_correction;
   args.options.method = method_from_name(args.method);
   args.options.cost = args.cost == "l2" ? SpectralCost::L2 : SpectralCost::Levd;
   check_writable(args.output, {".obj", ".off", ".ply"}, "-o", "the output mesh");

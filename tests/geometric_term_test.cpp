@@ -73,9 +73,9 @@ TEST(GeometricTerm, KeepsTheOutputCloserToTheInputSurface) {
   const Mesh bunny = read_mesh(test::data_path("bunny.off"));
   SimplifyOptions o;
   o.target_vertices = 400;
-  o.geometric_weight = 0.0;
+  o.fast.geometric_weight = 0.0;
   const SimplifyResult spectral = simplify(bunny, o);
-  o.geometric_weight = 1e4;
+  o.fast.geometric_weight = 1e4;
   const SimplifyResult shaped = simplify(bunny, o);
   ASSERT_TRUE(spectral.reached_target && shaped.reached_target);
   // Measured 0.27 of the spectral cost's mean squared distance (bunny -> 400).
@@ -89,7 +89,7 @@ TEST(GeometricTerm, RefusesBadWeights) {
   o.target_vertices = 100;
   for (double w :
        {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
-    o.geometric_weight = w;
+    o.fast.geometric_weight = w;
     EXPECT_THROW(simplify(m, o), ParameterError) << w;
   }
 }

@@ -43,7 +43,7 @@ TEST(GlobalStage, PartitionedRunsEndWithOneGlobalLevel) {
 TEST(GlobalStage, KeepsTheWholeMeshsSpectrumBetterThanPartitionsAlone) {
   const Mesh bunny = read_mesh(test::data_path("bunny.off"));
   SimplifyOptions with = partitioned(500), without = partitioned(500);
-  without.global_stage = 1.0;
+  without.fast.global_stage = 1.0;
   const SimplifyResult a = simplify(bunny, with), b = simplify(bunny, without);
   ASSERT_TRUE(a.reached_target && b.reached_target);
   EXPECT_EQ(b.levels.size(), 1u);
@@ -64,7 +64,7 @@ TEST(GlobalStage, OnePartitionMeshesAreUnchangedAndThreadsDoNotMatter) {
   EXPECT_EQ(r.levels.size(), 1u);
   EXPECT_EQ(r.global_k, 0);
   SimplifyOptions o = partitioned(700);
-  o.global_k = 40;
+  o.fast.global_k = 40;
   o.threads = 1;
   const SimplifyResult s1 = simplify(bunny, o);
   o.threads = 2;

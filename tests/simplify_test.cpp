@@ -81,7 +81,7 @@ TEST(Simplify, SameOutputForOneAndTwoThreadsWithTheGeometricTerm) {
   SimplifyOptions o;
   o.target_vertices = 500;
   o.partitions = 4;
-  o.geometric_weight = 300;
+  o.fast.geometric_weight = 300;
   expect_thread_independent(read_mesh(test::data_path("bunny.off")), o);
 }
 
@@ -109,8 +109,8 @@ TEST(Simplify, HierarchyReachesTargetBelowThreeKP) {
   o.target_vertices = 200;
   o.k = 6;
   o.partitions = 16;
-  o.similar = 4;
-  o.candidates = 20;
+  o.exact.similar = 4;
+  o.exact.candidates = 20;
   const SimplifyResult r = simplify(sphere, o);
   EXPECT_TRUE(r.reached_target) << r.message;
   EXPECT_EQ(r.mesh.num_vertices(), 200);
@@ -130,8 +130,8 @@ TEST(Simplify, KeepsBoundaryLoopsOnCamelhead) {
   o.target_vertices = 9000;
   o.k = 4;
   o.vertices_per_partition = 80;
-  o.similar = 4;
-  o.candidates = 16;
+  o.exact.similar = 4;
+  o.exact.candidates = 16;
   const SimplifyResult r = simplify(camel, o);
   EXPECT_TRUE(r.reached_target) << r.message;
   expect_valid(r.mesh);
@@ -174,9 +174,9 @@ TEST(Simplify, BadParameters) {
   o.k = -1;
   EXPECT_THROW(simplify(sphere, o), ParameterError);
   o.k = 0;  // engine default
-  o.placements = {};
+  o.fast.placements = {};
   EXPECT_THROW(simplify(sphere, o), ParameterError);
-  o.placements = {1.5};
+  o.fast.placements = {1.5};
   EXPECT_THROW(simplify(sphere, o), ParameterError);
 }
 

@@ -23,8 +23,8 @@ enum class SpectralCost {
 enum class SimplifyMethod {
   /// Default. Eigenvalues after a trial collapse estimated on the partition's tracked
   /// eigenbasis (first-order perturbation to rank, Rayleigh-Ritz on commit, exact
-  /// refresh every `refresh_fraction` of collapses), lazily updated priority queue,
-  /// best merged position among `placements`.
+  /// refresh every `fast.refresh_fraction` of collapses), lazily updated priority queue,
+  /// best merged position among `fast.placements`.
   Fast,
   /// The thesis exactly: every trial collapse is followed by an exact eigensolve
   /// (Algorithms 1 and 2), with x similar collapses among the best n.
@@ -80,8 +80,8 @@ const char* phase_name(SimplifyPhase phase);
 /// A progress report. `fraction` is the share of the collapses done (never decreasing,
 /// 1 when the output is built). The exact engine's `seconds_left` comes from a cost
 /// model: a collapse in a partition of n vertices scores its ~3n edges with one
-/// eigensolve each, O(n) apiece, shared by the 1 + `similar` collapses of a sweep, so a
-/// partition going from a to b vertices costs ~c (a^3 - b^3) / (1 + similar), c measured
+/// eigensolve each, O(n) apiece, shared by the 1 + `exact.similar` collapses of a sweep, so
+/// a partition going from a to b vertices costs ~c (a^3 - b^3) / (1 + similar), c measured
 /// on the sweeps so far (levels still to come included; within a factor of 2 on
 /// sphere.obj). The fast engine's is elapsed time x (1 - fraction) / fraction.
 struct SimplifyProgress {
@@ -98,6 +98,61 @@ struct SimplifyProgress {
 /// Estimated run time above which a front end should suggest a faster setting (the
 /// fast engine, or more partitions for the exact one).
 constexpr double kSlowRunSeconds = 60.0;
+
+/// Options of the fast engine (SimplifyMethod::Fast) alone.
+struct FastOptions {
+  /// Merged positions tried, as alpha in u' = (1-alpha) u + alpha v.
+  std::vector<double> placements = {0.5, 0.0, 1.0};
+  /// Exact eigensolve again once the partition lost this fraction of its vertices since
+  /// the last one. (0.3 against 0.2: 19 % fewer instructions on bunny -> 600 with
+  /// placement_margin, L_evd within +-20 % on six meshes, bench/results/speed.md notes.)
+  double refresh_fraction = 0.3;
+  /// Enrich the restricted eigenbasis with the hat functions around the merged vertex
+  /// (Schur-complement correction when ranking, enriched Rayleigh-Ritz when
+  /// committing). Off: plain first-order estimates.
+  bool local_correction = true;
+  /// With local_correction: rank candidates by first-order estimates and compute the
+  /// local correction only for a candidate that reaches the top of the queue (then
+  /// queued again with its corrected cost). 2.2-2.6x less CPU on bunny and camel for
+  /// slightly higher L_evd (bench/results/fast-screening.md).
+  bool screening = true;
+  /// With screening: a candidate reaching the top of the queue is corrected only at the
+  /// placements whose screened marginal cost c satisfies
+  /// c - c_best <= placement_margin * |c_best|; the others wait for the edge's next
+  /// re-estimate. Negative: correct every placement.
+  double placement_margin = 1.0;
+  /// Partitioned meshes: the partitions stop at global_stage x target vertices and one
+  /// partition over the whole mesh takes it to the target, keeping the global low
+  /// spectrum (armadillo 49,990 -> 1,500, 5 partitions: L_evd 1-15 0.0024 -> 0.0012,
+  /// bench/results/quality-real.md). At most 1: no global stage.
+  double global_stage = 2.0;
+  /// Eigenvalues of the global stage. 0: target / 20, at least k and at most 100 (and
+  /// at most target / 3): the eigenvalues beyond the first k are what the functional
+  /// map's quality (||C||, errors 1-100) rests on.
+  int global_k = 0;
+  /// Weight of the geometric term of a candidate's key, the plane-quadric error
+  /// (Garland-Heckbert: area-weighted squared distances to the input faces the merged
+  /// vertex stands for, and to planes through the boundary) of its placement, made
+  /// scale-free by the input's area (error / A^2.5, an inverse length as L_evd is). The
+  /// spectral cost sees only the first k eigenvalues; the shape keeps those beyond them
+  /// and the functional map. 300: on the partitioned real scans of
+  /// bench/results/quality-real.md (armadillo -> 1500, five components -> 2000) lower
+  /// L_evd 1-15, error 1-100 and ||C||_D than 0; on meshes the spectral cost alone
+  /// already keeps well (lion, bunny) a higher L_evd 1-15, still several times below
+  /// QEM's. 0: the spectral cost alone.
+  double geometric_weight = 300.0;
+  /// Re-estimate every candidate of the partition after this many collapses (0: only
+  /// those around each collapse, and at refreshes).
+  int rescore_every = 0;
+};
+
+/// Options of the thesis's exact engine (SimplifyMethod::Exact) alone.
+struct ExactOptions {
+  /// Similar collapses after each full sweep (x, §3.1.3) and the candidate set they are
+  /// chosen from (n > 3x).
+  int similar = 4;
+  int candidates = 20;
+};
 
 struct SimplifyOptions {
   SimplifyMethod method = SimplifyMethod::Fast;
@@ -118,55 +173,11 @@ struct SimplifyOptions {
   /// 0: the method's default (MethodInfo::vertices_per_partition: 10000 for Fast, 200
   /// for Exact).
   int vertices_per_partition = 0;
-  /// Similar collapses after each full sweep (x, §3.1.3) and the candidate set they are
-  /// chosen from (n > 3x).
-  int similar = 4;
-  int candidates = 20;
   SpectralCost cost = SpectralCost::Levd;
-  /// Fast engine: merged positions tried, as alpha in u' = (1-alpha) u + alpha v.
-  std::vector<double> placements = {0.5, 0.0, 1.0};
-  /// Fast engine: exact eigensolve again once the partition lost this fraction of
-  /// its vertices since the last one. (0.3 against 0.2: 19 % fewer instructions on
-  /// bunny -> 600 with placement_margin, L_evd within +-20 % on six meshes,
-  /// bench/results/speed.md notes.)
-  double refresh_fraction = 0.3;
-  /// Fast engine: enrich the restricted eigenbasis with the hat functions around the
-  /// merged vertex (Schur-complement correction when ranking, enriched Rayleigh-Ritz
-  /// when committing). Off: plain first-order estimates.
-  bool local_correction = true;
-  /// Fast engine, with local_correction: rank candidates by first-order estimates and
-  /// compute the local correction only for a candidate that reaches the top of the
-  /// queue (then queued again with its corrected cost). 2.2-2.6x less CPU on bunny and
-  /// camel for slightly higher L_evd (bench/results/fast-screening.md).
-  bool screening = true;
-  /// Fast engine, with screening: a candidate reaching the top of the queue is
-  /// corrected only at the placements whose screened marginal cost c satisfies
-  /// c - c_best <= placement_margin * |c_best|; the others wait for the edge's next
-  /// re-estimate. Negative: correct every placement.
-  double placement_margin = 1.0;
-  /// Fast engine, partitioned meshes: the partitions stop at global_stage x target
-  /// vertices and one partition over the whole mesh takes it to the target, keeping the
-  /// global low spectrum (armadillo 49,990 -> 1,500, 5 partitions: L_evd 1-15 0.0024 ->
-  /// 0.0012, bench/results/quality-real.md). At most 1: no global stage.
-  double global_stage = 2.0;
-  /// Fast engine: eigenvalues of the global stage. 0: target / 20, at least k and at
-  /// most 100 (and at most target / 3): the eigenvalues beyond the first k are what
-  /// the functional map's quality (||C||, errors 1-100) rests on.
-  int global_k = 0;
-  /// Fast engine: weight of the geometric term of a candidate's key, the plane-quadric
-  /// error (Garland-Heckbert: area-weighted squared distances to the input faces the
-  /// merged vertex stands for, and to planes through the boundary) of its placement,
-  /// made scale-free by the input's area (error / A^2.5, an inverse length as L_evd
-  /// is). The spectral cost sees only the first k eigenvalues; the shape keeps those
-  /// beyond them and the functional map. 300: on the partitioned real scans of
-  /// bench/results/quality-real.md (armadillo -> 1500, five components -> 2000) lower
-  /// L_evd 1-15, error 1-100 and ||C||_D than 0; on meshes the spectral cost alone
-  /// already keeps well (lion, bunny) a higher L_evd 1-15, still several times below
-  /// QEM's. 0: the spectral cost alone.
-  double geometric_weight = 300.0;
-  /// Fast engine: re-estimate every candidate of the partition after this many
-  /// collapses (0: only those around each collapse, and at refreshes).
-  int rescore_every = 0;
+  /// The fast engine's options (used by SimplifyMethod::Fast only).
+  FastOptions fast;
+  /// The exact engine's options (used by SimplifyMethod::Exact only).
+  ExactOptions exact;
   /// Worker threads for the batches (§3.1.4); 0: all cores. The output does not
   /// depend on it.
   int threads = 0;

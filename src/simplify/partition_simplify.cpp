@@ -174,8 +174,8 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   if (!stats.oriented)
     throw InputError("mesh is not consistently oriented (orient_consistently() can repair it)");
   if (options.k < 0) throw ParameterError("k must be at least 1");
-  if (options.similar < 0) throw ParameterError("similar collapses must be >= 0");
-  if (options.candidates < 1) throw ParameterError("candidates must be >= 1");
+  if (options.exact.similar < 0) throw ParameterError("similar collapses must be >= 0");
+  if (options.exact.candidates < 1) throw ParameterError("candidates must be >= 1");
   if (options.partitions < 0) throw ParameterError("partitions must be >= 0");
   if (options.partitions > n_input)
     throw ParameterError(std::to_string(options.partitions) + " partitions requested for a mesh of " +
@@ -183,17 +183,17 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   if (options.threads < 0) throw ParameterError("threads must be >= 0");
   if (options.vertices_per_partition < 0)
     throw ParameterError("vertices per partition must be >= 0");
-  if (options.placements.empty()) throw ParameterError("at least one placement is needed");
-  for (double a : options.placements)
+  if (options.fast.placements.empty()) throw ParameterError("at least one placement is needed");
+  for (double a : options.fast.placements)
     if (!(a >= 0.0 && a <= 1.0)) throw ParameterError("placements must lie in [0, 1]");
-  if (!(options.refresh_fraction > 0.0 && options.refresh_fraction <= 1.0))
+  if (!(options.fast.refresh_fraction > 0.0 && options.fast.refresh_fraction <= 1.0))
     throw ParameterError("refresh fraction must lie in (0, 1]");
-  if (std::isnan(options.placement_margin))
+  if (std::isnan(options.fast.placement_margin))
     throw ParameterError("placement margin must be a number");
-  if (!std::isfinite(options.global_stage))
+  if (!std::isfinite(options.fast.global_stage))
     throw ParameterError("global stage factor must be a finite number");
-  if (options.global_k < 0) throw ParameterError("global k must be >= 0");
-  if (!(options.geometric_weight >= 0.0 && std::isfinite(options.geometric_weight)))
+  if (options.fast.global_k < 0) throw ParameterError("global k must be >= 0");
+  if (!(options.fast.geometric_weight >= 0.0 && std::isfinite(options.fast.geometric_weight)))
     throw ParameterError("geometric weight must be a finite number >= 0");
   const Index n0 = input.num_vertices();
   const Index target = resolve_target(n0, options_in);
@@ -230,8 +230,8 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   EditMesh mesh(input);
   ProjectionTracker tracker(n0);
   detail::QuadricField quadrics;
-  if (options.method == SimplifyMethod::Fast && options.geometric_weight > 0.0)
-    quadrics = detail::QuadricField(input, options.geometric_weight);
+  if (options.method == SimplifyMethod::Fast && options.fast.geometric_weight > 0.0)
+    quadrics = detail::QuadricField(input, options.fast.geometric_weight);
   const Index floor = 3 * options.k;  // §3.1.1: at least 3k vertices per partition
 
   // Partitions and levels (§3.1.1-3.1.2).
@@ -246,15 +246,15 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   // with global_k eigenvalues, takes it to the target, so that the low spectrum of the
   // whole mesh (not only each partition's) is what the last collapses keep.
   const bool global_stage =
-      options.method == SimplifyMethod::Fast && p > 1 && options.global_stage > 1.0;
+      options.method == SimplifyMethod::Fast && p > 1 && options.fast.global_stage > 1.0;
   const Index stage_target =
-      global_stage ? std::clamp<Index>(static_cast<Index>(std::llround(options.global_stage * target)),
+      global_stage ? std::clamp<Index>(static_cast<Index>(std::llround(options.fast.global_stage * target)),
                                        target, n0 - 1)
                    : target;
   SimplifyOptions global_options = options;
   if (global_stage) {
-    global_options.k = options.global_k > 0
-                           ? options.global_k
+    global_options.k = options.fast.global_k > 0
+                           ? options.fast.global_k
                            : std::clamp<int>(static_cast<int>(target / kGlobalVerticesPerEigenvalue),
                                              options.k, kGlobalMaxK);
     global_options.k = std::max<int>(1, std::min<Index>(global_options.k, target / 3));
@@ -297,7 +297,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
   // Collapses counted while partitions run (progress), and the exact engine's time
   // estimate.
   std::atomic<Index> collapsed{0};
-  TimeEstimate time_estimate(options.similar);
+  TimeEstimate time_estimate(options.exact.similar);
   auto level_target = [&](int parts, bool last, Index goal) {
     return last ? goal : std::max(goal, static_cast<Index>(parts) * floor);
   };

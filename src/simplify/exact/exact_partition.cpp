@@ -38,8 +38,8 @@ class PartitionSimplifier {
       work.lambda_in = spectrum();
       work.has_reference = true;
     }
-    const int n = std::max(1, options_.candidates);
-    const int x = std::max(0, options_.similar);
+    const int n = std::max(1, options_.exact.candidates);
+    const int x = std::max(0, options_.exact.similar);
     while (work.done < work.budget && work.alive > work.floor && !work.stopped()) {
       // Full sweep: every legal edge of the partition (Algorithm 2).
       std::vector<Candidate> all = score(edges());

@@ -97,7 +97,7 @@ class FastPartition {
         continue;
       }
       commit(u, v, alpha);
-      if (options_.rescore_every > 0 && ++since_rescore_ >= options_.rescore_every) {
+      if (options_.fast.rescore_every > 0 && ++since_rescore_ >= options_.fast.rescore_every) {
         since_rescore_ = 0;
         rebuild_candidates();
       }
@@ -168,7 +168,7 @@ class FastPartition {
     const Mesh sub = partition_submesh(mesh_, work_, local);
     const int n = sub.num_vertices();
     basis_.clear(static_cast<Eigen::Index>(work_.vertices.size()));
-    refresh_at_ = static_cast<Index>(std::floor((1.0 - options_.refresh_fraction) * work_.alive));
+    refresh_at_ = static_cast<Index>(std::floor((1.0 - options_.fast.refresh_fraction) * work_.alive));
     if (n < 3) return;
     const int k = std::min(options_.k, n - 1);
     EigenSolverOptions eo;
@@ -188,13 +188,13 @@ class FastPartition {
     c.u = u;
     c.v = v;
     const Eigen::Index k = basis_.k();
-    const auto& alphas = options_.placements;
+    const auto& alphas = options_.fast.placements;
     c.delta.resize(k, static_cast<Eigen::Index>(alphas.size()));
     c.legal.assign(alphas.size(), 0);
     c.geo.assign(alphas.size(), 0.0);
     c.valid = false;
     c.stamp = star_stamp(u, v);
-    c.corrected = with_correction || !options_.local_correction;
+    c.corrected = with_correction || !options_.fast.local_correction;
     // A screening estimate skips the legality checks (a good part of its cost): the
     // candidate is checked when it reaches the top of the queue and is corrected.
     // The cheap rules here; the input-surface rule (closest-point queries) only for the
@@ -221,7 +221,7 @@ class FastPartition {
     }
     if (!c.valid) return;
     const bool correction =
-        options_.local_correction && with_correction && !high_valence_edge(mesh_, u, v);
+        options_.fast.local_correction && with_correction && !high_valence_edge(mesh_, u, v);
     if (!correction) {
       for (Eigen::Index j = 0; j < np; ++j)
         if (c.legal[j]) set_shifts(c.delta.col(j), sc.placements[j].screen);
@@ -229,7 +229,7 @@ class FastPartition {
     }
     // Correct only the placements whose screened cost is near the best one: the others
     // are set aside until the edge is estimated again.
-    const double margin = options_.placement_margin;
+    const double margin = options_.fast.placement_margin;
     if (margin >= 0 && np > 1) {
       double best = std::numeric_limits<double>::infinity();
       sc.placement_cost.assign(alphas.size(), best);
@@ -262,7 +262,7 @@ class FastPartition {
     const int index = queue_.find_or_add(u, v);
     Candidate& c = queue_.at(index);
     const unsigned version = c.version + 1;
-    estimate_candidate(u, v, c, scratch_, !options_.screening);
+    estimate_candidate(u, v, c, scratch_, !options_.fast.screening);
     c.version = version;
     if (c.valid) push(index);
   }
@@ -315,14 +315,14 @@ class FastPartition {
   /// entry is re-keyed against the current spectrum and pushed back when it is no
   /// longer the cheapest. Shifts are re-estimated only around each collapse.
   bool select(Index& u, Index& v, double& alpha) {
-    const auto& alphas = options_.placements;
+    const auto& alphas = options_.fast.placements;
     while (!queue_.empty()) {
       const HeapEntry top = queue_.top();
       queue_.pop();
       Candidate& c = queue_.at(top.index);
       if (!c.valid || c.version != top.version) continue;  // superseded
       if (c.stamp != star_stamp(c.u, c.v)) {               // a high-valence edge whose star changed
-        estimate_candidate(c.u, c.v, c, scratch_, !options_.screening);
+        estimate_candidate(c.u, c.v, c, scratch_, !options_.fast.screening);
         ++c.version;
         if (c.valid) push(top.index);
         continue;
@@ -361,7 +361,7 @@ class FastPartition {
   void commit(Index u, Index v, double alpha) {
     Scratch& sc = scratch_;
     Eigen::MatrixXd Af, Bf, W;
-    estimator_.commit_system(u, v, alpha, options_.local_correction, sc, Af, Bf, W);
+    estimator_.commit_system(u, v, alpha, options_.fast.local_correction, sc, Af, Bf, W);
     neighbors(v, rec_neighbors_v_);
     basis_.merge_rows(slot(u), slot(v), alpha);
     const CollapseRecord rec = mesh_.collapse(u, v, alpha);
@@ -430,7 +430,7 @@ class FastPartition {
                         Scratch& sc = tls_.local();
                         for (size_t i = range.begin(); i != range.end(); ++i)
                           estimate_candidate(edges[i].first, edges[i].second, out[i], sc,
-                                             !options_.screening);
+                                             !options_.fast.screening);
                       });
     basis_.set_read_only(false);
   }
