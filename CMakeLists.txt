@@ -103,6 +103,7 @@ add_library(specsimp
   src/metrics/closest_point.cpp
   src/metrics/projection.cpp
   src/partition/partition.cpp
+  src/simplify/plan.cpp
   src/simplify/partition_simplify.cpp
   src/simplify/partition_work.cpp
   src/simplify/exact/exact_partition.cpp

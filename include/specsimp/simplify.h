@@ -211,6 +211,53 @@ struct LevelReport {
   bool global = false;         ///< the fast engine's global stage (one partition, global_k)
 };
 
+/// One level of a SimplifyPlan.
+struct PlannedLevel {
+  /// Partitions of the whole mesh (LevelReport::partitions counts them after the split
+  /// by component, so it is more on a mesh of several components).
+  int partitions = 0;
+  Index target = 0;     ///< intermediate target: the vertices the level stops at
+  int k = 0;            ///< eigenvalues preserved per partition
+  bool global = false;  ///< the fast engine's global stage (one partition, global_k)
+};
+
+/// What simplify() does with an input and options, the defaults resolved
+/// (plan_simplify()).
+struct SimplifyPlan {
+  SimplifyMethod method = SimplifyMethod::Fast;
+  Index input_vertices = 0;
+  Index target = 0;
+  int k = 0;  ///< eigenvalues preserved per partition (0: the method preserves none)
+  /// Fast and Exact: partitions of the finest level, levels.front().partitions. The
+  /// requested p (SimplifyOptions::partitions, or one per vertices_per_partition) is
+  /// lowered to at most #vertices / 3k, then to c 2^(L-1) for L partition levels of
+  /// c, 2c, 4c, ... partitions (c = p / 2^(L-1) rounded down). 0: the method does not
+  /// partition.
+  int partitions = 0;
+  int vertices_per_partition = 0;  ///< the resolved default (0: the method does not partition)
+  /// Fast and Exact: the partition levels (§3.1.2), finest first, each with half the
+  /// partitions of the one before, their number L the smallest for which p / 2^(L-1)
+  /// partitions (rounded down) of 3k vertices hold at most global_stage_from vertices,
+  /// or are one; then the global stage if one runs. A level's target is
+  /// global_stage_from for the last partition level, 3k per partition (at least
+  /// global_stage_from) for the others.
+  /// A run may differ (SimplifyResult::levels says what ran): once the partition levels
+  /// reach global_stage_from the global stage starts; when they stop above it (no legal
+  /// collapse left within the partitions) the run adds levels of half as many
+  /// partitions (partitioned again), down to one, then the global stage if planned.
+  /// The baselines: empty.
+  std::vector<PlannedLevel> levels;
+  /// The fast engine on more than one partition, with FastOptions::global_stage > 1.
+  bool global_stage = false;
+  /// Vertices at which the partition levels stop: round(global_stage x target) within
+  /// [target, #vertices - 1] with a global stage, the target without one.
+  Index global_stage_from = 0;
+  /// Eigenvalues of the global stage (0: none): FastOptions::global_k, or target / 20
+  /// within [k, 100]; at most target / 3 and at least 1.
+  int global_k = 0;
+  int threads = 0;  ///< worker threads (SimplifyOptions::threads, 0 resolved to all cores)
+};
+
 struct SimplifyResult {
   Mesh mesh;                      ///< the simplified mesh
   Eigen::SparseMatrix<double> P;  ///< #output by #input projection (rows sum to 1)
@@ -225,6 +272,7 @@ struct SimplifyResult {
   double seconds_partition = 0;   ///< METIS + colouring
   double seconds_simplify = 0;    ///< greedy collapses
   double seconds_total = 0;
+  SimplifyPlan plan;              ///< the plan the run followed (plan_simplify())
 };
 
 /// The global stage's default k: one eigenvalue per this many target vertices...
@@ -235,6 +283,12 @@ inline constexpr int kGlobalMaxK = 100;
 /// Resolves target_vertices/ratio against an input size; throws ParameterError when
 /// the target is not in [1, input_vertices).
 Index resolve_target(Index input_vertices, const SimplifyOptions& options);
+
+/// Checks `input` and `options` and resolves them into what simplify() runs: the
+/// method's defaults, the target, the partitions, the levels and the global stage. Pure:
+/// no partitioning, no eigensolve. Throws InputError for non-manifold or unoriented
+/// input and ParameterError for options out of range, as simplify() does.
+SimplifyPlan plan_simplify(const Mesh& input, const SimplifyOptions& options = {});
 
 /// Simplifies `input` to the target with `options.method`: the fast engine, the
 /// thesis's method (Algorithms 1 and 2 with hierarchical partitioning, similar

@@ -1,40 +1,37 @@
-// The thesis's method: partitioned greedy L_evd simplification (chapter 3).
+// simplify(): the plan (plan.cpp) run, by a baseline or by the levels of partitions
+// of the thesis's method (chapter 3) with one per-partition engine, fast or exact.
+#include <specsimp/edit_mesh.h>
 #include <specsimp/errors.h>
 #include <specsimp/operators.h>
 #include <specsimp/partition.h>
-#include <specsimp/edit_mesh.h>
 #include <specsimp/simplify.h>
 
+#include "baselines/baselines.h"
 #include "component_budget.h"
 #include "exact/time_estimate.h"
 #include "partition_work.h"
 #include "progress.h"
 #include "quadrics.h"
-#include "baselines/baselines.h"
 
-#include <tbb/global_control.h>
-#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
-#include <cstdio>
 #include <chrono>
-#include <cmath>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <thread>
-#include <tuple>
 
 namespace specsimp {
 namespace {
 
-using detail::PartitionWork;
 using detail::compact_graph;
 using detail::distribute;
+using detail::PartitionWork;
 using detail::run_exact_partition;
 using detail::run_fast_partition;
 using detail::TimeEstimate;
@@ -79,10 +76,6 @@ void run_reporting(double interval, Work&& work, Report&& report) {
   if (error) std::rethrow_exception(error);
 }
 
-}  // namespace
-
-namespace {
-
 /// Sets reached_target and, when it was missed, the message saying why.
 void finish_result(SimplifyResult& result) {
   result.reached_target = result.mesh.num_vertices() == result.target_vertices;
@@ -93,440 +86,434 @@ void finish_result(SimplifyResult& result) {
                      "flip, dihedral limit or input-surface fold refuses every remaining edge)";
 }
 
-}  // namespace
-
-Index resolve_target(Index input_vertices, const SimplifyOptions& options) {
-  Index target = options.target_vertices;
-  if (target == 0 && options.ratio > 0.0)
-    target = static_cast<Index>(std::llround(options.ratio * input_vertices));
-  if (options.target_vertices < 0) throw ParameterError("target must be positive");
-  if (!(options.ratio >= 0.0 && options.ratio < 1.0))
-    throw ParameterError("ratio " + std::to_string(options.ratio) + " is not in (0, 1)");
-  if (options.target_vertices == 0 && options.ratio == 0.0)
-    throw ParameterError("no target: give a target vertex count or a ratio in (0, 1)");
-  if (target <= 0) {
-    char buffer[160];
-    std::snprintf(buffer, sizeof buffer,
-                  "ratio %g keeps no vertex of the %d (the smallest ratio for this mesh is %.3g)",
-                  options.ratio, static_cast<int>(input_vertices), 0.5 / input_vertices);
-    throw ParameterError(buffer);
-  }
-  if (target >= input_vertices)
-    throw ParameterError("target " + std::to_string(target) + " is not below the input's " +
-                         std::to_string(input_vertices) + " vertices");
-  return target;
+/// Reports `vertices` in `phase`; ends the run (throws) when it is found cancelled.
+void report_or_stop(detail::ProgressReporter& reporter, SimplifyPhase phase, Index vertices,
+                    double seconds_left = -1) {
+  if (!reporter.report(phase, vertices, seconds_left)) reporter.throw_if_cancelled();
 }
 
-const std::vector<MethodInfo>& simplify_methods() {
-  // k: 30 for Fast (measured better on every metric of bench/results/quality.md than 15,
-  // including L_evd over the first 15), 15 for Exact (the thesis) and Lowpass (Lescoat et
-  // al.'s setting). Partitions: 10000 vertices for Fast (its cost per collapse does not
-  // grow with the partition), 200 for Exact (the thesis's: every trial collapse costs an
-  // eigensolve of the partition).
-  static const std::vector<MethodInfo> table = {
-      {SimplifyMethod::Fast, "fast", "estimated eigenvalues on a tracked eigenbasis, priority queue",
-       30, 10000},
-      {SimplifyMethod::Exact, "partition", "the thesis: an exact eigensolve per trial collapse", 15,
-       200},
-      {SimplifyMethod::Qem, "qem", "baseline: Garland-Heckbert plane quadrics, CGAL", 0, 0},
-      {SimplifyMethod::Lowpass, "lowpass", "baseline: Lescoat et al. 2020, restricted eigenvectors",
-       15, 0},
-      {SimplifyMethod::Uniform, "uniform", "baseline: shortest edge first, midpoint", 0, 0},
-  };
-  return table;
-}
+/// A per-partition engine: run_fast_partition or run_exact_partition.
+using Engine = void (*)(EditMesh&, ProjectionTracker&, const std::vector<int>&,
+                        const SimplifyOptions&, PartitionWork&);
 
-const MethodInfo& method_info(SimplifyMethod method) {
-  for (const MethodInfo& m : simplify_methods())
-    if (m.method == method) return m;
-  throw ParameterError("unknown method " + std::to_string(static_cast<int>(method)));
-}
+/// How a level partitions the mesh: the plan's hierarchy, one partition (the global
+/// stage), or METIS again with half the partitions of the level before (a level the
+/// plan did not have).
+enum class LevelKind { Planned, Global, Extra };
 
-const char* method_name(SimplifyMethod method) { return method_info(method).name; }
+/// One level being run: its partitions split by component (the pieces), their work and
+/// budgets, its report.
+struct Level {
+  LevelKind kind = LevelKind::Planned;
+  const SimplifyOptions* options = nullptr;  ///< k of the level
+  SimplifyPhase phase = SimplifyPhase::Collapsing;
+  bool last = false;                                 ///< the target comes before the balance
+  int parts = 0;                                     ///< partitions of the whole mesh
+  std::vector<int> labels;                           ///< per kernel vertex: its piece (-1: dead)
+  std::vector<int> piece_component;                  ///< per piece
+  std::vector<std::vector<int>> batches;             ///< pieces by colour (§3.1.4)
+  std::vector<int> slot_of;                          ///< per kernel vertex (PartitionWork::slot_of)
+  std::vector<PartitionWork> works;                  ///< per piece
+  std::vector<std::vector<PartitionWork*>> members;  ///< per component
+  std::vector<Index> component_alive, goal;          ///< per component
+  Index collapsed_before = 0, needed = 0;
+  LevelReport report;
+};
 
-SimplifyMethod method_from_name(const std::string& name) {
-  std::string names;
-  for (const MethodInfo& m : simplify_methods()) {
-    if (name == m.name) return m.method;
-    names += (names.empty() ? "" : ", ") + std::string(m.name);
-  }
-  throw ParameterError("unknown method '" + name + "' (available: " + names + ")");
-}
-
-SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options_in) {
-  const auto t_start = Clock::now();
-  SimplifyOptions options = options_in;
-  const Index n_input = input.num_vertices();
-  const MethodInfo& info = method_info(options.method);
-  if (options.k == 0 && info.default_k > 0) {
-    // The method's default, capped so that the mesh has 3k vertices (§3.1.1).
-    options.k = std::max<int>(1, std::min<Index>(info.default_k, n_input / 3));
-  } else if (options.k > 0 && 3 * static_cast<long>(options.k) > n_input) {
-    throw ParameterError("k = " + std::to_string(options.k) + " needs a mesh of at least 3k = " +
-                         std::to_string(3L * options.k) + " vertices (thesis 3.1.1); this one has " +
-                         std::to_string(n_input) + " (use k <= " +
-                         std::to_string(std::max<Index>(1, n_input / 3)) + ")");
-  }
-  const MeshStats stats = mesh_stats(input);
-  if (!stats.manifold)
-    throw InputError(describe_non_manifold(stats) +
-                     " (vertex indices are 0-based after dropping unreferenced vertices)");
-  if (!stats.oriented)
-    throw InputError("mesh is not consistently oriented (orient_consistently() can repair it)");
-  if (options.k < 0) throw ParameterError("k must be at least 1");
-  if (options.exact.similar < 0) throw ParameterError("similar collapses must be >= 0");
-  if (options.exact.candidates < 1) throw ParameterError("candidates must be >= 1");
-  if (options.partitions < 0) throw ParameterError("partitions must be >= 0");
-  if (options.partitions > n_input)
-    throw ParameterError(std::to_string(options.partitions) + " partitions requested for a mesh of " +
-                         std::to_string(n_input) + " vertices");
-  if (options.threads < 0) throw ParameterError("threads must be >= 0");
-  if (options.vertices_per_partition < 0)
-    throw ParameterError("vertices per partition must be >= 0");
-  if (options.fast.placements.empty()) throw ParameterError("at least one placement is needed");
-  for (double a : options.fast.placements)
-    if (!(a >= 0.0 && a <= 1.0)) throw ParameterError("placements must lie in [0, 1]");
-  if (!(options.fast.refresh_fraction > 0.0 && options.fast.refresh_fraction <= 1.0))
-    throw ParameterError("refresh fraction must lie in (0, 1]");
-  if (std::isnan(options.fast.placement_margin))
-    throw ParameterError("placement margin must be a number");
-  if (!std::isfinite(options.fast.global_stage))
-    throw ParameterError("global stage factor must be a finite number");
-  if (options.fast.global_k < 0) throw ParameterError("global k must be >= 0");
-  if (!(options.fast.geometric_weight >= 0.0 && std::isfinite(options.fast.geometric_weight)))
-    throw ParameterError("geometric weight must be a finite number >= 0");
-  const Index n0 = input.num_vertices();
-  const Index target = resolve_target(n0, options_in);
-
-  SimplifyResult result;
-  result.input_vertices = n0;
-  result.target_vertices = target;
-  result.k = options.k;
-  detail::ProgressReporter reporter(options, n0, target, t_start);
-  // Every report below that finds the run cancelled ends it here.
-  auto report_or_stop = [&](SimplifyPhase phase, Index vertices, double seconds_left = -1) {
-    if (!reporter.report(phase, vertices, seconds_left)) reporter.throw_if_cancelled();
-  };
-  auto finish = [&] {
-    finish_result(result);
-    result.seconds_total = seconds_since(t_start);
-    reporter.set_level(0, 0);
-    reporter.complete();
-    report_or_stop(SimplifyPhase::Finishing, result.mesh.num_vertices(), 0.0);
-  };
-  report_or_stop(SimplifyPhase::Preparing, n0);
-
-  if (options.method != SimplifyMethod::Fast && options.method != SimplifyMethod::Exact) {
-    if (options.method == SimplifyMethod::Qem)
-      detail::simplify_qem(input, target, options, reporter, result);
-    else if (options.method == SimplifyMethod::Lowpass)
-      detail::simplify_lowpass(input, target, options, reporter, result);
-    else
-      detail::simplify_uniform(input, target, options, reporter, result);
-    finish();
-    return result;
+/// Fast and Exact: the levels of a plan (§3.1.2), collapses in the partitions of each
+/// by one engine, batches of non-neighbouring partitions in parallel (§3.1.4).
+class LevelRunner {
+ public:
+  LevelRunner(const Mesh& input, const SimplifyPlan& plan, const SimplifyOptions& options,
+              detail::ProgressReporter& reporter, Clock::time_point t_start, SimplifyResult& result)
+      : input_(input),
+        plan_(plan),
+        options_(options),
+        global_options_(options),
+        engine_(plan.method == SimplifyMethod::Fast ? run_fast_partition : run_exact_partition),
+        reporter_(reporter),
+        t_start_(t_start),
+        result_(result),
+        mesh_(input),
+        tracker_(input.num_vertices()),
+        floor_(3 * plan.k),
+        alive_(input.num_vertices()),
+        partition_levels_(static_cast<int>(plan.levels.size()) - (plan.global_stage ? 1 : 0)),
+        arena_(plan.threads),
+        time_estimate_(options.exact.similar) {
+    global_options_.k = plan.global_k;
+    if (plan.method == SimplifyMethod::Fast && options.fast.geometric_weight > 0.0)
+      quadrics_ = detail::QuadricField(input, options.fast.geometric_weight);
   }
 
-  EditMesh mesh(input);
-  ProjectionTracker tracker(n0);
-  detail::QuadricField quadrics;
-  if (options.method == SimplifyMethod::Fast && options.fast.geometric_weight > 0.0)
-    quadrics = detail::QuadricField(input, options.fast.geometric_weight);
-  const Index floor = 3 * options.k;  // §3.1.1: at least 3k vertices per partition
-
-  // Partitions and levels (§3.1.1-3.1.2).
-  const int per_part = options.vertices_per_partition > 0 ? options.vertices_per_partition
-                                                          : info.vertices_per_partition;
-  int p = options.partitions > 0
-              ? options.partitions
-              : std::max<int>(1, static_cast<int>(std::lround(double(n0) / per_part)));
-  p = std::clamp<int>(p, 1, std::max<Index>(1, n0 / std::max<Index>(1, floor)));
-  // Global stage (fast engine, partitioned meshes): the partitions stop at
-  // global_stage x target, and one partition over the whole mesh (one per component),
-  // with global_k eigenvalues, takes it to the target, so that the low spectrum of the
-  // whole mesh (not only each partition's) is what the last collapses keep.
-  const bool global_stage =
-      options.method == SimplifyMethod::Fast && p > 1 && options.fast.global_stage > 1.0;
-  const Index stage_target =
-      global_stage ? std::clamp<Index>(static_cast<Index>(std::llround(options.fast.global_stage * target)),
-                                       target, n0 - 1)
-                   : target;
-  SimplifyOptions global_options = options;
-  if (global_stage) {
-    global_options.k = options.fast.global_k > 0
-                           ? options.fast.global_k
-                           : std::clamp<int>(static_cast<int>(target / kGlobalVerticesPerEigenvalue),
-                                             options.k, kGlobalMaxK);
-    global_options.k = std::max<int>(1, std::min<Index>(global_options.k, target / 3));
-  }
-  result.global_k = global_stage ? global_options.k : 0;
-  int levels = 1;
-  while ((p >> (levels - 1)) > 1 && static_cast<Index>(p >> (levels - 1)) * floor > stage_target)
-    ++levels;
-  const int coarsest = std::max(1, p >> (levels - 1));
-
-  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
-  tbb::task_arena arena(threads);
-
-  const int planned_levels = levels + (global_stage ? 1 : 0);
-  reporter.set_level(0, planned_levels);
-  report_or_stop(SimplifyPhase::Partitioning, n0);
-  auto t0 = Clock::now();
-  std::vector<Index> alive_ids;
-  const PartitionHierarchy hierarchy =
-      hierarchical_partition(compact_graph(mesh, alive_ids), coarsest, levels);
-  // The input has no dead vertices, so hierarchy labels are indexed by kernel vertex.
-  SPECSIMP_ASSERT(static_cast<Index>(alive_ids.size()) == mesh.vertex_capacity(),
-                  "input kernel has dead vertices");
-  result.seconds_partition += seconds_since(t0);
-
-  // Components (issue 12 item 8): partitions are split by component and each
-  // component's collapses are budgeted by its share of the area (component_targets).
-  Index num_components = 0;
-  const std::vector<Index> component = component_labels(input, &num_components);
-  const int C = static_cast<int>(num_components);
-  std::vector<double> component_area(static_cast<size_t>(C), 0.0);
-  if (C > 1) {
-    const Eigen::VectorXd mass = barycentric_mass(input);
-    for (Index v = 0; v < n0; ++v) component_area[component[v]] += mass[v];
-  }
-  auto component_goals = [&](const std::vector<Index>& alive_per, Index total) {
-    return C > 1 ? detail::component_targets(component_area, alive_per, total) : std::vector<Index>{total};
-  };
-
-  // Collapses counted while partitions run (progress), and the exact engine's time
-  // estimate.
-  std::atomic<Index> collapsed{0};
-  TimeEstimate time_estimate(options.exact.similar);
-  auto level_target = [&](int parts, bool last, Index goal) {
-    return last ? goal : std::max(goal, static_cast<Index>(parts) * floor);
-  };
-
-  // Extra levels when the planned ones cannot reach the target: re-partition the
-  // current mesh with half as many parts, down to one.
-  int level = 0;
-  int parts_now = hierarchy.parts[0];
-  Index alive = n0;
-  bool global_done = false;
-  while (alive > target) {
-    bool final_stage = global_stage && !global_done && alive <= stage_target;
-    const bool planned = !final_stage && level < levels;
-    if (!final_stage && !planned && parts_now <= 1) {
-      if (!global_stage || global_done) break;  // already tried the whole mesh as one partition
-      final_stage = true;
+  /// Runs levels until the target or until nothing can move; the mesh and P into the
+  /// result.
+  void run() {
+    partition_hierarchy();
+    find_components();
+    while (alive_ > plan_.target) {
+      const std::optional<LevelKind> kind = next_level();
+      if (!kind) break;
+      run_level(*kind);
+      ++level_;
     }
-    const Index level_goal = final_stage ? target : stage_target;
-    const SimplifyOptions& level_options = final_stage ? global_options : options;
-    const SimplifyPhase phase = final_stage ? SimplifyPhase::GlobalStage : SimplifyPhase::Collapsing;
-    reporter.set_level(level, std::max(planned_levels, level + 1));
-    if (level > 0) report_or_stop(SimplifyPhase::Partitioning, alive);
-    t0 = Clock::now();
-    std::vector<Index> ids;  // alive kernel vertices, the graph's vertices
-    const Graph g = compact_graph(mesh, ids);
-    int parts = 0;
-    std::vector<int> part_of;  // per graph vertex
-    if (final_stage) {
-      parts = 1;
-      part_of.assign(ids.size(), 0);
-      global_done = true;
-    } else if (planned) {
-      parts = hierarchy.parts[level];
-      part_of.resize(ids.size());
-      for (size_t i = 0; i < ids.size(); ++i) part_of[i] = hierarchy.labels[level][ids[i]];
-    } else {
-      parts = std::max(1, parts_now / 2);
-      part_of = partition_graph(g, parts);
-    }
-    parts_now = parts;
-    // Pieces: the partitions split by component (the partitions themselves with one).
-    int pieces = parts;
-    std::vector<int> piece_component(static_cast<size_t>(parts), 0);
-    if (C > 1) {
-      std::vector<long> key(ids.size());
-      for (size_t i = 0; i < ids.size(); ++i) key[i] = long(part_of[i]) * C + component[ids[i]];
-      std::vector<long> keys = key;
-      std::sort(keys.begin(), keys.end());
-      keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-      for (size_t i = 0; i < ids.size(); ++i)
-        part_of[i] = static_cast<int>(std::lower_bound(keys.begin(), keys.end(), key[i]) - keys.begin());
-      pieces = static_cast<int>(keys.size());
-      piece_component.resize(keys.size());
-      for (size_t j = 0; j < keys.size(); ++j) piece_component[j] = static_cast<int>(keys[j] % C);
-    }
-    std::vector<int> labels(static_cast<size_t>(mesh.vertex_capacity()), -1);
-    for (size_t i = 0; i < ids.size(); ++i) labels[ids[i]] = part_of[i];
-    const auto adjacency = part_adjacency(g, part_of, pieces);
-    const auto batches = color_batches(adjacency);
-    result.seconds_partition += seconds_since(t0);
+    reporter_.set_level(0, 0);
+    report_or_stop(reporter_, SimplifyPhase::Finishing, alive_);
+    std::vector<Index> old_to_new;
+    result_.mesh = mesh_.to_mesh(&old_to_new);
+    result_.P = tracker_.matrix(old_to_new);
+  }
 
-    LevelReport report;
-    report.partitions = pieces;
-    report.k = level_options.k;
-    report.global = final_stage;
-    report.batches = static_cast<int>(batches.size());
-    report.vertices_before = alive;
-    const bool last = planned ? level == levels - 1 : true;
-    report.target = level_target(parts, last || final_stage, level_goal);
-    if (options.method == SimplifyMethod::Exact) {
-      double later = 0;  // the planned levels after this one
-      Index from = report.target;
-      for (int l = level + 1; l < levels; ++l) {
-        const Index to = level_target(hierarchy.parts[l], l == levels - 1, level_goal);
-        later += time_estimate.units(hierarchy.parts[l], from, to);
-        from = to;
-      }
-      time_estimate.start_level(parts, alive, report.target, later);
+ private:
+  /// The plan's partition levels, one METIS hierarchy of the input.
+  void partition_hierarchy() {
+    reporter_.set_level(0, static_cast<int>(plan_.levels.size()));
+    report_or_stop(reporter_, SimplifyPhase::Partitioning, alive_);
+    const auto t0 = Clock::now();
+    std::vector<Index> alive_ids;
+    hierarchy_ =
+        hierarchical_partition(compact_graph(mesh_, alive_ids),
+                               plan_.levels[partition_levels_ - 1].partitions, partition_levels_);
+    // The input has no dead vertices, so hierarchy labels are indexed by kernel vertex.
+    SPECSIMP_ASSERT(static_cast<Index>(alive_ids.size()) == mesh_.vertex_capacity(),
+                    "input kernel has dead vertices");
+    SPECSIMP_ASSERT(hierarchy_.parts.front() == plan_.partitions,
+                    "hierarchy differs from the plan");
+    result_.seconds_partition += seconds_since(t0);
+    parts_now_ = hierarchy_.parts[0];
+  }
+
+  /// Components (issue 12 item 8): partitions are split by component and each
+  /// component's collapses are budgeted by its share of the area (component_targets).
+  void find_components() {
+    Index num_components = 0;
+    component_ = component_labels(input_, &num_components);
+    C_ = static_cast<int>(num_components);
+    component_area_.assign(static_cast<size_t>(C_), 0.0);
+    if (C_ > 1) {
+      const Eigen::VectorXd mass = barycentric_mass(input_);
+      for (Index v = 0; v < input_.num_vertices(); ++v) component_area_[component_[v]] += mass[v];
     }
-    const Index collapsed_before = collapsed.load();
+  }
+
+  /// Per component: its share of `total` vertices (all of them with one component).
+  std::vector<Index> component_goals(const std::vector<Index>& alive_per, Index total) const {
+    return C_ > 1 ? detail::component_targets(component_area_, alive_per, total)
+                  : std::vector<Index>{total};
+  }
+
+  /// The next level: the global stage once the partitions reached its start, the plan's
+  /// levels, then levels of half as many partitions down to one, then the global stage
+  /// (if planned and not run); none when that is done too.
+  std::optional<LevelKind> next_level() const {
+    const bool global_left = plan_.global_stage && !global_done_;
+    if (global_left && alive_ <= plan_.global_stage_from) return LevelKind::Global;
+    if (level_ < partition_levels_) return LevelKind::Planned;
+    if (parts_now_ > 1) return LevelKind::Extra;
+    if (global_left) return LevelKind::Global;
+    return std::nullopt;
+  }
+
+  /// The vertices a level stops at.
+  Index level_target(LevelKind kind) const {
+    if (kind == LevelKind::Planned) return plan_.levels[level_].target;
+    return kind == LevelKind::Global ? plan_.target : plan_.global_stage_from;
+  }
+
+  void run_level(LevelKind kind) {
+    Level l;
+    l.kind = kind;
+    l.options = kind == LevelKind::Global ? &global_options_ : &options_;
+    l.phase = kind == LevelKind::Global ? SimplifyPhase::GlobalStage : SimplifyPhase::Collapsing;
+    l.last = kind != LevelKind::Planned || level_ == partition_levels_ - 1;
+    reporter_.set_level(level_, std::max(static_cast<int>(plan_.levels.size()), level_ + 1));
+    if (level_ > 0) report_or_stop(reporter_, SimplifyPhase::Partitioning, alive_);
+    partition_level(l);
+    l.report.partitions = static_cast<int>(l.piece_component.size());
+    l.report.k = l.options->k;
+    l.report.global = kind == LevelKind::Global;
+    l.report.batches = static_cast<int>(l.batches.size());
+    l.report.vertices_before = alive_;
+    l.report.target = level_target(kind);
+    if (plan_.method == SimplifyMethod::Exact) start_time_estimate(l);
+    l.collapsed_before = collapsed_.load();
     const auto t_level = Clock::now();
+    make_works(l);
+    if (!report_progress(l)) reporter_.throw_if_cancelled();
+    if (plan_.method == SimplifyMethod::Fast && l.works.size() > 1) interior_pass(l);
+    batch_rounds(l);
+    for (const auto& w : l.works) l.report.eigensolves += w.eigensolves;
+    alive_ -= collapses_done(l);
+    l.report.vertices_after = alive_;
+    l.report.seconds = seconds_since(t_level);
+    result_.eigensolves += l.report.eigensolves;
+    result_.seconds_simplify += l.report.seconds;
+    result_.levels.push_back(std::move(l.report));
+  }
 
-    std::vector<PartitionWork> works(static_cast<size_t>(pieces));
-    for (int i = 0; i < pieces; ++i) works[i].id = i;
-    std::vector<int> slot_of(static_cast<size_t>(mesh.vertex_capacity()), -1);
-    for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-      if (mesh.vertex_alive(v)) {
-        auto& verts = works[labels[v]].vertices;
-        slot_of[v] = static_cast<int>(verts.size());
+  /// The level's partitions, split by component into pieces, and their batches.
+  void partition_level(Level& l) {
+    const auto t0 = Clock::now();
+    std::vector<Index> ids;  // alive kernel vertices, the graph's vertices
+    const Graph g = compact_graph(mesh_, ids);
+    std::vector<int> part_of;  // per graph vertex
+    if (l.kind == LevelKind::Global) {
+      l.parts = 1;
+      part_of.assign(ids.size(), 0);
+      global_done_ = true;
+    } else if (l.kind == LevelKind::Planned) {
+      l.parts = hierarchy_.parts[level_];
+      part_of.resize(ids.size());
+      for (size_t i = 0; i < ids.size(); ++i) part_of[i] = hierarchy_.labels[level_][ids[i]];
+    } else {
+      l.parts = std::max(1, parts_now_ / 2);
+      part_of = partition_graph(g, l.parts);
+    }
+    parts_now_ = l.parts;
+    const int pieces = split_by_component(ids, part_of, l.parts, l.piece_component);
+    l.labels.assign(static_cast<size_t>(mesh_.vertex_capacity()), -1);
+    for (size_t i = 0; i < ids.size(); ++i) l.labels[ids[i]] = part_of[i];
+    l.batches = color_batches(part_adjacency(g, part_of, pieces));
+    result_.seconds_partition += seconds_since(t0);
+  }
+
+  /// Renumbers `part_of` (per graph vertex `ids[i]`) into pieces, the partitions split
+  /// by component (the partitions themselves with one component); returns their number.
+  int split_by_component(const std::vector<Index>& ids, std::vector<int>& part_of, int parts,
+                         std::vector<int>& piece_component) const {
+    piece_component.assign(static_cast<size_t>(parts), 0);
+    if (C_ <= 1) return parts;
+    std::vector<long> key(ids.size());
+    for (size_t i = 0; i < ids.size(); ++i) key[i] = long(part_of[i]) * C_ + component_[ids[i]];
+    std::vector<long> keys = key;
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    for (size_t i = 0; i < ids.size(); ++i)
+      part_of[i] =
+          static_cast<int>(std::lower_bound(keys.begin(), keys.end(), key[i]) - keys.begin());
+    piece_component.resize(keys.size());
+    for (size_t j = 0; j < keys.size(); ++j) piece_component[j] = static_cast<int>(keys[j] % C_);
+    return static_cast<int>(keys.size());
+  }
+
+  /// The exact engine's time estimate of this level and the planned ones after it.
+  void start_time_estimate(const Level& l) {
+    double later = 0;
+    Index from = l.report.target;
+    for (int next = level_ + 1; next < partition_levels_; ++next) {
+      const PlannedLevel& p = plan_.levels[next];
+      later += time_estimate_.units(p.partitions, from, p.target);
+      from = p.target;
+    }
+    time_estimate_.start_level(l.parts, alive_, l.report.target, later);
+  }
+
+  /// Every piece's vertices, inner faces and floor; the level's collapses shared among
+  /// the pieces of each component by its goal.
+  void make_works(Level& l) {
+    const size_t pieces = l.piece_component.size();
+    l.works.resize(pieces);
+    for (size_t i = 0; i < pieces; ++i) l.works[i].id = static_cast<int>(i);
+    l.slot_of.assign(static_cast<size_t>(mesh_.vertex_capacity()), -1);
+    for (Index v = 0; v < mesh_.vertex_capacity(); ++v)
+      if (mesh_.vertex_alive(v)) {
+        auto& verts = l.works[l.labels[v]].vertices;
+        l.slot_of[v] = static_cast<int>(verts.size());
         verts.push_back(v);
       }
-    for (auto& w : works) {
-      w.slot_of = &slot_of;
-      w.collapsed = &collapsed;
-      w.stop = &reporter.stop_flag();
-      if (!quadrics.empty()) w.quadrics = &quadrics;
+    for (auto& w : l.works) {
+      w.slot_of = &l.slot_of;
+      w.collapsed = &collapsed_;
+      w.stop = &reporter_.stop_flag();
+      if (!quadrics_.empty()) w.quadrics = &quadrics_;
     }
-    for (Index f = 0; f < mesh.face_capacity(); ++f) {
-      if (!mesh.face_alive(f)) continue;
-      const auto& t = mesh.face(f);
-      if (labels[t[0]] == labels[t[1]] && labels[t[1]] == labels[t[2]])
-        works[labels[t[0]]].faces.push_back(f);
+    for (Index f = 0; f < mesh_.face_capacity(); ++f) {
+      if (!mesh_.face_alive(f)) continue;
+      const auto& t = mesh_.face(f);
+      if (l.labels[t[0]] == l.labels[t[1]] && l.labels[t[1]] == l.labels[t[2]])
+        l.works[l.labels[t[0]]].faces.push_back(f);
     }
     // Budgets by component: its goal at this level, the collapses its pieces share.
-    std::vector<std::vector<PartitionWork*>> members(static_cast<size_t>(C));
-    std::vector<PartitionWork*> all;
-    std::vector<Index> component_alive(static_cast<size_t>(C), 0);
-    for (auto& w : works) {
+    l.members.assign(static_cast<size_t>(C_), {});
+    l.component_alive.assign(static_cast<size_t>(C_), 0);
+    for (auto& w : l.works) {
       w.alive = static_cast<Index>(w.vertices.size());
-      members[piece_component[w.id]].push_back(&w);
-      all.push_back(&w);
-      component_alive[piece_component[w.id]] += w.alive;
-      report.partition_sizes.push_back(w.alive);
+      l.members[l.piece_component[w.id]].push_back(&w);
+      l.component_alive[l.piece_component[w.id]] += w.alive;
+      l.report.partition_sizes.push_back(w.alive);
     }
-    const std::vector<Index> goal = component_goals(component_alive, report.target);
-    const std::vector<Index> final_goal = component_goals(component_alive, target);
-    for (auto& w : works) {
+    l.goal = component_goals(l.component_alive, l.report.target);
+    const std::vector<Index> final_goal = component_goals(l.component_alive, plan_.target);
+    for (auto& w : l.works) {
       // A component's only piece may go down to the component's own final goal.
-      const int c = piece_component[w.id];
-      w.floor = members[c].size() == 1 ? std::min(floor, final_goal[c]) : floor;
+      const int c = l.piece_component[w.id];
+      w.floor = l.members[c].size() == 1 ? std::min(floor_, final_goal[c]) : floor_;
     }
-    const Index needed = alive - report.target;
-    for (int c = 0; c < C; ++c) distribute(members[c], component_alive[c] - goal[c]);
-    // Collapses of this level so far (every collapse of either engine counts itself).
-    auto collapses_done = [&] { return collapsed.load() - collapsed_before; };
-    // During a batch (from the counter the workers update) or after one; false once
-    // cancelled.
-    auto report_progress = [&] {
-      const Index done = collapses_done();
-      const double seconds_left =
-          options.method == SimplifyMethod::Exact
-              ? time_estimate.seconds_left(done, collapsed.load(), seconds_since(t_start))
-              : -1.0;
-      return reporter.report(phase, report.vertices_before - done, seconds_left);
-    };
-    // Runs one pass of partitions, reporting while it runs; ends the run if cancelled.
-    auto run_pass = [&](auto&& pass) {
-      try {
-        if (reporter.active())
-          run_reporting(options.progress_seconds, pass, report_progress);
-        else
-          pass();
-      } catch (const Cancelled&) {  // an eigensolve stopped by the cancellation
-        if (!reporter.cancelled()) throw;
-      }
-      if (!report_progress()) reporter.throw_if_cancelled();  // false once cancelled
-    };
-    if (!report_progress()) reporter.throw_if_cancelled();
-
-    // Fast engine, several partitions: first every partition at once, away from its
-    // border (an interior-only pass touches nothing another partition reads), with the
-    // share of its budget its interior holds; then the colour batches below finish the
-    // borders and the rest. Same passes for any thread count: the output does not
-    // depend on it.
-    if (options.method == SimplifyMethod::Fast && pieces > 1) {
-      std::vector<Index> full_budget(works.size());
-      for (size_t i = 0; i < works.size(); ++i) {
-        PartitionWork& w = works[i];
-        full_budget[i] = w.budget;
-        Index interior = 0;
-        for (Index v : w.vertices) interior += detail::interior_vertex(mesh, labels, v);
-        w.budget = w.alive > 0 ? w.budget * interior / w.alive : 0;
-        w.interior_only = true;
-      }
-      run_pass([&] {
-        arena.execute([&] {
-          tbb::parallel_for(size_t(0), works.size(), [&](size_t i) {
-            PartitionWork& w = works[i];
-            if (w.done < w.budget) run_fast_partition(mesh, tracker, labels, level_options, w);
-          }, tbb::simple_partitioner());
-        });
-      });
-      for (size_t i = 0; i < works.size(); ++i) {
-        works[i].budget = full_budget[i];
-        works[i].interior_only = false;
-        works[i].exhausted = false;
-      }
-    }
-
-    // Rounds over the batches until the level's target is met or nobody can move.
-    for (int round = 0; round < 64; ++round) {
-      ++report.rounds;
-      for (const auto& batch : batches) {
-        auto run_batch = [&] {
-          arena.execute([&] {
-            tbb::parallel_for(size_t(0), batch.size(), [&](size_t i) {
-              PartitionWork& w = works[batch[i]];
-              if (w.done >= w.budget || w.exhausted) return;
-              if (options.method == SimplifyMethod::Fast) {
-                run_fast_partition(mesh, tracker, labels, level_options, w);
-              } else {
-                run_exact_partition(mesh, tracker, labels, options, w);
-              }
-            }, tbb::simple_partitioner());
-          });
-        };
-        run_pass(run_batch);
-      }
-      const Index done = collapses_done();
-      if (done >= needed) break;
-      // Hand the remainder of stuck partitions to the others (§3.1.1): of the same
-      // component first; at the last level then to any (the target comes before the
-      // balance; an intermediate level's target is only a waypoint).
-      for (auto& w : works) w.budget = w.done;
-      Index given = 0;
-      for (int c = 0; c < C; ++c) {
-        Index left = component_alive[c] - goal[c];
-        for (const PartitionWork* w : members[c]) left -= w->done;
-        if (left > 0) given += distribute(members[c], left);
-      }
-      if (last && given < needed - done) given += distribute(all, needed - done - given);
-      if (given == 0) break;
-    }
-    for (const auto& w : works) report.eigensolves += w.eigensolves;
-    alive -= collapses_done();
-    report.vertices_after = alive;
-    report.seconds = seconds_since(t_level);
-    result.eigensolves += report.eigensolves;
-    result.seconds_simplify += report.seconds;
-    result.levels.push_back(std::move(report));
-    ++level;
+    l.needed = alive_ - l.report.target;
+    for (int c = 0; c < C_; ++c) distribute(l.members[c], l.component_alive[c] - l.goal[c]);
   }
 
+  /// Collapses of this level so far (every collapse of either engine counts itself).
+  Index collapses_done(const Level& l) const { return collapsed_.load() - l.collapsed_before; }
+
+  /// During a batch (from the counter the workers update) or after one; false once
+  /// cancelled.
+  bool report_progress(const Level& l) {
+    const Index done = collapses_done(l);
+    const double seconds_left =
+        plan_.method == SimplifyMethod::Exact
+            ? time_estimate_.seconds_left(done, collapsed_.load(), seconds_since(t_start_))
+            : -1.0;
+    return reporter_.report(l.phase, l.report.vertices_before - done, seconds_left);
+  }
+
+  /// Runs the engine on the pieces `chosen(i)` of `indices` in parallel, reporting while
+  /// it runs; ends the run if cancelled.
+  template <class Chosen>
+  void run_pass(Level& l, const std::vector<int>& indices, Chosen&& chosen) {
+    auto pass = [&] {
+      arena_.execute([&] {
+        tbb::parallel_for(
+            size_t(0), indices.size(),
+            [&](size_t i) {
+              PartitionWork& w = l.works[indices[i]];
+              if (chosen(w)) engine_(mesh_, tracker_, l.labels, *l.options, w);
+            },
+            tbb::simple_partitioner());
+      });
+    };
+    try {
+      if (reporter_.active())
+        run_reporting(options_.progress_seconds, pass, [&] { return report_progress(l); });
+      else
+        pass();
+    } catch (const Cancelled&) {  // an eigensolve stopped by the cancellation
+      if (!reporter_.cancelled()) throw;
+    }
+    if (!report_progress(l)) reporter_.throw_if_cancelled();  // false once cancelled
+  }
+
+  /// Fast engine, several pieces: first every piece at once, away from its border (an
+  /// interior-only pass touches nothing another piece reads), with the share of its
+  /// budget its interior holds; then the colour batches finish the borders and the
+  /// rest. Same passes for any thread count: the output does not depend on it.
+  void interior_pass(Level& l) {
+    std::vector<Index> full_budget(l.works.size());
+    for (size_t i = 0; i < l.works.size(); ++i) {
+      PartitionWork& w = l.works[i];
+      full_budget[i] = w.budget;
+      Index interior = 0;
+      for (Index v : w.vertices) interior += detail::interior_vertex(mesh_, l.labels, v);
+      w.budget = w.alive > 0 ? w.budget * interior / w.alive : 0;
+      w.interior_only = true;
+    }
+    std::vector<int> every(l.works.size());
+    std::iota(every.begin(), every.end(), 0);
+    run_pass(l, every, [](const PartitionWork& w) { return w.done < w.budget; });
+    for (size_t i = 0; i < l.works.size(); ++i) {
+      l.works[i].budget = full_budget[i];
+      l.works[i].interior_only = false;
+      l.works[i].exhausted = false;
+    }
+  }
+
+  /// Rounds over the batches until the level's target is met or nobody can move.
+  void batch_rounds(Level& l) {
+    for (int round = 0; round < kMaxRounds; ++round) {
+      ++l.report.rounds;
+      for (const auto& batch : l.batches)
+        run_pass(l, batch,
+                 [](const PartitionWork& w) { return w.done < w.budget && !w.exhausted; });
+      const Index done = collapses_done(l);
+      if (done >= l.needed || hand_on(l, done) == 0) break;
+    }
+  }
+
+  /// Hands the remainder of stuck pieces to the others (§3.1.1): of the same component
+  /// first; at the last level then to any (the target comes before the balance; an
+  /// intermediate level's target is only a waypoint). Returns the collapses given.
+  Index hand_on(Level& l, Index done) {
+    for (auto& w : l.works) w.budget = w.done;
+    Index given = 0;
+    for (int c = 0; c < C_; ++c) {
+      Index left = l.component_alive[c] - l.goal[c];
+      for (const PartitionWork* w : l.members[c]) left -= w->done;
+      if (left > 0) given += distribute(l.members[c], left);
+    }
+    if (l.last && given < l.needed - done) {
+      std::vector<PartitionWork*> all;
+      for (auto& w : l.works) all.push_back(&w);
+      given += distribute(all, l.needed - done - given);
+    }
+    return given;
+  }
+
+  /// Rounds over a level's batches at most.
+  static constexpr int kMaxRounds = 64;
+
+  const Mesh& input_;
+  const SimplifyPlan& plan_;
+  const SimplifyOptions& options_;  ///< k resolved
+  SimplifyOptions global_options_;  ///< the global stage's: k = plan.global_k
+  const Engine engine_;
+  detail::ProgressReporter& reporter_;
+  const Clock::time_point t_start_;
+  SimplifyResult& result_;
+  EditMesh mesh_;
+  ProjectionTracker tracker_;
+  detail::QuadricField quadrics_;
+  const Index floor_;  ///< §3.1.1: at least 3k vertices per partition
+  Index alive_;
+  const int partition_levels_;  ///< the plan's levels but the global stage
+  tbb::task_arena arena_;
+  PartitionHierarchy hierarchy_;
+  std::vector<Index> component_;  ///< per input vertex
+  int C_ = 1;
+  std::vector<double> component_area_;
+  /// Collapses counted while partitions run (progress), and the exact engine's time
+  /// estimate.
+  std::atomic<Index> collapsed_{0};
+  TimeEstimate time_estimate_;
+  int level_ = 0;  ///< levels run so far
+  int parts_now_ = 0;
+  bool global_done_ = false;
+};
+
+}  // namespace
+
+SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
+  const auto t_start = Clock::now();
+  SimplifyResult result;
+  result.plan = plan_simplify(input, options);
+  const SimplifyPlan& plan = result.plan;
+  result.input_vertices = plan.input_vertices;
+  result.target_vertices = plan.target;
+  result.k = plan.k;
+  result.global_k = plan.global_k;
+  SimplifyOptions resolved = options;
+  resolved.k = plan.k;
+  detail::ProgressReporter reporter(resolved, plan.input_vertices, plan.target, t_start);
+  report_or_stop(reporter, SimplifyPhase::Preparing, plan.input_vertices);
+  switch (plan.method) {
+    case SimplifyMethod::Qem:
+      detail::simplify_qem(input, plan.target, resolved, reporter, result);
+      break;
+    case SimplifyMethod::Lowpass:
+      detail::simplify_lowpass(input, plan.target, resolved, reporter, result);
+      break;
+    case SimplifyMethod::Uniform:
+      detail::simplify_uniform(input, plan.target, resolved, reporter, result);
+      break;
+    case SimplifyMethod::Fast:
+    case SimplifyMethod::Exact:
+      LevelRunner(input, plan, resolved, reporter, t_start, result).run();
+      break;
+  }
+  finish_result(result);
+  result.seconds_total = seconds_since(t_start);
   reporter.set_level(0, 0);
-  report_or_stop(SimplifyPhase::Finishing, alive);
-  std::vector<Index> old_to_new;
-  result.mesh = mesh.to_mesh(&old_to_new);
-  result.P = tracker.matrix(old_to_new);
-  finish();
+  reporter.complete();
+  report_or_stop(reporter, SimplifyPhase::Finishing, result.mesh.num_vertices(), 0.0);
   return result;
 }
 

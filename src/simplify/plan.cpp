@@ -1,0 +1,192 @@
+// simplify()'s first steps: the table of methods, the checks of the input and the
+// options, and the plan they resolve into (partitions, levels, global stage).
+#include <specsimp/errors.h>
+#include <specsimp/simplify.h>
+
+#include <tbb/info.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace specsimp {
+namespace {
+
+/// The method's default k, capped so that the mesh has 3k vertices (§3.1.1), or the
+/// explicit k, which needs them.
+int resolve_k(Index n, const SimplifyOptions& options, const MethodInfo& info) {
+  if (options.k == 0 && info.default_k > 0)
+    return std::max<int>(1, std::min<Index>(info.default_k, n / 3));
+  if (options.k > 0 && 3 * static_cast<long>(options.k) > n)
+    throw ParameterError("k = " + std::to_string(options.k) +
+                         " needs a mesh of at least 3k = " + std::to_string(3L * options.k) +
+                         " vertices (thesis 3.1.1); this one has " + std::to_string(n) +
+                         " (use k <= " + std::to_string(std::max<Index>(1, n / 3)) + ")");
+  return options.k;
+}
+
+/// InputError unless `input` is manifold and consistently oriented.
+void check_input(const Mesh& input) {
+  const MeshStats stats = mesh_stats(input);
+  if (!stats.manifold)
+    throw InputError(describe_non_manifold(stats) +
+                     " (vertex indices are 0-based after dropping unreferenced vertices)");
+  if (!stats.oriented)
+    throw InputError("mesh is not consistently oriented (orient_consistently() can repair it)");
+}
+
+void check_fast_options(const FastOptions& fast) {
+  if (fast.placements.empty()) throw ParameterError("at least one placement is needed");
+  for (double a : fast.placements)
+    if (!(a >= 0.0 && a <= 1.0)) throw ParameterError("placements must lie in [0, 1]");
+  if (!(fast.refresh_fraction > 0.0 && fast.refresh_fraction <= 1.0))
+    throw ParameterError("refresh fraction must lie in (0, 1]");
+  if (std::isnan(fast.placement_margin)) throw ParameterError("placement margin must be a number");
+  if (!std::isfinite(fast.global_stage))
+    throw ParameterError("global stage factor must be a finite number");
+  if (fast.global_k < 0) throw ParameterError("global k must be >= 0");
+  if (!(fast.geometric_weight >= 0.0 && std::isfinite(fast.geometric_weight)))
+    throw ParameterError("geometric weight must be a finite number >= 0");
+}
+
+/// ParameterError for options out of range (every method's engine options are checked,
+/// used or not).
+void check_options(Index n, const SimplifyOptions& options) {
+  if (options.k < 0) throw ParameterError("k must be at least 1");
+  if (options.exact.similar < 0) throw ParameterError("similar collapses must be >= 0");
+  if (options.exact.candidates < 1) throw ParameterError("candidates must be >= 1");
+  if (options.partitions < 0) throw ParameterError("partitions must be >= 0");
+  if (options.partitions > n)
+    throw ParameterError(std::to_string(options.partitions) +
+                         " partitions requested for a mesh of " + std::to_string(n) + " vertices");
+  if (options.threads < 0) throw ParameterError("threads must be >= 0");
+  if (options.vertices_per_partition < 0)
+    throw ParameterError("vertices per partition must be >= 0");
+  check_fast_options(options.fast);
+}
+
+/// FastOptions::global_k, or target / 20 within [k, 100]; at most target / 3, at least 1.
+int global_stage_k(const SimplifyPlan& plan, const FastOptions& fast) {
+  const int k = fast.global_k > 0
+                    ? fast.global_k
+                    : std::clamp<int>(static_cast<int>(plan.target / kGlobalVerticesPerEigenvalue),
+                                      plan.k, kGlobalMaxK);
+  return std::max<int>(1, std::min<Index>(k, plan.target / 3));
+}
+
+/// Fast and Exact: the partitions, the levels (§3.1.1-3.1.2) and the global stage.
+void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const MethodInfo& info) {
+  const Index n = plan.input_vertices;
+  const Index floor = 3 * plan.k;  // §3.1.1: at least 3k vertices per partition
+  plan.vertices_per_partition = options.vertices_per_partition > 0 ? options.vertices_per_partition
+                                                                   : info.vertices_per_partition;
+  int p = options.partitions > 0
+              ? options.partitions
+              : std::max<int>(
+                    1, static_cast<int>(std::lround(double(n) / plan.vertices_per_partition)));
+  p = std::clamp<int>(p, 1, std::max<Index>(1, n / std::max<Index>(1, floor)));
+  // Global stage (fast engine, partitioned meshes): the partitions stop at
+  // global_stage x target, and one partition over the whole mesh (one per component),
+  // with global_k eigenvalues, takes it to the target, so that the low spectrum of the
+  // whole mesh (not only each partition's) is what the last collapses keep.
+  plan.global_stage =
+      plan.method == SimplifyMethod::Fast && p > 1 && options.fast.global_stage > 1.0;
+  plan.global_stage_from =
+      plan.global_stage
+          ? std::clamp<Index>(
+                static_cast<Index>(std::llround(options.fast.global_stage * plan.target)),
+                plan.target, n - 1)
+          : plan.target;
+  plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast) : 0;
+  int levels = 1;
+  while ((p >> (levels - 1)) > 1 &&
+         static_cast<Index>(p >> (levels - 1)) * floor > plan.global_stage_from)
+    ++levels;
+  const int coarsest = std::max(1, p >> (levels - 1));
+  for (int l = 0; l < levels; ++l) {
+    PlannedLevel level;
+    level.partitions = coarsest << (levels - 1 - l);
+    level.target = l == levels - 1 ? plan.global_stage_from
+                                   : std::max(plan.global_stage_from, level.partitions * floor);
+    level.k = plan.k;
+    plan.levels.push_back(level);
+  }
+  plan.partitions = plan.levels.front().partitions;
+  if (plan.global_stage) plan.levels.push_back({1, plan.target, plan.global_k, true});
+}
+
+}  // namespace
+
+Index resolve_target(Index input_vertices, const SimplifyOptions& options) {
+  Index target = options.target_vertices;
+  if (target == 0 && options.ratio > 0.0)
+    target = static_cast<Index>(std::llround(options.ratio * input_vertices));
+  if (options.target_vertices < 0) throw ParameterError("target must be positive");
+  if (!(options.ratio >= 0.0 && options.ratio < 1.0))
+    throw ParameterError("ratio " + std::to_string(options.ratio) + " is not in (0, 1)");
+  if (options.target_vertices == 0 && options.ratio == 0.0)
+    throw ParameterError("no target: give a target vertex count or a ratio in (0, 1)");
+  if (target <= 0) {
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer,
+                  "ratio %g keeps no vertex of the %d (the smallest ratio for this mesh is %.3g)",
+                  options.ratio, static_cast<int>(input_vertices), 0.5 / input_vertices);
+    throw ParameterError(buffer);
+  }
+  if (target >= input_vertices)
+    throw ParameterError("target " + std::to_string(target) + " is not below the input's " +
+                         std::to_string(input_vertices) + " vertices");
+  return target;
+}
+
+const std::vector<MethodInfo>& simplify_methods() {
+  // k: 30 for Fast (measured better on every metric of bench/results/quality.md than 15,
+  // including L_evd over the first 15), 15 for Exact (the thesis) and Lowpass (Lescoat et
+  // al.'s setting). Partitions: 10000 vertices for Fast (its cost per collapse does not
+  // grow with the partition), 200 for Exact (the thesis's: every trial collapse costs an
+  // eigensolve of the partition).
+  static const std::vector<MethodInfo> table = {
+      {SimplifyMethod::Fast, "fast",
+       "estimated eigenvalues on a tracked eigenbasis, priority queue", 30, 10000},
+      {SimplifyMethod::Exact, "partition", "the thesis: an exact eigensolve per trial collapse", 15,
+       200},
+      {SimplifyMethod::Qem, "qem", "baseline: Garland-Heckbert plane quadrics, CGAL", 0, 0},
+      {SimplifyMethod::Lowpass, "lowpass", "baseline: Lescoat et al. 2020, restricted eigenvectors",
+       15, 0},
+      {SimplifyMethod::Uniform, "uniform", "baseline: shortest edge first, midpoint", 0, 0},
+  };
+  return table;
+}
+
+const MethodInfo& method_info(SimplifyMethod method) {
+  for (const MethodInfo& m : simplify_methods())
+    if (m.method == method) return m;
+  throw ParameterError("unknown method " + std::to_string(static_cast<int>(method)));
+}
+
+const char* method_name(SimplifyMethod method) { return method_info(method).name; }
+
+SimplifyMethod method_from_name(const std::string& name) {
+  std::string names;
+  for (const MethodInfo& m : simplify_methods()) {
+    if (name == m.name) return m.method;
+    names += (names.empty() ? "" : ", ") + std::string(m.name);
+  }
+  throw ParameterError("unknown method '" + name + "' (available: " + names + ")");
+}
+
+SimplifyPlan plan_simplify(const Mesh& input, const SimplifyOptions& options) {
+  const MethodInfo& info = method_info(options.method);
+  SimplifyPlan plan;
+  plan.method = options.method;
+  plan.input_vertices = input.num_vertices();
+  plan.k = resolve_k(plan.input_vertices, options, info);
+  check_input(input);
+  check_options(plan.input_vertices, options);
+  plan.target = resolve_target(plan.input_vertices, options);
+  plan.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  if (info.vertices_per_partition > 0) plan_levels(plan, options, info);
+  return plan;
+}
+
+}  // namespace specsimp

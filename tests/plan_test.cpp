@@ -1,0 +1,157 @@
+// plan_simplify(): the defaults, partitions, levels and global stage simplify() runs.
+#include <specsimp/errors.h>
+#include <specsimp/simplify.h>
+
+#include <gtest/gtest.h>
+
+#include "test_meshes.h"
+
+namespace specsimp {
+namespace {
+
+SimplifyOptions to(Index target, int partitions = 0, SimplifyMethod method = SimplifyMethod::Fast) {
+  SimplifyOptions o;
+  o.method = method;
+  o.target_vertices = target;
+  o.partitions = partitions;
+  return o;
+}
+
+void expect_level(const PlannedLevel& l, int partitions, Index target, int k, bool global) {
+  EXPECT_EQ(l.partitions, partitions);
+  EXPECT_EQ(l.target, target);
+  EXPECT_EQ(l.k, k);
+  EXPECT_EQ(l.global, global);
+}
+
+TEST(Plan, SmallMeshIsOneLevelWithoutGlobalStage) {
+  const Mesh sphere = test::icosphere(2);  // 162 vertices
+  const SimplifyPlan plan = plan_simplify(sphere, to(80));
+  EXPECT_EQ(plan.method, SimplifyMethod::Fast);
+  EXPECT_EQ(plan.input_vertices, 162);
+  EXPECT_EQ(plan.target, 80);
+  EXPECT_EQ(plan.k, 30);
+  EXPECT_EQ(plan.partitions, 1);
+  EXPECT_EQ(plan.vertices_per_partition, 10000);
+  ASSERT_EQ(plan.levels.size(), 1u);
+  expect_level(plan.levels[0], 1, 80, 30, false);
+  EXPECT_FALSE(plan.global_stage);
+  EXPECT_EQ(plan.global_stage_from, 80);
+  EXPECT_EQ(plan.global_k, 0);
+  EXPECT_GE(plan.threads, 1);
+}
+
+TEST(Plan, DefaultKIsLoweredToAThirdOfTheVertices) {
+  const Mesh sphere = test::icosphere(1);  // 42 vertices
+  EXPECT_EQ(plan_simplify(sphere, to(20)).k, 14);
+}
+
+TEST(Plan, ForcedPartitionsEndWithTheGlobalStage) {
+  const Mesh sphere = test::icosphere(4);  // 2562 vertices; k 30: 90 vertices per partition
+  const SimplifyPlan plan = plan_simplify(sphere, to(600, 4));
+  EXPECT_EQ(plan.partitions, 4);
+  EXPECT_TRUE(plan.global_stage);
+  EXPECT_EQ(plan.global_stage_from, 1200);  // global_stage 2 x target
+  EXPECT_EQ(plan.global_k, 30);             // target / 20 = 30 within [k = 30, 100]
+  ASSERT_EQ(plan.levels.size(), 2u);
+  expect_level(plan.levels[0], 4, 1200, 30, false);
+  expect_level(plan.levels[1], 1, 600, 30, true);
+}
+
+TEST(Plan, LevelsHalveThePartitionsUntilTheirFloorsFit) {
+  // 16 x 90 and 8 x 90 exceed global_stage_from = 600, 4 x 90 does not.
+  const Mesh sphere = test::icosphere(5);  // 10242 vertices
+  const SimplifyPlan plan = plan_simplify(sphere, to(300, 16));
+  ASSERT_EQ(plan.levels.size(), 4u);
+  expect_level(plan.levels[0], 16, 1440, 30, false);
+  expect_level(plan.levels[1], 8, 720, 30, false);
+  expect_level(plan.levels[2], 4, 600, 30, false);
+  expect_level(plan.levels[3], 1, 300, 30, true);
+  // p = 5 over two levels is 2 and 4 partitions: c 2^(L-1) with c = 5 / 2.
+  const SimplifyPlan five = plan_simplify(test::icosphere(4), to(100, 5));
+  EXPECT_EQ(five.partitions, 4);
+  ASSERT_EQ(five.levels.size(), 3u);
+  expect_level(five.levels[0], 4, 360, 30, false);
+  expect_level(five.levels[1], 2, 200, 30, false);
+}
+
+TEST(Plan, GlobalKRule) {
+  const Mesh sphere = test::icosphere(5);
+  // target / 20 = 200, clamped to 100.
+  EXPECT_EQ(plan_simplify(sphere, to(4000, 2)).global_k, 100);
+  // target / 20 = 3, raised to k = 30, then lowered to target / 3 = 20.
+  EXPECT_EQ(plan_simplify(test::icosphere(4), to(60, 4)).global_k, 20);
+  SimplifyOptions o = to(600, 4);
+  o.fast.global_k = 40;
+  EXPECT_EQ(plan_simplify(sphere, o).global_k, 40);
+  EXPECT_EQ(plan_simplify(sphere, o).levels.back().k, 40);
+  o.fast.global_stage = 1.0;
+  const SimplifyPlan none = plan_simplify(sphere, o);
+  EXPECT_FALSE(none.global_stage);
+  EXPECT_EQ(none.global_k, 0);
+  EXPECT_EQ(none.levels.back().target, 600);
+  EXPECT_FALSE(none.levels.back().global);
+}
+
+TEST(Plan, ExactEngineHasNoGlobalStage) {
+  // 2562 / 200 = 13 partitions, k 15: 13 x 45 exceeds 500, 6 x 45 does not.
+  const SimplifyPlan plan = plan_simplify(test::icosphere(4), to(500, 0, SimplifyMethod::Exact));
+  EXPECT_EQ(plan.k, 15);
+  EXPECT_EQ(plan.vertices_per_partition, 200);
+  EXPECT_EQ(plan.partitions, 12);
+  EXPECT_FALSE(plan.global_stage);
+  ASSERT_EQ(plan.levels.size(), 2u);
+  expect_level(plan.levels[0], 12, 540, 15, false);
+  expect_level(plan.levels[1], 6, 500, 15, false);
+}
+
+TEST(Plan, BaselinesHaveNoLevels) {
+  const Mesh sphere = test::icosphere(3);
+  const SimplifyPlan qem = plan_simplify(sphere, to(100, 0, SimplifyMethod::Qem));
+  EXPECT_EQ(qem.k, 0);
+  EXPECT_EQ(qem.partitions, 0);
+  EXPECT_TRUE(qem.levels.empty());
+  EXPECT_EQ(plan_simplify(sphere, to(100, 0, SimplifyMethod::Lowpass)).k, 15);
+}
+
+TEST(Plan, BadOptionsThrow) {
+  const Mesh sphere = test::icosphere(2);
+  SimplifyOptions o = to(80);
+  o.k = 60;  // needs 180 vertices
+  EXPECT_THROW(plan_simplify(sphere, o), ParameterError);
+  EXPECT_THROW(plan_simplify(sphere, SimplifyOptions{}), ParameterError);  // no target
+  EXPECT_THROW(plan_simplify(sphere, to(162)), ParameterError);
+  EXPECT_THROW(plan_simplify(sphere, to(80, 163)), ParameterError);
+  o = to(80);
+  o.fast.placements = {};
+  EXPECT_THROW(plan_simplify(sphere, o), ParameterError);
+  o = to(80);
+  o.exact.similar = -1;
+  EXPECT_THROW(plan_simplify(sphere, o), ParameterError);
+  o = to(80);
+  o.fast.geometric_weight = -1;
+  EXPECT_THROW(plan_simplify(sphere, o), ParameterError);
+  EXPECT_THROW(plan_simplify(test::moebius_strip(), to(4)), InputError);
+}
+
+TEST(Plan, ResultCarriesThePlanThatRan) {
+  const Mesh sphere = test::icosphere(3);  // 642 vertices: 2 partitions, then the global stage
+  const SimplifyOptions o = to(150, 2);
+  const SimplifyPlan plan = plan_simplify(sphere, o);
+  ASSERT_EQ(plan.levels.size(), 2u);
+  const SimplifyResult r = simplify(sphere, o);
+  ASSERT_TRUE(r.reached_target) << r.message;
+  EXPECT_EQ(r.plan.partitions, plan.partitions);
+  EXPECT_EQ(r.plan.global_k, r.global_k);
+  EXPECT_EQ(r.plan.k, r.k);
+  ASSERT_EQ(r.levels.size(), plan.levels.size());
+  for (size_t i = 0; i < r.levels.size(); ++i) {
+    EXPECT_EQ(r.levels[i].k, plan.levels[i].k) << i;
+    EXPECT_EQ(r.levels[i].target, plan.levels[i].target) << i;
+    EXPECT_EQ(r.levels[i].global, plan.levels[i].global) << i;
+    EXPECT_EQ(r.levels[i].partitions, plan.levels[i].partitions) << i;  // one component
+  }
+}
+
+}  // namespace
+}  // namespace specsimp
