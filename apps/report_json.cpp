@@ -41,6 +41,24 @@ json eval_json(const std::string& fine, const std::string& coarse, const std::st
   return j;
 }
 
+json plan_json(const SimplifyPlan& plan) {
+  json levels = json::array();
+  for (const PlannedLevel& l : plan.levels)
+    levels.push_back(
+        {{"partitions", l.partitions}, {"target", l.target}, {"k", l.k}, {"global", l.global}});
+  return {{"method", method_name(plan.method)},
+          {"input_vertices", plan.input_vertices},
+          {"target", plan.target},
+          {"k", plan.k},
+          {"partitions", plan.partitions},
+          {"vertices_per_partition", plan.vertices_per_partition},
+          {"levels", levels},
+          {"global_stage", plan.global_stage},
+          {"global_stage_from", plan.global_stage_from},
+          {"global_k", plan.global_k},
+          {"threads", plan.threads}};
+}
+
 json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
   json levels = json::array();
   for (const LevelReport& l : r.levels)
@@ -86,6 +104,7 @@ json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
                        : o.method == SimplifyMethod::Exact
                            ? json{{"similar", o.exact.similar}, {"candidates", o.exact.candidates}}
                            : json::object()},
+            {"plan", plan_json(r.plan)},
             {"input_vertices", r.input_vertices},
             {"output_vertices", r.mesh.num_vertices()},
             {"output_faces", r.mesh.num_faces()},

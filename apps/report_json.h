@@ -44,7 +44,11 @@ struct ReportInputs {
   double eval_seconds = 0, wall_seconds = 0;
 };
 
-/// The `simplify --report` document.
+/// A SimplifyPlan as JSON: its fields under their C++ names, the method by its
+/// command-line name, the levels as {partitions, target, k, global}.
+nlohmann::json plan_json(const SimplifyPlan& plan);
+
+/// The `simplify --report` document (the plan that ran under "plan").
 nlohmann::json simplify_report_json(const SimplifyResult& r, const ReportInputs& in);
 
 }  // namespace specsimp::cli

@@ -3,6 +3,7 @@
 #include <specsimp/version.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -128,6 +129,33 @@ TEST(Cli, SimplifyWritesMeshProjectionAndReport) {
   for (const char* key : {"\"parameters\"", "\"levels\"", "\"eigensolves\"", "\"seconds\"",
                           "\"metrics\"", "\"CL\"", "\"reached_target\": true"})
     EXPECT_NE(ss.str().find(key), std::string::npos) << key;
+}
+
+TEST(Cli, ReportHasThePlanThatRan) {
+  const fs::path dir = specsimp::test::fresh_dir("cli_plan");
+  const std::string rep = (dir / "s.json").string();
+  const CliRun r = run("simplify " + data("sphere.obj") + " -o " + (dir / "s.off").string() +
+                       " --target 200 --partitions 2 --no-eval --report " + rep);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(specsimp::test::slurp(rep));
+  const nlohmann::json& plan = report.at("plan");
+  EXPECT_EQ(plan.at("method"), "fast");
+  EXPECT_EQ(plan.at("input_vertices"), 642);
+  EXPECT_EQ(plan.at("target"), 200);
+  EXPECT_EQ(plan.at("k"), 30);
+  EXPECT_EQ(plan.at("partitions"), 2);
+  EXPECT_EQ(plan.at("global_stage"), true);
+  EXPECT_EQ(plan.at("global_stage_from"), 400);
+  EXPECT_EQ(plan.at("global_k"), 30);
+  EXPECT_GE(plan.at("threads").get<int>(), 1);
+  const nlohmann::json& levels = plan.at("levels");
+  ASSERT_EQ(levels.size(), report.at("levels").size());
+  for (size_t i = 0; i < levels.size(); ++i) {
+    EXPECT_EQ(levels[i].at("target"), report["levels"][i].at("target")) << i;
+    EXPECT_EQ(levels[i].at("k"), report["levels"][i].at("k")) << i;
+    EXPECT_EQ(levels[i].at("global"), report["levels"][i].at("global")) << i;
+  }
+  EXPECT_EQ(levels.back().at("partitions"), 1);
 }
 
 TEST(Cli, SurfaceCheckCanBeTurnedOff) {

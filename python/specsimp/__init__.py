@@ -126,7 +126,9 @@ class Result:
     P       scipy.sparse.csr_matrix, m x n: the projection from the (prepared) input's
             vertices to the output's (rows sum to 1); f_coarse = P @ f_fine
     report  dict, the content of the CLI's `simplify --report` JSON ("input" and
-            "output" are None: there are no files)
+            "output" are None: there are no files); report["plan"] is the plan that
+            ran (SimplifyPlan: partitions, levels with their targets and k, global
+            stage), report["levels"] what each level did
     input_V, input_F  the input as simplified: after the automatic repairs the CLI
             makes too (identical to the given arrays for a clean mesh); P's columns
             are its vertices

@@ -85,6 +85,19 @@ def test_simplify_result(bunny):
     assert r.report["parameters"]["method"] == "fast" and r.report["parameters"]["eval_k"] == 0
 
 
+def test_simplify_report_has_the_plan():
+    V, F = specsimp.read_mesh(data("sphere.obj"))
+    r = specsimp.simplify(V, F, target=200, partitions=2, global_k=40, evaluate=False)
+    plan = r.report["plan"]
+    assert plan["method"] == "fast" and plan["target"] == 200 and plan["k"] == 30
+    assert plan["partitions"] == 2 and plan["global_stage"] and plan["global_stage_from"] == 400
+    assert plan["global_k"] == 40 and plan["threads"] >= 1
+    assert [l["target"] for l in plan["levels"]] == [l["target"] for l in r.report["levels"]]
+    assert [l["k"] for l in plan["levels"]] == [30, 40]
+    r = specsimp.simplify(V, F, target=200, method="qem", evaluate=False)
+    assert r.report["plan"]["levels"] == [] and r.report["plan"]["partitions"] == 0
+
+
 def test_simplify_repairs_as_the_cli_does():
     V, F = specsimp.read_mesh(data("sphere.obj"))
     F2 = F.copy()
