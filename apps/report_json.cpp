@@ -41,6 +41,24 @@ json eval_json(const std::string& fine, const std::string& coarse, const std::st
   return j;
 }
 
+json plan_json(const SimplifyPlan& plan) {
+  json levels = json::array();
+  for (const PlannedLevel& l : plan.levels)
+    levels.push_back(
+        {{"partitions", l.partitions}, {"target", l.target}, {"k", l.k}, {"global", l.global}});
+  return {{"method", method_name(plan.method)},
+          {"input_vertices", plan.input_vertices},
+          {"target", plan.target},
+          {"k", plan.k},
+          {"partitions", plan.partitions},
+          {"vertices_per_partition", plan.vertices_per_partition},
+          {"levels", levels},
+          {"global_stage", plan.global_stage},
+          {"global_stage_from", plan.global_stage_from},
+          {"global_k", plan.global_k},
+          {"threads", plan.threads}};
+}
+
 json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
   json levels = json::array();
   for (const LevelReport& l : r.levels)
@@ -74,18 +92,19 @@ json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
               {"nonorientable", in.nonorientable},
               {"eval_k", in.eval_k}}},
             {"engine", o.method == SimplifyMethod::Fast
-                           ? json{{"placements", o.placements},
-                                  {"refresh_fraction", o.refresh_fraction},
-                                  {"placement_margin", o.placement_margin},
-                                  {"screening", o.screening},
-                                  {"local_correction", o.local_correction},
-                                  {"rescore_every", o.rescore_every},
-                                  {"geometric_weight", o.geometric_weight},
-                                  {"global_stage", r.global_k > 0 ? o.global_stage : 0.0},
+                           ? json{{"placements", o.fast.placements},
+                                  {"refresh_fraction", o.fast.refresh_fraction},
+                                  {"placement_margin", o.fast.placement_margin},
+                                  {"screening", o.fast.screening},
+                                  {"local_correction", o.fast.local_correction},
+                                  {"rescore_every", o.fast.rescore_every},
+                                  {"geometric_weight", o.fast.geometric_weight},
+                                  {"global_stage", r.global_k > 0 ? o.fast.global_stage : 0.0},
                                   {"global_k", r.global_k}}
                        : o.method == SimplifyMethod::Exact
-                           ? json{{"similar", o.similar}, {"candidates", o.candidates}}
+                           ? json{{"similar", o.exact.similar}, {"candidates", o.exact.candidates}}
                            : json::object()},
+            {"plan", plan_json(r.plan)},
             {"input_vertices", r.input_vertices},
             {"output_vertices", r.mesh.num_vertices()},
             {"output_faces", r.mesh.num_faces()},
