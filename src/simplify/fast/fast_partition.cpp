@@ -45,12 +45,8 @@
 namespace specsimp::detail {
 namespace {
 
-/// Edges estimated per parallel task when every candidate is rebuilt...
+/// Edges estimated per parallel task when every candidate is rebuilt.
 constexpr size_t kRebuildGrain = 32;
-/// ...and when the edges around a commit are re-estimated; fewer edges than
-/// kParallelRescoreMin are re-estimated serially.
-constexpr size_t kRescoreGrain = 4;
-constexpr size_t kParallelRescoreMin = 8;
 /// A popped entry is still the cheapest unless its fresh key exceeds the next one's by
 /// more than this relative round-off (which would make equal keys trade places forever).
 constexpr double kKeyTolerance = 1e-15;
@@ -279,7 +275,7 @@ class FastPartition {
         if (w > u && eligible(u, w)) edges.emplace_back(u, w);
     }
     basis_.warm_cache();
-    estimate_edges(edges, queue_.all(), kRebuildGrain);
+    estimate_edges(edges, queue_.all());
     for (size_t i = 0; i < edges.size(); ++i) {
       queue_.name(edges[i].first, edges[i].second, static_cast<int>(i));
       if (queue_.at(static_cast<int>(i)).valid) push(static_cast<int>(i));
@@ -422,10 +418,10 @@ class FastPartition {
   /// order (deterministic). The Ritz rows the estimates read must be cached first:
   /// ritz() refuses to write while they run.
   void estimate_edges(const std::vector<std::pair<Index, Index>>& edges,
-                      std::vector<Candidate>& out, size_t grain) {
+                      std::vector<Candidate>& out) {
     out.resize(edges.size());
     basis_.set_read_only(true);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), grain),
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), kRebuildGrain),
                       [&](const tbb::blocked_range<size_t>& range) {
                         Scratch& sc = tls_.local();
                         for (size_t i = range.begin(); i != range.end(); ++i)
@@ -435,31 +431,12 @@ class FastPartition {
     basis_.set_read_only(false);
   }
 
-  /// Re-estimates the given edges (u < v) in parallel: the estimates read the mesh
-  /// and the Ritz rows of the edges' stars, which are cached first so the
-  /// parallel part only reads. Results are stored in edge order (deterministic).
+  /// Re-estimates the edges (u < v) around a commit, serially. (In parallel, with their
+  /// Ritz rows cached first, the ~30 edges of a commit gave no shorter wall time, 20 %
+  /// more CPU: bunny -> 600 1.07 s wall / 1.39 s CPU against 1.01 / 1.03, armadillo ->
+  /// 3000 16.5 / 26.9 against 16.3 / 24.0; bench/results/speed.md, session 9.)
   void rescore(const std::vector<std::pair<Index, Index>>& edges) {
-    if (edges.size() < kParallelRescoreMin) {
-      for (const auto& [a, b] : edges) score_edge(a, b);
-      return;
-    }
-    // Warm the cache: the edges' ends and their neighbours (the stars' vertices);
-    // ritz() fills a row once per basis change, so repeated vertices cost a check.
-    for (const auto& [a, b] : edges)
-      for (Index c : {a, b})
-        for (Index f : mesh_.star(c))
-          if (mesh_.face_alive(f))
-            for (Index w : mesh_.face(f))
-              if (inside(w)) basis_.ritz(slot(w));
-    estimate_edges(edges, fresh_, kRescoreGrain);
-    for (size_t i = 0; i < edges.size(); ++i) {
-      const int index = queue_.find_or_add(edges[i].first, edges[i].second);
-      Candidate& c = queue_.at(index);
-      const unsigned version = c.version + 1;
-      std::swap(c, fresh_[i]);
-      c.version = version;
-      if (c.valid) push(index);
-    }
+    for (const auto& [a, b] : edges) score_edge(a, b);
   }
 
   EditMesh& mesh_;
@@ -472,8 +449,7 @@ class FastPartition {
   MarginalCost cost_;
   LegalityOptions cheap_legality_;  ///< options_.legality without the input-surface rule
   Scratch scratch_;                 ///< for the serial parts
-  tbb::enumerable_thread_specific<Scratch> tls_;  ///< for the parallel parts
-  std::vector<Candidate> fresh_;
+  tbb::enumerable_thread_specific<Scratch> tls_;  ///< for the parallel rebuilds
   std::vector<char> interior_;  ///< per slot, interior-only passes
   Index refresh_at_ = 0;
   int since_rescore_ = 0;
