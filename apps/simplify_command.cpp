@@ -50,13 +50,17 @@ PrepareOptions file_prepare_options(const std::string& name, const ReadInfo& rea
   o.split_hint = "--repair splits it into a manifold mesh";
   o.non_orientable_hint = "--repair cuts it open along a seam, --drop-nonorientable removes it";
   o.all_dropped_hint = "--repair cuts them open instead";
+  auto counted = [](Index n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+  };
   if (read_info.triangulated_polygons > 0)
     o.earlier_changes =
-        "triangulated " + std::to_string(read_info.triangulated_polygons) + " polygons";
+        "triangulated " + counted(read_info.triangulated_polygons, "polygon", "polygons");
   if (read_info.dropped_unreferenced > 0)
     o.earlier_changes += (o.earlier_changes.empty() ? "" : ", ") + std::string("dropped ") +
-                         std::to_string(read_info.dropped_unreferenced) +
-                         " unreferenced vertices of the file";
+                         counted(read_info.dropped_unreferenced, "unreferenced vertex",
+                                 "unreferenced vertices") +
+                         " of the file";
   return o;
 }
 

@@ -301,7 +301,7 @@ TEST(CliRepair, NonOrientableIsNamedAndCutOrDropped) {
   const auto dropped = run_cli(simplify + "--drop-nonorientable");
   ASSERT_EQ(dropped.code, 0) << dropped.err;
   EXPECT_EQ(dropped.err, "specsimp: warning: " + both +
-                             ": dropped 1 non-orientable components (7 faces), removed 7 "
+                             ": dropped 1 non-orientable component (7 faces), removed 7 "
                              "unreferenced vertices\n");
   Mesh o = read_mesh(out);
   EXPECT_EQ(count_components(o), 1);
@@ -310,7 +310,7 @@ TEST(CliRepair, NonOrientableIsNamedAndCutOrDropped) {
   const auto cut = run_cli(simplify + "--repair");
   ASSERT_EQ(cut.code, 0) << cut.err;
   EXPECT_EQ(cut.err.rfind("specsimp: warning: " + both +
-                              ": cut 1 non-orientable components open along 1 seam edges, "
+                              ": cut 1 non-orientable component open along 1 seam edge, "
                               "flipped ",
                           0),
             0u)
@@ -328,7 +328,7 @@ TEST(CliRepair, NonOrientableIsNamedAndCutOrDropped) {
       run_cli("simplify " + alone + " -o " + out + " --target 5 --drop-nonorientable");
   EXPECT_EQ(none.code, 1);
   EXPECT_EQ(none.err, "specsimp: error: " + alone +
-                          ": no component is orientable (1 components, 7 faces, all dropped); "
+                          ": no component is orientable (1 component, 7 faces, all dropped); "
                           "--repair cuts them open instead\n");
 }
 
@@ -337,7 +337,7 @@ TEST(CliRepair, KleinBottleIsCutOpenByRepair) {
   const std::string in = write_klein_bottle(dir), out = (dir / "o.off").string();
   const auto r = run_cli("simplify " + in + " -o " + out + " --target 40 -q --no-eval --repair");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find(": cut 1 non-orientable components open along "), std::string::npos)
+  EXPECT_NE(r.err.find(": cut 1 non-orientable component open along "), std::string::npos)
       << r.err;
   const MeshStats s = mesh_stats(read_mesh(out));
   EXPECT_TRUE(s.manifold && s.oriented && s.orientable);
@@ -365,14 +365,14 @@ TEST(CliRepair, NonManifoldVertexIsSplitByDefaultWithOneWarning) {
   write_mesh(in, m);
   const auto info = run_cli("info " + in);
   EXPECT_NE(info.out.find("simplify:        accepted after repairs: dropped 1 unreferenced "
-                          "vertices of the file, split 1 non-manifold vertices\n"),
+                          "vertex of the file, split 1 non-manifold vertex\n"),
             std::string::npos)
       << info.out;
   const auto r = run_cli("simplify " + in + " -o " + out + " --target 300 -q --no-eval");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "specsimp: warning: " + in +
-                       ": dropped 1 unreferenced vertices of the file, split 1 non-manifold "
-                       "vertices\n");
+                       ": dropped 1 unreferenced vertex of the file, split 1 non-manifold "
+                       "vertex\n");
   const MeshStats s = mesh_stats(read_mesh(out));
   EXPECT_TRUE(s.manifold && s.oriented);
   EXPECT_EQ(s.components, 2);

@@ -194,7 +194,7 @@ TEST(Cli, SimplifyRefusesNonManifoldAndRepairsOrientation) {
   std::ofstream(un) << "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 3 2\n";
   const CliRun r2 = run("simplify " + un + " -o " + out + " --target 3 -q");
   EXPECT_EQ(r2.code, 0) << r2.err;
-  EXPECT_NE(r2.err.find("flipped 1 faces"), std::string::npos) << r2.err;
+  EXPECT_NE(r2.err.find("flipped 1 face"), std::string::npos) << r2.err;
   EXPECT_TRUE(fs::exists(out));
 }
 
@@ -319,9 +319,9 @@ TEST(Cli, TriangleSoupIsRepairedWithOneWarning) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(count_lines(r.err), 1) << r.err;
   for (const std::string& part :
-       {std::string("dropped 1 unreferenced vertices of the file"),
+       {std::string("dropped 1 unreferenced vertex of the file"),
         "merged " + std::to_string(3 * s.num_faces() - s.num_vertices()) + " coincident vertices",
-        std::string("removed 1 duplicate faces")})
+        std::string("removed 1 duplicate face")})
     EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
   const specsimp::Mesh m = specsimp::read_mesh(out);
   EXPECT_EQ(m.num_vertices(), 300);
@@ -355,7 +355,7 @@ TEST(Cli, NonManifoldIsRefusedUnlessRepairIsGiven) {
 
   const CliRun r2 = run("simplify " + in + " -o " + out + " --target 300 -q --no-eval --k 10 --repair");
   ASSERT_EQ(r2.code, 0) << r2.err;
-  EXPECT_NE(r2.err.find("detached 1 faces"), std::string::npos) << r2.err;
+  EXPECT_NE(r2.err.find("detached 1 face"), std::string::npos) << r2.err;
   const specsimp::Mesh o = specsimp::read_mesh(out);
   EXPECT_EQ(o.num_vertices(), 300);
   EXPECT_TRUE(specsimp::mesh_stats(o).manifold);

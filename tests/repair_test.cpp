@@ -59,7 +59,7 @@ TEST(Repair, FaceRepeatingAVertexAndItsLoneVertexAreRemoved) {
   EXPECT_EQ(m.num_vertices(), 3);
   EXPECT_EQ(m.num_faces(), 1);
   EXPECT_EQ(r.old_to_new, (std::vector<Index>{0, 1, 2, -1}));
-  EXPECT_EQ(r.summary(), "removed 1 faces that repeat a vertex, removed 1 unreferenced vertices");
+  EXPECT_EQ(r.summary(), "removed 1 face that repeats a vertex, removed 1 unreferenced vertex");
 }
 
 TEST(Repair, CoincidentVerticesOfASplitQuadAreMerged) {
@@ -95,7 +95,7 @@ TEST(Repair, InconsistentOrientationIsFlipped) {
   Mesh m = make({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 3, 2}});
   const RepairReport r = repair_mesh(m);
   EXPECT_EQ(r.flipped_faces, 1);
-  EXPECT_EQ(r.summary(), "flipped 1 faces to orient the mesh consistently");
+  EXPECT_EQ(r.summary(), "flipped 1 face to orient the mesh consistently");
   EXPECT_EQ(m.F.row(1), Eigen::RowVector3i(0, 2, 3));
   EXPECT_TRUE(mesh_stats(m).oriented);
 }
@@ -147,7 +147,7 @@ TEST(Repair, MoebiusStripIsCutOpenIntoADisk) {
   EXPECT_EQ(s.boundary_loops, 1);  // a disk: the strip's boundary and both sides of the cut
   EXPECT_EQ(s.boundary_edges, 9);
   EXPECT_EQ(s.euler_characteristic, 1);
-  EXPECT_EQ(r.summary(), "cut 1 non-orientable components open along 1 seam edges, flipped " +
+  EXPECT_EQ(r.summary(), "cut 1 non-orientable component open along 1 seam edge, flipped " +
                              std::to_string(r.flipped_faces) +
                              " faces to orient the mesh consistently");
   EXPECT_EQ(r.old_to_new, (std::vector<Index>{0, 1, 2, 3, 4, 5, 6}));
@@ -200,7 +200,7 @@ TEST(Repair, NonOrientableComponentIsDroppedAndTheClosedOneKept) {
   EXPECT_EQ(m.F, tet.F);
   EXPECT_EQ(r.face_origin, (std::vector<Index>{0, 1, 2, 3}));
   EXPECT_EQ(r.summary(),
-            "dropped 1 non-orientable components (7 faces), removed 7 unreferenced vertices");
+            "dropped 1 non-orientable component (7 faces), removed 7 unreferenced vertices");
   const MeshStats s = mesh_stats(m);
   EXPECT_TRUE(s.manifold && s.oriented && s.orientable);
   EXPECT_EQ(s.boundary_loops, 0);
@@ -263,7 +263,7 @@ TEST(Repair, PrepareNamesTheNonOrientableComponent) {
   copy = m;
   const Preparation p = prepare_mesh(copy, o);
   EXPECT_EQ(p.changes,
-            "dropped 1 non-orientable components (7 faces), removed 7 unreferenced vertices");
+            "dropped 1 non-orientable component (7 faces), removed 7 unreferenced vertices");
   EXPECT_EQ(copy.num_faces(), 4);
 
   Mesh only_strip = strip;
@@ -272,7 +272,7 @@ TEST(Repair, PrepareNamesTheNonOrientableComponent) {
     ADD_FAILURE() << "no exception";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "two.off: no component is orientable (1 components, 7 faces, all dropped); "
+              "two.off: no component is orientable (1 component, 7 faces, all dropped); "
               "NonOrientable::Cut cuts them open instead");
   }
 }
@@ -294,7 +294,7 @@ TEST(Repair, CoincidentVerticesAreKeptApartWhenMergingIsNonManifold) {
   EXPECT_FALSE(r.changed());
   EXPECT_EQ(m.num_vertices(), 8);
   EXPECT_TRUE(mesh_stats(m).manifold);
-  EXPECT_NE(r.summary().find("kept 1 coincident vertices apart"), std::string::npos);
+  EXPECT_NE(r.summary().find("kept 1 coincident vertex apart"), std::string::npos);
 }
 
 Mesh bowtie() {  // two triangles sharing only vertex 0
@@ -313,7 +313,7 @@ TEST(Repair, NonManifoldVertexIsSplitByDefault) {
   EXPECT_EQ(r.split_fan_vertices, 1);
   EXPECT_EQ(r.split_vertices, 0);
   EXPECT_EQ(r.detached_faces, 0);
-  EXPECT_EQ(r.summary(), "split 1 non-manifold vertices");
+  EXPECT_EQ(r.summary(), "split 1 non-manifold vertex");
   ASSERT_EQ(m.num_vertices(), 6);
   EXPECT_EQ(m.V.row(5), m.V.row(0));
   EXPECT_EQ(m.F.row(1), Eigen::RowVector3i(5, 3, 4));
@@ -353,7 +353,7 @@ TEST(Repair, EdgeWithThreeFacesIsSplitIntoAManifold) {
   EXPECT_TRUE(s.oriented);
   EXPECT_EQ(s.components, 2);
   EXPECT_EQ(r.summary(),
-            "detached 1 faces from non-manifold edges, added 2 vertex copies to split "
+            "detached 1 face from non-manifold edges, added 2 vertex copies to split "
             "non-manifold vertices");
   valid_kernel(m);
 }

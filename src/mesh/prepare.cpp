@@ -5,6 +5,8 @@
 #include <specsimp/errors.h>
 #include <specsimp/repair.h>
 
+#include "counted.h"
+
 #include <string>
 #include <vector>
 
@@ -59,18 +61,20 @@ Preparation prepare_mesh(Mesh& mesh, const PrepareOptions& options) {
     const Index others = repair.non_orientable_components - 1;
     throw InputError(
         prefix + "component " + std::to_string(repair.first_non_orientable_component) + " (" +
-        std::to_string(repair.first_non_orientable_faces) + " faces, face " + std::to_string(face) +
+        detail::counted(repair.first_non_orientable_faces, "face", "faces") + ", face " +
+        std::to_string(face) +
         " of " + options.face_source + " among them) is not orientable " +
         "(a Moebius strip or similar" +
-        (others > 0 ? "; " + std::to_string(others) + " other components are not orientable either"
-                    : "") +
+        (others == 1   ? "; 1 other component is not orientable either"
+         : others > 1 ? "; " + std::to_string(others) + " other components are not orientable either"
+                      : "") +
         "); " + options.non_orientable_hint);
   }
   if (mesh.num_faces() == 0 && repair.dropped_components > 0)
     throw InputError(prefix + "no component is orientable (" +
-                     std::to_string(repair.dropped_components) + " components, " +
-                     std::to_string(repair.dropped_faces) + " faces, all dropped); " +
-                     options.all_dropped_hint);
+                     detail::counted(repair.dropped_components, "component", "components") +
+                     ", " + detail::counted(repair.dropped_faces, "face", "faces") +
+                     ", all dropped); " + options.all_dropped_hint);
   if (repair.zero_area_faces > 0) {
     // A vertex with no area around it has no mass: the eigenproblem would be singular.
     std::vector<double> area(static_cast<size_t>(mesh.num_vertices()), 0.0);
@@ -80,10 +84,14 @@ Preparation prepare_mesh(Mesh& mesh, const PrepareOptions& options) {
       if (area[v] == 0.0)
         throw InputError(prefix + "vertex " + std::to_string(v) +
                          " of the repaired mesh has only zero-area faces (" +
-                         std::to_string(repair.zero_area_faces) + " zero-area faces in all)");
+                         detail::counted(repair.zero_area_faces, "zero-area face",
+                                         "zero-area faces") +
+                         " in all)");
     p.changes =
         joined(p.changes,
-               std::to_string(repair.zero_area_faces) + " faces have zero area (first: face " +
+               (repair.zero_area_faces == 1
+                    ? std::string("1 face has zero area (face ")
+                    : std::to_string(repair.zero_area_faces) + " faces have zero area (first: face ") +
                    std::to_string(repair.first_zero_area_face) + " of the repaired mesh), kept",
                "; ");
   }

@@ -4,6 +4,7 @@
 #include <specsimp/errors.h>
 #include <specsimp/mesh.h>
 
+#include "counted.h"
 #include "topology.h"
 
 #include <algorithm>
@@ -337,26 +338,40 @@ NonOrientable non_orientable_from_name(const std::string& name) {
 }
 
 std::string RepairReport::summary() const {
+  using detail::counted;
   std::string s;
-  auto add_phrase = [&s](Index n, const std::string& before, const std::string& after) {
+  auto add = [&s](Index n, const std::string& phrase) {
     if (n == 0) return;
     if (!s.empty()) s += ", ";
-    s += before + std::to_string(n) + after;
+    s += phrase;
   };
-  add_phrase(degenerate_faces, "removed ", " faces that repeat a vertex");
-  add_phrase(merged_vertices, "merged ", " coincident vertices");
-  add_phrase(unmerged_coincident, "kept ",
-             " coincident vertices apart (merging them is non-manifold)");
-  add_phrase(duplicate_faces, "removed ", " duplicate faces");
-  add_phrase(split_fan_vertices, "split ", " non-manifold vertices");
-  add_phrase(detached_faces, "detached ", " faces from non-manifold edges");
-  add_phrase(split_vertices, "added ", " vertex copies to split non-manifold vertices");
-  add_phrase(cut_edges > 0 ? non_orientable_components : 0, "cut ",
-             " non-orientable components open along " + std::to_string(cut_edges) + " seam edges");
-  add_phrase(dropped_components, "dropped ",
-             " non-orientable components (" + std::to_string(dropped_faces) + " faces)");
-  add_phrase(flipped_faces, "flipped ", " faces to orient the mesh consistently");
-  add_phrase(unreferenced_vertices, "removed ", " unreferenced vertices");
+  add(degenerate_faces, "removed " + counted(degenerate_faces, "face that repeats a vertex",
+                                             "faces that repeat a vertex"));
+  add(merged_vertices,
+      "merged " + counted(merged_vertices, "coincident vertex", "coincident vertices"));
+  add(unmerged_coincident,
+      "kept " + counted(unmerged_coincident, "coincident vertex", "coincident vertices") +
+          " apart (merging them is non-manifold)");
+  add(duplicate_faces, "removed " + counted(duplicate_faces, "duplicate face", "duplicate faces"));
+  add(split_fan_vertices, "split " + counted(split_fan_vertices, "non-manifold vertex",
+                                             "non-manifold vertices"));
+  add(detached_faces,
+      "detached " + counted(detached_faces, "face", "faces") + " from non-manifold edges");
+  add(split_vertices, "added " + counted(split_vertices, "vertex copy", "vertex copies") +
+                          " to split non-manifold vertices");
+  add(cut_edges > 0 ? non_orientable_components : 0,
+      "cut " +
+          counted(non_orientable_components, "non-orientable component",
+                  "non-orientable components") +
+          " open along " + counted(cut_edges, "seam edge", "seam edges"));
+  add(dropped_components,
+      "dropped " +
+          counted(dropped_components, "non-orientable component", "non-orientable components") +
+          " (" + counted(dropped_faces, "face", "faces") + ")");
+  add(flipped_faces,
+      "flipped " + counted(flipped_faces, "face", "faces") + " to orient the mesh consistently");
+  add(unreferenced_vertices, "removed " + counted(unreferenced_vertices, "unreferenced vertex",
+                                                  "unreferenced vertices"));
   return s;
 }
 

@@ -102,7 +102,7 @@ def test_simplify_repairs_as_the_cli_does():
     V, F = specsimp.read_mesh(data("sphere.obj"))
     F2 = F.copy()
     F2[5] = F2[5, ::-1]  # against its neighbours (the first face sets the orientation)
-    with pytest.warns(UserWarning, match="flipped 1 faces"):
+    with pytest.warns(UserWarning, match="flipped 1 face"):
         r = specsimp.simplify(V, F2, target=200, evaluate=False)
     assert np.array_equal(np.delete(r.input_F, 5, 0), np.delete(F, 5, 0))
     assert any(np.array_equal(np.roll(r.input_F[5], s), F[5]) for s in range(3))
@@ -129,7 +129,7 @@ def test_repair_splits_a_bowtie_by_default():
     V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [-1, 0, 0], [-1, -1, 0]], float)
     F = np.array([[0, 1, 2], [0, 3, 4]], np.int32)
     Vr, Fr, info = specsimp.repair(V, F)
-    assert info["split_fan_vertices"] == 1 and info["summary"] == "split 1 non-manifold vertices"
+    assert info["split_fan_vertices"] == 1 and info["summary"] == "split 1 non-manifold vertex"
     assert Vr.shape == (6, 3) and list(Fr[1]) == [5, 3, 4]
 
 
@@ -160,10 +160,10 @@ def test_simplify_names_or_repairs_a_non_orientable_component():
         f"mesh: component 1 (7 faces, face {n} of F among them) is not orientable (a Moebius "
         "strip or similar); nonorientable='cut' cuts it open along a seam, "
         "nonorientable='drop' removes it")
-    with pytest.warns(UserWarning, match="dropped 1 non-orientable components"):
+    with pytest.warns(UserWarning, match="dropped 1 non-orientable component"):
         r = specsimp.simplify(V, F, target=300, evaluate=False, nonorientable="drop")
     assert r.input_F.shape == Fs.shape and r.report["parameters"]["nonorientable"] == "drop"
-    with pytest.warns(UserWarning, match="cut 1 non-orientable components open"):
+    with pytest.warns(UserWarning, match="cut 1 non-orientable component open"):
         r = specsimp.simplify(V, F, target=300, evaluate=False, split_nonmanifold=True)
     assert r.input_V.shape[0] == V.shape[0] + 2 and r.V.shape[0] == 300
 
