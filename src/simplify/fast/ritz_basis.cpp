@@ -104,15 +104,21 @@ bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::Ma
     while (group_[i] != i) i = group_[i] = group_[group_[i]];
     return i;
   };
+  // The rotations are kept in `vectors`: without a coupled pair they are the answer.
+  vectors.resize(k, k);
+  values.resize(k);
   bool coupled = false;
   for (Eigen::Index j = 0; j < k; ++j)
-    for (Eigen::Index i = 0; i < k; ++i)
-      if (i != j && !(std::abs((A_in(i, j) - lambda_[j] * B_in(i, j)) / (lambda_[j] - lambda_[i])) <=
-                      kFirstOrderRotation)) {
+    for (Eigen::Index i = 0; i < k; ++i) {
+      if (i == j) continue;
+      const double z = (A_in(i, j) - lambda_[j] * B_in(i, j)) / (lambda_[j] - lambda_[i]);
+      vectors(i, j) = z;
+      if (!(std::abs(z) <= kFirstOrderRotation)) {
         coupled = true;
         const Eigen::Index a = root(i), b = root(j);
         if (a != b) group_[std::max(a, b)] = std::min(a, b);
       }
+    }
   // Each coupled group G: its block solved exactly (Y_G^T A_GG Y_G = diag(mu),
   // Y_G^T B_GG Y_G = I), and the problem rotated by T = blockdiag(Y_G), in which every
   // remaining coupling is small; first-order theory there, then vectors = T Y'.
@@ -149,20 +155,20 @@ bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::Ma
     A = &rotated_A_;
     B = &rotated_B_;
   }
-  vectors.resize(k, k);
-  values.resize(k);
   for (Eigen::Index j = 0; j < k; ++j) {
     const double lj = ell_[j];
-    const Eigen::Index gj = root(j);
-    for (Eigen::Index i = 0; i < k; ++i) {
-      if (i == j) continue;
-      if (coupled && root(i) == gj) {  // inside a group: solved exactly
-        vectors(i, j) = 0;
-        continue;
+    if (coupled) {  // the rotations again, in the rotated problem
+      const Eigen::Index gj = root(j);
+      for (Eigen::Index i = 0; i < k; ++i) {
+        if (i == j) continue;
+        if (root(i) == gj) {  // inside a group: solved exactly
+          vectors(i, j) = 0;
+          continue;
+        }
+        const double z = ((*A)(i, j) - lj * (*B)(i, j)) / (lj - ell_[i]);
+        if (!(std::abs(z) <= kFirstOrderRotation)) return false;
+        vectors(i, j) = z;
       }
-      const double z = ((*A)(i, j) - lj * (*B)(i, j)) / (lj - ell_[i]);
-      if (!(std::abs(z) <= kFirstOrderRotation)) return false;
-      vectors(i, j) = z;
     }
     vectors(j, j) = 1.0 - 0.5 * ((*B)(j, j) - 1.0);
     values[j] = (*A)(j, j) - lj * ((*B)(j, j) - 1.0);
