@@ -277,6 +277,30 @@ TEST(Repair, PrepareNamesTheNonOrientableComponent) {
   }
 }
 
+/// The refusal counts the other non-orientable components in the right number.
+TEST(Repair, PrepareCountsTheOtherNonOrientableComponents) {
+  const Mesh strip = test::moebius_strip();
+  for (const int strips : {2, 3}) {
+    Mesh m;
+    m.V.resize(strips * strip.num_vertices(), 3);
+    m.F.resize(strips * strip.num_faces(), 3);
+    for (int s = 0; s < strips; ++s) {
+      m.V.middleRows(s * strip.num_vertices(), strip.num_vertices()) =
+          (strip.V.array() + 5.0 * s).matrix();
+      m.F.middleRows(s * strip.num_faces(), strip.num_faces()) =
+          (strip.F.array() + s * strip.num_vertices()).matrix();
+    }
+    try {
+      prepare_mesh(m, PrepareOptions{});
+      ADD_FAILURE() << "no exception";
+    } catch (const InputError& e) {
+      const std::string others = strips == 2 ? "; 1 other component is not orientable either)"
+                                             : "; 2 other components are not orientable either)";
+      EXPECT_NE(std::string(e.what()).find(others), std::string::npos) << e.what();
+    }
+  }
+}
+
 /// Two tetrahedra, the second translated so that its vertex 0 lands exactly on the
 /// first one's vertex 0 position: the point contact must not be merged.
 TEST(Repair, CoincidentVerticesAreKeptApartWhenMergingIsNonManifold) {

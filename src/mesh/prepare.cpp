@@ -65,9 +65,9 @@ Preparation prepare_mesh(Mesh& mesh, const PrepareOptions& options) {
         std::to_string(face) +
         " of " + options.face_source + " among them) is not orientable " +
         "(a Moebius strip or similar" +
-        (others == 1   ? "; 1 other component is not orientable either"
-         : others > 1 ? "; " + std::to_string(others) + " other components are not orientable either"
-                      : "") +
+        (others > 0 ? "; " + detail::counted(others, "other component is", "other components are") +
+                          " not orientable either"
+                    : "") +
         "); " + options.non_orientable_hint);
   }
   if (mesh.num_faces() == 0 && repair.dropped_components > 0)
