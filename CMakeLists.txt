@@ -113,6 +113,7 @@ add_library(specsimp
   src/simplify/fast/fast_partition.cpp
   src/simplify/fast/ritz_basis.cpp
   src/simplify/fast/estimator.cpp
+  src/simplify/fast/spin_team.cpp
   src/simplify/baselines/greedy.cpp
   src/simplify/baselines/qem.cpp
 )

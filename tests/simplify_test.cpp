@@ -23,17 +23,21 @@ void expect_valid(const Mesh& m) {
   EXPECT_TRUE(e.validate(&why)) << why;
 }
 
-/// Runs with 1 and 2 threads; the outputs must be identical (§3.1.4 batches).
+/// Runs with 1, 2 and 3 threads; the outputs must be identical (§3.1.4 batches; with
+/// more than one thread, the threads without a partition left help the others' estimates,
+/// and 3 threads on this 2-core machine also oversubscribe it).
 void expect_thread_independent(const Mesh& mesh, SimplifyOptions o) {
   o.threads = 1;
   const SimplifyResult a = simplify(mesh, o);
-  o.threads = 2;
-  const SimplifyResult b = simplify(mesh, o);
   ASSERT_TRUE(a.reached_target) << a.message;
-  EXPECT_EQ(a.mesh.V, b.mesh.V);
-  EXPECT_EQ(a.mesh.F, b.mesh.F);
-  EXPECT_EQ((a.P - b.P).norm(), 0.0);
   expect_valid(a.mesh);
+  for (int threads : {2, 3}) {
+    o.threads = threads;
+    const SimplifyResult b = simplify(mesh, o);
+    EXPECT_EQ(a.mesh.V, b.mesh.V) << threads << " threads";
+    EXPECT_EQ(a.mesh.F, b.mesh.F) << threads << " threads";
+    EXPECT_EQ((a.P - b.P).norm(), 0.0) << threads << " threads";
+  }
 }
 
 /// The spectral method must preserve eigenvalues better than collapsing the same
@@ -66,7 +70,7 @@ Index total_collapses(const SimplifyResult& r) {
 
 }  // namespace
 
-TEST(Simplify, SameOutputForOneAndTwoThreads) {
+TEST(Simplify, SameOutputForAnyThreadCount) {
   const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
   SimplifyOptions o;
   o.target_vertices = 260;
@@ -75,7 +79,7 @@ TEST(Simplify, SameOutputForOneAndTwoThreads) {
   expect_thread_independent(sphere, o);
 }
 
-TEST(Simplify, SameOutputForOneAndTwoThreadsWithTheGeometricTerm) {
+TEST(Simplify, SameOutputForAnyThreadCountWithTheGeometricTerm) {
   // Four partitions: the interior-only passes merge the vertex quadrics of several
   // partitions at once, then the global stage reads them.
   SimplifyOptions o;
@@ -180,7 +184,7 @@ TEST(Simplify, BadParameters) {
   EXPECT_THROW(simplify(sphere, o), ParameterError);
 }
 
-TEST(SimplifyExact, SameOutputForOneAndTwoThreads) {
+TEST(SimplifyExact, SameOutputForAnyThreadCount) {
   const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
   SimplifyOptions o;
   o.method = SimplifyMethod::Exact;

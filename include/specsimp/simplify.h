@@ -178,8 +178,10 @@ struct SimplifyOptions {
   FastOptions fast;
   /// The exact engine's options (used by SimplifyMethod::Exact only).
   ExactOptions exact;
-  /// Worker threads for the batches (§3.1.4); 0: all cores. The output does not
-  /// depend on it.
+  /// Worker threads for the batches (§3.1.4); 0: all cores. With the fast engine, a
+  /// thread left without a partition helps the partitions still running with their
+  /// estimates (one partition, the global stage, the last of an odd count). The output
+  /// does not depend on it.
   int threads = 0;
   /// Legality checks of every collapse (§3.1.5).
   LegalityOptions legality;

@@ -9,6 +9,7 @@
 #include "baselines/baselines.h"
 #include "component_budget.h"
 #include "exact/time_estimate.h"
+#include "fast/spin_team.h"
 #include "partition_work.h"
 #include "progress.h"
 #include "quadrics.h"
@@ -371,15 +372,39 @@ class LevelRunner {
   /// it runs; ends the run if cancelled.
   template <class Chosen>
   void run_pass(Level& l, const std::vector<int>& indices, Chosen&& chosen) {
+    std::vector<PartitionWork*> pieces;
+    for (int i : indices)
+      if (chosen(l.works[i])) pieces.push_back(&l.works[i]);
+    // The fast engine: a thread with no piece left to start helps the pieces still
+    // running (spin_team.h), so a lone piece (one partition, the global stage, the
+    // last of an odd count) is not left to one core. The output is the same.
+    const bool helping = plan_.method == SimplifyMethod::Fast && plan_.threads > 1;
+    detail::TeamBoard board;
+    for (PartitionWork* w : pieces) {
+      w->board = helping ? &board : nullptr;
+      w->team_capacity = helping ? plan_.threads - 1 : 0;
+    }
+    std::atomic<size_t> next{0};
+    std::atomic<size_t> running{pieces.size()};
+    auto worker = [&] {
+      for (size_t i = next++; i < pieces.size(); i = next++) {
+        struct Finished {
+          std::atomic<size_t>& running;
+          ~Finished() { --running; }
+        } finished{running};
+        engine_(mesh_, tracker_, l.labels, *l.options, *pieces[i]);
+      }
+      if (!helping) return;
+      while (running.load() > 0) {
+        const auto team = board.pick();
+        if (!team || !team->serve()) std::this_thread::sleep_for(std::chrono::microseconds(50));
+      }
+    };
     auto pass = [&] {
       arena_.execute([&] {
         tbb::parallel_for(
-            size_t(0), indices.size(),
-            [&](size_t i) {
-              PartitionWork& w = l.works[indices[i]];
-              if (chosen(w)) engine_(mesh_, tracker_, l.labels, *l.options, w);
-            },
-            tbb::simple_partitioner());
+            0, helping ? plan_.threads : static_cast<int>(pieces.size()),
+            [&](int) { worker(); }, tbb::simple_partitioner());
       });
     };
     try {

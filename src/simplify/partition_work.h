@@ -13,6 +13,7 @@
 namespace specsimp::detail {
 
 class QuadricField;
+class TeamBoard;
 
 /// One partition at one level: its vertices, the faces entirely inside it, its
 /// budget of collapses and its reference spectrum Lambda_in.
@@ -26,6 +27,10 @@ struct PartitionWork {
   /// Fast engine: collapse only edges whose ends have all their neighbours inside
   /// (such passes run every partition of a level at once).
   bool interior_only = false;
+  /// Fast engine: where it posts its team (spin_team.h) for the pass's threads that
+  /// have no partition left, and how many of them it takes (null or 0: none).
+  TeamBoard* board = nullptr;
+  int team_capacity = 0;
   Index alive = 0;         ///< alive vertices now
   Index floor = 0;         ///< never fewer vertices than this (3k)
   Index budget = 0;        ///< collapses asked of it so far (cumulative)

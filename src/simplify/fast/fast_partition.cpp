@@ -17,6 +17,9 @@
 //  - an exact eigensolve refreshes (Lambda, Phi) every `refresh_fraction` collapses.
 // Candidates live in a priority queue keyed by the marginal L_evd increase; an entry
 // is re-keyed when popped (lazy update) and edges around a collapse are re-estimated.
+// Threads of the pass with no partition left join this one's team (spin_team.h): they
+// share the re-estimates and correct the queue's next entry ahead, with the same
+// results as one thread.
 //
 // This file is the driver (candidate selection, commits, refreshes); its parts:
 // star.h (a trial collapse's neighbourhood), ritz_basis.h (the tracked eigenbasis),
@@ -33,6 +36,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "../partition_work.h"
 #include "../quadrics.h"
@@ -40,6 +44,7 @@
 #include "estimator.h"
 #include "marginal_cost.h"
 #include "ritz_basis.h"
+#include "spin_team.h"
 #include "star.h"
 
 namespace specsimp::detail {
@@ -66,7 +71,20 @@ class FastPartition {
     cheap_legality_.check_input_surface = false;
   }
 
+  ~FastPartition() {
+    if (!team_) return;
+    work_.board->withdraw(team_.get());
+    team_->close();
+  }
+  FastPartition(const FastPartition&) = delete;
+  FastPartition& operator=(const FastPartition&) = delete;
+
   void run() {
+    if (work_.board && work_.team_capacity > 0) {
+      team_ = std::make_shared<SpinTeam>(work_.team_capacity);
+      team_scratch_.resize(static_cast<size_t>(team_->size()));
+      work_.board->post(team_);
+    }
     mark_interior();
     refresh();
     if (!work_.has_reference) {
@@ -312,6 +330,7 @@ class FastPartition {
   /// longer the cheapest. Shifts are re-estimated only around each collapse.
   bool select(Index& u, Index& v, double& alpha) {
     const auto& alphas = options_.fast.placements;
+    spec_index_ = -1;  // a correction made ahead holds until the mesh changes
     while (!queue_.empty()) {
       const HeapEntry top = queue_.top();
       queue_.pop();
@@ -324,7 +343,7 @@ class FastPartition {
         continue;
       }
       if (!c.corrected) {  // screened by first order: correct it now, queue again
-        estimate_candidate(c.u, c.v, c, scratch_, true);
+        correct_top(top.index);
         ++c.version;
         if (c.valid) push(top.index);
         continue;
@@ -349,6 +368,71 @@ class FastPartition {
       if (c.valid) push(top.index);
     }
     return false;
+  }
+
+  /// Corrects the screened candidate `index`, just popped from the top of the queue.
+  /// With a team, the next entry of the queue is corrected at the same time when it is
+  /// current and screened too: it often comes up next, in this select() (which
+  /// changes no mesh), and then takes that result. A result not taken is dropped; the
+  /// estimates are the same as one at a time.
+  void correct_top(int index) {
+    Candidate& c = queue_.at(index);
+    if (spec_index_ == index && spec_version_ == c.version) {
+      spec_.version = c.version;
+      std::swap(c, spec_);
+      spec_index_ = -1;
+      return;
+    }
+    const int next = team_ ? speculation_target(index) : -1;
+    if (next < 0) {
+      estimate_candidate(c.u, c.v, c, scratch_, true);
+      return;
+    }
+    const Candidate& n = queue_.at(next);
+    cache_star_rows(c.u, c.v, true);
+    cache_star_rows(n.u, n.v, true);
+    spec_index_ = next;
+    spec_version_ = n.version;
+    const Index nu = n.u, nv = n.v;
+    basis_.set_read_only(true);
+    team_->run(2, [&](size_t i, int member) {
+      Scratch& sc = team_scratch_[static_cast<size_t>(member)];
+      if (i == 0)
+        estimate_candidate(c.u, c.v, c, sc, true);
+      else
+        estimate_candidate(nu, nv, spec_, sc, true);
+    });
+    basis_.set_read_only(false);
+  }
+
+  /// The candidate of the queue's top entry, when that entry is current and its
+  /// candidate (not `index`) awaits its correction; -1 otherwise.
+  int speculation_target(int index) {
+    if (queue_.empty()) return -1;
+    const HeapEntry& top = queue_.top();
+    const Candidate& n = queue_.at(top.index);
+    if (top.index == index || !n.valid || n.version != top.version || n.corrected ||
+        n.stamp != star_stamp(n.u, n.v))
+      return -1;
+    return top.index;
+  }
+
+  /// Caches the Ritz rows that estimating edge (u, v) reads: those of the vertices of
+  /// the faces around u and v (the star: a screening estimate) and, with_correction,
+  /// around those too (the hat functions of the ring: the local correction).
+  void cache_star_rows(Index u, Index v, bool with_correction = false) {
+    for (Index c : {u, v})
+      for (Index f : mesh_.star(c))
+        if (mesh_.face_alive(f))
+          for (Index w : mesh_.face(f)) {
+            if (!inside(w)) continue;
+            basis_.ritz(slot(w));
+            if (!with_correction || w == u || w == v) continue;
+            for (Index g : mesh_.star(w))
+              if (mesh_.face_alive(g))
+                for (Index x : mesh_.face(g))
+                  if (inside(x)) basis_.ritz(slot(x));
+          }
   }
 
   /// Collapses, updates the Ritz basis exactly (k x k Rayleigh-Ritz, enriched by the
@@ -415,28 +499,57 @@ class FastPartition {
   }
 
   /// Estimates edges (u < v) into out[i] in parallel, per-thread Scratch, in edge
-  /// order (deterministic). The Ritz rows the estimates read must be cached first:
-  /// ritz() refuses to write while they run.
+  /// order (deterministic): on the team when this partition has one, else on TBB's
+  /// workers. The Ritz rows the estimates read must be cached first: ritz() refuses to
+  /// write while they run.
   void estimate_edges(const std::vector<std::pair<Index, Index>>& edges,
                       std::vector<Candidate>& out) {
     out.resize(edges.size());
     basis_.set_read_only(true);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), kRebuildGrain),
-                      [&](const tbb::blocked_range<size_t>& range) {
-                        Scratch& sc = tls_.local();
-                        for (size_t i = range.begin(); i != range.end(); ++i)
-                          estimate_candidate(edges[i].first, edges[i].second, out[i], sc,
-                                             !options_.fast.screening);
-                      });
+    const bool with_correction = !options_.fast.screening;
+    if (team_) {
+      const size_t chunks = (edges.size() + kRebuildGrain - 1) / kRebuildGrain;
+      team_->run(chunks, [&](size_t chunk, int member) {
+        Scratch& sc = team_scratch_[static_cast<size_t>(member)];
+        const size_t end = std::min(edges.size(), (chunk + 1) * kRebuildGrain);
+        for (size_t i = chunk * kRebuildGrain; i < end; ++i)
+          estimate_candidate(edges[i].first, edges[i].second, out[i], sc, with_correction);
+      });
+    } else {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), kRebuildGrain),
+                        [&](const tbb::blocked_range<size_t>& range) {
+                          Scratch& sc = tls_.local();
+                          for (size_t i = range.begin(); i != range.end(); ++i)
+                            estimate_candidate(edges[i].first, edges[i].second, out[i], sc,
+                                               with_correction);
+                        });
+    }
     basis_.set_read_only(false);
   }
 
-  /// Re-estimates the edges (u < v) around a commit, serially. (In parallel, with their
-  /// Ritz rows cached first, the ~30 edges of a commit gave no shorter wall time, 20 %
-  /// more CPU: bunny -> 600 1.07 s wall / 1.39 s CPU against 1.01 / 1.03, armadillo ->
-  /// 3000 16.5 / 26.9 against 16.3 / 24.0; bench/results/speed.md, session 9.)
+  /// Re-estimates the edges (u < v) around a commit: on the team (their Ritz rows
+  /// cached first) when it has one, serially otherwise. (Through TBB the ~30 edges of a commit gave no shorter wall time for
+  /// 20 % more CPU, session 9: its workers sleep between commits; the team spins.)
+  /// Queued in edge order either way: the output does not depend on the threads.
   void rescore(const std::vector<std::pair<Index, Index>>& edges) {
-    for (const auto& [a, b] : edges) score_edge(a, b);
+    if (!team_ || !options_.fast.screening || edges.size() < 2) {
+      for (const auto& [a, b] : edges) score_edge(a, b);
+      return;
+    }
+    for (const auto& [a, b] : edges) cache_star_rows(a, b);
+    rescored_.clear();
+    for (const auto& [a, b] : edges) rescored_.push_back(queue_.find_or_add(a, b));
+    basis_.set_read_only(true);
+    team_->run(edges.size(), [&](size_t i, int member) {
+      Candidate& c = queue_.at(rescored_[i]);
+      const unsigned version = c.version + 1;
+      estimate_candidate(edges[i].first, edges[i].second, c, team_scratch_[static_cast<size_t>(member)],
+                         false);
+      c.version = version;
+    });
+    basis_.set_read_only(false);
+    for (int index : rescored_)
+      if (queue_.at(index).valid) push(index);
   }
 
   EditMesh& mesh_;
@@ -462,6 +575,16 @@ class FastPartition {
   std::vector<Index> ring_, around_;
   std::vector<std::pair<Index, Index>> edges_;
   std::vector<int> hat_slots_;
+  std::vector<int> rescored_;  ///< rescore()'s candidate indices
+  /// The threads helping with the estimates (null: none; PartitionWork::board), and a
+  /// Scratch per member.
+  std::shared_ptr<SpinTeam> team_;
+  std::vector<Scratch> team_scratch_;
+  /// correct_top()'s correction made ahead: of candidate spec_index_ (-1: none) at
+  /// version spec_version_.
+  Candidate spec_;
+  int spec_index_ = -1;
+  unsigned spec_version_ = 0;
 };
 
 }  // namespace

@@ -1,0 +1,91 @@
+#pragma once
+// Private to the simplify module: the threads of a pass that have no partition left
+// help the partitions still running (the fast engine's parallel estimates). The ~30
+// re-estimates of a commit take ~0.1 ms; a task pool's worker sleeps between two
+// commits, and waking it took about as long (through TBB they gave no shorter wall
+// time, session 9). A helper here waits spinning for up to kSpinSeconds after its last
+// loop, then sleeps until the next one.
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace specsimp::detail {
+
+/// One partition's team: its own thread (member 0, which makes it and calls run()) and
+/// up to `capacity` helpers, threads that come and serve() it while it runs.
+class SpinTeam {
+ public:
+  /// A helper spins this long after its last loop before it sleeps (a refresh's
+  /// eigensolve, tens of milliseconds, puts it to sleep; the gap between two commits
+  /// does not).
+  static constexpr double kSpinSeconds = 2e-3;
+  /// Waits start with this many pause instructions (tens of microseconds), then yield
+  /// the core at every turn, so that an oversubscribed machine loses little to them.
+  static constexpr int kPauses = 1000;
+
+  explicit SpinTeam(int capacity);
+  /// Closes the team (close()).
+  ~SpinTeam();
+  SpinTeam(const SpinTeam&) = delete;
+  SpinTeam& operator=(const SpinTeam&) = delete;
+
+  /// Members: the owner (0) and the helper slots (1 ... capacity).
+  int size() const { return static_cast<int>(state_.size()) + 1; }
+
+  /// Calls body(i, member) for every i in [0, n), each i once, on the owner and the
+  /// helpers serving now, and returns when all are done (the first exception is
+  /// rethrown). Which member runs which i varies: body must write only what i and
+  /// member own, so that the result does not depend on who helped.
+  void run(size_t n, const std::function<void(size_t, int)>& body);
+
+  /// Called by a helper thread: takes a free slot and serves run()'s loops until the
+  /// team is closed. False at once when no slot is free, the team is closed, or the
+  /// caller is the owner (a task scheduler may hand the owner, waiting inside its own
+  /// work, a helper's task: serving its own team there would never return).
+  bool serve();
+  /// Sends the helpers away and waits until they have left serve(). Only the owner.
+  void close();
+  bool closed() const { return quit_.load(); }
+
+ private:
+  /// A helper slot: empty, waiting spinning (free), taken into run()'s loop (claimed)
+  /// or asleep. Only free and sleeping helpers join a loop.
+  enum State : int { kEmpty, kFree, kClaimed, kAsleep };
+
+  void work(int member);
+
+  std::vector<std::atomic<int>> state_;  ///< per helper slot (member - 1)
+  std::atomic<int> serving_{0};          ///< helpers inside serve()
+  std::atomic<int> busy_{0};             ///< claimed helpers still in the current loop
+  std::atomic<size_t> next_{0};          ///< next index to take
+  std::atomic<bool> quit_{false};
+  const std::thread::id owner_;  ///< the thread that made the team (member 0)
+  size_t n_ = 0;
+  const std::function<void(size_t, int)>* body_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::mutex error_mutex_;
+  std::exception_ptr error_;
+};
+
+/// The teams of a pass's running partitions, for the pass's threads that have no
+/// partition left to start.
+class TeamBoard {
+ public:
+  void post(std::shared_ptr<SpinTeam> team);
+  void withdraw(const SpinTeam* team);
+  /// The most recently posted team (it has the most work left), null when none.
+  std::shared_ptr<SpinTeam> pick();
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::shared_ptr<SpinTeam>> teams_;
+};
+
+}  // namespace specsimp::detail
