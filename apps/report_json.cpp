@@ -44,8 +44,11 @@ json eval_json(const std::string& fine, const std::string& coarse, const std::st
 json plan_json(const SimplifyPlan& plan) {
   json levels = json::array();
   for (const PlannedLevel& l : plan.levels)
-    levels.push_back(
-        {{"partitions", l.partitions}, {"target", l.target}, {"k", l.k}, {"global", l.global}});
+    levels.push_back({{"partitions", l.partitions},
+                      {"target", l.target},
+                      {"k", l.k},
+                      {"global", l.global},
+                      {"cost_head", l.cost_head}});
   return {{"method", method_name(plan.method)},
           {"input_vertices", plan.input_vertices},
           {"target", plan.target},
@@ -99,8 +102,10 @@ json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
                                   {"local_correction", o.fast.local_correction},
                                   {"rescore_every", o.fast.rescore_every},
                                   {"geometric_weight", o.fast.geometric_weight},
-                                  {"global_stage", r.global_k > 0 ? o.fast.global_stage : 0.0},
-                                  {"global_k", r.global_k}}
+                                  {"global_stage", o.fast.global_stage},
+                                  {"final_stage", o.fast.final_stage},
+                                  {"global_k", r.global_k},
+                                  {"cost_head", o.fast.cost_head}}
                        : o.method == SimplifyMethod::Exact
                            ? json{{"similar", o.exact.similar}, {"candidates", o.exact.candidates}}
                            : json::object()},

@@ -238,9 +238,20 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
                    "target and one partition over the whole mesh finishes (<= 1: none)")
       ->check(real_in(0.0, 1000.0));
   simp_cmd
+      ->add_option("--final-stage", args.options.fast.final_stage,
+                   "fast, one-partition meshes: the level stops at this many times the target "
+                   "and a final stage with more eigenvalues finishes (<= 1: none)")
+      ->check(real_in(0.0, 1000.0));
+  simp_cmd
       ->add_option("--global-k", args.options.fast.global_k,
-                   "fast: eigenvalues of the global stage (0: target/20, in [k, 100])")
+                   "fast: eigenvalues of the global or final stage (0: target/20 in [k, 100] "
+                   "when partitioned, 3k/2 on one partition)")
       ->check(integer_in(0, 500));
+  simp_cmd
+      ->add_option("--cost-head", args.options.fast.cost_head,
+                   "fast: eigenvalues the key weighs by L_evd's terms, those beyond by their "
+                   "relative error (-1: k/2 in the final stage, none elsewhere; 0: none)")
+      ->check(integer_in(-1, 500));
   simp_cmd
       ->add_option("--geometric-weight", args.options.fast.geometric_weight,
                    "fast: weight of the plane-quadric (shape) error beside the spectral cost "

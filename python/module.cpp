@@ -126,6 +126,8 @@ py::dict default_options() {
   d["placement_margin"] = o.fast.placement_margin;
   d["global_stage"] = o.fast.global_stage;
   d["global_k"] = o.fast.global_k;
+  d["final_stage"] = o.fast.final_stage;
+  d["cost_head"] = o.fast.cost_head;
   d["geometric_weight"] = o.fast.geometric_weight;
   d["rescore_every"] = o.fast.rescore_every;
   d["threads"] = o.threads;
@@ -152,6 +154,8 @@ SimplifyOptions options_from(const py::dict& d) {
   o.fast.placement_margin = d["placement_margin"].cast<double>();
   o.fast.global_stage = d["global_stage"].cast<double>();
   o.fast.global_k = d["global_k"].cast<int>();
+  o.fast.final_stage = d["final_stage"].cast<double>();
+  o.fast.cost_head = d["cost_head"].cast<int>();
   o.fast.geometric_weight = d["geometric_weight"].cast<double>();
   o.fast.rescore_every = d["rescore_every"].cast<int>();
   o.threads = d["threads"].cast<int>();

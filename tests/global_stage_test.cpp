@@ -1,6 +1,7 @@
 // The fast engine's global stage (issue 15: partitions must not cost the low spectrum
 // of the whole mesh): a partitioned run stops its partitions at global_stage x target
-// and finishes with one partition over the whole mesh and global_k eigenvalues.
+// and finishes with one partition over the whole mesh and global_k eigenvalues; a
+// one-partition run stops at final_stage x target and finishes with more eigenvalues.
 #include <specsimp/edit_mesh.h>
 #include <specsimp/io.h>
 #include <specsimp/metrics.h>
@@ -56,13 +57,8 @@ TEST(GlobalStage, KeepsTheWholeMeshsSpectrumBetterThanPartitionsAlone) {
   EXPECT_LT(ea.eig_rel_err_100, eb.eig_rel_err_100);
 }
 
-TEST(GlobalStage, OnePartitionMeshesAreUnchangedAndThreadsDoNotMatter) {
+TEST(GlobalStage, ThreadsDoNotMatter) {
   const Mesh bunny = read_mesh(test::data_path("bunny.off"));
-  SimplifyOptions one;
-  one.target_vertices = 800;
-  const SimplifyResult r = simplify(bunny, one);
-  EXPECT_EQ(r.levels.size(), 1u);
-  EXPECT_EQ(r.global_k, 0);
   SimplifyOptions o = partitioned(700);
   o.fast.global_k = 40;
   o.threads = 1;
@@ -72,6 +68,55 @@ TEST(GlobalStage, OnePartitionMeshesAreUnchangedAndThreadsDoNotMatter) {
   EXPECT_EQ(s1.levels.back().k, 40);
   EXPECT_EQ(s1.mesh.V, s2.mesh.V);
   EXPECT_EQ(s1.mesh.F, s2.mesh.F);
+}
+
+/// One partition: the level stops at final_stage x target and the final stage (one
+/// partition, 3k/2 eigenvalues, a key weighted toward the first k/2) finishes. It
+/// keeps the eigenvalues beyond k better than one level at k, and the first ones
+/// within a margin.
+TEST(GlobalStage, OnePartitionMeshesEndWithTheFinalStage) {
+  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
+  SimplifyOptions with;
+  with.target_vertices = 600;
+  SimplifyOptions without = with;
+  without.fast.final_stage = 1.0;
+  const SimplifyResult a = simplify(bunny, with), b = simplify(bunny, without);
+  ASSERT_TRUE(a.reached_target) << a.message;
+  ASSERT_EQ(a.levels.size(), 2u);
+  EXPECT_FALSE(a.levels[0].global);
+  EXPECT_EQ(a.levels[0].vertices_after, 1800);
+  EXPECT_TRUE(a.levels[1].global);
+  EXPECT_EQ(a.levels[1].k, 45);
+  EXPECT_EQ(a.global_k, 45);
+  ASSERT_EQ(b.levels.size(), 1u);
+  EXPECT_EQ(b.global_k, 0);
+  EvaluationOptions eo;  // k_eval 100
+  const SpectralEvaluation ea = evaluate_spectral(bunny, a.mesh, a.P, eo);
+  const SpectralEvaluation eb = evaluate_spectral(bunny, b.mesh, b.P, eo);
+  EXPECT_LT(ea.eig_rel_err_100, 0.95 * eb.eig_rel_err_100);  // measured 0.057 vs 0.067
+  EXPECT_LT(ea.levd15, 1.5 * eb.levd15);                      // measured 0.0013 vs 0.0012
+  EditMesh check(a.mesh);
+  std::string why;
+  EXPECT_TRUE(check.validate(&why)) << why;
+}
+
+/// FastOptions::cost_head: the final stage's key with and without the weighting differ
+/// (the head changes which collapses win), and weighting toward the head keeps the
+/// first eigenvalues better.
+TEST(GlobalStage, TheCostHeadKeepsTheFirstEigenvalues) {
+  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
+  SimplifyOptions weighted;
+  weighted.target_vertices = 600;
+  SimplifyOptions plain = weighted;
+  plain.fast.cost_head = 0;
+  const SimplifyResult a = simplify(bunny, weighted), b = simplify(bunny, plain);
+  EXPECT_EQ(a.plan.levels.back().cost_head, 15);
+  EXPECT_EQ(b.plan.levels.back().cost_head, 0);
+  EXPECT_NE(a.mesh.V, b.mesh.V);
+  EvaluationOptions eo;
+  eo.k_eval = 30;
+  EXPECT_LT(evaluate_spectral(bunny, a.mesh, a.P, eo).levd15,
+            evaluate_spectral(bunny, b.mesh, b.P, eo).levd15);
 }
 
 }  // namespace

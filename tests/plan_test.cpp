@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "test_meshes.h"
 
 namespace specsimp {
@@ -24,21 +26,62 @@ void expect_level(const PlannedLevel& l, int partitions, Index target, int k, bo
   EXPECT_EQ(l.global, global);
 }
 
-TEST(Plan, SmallMeshIsOneLevelWithoutGlobalStage) {
-  const Mesh sphere = test::icosphere(2);  // 162 vertices
-  const SimplifyPlan plan = plan_simplify(sphere, to(80));
+TEST(Plan, OnePartitionEndsWithTheFinalStage) {
+  const Mesh sphere = test::icosphere(4);  // 2562 vertices: one partition
+  const SimplifyPlan plan = plan_simplify(sphere, to(600));
   EXPECT_EQ(plan.method, SimplifyMethod::Fast);
-  EXPECT_EQ(plan.input_vertices, 162);
-  EXPECT_EQ(plan.target, 80);
+  EXPECT_EQ(plan.input_vertices, 2562);
+  EXPECT_EQ(plan.target, 600);
   EXPECT_EQ(plan.k, 30);
   EXPECT_EQ(plan.partitions, 1);
   EXPECT_EQ(plan.vertices_per_partition, 10000);
-  ASSERT_EQ(plan.levels.size(), 1u);
-  expect_level(plan.levels[0], 1, 80, 30, false);
-  EXPECT_FALSE(plan.global_stage);
-  EXPECT_EQ(plan.global_stage_from, 80);
-  EXPECT_EQ(plan.global_k, 0);
+  ASSERT_EQ(plan.levels.size(), 2u);
+  // The level stops at final_stage (3) x target; the final stage tracks 3k/2 = 45
+  // eigenvalues with a key weighted toward the first k/2 = 15.
+  expect_level(plan.levels[0], 1, 1800, 30, false);
+  EXPECT_EQ(plan.levels[0].cost_head, 0);
+  expect_level(plan.levels[1], 1, 600, 45, true);
+  EXPECT_EQ(plan.levels[1].cost_head, 15);
+  EXPECT_TRUE(plan.global_stage);
+  EXPECT_EQ(plan.global_stage_from, 1800);
+  EXPECT_EQ(plan.global_k, 45);
   EXPECT_GE(plan.threads, 1);
+}
+
+TEST(Plan, SmallMeshFinalStageKeepsAThirdOfTheTarget) {
+  const Mesh sphere = test::icosphere(2);  // 162 vertices
+  const SimplifyPlan plan = plan_simplify(sphere, to(80));
+  ASSERT_EQ(plan.levels.size(), 2u);
+  expect_level(plan.levels[0], 1, 161, 30, false);  // 3 x 80 is past the input
+  expect_level(plan.levels[1], 1, 80, 26, true);    // 45, at most target / 3
+  EXPECT_EQ(plan.levels[1].cost_head, 15);
+}
+
+TEST(Plan, FinalStageAndCostHeadCanBeTurnedOff) {
+  const Mesh sphere = test::icosphere(4);
+  SimplifyOptions o = to(600);
+  o.fast.final_stage = 1.0;
+  SimplifyPlan plan = plan_simplify(sphere, o);
+  ASSERT_EQ(plan.levels.size(), 1u);
+  expect_level(plan.levels[0], 1, 600, 30, false);
+  EXPECT_FALSE(plan.global_stage);
+  EXPECT_EQ(plan.global_stage_from, 600);
+  EXPECT_EQ(plan.global_k, 0);
+  o = to(600);
+  o.fast.cost_head = 0;  // plain L_evd in the final stage
+  plan = plan_simplify(sphere, o);
+  ASSERT_EQ(plan.levels.size(), 2u);
+  EXPECT_EQ(plan.levels[1].cost_head, 0);
+  o.fast.cost_head = 10;
+  o.fast.global_k = 60;
+  plan = plan_simplify(sphere, o);
+  EXPECT_EQ(plan.levels[1].k, 60);
+  EXPECT_EQ(plan.levels[1].cost_head, 10);
+  o.fast.cost_head = -2;
+  EXPECT_THROW(plan_simplify(sphere, o), ParameterError);
+  o = to(600);
+  o.fast.final_stage = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(plan_simplify(sphere, o), ParameterError);
 }
 
 TEST(Plan, DefaultKIsLoweredToAThirdOfTheVertices) {

@@ -126,10 +126,24 @@ struct FastOptions {
   /// spectrum (armadillo 49,990 -> 1,500, 5 partitions: L_evd 1-15 0.0024 -> 0.0012,
   /// bench/results/quality-real.md). At most 1: no global stage.
   double global_stage = 2.0;
-  /// Eigenvalues of the global stage. 0: target / 20, at least k and at most 100 (and
-  /// at most target / 3): the eigenvalues beyond the first k are what the functional
-  /// map's quality (||C||, errors 1-100) rests on.
+  /// One-partition meshes: the level stops at final_stage x target vertices and a
+  /// final stage takes it to the target tracking more eigenvalues (global_k, by default
+  /// 3k/2) with a key weighted toward the first ones (cost_head): errors 1-100 and
+  /// ||C||_L fall on most meshes of bench/results/quality-*.md (camel -> 800 error 1-100
+  /// 0.055 -> 0.049, below QEM's 0.054) for 10-30 % more time. At most 1: none.
+  double final_stage = 3.0;
+  /// Eigenvalues of the global or the final stage. 0: on partitioned meshes target / 20,
+  /// at least k and at most 100; on one partition 3k/2; at most target / 3 either way.
+  /// The eigenvalues beyond the first k are what the functional map's quality (||C||,
+  /// errors 1-100) rests on.
   int global_k = 0;
+  /// Eigenvalues the key weighs by L_evd's own terms: each one beyond weighs its
+  /// relative error as the last of them does, times cost_head / k (the tail's total
+  /// weight about the head's), instead of L_evd's weight, which grows with the
+  /// eigenvalue and lets a long tail outweigh the head. -1: k/2 in the final stage of a
+  /// one-partition mesh, none elsewhere (at k 100 in the global stage it measured worse
+  /// ||C||: armadillo -> 3000 ||C||_D 0.81 -> 1.04); 0: none (plain L_evd).
+  int cost_head = -1;
   /// Weight of the geometric term of a candidate's key, the plane-quadric error
   /// (Garland-Heckbert: area-weighted squared distances to the input faces the merged
   /// vertex stands for, and to planes through the boundary) of its placement, made
@@ -220,7 +234,8 @@ struct PlannedLevel {
   int partitions = 0;
   Index target = 0;     ///< intermediate target: the vertices the level stops at
   int k = 0;            ///< eigenvalues preserved per partition
-  bool global = false;  ///< the fast engine's global stage (one partition, global_k)
+  bool global = false;  ///< the fast engine's global or final stage (one partition, global_k)
+  int cost_head = 0;    ///< FastOptions::cost_head resolved (0: plain L_evd)
 };
 
 /// What simplify() does with an input and options, the defaults resolved
@@ -249,13 +264,16 @@ struct SimplifyPlan {
   /// partitions (partitioned again), down to one, then the global stage if planned.
   /// The baselines: empty.
   std::vector<PlannedLevel> levels;
-  /// The fast engine on more than one partition, with FastOptions::global_stage > 1.
+  /// The fast engine on more than one partition with FastOptions::global_stage > 1 (the
+  /// global stage), or on one with FastOptions::final_stage > 1 (the final stage).
   bool global_stage = false;
-  /// Vertices at which the partition levels stop: round(global_stage x target) within
-  /// [target, #vertices - 1] with a global stage, the target without one.
+  /// Vertices at which the partition levels stop: round(global_stage x target), or
+  /// round(final_stage x target) on one partition, within [target, #vertices - 1] with
+  /// a global or final stage; the target without one.
   Index global_stage_from = 0;
-  /// Eigenvalues of the global stage (0: none): FastOptions::global_k, or target / 20
-  /// within [k, 100]; at most target / 3 and at least 1.
+  /// Eigenvalues of the global or final stage (0: none): FastOptions::global_k, or
+  /// target / 20 within [k, 100] (3k/2 on one partition); at most target / 3 and at
+  /// least 1.
   int global_k = 0;
   int threads = 0;  ///< worker threads (SimplifyOptions::threads, 0 resolved to all cores)
 };

@@ -27,4 +27,19 @@ double levd_terms(Eigen::Index k, double scale, AbsA abs_a, SqrtA sqrt_a, AbsB a
   return 0.5 * sum;
 }
 
+/// levd_terms() with term i multiplied by weight(i).
+template <class AbsA, class SqrtA, class AbsB, class Weight>
+double weighted_levd_terms(Eigen::Index k, double scale, AbsA abs_a, SqrtA sqrt_a, AbsB abs_b,
+                           Weight weight) {
+  const double tiny = kLevdZero * scale;
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const double b = abs_b(i);
+    const double sa = abs_a(i) <= tiny ? 0.0 : sqrt_a(i), sb = b <= tiny ? 0.0 : std::sqrt(b);
+    const double den = sa + sb;
+    if (den > 0) sum += weight(i) * (sa - sb) * (sa - sb) / den;
+  }
+  return 0.5 * sum;
+}
+
 }  // namespace specsimp::detail

@@ -143,6 +143,7 @@ class LevelRunner {
         arena_(plan.threads),
         time_estimate_(options.exact.similar) {
     global_options_.k = plan.global_k;
+    if (plan.global_stage) global_options_.fast.cost_head = plan.levels.back().cost_head;
     if (plan.method == SimplifyMethod::Fast && options.fast.geometric_weight > 0.0)
       quadrics_ = detail::QuadricField(input, options.fast.geometric_weight);
   }

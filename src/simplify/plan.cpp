@@ -45,6 +45,9 @@ void check_fast_options(const FastOptions& fast) {
   if (!std::isfinite(fast.global_stage))
     throw ParameterError("global stage factor must be a finite number");
   if (fast.global_k < 0) throw ParameterError("global k must be >= 0");
+  if (!std::isfinite(fast.final_stage))
+    throw ParameterError("final stage factor must be a finite number");
+  if (fast.cost_head < -1) throw ParameterError("cost head must be >= 0, or -1 (automatic)");
   if (!(fast.geometric_weight >= 0.0 && std::isfinite(fast.geometric_weight)))
     throw ParameterError("geometric weight must be a finite number >= 0");
 }
@@ -65,12 +68,15 @@ void check_options(Index n, const SimplifyOptions& options) {
   check_fast_options(options.fast);
 }
 
-/// FastOptions::global_k, or target / 20 within [k, 100]; at most target / 3, at least 1.
-int global_stage_k(const SimplifyPlan& plan, const FastOptions& fast) {
-  const int k = fast.global_k > 0
-                    ? fast.global_k
-                    : std::clamp<int>(static_cast<int>(plan.target / kGlobalVerticesPerEigenvalue),
-                                      plan.k, kGlobalMaxK);
+/// FastOptions::global_k, or target / 20 within [k, 100] (partitioned) or 3k/2 (one
+/// partition: the final stage); at most target / 3, at least 1.
+int global_stage_k(const SimplifyPlan& plan, const FastOptions& fast, bool one_partition) {
+  const int k =
+      fast.global_k > 0 ? fast.global_k
+      : one_partition
+          ? (3 * plan.k + 1) / 2
+          : std::clamp<int>(static_cast<int>(plan.target / kGlobalVerticesPerEigenvalue), plan.k,
+                            kGlobalMaxK);
   return std::max<int>(1, std::min<Index>(k, plan.target / 3));
 }
 
@@ -89,15 +95,17 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
   // global_stage x target, and one partition over the whole mesh (one per component),
   // with global_k eigenvalues, takes it to the target, so that the low spectrum of the
   // whole mesh (not only each partition's) is what the last collapses keep.
-  plan.global_stage =
-      plan.method == SimplifyMethod::Fast && p > 1 && options.fast.global_stage > 1.0;
+  // On one partition, the final stage: the same, from final_stage x target, with more
+  // eigenvalues than the level tracks and a key weighted toward the first of them.
+  const bool one = p == 1;
+  const double factor = one ? options.fast.final_stage : options.fast.global_stage;
+  plan.global_stage = plan.method == SimplifyMethod::Fast && factor > 1.0;
   plan.global_stage_from =
       plan.global_stage
-          ? std::clamp<Index>(
-                static_cast<Index>(std::llround(options.fast.global_stage * plan.target)),
-                plan.target, n - 1)
+          ? std::clamp<Index>(static_cast<Index>(std::llround(factor * plan.target)), plan.target,
+                              n - 1)
           : plan.target;
-  plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast) : 0;
+  plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast, one) : 0;
   int levels = 1;
   while ((p >> (levels - 1)) > 1 &&
          static_cast<Index>(p >> (levels - 1)) * floor > plan.global_stage_from)
@@ -112,7 +120,10 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
     plan.levels.push_back(level);
   }
   plan.partitions = plan.levels.front().partitions;
-  if (plan.global_stage) plan.levels.push_back({1, plan.target, plan.global_k, true});
+  if (plan.global_stage) {
+    const int head = options.fast.cost_head >= 0 ? options.fast.cost_head : one ? plan.k / 2 : 0;
+    plan.levels.push_back({1, plan.target, plan.global_k, true, std::min(head, plan.global_k)});
+  }
 }
 
 }  // namespace
