@@ -156,6 +156,20 @@ TEST(Cli, ReportHasThePlanThatRan) {
     EXPECT_EQ(levels[i].at("global"), report["levels"][i].at("global")) << i;
   }
   EXPECT_EQ(levels.back().at("partitions"), 1);
+  EXPECT_EQ(levels.back().at("cost_head"), 0);  // the global stage: plain L_evd
+  // One partition: the final stage, its options on the command line.
+  const CliRun one = run("simplify " + data("sphere.obj") + " -o " + (dir / "t.off").string() +
+                         " --target 150 --final-stage 2 --cost-head 10 --no-eval --report " + rep);
+  ASSERT_EQ(one.code, 0) << one.err;
+  const nlohmann::json final_plan = nlohmann::json::parse(specsimp::test::slurp(rep)).at("plan");
+  ASSERT_EQ(final_plan.at("levels").size(), 2u);
+  EXPECT_EQ(final_plan["levels"][0].at("target"), 300);
+  EXPECT_EQ(final_plan["levels"][1].at("k"), 45);
+  EXPECT_EQ(final_plan["levels"][1].at("cost_head"), 10);
+  EXPECT_NE(run("simplify " + data("sphere.obj") + " -o " + (dir / "u.off").string() +
+                " --target 150 --cost-head -2")
+                .code,
+            0);
 }
 
 TEST(Cli, SurfaceCheckCanBeTurnedOff) {

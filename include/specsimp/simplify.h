@@ -130,7 +130,7 @@ struct FastOptions {
   /// final stage takes it to the target tracking more eigenvalues (global_k, by default
   /// 3k/2) with a key weighted toward the first ones (cost_head): errors 1-100 and
   /// ||C||_L fall on most meshes of bench/results/quality-*.md (camel -> 800 error 1-100
-  /// 0.055 -> 0.049, below QEM's 0.054) for 10-30 % more time. At most 1: none.
+  /// 0.055 -> 0.051, below QEM's 0.054) for 10-30 % more time. At most 1: none.
   double final_stage = 3.0;
   /// Eigenvalues of the global or the final stage. 0: on partitioned meshes target / 20,
   /// at least k and at most 100; on one partition 3k/2; at most target / 3 either way.

@@ -98,6 +98,21 @@ def test_simplify_report_has_the_plan():
     assert r.report["plan"]["levels"] == [] and r.report["plan"]["partitions"] == 0
 
 
+def test_simplify_final_stage_keywords():
+    V, F = specsimp.read_mesh(data("sphere.obj"))  # 642 vertices: one partition
+    r = specsimp.simplify(V, F, target=150, evaluate=False)
+    levels = r.report["plan"]["levels"]
+    assert [(l["target"], l["k"], l["global"], l["cost_head"]) for l in levels] == [
+        (450, 30, False, 0), (150, 45, True, 15)]
+    assert r.report["engine"]["final_stage"] == 3.0 and r.report["engine"]["cost_head"] == -1
+    r = specsimp.simplify(V, F, target=150, final_stage=1.0, evaluate=False)
+    assert [l["k"] for l in r.report["plan"]["levels"]] == [30]
+    r = specsimp.simplify(V, F, target=150, cost_head=0, global_k=40, evaluate=False)
+    assert [(l["k"], l["cost_head"]) for l in r.report["plan"]["levels"]] == [(30, 0), (40, 0)]
+    with pytest.raises(specsimp.ParameterError):
+        specsimp.simplify(V, F, target=150, cost_head=-2)
+
+
 def test_simplify_repairs_as_the_cli_does():
     V, F = specsimp.read_mesh(data("sphere.obj"))
     F2 = F.copy()
