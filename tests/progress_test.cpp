@@ -175,6 +175,25 @@ TEST(Progress, ReturningFalseCancelsEveryMethod) {
   }
 }
 
+// A partitioned run cancelled at different moments: pieces stop (or their eigensolve
+// throws Cancelled) while the other thread helps a running piece or waits for one. A
+// helper left waiting for a piece nobody will start would hang here until the test's
+// timeout.
+TEST(Progress, CancellingWhileThreadsHelpReturns) {
+  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
+  for (int at = 1; at <= 6; ++at) {
+    SimplifyOptions o = to(300, SimplifyMethod::Fast);
+    o.partitions = 6;
+    o.threads = 2;
+    o.progress_seconds = 0.002;
+    int collapsing = 0;
+    o.progress = [&](const SimplifyProgress& p) {
+      return !(p.phase == SimplifyPhase::Collapsing && ++collapsing >= at);
+    };
+    EXPECT_THROW(simplify(bunny, o), Cancelled) << "cancelled at report " << at;
+  }
+}
+
 TEST(Progress, ACallbackExceptionCancelsAndIsRethrown) {
   struct Stop {};
   const Mesh bunny = read_mesh(test::data_path("bunny.off"));

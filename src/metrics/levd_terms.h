@@ -13,21 +13,8 @@ namespace specsimp::detail {
 inline constexpr double kLevdZero = 1e-10;
 
 /// L_evd over k pairs whose magnitudes are abs_a(i) and abs_b(i), `scale` the largest of
-/// them all; sqrt_a(i) is sqrt(abs_a(i)) (a caller may cache it).
-template <class AbsA, class SqrtA, class AbsB>
-double levd_terms(Eigen::Index k, double scale, AbsA abs_a, SqrtA sqrt_a, AbsB abs_b) {
-  const double tiny = kLevdZero * scale;
-  double sum = 0.0;
-  for (Eigen::Index i = 0; i < k; ++i) {
-    const double b = abs_b(i);
-    const double sa = abs_a(i) <= tiny ? 0.0 : sqrt_a(i), sb = b <= tiny ? 0.0 : std::sqrt(b);
-    const double den = sa + sb;
-    if (den > 0) sum += (sa - sb) * (sa - sb) / den;
-  }
-  return 0.5 * sum;
-}
-
-/// levd_terms() with term i multiplied by weight(i).
+/// them all; sqrt_a(i) is sqrt(abs_a(i)) (a caller may cache it); term i multiplied by
+/// weight(i) (the fast engine's cost head).
 template <class AbsA, class SqrtA, class AbsB, class Weight>
 double weighted_levd_terms(Eigen::Index k, double scale, AbsA abs_a, SqrtA sqrt_a, AbsB abs_b,
                            Weight weight) {
@@ -40,6 +27,12 @@ double weighted_levd_terms(Eigen::Index k, double scale, AbsA abs_a, SqrtA sqrt_
     if (den > 0) sum += weight(i) * (sa - sb) * (sa - sb) / den;
   }
   return 0.5 * sum;
+}
+
+/// Eq. 3.1's terms, unweighted (weight 1 multiplies exactly).
+template <class AbsA, class SqrtA, class AbsB>
+double levd_terms(Eigen::Index k, double scale, AbsA abs_a, SqrtA sqrt_a, AbsB abs_b) {
+  return weighted_levd_terms(k, scale, abs_a, sqrt_a, abs_b, [](Eigen::Index) { return 1.0; });
 }
 
 }  // namespace specsimp::detail

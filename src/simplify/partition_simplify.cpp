@@ -386,17 +386,20 @@ class LevelRunner {
       w->team_capacity = helping ? plan_.threads - 1 : 0;
     }
     std::atomic<size_t> next{0};
-    std::atomic<size_t> running{pieces.size()};
+    std::atomic<size_t> unfinished{pieces.size()};
+    std::atomic<bool> failed{false};  // a piece threw: start no other, stop helping
     auto worker = [&] {
-      for (size_t i = next++; i < pieces.size(); i = next++) {
-        struct Finished {
-          std::atomic<size_t>& running;
-          ~Finished() { --running; }
-        } finished{running};
-        engine_(mesh_, tracker_, l.labels, *l.options, *pieces[i]);
+      try {
+        for (size_t i = next++; i < pieces.size() && !failed.load(); i = next++) {
+          engine_(mesh_, tracker_, l.labels, *l.options, *pieces[i]);
+          --unfinished;
+        }
+      } catch (...) {
+        failed.store(true);
+        throw;
       }
       if (!helping) return;
-      while (running.load() > 0) {
+      while (unfinished.load() > 0 && !failed.load()) {
         const auto team = board.pick();
         if (!team || !team->serve()) std::this_thread::sleep_for(std::chrono::microseconds(50));
       }

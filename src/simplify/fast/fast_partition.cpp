@@ -383,7 +383,8 @@ class FastPartition {
       spec_index_ = -1;
       return;
     }
-    const int next = team_ ? speculation_target(index) : -1;
+    // Ahead only with a helper to do it: alone, the owner would correct both.
+    const int next = team_ && team_->helpers() > 0 ? speculation_target(index) : -1;
     if (next < 0) {
       estimate_candidate(c.u, c.v, c, scratch_, true);
       return;
@@ -532,7 +533,7 @@ class FastPartition {
   /// 20 % more CPU, session 9: its workers sleep between commits; the team spins.)
   /// Queued in edge order either way: the output does not depend on the threads.
   void rescore(const std::vector<std::pair<Index, Index>>& edges) {
-    if (!team_ || !options_.fast.screening || edges.size() < 2) {
+    if (!team_ || team_->helpers() == 0 || !options_.fast.screening || edges.size() < 2) {
       for (const auto& [a, b] : edges) score_edge(a, b);
       return;
     }

@@ -64,17 +64,11 @@ class MarginalCost {
     }
     double scale = abs_in_.head(k).maxCoeff();
     for (Eigen::Index i = 0; i < k; ++i) scale = std::max(scale, std::abs(lambda_[i] + d[i]));
-    if (head_ > 0)
-      return weighted_levd_terms(
-                 k, scale, [&](Eigen::Index i) { return abs_in_[i]; },
-                 [&](Eigen::Index i) { return sqrt_in_[i]; },
-                 [&](Eigen::Index i) { return std::abs(lambda_[i] + d[i]); },
-                 [&](Eigen::Index i) { return w_[i]; }) -
-             base_;
-    return levd_terms(
+    return weighted_levd_terms(
                k, scale, [&](Eigen::Index i) { return abs_in_[i]; },
                [&](Eigen::Index i) { return sqrt_in_[i]; },
-               [&](Eigen::Index i) { return std::abs(lambda_[i] + d[i]); }) -
+               [&](Eigen::Index i) { return std::abs(lambda_[i] + d[i]); },
+               [&](Eigen::Index i) { return w_[i]; }) -
            base_;
   }
 

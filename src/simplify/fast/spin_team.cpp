@@ -43,6 +43,12 @@ void SpinTeam::close() {
   for (int turn = 0; serving_.load() > 0; ++turn) wait_turn(turn);
 }
 
+int SpinTeam::helpers() const {
+  int count = 0;
+  for (const auto& s : state_) count += s.load(std::memory_order_relaxed) != kEmpty;
+  return count;
+}
+
 void SpinTeam::run(size_t n, const std::function<void(size_t, int)>& body) {
   body_ = &body;
   n_ = n;

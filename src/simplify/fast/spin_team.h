@@ -37,6 +37,8 @@ class SpinTeam {
 
   /// Members: the owner (0) and the helper slots (1 ... capacity).
   int size() const { return static_cast<int>(state_.size()) + 1; }
+  /// Helpers serving now (a snapshot: one may come or go at any time).
+  int helpers() const;
 
   /// Calls body(i, member) for every i in [0, n), each i once, on the owner and the
   /// helpers serving now, and returns when all are done (the first exception is
