@@ -55,14 +55,23 @@ TEST(SpinTeam, HelpersRunIndicesOnceEachAndLeaveWhenClosed) {
   std::atomic<int> served{0};
   {
     Helpers helpers(team, 2, served);
-    bool helped = false;
-    for (int loop = 0; loop < 2000 && !helped; ++loop)
-      for (int member : run_loop(team, 64)) {
-        EXPECT_GE(member, 0);
-        EXPECT_LT(member, team.size());
-        helped |= member > 0;
+    while (team.helpers() < 2) std::this_thread::yield();  // both serve: both join the loop
+    // The owner's first index waits until a helper has run one, so the helpers must
+    // take indices (whatever the machine's load) and each index still runs once.
+    std::atomic<bool> helper_ran{false}, owner_waited{false};
+    std::vector<std::atomic<int>> calls(64);
+    team.run(calls.size(), [&](size_t i, int member) {
+      ++calls[i];
+      EXPECT_LT(member, team.size());
+      if (member > 0) helper_ran = true;
+      if (member == 0 && !owner_waited.exchange(true)) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+        while (!helper_ran && std::chrono::steady_clock::now() < until) std::this_thread::yield();
       }
-    EXPECT_TRUE(helped) << "no helper ran an index in 2000 loops";
+    });
+    EXPECT_TRUE(helper_ran) << "no helper ran an index in 30 s";
+    for (size_t i = 0; i < calls.size(); ++i) EXPECT_EQ(calls[i].load(), 1) << "index " << i;
+    for (int loop = 0; loop < 200; ++loop) run_loop(team, 64);
     // Loops a helper sleeps through (it sleeps after SpinTeam::kSpinSeconds idle) still
     // run every index once.
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -94,6 +103,39 @@ TEST(SpinTeam, MoreHelpersThanSlotsAreTurnedAway) {
   EXPECT_EQ(served.load(), 1);
 }
 
+// A helper that keeps the owner waiting (here: its index sleeps, as if other processes
+// had taken its core) gets the team to send its helpers away; the owner goes on alone.
+TEST(SpinTeam, HelpersThatKeepTheOwnerWaitingAreSentAway) {
+  SpinTeam team(1);
+  std::atomic<int> served{0};
+  Helpers helpers(team, 1, served);
+  int loops = 0;
+  for (; loops < 20 && !team.retired(); ++loops) {
+    while (team.helpers() == 0 && !team.retired()) std::this_thread::yield();
+    std::atomic<bool> helper_started{false};
+    team.run(2, [&](size_t, int member) {
+      if (member > 0) {
+        helper_started = true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(3));
+      } else {  // the owner's index: wait until the helper has taken the other
+        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+        while (!helper_started && std::chrono::steady_clock::now() < until)
+          std::this_thread::yield();
+      }
+    });
+  }
+  EXPECT_TRUE(team.retired()) << "after " << loops << " slow loops";
+  EXPECT_LE(loops, 5);  // the third slow loop retires it (3 x 50 > 3 + 100)
+  for (int member : run_loop(team, 20)) EXPECT_EQ(member, 0);
+  // The helper leaves serve() by itself.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (team.helpers() > 0 && std::chrono::steady_clock::now() < until)
+    std::this_thread::yield();
+  EXPECT_EQ(team.helpers(), 0);
+  EXPECT_FALSE(team.closed());
+  team.close();  // joins below in any case
+}
+
 TEST(SpinTeam, AnExceptionReachesTheOwnerAfterTheLoop) {
   SpinTeam team(1);
   std::atomic<int> served{0};
@@ -121,6 +163,10 @@ TEST(TeamBoard, PicksTheLatestTeamUntilWithdrawn) {
   EXPECT_EQ(board.pick(), a);
   board.withdraw(a.get());
   EXPECT_EQ(board.pick(), nullptr);
+  board.post(a);
+  board.post(b);
+  b->close();  // takes no helpers any more
+  EXPECT_EQ(board.pick(), a);
 }
 
 }  // namespace

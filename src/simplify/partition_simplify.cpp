@@ -399,9 +399,17 @@ class LevelRunner {
         throw;
       }
       if (!helping) return;
+      // Nothing to serve (yet: a piece posts its team as it starts; or its team sent its
+      // helpers away): look again after a pause that doubles up to 2 ms.
+      auto pause = std::chrono::microseconds(50);
       while (unfinished.load() > 0 && !failed.load()) {
         const auto team = board.pick();
-        if (!team || !team->serve()) std::this_thread::sleep_for(std::chrono::microseconds(50));
+        if (team && team->serve()) {
+          pause = std::chrono::microseconds(50);
+          continue;
+        }
+        std::this_thread::sleep_for(pause);
+        pause = std::min(2 * pause, std::chrono::microseconds(2000));
       }
     };
     auto pass = [&] {

@@ -38,6 +38,7 @@ void SpinTeam::close() {
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     quit_.store(true);
+    retired_.store(true);
   }
   wake_.notify_all();
   for (int turn = 0; serving_.load() > 0; ++turn) wait_turn(turn);
@@ -50,6 +51,10 @@ int SpinTeam::helpers() const {
 }
 
 void SpinTeam::run(size_t n, const std::function<void(size_t, int)>& body) {
+  if (retired_.load(std::memory_order_relaxed)) {
+    for (size_t i = 0; i < n; ++i) body(i, 0);
+    return;
+  }
   body_ = &body;
   n_ = n;
   error_ = nullptr;
@@ -57,6 +62,7 @@ void SpinTeam::run(size_t n, const std::function<void(size_t, int)>& body) {
   // Every helper serving now joins: a free one at once, a sleeping one once woken (a
   // refresh's eigensolve puts them to sleep; the rebuild after it is a long loop).
   bool asleep = false;
+  int claimed = 0;
   if (n > 1)
     for (auto& s : state_) {
       int seen = s.load(std::memory_order_acquire);
@@ -64,14 +70,16 @@ void SpinTeam::run(size_t n, const std::function<void(size_t, int)>& body) {
       busy_.fetch_add(1, std::memory_order_relaxed);
       if (s.compare_exchange_strong(seen, kClaimed, std::memory_order_acq_rel)) {
         asleep |= seen == kAsleep;
+        ++claimed;
         continue;
       }
       busy_.fetch_sub(1, std::memory_order_relaxed);
       if (seen != kAsleep) continue;  // it went to sleep meanwhile: claim it asleep
       busy_.fetch_add(1, std::memory_order_relaxed);
-      if (s.compare_exchange_strong(seen, kClaimed, std::memory_order_acq_rel))
+      if (s.compare_exchange_strong(seen, kClaimed, std::memory_order_acq_rel)) {
         asleep = true;
-      else
+        ++claimed;
+      } else
         busy_.fetch_sub(1, std::memory_order_relaxed);
     }
   if (asleep) {
@@ -81,9 +89,24 @@ void SpinTeam::run(size_t n, const std::function<void(size_t, int)>& body) {
   work(0);
   // A helper still busy finishes an estimate of microseconds, unless the machine is
   // oversubscribed and it lost its core (wait_turn() then gives ours up).
+  const auto waited_from = std::chrono::steady_clock::now();
   for (int turn = 0; busy_.load(std::memory_order_acquire) > 0; ++turn) wait_turn(turn);
   body_ = nullptr;
+  if (claimed > 0) {
+    ++loops_;
+    const double waited =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - waited_from).count();
+    if (waited > kSlowWaitSeconds && ++slow_loops_ * 50 > loops_ + 100) retire();
+  }
   if (error_) std::rethrow_exception(error_);
+}
+
+void SpinTeam::retire() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    retired_.store(true);
+  }
+  wake_.notify_all();
 }
 
 void SpinTeam::work(int member) {
@@ -104,7 +127,7 @@ bool SpinTeam::serve() {
     std::atomic<int>& serving;
     ~Leave() { serving.fetch_sub(1); }
   } leave{serving_};
-  if (quit_.load() || std::this_thread::get_id() == owner_) return false;
+  if (retired_.load() || std::this_thread::get_id() == owner_) return false;
   int member = 0;
   for (size_t m = 0; m < state_.size() && member == 0; ++m) {
     int expected = kEmpty;
@@ -117,7 +140,7 @@ bool SpinTeam::serve() {
     // Free: wait until claimed, for at most kSpinSeconds awake, then asleep.
     const Clock::time_point idle_since = Clock::now();
     bool claimed = false;
-    for (int turn = 0; !quit_.load(std::memory_order_relaxed); ++turn) {
+    for (int turn = 0; !retired_.load(std::memory_order_relaxed); ++turn) {
       if (state.load(std::memory_order_acquire) == kClaimed) {
         claimed = true;
         break;
@@ -129,7 +152,7 @@ bool SpinTeam::serve() {
       int expected = kFree;
       if (state.compare_exchange_strong(expected, kAsleep, std::memory_order_acq_rel)) {
         std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&] { return quit_.load() || state.load() != kAsleep; });
+        wake_.wait(lock, [&] { return retired_.load() || state.load() != kAsleep; });
       }
       claimed = state.load(std::memory_order_acquire) == kClaimed;
       break;
@@ -139,7 +162,7 @@ bool SpinTeam::serve() {
       state.store(kFree, std::memory_order_release);  // before busy_: run() may claim it next
       busy_.fetch_sub(1, std::memory_order_acq_rel);
     }
-    if (quit_.load()) {
+    if (retired_.load()) {
       state.store(kEmpty);
       return true;
     }
@@ -160,7 +183,9 @@ void TeamBoard::withdraw(const SpinTeam* team) {
 
 std::shared_ptr<SpinTeam> TeamBoard::pick() {
   const std::lock_guard<std::mutex> lock(mutex_);
-  return teams_.empty() ? nullptr : teams_.back();
+  for (auto t = teams_.rbegin(); t != teams_.rend(); ++t)
+    if (!(*t)->retired()) return *t;
+  return nullptr;
 }
 
 }  // namespace specsimp::detail

@@ -28,6 +28,10 @@ class SpinTeam {
   /// Waits start with this many pause instructions (tens of microseconds), then yield
   /// the core at every turn, so that an oversubscribed machine loses little to them.
   static constexpr int kPauses = 1000;
+  /// A loop whose helpers kept the owner waiting this long after its own share is slow:
+  /// on an idle machine the wait is one estimate's time (microseconds); a helper that
+  /// lost its core to other processes keeps it waiting for a time slice.
+  static constexpr double kSlowWaitSeconds = 1e-3;
 
   explicit SpinTeam(int capacity);
   /// Closes the team (close()).
@@ -39,6 +43,11 @@ class SpinTeam {
   int size() const { return static_cast<int>(state_.size()) + 1; }
   /// Helpers serving now (a snapshot: one may come or go at any time).
   int helpers() const;
+  /// True once the team has sent its helpers away for good: more than one loop in 50
+  /// was slow (kSlowWaitSeconds), so the machine is oversubscribed (other processes on
+  /// the cores) and waiting for helpers costs more than they give. The owner then runs
+  /// alone, as with one thread.
+  bool retired() const { return retired_.load(); }
 
   /// Calls body(i, member) for every i in [0, n), each i once, on the owner and the
   /// helpers serving now, and returns when all are done (the first exception is
@@ -61,12 +70,15 @@ class SpinTeam {
   enum State : int { kEmpty, kFree, kClaimed, kAsleep };
 
   void work(int member);
+  void retire();
 
   std::vector<std::atomic<int>> state_;  ///< per helper slot (member - 1)
   std::atomic<int> serving_{0};          ///< helpers inside serve()
   std::atomic<int> busy_{0};             ///< claimed helpers still in the current loop
   std::atomic<size_t> next_{0};          ///< next index to take
   std::atomic<bool> quit_{false};
+  std::atomic<bool> retired_{false};
+  long loops_ = 0, slow_loops_ = 0;  ///< run()'s loops with helpers, and the slow ones
   const std::thread::id owner_;  ///< the thread that made the team (member 0)
   size_t n_ = 0;
   const std::function<void(size_t, int)>* body_ = nullptr;
@@ -82,7 +94,8 @@ class TeamBoard {
  public:
   void post(std::shared_ptr<SpinTeam> team);
   void withdraw(const SpinTeam* team);
-  /// The most recently posted team (it has the most work left), null when none.
+  /// The most recently posted team that takes helpers (it has the most work left), null
+  /// when none.
   std::shared_ptr<SpinTeam> pick();
 
  private:
