@@ -94,7 +94,7 @@ TEST(GlobalStage, OnePartitionMeshesEndWithTheFinalStage) {
   const SpectralEvaluation ea = evaluate_spectral(bunny, a.mesh, a.P, eo);
   const SpectralEvaluation eb = evaluate_spectral(bunny, b.mesh, b.P, eo);
   EXPECT_LT(ea.eig_rel_err_100, 0.95 * eb.eig_rel_err_100);  // measured 0.057 vs 0.067
-  EXPECT_LT(ea.levd15, 1.5 * eb.levd15);                      // measured 0.0013 vs 0.0012
+  EXPECT_LT(ea.levd15, 1.5 * eb.levd15);                      // measured 0.00166 vs 0.00118
   EditMesh check(a.mesh);
   std::string why;
   EXPECT_TRUE(check.validate(&why)) << why;

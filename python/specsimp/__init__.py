@@ -169,7 +169,8 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
              partitions=0, vertices_per_partition=0, similar=4, candidates=20, cost="levd",
              placements=(0.5, 0.0, 1.0), refresh_fraction=0.3, local_correction=True,
              screening=True, placement_margin=1.0, global_stage=2.0, global_k=0,
-             final_stage=3.0, cost_head=-1, geometric_weight=300.0, rescore_every=0, max_dihedral=150.0, surface_check=True,
+             final_stage=3.0, cost_head=-1, geometric_weight=300.0, rescore_every=0,
+             max_dihedral=150.0, surface_check=True,
              split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
              progress=None):
     """Simplifies (V, F) to `target` vertices (or `ratio` of them), preserving the
@@ -189,8 +190,9 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     "uniform"), k (None: the engine's default), threads (None or 0: all cores; capped
     at the machine's), partitions (--partitions), similar, candidates, cost ("levd",
     "l2"), placements, refresh_fraction (--refresh), placement_margin, global_stage,
-    global_k, final_stage, cost_head, geometric_weight, rescore_every, local_correction and screening (--no-local-correction,
-    --no-screening), max_dihedral (degrees), surface_check (--no-surface-check).
+    global_k, final_stage, cost_head, geometric_weight, rescore_every, local_correction and
+    screening (--no-local-correction, --no-screening), max_dihedral (degrees),
+    surface_check (--no-surface-check).
 
     progress: a callable receiving (phase, fraction) on the calling thread ("preparing",
     "partitioning", "collapsing", "global stage", "finishing"; fraction in [0, 1]);

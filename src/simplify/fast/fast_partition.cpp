@@ -529,8 +529,9 @@ class FastPartition {
   }
 
   /// Re-estimates the edges (u < v) around a commit: on the team (their Ritz rows
-  /// cached first) when it has one, serially otherwise. (Through TBB the ~30 edges of a commit gave no shorter wall time for
-  /// 20 % more CPU, session 9: its workers sleep between commits; the team spins.)
+  /// cached first) when a helper serves it, serially otherwise. (Through TBB the ~30
+  /// edges of a commit gave no shorter wall time for 20 % more CPU, session 9: its
+  /// workers sleep between commits; the team's helpers spin.)
   /// Queued in edge order either way: the output does not depend on the threads.
   void rescore(const std::vector<std::pair<Index, Index>>& edges) {
     if (!team_ || team_->helpers() == 0 || !options_.fast.screening || edges.size() < 2) {
@@ -544,8 +545,8 @@ class FastPartition {
     team_->run(edges.size(), [&](size_t i, int member) {
       Candidate& c = queue_.at(rescored_[i]);
       const unsigned version = c.version + 1;
-      estimate_candidate(edges[i].first, edges[i].second, c, team_scratch_[static_cast<size_t>(member)],
-                         false);
+      estimate_candidate(edges[i].first, edges[i].second, c,
+                         team_scratch_[static_cast<size_t>(member)], false);
       c.version = version;
     });
     basis_.set_read_only(false);

@@ -35,12 +35,8 @@ SpinTeam::SpinTeam(int capacity)
 SpinTeam::~SpinTeam() { close(); }
 
 void SpinTeam::close() {
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    quit_.store(true);
-    retired_.store(true);
-  }
-  wake_.notify_all();
+  quit_.store(true);
+  retire();
   for (int turn = 0; serving_.load() > 0; ++turn) wait_turn(turn);
 }
 
@@ -65,22 +61,18 @@ void SpinTeam::run(size_t n, const std::function<void(size_t, int)>& body) {
   int claimed = 0;
   if (n > 1)
     for (auto& s : state_) {
-      int seen = s.load(std::memory_order_acquire);
-      if (seen != kFree && seen != kAsleep) continue;
-      busy_.fetch_add(1, std::memory_order_relaxed);
-      if (s.compare_exchange_strong(seen, kClaimed, std::memory_order_acq_rel)) {
-        asleep |= seen == kAsleep;
-        ++claimed;
-        continue;
-      }
-      busy_.fetch_sub(1, std::memory_order_relaxed);
-      if (seen != kAsleep) continue;  // it went to sleep meanwhile: claim it asleep
-      busy_.fetch_add(1, std::memory_order_relaxed);
-      if (s.compare_exchange_strong(seen, kClaimed, std::memory_order_acq_rel)) {
-        asleep = true;
-        ++claimed;
-      } else
+      // Counted busy before the claim, so that it cannot finish first; a failed claim
+      // reloads the state (a free helper may have gone to sleep meanwhile: claim it
+      // asleep).
+      for (int seen = s.load(std::memory_order_acquire); seen == kFree || seen == kAsleep;) {
+        busy_.fetch_add(1, std::memory_order_relaxed);
+        if (s.compare_exchange_strong(seen, kClaimed, std::memory_order_acq_rel)) {
+          asleep |= seen == kAsleep;
+          ++claimed;
+          break;
+        }
         busy_.fetch_sub(1, std::memory_order_relaxed);
+      }
     }
   if (asleep) {
     { const std::lock_guard<std::mutex> lock(mutex_); }
