@@ -59,6 +59,7 @@ json plan_json(const SimplifyPlan& plan) {
           {"global_stage", plan.global_stage},
           {"global_stage_from", plan.global_stage_from},
           {"global_k", plan.global_k},
+          {"step_weight", plan.step_weight},
           {"threads", plan.threads}};
 }
 
@@ -102,6 +103,7 @@ json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
                                   {"local_correction", o.fast.local_correction},
                                   {"rescore_every", o.fast.rescore_every},
                                   {"geometric_weight", o.fast.geometric_weight},
+                                  {"step_weight", o.fast.step_weight},
                                   {"global_stage", o.fast.global_stage},
                                   {"final_stage", o.fast.final_stage},
                                   {"global_k", r.global_k},

@@ -253,6 +253,13 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
                    "relative error (-1: k/2 in the final stage, none elsewhere; 0: none)")
       ->check(integer_in(-1, 500));
   simp_cmd
+      ->add_option("--step-weight", args.options.fast.step_weight,
+                   "fast: weight of a collapse's own spectral change (L_evd between the "
+                   "spectra before and after) beside its change of the distance to the input's "
+                   "spectrum (-1: 2 on one-partition meshes, 0 on partitioned ones; 0: that "
+                   "change alone)")
+      ->check(real_in(-1.0, 1e12));
+  simp_cmd
       ->add_option("--geometric-weight", args.options.fast.geometric_weight,
                    "fast: weight of the plane-quadric (shape) error beside the spectral cost "
                    "in a collapse's key (0: spectral cost alone)")

@@ -4,10 +4,12 @@
 # components), side by side (`specsimp compare`: each output evaluated like
 # `specsimp eval`, unit area, k_eval 100, with the method's own P and the closest-point P).
 #   usage: bench/quality.sh [BUILD] [MESHDIR] [WORK_DIR]
-#   env:   SET=real|thesis  METHODS=fast,qem,lowpass  CASES="mesh:target ..." (overrides SET)
+#   env:   SET=real|thesis|small  METHODS=fast,qem,lowpass  CASES="mesh:target ..." (overrides SET)
 # Writes bench/results/quality-$SET.md. The real set builds two inputs in WORK_DIR:
 # armadillo Loop-subdivided once (build/bench/subdivide, ~200k vertices) and
-# multi.off (bench/make_multi.py: bunny, cactus, camel, teddy and lion side by side).
+# multi.off (bench/make_multi.py: bunny, cactus, camel, teddy and lion side by side). The
+# small set (one partition each: strong reductions, a sphere, whose eigenvalues repeat,
+# and two components) builds pair.off (bunny and cactus).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build}"
@@ -27,10 +29,17 @@ case "$SET" in
       $WORK/inputs/armadillo_loop1.off:5000 $MESHES/stanford_bunny.obj:1000
       $MESHES/beetle.off:1000 $MESHES/plane_holes.obj:500 $MESHES/camelhead.off:600
       $MESHES/cactus.obj:420 $WORK/inputs/multi.off:2000" ;;
+  small)
+    [ -f "$WORK/inputs/pair.off" ] ||
+      /usr/bin/python3 bench/make_multi.py "$WORK/inputs/pair.off" "$MESHES/bunny.off" \
+        "$MESHES/cactus.obj"
+    DEFAULT_CASES="$MESHES/bunny.off:300 $MESHES/camel.off:400 $MESHES/teddy.off:500
+      $MESHES/teddy.off:1000 $MESHES/lion.off:300 $MESHES/lion.off:600
+      $MESHES/camelhead.off:1500 $MESHES/sphere.obj:200 $WORK/inputs/pair.off:800" ;;
   thesis)
     DEFAULT_CASES="$MESHES/bunny.off:600 $MESHES/camel.off:800 $MESHES/falcon_statue.obj:2000
       $MESHES/armadillo.off:3000" ;;
-  *) echo "SET must be real or thesis" >&2; exit 2 ;;
+  *) echo "SET must be real, thesis or small" >&2; exit 2 ;;
 esac
 CASES="${CASES:-$DEFAULT_CASES}"
 dirs=""

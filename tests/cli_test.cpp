@@ -157,11 +157,14 @@ TEST(Cli, ReportHasThePlanThatRan) {
   }
   EXPECT_EQ(levels.back().at("partitions"), 1);
   EXPECT_EQ(levels.back().at("cost_head"), 0);  // the global stage: plain L_evd
+  EXPECT_EQ(plan.at("step_weight"), 0.0);       // partitioned: the marginal cost alone
+  EXPECT_EQ(report.at("engine").at("step_weight"), -1.0);
   // One partition: the final stage, its options on the command line.
   const CliRun one = run("simplify " + data("sphere.obj") + " -o " + (dir / "t.off").string() +
                          " --target 150 --final-stage 2 --cost-head 10 --no-eval --report " + rep);
   ASSERT_EQ(one.code, 0) << one.err;
   const nlohmann::json final_plan = nlohmann::json::parse(specsimp::test::slurp(rep)).at("plan");
+  EXPECT_EQ(final_plan.at("step_weight"), 2.0);  // one partition
   ASSERT_EQ(final_plan.at("levels").size(), 2u);
   EXPECT_EQ(final_plan["levels"][0].at("target"), 300);
   EXPECT_EQ(final_plan["levels"][1].at("k"), 45);
@@ -170,6 +173,15 @@ TEST(Cli, ReportHasThePlanThatRan) {
                 " --target 150 --cost-head -2")
                 .code,
             0);
+  const CliRun stepped = run("simplify " + data("sphere.obj") + " -o " + (dir / "v.off").string() +
+                             " --target 150 --step-weight 0.5 --no-eval --report " + rep);
+  ASSERT_EQ(stepped.code, 0) << stepped.err;
+  EXPECT_EQ(nlohmann::json::parse(specsimp::test::slurp(rep)).at("plan").at("step_weight"), 0.5);
+  const CliRun bad = run("simplify " + data("sphere.obj") + " -o " + (dir / "w.off").string() +
+                         " --target 150 --step-weight -0.5");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("step weight"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "w.off"));
 }
 
 TEST(Cli, SurfaceCheckCanBeTurnedOff) {

@@ -155,6 +155,20 @@ struct FastOptions {
   /// already keeps well (lion, bunny) a higher L_evd 1-15, still several times below
   /// QEM's. 0: the spectral cost alone.
   double geometric_weight = 300.0;
+  /// Weight of a candidate's own spectral change beside its marginal cost: the key is
+  /// L(Lambda_in, Lambda') - L(Lambda_in, Lambda) + step_weight L(Lambda, Lambda') for
+  /// the estimated spectrum Lambda' after the collapse (L: L_evd or L2, cost_head's
+  /// weights). The marginal cost alone lets a collapse that seems to move the tracked
+  /// spectrum back toward the input's look better than free, and the estimates err by
+  /// about as much as such a move (on a coarse sphere the predicted shifts were off by
+  /// 30-170 %), so the queue fills with promised repairs that are noise: sphere 642 ->
+  /// 400 with the spectral cost alone ended at L_evd 1-15 0.136 (QEM 0.0016; with the
+  /// step term 0.0020). The
+  /// thesis's key is the step alone. -1: 2 on one-partition meshes (14 cases: ||C||_L
+  /// -8.5 %, ||C||_D -13 %, L_evd 1-15 +22 %, error 1-100 +6 %, bench/results/
+  /// quality-small.md), 0 on partitioned ones, where it raised error 1-100 by 1-24 % (five
+  /// components -> 2,000 above QEM's); 0: the marginal cost alone.
+  double step_weight = -1.0;
   /// Re-estimate every candidate of the partition after this many collapses (0: only
   /// those around each collapse, and at refreshes).
   int rescore_every = 0;
@@ -275,6 +289,8 @@ struct SimplifyPlan {
   /// target / 20 within [k, 100] (3k/2 on one partition); at most target / 3 and at
   /// least 1.
   int global_k = 0;
+  /// FastOptions::step_weight resolved (every level and stage; 0 without the fast engine).
+  double step_weight = 0.0;
   int threads = 0;  ///< worker threads (SimplifyOptions::threads, 0 resolved to all cores)
 };
 

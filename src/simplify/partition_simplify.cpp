@@ -529,6 +529,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
   result.global_k = plan.global_k;
   SimplifyOptions resolved = options;
   resolved.k = plan.k;
+  resolved.fast.step_weight = plan.step_weight;
   detail::ProgressReporter reporter(resolved, plan.input_vertices, plan.target, t_start);
   report_or_stop(reporter, SimplifyPhase::Preparing, plan.input_vertices);
   switch (plan.method) {

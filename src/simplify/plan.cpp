@@ -50,6 +50,8 @@ void check_fast_options(const FastOptions& fast) {
   if (fast.cost_head < -1) throw ParameterError("cost head must be >= 0, or -1 (automatic)");
   if (!(fast.geometric_weight >= 0.0 && std::isfinite(fast.geometric_weight)))
     throw ParameterError("geometric weight must be a finite number >= 0");
+  if (!(fast.step_weight == -1.0 || (fast.step_weight >= 0.0 && std::isfinite(fast.step_weight))))
+    throw ParameterError("step weight must be a finite number >= 0, or -1 (automatic)");
 }
 
 /// ParameterError for options out of range (every method's engine options are checked,
@@ -67,6 +69,13 @@ void check_options(Index n, const SimplifyOptions& options) {
     throw ParameterError("vertices per partition must be >= 0");
   check_fast_options(options.fast);
 }
+
+/// FastOptions::step_weight's automatic value on one partition. On 14 one-partition cases
+/// (bench/results/quality-small.md and the one-partition rows of quality-thesis.md and
+/// quality-real.md) against 0: ||C||_L -8.5 %, ||C||_D -13 %, L_evd 1-15 +22 %, error 1-100
+/// +6 % (geometric means), cells behind QEM or lowpass 7 -> 5. Weight 1 gave about -5 %,
+/// -9 %, +2 %, +2 % and 6 cells, 0.5 less still.
+constexpr double kOnePartitionStepWeight = 2.0;
 
 /// FastOptions::global_k, or target / 20 within [k, 100] (partitioned) or 3k/2 (one
 /// partition: the final stage); at most target / 3, at least 1.
@@ -106,6 +115,10 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
                               n - 1)
           : plan.target;
   plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast, one) : 0;
+  if (plan.method == SimplifyMethod::Fast)
+    plan.step_weight = options.fast.step_weight >= 0.0 ? options.fast.step_weight
+                       : one                           ? kOnePartitionStepWeight
+                                                       : 0.0;
   int levels = 1;
   while ((p >> (levels - 1)) > 1 &&
          static_cast<Index>(p >> (levels - 1)) * floor > plan.global_stage_from)

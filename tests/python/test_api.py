@@ -113,6 +113,19 @@ def test_simplify_final_stage_keywords():
         specsimp.simplify(V, F, target=150, cost_head=-2)
 
 
+def test_simplify_step_weight_keyword():
+    V, F = specsimp.read_mesh(data("sphere.obj"))  # one partition: step weight 2
+    r = specsimp.simplify(V, F, target=300, evaluate=False)
+    assert r.report["plan"]["step_weight"] == 2.0 and r.report["engine"]["step_weight"] == -1.0
+    r0 = specsimp.simplify(V, F, target=300, step_weight=0.0, evaluate=False)
+    assert r0.report["plan"]["step_weight"] == 0.0
+    assert not np.array_equal(r.V, r0.V)  # the key changed, so did the collapses
+    r2 = specsimp.simplify(V, F, target=300, step_weight=2.0, evaluate=False)
+    assert np.array_equal(r.V, r2.V) and np.array_equal(r.F, r2.F)
+    with pytest.raises(specsimp.ParameterError):
+        specsimp.simplify(V, F, target=300, step_weight=-0.5)
+
+
 def test_simplify_repairs_as_the_cli_does():
     V, F = specsimp.read_mesh(data("sphere.obj"))
     F2 = F.copy()

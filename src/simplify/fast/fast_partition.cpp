@@ -66,7 +66,8 @@ class FastPartition {
         work_(work),
         view_{mesh, labels, work},
         estimator_(mesh, view_, basis_),
-        cost_(options.cost, work.lambda_in, basis_.lambda(), std::max(options.fast.cost_head, 0)) {
+        cost_(options.cost, work.lambda_in, basis_.lambda(), std::max(options.fast.cost_head, 0),
+              std::max(options.fast.step_weight, 0.0)) {
     cheap_legality_ = options.legality;
     cheap_legality_.check_input_surface = false;
   }

@@ -1,7 +1,9 @@
 #pragma once
 // Private to the fast engine: the key of a candidate collapse, the increase of the
 // partition's spectral cost (L_evd, Eq. 3.1, or L2, against its reference spectrum
-// Lambda_in) that the collapse's estimated eigenvalue shifts would cause. With a head
+// Lambda_in) that the collapse's estimated eigenvalue shifts would cause, plus
+// FastOptions::step_weight times the cost of the shifts themselves (the distance
+// between the spectra before and after, the thesis's key). With a head
 // (FastOptions::cost_head), L_evd's terms beyond it are reweighted (weights()).
 #include <specsimp/simplify.h>
 #include <specsimp/spectral_distance.h>
@@ -18,55 +20,77 @@ namespace specsimp::detail {
 class MarginalCost {
  public:
   /// Of the current spectrum `lambda` against `lambda_in` (both kept by reference);
-  /// head: FastOptions::cost_head resolved (0: plain L_evd).
+  /// head: FastOptions::cost_head resolved (0: plain L_evd); step_weight:
+  /// FastOptions::step_weight.
   MarginalCost(SpectralCost cost, const Eigen::VectorXd& lambda_in, const Eigen::VectorXd& lambda,
-               int head)
-      : cost_(cost), in_(lambda_in), lambda_(lambda), head_option_(head) {}
+               int head, double step_weight)
+      : cost_(cost), in_(lambda_in), lambda_(lambda), head_option_(head), step_(step_weight) {}
 
   /// The spectra changed (a refresh or a commit): cache the cost of the current one and
-  /// |lambda_in| with its square roots. has_reference false: no Lambda_in yet (cost 0).
+  /// |lambda_in|, |lambda| and their square roots. has_reference false: no Lambda_in yet
+  /// (cost 0).
   void update(bool has_reference) {
     abs_in_ = in_.cwiseAbs();
     sqrt_in_ = abs_in_.cwiseSqrt();
+    abs_now_ = lambda_.cwiseAbs();
+    sqrt_now_ = abs_now_.cwiseSqrt();
     weights();
     base_ = has_reference ? distance(lambda_) : 0.0;
   }
 
-  /// distance(lambda_in, estimate) - distance(lambda_in, lambda).
-  double of_estimate(const Eigen::VectorXd& estimate) const { return distance(estimate) - base_; }
+  /// The key of an estimated spectrum: distance(lambda_in, estimate) -
+  /// distance(lambda_in, lambda) + step_weight distance(lambda, estimate).
+  double of_estimate(const Eigen::VectorXd& estimate) const {
+    if (!(step_ > 0)) return distance(estimate) - base_;
+    return key([&](Eigen::Index i) { return estimate[i]; },
+               [&](Eigen::Index i) { return estimate[i] - lambda_[i]; });
+  }
 
-  /// distance(lambda_in, lambda + d) - distance(lambda_in, lambda) without temporaries:
-  /// O(k), the heap's key.
+  /// of_estimate(lambda + d) without temporaries: O(k), the heap's key.
   double of_shifts(const double* d) const {
-    const Eigen::Index k = std::min(in_.size(), lambda_.size());
-    if (k == 0) return 0.0 - base_;
-    if (cost_ == SpectralCost::L2) {
-      double sum = 0.0;
-      for (Eigen::Index i = 0; i < k; ++i)
-        sum += (in_[i] - (lambda_[i] + d[i])) * (in_[i] - (lambda_[i] + d[i]));
-      return sum - base_;
-    }
-    return levd_to_in(k, [&](Eigen::Index i) { return std::abs(lambda_[i] + d[i]); }) - base_;
+    return key([&](Eigen::Index i) { return lambda_[i] + d[i]; }, [&](Eigen::Index i) { return d[i]; });
   }
 
  private:
+  /// of_estimate() of the spectrum after(i) = lambda_i + shift(i).
+  template <class After, class Shift>
+  double key(After after, Shift shift) const {
+    const Eigen::Index k = std::min(in_.size(), lambda_.size());
+    if (k == 0) return 0.0 - base_;
+    if (cost_ == SpectralCost::L2) {
+      double sum = 0.0, step = 0.0;
+      for (Eigen::Index i = 0; i < k; ++i) {
+        sum += (in_[i] - after(i)) * (in_[i] - after(i));
+        step += shift(i) * shift(i);
+      }
+      return sum - base_ + step_ * step;
+    }
+    const auto abs_after = [&](Eigen::Index i) { return std::abs(after(i)); };
+    const double marginal = levd_between(k, abs_in_, sqrt_in_, abs_after) - base_;
+    if (!(step_ > 0)) return marginal;
+    return marginal + step_ * levd_between(k, abs_now_, sqrt_now_, abs_after);
+  }
+
   /// The spectral cost of b against lambda_in: L_evd (Eq. 3.1; weighted with a head) or
   /// L2.
   double distance(const Eigen::VectorXd& b) const {
     if (cost_ == SpectralCost::L2) return spectral_cost(cost_, in_, b);
     const Eigen::Index k = std::min(in_.size(), b.size());
-    return k == 0 ? 0.0 : levd_to_in(k, [&](Eigen::Index i) { return std::abs(b[i]); });
+    return k == 0 ? 0.0
+                  : levd_between(k, abs_in_, sqrt_in_, [&](Eigen::Index i) { return std::abs(b[i]); });
   }
 
-  /// levd()'s terms over the first k pairs (k > 0) of lambda_in and a spectrum of
-  /// magnitudes abs_b(i), with the cached |lambda_in| and square roots, weighted by w_.
+  /// levd()'s terms over the first k pairs (k > 0) of a spectrum of magnitudes abs_a
+  /// (cached with their square roots sqrt_a: lambda_in's or lambda's) and one of
+  /// magnitudes abs_b(i), weighted by w_.
   template <class AbsB>
-  double levd_to_in(Eigen::Index k, AbsB abs_b) const {
-    double scale = abs_in_.head(k).maxCoeff();
+  double levd_between(Eigen::Index k, const Eigen::VectorXd& abs_a, const Eigen::VectorXd& sqrt_a,
+                      AbsB abs_b) const {
+    double scale = abs_a.head(k).maxCoeff();
     for (Eigen::Index i = 0; i < k; ++i) scale = std::max(scale, abs_b(i));
     return weighted_levd_terms(
-        k, scale, [&](Eigen::Index i) { return abs_in_[i]; },
-        [&](Eigen::Index i) { return sqrt_in_[i]; }, abs_b, [&](Eigen::Index i) { return w_[i]; });
+        k, scale, [&](Eigen::Index i) { return abs_a[i]; }, [&](Eigen::Index i) { return sqrt_a[i]; },
+        abs_b, [&](Eigen::Index i) { return w_[i]; });
   }
 
   /// The terms' weights (FastOptions::cost_head): 1 in the head (and everywhere without
@@ -89,8 +113,9 @@ class MarginalCost {
   const Eigen::VectorXd& in_;
   const Eigen::VectorXd& lambda_;
   double base_ = 0.0;
-  Eigen::VectorXd abs_in_, sqrt_in_;
+  Eigen::VectorXd abs_in_, sqrt_in_, abs_now_, sqrt_now_;
   int head_option_ = 0;
+  double step_ = 0.0;
   Eigen::VectorXd w_;  ///< per term (weights())
 };
 
