@@ -75,6 +75,9 @@ CLI::App* add_eval_command(CLI::App& app, EvalArgs& args);
 /// Prints ||C||_L, ||C||_D, L_evd and the eigenvalue errors of COARSE against FINE, with
 /// --P or the closest-point projection. Returns 0.
 int run_eval(const EvalArgs& args);
+/// After the metrics of `eval` and `simplify`: a note line when the functional map's cut
+/// splits a near-repeated pair of the input's eigenvalues (narrow_cut()).
+void print_cut_note(const SpectralEvaluation& e);
 
 // ---- simplify -----------------------------------------------------------------------
 struct SimplifyArgs {

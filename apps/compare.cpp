@@ -329,7 +329,13 @@ int run_compare(const CompareArgs& args) {
   // Input spectrum and heat kernel, once.
   const Mesh unit = unit_area_copy(input);
   const int k = std::min<int>(args.k_eval, n0 - 1);
-  const EigenPairs fine = generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), k);
+  // One eigenpair past the cut when the mesh has it, for the evaluations' cut_gap; the
+  // rest uses the first k.
+  const EigenPairs fine_cut =
+      generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), std::min(k + 1, n0 - 1));
+  EigenPairs fine = fine_cut;
+  fine.values.conservativeResize(k);
+  fine.vectors.conservativeResize(Eigen::NoChange, k);
   const Index ref = args.hks_vertex >= 0 ? args.hks_vertex : default_hks_vertex(unit);
   const Eigen::VectorXd hks_in = heat_kernel_signature(fine.values, fine.vectors, ref, args.hks_t);
   write_values(out / "input_hks.txt", hks_in);
@@ -383,8 +389,10 @@ int run_compare(const CompareArgs& args) {
     write_matrix_market((dir / "P_closest.mtx").string(), P_cp);
     EvaluationOptions eo;
     eo.k_eval = k;
-    const SpectralEvaluation e_own = evaluate_spectral(fine.values, fine.vectors, coarse, P_own, eo);
-    const SpectralEvaluation e_cp = evaluate_spectral(fine.values, fine.vectors, coarse, P_cp, eo);
+    const SpectralEvaluation e_own =
+        evaluate_spectral(fine_cut.values, fine_cut.vectors, coarse, P_own, eo);
+    const SpectralEvaluation e_cp =
+        evaluate_spectral(fine_cut.values, fine_cut.vectors, coarse, P_cp, eo);
     write_matrix_market((dir / "C_own.mtx").string(), e_own.C.sparseView(0.0, 0.0));
     write_matrix_market((dir / "C_closest.mtx").string(), e_cp.C.sparseView(0.0, 0.0));
 

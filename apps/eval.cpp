@@ -38,6 +38,14 @@ CLI::App* add_eval_command(CLI::App& app, EvalArgs& args) {
   return eval_cmd;
 }
 
+void print_cut_note(const SpectralEvaluation& e) {
+  if (!narrow_cut(e)) return;
+  std::printf(
+      "note: the input's eigenvalues %d and %d are %.2g %% apart: ||C||_D and ||C||_L at k=%d "
+      "depend on how the output splits that pair across the cut (compare --k %d or %d)\n",
+      e.k_used, e.k_used + 1, 100.0 * e.cut_gap, e.k_used, e.k_used - 1, e.k_used + 5);
+}
+
 int run_eval(const EvalArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   ReadInfo fine_info, coarse_info;
@@ -82,6 +90,7 @@ int run_eval(const EvalArgs& args) {
   std::printf("L_evd (first %d):            %.6g\n", e.k_levd_used, e.levd15);
   std::printf("mean rel. eig. error 1-%d:   %.6g\n", e.k_levd_used, e.eig_rel_err_15);
   std::printf("mean rel. eig. error 1-%d:  %.6g\n", e.compared, e.eig_rel_err_100);
+  print_cut_note(e);
   return 0;
 }
 

@@ -3,6 +3,7 @@
 
 #include <specsimp/errors.h>
 
+#include <cmath>
 #include <thread>
 
 namespace specsimp::cli {
@@ -25,7 +26,8 @@ json metrics_json(const SpectralEvaluation& e) {
           {"fine_zero_eigenvalues", e.fine_zero_eigenvalues},
           {"coarse_zero_eigenvalues", e.coarse_zero_eigenvalues},
           {"eig_rel_err_15", e.eig_rel_err_15},
-          {"eig_rel_err_100", e.eig_rel_err_100}};
+          {"eig_rel_err_100", e.eig_rel_err_100},
+          {"cut_gap", std::isnan(e.cut_gap) ? json(nullptr) : json(e.cut_gap)}};
 }
 
 json eval_json(const std::string& fine, const std::string& coarse, const std::string& p_source,

@@ -389,6 +389,7 @@ int run_simplify(SimplifyArgs& args) {
           "1-%d %.4g\n",
           e.CL, e.CD, e.k_used, e.k_levd_used, e.levd15, e.k_levd_used, e.eig_rel_err_15,
           e.compared, e.eig_rel_err_100);
+    if (!args.no_eval) print_cut_note(e);
   }
   return r.reached_target ? 0 : 3;
 }

@@ -97,6 +97,22 @@ TEST(Cli, EvalWithClosestPointProjection) {
   EXPECT_NE(r.out.find("closest-point"), std::string::npos);
 }
 
+// The sphere's eigenvalues come in clusters of 1, 3, 5, 7, 9, ...: k = 20 cuts a
+// cluster (a note), k = 16 falls between two.
+TEST(Cli, EvalNotesACutThroughRepeatedEigenvalues) {
+  const CliRun split = run("eval " + data("sphere.obj") + " " + data("sphere.obj") + " --k 20");
+  ASSERT_EQ(split.code, 0) << split.err;
+  EXPECT_NE(split.out.find("note: the input's eigenvalues 20 and 21"), std::string::npos)
+      << split.out;
+  const CliRun between =
+      run("eval " + data("sphere.obj") + " " + data("sphere.obj") + " --k 16");
+  ASSERT_EQ(between.code, 0) << between.err;
+  EXPECT_EQ(between.out.find("note:"), std::string::npos) << between.out;
+  const CliRun json = run("eval " + data("sphere.obj") + " " + data("sphere.obj") + " --k 16 --json");
+  ASSERT_EQ(json.code, 0) << json.err;
+  EXPECT_GT(nlohmann::json::parse(json.out).at("cut_gap").get<double>(), 0.1);
+}
+
 TEST(Cli, EvalWrongSizedProjectionIsInputError) {
   Eigen::SparseMatrix<double> I(10, 10);
   I.setIdentity();

@@ -118,3 +118,32 @@ TEST(Metrics, HeatKernelOfIdenticalMeshesIsIdentical) {
   EXPECT_EQ(heat_kernel_signature(ea.values, ea.vectors, 100, 0.01),
             heat_kernel_signature(eb.values, eb.vectors, 100, 0.01));
 }
+
+// The gap at the functional map's cut: a sphere's eigenvalues 1-3 are one triple, 4-8 a
+// quintuple, so a cut after eigenvalue 2 (k = 2: the zero and the first of the triple)
+// splits a repeated pair, and one after eigenvalue 4 (k = 4) falls between clusters.
+TEST(Metrics, CutGapFlagsANearRepeatedPairAtTheCut) {
+  const Mesh sphere = test::icosphere(3);
+  Eigen::SparseMatrix<double> I(sphere.num_vertices(), sphere.num_vertices());
+  I.setIdentity();
+  EvaluationOptions eo;
+  eo.k_eval = 2;
+  const SpectralEvaluation split = evaluate_spectral(sphere, sphere, I, eo);
+  ASSERT_EQ(split.k_used, 2);
+  EXPECT_LT(split.cut_gap, 1e-3);
+  EXPECT_TRUE(narrow_cut(split));
+  eo.k_eval = 4;
+  const SpectralEvaluation between = evaluate_spectral(sphere, sphere, I, eo);
+  const EigenPairs e = generalized_eigs(cotan_laplacian(unit_area_copy(sphere)),
+                                        barycentric_mass(unit_area_copy(sphere)), 5);
+  EXPECT_NEAR(between.cut_gap, (e.values[4] - e.values[3]) / e.values[4], 1e-8);
+  EXPECT_GT(between.cut_gap, 0.3);  // l(l+1) for l = 1, 2: (6 - 2) / 6
+  EXPECT_FALSE(narrow_cut(between));
+  // Precomputed eigenpairs without one past the cut: unknown, never narrow.
+  eo.k_eval = 2;
+  const EigenPairs two = generalized_eigs(cotan_laplacian(unit_area_copy(sphere)),
+                                          barycentric_mass(unit_area_copy(sphere)), 2);
+  const SpectralEvaluation unknown = evaluate_spectral(two.values, two.vectors, sphere, I, eo);
+  EXPECT_TRUE(std::isnan(unknown.cut_gap));
+  EXPECT_FALSE(narrow_cut(unknown));
+}

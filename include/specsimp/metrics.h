@@ -6,6 +6,7 @@
 #include <specsimp/spectral_distance.h>
 
 #include <Eigen/Core>
+#include <limits>
 #include <Eigen/SparseCore>
 
 namespace specsimp {
@@ -46,6 +47,15 @@ double commutativity_norm(const Eigen::MatrixXd& C, const Eigen::VectorXd& fine_
 /// ||C||_D = ||C^T C - I|| (Eq. 4.6, Frobenius).
 double orthonormality_norm(const Eigen::MatrixXd& C);
 
+/// The fine mesh's eigenvalues k and k + 1 at the functional map's cut (k = k_used) form
+/// a near-repeated pair when their relative gap (SpectralEvaluation::cut_gap) is below
+/// this fraction of the mean relative spacing there, 1/k by Weyl's law (lambda_k grows
+/// like k); with independent-looking spacings about 1 cut in 20. Any coarse mesh mixes
+/// such a pair's eigenvectors, and ||C||_D and ||C||_L at k then depend on how much of
+/// eigenvector k falls past the cut (armadillo, eigenvalues 100 and 101 0.13 % apart:
+/// column 100 held 0.74 of a ||C||_D of 0.81). narrow_cut().
+constexpr double kNarrowCutGap = 0.25;
+
 struct EvaluationOptions {
   int k_eval = 100;  ///< eigenvectors in the functional map
   int k_levd = 15;   ///< eigenvalues in L_evd and the first relative error
@@ -66,15 +76,24 @@ struct SpectralEvaluation {
   double levd15 = 0;         ///< L_evd over the first k_levd_used compared eigenvalues
   double eig_rel_err_15 = 0;   ///< mean relative error over the first k_levd_used
   double eig_rel_err_100 = 0;  ///< mean relative error over all compared eigenvalues
+  /// (lambda_{k+1} - lambda_k) / lambda_{k+1} of the fine mesh at k = k_used (see
+  /// kNarrowCutGap). NaN when eigenvalue k_used + 1 is not known (evaluate_spectral()
+  /// with precomputed eigenpairs has it when given a (k_used + 1)-th one).
+  double cut_gap = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd fine_values;    ///< k_used eigenvalues of the (unit-area) fine mesh
   Eigen::VectorXd coarse_values;  ///< k_used eigenvalues of the (unit-area) coarse mesh
   Eigen::MatrixXd coarse_vectors; ///< #coarse by k_used, M~-orthonormal (unit area)
   Eigen::MatrixXd C;              ///< k_used by k_used functional map
 };
 
+/// Whether the functional map's cut splits a near-repeated pair of fine eigenvalues:
+/// cut_gap x k_used below kNarrowCutGap (false when cut_gap is unknown).
+bool narrow_cut(const SpectralEvaluation& e);
+
 /// Evaluates a coarse mesh against the fine one through the projection P
 /// (#coarse by #fine): C = Phi~^T M~ P Phi (Eq. 4.1). Both meshes are first scaled to
-/// unit area, so tr(M) = tr(M~) = 1 (§4.2.5). Throws InputError for mismatched sizes.
+/// unit area, so tr(M) = tr(M~) = 1 (§4.2.5). Computes one fine eigenpair more than it
+/// uses, for cut_gap. Throws InputError for mismatched sizes.
 SpectralEvaluation evaluate_spectral(const Mesh& fine, const Mesh& coarse,
                                      const Eigen::SparseMatrix<double>& P,
                                      const EvaluationOptions& options = {});

@@ -279,7 +279,9 @@ def eigs(V, F, k, unit_area=False):
 def evaluate(V, F, Vc, Fc, P=None, k=100, k_levd=15):
     """Spectral quality of a coarse mesh (Vc, Fc) against the fine (V, F), as
     `specsimp eval --json`: a dict with CL and CD (||C||_L, ||C||_D over k_eval
-    eigenvectors), levd15, eig_rel_err_15, eig_rel_err_100, both spectra (unit area,
+    eigenvectors), levd15, eig_rel_err_15, eig_rel_err_100, cut_gap (the relative gap
+    between the fine eigenvalues k_eval and k_eval + 1; below 0.25 / k_eval the cut splits
+    a near-repeated pair and CL, CD hinge on it), both spectra (unit area,
     zero round-off removed) and the counts, plus "C", the k_eval x k_eval functional map
     (numpy; rows: coarse basis, columns: fine basis). P: the coarse x fine projection
     (sparse or dense; None: the closest-point projection, as the CLI without --P).

@@ -73,6 +73,10 @@ Mesh unit_area_copy(const Mesh& mesh) {
   return m;
 }
 
+bool narrow_cut(const SpectralEvaluation& e) {
+  return e.cut_gap * e.k_used < kNarrowCutGap;  // false for NaN
+}
+
 SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
                                      const Eigen::MatrixXd& fine_vectors, const Mesh& coarse,
                                      const Eigen::SparseMatrix<double>& P,
@@ -82,17 +86,20 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
   const int k = std::min<int>({options.k_eval, c.num_vertices() - 1,
                                static_cast<int>(fine_values.size())});
   if (k < 1) throw InputError("coarse mesh too small to evaluate");
-  const EigenPairs coarse_eigs = generalized_eigs(cotan_laplacian(c), barycentric_mass(c), k);
+  // One eigenpair more than used, as for the fine mesh (cut_gap): a mesh evaluated
+  // against itself then gives the same values on both sides, not two solves' round-off.
+  const EigenPairs coarse_eigs = generalized_eigs(cotan_laplacian(c), barycentric_mass(c),
+                                                  std::min(k + 1, c.num_vertices() - 1));
   const Eigen::VectorXd mass = barycentric_mass(c);
 
   SpectralEvaluation e;
   e.k_used = k;
   e.fine_values = fine_values.head(k);
-  e.coarse_values = coarse_eigs.values;
-  e.coarse_vectors = coarse_eigs.vectors;
+  e.coarse_values = coarse_eigs.values.head(k);
+  e.coarse_vectors = coarse_eigs.vectors.leftCols(k);
   // Eq. 4.1: C = Phi~^T M~ P Phi
   const Eigen::MatrixXd PPhi = P * fine_vectors.leftCols(k);
-  e.C = coarse_eigs.vectors.transpose() * mass.asDiagonal() * PPhi;
+  e.C = e.coarse_vectors.transpose() * mass.asDiagonal() * PPhi;
   e.CL = commutativity_norm(e.C, e.fine_values, e.coarse_values);
   e.CD = orthonormality_norm(e.C);
   const SpectrumComparison cmp = compare_spectra(e.fine_values, e.coarse_values, options.k_levd);
@@ -103,6 +110,8 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
   e.levd15 = cmp.levd;
   e.eig_rel_err_15 = cmp.rel_err_first;
   e.eig_rel_err_100 = cmp.rel_err_all;
+  if (fine_values.size() > k && std::abs(fine_values[k]) > 0)
+    e.cut_gap = (fine_values[k] - fine_values[k - 1]) / std::abs(fine_values[k]);
   return e;
 }
 
@@ -113,7 +122,9 @@ SpectralEvaluation evaluate_spectral(const Mesh& fine, const Mesh& coarse,
   const Mesh f = unit_area_copy(fine);
   const int k = std::min<int>({options.k_eval, coarse.num_vertices() - 1, f.num_vertices() - 1});
   if (k < 1) throw InputError("mesh too small to evaluate");
-  const EigenPairs fine_eigs = generalized_eigs(cotan_laplacian(f), barycentric_mass(f), k);
+  // One more than used when the mesh has it: the gap at the cut (cut_gap).
+  const EigenPairs fine_eigs = generalized_eigs(cotan_laplacian(f), barycentric_mass(f),
+                                                std::min(k + 1, f.num_vertices() - 1));
   return evaluate_spectral(fine_eigs.values, fine_eigs.vectors, coarse, P, options);
 }
 

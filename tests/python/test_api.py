@@ -216,6 +216,7 @@ def test_evaluate_identity_is_perfect(sphere):
     assert e["k_eval"] == 20 and e["C"].shape == (20, 20)
     assert e["levd15"] == 0 and e["eig_rel_err_100"] == 0
     assert e["fine_eigenvalues"] == e["coarse_eigenvalues"]
+    assert e["cut_gap"] < 1e-3  # k 20 cuts the sphere's nine-fold eigenvalue (17-25)
     assert np.abs(np.abs(np.diag(e["C"])) - 1).max() < 0.05 or e["CD"] < 1e-6
     with pytest.raises(specsimp.InputError):
         specsimp.evaluate(V, F, V, F, P[:10], k=20)
