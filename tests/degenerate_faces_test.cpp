@@ -115,11 +115,7 @@ TEST(DegenerateFaces, SeveralComponentsWithSliversPairNonZeroEigenvalues) {
   for (int i = 5; i < 20; ++i) EXPECT_NEAR(ours[i], ref[i], 1e-8 * ref[i]) << i;
 
   // Evaluated against itself: the comparison is one zero and the non-zero eigenvalues.
-  Eigen::SparseMatrix<double> I(mesh.num_vertices(), mesh.num_vertices());
-  I.setIdentity();
-  EvaluationOptions eo;
-  eo.k_eval = 30;
-  const SpectralEvaluation self = evaluate_spectral(mesh, mesh, I, eo);
+  const SpectralEvaluation self = test::self_evaluation(mesh, 30);
   EXPECT_EQ(self.fine_zero_eigenvalues, 5);
   EXPECT_EQ(self.coarse_zero_eigenvalues, 5);
   EXPECT_EQ(self.compared, 30 - 4);

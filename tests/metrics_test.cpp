@@ -47,11 +47,7 @@ TEST(Metrics, FunctionalMapNormsHandComputed) {
 
 TEST(Metrics, MeshAgainstItselfWithIdentity) {
   const Mesh bunny = read_mesh(test::data_path("bunny.off"));
-  Eigen::SparseMatrix<double> I(bunny.num_vertices(), bunny.num_vertices());
-  I.setIdentity();
-  EvaluationOptions o;
-  o.k_eval = 40;
-  const SpectralEvaluation e = evaluate_spectral(bunny, bunny, I, o);
+  const SpectralEvaluation e = test::self_evaluation(bunny, 40);
   EXPECT_EQ(e.k_used, 40);
   EXPECT_LT(e.CD, 1e-8);
   EXPECT_LT(e.CL, 1e-6);
@@ -124,22 +120,20 @@ TEST(Metrics, HeatKernelOfIdenticalMeshesIsIdentical) {
 // splits a repeated pair, and one after eigenvalue 4 (k = 4) falls between clusters.
 TEST(Metrics, CutGapFlagsANearRepeatedPairAtTheCut) {
   const Mesh sphere = test::icosphere(3);
-  Eigen::SparseMatrix<double> I(sphere.num_vertices(), sphere.num_vertices());
-  I.setIdentity();
-  EvaluationOptions eo;
-  eo.k_eval = 2;
-  const SpectralEvaluation split = evaluate_spectral(sphere, sphere, I, eo);
+  const SpectralEvaluation split = test::self_evaluation(sphere, 2);
   ASSERT_EQ(split.k_used, 2);
   EXPECT_LT(split.cut_gap, 1e-3);
   EXPECT_TRUE(narrow_cut(split));
-  eo.k_eval = 4;
-  const SpectralEvaluation between = evaluate_spectral(sphere, sphere, I, eo);
+  const SpectralEvaluation between = test::self_evaluation(sphere, 4);
   const EigenPairs e = generalized_eigs(cotan_laplacian(unit_area_copy(sphere)),
                                         barycentric_mass(unit_area_copy(sphere)), 5);
   EXPECT_NEAR(between.cut_gap, (e.values[4] - e.values[3]) / e.values[4], 1e-8);
   EXPECT_GT(between.cut_gap, 0.3);  // l(l+1) for l = 1, 2: (6 - 2) / 6
   EXPECT_FALSE(narrow_cut(between));
   // Precomputed eigenpairs without one past the cut: unknown, never narrow.
+  Eigen::SparseMatrix<double> I(sphere.num_vertices(), sphere.num_vertices());
+  I.setIdentity();
+  EvaluationOptions eo;
   eo.k_eval = 2;
   const EigenPairs two = generalized_eigs(cotan_laplacian(unit_area_copy(sphere)),
                                           barycentric_mass(unit_area_copy(sphere)), 2);

@@ -133,4 +133,12 @@ Index count_folded_faces(const Mesh& input, const Mesh& output) {
   return folded;
 }
 
+SpectralEvaluation self_evaluation(const Mesh& m, int k_eval) {
+  Eigen::SparseMatrix<double> I(m.num_vertices(), m.num_vertices());
+  I.setIdentity();
+  EvaluationOptions eo;
+  eo.k_eval = k_eval;
+  return evaluate_spectral(m, m, I, eo);
+}
+
 }  // namespace specsimp::test

@@ -1,6 +1,7 @@
 #pragma once
 // Tiny meshes built in code for the tests, and paths to the few data files.
 #include <specsimp/mesh.h>
+#include <specsimp/metrics.h>
 
 #include <string>
 
@@ -34,5 +35,8 @@ Mesh grid(int nx, int ny);
 /// Faces of `output` that do not face the `input` surface where they lie
 /// (InputSurface::facing <= 0 or NaN: bench/check_output's "flipped").
 Index count_folded_faces(const Mesh& input, const Mesh& output);
+
+/// `m` evaluated against itself through the identity projection, k_eval eigenvectors.
+SpectralEvaluation self_evaluation(const Mesh& m, int k_eval);
 
 }  // namespace specsimp::test
