@@ -383,13 +383,14 @@ int run_simplify(SimplifyArgs& args) {
         std::printf(
             "  level: %d partitions, %d batches, %d -> %d vertices, %ld eigensolves, %.2f s\n",
             l.partitions, l.batches, l.vertices_before, l.vertices_after, l.eigensolves, l.seconds);
-    if (!args.no_eval)
+    if (!args.no_eval) {
       std::printf(
           "||C||_L %.6g  ||C||_D %.6g  (k=%d)  L_evd(1-%d) %.6g  eig. rel. err. 1-%d %.4g  "
           "1-%d %.4g\n",
           e.CL, e.CD, e.k_used, e.k_levd_used, e.levd15, e.k_levd_used, e.eig_rel_err_15,
           e.compared, e.eig_rel_err_100);
-    if (!args.no_eval) print_cut_note(e);
+      print_cut_note(e);
+    }
   }
   return r.reached_target ? 0 : 3;
 }

@@ -111,6 +111,15 @@ TEST(Cli, EvalNotesACutThroughRepeatedEigenvalues) {
   const CliRun json = run("eval " + data("sphere.obj") + " " + data("sphere.obj") + " --k 16 --json");
   ASSERT_EQ(json.code, 0) << json.err;
   EXPECT_GT(nlohmann::json::parse(json.out).at("cut_gap").get<double>(), 0.1);
+  // simplify's closing evaluation says it too.
+  const fs::path out = fs::temp_directory_path() /
+                       ("specsimp_cli_cut_" + std::to_string(::getpid()) + ".off");
+  const CliRun simp =
+      run("simplify " + data("sphere.obj") + " -o " + out.string() + " --target 300 --eval-k 20");
+  fs::remove(out);
+  ASSERT_EQ(simp.code, 0) << simp.err;
+  EXPECT_NE(simp.out.find("note: the input's eigenvalues 20 and 21"), std::string::npos)
+      << simp.out;
 }
 
 TEST(Cli, EvalWrongSizedProjectionIsInputError) {

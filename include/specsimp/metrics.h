@@ -6,8 +6,8 @@
 #include <specsimp/spectral_distance.h>
 
 #include <Eigen/Core>
-#include <limits>
 #include <Eigen/SparseCore>
+#include <limits>
 
 namespace specsimp {
 

@@ -163,11 +163,10 @@ struct FastOptions {
   /// about as much as such a move (on a coarse sphere the predicted shifts were off by
   /// 30-170 %), so the queue fills with promised repairs that are noise: sphere 642 ->
   /// 400 with the spectral cost alone ended at L_evd 1-15 0.136 (QEM 0.0016; with the
-  /// step term 0.0020). The
-  /// thesis's key is the step alone. -1: 2 on one-partition meshes (14 cases: ||C||_L
-  /// -8.5 %, ||C||_D -13 %, L_evd 1-15 +22 %, error 1-100 +6 %, bench/results/
-  /// quality-small.md), 0 on partitioned ones, where it raised error 1-100 by 1-24 % (five
-  /// components -> 2,000 above QEM's); 0: the marginal cost alone.
+  /// step term 0.0020). The thesis's key is the step alone. -1: 2 on one-partition
+  /// meshes (14 cases: ||C||_L -8.5 %, ||C||_D -13 %, L_evd 1-15 +22 %, error 1-100 +6 %,
+  /// bench/results/quality-small.md), 0 on partitioned ones, where it raised error 1-100
+  /// by 1-24 % (five components -> 2,000 above QEM's); 0: the marginal cost alone.
   double step_weight = -1.0;
   /// Re-estimate every candidate of the partition after this many collapses (0: only
   /// those around each collapse, and at refreshes).
