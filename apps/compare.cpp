@@ -220,6 +220,8 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
          << fmt(m["hks_rel_err"].get<double>()) << " |\n";
     }
   }
+  if (report.contains("cut_note") && report["cut_note"].is_string())
+    md << "\nNote: " << report["cut_note"].get<std::string>() << ".\n";
   md << "\nWall time, CPU time (user + system, all threads) and peak memory are those of "
         "the `specsimp simplify` child process (reading the input included, evaluation "
         "excluded).\n";
@@ -361,6 +363,7 @@ int run_compare(const CompareArgs& args) {
                 {"k_eval", k},
                 {"methods", json::array()}};
   bool all_ok = true;
+  std::string narrow_cut_text;  ///< cut_note() of the evaluations (they share the input's cut)
   std::vector<HtmlMethodView> html_views;
   for (const MethodRun& run : runs) {
     const std::string& method = run.name;
@@ -393,6 +396,7 @@ int run_compare(const CompareArgs& args) {
         evaluate_spectral(fine_cut.values, fine_cut.vectors, coarse, P_own, eo);
     const SpectralEvaluation e_cp =
         evaluate_spectral(fine_cut.values, fine_cut.vectors, coarse, P_cp, eo);
+    if (narrow_cut_text.empty()) narrow_cut_text = cut_note(e_cp);
     write_matrix_market((dir / "C_own.mtx").string(), e_own.C.sparseView(0.0, 0.0));
     write_matrix_market((dir / "C_closest.mtx").string(), e_cp.C.sparseView(0.0, 0.0));
 
@@ -453,7 +457,8 @@ int run_compare(const CompareArgs& args) {
                std::to_string(args.target) + " vertices";
   html.subtitle = "Metrics with k_eval " + std::to_string(k) +
                   " on unit-area meshes (tr M = 1); eigenfunctions, heat kernel signature (from "
-                  "input vertex " + std::to_string(ref) + ") and curvature on unit-area meshes.";
+                  "input vertex " + std::to_string(ref) + ") and curvature on unit-area meshes." +
+                  (narrow_cut_text.empty() ? "" : " Note: " + narrow_cut_text + ".");
   html.input_name = fs::path(args.input).filename().string();
   html.input = input;
   html.fine = fine;
@@ -464,6 +469,7 @@ int run_compare(const CompareArgs& args) {
   html.table_note = "own: the method's own P; closest: the closest-point P. Wall time, CPU time "
                     "and peak memory are those of the `specsimp simplify` child process.";
   report["html"] = write_report_html((out / "report.html").string(), html, "compare");
+  report["cut_note"] = narrow_cut_text.empty() ? json(nullptr) : json(narrow_cut_text);
   write_file_atomic((out / "report.json").string(), report.dump(2) + "\n");
   if (!runs.empty() && std::none_of(runs.begin(), runs.end(),
                    [](const MethodRun& r) { return r.exit_code == 0 || r.exit_code == 3; }))

@@ -39,11 +39,8 @@ CLI::App* add_eval_command(CLI::App& app, EvalArgs& args) {
 }
 
 void print_cut_note(const SpectralEvaluation& e) {
-  if (!narrow_cut(e)) return;
-  std::printf(
-      "note: the input's eigenvalues %d and %d are %.2g %% apart: ||C||_D and ||C||_L at k=%d "
-      "depend on how the output splits that pair across the cut (compare --k %d or %d)\n",
-      e.k_used, e.k_used + 1, 100.0 * e.cut_gap, e.k_used, e.k_used - 1, e.k_used + 5);
+  const std::string note = cut_note(e);
+  if (!note.empty()) std::printf("note: %s\n", note.c_str());
 }
 
 int run_eval(const EvalArgs& args) {

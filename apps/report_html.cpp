@@ -341,7 +341,12 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
   html.input = input;
   const Mesh unit = unit_area_copy(input);
   const int k = std::min<int>(k_eval, static_cast<int>(input.num_vertices()) - 1);
-  html.fine = generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), k);
+  // One eigenpair past the cut when the mesh has it (cut_gap); the page shows the first k.
+  const EigenPairs fine_cut = generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit),
+                                               std::min(k + 1, input.num_vertices() - 1));
+  html.fine = fine_cut;
+  html.fine.values.conservativeResize(k);
+  html.fine.vectors.conservativeResize(Eigen::NoChange, k);
   unit.V.rowwise().squaredNorm().maxCoeff(&html.hks_reference);  // a tip (as compare)
   html.subtitle = "Metrics with k_eval " + std::to_string(k) +
                   " on unit-area meshes (tr M = 1); heat kernel signature from input vertex " +
@@ -350,7 +355,9 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
   EvaluationOptions eo;
   eo.k_eval = k;
   const SpectralEvaluation own =
-      evaluate_spectral(html.fine.values, html.fine.vectors, output, P_own, eo);
+      evaluate_spectral(fine_cut.values, fine_cut.vectors, output, P_own, eo);
+  const std::string note = cut_note(own);
+  if (!note.empty()) html.subtitle += " Note: " + note + ".";
   // The relative M~-norm error of the transferred heat kernel signature, as compare's.
   const Eigen::VectorXd h_in =
       heat_kernel_signature(html.fine.values, html.fine.vectors, html.hks_reference, html.hks_t);

@@ -4,6 +4,7 @@
 #include <specsimp/errors.h>
 
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 namespace specsimp::cli {
@@ -28,6 +29,17 @@ json metrics_json(const SpectralEvaluation& e) {
           {"eig_rel_err_15", e.eig_rel_err_15},
           {"eig_rel_err_100", e.eig_rel_err_100},
           {"cut_gap", std::isnan(e.cut_gap) ? json(nullptr) : json(e.cut_gap)}};
+}
+
+std::string cut_note(const SpectralEvaluation& e) {
+  if (!narrow_cut(e)) return "";
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "the input's eigenvalues %d and %d are %.2g %% apart: ||C||_D and ||C||_L at "
+                "k=%d depend on how the output splits that pair across the cut (compare --k %d "
+                "or %d)",
+                e.k_used, e.k_used + 1, 100.0 * e.cut_gap, e.k_used, e.k_used - 1, e.k_used + 5);
+  return text;
 }
 
 json eval_json(const std::string& fine, const std::string& coarse, const std::string& p_source,

@@ -24,6 +24,10 @@ Eigen::VectorXd zero_round_off(Eigen::VectorXd values);
 /// eig_rel_err_100 (the keys of `eval --json`, the simplify report and compare).
 nlohmann::json metrics_json(const SpectralEvaluation& e);
 
+/// The sentence `eval`, `simplify` and the HTML report add when the functional map's cut
+/// splits a near-repeated pair of the input's eigenvalues (narrow_cut()); "" otherwise.
+std::string cut_note(const SpectralEvaluation& e);
+
 /// `eval --json` without its "seconds" key (the caller adds it where it wants it): file
 /// names or descriptions of the fine mesh, the coarse mesh and P, both sizes, both
 /// spectra with zero round-off removed, and metrics_json().

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "test_meshes.h"
 
@@ -123,6 +124,33 @@ TEST(Compare, BunnyWritesEveryFileAndPicture) {
     }
   // eigenvalues, eigenvalue_errors, fmap_all, hks_all, hks_input, and 3 per method
   EXPECT_EQ(pngs, 5 + 3 * static_cast<int>(methods.size()));
+  fs::remove_all(dir);
+}
+
+// The sphere's eigenvalues come in clusters of 1, 3, 5, 7, 9, ...: k_eval 20 cuts one
+// (report.json's cut_note and a note under report.md's table), 16 falls between two.
+TEST(Compare, NotesACutThroughRepeatedEigenvalues) {
+  const fs::path dir = fs::temp_directory_path() / ("specsimp_compare_cut_" + std::to_string(getpid()));
+  for (const int k : {20, 16}) {
+    fs::remove_all(dir);
+    ASSERT_EQ(run("compare " + specsimp::test::data_path("sphere.obj") +
+                  " --target 300 --methods qem --no-plots --quiet --k-eval " + std::to_string(k) +
+                  " --out " + dir.string()),
+              0);
+    json report;
+    std::ifstream(dir / "report.json") >> report;
+    std::stringstream md;
+    md << std::ifstream(dir / "report.md").rdbuf();
+    if (k == 20) {
+      ASSERT_TRUE(report.at("cut_note").is_string());
+      EXPECT_NE(report["cut_note"].get<std::string>().find("eigenvalues 20 and 21"),
+                std::string::npos);
+      EXPECT_NE(md.str().find("Note: the input's eigenvalues 20 and 21"), std::string::npos);
+    } else {
+      EXPECT_TRUE(report.at("cut_note").is_null());
+      EXPECT_EQ(md.str().find("Note:"), std::string::npos);
+    }
+  }
   fs::remove_all(dir);
 }
 

@@ -44,6 +44,8 @@ TEST(ReportHtml, SimplifyWritesOnePage) {
   const std::string page = slurp(html);
   expect_self_contained(page);
   EXPECT_NE(page.find("specsimp simplify: sphere.obj"), std::string::npos);
+  // k_eval 20 cuts the sphere's nine-fold eigenvalue: the subtitle says so.
+  EXPECT_NE(page.find("eigenvalues 20 and 21"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "out.off"));
 }
 
