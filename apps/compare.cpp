@@ -331,13 +331,8 @@ int run_compare(const CompareArgs& args) {
   // Input spectrum and heat kernel, once.
   const Mesh unit = unit_area_copy(input);
   const int k = std::min<int>(args.k_eval, n0 - 1);
-  // One eigenpair past the cut when the mesh has it, for the evaluations' cut_gap; the
-  // rest uses the first k.
-  const EigenPairs fine_cut =
-      generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), std::min(k + 1, n0 - 1));
-  EigenPairs fine = fine_cut;
-  fine.values.conservativeResize(k);
-  fine.vectors.conservativeResize(Eigen::NoChange, k);
+  EigenPairs fine_cut;  // with one past the cut, for the evaluations' cut_gap
+  const EigenPairs fine = input_eigenpairs(unit, k, fine_cut);
   const Index ref = args.hks_vertex >= 0 ? args.hks_vertex : default_hks_vertex(unit);
   const Eigen::VectorXd hks_in = heat_kernel_signature(fine.values, fine.vectors, ref, args.hks_t);
   write_values(out / "input_hks.txt", hks_in);

@@ -158,6 +158,15 @@ std::string script_safe(const std::string& s) {
 
 }  // namespace
 
+EigenPairs input_eigenpairs(const Mesh& unit, int k, EigenPairs& past_cut) {
+  past_cut = generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit),
+                              std::min(k + 1, unit.num_vertices() - 1));
+  EigenPairs first = past_cut;
+  first.values.conservativeResize(k);
+  first.vectors.conservativeResize(Eigen::NoChange, k);
+  return first;
+}
+
 HtmlMethodView make_method_view(const std::string& name, const Mesh& input, const EigenPairs& fine,
                                 Index hks_reference, Mesh output) {
   HtmlMethodView v;
@@ -341,12 +350,8 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
   html.input = input;
   const Mesh unit = unit_area_copy(input);
   const int k = std::min<int>(k_eval, static_cast<int>(input.num_vertices()) - 1);
-  // One eigenpair past the cut when the mesh has it (cut_gap); the page shows the first k.
-  const EigenPairs fine_cut = generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit),
-                                               std::min(k + 1, input.num_vertices() - 1));
-  html.fine = fine_cut;
-  html.fine.values.conservativeResize(k);
-  html.fine.vectors.conservativeResize(Eigen::NoChange, k);
+  EigenPairs fine_cut;
+  html.fine = input_eigenpairs(unit, k, fine_cut);
   unit.V.rowwise().squaredNorm().maxCoeff(&html.hks_reference);  // a tip (as compare)
   html.subtitle = "Metrics with k_eval " + std::to_string(k) +
                   " on unit-area meshes (tr M = 1); heat kernel signature from input vertex " +

@@ -53,6 +53,11 @@ struct HtmlReport {
   std::string table_note;
 };
 
+/// The first k eigenpairs of the unit-area mesh `unit` (what the pages and the heat kernel
+/// show); `past_cut` gets the same solve with one more when the mesh has it, for the
+/// evaluations' cut_gap.
+EigenPairs input_eigenpairs(const Mesh& unit, int k, EigenPairs& past_cut);
+
 /// A method view evaluated here: the closest-point P onto the input, the output's
 /// eigenpairs and C (k = fine's size), the heat kernel reference nearest the input's.
 HtmlMethodView make_method_view(const std::string& name, const Mesh& input, const EigenPairs& fine,

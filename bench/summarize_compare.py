@@ -93,15 +93,10 @@ def main():
             lines += ["", f"fast / lowpass wall time: {walls['fast'] / walls['lowpass']:.2f}"]
         lines += ["", "Best (closest-point P): " +
                   ", ".join(f"{label} {best[k][1]}" for k, label in METRICS if k in best), ""]
-        # A near-repeated pair of input eigenvalues at the cut (kNarrowCutGap, metrics.h).
-        evaluated = [m["metrics"]["closest"] for m in r["methods"] if "metrics" in m]
-        cut = next((e for e in evaluated if e.get("cut_gap") is not None), None)
-        if cut and cut["cut_gap"] * cut["k_eval"] < 0.25:
-            k = cut["k_eval"]
-            lines += [f"Narrow cut: the input's eigenvalues {k} and {k + 1} are "
-                      f"{100 * cut['cut_gap']:.2g} % apart, so ‖C‖_D and ‖C‖_L at k_eval {k} "
-                      "depend on how each output splits that pair (compare `specsimp eval "
-                      f"--k {k - 1}`).", ""]
+        # compare's note on a near-repeated pair of input eigenvalues at the cut
+        # (narrow_cut(), metrics.h); older reports have none.
+        if r.get("cut_note"):
+            lines += [f"Narrow cut: {r['cut_note']}.", ""]
         for k, _ in METRICS:
             if k in best:
                 wins.setdefault(best[k][1], 0)

@@ -41,6 +41,8 @@ class MarginalCost {
   /// The key of an estimated spectrum: distance(lambda_in, estimate) -
   /// distance(lambda_in, lambda) + step_weight distance(lambda, estimate).
   double of_estimate(const Eigen::VectorXd& estimate) const {
+    // Without a step, distance() as before: its L2 sum (Eigen's) rounds unlike key()'s
+    // loop, and the outputs stay byte-identical.
     if (!(step_ > 0)) return distance(estimate) - base_;
     return key([&](Eigen::Index i) { return estimate[i]; },
                [&](Eigen::Index i) { return estimate[i] - lambda_[i]; });
