@@ -12,6 +12,15 @@ namespace specsimp::detail {
 /// root would otherwise turn round-off (a component's zero eigenvalue at 1e-14) into 1e-7.
 inline constexpr double kLevdZero = 1e-10;
 
+/// Term i of L_evd, before the factor 1/2: magnitudes a and b with square roots sqrt_a
+/// and sqrt_b, entries at most `tiny` counted as 0, times `weight` (0 when both are 0).
+inline double levd_term(double a, double sqrt_a, double b, double sqrt_b, double tiny,
+                        double weight) {
+  const double sa = a <= tiny ? 0.0 : sqrt_a, sb = b <= tiny ? 0.0 : sqrt_b;
+  const double den = sa + sb;
+  return den > 0 ? weight * (sa - sb) * (sa - sb) / den : 0.0;
+}
+
 /// L_evd over k pairs whose magnitudes are abs_a(i) and abs_b(i), `scale` the largest of
 /// them all; sqrt_a(i) is sqrt(abs_a(i)) (a caller may cache it); term i multiplied by
 /// weight(i) (the fast engine's cost head).
@@ -22,9 +31,7 @@ double weighted_levd_terms(Eigen::Index k, double scale, AbsA abs_a, SqrtA sqrt_
   double sum = 0.0;
   for (Eigen::Index i = 0; i < k; ++i) {
     const double b = abs_b(i);
-    const double sa = abs_a(i) <= tiny ? 0.0 : sqrt_a(i), sb = b <= tiny ? 0.0 : std::sqrt(b);
-    const double den = sa + sb;
-    if (den > 0) sum += weight(i) * (sa - sb) * (sa - sb) / den;
+    sum += levd_term(abs_a(i), sqrt_a(i), b, std::sqrt(b), tiny, weight(i));
   }
   return 0.5 * sum;
 }

@@ -68,9 +68,20 @@ class MarginalCost {
       return sum - base_ + step_ * step;
     }
     const auto abs_after = [&](Eigen::Index i) { return std::abs(after(i)); };
-    const double marginal = levd_between(k, abs_in_, sqrt_in_, abs_after) - base_;
-    if (!(step_ > 0)) return marginal;
-    return marginal + step_ * levd_between(k, abs_now_, sqrt_now_, abs_after);
+    if (!(step_ > 0)) return levd_between(k, abs_in_, sqrt_in_, abs_after) - base_;
+    // Both distances in one pass, each square root once: the same terms, summed in the
+    // same order, as two levd_between() calls.
+    double max_after = 0.0;
+    for (Eigen::Index i = 0; i < k; ++i) max_after = std::max(max_after, abs_after(i));
+    const double tiny_in = kLevdZero * std::max(abs_in_.head(k).maxCoeff(), max_after);
+    const double tiny_now = kLevdZero * std::max(abs_now_.head(k).maxCoeff(), max_after);
+    double to_in = 0.0, to_now = 0.0;
+    for (Eigen::Index i = 0; i < k; ++i) {
+      const double b = abs_after(i), sqrt_b = std::sqrt(b);
+      to_in += levd_term(abs_in_[i], sqrt_in_[i], b, sqrt_b, tiny_in, w_[i]);
+      to_now += levd_term(abs_now_[i], sqrt_now_[i], b, sqrt_b, tiny_now, w_[i]);
+    }
+    return (0.5 * to_in - base_) + step_ * (0.5 * to_now);
   }
 
   /// The spectral cost of b against lambda_in: L_evd (Eq. 3.1; weighted with a head) or
