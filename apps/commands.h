@@ -92,7 +92,8 @@ struct SimplifyArgs {
   bool verbose = false;
   bool repair = false;
   bool drop_nonorientable = false;  ///< --drop-nonorientable
-  bool no_surface_check = false, no_screening = false, no_local_correction = false;
+  bool no_surface_check = false, no_screening = false, no_local_correction = false,
+       raw_eigenvalues = false;
 };
 
 /// Registers `simplify` on the app (the check that --target or --ratio is given is

@@ -74,6 +74,7 @@ json plan_json(const SimplifyPlan& plan) {
           {"global_stage_from", plan.global_stage_from},
           {"global_k", plan.global_k},
           {"step_weight", plan.step_weight},
+          {"geometric_weight", plan.geometric_weight},
           {"threads", plan.threads}};
 }
 
@@ -90,6 +91,7 @@ json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
                       {"eigensolves", l.eigensolves},
                       {"seconds", l.seconds},
                       {"partition_sizes", l.partition_sizes},
+                      {"partition_k", l.partition_k},
                       {"k", l.k},
                       {"global", l.global}});
   const SimplifyOptions& o = *in.options;
@@ -118,6 +120,7 @@ json simplify_report_json(const SimplifyResult& r, const ReportInputs& in) {
                                   {"rescore_every", o.fast.rescore_every},
                                   {"geometric_weight", o.fast.geometric_weight},
                                   {"step_weight", o.fast.step_weight},
+                                  {"scale_invariant", o.fast.scale_invariant},
                                   {"global_stage", o.fast.global_stage},
                                   {"final_stage", o.fast.final_stage},
                                   {"global_k", r.global_k},

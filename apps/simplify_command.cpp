@@ -262,8 +262,9 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
   simp_cmd
       ->add_option("--geometric-weight", args.options.fast.geometric_weight,
                    "fast: weight of the plane-quadric (shape) error beside the spectral cost "
-                   "in a collapse's key (0: spectral cost alone)")
-      ->check(real_in(0.0, 1e12));
+                   "in a collapse's key (-1: 30 on one-partition meshes, 300 on partitioned "
+                   "ones; 0: spectral cost alone)")
+      ->check(real_in(-1.0, 1e12));
   simp_cmd
       ->add_option("--rescore-every", args.options.fast.rescore_every,
                    "fast: re-estimate all candidates after this many collapses (0: local only)")
@@ -273,6 +274,9 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
                      "of the queue (slower, slightly better)");
   simp_cmd->add_flag("--no-local-correction", args.no_local_correction,
                      "fast: plain first-order estimates (no local enrichment)");
+  simp_cmd->add_flag("--raw-eigenvalues", args.raw_eigenvalues,
+                     "fast: compare eigenvalues as they are, not at the scale of the input's "
+                     "area (a collapse that shrinks the surface is then not charged for it)");
   simp_cmd->add_option("--P", args.P, "Write the projection P (Matrix Market .mtx)");
   simp_cmd->add_option("--report", args.report, "Write a JSON report");
   simp_cmd->add_option("--report-html", args.report_html,
@@ -296,6 +300,7 @@ int run_simplify(SimplifyArgs& args) {
   args.options.legality.check_input_surface = !args.no_surface_check;
   args.options.fast.screening = !args.no_screening;
   args.options.fast.local_correction = !args.no_local_correction;
+  args.options.fast.scale_invariant = !args.raw_eigenvalues;
   args.options.method = method_from_name(args.method);
   args.options.cost = args.cost == "l2" ? SpectralCost::L2 : SpectralCost::Levd;
   check_writable(args.output, {".obj", ".off", ".ply"}, "-o", "the output mesh");

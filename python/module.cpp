@@ -130,6 +130,7 @@ py::dict default_options() {
   d["cost_head"] = o.fast.cost_head;
   d["geometric_weight"] = o.fast.geometric_weight;
   d["step_weight"] = o.fast.step_weight;
+  d["scale_invariant"] = o.fast.scale_invariant;
   d["rescore_every"] = o.fast.rescore_every;
   d["threads"] = o.threads;
   d["max_dihedral_degrees"] = o.legality.max_dihedral_degrees;
@@ -159,6 +160,7 @@ SimplifyOptions options_from(const py::dict& d) {
   o.fast.cost_head = d["cost_head"].cast<int>();
   o.fast.geometric_weight = d["geometric_weight"].cast<double>();
   o.fast.step_weight = d["step_weight"].cast<double>();
+  o.fast.scale_invariant = d["scale_invariant"].cast<bool>();
   o.fast.rescore_every = d["rescore_every"].cast<int>();
   o.threads = d["threads"].cast<int>();
   o.legality.max_dihedral_degrees = d["max_dihedral_degrees"].cast<double>();

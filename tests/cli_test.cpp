@@ -184,12 +184,16 @@ TEST(Cli, ReportHasThePlanThatRan) {
   EXPECT_EQ(levels.back().at("cost_head"), 0);  // the global stage: plain L_evd
   EXPECT_EQ(plan.at("step_weight"), 0.0);       // partitioned: the marginal cost alone
   EXPECT_EQ(report.at("engine").at("step_weight"), -1.0);
+  EXPECT_EQ(plan.at("geometric_weight"), 300.0);  // partitioned
+  EXPECT_EQ(report.at("engine").at("geometric_weight"), -1.0);
+  EXPECT_EQ(report.at("engine").at("scale_invariant"), true);
   // One partition: the final stage, its options on the command line.
   const CliRun one = run("simplify " + data("sphere.obj") + " -o " + (dir / "t.off").string() +
                          " --target 150 --final-stage 2 --cost-head 10 --no-eval --report " + rep);
   ASSERT_EQ(one.code, 0) << one.err;
   const nlohmann::json final_plan = nlohmann::json::parse(specsimp::test::slurp(rep)).at("plan");
   EXPECT_EQ(final_plan.at("step_weight"), 2.0);  // one partition
+  EXPECT_EQ(final_plan.at("geometric_weight"), 30.0);
   ASSERT_EQ(final_plan.at("levels").size(), 2u);
   EXPECT_EQ(final_plan["levels"][0].at("target"), 300);
   EXPECT_EQ(final_plan["levels"][1].at("k"), 45);
@@ -202,6 +206,15 @@ TEST(Cli, ReportHasThePlanThatRan) {
                              " --target 150 --step-weight 0.5 --no-eval --report " + rep);
   ASSERT_EQ(stepped.code, 0) << stepped.err;
   EXPECT_EQ(nlohmann::json::parse(specsimp::test::slurp(rep)).at("plan").at("step_weight"), 0.5);
+  const CliRun raw = run("simplify " + data("sphere.obj") + " -o " + (dir / "r.off").string() +
+                         " --target 150 --raw-eigenvalues --geometric-weight 50 --no-eval --report " +
+                         rep);
+  ASSERT_EQ(raw.code, 0) << raw.err;
+  const nlohmann::json raw_report = nlohmann::json::parse(specsimp::test::slurp(rep));
+  EXPECT_EQ(raw_report.at("engine").at("scale_invariant"), false);
+  EXPECT_EQ(raw_report.at("plan").at("geometric_weight"), 50.0);
+  EXPECT_NE(specsimp::test::slurp((dir / "r.off").string()),
+            specsimp::test::slurp((dir / "v.off").string()));
   const CliRun bad = run("simplify " + data("sphere.obj") + " -o " + (dir / "w.off").string() +
                          " --target 150 --step-weight -0.5");
   EXPECT_NE(bad.code, 0);

@@ -87,9 +87,25 @@ TEST(GeometricTerm, RefusesBadWeights) {
   const Mesh m = test::icosphere(2);
   SimplifyOptions o;
   o.target_vertices = 100;
-  for (double w :
-       {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+  for (double w : {-0.5, -2.0, std::numeric_limits<double>::quiet_NaN(),
+                   std::numeric_limits<double>::infinity()}) {
     o.fast.geometric_weight = w;
     EXPECT_THROW(simplify(m, o), ParameterError) << w;
   }
+}
+
+TEST(GeometricTerm, ResolvedByThePlan) {
+  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
+  SimplifyOptions o;
+  o.target_vertices = 600;
+  EXPECT_EQ(plan_simplify(bunny, o).geometric_weight, 30.0);  // one partition
+  o.partitions = 4;
+  EXPECT_EQ(plan_simplify(bunny, o).geometric_weight, 300.0);  // partitioned
+  o.fast.geometric_weight = 0.0;
+  EXPECT_EQ(plan_simplify(bunny, o).geometric_weight, 0.0);
+  o.fast.geometric_weight = 7.5;
+  o.partitions = 0;
+  EXPECT_EQ(plan_simplify(bunny, o).geometric_weight, 7.5);
+  o.method = SimplifyMethod::Qem;
+  EXPECT_EQ(plan_simplify(bunny, o).geometric_weight, 0.0);  // not the fast engine
 }

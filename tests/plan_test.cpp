@@ -172,7 +172,7 @@ TEST(Plan, BadOptionsThrow) {
   o.exact.similar = -1;
   EXPECT_THROW(plan_simplify(sphere, o), ParameterError);
   o = to(80);
-  o.fast.geometric_weight = -1;
+  o.fast.geometric_weight = -0.5;
   EXPECT_THROW(plan_simplify(sphere, o), ParameterError);
   EXPECT_THROW(plan_simplify(test::moebius_strip(), to(4)), InputError);
 }

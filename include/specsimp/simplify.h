@@ -149,12 +149,15 @@ struct FastOptions {
   /// vertex stands for, and to planes through the boundary) of its placement, made
   /// scale-free by the input's area (error / A^2.5, an inverse length as L_evd is). The
   /// spectral cost sees only the first k eigenvalues; the shape keeps those beyond them
-  /// and the functional map. 300: on the partitioned real scans of
-  /// bench/results/quality-real.md (armadillo -> 1500, five components -> 2000) lower
-  /// L_evd 1-15, error 1-100 and ||C||_D than 0; on meshes the spectral cost alone
-  /// already keeps well (lion, bunny) a higher L_evd 1-15, still several times below
-  /// QEM's. 0: the spectral cost alone.
-  double geometric_weight = 300.0;
+  /// and the functional map. -1: 300 on partitioned meshes (on the partitioned real scans
+  /// of bench/results/quality-real.md, armadillo -> 1500 and five components -> 2000,
+  /// lower L_evd 1-15, error 1-100 and ||C||_D than 0; against 100, ||C||_D 0.90 / 1.16
+  /// on falcon_statue, 1.07 / 1.26 on armadillo -> 1500), 30 on one partition, where
+  /// with the key at the input's scale (scale_invariant) the spectral cost keeps the
+  /// shape itself (10 cases against 300: ||C||_L -6 %, ||C||_D -13 %, L_evd 1-15 / 6,
+  /// error 1-100 +10 %; bench/results/quality-*.md, session 12). 0: the spectral cost
+  /// alone.
+  double geometric_weight = -1.0;
   /// Weight of a candidate's own spectral change beside its marginal cost: the key is
   /// L(Lambda_in, Lambda') - L(Lambda_in, Lambda) + step_weight L(Lambda, Lambda') for
   /// the estimated spectrum Lambda' after the collapse (L: L_evd or L2, cost_head's
@@ -168,6 +171,13 @@ struct FastOptions {
   /// bench/results/quality-small.md), 0 on partitioned ones, where it raised error 1-100
   /// by 1-24 % (five components -> 2,000 above QEM's); 0: the marginal cost alone.
   double step_weight = -1.0;
+  /// Compare spectra at the scale of the input's area: the key weighs a partition's
+  /// eigenvalues times its area over its area at the start, so a collapse that shrinks
+  /// the surface is charged for what that does to the eigenvalues of the unit-area mesh,
+  /// the scale the thesis evaluates at (chapter 4) and `specsimp eval` measures. false:
+  /// the eigenvalues as they are (a run kept them within 0.5 % on camel -> 800 but lost
+  /// 2 % of the area, which made the unit-area errors 1-15 three times as large).
+  bool scale_invariant = true;
   /// Re-estimate every candidate of the partition after this many collapses (0: only
   /// those around each collapse, and at refreshes).
   int rescore_every = 0;
@@ -237,6 +247,10 @@ struct LevelReport {
   double seconds = 0;
   std::vector<Index> partition_sizes;  ///< vertices per partition at the start
   int k = 0;                   ///< eigenvalues preserved per partition in this level
+  /// Eigenvalues each partition tracks: k, except in the global stage of a mesh of
+  /// several components, where each component's tracks its share of the mesh's
+  /// (FastOptions::global_k times its share of the area, 1.5 times over, at least k).
+  std::vector<int> partition_k;
   bool global = false;         ///< the fast engine's global stage (one partition, global_k)
 };
 
@@ -290,6 +304,8 @@ struct SimplifyPlan {
   int global_k = 0;
   /// FastOptions::step_weight resolved (every level and stage; 0 without the fast engine).
   double step_weight = 0.0;
+  /// FastOptions::geometric_weight resolved (0 without the fast engine).
+  double geometric_weight = 0.0;
   int threads = 0;  ///< worker threads (SimplifyOptions::threads, 0 resolved to all cores)
 };
 

@@ -169,8 +169,8 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
              partitions=0, vertices_per_partition=0, similar=4, candidates=20, cost="levd",
              placements=(0.5, 0.0, 1.0), refresh_fraction=0.3, local_correction=True,
              screening=True, placement_margin=1.0, global_stage=2.0, global_k=0,
-             final_stage=3.0, cost_head=-1, geometric_weight=300.0, step_weight=-1.0,
-             rescore_every=0,
+             final_stage=3.0, cost_head=-1, geometric_weight=-1.0, step_weight=-1.0,
+             scale_invariant=True, rescore_every=0,
              max_dihedral=150.0, surface_check=True,
              split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
              progress=None):
@@ -191,8 +191,8 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     "uniform"), k (None: the engine's default), threads (None or 0: all cores; capped
     at the machine's), partitions (--partitions), similar, candidates, cost ("levd",
     "l2"), placements, refresh_fraction (--refresh), placement_margin, global_stage,
-    global_k, final_stage, cost_head, geometric_weight, step_weight, rescore_every,
-    local_correction and
+    global_k, final_stage, cost_head, geometric_weight, step_weight, scale_invariant
+    (--raw-eigenvalues), rescore_every, local_correction and
     screening (--no-local-correction, --no-screening), max_dihedral (degrees),
     surface_check (--no-surface-check).
 
@@ -238,8 +238,9 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
         global_k=_check_range("global_k", global_k, 0, 500),
         final_stage=_check_range("final_stage", final_stage, 0.0, 1000.0, float),
         cost_head=_check_range("cost_head", cost_head, -1, 500),
-        geometric_weight=_check_range("geometric_weight", geometric_weight, 0.0, 1e12, float),
+        geometric_weight=_check_range("geometric_weight", geometric_weight, -1.0, 1e12, float),
         step_weight=_check_range("step_weight", step_weight, -1.0, 1e12, float),
+        scale_invariant=bool(scale_invariant),
         rescore_every=_check_range("rescore_every", rescore_every, 0, 1000000000),
         max_dihedral_degrees=_check_range("max_dihedral", max_dihedral, 0.0, 180.0, float),
         surface_check=bool(surface_check))

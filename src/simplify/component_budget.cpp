@@ -1,6 +1,7 @@
 // How a mesh of several components shares its vertex budget (component_budget.h).
 #include "component_budget.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -61,6 +62,44 @@ std::vector<Index> component_targets(const std::vector<double>& area,
     given += more;
   }
   return t;
+}
+
+int keep_area_shares(EditMesh& mesh, const std::vector<Index>& labels,
+                     const std::vector<double>& area_in) {
+  const size_t n = area_in.size();
+  if (n < 2) return 0;
+  std::vector<double> area(n, 0.0);
+  std::vector<Eigen::Vector3d> centroid(n, Eigen::Vector3d::Zero());
+  for (Index f = 0; f < mesh.face_capacity(); ++f) {
+    if (!mesh.face_alive(f)) continue;
+    const auto& t = mesh.face(f);
+    const Eigen::Vector3d &a = mesh.position(t[0]), &b = mesh.position(t[1]), &c = mesh.position(t[2]);
+    const double A = 0.5 * (b - a).cross(c - a).norm();
+    const size_t l = static_cast<size_t>(labels[t[0]]);
+    area[l] += A;
+    centroid[l] += A * (a + b + c) / 3.0;
+  }
+  size_t ref = 0;
+  for (size_t c = 1; c < n; ++c)
+    if (area_in[c] > area_in[ref]) ref = c;
+  if (!(area[ref] > 0) || !(area_in[ref] > 0)) return 0;
+  const double ref_ratio = area[ref] / area_in[ref];
+  std::vector<double> scale(n, 1.0);
+  int moved = 0;
+  for (size_t c = 0; c < n; ++c) {
+    if (c == ref || !(area[c] > 0) || !(area_in[c] > 0)) continue;
+    const double s = std::sqrt(ref_ratio * area_in[c] / area[c]);
+    if (!std::isfinite(s)) continue;
+    scale[c] = std::clamp(s, 1.0 / kMaxAreaScale, kMaxAreaScale);
+    centroid[c] /= area[c];
+    moved += scale[c] != 1.0;
+  }
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
+    if (!mesh.vertex_alive(v)) continue;
+    const size_t c = static_cast<size_t>(labels[v]);
+    if (scale[c] != 1.0) mesh.set_position(v, centroid[c] + scale[c] * (mesh.position(v) - centroid[c]));
+  }
+  return moved;
 }
 
 }  // namespace specsimp::detail

@@ -1,6 +1,7 @@
 #pragma once
 // Private to the simplify module: how a mesh of several components shares its vertex
 // budget among them (issue 12 item 8, issue 15 item 3).
+#include <specsimp/edit_mesh.h>
 #include <specsimp/mesh.h>
 
 #include <vector>
@@ -21,5 +22,23 @@ constexpr Index kMinComponentVertices = 4;
 /// Deterministic.
 std::vector<Index> component_targets(const std::vector<double>& area,
                                      const std::vector<Index>& alive, Index total);
+
+/// keep_area_shares() scales a component by at most this factor (either way): a
+/// component that lost most of its area (one at kMinComponentVertices) is not blown up
+/// into something unlike its input.
+constexpr double kMaxAreaScale = 2.0;
+
+/// The components of a simplified mesh keep their shares of the area (the fast engine
+/// with FastOptions::scale_invariant): the eigenvalues of a mesh of several components
+/// are those of its components, each in proportion to the inverse of its area, so on
+/// the unit-area mesh (the thesis's evaluation) a component that shrank more than the
+/// others shifts every other's eigenvalues. Each component (labels: per kernel vertex,
+/// as in the input; area_in: per component, the input's) is scaled about its area
+/// centroid so that its area over its input area equals that ratio of the component
+/// with the largest input area, which stays where it is; the scale is clamped to
+/// [1 / kMaxAreaScale, kMaxAreaScale], and a component of zero area is left alone.
+/// Returns the number of components moved.
+int keep_area_shares(EditMesh& mesh, const std::vector<Index>& labels,
+                     const std::vector<double>& area_in);
 
 }  // namespace specsimp::detail

@@ -87,6 +87,10 @@ void finish_result(SimplifyResult& result) {
                      "flip, dihedral limit or input-surface fold refuses every remaining edge)";
 }
 
+/// component_k(): a component's piece of the global stage tracks this many times its
+/// share of the mesh's eigenvalues.
+constexpr double kComponentKMargin = 1.5;
+
 /// Reports `vertices` in `phase`; ends the run (throws) when it is found cancelled.
 void report_or_stop(detail::ProgressReporter& reporter, SimplifyPhase phase, Index vertices,
                     double seconds_left = -1) {
@@ -144,8 +148,8 @@ class LevelRunner {
         time_estimate_(options.exact.similar) {
     global_options_.k = plan.global_k;
     if (plan.global_stage) global_options_.fast.cost_head = plan.levels.back().cost_head;
-    if (plan.method == SimplifyMethod::Fast && options.fast.geometric_weight > 0.0)
-      quadrics_ = detail::QuadricField(input, options.fast.geometric_weight);
+    if (plan.method == SimplifyMethod::Fast && plan.geometric_weight > 0.0)
+      quadrics_ = detail::QuadricField(input, plan.geometric_weight);
   }
 
   /// Runs levels until the target or until nothing can move; the mesh and P into the
@@ -161,6 +165,8 @@ class LevelRunner {
     }
     reporter_.set_level(0, 0);
     report_or_stop(reporter_, SimplifyPhase::Finishing, alive_);
+    if (plan_.method == SimplifyMethod::Fast && options_.fast.scale_invariant && C_ > 1)
+      detail::keep_area_shares(mesh_, component_, component_area_);
     std::vector<Index> old_to_new;
     result_.mesh = mesh_.to_mesh(&old_to_new);
     result_.P = tracker_.matrix(old_to_new);
@@ -196,6 +202,20 @@ class LevelRunner {
       const Eigen::VectorXd mass = barycentric_mass(input_);
       for (Index v = 0; v < input_.num_vertices(); ++v) component_area_[component_[v]] += mass[v];
     }
+  }
+
+  /// The global stage of several components: the eigenvalues component c's piece
+  /// tracks. Of the mesh's first K (plan.global_k) about K A_c / A are c's (Weyl's law:
+  /// below any bound a component has eigenvalues in proportion to its area); it tracks
+  /// kComponentKMargin times that, at least plan.k and at most K, rather than K of its
+  /// own, most of which lie above the mesh's K-th.
+  int component_k(int c) const {
+    double total = 0.0;
+    for (double a : component_area_) total += a;
+    const int K = plan_.global_k;
+    if (!(total > 0)) return K;
+    const double share = kComponentKMargin * K * component_area_[c] / total;
+    return std::clamp(static_cast<int>(std::ceil(share)), std::min(plan_.k, K), K);
   }
 
   /// Per component: its share of `total` vertices (all of them with one component).
@@ -350,6 +370,9 @@ class LevelRunner {
       // A component's only piece may go down to the component's own final goal.
       const int c = l.piece_component[w.id];
       w.floor = l.members[c].size() == 1 ? std::min(floor_, final_goal[c]) : floor_;
+      if (l.phase == SimplifyPhase::GlobalStage && C_ > 1 && plan_.method == SimplifyMethod::Fast)
+        w.k = component_k(c);
+      l.report.partition_k.push_back(w.k > 0 ? w.k : l.options->k);
     }
     l.needed = alive_ - l.report.target;
     for (int c = 0; c < C_; ++c) distribute(l.members[c], l.component_alive[c] - l.goal[c]);
@@ -530,6 +553,7 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
   SimplifyOptions resolved = options;
   resolved.k = plan.k;
   resolved.fast.step_weight = plan.step_weight;
+  resolved.fast.geometric_weight = plan.geometric_weight;
   detail::ProgressReporter reporter(resolved, plan.input_vertices, plan.target, t_start);
   report_or_stop(reporter, SimplifyPhase::Preparing, plan.input_vertices);
   switch (plan.method) {

@@ -31,6 +31,8 @@ struct PartitionWork {
   /// have no partition left, and how many of them it takes (null or 0: none).
   TeamBoard* board = nullptr;
   int team_capacity = 0;
+  /// Eigenvalues this piece tracks (0: the level's SimplifyOptions::k).
+  int k = 0;
   Index alive = 0;         ///< alive vertices now
   Index floor = 0;         ///< never fewer vertices than this (3k)
   Index budget = 0;        ///< collapses asked of it so far (cumulative)
@@ -38,6 +40,9 @@ struct PartitionWork {
   bool exhausted = false;  ///< no legal collapse left
   bool has_reference = false;
   Eigen::VectorXd lambda_in;  ///< Algorithm 1: first k eigenvalues at the start
+  /// The partition's area when lambda_in was taken (the fast engine's scale-invariant
+  /// key, FastOptions::scale_invariant).
+  double area_in = 0.0;
   long eigensolves = 0;
   /// Shared by the partitions of a run (null: none): the collapses of all partitions,
   /// read by the progress reports while they run, and the cancellation flag, checked

@@ -48,8 +48,9 @@ void check_fast_options(const FastOptions& fast) {
   if (!std::isfinite(fast.final_stage))
     throw ParameterError("final stage factor must be a finite number");
   if (fast.cost_head < -1) throw ParameterError("cost head must be >= 0, or -1 (automatic)");
-  if (!(fast.geometric_weight >= 0.0 && std::isfinite(fast.geometric_weight)))
-    throw ParameterError("geometric weight must be a finite number >= 0");
+  if (!(fast.geometric_weight == -1.0 ||
+        (fast.geometric_weight >= 0.0 && std::isfinite(fast.geometric_weight))))
+    throw ParameterError("geometric weight must be a finite number >= 0, or -1 (automatic)");
   if (!(fast.step_weight == -1.0 || (fast.step_weight >= 0.0 && std::isfinite(fast.step_weight))))
     throw ParameterError("step weight must be a finite number >= 0, or -1 (automatic)");
 }
@@ -76,6 +77,15 @@ void check_options(Index n, const SimplifyOptions& options) {
 /// +6 % (geometric means), cells behind QEM or lowpass 7 -> 5. Weight 1 gave about -5 %,
 /// -9 %, +2 %, +2 % and 6 cells, 0.5 less still.
 constexpr double kOnePartitionStepWeight = 2.0;
+
+/// FastOptions::geometric_weight's automatic values. With the key at the input's scale
+/// (FastOptions::scale_invariant), on the 10 one-partition cases of session 12 (bunny,
+/// camel, cactus, teddy, lion, camelhead, plane_holes; geometric means against 300):
+/// 100 ||C||_L -5 %, ||C||_D -8 %, L_evd 1-15 / 3.4; 30 -6 %, -13 %, / 6.3 (error 1-100
+/// +10 %); 10 and 0 no better (0: ||C||_L +0 %, ||C||_D -6 %). On the 8 partitioned ones
+/// 100 raised ||C||_D on 4 (falcon_statue 0.90 -> 1.16, armadillo -> 1500 1.07 -> 1.26).
+constexpr double kOnePartitionGeometricWeight = 30.0;
+constexpr double kPartitionedGeometricWeight = 300.0;
 
 /// FastOptions::global_k, or target / 20 within [k, 100] (partitioned) or 3k/2 (one
 /// partition: the final stage); at most target / 3, at least 1.
@@ -119,6 +129,10 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
     plan.step_weight = options.fast.step_weight >= 0.0 ? options.fast.step_weight
                        : one                           ? kOnePartitionStepWeight
                                                        : 0.0;
+  if (plan.method == SimplifyMethod::Fast)
+    plan.geometric_weight = options.fast.geometric_weight >= 0.0 ? options.fast.geometric_weight
+                            : one ? kOnePartitionGeometricWeight
+                                  : kPartitionedGeometricWeight;
   int levels = 1;
   while ((p >> (levels - 1)) > 1 &&
          static_cast<Index>(p >> (levels - 1)) * floor > plan.global_stage_from)

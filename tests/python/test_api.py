@@ -126,6 +126,21 @@ def test_simplify_step_weight_keyword():
         specsimp.simplify(V, F, target=300, step_weight=-0.5)
 
 
+def test_simplify_scale_and_geometric_weight_keywords():
+    V, F = specsimp.read_mesh(data("sphere.obj"))  # one partition: geometric weight 30
+    r = specsimp.simplify(V, F, target=300, evaluate=False)
+    assert r.report["plan"]["geometric_weight"] == 30.0
+    assert r.report["engine"]["geometric_weight"] == -1.0
+    assert r.report["engine"]["scale_invariant"] is True
+    raw = specsimp.simplify(V, F, target=300, scale_invariant=False, evaluate=False)
+    assert raw.report["engine"]["scale_invariant"] is False
+    assert not np.array_equal(r.V, raw.V)  # the key changed, so did the collapses
+    g = specsimp.simplify(V, F, target=300, geometric_weight=30.0, evaluate=False)
+    assert np.array_equal(r.V, g.V) and np.array_equal(r.F, g.F)
+    with pytest.raises(specsimp.ParameterError):
+        specsimp.simplify(V, F, target=300, geometric_weight=-0.5)
+
+
 def test_simplify_repairs_as_the_cli_does():
     V, F = specsimp.read_mesh(data("sphere.obj"))
     F2 = F.copy()

@@ -21,6 +21,7 @@ struct Candidate {
   Eigen::MatrixXd delta;    ///< k x #placements: estimated lambda' - lambda
   std::vector<char> legal;  ///< per placement
   std::vector<double> geo;  ///< per placement: the geometric term of the key (0: none)
+  std::vector<double> area;  ///< per placement: the change of the partition's area
   bool valid = false;       ///< some placement is legal and the edge exists
   bool corrected = false;   ///< shifts include the local correction (or it is off)
   unsigned version = 0;     ///< bumped at every re-estimate; older heap entries are stale

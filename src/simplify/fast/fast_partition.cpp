@@ -90,8 +90,9 @@ class FastPartition {
     refresh();
     if (!work_.has_reference) {
       work_.lambda_in = basis_.lambda();
+      work_.area_in = area_;
       work_.has_reference = true;
-      cost_.update(true);
+      cost_.update(true, scale());
     }
     if (basis_.k() == 0) {
       work_.exhausted = true;
@@ -185,14 +186,32 @@ class FastPartition {
     basis_.clear(static_cast<Eigen::Index>(work_.vertices.size()));
     refresh_at_ = static_cast<Index>(std::floor((1.0 - options_.fast.refresh_fraction) * work_.alive));
     if (n < 3) return;
-    const int k = std::min(options_.k, n - 1);
+    const int k = std::min(work_.k > 0 ? work_.k : options_.k, n - 1);
     EigenSolverOptions eo;
     eo.stop = work_.stop;  // a cancelled run does not wait for a large partition's solve
-    const EigenPairs e = generalized_eigs(cotan_laplacian(sub), barycentric_mass(sub), k, eo);
+    const Eigen::VectorXd mass = barycentric_mass(sub);
+    area_ = mass.sum();  // exact again (commits add their estimated changes)
+    const EigenPairs e = generalized_eigs(cotan_laplacian(sub), mass, k, eo);
     ++work_.eigensolves;
     basis_.reset(e.values, e.vectors, local);
     if (work_.has_reference && work_.lambda_in.size() > k) work_.lambda_in.conservativeResize(k);
-    cost_.update(work_.has_reference);
+    cost_.update(work_.has_reference, scale());
+  }
+
+  /// The scale the key compares spectra at (FastOptions::scale_invariant): the
+  /// partition's area over its area at the reference, after a change of `change`.
+  double scale(double change = 0.0) const {
+    if (!options_.fast.scale_invariant || !(work_.area_in > 0)) return 1.0;
+    const double s = (area_ + change) / work_.area_in;
+    return s > 0 && std::isfinite(s) ? s : 1.0;
+  }
+
+  /// The change of the partition's area by the trial collapse in sc (collapsed_star()
+  /// after prepare_star()): its star's masses after minus before.
+  static double area_change(const Scratch& sc) {
+    double change = 0.0;
+    for (size_t i = 0; i < sc.mass0.size(); ++i) change += sc.mass1[i] - sc.mass0[i];
+    return change;
   }
 
   /// Legality and estimated eigenvalue shifts of every placement of edge (u < v);
@@ -207,6 +226,7 @@ class FastPartition {
     c.delta.resize(k, static_cast<Eigen::Index>(alphas.size()));
     c.legal.assign(alphas.size(), 0);
     c.geo.assign(alphas.size(), 0.0);
+    c.area.assign(alphas.size(), 0.0);
     c.valid = false;
     c.stamp = star_stamp(u, v);
     c.corrected = with_correction || !options_.fast.local_correction;
@@ -229,6 +249,7 @@ class FastPartition {
         continue;
       if (!c.valid) estimator_.prepare_star(u, v, sc, true, only);
       estimator_.first_order(u, v, alphas[j], sc, sc.placements[j]);
+      c.area[j] = area_change(sc);
       if (work_.quadrics)
         c.geo[j] = work_.quadrics->key_term(u, v, mesh_.merged_position(u, v, alphas[j]));
       c.legal[j] = 1;
@@ -252,7 +273,8 @@ class FastPartition {
         if (c.legal[j]) {
           sc.sorted = sc.placements[j].screen;
           std::sort(sc.sorted.data(), sc.sorted.data() + sc.sorted.size());
-          best = std::min(best, sc.placement_cost[j] = cost_.of_estimate(sc.sorted) + c.geo[j]);
+          best = std::min(best, sc.placement_cost[j] =
+                                    cost_.of_estimate(sc.sorted, scale(c.area[j])) + c.geo[j]);
         }
       for (Eigen::Index j = 0; j < np; ++j)
         if (c.legal[j] && sc.placement_cost[j] - best > margin * std::abs(best)) c.legal[j] = 0;
@@ -309,7 +331,8 @@ class FastPartition {
     for (size_t j = 0; j < c.legal.size(); ++j) {
       if (!c.legal[j]) continue;
       const double cost =
-          cost_.of_shifts(c.delta.col(static_cast<Eigen::Index>(j)).data()) + c.geo[j];
+          cost_.of_shifts(c.delta.col(static_cast<Eigen::Index>(j)).data(), scale(c.area[j])) +
+          c.geo[j];
       if (cost < best) {
         best = cost;
         best_j = static_cast<int>(j);
@@ -444,6 +467,7 @@ class FastPartition {
     Scratch& sc = scratch_;
     Eigen::MatrixXd Af, Bf, W;
     estimator_.commit_system(u, v, alpha, options_.fast.local_correction, sc, Af, Bf, W);
+    area_ += area_change(sc);
     neighbors(v, rec_neighbors_v_);
     basis_.merge_rows(slot(u), slot(v), alpha);
     const CollapseRecord rec = mesh_.collapse(u, v, alpha);
@@ -456,7 +480,7 @@ class FastPartition {
       hat_slots_.clear();
       for (Eigen::Index i = 0; i < W.rows(); ++i) hat_slots_.push_back(slot(sc.local.S[i]));
       basis_.rotate(lambda_rr, Yc, W, hat_slots_);
-      cost_.update(work_.has_reference);
+      cost_.update(work_.has_reference, scale());
     } else {
       refresh_at_ = work_.alive + 1;  // basis broke down: refresh right away
     }
@@ -568,6 +592,7 @@ class FastPartition {
   tbb::enumerable_thread_specific<Scratch> tls_;  ///< for the parallel rebuilds
   std::vector<char> interior_;  ///< per slot, interior-only passes
   Index refresh_at_ = 0;
+  double area_ = 0.0;  ///< the partition's area (exact at refreshes, then estimated)
   int since_rescore_ = 0;
   CandidateQueue queue_;
   std::vector<Index> rec_neighbors_v_;

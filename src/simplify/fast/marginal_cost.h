@@ -5,6 +5,10 @@
 // FastOptions::step_weight times the cost of the shifts themselves (the distance
 // between the spectra before and after, the thesis's key). With a head
 // (FastOptions::cost_head), L_evd's terms beyond it are reweighted (weights()).
+// Spectra are compared at a scale (FastOptions::scale_invariant): eigenvalues times the
+// partition's area over its area at the reference, so that a collapse that shrinks the
+// surface is charged for what that does to the eigenvalues of the unit-area mesh (the
+// thesis's evaluation, chapter 4); scale 1 compares them as they are.
 #include <specsimp/simplify.h>
 #include <specsimp/spectral_distance.h>
 
@@ -27,34 +31,38 @@ class MarginalCost {
       : cost_(cost), in_(lambda_in), lambda_(lambda), head_option_(head), step_(step_weight) {}
 
   /// The spectra changed (a refresh or a commit): cache the cost of the current one and
-  /// |lambda_in|, |lambda| and their square roots. has_reference false: no Lambda_in yet
-  /// (cost 0).
-  void update(bool has_reference) {
+  /// |lambda_in|, |scale lambda| and their square roots. has_reference false: no
+  /// Lambda_in yet (cost 0). scale: the current spectrum's (1: as it is).
+  void update(bool has_reference, double scale = 1.0) {
+    scale_ = scale;
     abs_in_ = in_.cwiseAbs();
     sqrt_in_ = abs_in_.cwiseSqrt();
-    abs_now_ = lambda_.cwiseAbs();
+    abs_now_ = (scale * lambda_.array()).abs().matrix();
     sqrt_now_ = abs_now_.cwiseSqrt();
     weights();
-    base_ = has_reference ? distance(lambda_) : 0.0;
+    base_ = has_reference ? distance(lambda_, scale) : 0.0;
   }
 
-  /// The key of an estimated spectrum: distance(lambda_in, estimate) -
-  /// distance(lambda_in, lambda) + step_weight distance(lambda, estimate).
-  double of_estimate(const Eigen::VectorXd& estimate) const {
+  /// The key of an estimated spectrum at scale `scale` (the partition's after the
+  /// collapse): distance(lambda_in, estimate) - distance(lambda_in, lambda) +
+  /// step_weight distance(lambda, estimate).
+  double of_estimate(const Eigen::VectorXd& estimate, double scale = 1.0) const {
     // Without a step, distance() as before: its L2 sum (Eigen's) rounds unlike key()'s
     // loop, and the outputs stay byte-identical.
-    if (!(step_ > 0)) return distance(estimate) - base_;
-    return key([&](Eigen::Index i) { return estimate[i]; },
-               [&](Eigen::Index i) { return estimate[i] - lambda_[i]; });
+    if (!(step_ > 0)) return distance(estimate, scale) - base_;
+    return key([&](Eigen::Index i) { return scale * estimate[i]; },
+               [&](Eigen::Index i) { return scale * estimate[i] - scale_ * lambda_[i]; });
   }
 
-  /// of_estimate(lambda + d) without temporaries: O(k), the heap's key.
-  double of_shifts(const double* d) const {
-    return key([&](Eigen::Index i) { return lambda_[i] + d[i]; }, [&](Eigen::Index i) { return d[i]; });
+  /// of_estimate(lambda + d, scale) without temporaries: O(k), the heap's key.
+  double of_shifts(const double* d, double scale = 1.0) const {
+    return key([&](Eigen::Index i) { return scale * (lambda_[i] + d[i]); },
+               [&](Eigen::Index i) { return scale * (lambda_[i] + d[i]) - scale_ * lambda_[i]; });
   }
 
  private:
-  /// of_estimate() of the spectrum after(i) = lambda_i + shift(i).
+  /// of_estimate() of the spectrum after(i), shift(i) = after(i) - the current (scaled)
+  /// lambda_i.
   template <class After, class Shift>
   double key(After after, Shift shift) const {
     const Eigen::Index k = std::min(in_.size(), lambda_.size());
@@ -84,13 +92,14 @@ class MarginalCost {
     return (0.5 * to_in - base_) + step_ * (0.5 * to_now);
   }
 
-  /// The spectral cost of b against lambda_in: L_evd (Eq. 3.1; weighted with a head) or
-  /// L2.
-  double distance(const Eigen::VectorXd& b) const {
-    if (cost_ == SpectralCost::L2) return spectral_cost(cost_, in_, b);
+  /// The spectral cost of scale b against lambda_in: L_evd (Eq. 3.1; weighted with a
+  /// head) or L2.
+  double distance(const Eigen::VectorXd& b, double scale) const {
+    if (cost_ == SpectralCost::L2) return spectral_cost(cost_, in_, scale == 1.0 ? b : (scale * b).eval());
     const Eigen::Index k = std::min(in_.size(), b.size());
     return k == 0 ? 0.0
-                  : levd_between(k, abs_in_, sqrt_in_, [&](Eigen::Index i) { return std::abs(b[i]); });
+                  : levd_between(k, abs_in_, sqrt_in_,
+                                 [&](Eigen::Index i) { return std::abs(scale * b[i]); });
   }
 
   /// levd()'s terms over the first k pairs (k > 0) of a spectrum of magnitudes abs_a
@@ -126,6 +135,7 @@ class MarginalCost {
   const Eigen::VectorXd& in_;
   const Eigen::VectorXd& lambda_;
   double base_ = 0.0;
+  double scale_ = 1.0;  ///< the current spectrum's (update())
   Eigen::VectorXd abs_in_, sqrt_in_, abs_now_, sqrt_now_;
   int head_option_ = 0;
   double step_ = 0.0;
