@@ -5,9 +5,10 @@
 # `specsimp eval`, unit area, k_eval 100, with the method's own P and the closest-point P).
 #   usage: bench/quality.sh [BUILD] [MESHDIR] [WORK_DIR]
 #   env:   SET=real|thesis|small  METHODS=fast,qem,lowpass  CASES="mesh:target ..." (overrides SET)
-# Writes bench/results/quality-$SET.md. The real set builds two inputs in WORK_DIR:
+# Writes bench/results/quality-$SET.md. The real set builds three inputs in WORK_DIR:
 # armadillo Loop-subdivided once (build/bench/subdivide, ~200k vertices) and
-# multi.off (bench/make_multi.py: bunny, cactus, camel, teddy and lion side by side). The
+# multi.off (bench/make_multi.py: bunny, cactus, camel, teddy and lion side by side) and
+# many.off (bench/make_many.py: camel and 43 small ellipsoids, 44 components). The
 # small set (one partition each: strong reductions, a sphere, whose eigenvalues repeat,
 # and two components) builds pair.off (bunny and cactus).
 set -euo pipefail
@@ -25,10 +26,13 @@ case "$SET" in
     [ -f "$WORK/inputs/multi.off" ] ||
       /usr/bin/python3 bench/make_multi.py "$WORK/inputs/multi.off" "$MESHES/bunny.off" \
         "$MESHES/cactus.obj" "$MESHES/camel.off" "$MESHES/teddy.off" "$MESHES/lion.off"
+    [ -f "$WORK/inputs/many.off" ] ||
+      /usr/bin/python3 bench/make_many.py "$WORK/inputs/many.off" "$MESHES/camel.off" \
+        "$MESHES/sphere.obj"
     DEFAULT_CASES="$MESHES/armadillo.off:1500 $MESHES/armadillo.off:3000
       $WORK/inputs/armadillo_loop1.off:5000 $MESHES/stanford_bunny.obj:1000
       $MESHES/beetle.off:1000 $MESHES/plane_holes.obj:500 $MESHES/camelhead.off:600
-      $MESHES/cactus.obj:420 $WORK/inputs/multi.off:2000" ;;
+      $MESHES/cactus.obj:420 $WORK/inputs/multi.off:2000 $WORK/inputs/many.off:2000" ;;
   small)
     [ -f "$WORK/inputs/pair.off" ] ||
       /usr/bin/python3 bench/make_multi.py "$WORK/inputs/pair.off" "$MESHES/bunny.off" \

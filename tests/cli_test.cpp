@@ -206,9 +206,9 @@ TEST(Cli, ReportHasThePlanThatRan) {
                              " --target 150 --step-weight 0.5 --no-eval --report " + rep);
   ASSERT_EQ(stepped.code, 0) << stepped.err;
   EXPECT_EQ(nlohmann::json::parse(specsimp::test::slurp(rep)).at("plan").at("step_weight"), 0.5);
-  const CliRun raw = run("simplify " + data("sphere.obj") + " -o " + (dir / "r.off").string() +
-                         " --target 150 --raw-eigenvalues --geometric-weight 50 --no-eval --report " +
-                         rep);
+  const CliRun raw =
+      run("simplify " + data("sphere.obj") + " -o " + (dir / "r.off").string() +
+          " --target 150 --raw-eigenvalues --geometric-weight 50 --no-eval --report " + rep);
   ASSERT_EQ(raw.code, 0) << raw.err;
   const nlohmann::json raw_report = nlohmann::json::parse(specsimp::test::slurp(rep));
   EXPECT_EQ(raw_report.at("engine").at("scale_invariant"), false);

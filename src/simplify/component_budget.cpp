@@ -73,7 +73,8 @@ int keep_area_shares(EditMesh& mesh, const std::vector<Index>& labels,
   for (Index f = 0; f < mesh.face_capacity(); ++f) {
     if (!mesh.face_alive(f)) continue;
     const auto& t = mesh.face(f);
-    const Eigen::Vector3d &a = mesh.position(t[0]), &b = mesh.position(t[1]), &c = mesh.position(t[2]);
+    const Eigen::Vector3d &a = mesh.position(t[0]), &b = mesh.position(t[1]),
+                          &c = mesh.position(t[2]);
     const double A = 0.5 * (b - a).cross(c - a).norm();
     const size_t l = static_cast<size_t>(labels[t[0]]);
     area[l] += A;
@@ -97,7 +98,8 @@ int keep_area_shares(EditMesh& mesh, const std::vector<Index>& labels,
   for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
     if (!mesh.vertex_alive(v)) continue;
     const size_t c = static_cast<size_t>(labels[v]);
-    if (scale[c] != 1.0) mesh.set_position(v, centroid[c] + scale[c] * (mesh.position(v) - centroid[c]));
+    if (scale[c] != 1.0)
+      mesh.set_position(v, centroid[c] + scale[c] * (mesh.position(v) - centroid[c]));
   }
   return moved;
 }

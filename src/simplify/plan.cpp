@@ -131,8 +131,8 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
                                                        : 0.0;
   if (plan.method == SimplifyMethod::Fast)
     plan.geometric_weight = options.fast.geometric_weight >= 0.0 ? options.fast.geometric_weight
-                            : one ? kOnePartitionGeometricWeight
-                                  : kPartitionedGeometricWeight;
+                            : one                                ? kOnePartitionGeometricWeight
+                                                                 : kPartitionedGeometricWeight;
   int levels = 1;
   while ((p >> (levels - 1)) > 1 &&
          static_cast<Index>(p >> (levels - 1)) * floor > plan.global_stage_from)

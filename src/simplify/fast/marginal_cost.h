@@ -95,11 +95,12 @@ class MarginalCost {
   /// The spectral cost of scale b against lambda_in: L_evd (Eq. 3.1; weighted with a
   /// head) or L2.
   double distance(const Eigen::VectorXd& b, double scale) const {
-    if (cost_ == SpectralCost::L2) return spectral_cost(cost_, in_, scale == 1.0 ? b : (scale * b).eval());
+    if (cost_ == SpectralCost::L2)
+      return spectral_cost(cost_, in_, scale == 1.0 ? b : (scale * b).eval());
     const Eigen::Index k = std::min(in_.size(), b.size());
-    return k == 0 ? 0.0
-                  : levd_between(k, abs_in_, sqrt_in_,
-                                 [&](Eigen::Index i) { return std::abs(scale * b[i]); });
+    return k == 0 ? 0.0 : levd_between(k, abs_in_, sqrt_in_, [&](Eigen::Index i) {
+      return std::abs(scale * b[i]);
+    });
   }
 
   /// levd()'s terms over the first k pairs (k > 0) of a spectrum of magnitudes abs_a
