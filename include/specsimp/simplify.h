@@ -154,9 +154,9 @@ struct FastOptions {
   /// lower L_evd 1-15, error 1-100 and ||C||_D than 0; against 100, ||C||_D 0.90 / 1.16
   /// on falcon_statue, 1.07 / 1.26 on armadillo -> 1500), 30 on one partition, where
   /// with the key at the input's scale (scale_invariant) the spectral cost keeps the
-  /// shape itself (10 cases against 300: ||C||_L -6 %, ||C||_D -13 %, L_evd 1-15 / 6,
-  /// error 1-100 +10 %; bench/results/quality-*.md, session 12). 0: the spectral cost
-  /// alone.
+  /// shape itself (10 cases against 300: ||C||_L -6 %, ||C||_D -13 %, L_evd 1-15 / 3.6,
+  /// error 1-100 +1 %; the sphere's ||C||_L is the exception, 165 -> 203). 0: the
+  /// spectral cost alone.
   double geometric_weight = -1.0;
   /// Weight of a candidate's own spectral change beside its marginal cost: the key is
   /// L(Lambda_in, Lambda') - L(Lambda_in, Lambda) + step_weight L(Lambda, Lambda') for

@@ -80,10 +80,12 @@ constexpr double kOnePartitionStepWeight = 2.0;
 
 /// FastOptions::geometric_weight's automatic values. With the key at the input's scale
 /// (FastOptions::scale_invariant), on the 10 one-partition cases of session 12 (bunny,
-/// camel, cactus, teddy, lion, camelhead, plane_holes; geometric means against 300):
-/// 100 ||C||_L -5 %, ||C||_D -8 %, L_evd 1-15 / 3.4; 30 -6 %, -13 %, / 6.3 (error 1-100
-/// +10 %); 10 and 0 no better (0: ||C||_L +0 %, ||C||_D -6 %). On the 8 partitioned ones
-/// 100 raised ||C||_D on 4 (falcon_statue 0.90 -> 1.16, armadillo -> 1500 1.07 -> 1.26).
+/// camel, cactus, teddy, lion, camelhead, plane_holes; geometric means against 300,
+/// ||C||_L, ||C||_D, L_evd 1-15, error 1-100): 100 -5 %, -7 %, / 1.9, -1 %; 30 -6 %, -13 %,
+/// / 3.6, +1 %; 10 -8 %, -12 %, / 4.9, +1 %; 0 -1 %, -5 %, / 6.6, +6 %. 30 and 10 miss
+/// the same cells; 30 is the nearer to 300. The sphere goes the other way (||C||_L 165 at
+/// 300, 183 at 100, 203 at 30). On the 8 partitioned ones 100 raised ||C||_D on 4
+/// (falcon_statue 0.90 -> 1.16, armadillo -> 1500 1.07 -> 1.26).
 constexpr double kOnePartitionGeometricWeight = 30.0;
 constexpr double kPartitionedGeometricWeight = 300.0;
 
