@@ -154,7 +154,7 @@ TEST(ComponentAreas, SimplifiedComponentsKeepTheirShares) {
     out_labels.push_back(relabel[static_cast<size_t>(out_components[v])]);
   const std::vector<double> area = component_areas(r.mesh, out_labels, 2);
   EXPECT_NEAR((area[1] / area_in[1]) / (area[0] / area_in[0]), 1.0, 1e-9);
-  // The final stage: each component tracks 1.5 x its share of global_k, at least k.
+  // The final stage: each component tracks 1.5 x its share of global_k, at least 4.
   ASSERT_FALSE(r.levels.empty());
   const LevelReport& last = r.levels.back();
   ASSERT_TRUE(last.global);
@@ -163,7 +163,7 @@ TEST(ComponentAreas, SimplifiedComponentsKeepTheirShares) {
   std::vector<int> expected;
   for (double a : area_in)
     expected.push_back(std::clamp(static_cast<int>(std::ceil(1.5 * r.global_k * a / total)),
-                                  std::min(o.k, r.global_k), r.global_k));
+                                  std::min(4, r.global_k), r.global_k));
   std::vector<int> got = last.partition_k;
   std::sort(got.begin(), got.end());
   std::sort(expected.begin(), expected.end());

@@ -249,7 +249,7 @@ struct LevelReport {
   int k = 0;                   ///< eigenvalues preserved per partition in this level
   /// Eigenvalues each partition tracks: k, except in the global stage of a mesh of
   /// several components, where each component's tracks its share of the mesh's
-  /// (FastOptions::global_k times its share of the area, 1.5 times over, at least k).
+  /// (FastOptions::global_k times its share of the area, 1.5 times over, at least 4).
   std::vector<int> partition_k;
   bool global = false;         ///< the fast engine's global stage (one partition, global_k)
 };

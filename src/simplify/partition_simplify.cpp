@@ -90,6 +90,12 @@ void finish_result(SimplifyResult& result) {
 /// component_k(): a component's piece of the global stage tracks this many times its
 /// share of the mesh's eigenvalues.
 constexpr double kComponentKMargin = 1.5;
+/// ...and at least this many: its zero eigenvalue and the first nonzero ones (a sphere's
+/// come three at a time). The 44-component case of bench/quality.sh (camel and 43
+/// ellipsoids, whose first triples are most of the mesh's eigenvalues 60-100), against
+/// at least k (30): ||C||_L 65.0 -> 48.3, ||C||_D 2.20 -> 1.86, error 1-100 0.048 ->
+/// 0.025; five components ||C||_D 0.41 -> 0.33.
+constexpr int kMinComponentK = 4;
 
 /// Reports `vertices` in `phase`; ends the run (throws) when it is found cancelled.
 void report_or_stop(detail::ProgressReporter& reporter, SimplifyPhase phase, Index vertices,
@@ -207,15 +213,15 @@ class LevelRunner {
   /// The global stage of several components: the eigenvalues component c's piece
   /// tracks. Of the mesh's first K (plan.global_k) about K A_c / A are c's (Weyl's law:
   /// below any bound a component has eigenvalues in proportion to its area); it tracks
-  /// kComponentKMargin times that, at least plan.k and at most K, rather than K of its
-  /// own, most of which lie above the mesh's K-th.
+  /// kComponentKMargin times that, at least kMinComponentK and at most K, rather than K
+  /// of its own, most of which lie above the mesh's K-th.
   int component_k(int c) const {
     double total = 0.0;
     for (double a : component_area_) total += a;
     const int K = plan_.global_k;
     if (!(total > 0)) return K;
     const double share = kComponentKMargin * K * component_area_[c] / total;
-    return std::clamp(static_cast<int>(std::ceil(share)), std::min(plan_.k, K), K);
+    return std::clamp(static_cast<int>(std::ceil(share)), std::min(kMinComponentK, K), K);
   }
 
   /// Per component: its share of `total` vertices (all of them with one component).
