@@ -208,6 +208,8 @@ class LevelRunner {
       const Eigen::VectorXd mass = barycentric_mass(input_);
       for (Index v = 0; v < input_.num_vertices(); ++v) component_area_[component_[v]] += mass[v];
     }
+    total_area_ = 0.0;
+    for (double a : component_area_) total_area_ += a;
   }
 
   /// The global stage of several components: the eigenvalues component c's piece
@@ -216,11 +218,9 @@ class LevelRunner {
   /// kComponentKMargin times that, at least kMinComponentK and at most K, rather than K
   /// of its own, most of which lie above the mesh's K-th.
   int component_k(int c) const {
-    double total = 0.0;
-    for (double a : component_area_) total += a;
     const int K = plan_.global_k;
-    if (!(total > 0)) return K;
-    const double share = kComponentKMargin * K * component_area_[c] / total;
+    if (!(total_area_ > 0)) return K;
+    const double share = kComponentKMargin * K * component_area_[c] / total_area_;
     return std::clamp(static_cast<int>(std::ceil(share)), std::min(kMinComponentK, K), K);
   }
 
@@ -536,6 +536,7 @@ class LevelRunner {
   std::vector<Index> component_;  ///< per input vertex
   int C_ = 1;
   std::vector<double> component_area_;
+  double total_area_ = 0.0;  ///< sum of component_area_
   /// Collapses counted while partitions run (progress), and the exact engine's time
   /// estimate.
   std::atomic<Index> collapsed_{0};

@@ -127,14 +127,14 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
                               n - 1)
           : plan.target;
   plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast, one) : 0;
-  if (plan.method == SimplifyMethod::Fast)
+  if (plan.method == SimplifyMethod::Fast) {
     plan.step_weight = options.fast.step_weight >= 0.0 ? options.fast.step_weight
                        : one                           ? kOnePartitionStepWeight
                                                        : 0.0;
-  if (plan.method == SimplifyMethod::Fast)
     plan.geometric_weight = options.fast.geometric_weight >= 0.0 ? options.fast.geometric_weight
                             : one                                ? kOnePartitionGeometricWeight
                                                                  : kPartitionedGeometricWeight;
+  }
   int levels = 1;
   while ((p >> (levels - 1)) > 1 &&
          static_cast<Index>(p >> (levels - 1)) * floor > plan.global_stage_from)
