@@ -401,31 +401,32 @@ void StarEstimator::correct(Index u, Index v, double alpha, FirstOrder& fo, Scra
     ls.X.middleCols(start, len) = (ls.X.middleCols(start, len) * fo.rotations[ci]).eval();
     ls.LX.middleCols(start, len) = (ls.LX.middleCols(start, len) * fo.rotations[ci]).eval();
   }
-  auto positive = [](const Eigen::LDLT<Eigen::MatrixXd>& f) {
-    return f.info() == Eigen::Success && (f.vectorD().array() > 0).all();
-  };
-  sc.ldlt0.compute(ls.D);
-  const bool have0 = positive(sc.ldlt0);
-  const double stiffness = ls.D.diagonal().minCoeff();
-  const double mass = ls.m.maxCoeff();
-  const Eigen::Index k = lambda.size();
-  // C = (L' - l M') X on S, one column per eigenvalue; W = D^-1 C.
+  // The pencil (D, M_SS) in one symmetric eigendecomposition, M^-1/2 D M^-1/2 =
+  // Q Theta Q^T, serves every eigenvalue: (D - l M)^-1 = M^-1/2 Q (Theta - l)^-1 Q^T M^-1/2,
+  // positive definite exactly when l < Theta_min (one small eigensolve in place of a
+  // factorization of D - l M per eigenvalue; the same estimates).
+  if (!(ls.m.array() > 0).all()) return;  // a vertex of S without area: keep first order
+  sc.root_inv = ls.m.cwiseSqrt().cwiseInverse();
+  sc.pencil.compute(sc.root_inv.asDiagonal() * ls.D * sc.root_inv.asDiagonal());
+  if (sc.pencil.info() != Eigen::Success) return;
+  const Eigen::VectorXd& theta = sc.pencil.eigenvalues();  // ascending
+  const double stiffness = ls.D.diagonal().minCoeff(), mass = ls.m.maxCoeff();
+  // C = (L' - l M') X on S, one column per eigenvalue, and W = Q^T M^-1/2 C, so that
+  // c^T (D - l M)^-1 c = sum_j W_ji^2 / (theta_j - l).
   sc.C = ls.LX - (ls.m.asDiagonal() * ls.X) * lambda.asDiagonal();
-  if (have0) sc.W = sc.ldlt0.solve(Eigen::MatrixXd(sc.C));
+  sc.W.noalias() = sc.pencil.eigenvectors().transpose() * (sc.root_inv.asDiagonal() * sc.C);
+  const Eigen::Index k = lambda.size(), s = theta.size();
   for (Eigen::Index i = 0; i < k; ++i) {
     const double l = lambda[i];
     if (!(b[i] > 0)) continue;
-    double corr;
-    if (have0 && l * mass <= kLowFrequencyRatio * stiffness) {
-      const auto w = sc.W.col(i);
-      corr = sc.C.col(i).dot(w) + l * w.dot(ls.m.cwiseProduct(w));
+    double corr = 0.0;
+    if (theta[0] > 0 &&
+        l * mass <= kLowFrequencyRatio * stiffness) {  // (D - l M)^-1 ~ D^-1 + l D^-1 M D^-1
+      for (Eigen::Index j = 0; j < s; ++j)
+        corr += sc.W(j, i) * sc.W(j, i) * (1.0 + l / theta[j]) / theta[j];
     } else {
-      Eigen::MatrixXd D = ls.D;
-      D.diagonal() -= l * ls.m;
-      const Eigen::LDLT<Eigen::MatrixXd> ldlt(D);
-      if (!positive(ldlt)) continue;  // not positive definite at this l: keep first order
-      const Eigen::VectorXd c = sc.C.col(i);
-      corr = c.dot(ldlt.solve(c));
+      if (!(l < theta[0])) continue;  // D - l M not positive definite: keep first order
+      for (Eigen::Index j = 0; j < s; ++j) corr += sc.W(j, i) * sc.W(j, i) / (theta[j] - l);
     }
     if (std::isfinite(corr)) lambda[i] = (a[i] - corr) / b[i];
   }
