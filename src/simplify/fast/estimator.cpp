@@ -401,35 +401,47 @@ void StarEstimator::correct(Index u, Index v, double alpha, FirstOrder& fo, Scra
     ls.X.middleCols(start, len) = (ls.X.middleCols(start, len) * fo.rotations[ci]).eval();
     ls.LX.middleCols(start, len) = (ls.LX.middleCols(start, len) * fo.rotations[ci]).eval();
   }
-  // The pencil (D, M_SS) in one symmetric eigendecomposition, M^-1/2 D M^-1/2 =
-  // Q Theta Q^T, serves every eigenvalue: (D - l M)^-1 = M^-1/2 Q (Theta - l)^-1 Q^T M^-1/2,
-  // positive definite exactly when l < Theta_min (one small eigensolve in place of a
-  // factorization of D - l M per eigenvalue; the same estimates).
-  if (!(ls.m.array() > 0).all()) return;  // a vertex of S without area: keep first order
-  sc.root_inv = ls.m.cwiseSqrt().cwiseInverse();
-  sc.pencil.compute(sc.root_inv.asDiagonal() * ls.D * sc.root_inv.asDiagonal());
-  if (sc.pencil.info() != Eigen::Success) return;
-  const Eigen::VectorXd& theta = sc.pencil.eigenvalues();  // ascending
-  const double stiffness = ls.D.diagonal().minCoeff(), mass = ls.m.maxCoeff();
-  // C = (L' - l M') X on S, one column per eigenvalue, and W = Q^T M^-1/2 C, so that
-  // c^T (D - l M)^-1 c = sum_j W_ji^2 / (theta_j - l).
+  auto positive = [](const Eigen::LDLT<Eigen::MatrixXd>& f) {
+    return f.info() == Eigen::Success && (f.vectorD().array() > 0).all();
+  };
+  sc.ldlt0.compute(ls.D);
+  const bool have0 = positive(sc.ldlt0);
+  const double stiffness = ls.D.diagonal().minCoeff();
+  const double mass = ls.m.maxCoeff();
+  const Eigen::Index k = lambda.size();
+  // C = (L' - l M') X on S, one column per eigenvalue; W = D^-1 C.
   sc.C = ls.LX - (ls.m.asDiagonal() * ls.X) * lambda.asDiagonal();
-  sc.W.noalias() = sc.pencil.eigenvectors().transpose() * (sc.root_inv.asDiagonal() * sc.C);
-  const Eigen::Index k = lambda.size(), s = theta.size();
+  if (have0) sc.W = sc.ldlt0.solve(sc.C);
+  // The higher frequencies: the pencil (D, M_SS) in one symmetric eigendecomposition,
+  // M^-1/2 D M^-1/2 = Q Theta Q^T, made when the first of them needs it. Then
+  // c^T (D - l M)^-1 c = sum_j Y_ji^2 / (theta_j - l) with Y = Q^T M^-1/2 C, and D - l M
+  // is positive definite exactly when l < Theta_min.
+  int pencil = -1;  // not made yet; then 0 (unusable) or 1
   for (Eigen::Index i = 0; i < k; ++i) {
     const double l = lambda[i];
     if (!(b[i] > 0)) continue;
     double corr = 0.0;
-    if (theta[0] > 0 &&
-        l * mass <= kLowFrequencyRatio * stiffness) {  // (D - l M)^-1 ~ D^-1 + l D^-1 M D^-1
-      for (Eigen::Index j = 0; j < s; ++j)
-        corr += sc.W(j, i) * sc.W(j, i) * (1.0 + l / theta[j]) / theta[j];
+    if (have0 && l * mass <= kLowFrequencyRatio * stiffness) {
+      const auto w = sc.W.col(i);
+      corr = sc.C.col(i).dot(w) + l * w.dot(ls.m.cwiseProduct(w));
     } else {
-      if (!(l < theta[0])) continue;  // D - l M not positive definite: keep first order
-      for (Eigen::Index j = 0; j < s; ++j) corr += sc.W(j, i) * sc.W(j, i) / (theta[j] - l);
+      if (pencil < 0) pencil = pencil_of(ls, sc) ? 1 : 0;
+      const Eigen::VectorXd& theta = sc.pencil.eigenvalues();  // ascending
+      if (pencil == 0 || !(l < theta[0])) continue;  // not positive definite: keep first order
+      for (Eigen::Index j = 0; j < theta.size(); ++j)
+        corr += sc.Y(j, i) * sc.Y(j, i) / (theta[j] - l);
     }
     if (std::isfinite(corr)) lambda[i] = (a[i] - corr) / b[i];
   }
+}
+
+bool StarEstimator::pencil_of(const LocalSystem& ls, Scratch& sc) {
+  if (!(ls.m.array() > 0).all()) return false;  // a vertex of S without area
+  sc.root_inv = ls.m.cwiseSqrt().cwiseInverse();
+  sc.pencil.compute(sc.root_inv.asDiagonal() * ls.D * sc.root_inv.asDiagonal());
+  if (sc.pencil.info() != Eigen::Success) return false;
+  sc.Y.noalias() = sc.pencil.eigenvectors().transpose() * (sc.root_inv.asDiagonal() * sc.C);
+  return true;
 }
 
 void StarEstimator::commit_system(Index u, Index v, double alpha, bool local_correction,

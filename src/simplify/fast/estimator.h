@@ -22,8 +22,8 @@
 namespace specsimp::detail {
 
 /// correct(): below l m <= this x d (l the eigenvalue, m the largest lumped mass and d
-/// the smallest stiffness on S) the correction takes (D - l M)^-1 ~ D^-1 + l D^-1 M D^-1,
-/// error O((l m / d)^2); above, (D - l M)^-1 itself.
+/// the smallest stiffness on S) one factorization of D serves every eigenvalue through
+/// (D - l M)^-1 ~ D^-1 + l D^-1 M D^-1, error O((l m / d)^2); above, (D - l M)^-1 itself.
 inline constexpr double kLowFrequencyRatio = 0.1;
 /// Scratch matrices with a column per star vertex or rim edge start at this many
 /// columns and only grow.
@@ -89,12 +89,16 @@ class StarEstimator {
   /// Corrects first-order estimates with the local enrichment: per eigenvalue, one
   /// Schur-complement step over the hat functions of S,
   ///   lambda_i <- (a_ii - c^T (D - l M_SS)^-1 c) / b_ii, c = (L' - l M') x_i on S,
-  /// D = L'_SS; for the low frequencies (l M_SS small against D, kLowFrequencyRatio)
-  /// through (D - l M)^-1 ~ D^-1 + l D^-1 M D^-1. One eigendecomposition of the pencil
-  /// (D, M_SS) serves every l. An eigenvalue at or above the pencil's smallest (D - l M_SS
-  /// not positive definite), or a vertex of S without mass, keeps its first-order
-  /// estimate. Columns are in the basis of first_order() (its rotations inside clusters).
+  /// D = L'_SS. For the low frequencies (l M_SS small against D, kLowFrequencyRatio) one
+  /// factorization of D serves every l through (D - l M)^-1 ~ D^-1 + l D^-1 M D^-1; the
+  /// higher ones share one eigendecomposition of the pencil (D, M_SS) (pencil_of()). An
+  /// eigenvalue at or above the pencil's smallest (D - l M_SS not positive definite), or
+  /// with a vertex of S without mass, keeps its first-order estimate. Columns are in the
+  /// basis of first_order() (its rotations inside clusters).
   void correct(Index u, Index v, double alpha, FirstOrder& fo, Scratch& sc) const;
+  /// correct()'s pencil: sc.pencil the eigenpairs of M^-1/2 D M^-1/2 (D = ls.D, M = ls.m)
+  /// and sc.Y = Q^T M^-1/2 sc.C; false when a mass is not positive or the solver fails.
+  static bool pencil_of(const LocalSystem& ls, Scratch& sc);
 
   /// The k x k problem of committing (u <- v, alpha): Af = A, Bf = B, the projected
   /// matrices of the restricted basis Q Phi (accumulate_projected()), enriched (with

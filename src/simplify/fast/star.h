@@ -193,9 +193,10 @@ struct Scratch {
   Eigen::VectorXd sorted;              ///< a sorted estimate (placement margin)
   std::vector<FirstOrder> placements;  ///< per placement
   std::vector<double> placement_cost;  ///< screened marginal cost per placement
-  // correct(): C = (L' - l M') X on S, the pencil (L'_SS, M'_SS) as the eigenpairs of
-  // M^-1/2 L'_SS M^-1/2 (root_inv = M^-1/2), and W = Q^T M^-1/2 C.
-  Eigen::MatrixXd C, W;
+  // correct(): C = (L' - l M') X on S, W = L'_SS^-1 C; the pencil (L'_SS, M'_SS) as the
+  // eigenpairs of M^-1/2 L'_SS M^-1/2 (root_inv = M^-1/2) and Y = Q^T M^-1/2 C.
+  Eigen::MatrixXd C, W, Y;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt0;
   Eigen::VectorXd root_inv;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> pencil;
 };
