@@ -1,5 +1,6 @@
 // `specsimp simplify`: read, repair, simplify, evaluate, write every output or none.
 #include "commands.h"
+#include "early_eigenpairs.h"
 #include "report_html.h"
 #include "validators.h"
 
@@ -24,6 +25,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -312,7 +314,7 @@ int run_simplify(SimplifyArgs& args) {
 
   const RepairOptions repair = repair_options(args.repair, args.drop_nonorientable);
   Mesh input = specsimp::cli::prepare_input(args.input, repair);
-  resolve_target(input.num_vertices(), args.options);  // validate before any work
+  const Index target = resolve_target(input.num_vertices(), args.options);  // validates
   ProgressBar bar(input.num_vertices(), !args.quiet);
   // The bar shows the share done and, for the exact engine (whose cost model is worth
   // showing), the time left; one warning line suggests a faster setting when that run
@@ -331,16 +333,23 @@ int run_simplify(SimplifyArgs& args) {
                  std::ceil(p.seconds_left / 60.0));
     return true;
   };
+  EarlyEigenpairs early(
+      input, args.eval_k,
+      !args.no_eval && EarlyEigenpairs::worth(input, target, args.eval_k, args.options.threads));
   const SimplifyResult r = naming_file(args.input, [&] { return simplify(input, args.options); });
   bar.finish();
 
   SpectralEvaluation e;
-  double eval_seconds = 0;
+  double eval_seconds = 0;  // after the simplification (the early eigenpairs: during it)
   if (!args.no_eval) {
     const auto te = std::chrono::steady_clock::now();
     EvaluationOptions eo;
     eo.k_eval = args.eval_k;
-    e = naming_file(args.input, [&] { return evaluate_spectral(input, r.mesh, r.P, eo); });
+    e = naming_file(args.input, [&] {
+      if (!early.valid()) return evaluate_spectral(input, r.mesh, r.P, eo);
+      const EigenPairs fine = early.get();
+      return evaluate_spectral(fine.values, fine.vectors, r.mesh, r.P, eo);
+    });
     eval_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
   }
 

@@ -4,6 +4,7 @@
 // classes of specsimp/_errors.py with the library's message.
 #include "convert.h"
 
+#include "early_eigenpairs.h"
 #include "report_json.h"
 
 #include <specsimp/eigen.h>
@@ -220,13 +221,21 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
     py::gil_scoped_release release;
     check_far_outlier(input);
     prep = prepare_mesh(input, prepare);
-    resolve_target(input.num_vertices(), options);  // validate before any work
+    const Index target = resolve_target(input.num_vertices(), options);  // validates
+    cli::EarlyEigenpairs early(
+        input, eval_k,
+        eval_k > 0 && cli::EarlyEigenpairs::worth(input, target, eval_k, options.threads));
     r = simplify(input, options);
     if (eval_k > 0) {
       const auto te = Clock::now();
       EvaluationOptions eo;
       eo.k_eval = eval_k;
-      e = evaluate_spectral(input, r.mesh, r.P, eo);
+      if (early.valid()) {
+        const EigenPairs fine = early.get();
+        e = evaluate_spectral(fine.values, fine.vectors, r.mesh, r.P, eo);
+      } else {
+        e = evaluate_spectral(input, r.mesh, r.P, eo);
+      }
       in.eval_seconds = seconds_since(te);
       in.evaluation = &e;
     }

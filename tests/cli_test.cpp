@@ -528,3 +528,26 @@ TEST(Cli, InterruptedRunLeavesNoPartialFile) {
     }
   }
 }
+
+TEST(Cli, EvaluationIsTheSameWithTheInputsEigenpairsComputedDuringTheRun) {
+  // With a second thread the input's eigenpairs are computed while the simplification
+  // runs (apps/early_eigenpairs.h); with --threads 1 after it. Same output mesh (the
+  // engine's outputs do not depend on the thread count), so the same evaluation.
+  const fs::path dir = specsimp::test::fresh_dir("cli_early_eigs");
+  nlohmann::json metrics[2];
+  for (int threads : {1, 2}) {
+    const std::string rep = (dir / ("r" + std::to_string(threads) + ".json")).string();
+    const CliRun r = run("simplify " + data("bunny.off") + " -o " +
+                         (dir / ("o" + std::to_string(threads) + ".off")).string() +
+                         " --target 500 --eval-k 40 -q --threads " + std::to_string(threads) +
+                         " --report " + rep);
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(rep);
+    metrics[threads - 1] = nlohmann::json::parse(in).at("metrics");
+  }
+  for (const char* key : {"CL", "CD", "levd15", "eig_rel_err_15", "eig_rel_err_100", "cut_gap"}) {
+    ASSERT_TRUE(metrics[0].contains(key)) << key;
+    EXPECT_EQ(metrics[0][key].get<double>(), metrics[1][key].get<double>()) << key;
+  }
+  EXPECT_GT(metrics[0]["CL"].get<double>(), 0.0);
+}
