@@ -89,6 +89,30 @@ TEST(Simplify, SameOutputForAnyThreadCountWithTheGeometricTerm) {
   expect_thread_independent(read_mesh(test::data_path("bunny.off")), o);
 }
 
+TEST(Simplify, TakingTurnsAtRefreshesChangesNoCollapse) {
+  // Three partitions on two threads: each piece leaves its thread at every refresh of
+  // its eigenbasis (FastOptions::take_turns) and starts again with that refresh; the
+  // output is the one of pieces run to their end in one go.
+  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
+  SimplifyOptions o;
+  o.target_vertices = 600;
+  o.partitions = 3;
+  o.threads = 2;
+  SimplifyResult r[2];
+  for (bool turns : {false, true}) {
+    o.fast.take_turns = turns;
+    r[turns] = simplify(bunny, o);
+  }
+  ASSERT_GE(r[1].levels.size(), 1u);
+  // Refreshes inside the level's passes (more eigensolves than pieces and passes), so
+  // pieces did yield.
+  EXPECT_GT(r[1].levels.front().eigensolves, 3 * 2);
+  EXPECT_EQ(r[0].eigensolves, r[1].eigensolves);
+  EXPECT_EQ(r[0].mesh.V, r[1].mesh.V);
+  EXPECT_EQ(r[0].mesh.F, r[1].mesh.F);
+  EXPECT_EQ((r[0].P - r[1].P).norm(), 0.0);
+}
+
 TEST(Simplify, BudgetsAddUpAndOutputIsValid) {
   const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
   SimplifyOptions o;

@@ -121,6 +121,12 @@ struct FastOptions {
   /// c - c_best <= placement_margin * |c_best|; the others wait for the edge's next
   /// re-estimate. Negative: correct every placement.
   double placement_margin = 1.0;
+  /// A pass over several partitions: each gives its thread to the next partition at
+  /// each refresh of its eigenbasis and comes back to the end of the queue, so that at
+  /// the pass's end no thread is left with a whole partition while the others wait
+  /// (falcon_statue -> 2000, three partitions on two threads: 6-9 % less wall time).
+  /// The next run starts with that very refresh: the same output either way.
+  bool take_turns = true;
   /// Partitioned meshes: the partitions stop at global_stage x target vertices and one
   /// partition over the whole mesh takes it to the target, keeping the global low
   /// spectrum (armadillo 49,990 -> 1,500, 5 partitions: L_evd 1-15 0.0024 -> 0.0012,

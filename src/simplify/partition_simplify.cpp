@@ -21,6 +21,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <exception>
 #include <mutex>
 #include <numeric>
@@ -409,29 +410,59 @@ class LevelRunner {
     // running (spin_team.h), so a lone piece (one partition, the global stage, the
     // last of an odd count) is not left to one core. The output is the same.
     const bool helping = plan_.method == SimplifyMethod::Fast && plan_.threads > 1;
+    // Several pieces of the fast engine take turns at their refreshes (take_turns,
+    // yield_at_refresh), so that no thread is left with a whole piece at the end while
+    // the others idle. (rescore_every counts collapses across refreshes: not with it.)
+    // The same collapses either way and for any thread count.
+    const bool turns = plan_.method == SimplifyMethod::Fast && pieces.size() > 1 &&
+                       options_.fast.take_turns && options_.fast.rescore_every <= 0;
     detail::TeamBoard board;
     for (PartitionWork* w : pieces) {
       w->board = helping ? &board : nullptr;
       w->team_capacity = helping ? plan_.threads - 1 : 0;
+      w->yield_at_refresh = turns;
+      w->yielded = false;
     }
-    std::atomic<size_t> next{0};
+    std::mutex queue_mutex;
+    std::deque<PartitionWork*> queue(pieces.begin(), pieces.end());
+    auto take = [&]() -> PartitionWork* {
+      std::lock_guard<std::mutex> lock(queue_mutex);
+      if (queue.empty()) return nullptr;
+      PartitionWork* w = queue.front();
+      queue.pop_front();
+      return w;
+    };
     std::atomic<size_t> unfinished{pieces.size()};
     std::atomic<bool> failed{false};  // a piece threw: start no other, stop helping
-    auto worker = [&] {
+    // Runs a piece until it ends or yields; a yielded one goes to the back of the queue.
+    auto run_piece = [&](PartitionWork* w) {
       try {
-        for (size_t i = next++; i < pieces.size() && !failed.load(); i = next++) {
-          engine_(mesh_, tracker_, l.labels, *l.options, *pieces[i]);
-          --unfinished;
-        }
+        w->yielded = false;
+        engine_(mesh_, tracker_, l.labels, *l.options, *w);
       } catch (...) {
         failed.store(true);
         throw;
       }
+      if (w->yielded) {
+        std::lock_guard<std::mutex> lock(queue_mutex);
+        queue.push_back(w);
+      } else {
+        --unfinished;
+      }
+    };
+    auto worker = [&] {
+      for (PartitionWork* w = take(); w && !failed.load(); w = take()) run_piece(w);
       if (!helping) return;
-      // Nothing to serve (yet: a piece posts its team as it starts; or its team sent its
-      // helpers away): look again after a pause that doubles up to 2 ms.
+      // Nothing to start or serve (yet: a piece posts its team as it starts, or comes
+      // back to the queue at its refresh; or its team sent its helpers away): look
+      // again after a pause that doubles up to 2 ms.
       auto pause = std::chrono::microseconds(50);
       while (unfinished.load() > 0 && !failed.load()) {
+        if (PartitionWork* w = take()) {
+          run_piece(w);
+          pause = std::chrono::microseconds(50);
+          continue;
+        }
         const auto team = board.pick();
         if (team && team->serve()) {
           pause = std::chrono::microseconds(50);

@@ -27,6 +27,12 @@ struct PartitionWork {
   /// Fast engine: collapse only edges whose ends have all their neighbours inside
   /// (such passes run every partition of a level at once).
   bool interior_only = false;
+  /// Fast engine: return at the next refresh of the eigenbasis (setting `yielded`) rather
+  /// than refresh; the next run starts with that refresh, so the collapses are the same
+  /// as in one run. A pass of several pieces gives the thread to the next piece there,
+  /// which balances the threads' work (pieces do not share what they read).
+  bool yield_at_refresh = false;
+  bool yielded = false;
   /// Fast engine: where it posts its team (spin_team.h) for the pass's threads that
   /// have no partition left, and how many of them it takes (null or 0: none).
   TeamBoard* board = nullptr;

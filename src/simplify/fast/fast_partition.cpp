@@ -118,6 +118,10 @@ class FastPartition {
         rebuild_candidates();
       }
       if (work_.alive <= refresh_at_ && work_.done < work_.budget && work_.alive > work_.floor) {
+        if (work_.yield_at_refresh) {  // run() starts with the same refresh and rebuild
+          work_.yielded = true;
+          return;
+        }
         refresh();
         if (basis_.k() == 0) {
           work_.exhausted = true;
