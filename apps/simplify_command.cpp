@@ -25,7 +25,6 @@
 #include <cstdio>
 #include <limits>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 

@@ -124,7 +124,8 @@ struct FastOptions {
   /// A pass over several partitions: each gives its thread to the next partition at
   /// each refresh of its eigenbasis and comes back to the end of the queue, so that at
   /// the pass's end no thread is left with a whole partition while the others wait
-  /// (falcon_statue -> 2000, three partitions on two threads: 6-9 % less wall time).
+  /// (falcon_statue -> 2000, three partitions on two threads: 6-21 % less wall time over
+  /// four pairs of runs, bench/results/speed.md).
   /// The next run starts with that very refresh: the same output either way.
   bool take_turns = true;
   /// Partitioned meshes: the partitions stop at global_stage x target vertices and one
