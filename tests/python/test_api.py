@@ -275,6 +275,19 @@ def test_progress_returning_false_cancels(bunny):
         specsimp.simplify(V, F, target=1000, evaluate=False, progress=lambda p, f: False)
 
 
+def test_cancelled_run_stops_the_evaluations_early_eigensolve(bunny):
+    # With two threads the input's eigenpairs for the evaluation are computed while the
+    # simplification runs; a cancelled run stops that solve too, and raises.
+    V, F = bunny
+    with pytest.raises(specsimp.Cancelled):
+        specsimp.simplify(V, F, target=1000, threads=2, eval_k=30,
+                          progress=lambda p, f: False)
+    two = specsimp.simplify(V, F, target=1000, threads=2, eval_k=30)
+    one = specsimp.simplify(V, F, target=1000, threads=1, eval_k=30)
+    assert two.report["metrics"] == one.report["metrics"]
+    assert two.report["metrics"]["CL"] > 0
+
+
 def test_gil_is_released(bunny):
     V, F = bunny
     box = {}
