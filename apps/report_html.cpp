@@ -158,9 +158,13 @@ std::string script_safe(const std::string& s) {
 
 }  // namespace
 
-EigenPairs input_eigenpairs(const Mesh& unit, int k, EigenPairs& past_cut) {
-  past_cut = generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit),
-                              std::min(k + 1, unit.num_vertices() - 1));
+EigenPairs input_eigenpairs(const Mesh& unit, int k, EigenPairs& past_cut,
+                            const EigenPairs* known) {
+  const int n = std::min(k + 1, unit.num_vertices() - 1);
+  if (known && known->values.size() == n)
+    past_cut = *known;
+  else
+    past_cut = generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), n);
   EigenPairs first = past_cut;
   first.values.conservativeResize(k);
   first.vectors.conservativeResize(Eigen::NoChange, k);
@@ -334,7 +338,7 @@ bool write_report_html(const std::string& path, const HtmlReport& report, const 
 std::string simplify_report_html(const std::string& input_path, const Mesh& input,
                                  const std::string& method, const Mesh& output,
                                  const Eigen::SparseMatrix<double>& P_own, int k_eval,
-                                 double wall_seconds) {
+                                 double wall_seconds, const EigenPairs* input_pairs) {
   const std::string tmpl = report_template_path();
   if (!fs::exists(tmpl)) {
     std::fprintf(stderr,
@@ -351,7 +355,7 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
   const Mesh unit = unit_area_copy(input);
   const int k = std::min<int>(k_eval, static_cast<int>(input.num_vertices()) - 1);
   EigenPairs fine_cut;
-  html.fine = input_eigenpairs(unit, k, fine_cut);
+  html.fine = input_eigenpairs(unit, k, fine_cut, input_pairs);
   unit.V.rowwise().squaredNorm().maxCoeff(&html.hks_reference);  // a tip (as compare)
   html.subtitle = "Metrics with k_eval " + std::to_string(k) +
                   " on unit-area meshes (tr M = 1); heat kernel signature from input vertex " +

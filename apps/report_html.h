@@ -55,8 +55,10 @@ struct HtmlReport {
 
 /// The first k eigenpairs of the unit-area mesh `unit` (what the pages and the heat kernel
 /// show); `past_cut` gets the same solve with one more when the mesh has it, for the
-/// evaluations' cut_gap.
-EigenPairs input_eigenpairs(const Mesh& unit, int k, EigenPairs& past_cut);
+/// evaluations' cut_gap. `known`: that solve when it was already made (taken when it has
+/// exactly that many eigenpairs), null to make it.
+EigenPairs input_eigenpairs(const Mesh& unit, int k, EigenPairs& past_cut,
+                            const EigenPairs* known = nullptr);
 
 /// A method view evaluated here: the closest-point P onto the input, the output's
 /// eigenpairs and C (k = fine's size), the heat kernel reference nearest the input's.
@@ -84,10 +86,12 @@ bool write_report_html(const std::string& path, const HtmlReport& report, const 
 
 /// `simplify --report-html`: the page for one run (input and output, the metrics with
 /// the method's own and the closest-point P, this process's wall time and peak memory),
-/// or "" after one warning line when the template is missing.
+/// or "" after one warning line when the template is missing. `input_pairs`: the
+/// input's unit-area eigenpairs when already computed (the evaluation's, k_eval + 1 of
+/// them), null to compute them.
 std::string simplify_report_html(const std::string& input_path, const Mesh& input,
                                  const std::string& method, const Mesh& output,
                                  const Eigen::SparseMatrix<double>& P_own, int k_eval,
-                                 double wall_seconds);
+                                 double wall_seconds, const EigenPairs* input_pairs = nullptr);
 
 }  // namespace specsimp::cli

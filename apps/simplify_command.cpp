@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -339,6 +340,7 @@ int run_simplify(SimplifyArgs& args) {
   bar.finish();
 
   SpectralEvaluation e;
+  std::optional<EigenPairs> early_pairs;  // also the HTML report's
   double eval_seconds = 0;  // after the simplification (the early eigenpairs: during it)
   if (!args.no_eval) {
     const auto te = std::chrono::steady_clock::now();
@@ -346,8 +348,8 @@ int run_simplify(SimplifyArgs& args) {
     eo.k_eval = args.eval_k;
     e = naming_file(args.input, [&] {
       if (!early.valid()) return evaluate_spectral(input, r.mesh, r.P, eo);
-      const EigenPairs fine = early.get();
-      return evaluate_spectral(fine.values, fine.vectors, r.mesh, r.P, eo);
+      early_pairs = early.get();
+      return evaluate_spectral(early_pairs->values, early_pairs->vectors, r.mesh, r.P, eo);
     });
     eval_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
   }
@@ -374,8 +376,9 @@ int run_simplify(SimplifyArgs& args) {
     outputs.push_back({args.report, j.dump(2) + "\n"});
   }
   if (!args.report_html.empty()) {
-    const std::string page = specsimp::cli::simplify_report_html(args.input, input, args.method,
-                                                                 r.mesh, r.P, args.eval_k, total);
+    const std::string page = specsimp::cli::simplify_report_html(
+        args.input, input, args.method, r.mesh, r.P, args.eval_k, total,
+        early_pairs ? &*early_pairs : nullptr);
     if (!page.empty()) outputs.push_back({args.report_html, page});
   }
   {
