@@ -6,6 +6,12 @@
 #include <specsimp/metrics.h>
 #include <specsimp/operators.h>
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
 #include <future>
@@ -24,6 +30,9 @@ constexpr Index kEarlyEigenpairsMaxVertices = 300000;
 /// Destroyed before get() (the simplification failed), it stops the solve and waits.
 class EarlyEigenpairs {
  public:
+  /// The solve's thread's niceness (Linux).
+  static constexpr int kNice = 10;
+
   /// Worth starting: a thread to spare (`threads`, 0 for all cores, at least 2; with one
   /// thread asked for, none is added), an input of at most kEarlyEigenpairsMaxVertices,
   /// and a target above k_eval + 1 (a smaller output is evaluated with fewer eigenpairs).
@@ -37,6 +46,12 @@ class EarlyEigenpairs {
   EarlyEigenpairs(const Mesh& input, int k_eval, bool start) {
     if (!start) return;
     future_ = std::async(std::launch::async, [&input, k_eval, this] {
+#ifdef __linux__
+      // A lower priority (kNice; on Linux per thread): it takes what the engine's
+      // threads leave (the ends of passes, a helper's waits), not their cores
+      // (armadillo -> 3000: 14.8-15.2 s at the same priority, 13.5-13.8 s so).
+      setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kNice);
+#endif
       const Mesh f = unit_area_copy(input);
       EigenSolverOptions o;
       o.stop = &stop_;
