@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <atomic>
 #include <future>
+#include <optional>
 #include <thread>
 
 namespace specsimp::cli {
@@ -27,7 +28,7 @@ constexpr Index kEarlyEigenpairsMaxVertices = 300000;
 /// The evaluation's eigenpairs of the input (unit area, k_eval + 1 of them) depend on the
 /// input alone: with a core to spare they are computed on their own thread while the
 /// simplification runs, which on a mesh of one partition keeps one core nearly idle.
-/// Destroyed before get() (the simplification failed), it stops the solve and waits.
+/// Destroyed before evaluate() (the simplification failed), it stops the solve and waits.
 class EarlyEigenpairs {
  public:
   /// The solve's thread's niceness (Linux).
@@ -42,17 +43,17 @@ class EarlyEigenpairs {
            input.num_vertices() <= kEarlyEigenpairsMaxVertices && target > k_eval + 1;
   }
 
-  /// Starts when `start`; otherwise get() has nothing (valid() false).
-  EarlyEigenpairs(const Mesh& input, int k_eval, bool start) {
+  /// Starts when `start`; otherwise evaluate() solves after the run, as before.
+  EarlyEigenpairs(const Mesh& input, int k_eval, bool start) : input_(input) {
     if (!start) return;
-    future_ = std::async(std::launch::async, [&input, k_eval, this] {
+    future_ = std::async(std::launch::async, [this, k_eval] {
 #ifdef __linux__
       // A lower priority (kNice; on Linux per thread): it takes what the engine's
       // threads leave (the ends of passes, a helper's waits), not their cores
       // (armadillo -> 3000: 14.8-15.2 s at the same priority, 13.5-13.8 s so).
       setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kNice);
 #endif
-      const Mesh f = unit_area_copy(input);
+      const Mesh f = unit_area_copy(input_);
       EigenSolverOptions o;
       o.stop = &stop_;
       return generalized_eigs(cotan_laplacian(f), barycentric_mass(f), k_eval + 1, o);
@@ -66,13 +67,22 @@ class EarlyEigenpairs {
   EarlyEigenpairs(const EarlyEigenpairs&) = delete;
   EarlyEigenpairs& operator=(const EarlyEigenpairs&) = delete;
 
-  bool valid() const { return future_.valid(); }
-  /// Waits for the eigenpairs (rethrows the solve's error).
-  EigenPairs get() { return future_.get(); }
+  /// evaluate_spectral() of `coarse` against the input: with the early eigenpairs when
+  /// they were started (waits for them; rethrows the solve's error), else from the input.
+  SpectralEvaluation evaluate(const Mesh& coarse, const Eigen::SparseMatrix<double>& P,
+                              const EvaluationOptions& options) {
+    if (!future_.valid()) return evaluate_spectral(input_, coarse, P, options);
+    pairs_ = future_.get();
+    return evaluate_spectral(pairs_->values, pairs_->vectors, coarse, P, options);
+  }
+  /// The early eigenpairs once evaluate() used them (for the HTML report); null otherwise.
+  const EigenPairs* pairs() const { return pairs_ ? &*pairs_ : nullptr; }
 
  private:
+  const Mesh& input_;
   std::atomic<bool> stop_{false};
   std::future<EigenPairs> future_;
+  std::optional<EigenPairs> pairs_;
 };
 
 }  // namespace specsimp::cli

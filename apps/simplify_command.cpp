@@ -24,7 +24,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -340,17 +339,12 @@ int run_simplify(SimplifyArgs& args) {
   bar.finish();
 
   SpectralEvaluation e;
-  std::optional<EigenPairs> early_pairs;  // also the HTML report's
   double eval_seconds = 0;  // after the simplification (the early eigenpairs: during it)
   if (!args.no_eval) {
     const auto te = std::chrono::steady_clock::now();
     EvaluationOptions eo;
     eo.k_eval = args.eval_k;
-    e = naming_file(args.input, [&] {
-      if (!early.valid()) return evaluate_spectral(input, r.mesh, r.P, eo);
-      early_pairs = early.get();
-      return evaluate_spectral(early_pairs->values, early_pairs->vectors, r.mesh, r.P, eo);
-    });
+    e = naming_file(args.input, [&] { return early.evaluate(r.mesh, r.P, eo); });
     eval_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
   }
 
@@ -377,8 +371,7 @@ int run_simplify(SimplifyArgs& args) {
   }
   if (!args.report_html.empty()) {
     const std::string page = specsimp::cli::simplify_report_html(
-        args.input, input, args.method, r.mesh, r.P, args.eval_k, total,
-        early_pairs ? &*early_pairs : nullptr);
+        args.input, input, args.method, r.mesh, r.P, args.eval_k, total, early.pairs());
     if (!page.empty()) outputs.push_back({args.report_html, page});
   }
   {

@@ -230,12 +230,7 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
       const auto te = Clock::now();
       EvaluationOptions eo;
       eo.k_eval = eval_k;
-      if (early.valid()) {
-        const EigenPairs fine = early.get();
-        e = evaluate_spectral(fine.values, fine.vectors, r.mesh, r.P, eo);
-      } else {
-        e = evaluate_spectral(input, r.mesh, r.P, eo);
-      }
+      e = early.evaluate(r.mesh, r.P, eo);
       in.eval_seconds = seconds_since(te);
       in.evaluation = &e;
     }

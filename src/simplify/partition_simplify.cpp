@@ -421,7 +421,6 @@ class LevelRunner {
       w->board = helping ? &board : nullptr;
       w->team_capacity = helping ? plan_.threads - 1 : 0;
       w->yield_at_refresh = turns;
-      w->yielded = false;
     }
     std::mutex queue_mutex;
     std::deque<PartitionWork*> queue(pieces.begin(), pieces.end());
