@@ -246,7 +246,7 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
   simp_cmd
       ->add_option("--global-k", args.options.fast.global_k,
                    "fast: eigenvalues of the global or final stage (0: target/20 in [k, 100] "
-                   "when partitioned, 3k/2 on one partition)")
+                   "when partitioned, 2k on one partition; at most target/3)")
       ->check(integer_in(0, 500));
   simp_cmd
       ->add_option("--cost-head", args.options.fast.cost_head,

@@ -196,7 +196,7 @@ TEST(Cli, ReportHasThePlanThatRan) {
   EXPECT_EQ(final_plan.at("geometric_weight"), 30.0);
   ASSERT_EQ(final_plan.at("levels").size(), 2u);
   EXPECT_EQ(final_plan["levels"][0].at("target"), 300);
-  EXPECT_EQ(final_plan["levels"][1].at("k"), 45);
+  EXPECT_EQ(final_plan["levels"][1].at("k"), 50);  // 2k, at most target / 3
   EXPECT_EQ(final_plan["levels"][1].at("cost_head"), 10);
   EXPECT_NE(run("simplify " + data("sphere.obj") + " -o " + (dir / "u.off").string() +
                 " --target 150 --cost-head -2")

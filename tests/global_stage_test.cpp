@@ -71,7 +71,7 @@ TEST(GlobalStage, ThreadsDoNotMatter) {
 }
 
 /// One partition: the level stops at final_stage x target and the final stage (one
-/// partition, 3k/2 eigenvalues, a key weighted toward the first k/2) finishes. It
+/// partition, 2k eigenvalues, a key weighted toward the first k/2) finishes. It
 /// keeps the eigenvalues beyond k better than one level at k, and the first ones
 /// within a margin.
 TEST(GlobalStage, OnePartitionMeshesEndWithTheFinalStage) {
@@ -86,8 +86,8 @@ TEST(GlobalStage, OnePartitionMeshesEndWithTheFinalStage) {
   EXPECT_FALSE(a.levels[0].global);
   EXPECT_EQ(a.levels[0].vertices_after, 1800);
   EXPECT_TRUE(a.levels[1].global);
-  EXPECT_EQ(a.levels[1].k, 45);
-  EXPECT_EQ(a.global_k, 45);
+  EXPECT_EQ(a.levels[1].k, 60);
+  EXPECT_EQ(a.global_k, 60);
   ASSERT_EQ(b.levels.size(), 1u);
   EXPECT_EQ(b.global_k, 0);
   EvaluationOptions eo;  // k_eval 100

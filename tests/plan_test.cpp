@@ -36,15 +36,15 @@ TEST(Plan, OnePartitionEndsWithTheFinalStage) {
   EXPECT_EQ(plan.partitions, 1);
   EXPECT_EQ(plan.vertices_per_partition, 10000);
   ASSERT_EQ(plan.levels.size(), 2u);
-  // The level stops at final_stage (3) x target; the final stage tracks 3k/2 = 45
+  // The level stops at final_stage (3) x target; the final stage tracks 2k = 60
   // eigenvalues with a key weighted toward the first k/2 = 15.
   expect_level(plan.levels[0], 1, 1800, 30, false);
   EXPECT_EQ(plan.levels[0].cost_head, 0);
-  expect_level(plan.levels[1], 1, 600, 45, true);
+  expect_level(plan.levels[1], 1, 600, 60, true);
   EXPECT_EQ(plan.levels[1].cost_head, 15);
   EXPECT_TRUE(plan.global_stage);
   EXPECT_EQ(plan.global_stage_from, 1800);
-  EXPECT_EQ(plan.global_k, 45);
+  EXPECT_EQ(plan.global_k, 60);
   EXPECT_GE(plan.threads, 1);
 }
 
@@ -53,7 +53,7 @@ TEST(Plan, SmallMeshFinalStageKeepsAThirdOfTheTarget) {
   const SimplifyPlan plan = plan_simplify(sphere, to(80));
   ASSERT_EQ(plan.levels.size(), 2u);
   expect_level(plan.levels[0], 1, 161, 30, false);  // 3 x 80 is past the input
-  expect_level(plan.levels[1], 1, 80, 26, true);    // 45, at most target / 3
+  expect_level(plan.levels[1], 1, 80, 26, true);    // 60, at most target / 3
   EXPECT_EQ(plan.levels[1].cost_head, 15);
 }
 

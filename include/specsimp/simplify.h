@@ -135,12 +135,16 @@ struct FastOptions {
   double global_stage = 2.0;
   /// One-partition meshes: the level stops at final_stage x target vertices and a
   /// final stage takes it to the target tracking more eigenvalues (global_k, by default
-  /// 3k/2) with a key weighted toward the first ones (cost_head): errors 1-100 and
+  /// 2k) with a key weighted toward the first ones (cost_head): errors 1-100 and
   /// ||C||_L fall on most meshes of bench/results/quality-*.md (camel -> 800 error 1-100
   /// 0.055 -> 0.051, below QEM's 0.054) for 10-30 % more time. At most 1: none.
   double final_stage = 3.0;
   /// Eigenvalues of the global or the final stage. 0: on partitioned meshes target / 20,
-  /// at least k and at most 100; on one partition 3k/2; at most target / 3 either way.
+  /// at least k and at most 100; on one partition 2k (against 3k/2, over 15 cases of
+  /// bench/results/quality-small.md and -real.md, session 14: error 1-100 -22 %, ||C||_L
+  /// -9 %, ||C||_D -2 %, L_evd 1-15 +32 %, 6 % more time; 100 from 2 x target cut error
+  /// 1-100 no further, cost 58 % on bunny -> 600 and 2.5x on bunny -> 1500, and on the
+  /// 642-vertex sphere -> 300 made L_evd 1-15 15x worse); at most target / 3 either way.
   /// The eigenvalues beyond the first k are what the functional map's quality (||C||,
   /// errors 1-100) rests on.
   int global_k = 0;
@@ -306,7 +310,7 @@ struct SimplifyPlan {
   /// a global or final stage; the target without one.
   Index global_stage_from = 0;
   /// Eigenvalues of the global or final stage (0: none): FastOptions::global_k, or
-  /// target / 20 within [k, 100] (3k/2 on one partition); at most target / 3 and at
+  /// target / 20 within [k, 100] (2k on one partition); at most target / 3 and at
   /// least 1.
   int global_k = 0;
   /// FastOptions::step_weight resolved (every level and stage; 0 without the fast engine).

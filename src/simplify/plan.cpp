@@ -89,15 +89,14 @@ constexpr double kOnePartitionStepWeight = 2.0;
 constexpr double kOnePartitionGeometricWeight = 30.0;
 constexpr double kPartitionedGeometricWeight = 300.0;
 
-/// FastOptions::global_k, or target / 20 within [k, 100] (partitioned) or 3k/2 (one
+/// FastOptions::global_k, or target / 20 within [k, 100] (partitioned) or 2k (one
 /// partition: the final stage); at most target / 3, at least 1.
 int global_stage_k(const SimplifyPlan& plan, const FastOptions& fast, bool one_partition) {
-  const int k =
-      fast.global_k > 0 ? fast.global_k
-      : one_partition
-          ? (3 * plan.k + 1) / 2
-          : std::clamp<int>(static_cast<int>(plan.target / kGlobalVerticesPerEigenvalue), plan.k,
-                            kGlobalMaxK);
+  const int k = fast.global_k > 0 ? fast.global_k
+                : one_partition
+                    ? 2 * plan.k
+                    : std::clamp<int>(static_cast<int>(plan.target / kGlobalVerticesPerEigenvalue),
+                                      plan.k, kGlobalMaxK);
   return std::max<int>(1, std::min<Index>(k, plan.target / 3));
 }
 

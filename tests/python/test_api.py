@@ -103,7 +103,7 @@ def test_simplify_final_stage_keywords():
     r = specsimp.simplify(V, F, target=150, evaluate=False)
     levels = r.report["plan"]["levels"]
     assert [(l["target"], l["k"], l["global"], l["cost_head"]) for l in levels] == [
-        (450, 30, False, 0), (150, 45, True, 15)]
+        (450, 30, False, 0), (150, 50, True, 15)]
     assert r.report["engine"]["final_stage"] == 3.0 and r.report["engine"]["cost_head"] == -1
     r = specsimp.simplify(V, F, target=150, final_stage=1.0, evaluate=False)
     assert [l["k"] for l in r.report["plan"]["levels"]] == [30]
