@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 
-from make_multi import read
+from make_multi import read, write_off
 
 
 def main():
@@ -40,13 +40,7 @@ def main():
         V.append(Vp)
         F.append(Fp + offset)
         offset += len(Vp)
-    V, F = np.vstack(V), np.vstack(F)
-    with open(out, "w") as f:
-        f.write(f"OFF\n{len(V)} {len(F)} 0\n")
-        for v in V:
-            f.write(f"{v[0]:.9g} {v[1]:.9g} {v[2]:.9g}\n")
-        for t in F:
-            f.write(f"3 {t[0]} {t[1]} {t[2]}\n")
+    write_off(out, np.vstack(V), np.vstack(F), digits=9)
 
 
 if __name__ == "__main__":

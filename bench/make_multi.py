@@ -31,6 +31,16 @@ def read(path):
     return np.array(V), F
 
 
+def write_off(path, V, F, digits=17):
+    """OFF with V's coordinates at `digits` significant digits; F: faces of any size."""
+    with open(path, "w") as f:
+        f.write(f"OFF\n{len(V)} {len(F)} 0\n")
+        for p in V:
+            f.write(" ".join(f"{x:.{digits}g}" for x in p[:3]) + "\n")
+        for face in F:
+            f.write(f"{len(face)} " + " ".join(map(str, face)) + "\n")
+
+
 def main():
     out, paths = sys.argv[1], sys.argv[2:]
     Vs, Fs, offset = [], [], 0
@@ -41,13 +51,7 @@ def main():
         Vs.append(V)
         Fs += [[c + offset for c in face] for face in F]
         offset += len(V)
-    V = np.vstack(Vs)
-    with open(out, "w") as f:
-        f.write(f"OFF\n{len(V)} {len(Fs)} 0\n")
-        for p in V:
-            f.write(f"{p[0]:.17g} {p[1]:.17g} {p[2]:.17g}\n")
-        for face in Fs:
-            f.write(f"{len(face)} " + " ".join(map(str, face)) + "\n")
+    write_off(out, np.vstack(Vs), Fs)
 
 
 if __name__ == "__main__":
