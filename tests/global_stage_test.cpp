@@ -102,6 +102,26 @@ TEST(GlobalStage, OnePartitionMeshesEndWithTheFinalStage) {
   EXPECT_TRUE(check.validate(&why)) << why;
 }
 
+/// The final stage's eigenvalue count: on a coarse mesh whose eigenvalues repeat, the
+/// estimates of the highest tracked ones are noise. Sphere 642 -> 300, measured L_evd
+/// 1-15 0.0019 with the default 2k = 60 against QEM's 0.0044; tracking 100 from 2 x
+/// target it was 0.035 (bench/results/speed.md, session 14).
+TEST(GlobalStage, TheFinalStageKeepsACoarseSphereAheadOfQem) {
+  const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
+  SimplifyOptions o;
+  o.target_vertices = 300;
+  const SimplifyResult fast = simplify(sphere, o);
+  o.method = SimplifyMethod::Qem;
+  const SimplifyResult qem = simplify(sphere, o);
+  ASSERT_TRUE(fast.reached_target && qem.reached_target);
+  EXPECT_EQ(fast.global_k, 60);
+  EvaluationOptions eo;  // k_eval 100
+  const SpectralEvaluation f = evaluate_spectral(sphere, fast.mesh, fast.P, eo);
+  const SpectralEvaluation q = evaluate_spectral(sphere, qem.mesh, qem.P, eo);
+  EXPECT_LT(f.levd15, 0.7 * q.levd15);
+  EXPECT_LT(f.eig_rel_err_100, q.eig_rel_err_100);
+}
+
 /// FastOptions::cost_head: the final stage's key with and without the weighting differ
 /// (the head changes which collapses win), and weighting toward the head keeps the
 /// first eigenvalues better.
