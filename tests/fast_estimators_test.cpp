@@ -251,8 +251,8 @@ TEST(FastEstimators, CommitProblemMatchesTheEnrichedProblemFromAbove) {
 }
 
 // solve_rayleigh_ritz() near (diag(lambda), I): first-order theory between weakly
-// coupled basis vectors, Jacobi sweeps over the strongly coupled pairs (here 2-3 and
-// 6-7-8, close eigenvalues mixed by the perturbation). Its eigenpairs
+// coupled basis vectors, the exact solve inside each strongly coupled group (here the
+// pairs 2-3 and 6-7-8, close eigenvalues mixed by the perturbation). Its eigenpairs
 // must be those of the dense solve to second order in the perturbation.
 TEST(FastEstimators, RayleighRitzMatchesTheDenseSolveToSecondOrder) {
   const int k = 12;

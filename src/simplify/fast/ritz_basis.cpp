@@ -94,65 +94,17 @@ bool RitzBasis::solve_rayleigh_ritz(const Eigen::MatrixXd& Af, const Eigen::Matr
   return true;
 }
 
-namespace {
-
-/// T (2 x 2) with T^T A2 T = diag(mu0 <= mu1) and T^T B2 T = I for the pencil of rows
-/// and columns (p, q): B2 = L L^T, the symmetric C = L^-1 A2 L^-T diagonalised by one
-/// Jacobi rotation R, T = L^-T R. False when B2 is not positive definite.
-bool pair_transform(double a, double c, double d, double e, double f, double h, Eigen::Matrix2d& T,
-                    double& mu0, double& mu1) {
-  if (!(e > 0.0)) return false;
-  const double l11 = std::sqrt(e), l21 = f / l11, s = h - l21 * l21;
-  if (!(s > 0.0)) return false;
-  const double l22 = std::sqrt(s);
-  Eigen::Matrix2d Linv;
-  Linv << 1.0 / l11, 0.0, -l21 / (l11 * l22), 1.0 / l22;
-  Eigen::Matrix2d A2;
-  A2 << a, c, c, d;
-  const Eigen::Matrix2d C = Linv * A2 * Linv.transpose();
-  const double theta = 0.5 * std::atan2(2.0 * C(0, 1), C(1, 1) - C(0, 0));
-  const double cs = std::cos(theta), sn = std::sin(theta);
-  Eigen::Matrix2d R;
-  R << cs, sn, -sn, cs;
-  double m0 = cs * cs * C(0, 0) - 2.0 * cs * sn * C(0, 1) + sn * sn * C(1, 1);
-  double m1 = sn * sn * C(0, 0) + 2.0 * cs * sn * C(0, 1) + cs * cs * C(1, 1);
-  if (m0 > m1) {  // the smaller eigenvalue to p
-    std::swap(m0, m1);
-    R.col(0).swap(R.col(1));
-  }
-  T = Linv.transpose() * R;
-  mu0 = m0;
-  mu1 = m1;
-  return std::isfinite(mu0) && std::isfinite(mu1) && T.allFinite();
-}
-
-/// M <- E^T M E for E the identity with T at rows and columns (p, q).
-void transform_pair(Eigen::MatrixXd& M, Eigen::Index p, Eigen::Index q, const Eigen::Matrix2d& T) {
-  const double t00 = T(0, 0), t01 = T(0, 1), t10 = T(1, 0), t11 = T(1, 1);
-  double* mp = M.col(p).data();
-  double* mq = M.col(q).data();
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
-    const double a = mp[i], b = mq[i];
-    mp[i] = t00 * a + t10 * b;
-    mq[i] = t01 * a + t11 * b;
-  }
-  for (Eigen::Index j = 0; j < M.cols(); ++j) {
-    const double a = M(p, j), b = M(q, j);
-    M(p, j) = t00 * a + t10 * b;
-    M(q, j) = t01 * a + t11 * b;
-  }
-}
-
-/// The first-order rotation num / den; 0 without a coupling (num 0), also where the two
-/// eigenvalues are equal (den 0).
-double rotation(double num, double den) { return num == 0.0 ? 0.0 : num / den; }
-
-}  // namespace
-
 bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::MatrixXd& B_in,
                                     Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const {
   const Eigen::Index k = lambda_.size();
   // Basis vectors i, j are coupled when the first-order rotation z_ij is large.
+  group_.resize(k);
+  std::iota(group_.begin(), group_.end(), 0);
+  const auto root = [&](Eigen::Index i) {
+    while (group_[i] != i) i = group_[i] = group_[group_[i]];
+    return i;
+  };
+  // The rotations are kept in `vectors`: without a coupled pair they are the answer.
   vectors.resize(k, k);
   values.resize(k);
   bool coupled = false;
@@ -161,55 +113,59 @@ bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::Ma
       if (i == j) continue;
       const double z = (A_in(i, j) - lambda_[j] * B_in(i, j)) / (lambda_[j] - lambda_[i]);
       vectors(i, j) = z;
-      if (!(std::abs(z) <= kFirstOrderRotation)) coupled = true;
+      if (!(std::abs(z) <= kFirstOrderRotation)) {
+        coupled = true;
+        const Eigen::Index a = root(i), b = root(j);
+        if (a != b) group_[std::max(a, b)] = std::min(a, b);
+      }
     }
-  // Coupled pairs: Jacobi sweeps, each coupled pair's 2 x 2 pencil solved exactly and the
-  // whole problem transformed by it, until no rotation is above kFirstOrderRotation and
-  // none of a pair solved once is above kJacobiRotation (the couplings a transform leaves
-  // elsewhere are second order: two or three sweeps); then first-order theory in the
-  // transformed problem, vectors = E_1 ... E_m Y'.
+  // Each coupled group G: its block solved exactly (Y_G^T A_GG Y_G = diag(mu),
+  // Y_G^T B_GG Y_G = I), and the problem rotated by T = blockdiag(Y_G), in which every
+  // remaining coupling is small; first-order theory there, then vectors = T Y'.
   const Eigen::MatrixXd* A = &A_in;
   const Eigen::MatrixXd* B = &B_in;
   ell_ = lambda_;
-  pairs_.clear();
+  blocks_.clear();
   if (coupled) {
+    members_.clear();
+    for (Eigen::Index i = 0; i < k; ++i) members_.push_back({root(i), i});
+    std::sort(members_.begin(), members_.end());
     rotated_A_ = A_in;
     rotated_B_ = B_in;
-    solved_.assign(static_cast<size_t>(k * k), 0);
-    bool rotated = true;
-    for (int sweep = 0; rotated; ++sweep) {
-      if (sweep == kMaxJacobiSweeps) return false;
-      rotated = false;
-      for (Eigen::Index p = 0; p < k; ++p)
-        for (Eigen::Index q = p + 1; q < k; ++q) {
-          const double zq =
-              rotation(rotated_A_(p, q) - ell_[q] * rotated_B_(p, q), ell_[q] - ell_[p]);
-          const double zp =
-              rotation(rotated_A_(q, p) - ell_[p] * rotated_B_(q, p), ell_[p] - ell_[q]);
-          char& solved = solved_[static_cast<size_t>(p * k + q)];
-          const double bound = solved ? kJacobiRotation : kFirstOrderRotation;
-          if (std::abs(zq) <= bound && std::abs(zp) <= bound) continue;
-          Eigen::Matrix2d T;
-          if (!pair_transform(rotated_A_(p, p), rotated_A_(p, q), rotated_A_(q, q),
-                              rotated_B_(p, p), rotated_B_(p, q), rotated_B_(q, q), T, ell_[p],
-                              ell_[q]))
-            return false;
-          transform_pair(rotated_A_, p, q, T);
-          transform_pair(rotated_B_, p, q, T);
-          pairs_.push_back({p, q, T});
-          solved = 1;
-          rotated = true;
-        }
+    for (size_t first = 0; first < members_.size();) {
+      size_t last = first + 1;
+      while (last < members_.size() && members_[last].first == members_[first].first) ++last;
+      const Eigen::Index g = static_cast<Eigen::Index>(last - first);
+      if (g > 1) {
+        Eigen::VectorXi idx(g);
+        for (Eigen::Index t = 0; t < g; ++t) idx[t] = static_cast<int>(members_[first + t].second);
+        const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> block(
+            rotated_A_(idx, idx), rotated_B_(idx, idx));
+        if (block.info() != Eigen::Success) return false;
+        const Eigen::MatrixXd& Y = block.eigenvectors();
+        rotated_A_(Eigen::all, idx) = (rotated_A_(Eigen::all, idx) * Y).eval();
+        rotated_A_(idx, Eigen::all) = (Y.transpose() * rotated_A_(idx, Eigen::all)).eval();
+        rotated_B_(Eigen::all, idx) = (rotated_B_(Eigen::all, idx) * Y).eval();
+        rotated_B_(idx, Eigen::all) = (Y.transpose() * rotated_B_(idx, Eigen::all)).eval();
+        ell_(idx) = block.eigenvalues();
+        blocks_.push_back({idx, Y});
+      }
+      first = last;
     }
     A = &rotated_A_;
     B = &rotated_B_;
   }
   for (Eigen::Index j = 0; j < k; ++j) {
     const double lj = ell_[j];
-    if (coupled) {  // the rotations again, in the transformed problem
+    if (coupled) {  // the rotations again, in the rotated problem
+      const Eigen::Index gj = root(j);
       for (Eigen::Index i = 0; i < k; ++i) {
         if (i == j) continue;
-        const double z = rotation((*A)(i, j) - lj * (*B)(i, j), lj - ell_[i]);
+        if (root(i) == gj) {  // inside a group: solved exactly
+          vectors(i, j) = 0;
+          continue;
+        }
+        const double z = ((*A)(i, j) - lj * (*B)(i, j)) / (lj - ell_[i]);
         if (!(std::abs(z) <= kFirstOrderRotation)) return false;
         vectors(i, j) = z;
       }
@@ -217,14 +173,8 @@ bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::Ma
     vectors(j, j) = 1.0 - 0.5 * ((*B)(j, j) - 1.0);
     values[j] = (*A)(j, j) - lj * ((*B)(j, j) - 1.0);
   }
-  for (auto it = pairs_.rbegin(); it != pairs_.rend(); ++it) {
-    const Eigen::Matrix2d& T = it->T;
-    for (Eigen::Index j = 0; j < k; ++j) {
-      const double a = vectors(it->p, j), b = vectors(it->q, j);
-      vectors(it->p, j) = T(0, 0) * a + T(0, 1) * b;
-      vectors(it->q, j) = T(1, 0) * a + T(1, 1) * b;
-    }
-  }
+  for (const auto& [idx, Y] : blocks_)
+    vectors(idx, Eigen::all) = (Y * vectors(idx, Eigen::all)).eval();
   return std::is_sorted(values.data(), values.data() + k) && values.allFinite() &&
          vectors.allFinite();
 }

@@ -19,12 +19,6 @@ inline constexpr double kClusterGapFloor = 1e-12;
 /// A commit's k x k problem is solved by first-order perturbation theory when every
 /// rotation it gives is at most this (solve_rayleigh_ritz()).
 inline constexpr double kFirstOrderRotation = 1e-3;
-/// solve_near_diagonal(): Jacobi sweeps solve every pair of basis vectors whose rotation
-/// is above kFirstOrderRotation, and again any pair solved once whose rotation is above
-/// kJacobiRotation (first-order theory leaves O(its square)); at most kMaxJacobiSweeps
-/// sweeps, then the dense solve instead.
-inline constexpr double kJacobiRotation = 1e-6;
-inline constexpr int kMaxJacobiSweeps = 8;
 /// The accumulated rotation is applied to the stored rows after at least this many
 /// commits (more in larger partitions: #slots / k)...
 inline constexpr int kMinFlushInterval = 32;
@@ -64,13 +58,12 @@ class RitzBasis {
   /// when every rotation z_ij it gives is at most kFirstOrderRotation (B-orthonormal and
   /// Ritz to first order, errors O(z^2) until the next refresh; camel -> 250: 9 % fewer
   /// instructions, L_evd and ||C|| within +-5 % on bunny, camel, fat_dragon). Where some
-  /// rotations are larger (close eigenvalues, larger changes), Jacobi sweeps solve the
-  /// pairs they couple exactly, and first-order theory runs in the basis those pairs
-  /// rotate to (solve_near_diagonal()); a dense k x k solve only when that fails. The
-  /// global stage's k = 100 had taken the dense solve at almost every commit
-  /// (falcon_statue 4,000 -> 2,000: 30 % less time); the pairs instead of dense solves
-  /// of the coupled groups: 2-4 % less time on bunny, camel, armadillo (the groups span
-  /// most of the basis at k 60). False when that fails too (the basis broke down).
+  /// rotations are larger (close eigenvalues, larger changes), the basis vectors they
+  /// couple form groups: each group's block is solved exactly, and first-order theory
+  /// runs in the basis those blocks rotate to (solve_near_diagonal()); a dense k x k
+  /// solve only when that fails. The global stage's k = 100 had taken the dense solve at
+  /// almost every commit (falcon_statue 4,000 -> 2,000: 30 % less time). False when
+  /// that fails too (the basis broke down).
   bool solve_rayleigh_ritz(const Eigen::MatrixXd& Af, const Eigen::MatrixXd& Bf,
                            Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const;
   /// After merge_rows(): the basis becomes [phi Y, E] [Yc; -W Yc] with Ritz values
@@ -81,9 +74,8 @@ class RitzBasis {
 
  private:
   /// solve_rayleigh_ritz() on the symmetric parts A, B: first-order theory where the
-  /// rotations are small, after Jacobi sweeps that solve each pair of basis vectors
-  /// coupled by a rotation above kFirstOrderRotation exactly (at most kMaxJacobiSweeps).
-  /// False when it does not apply.
+  /// rotations are small, the exact solve on each group of basis vectors coupled by a
+  /// rotation above kFirstOrderRotation. False when it does not apply.
   bool solve_near_diagonal(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                            Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const;
   void basis_changed();
@@ -102,16 +94,13 @@ class RitzBasis {
   bool read_only_ = false;
   Eigen::VectorXd lambda_;
   std::vector<std::pair<int, int>> clusters_;
-  // solve_near_diagonal()'s work space: the transformed problem, its diagonal, the pair
-  // transforms in the order they were applied and the pairs solved.
-  struct PairTransform {
-    Eigen::Index p, q;
-    Eigen::Matrix2d T;
-  };
+  // solve_near_diagonal()'s work space: union-find parents, (group, index) pairs, the
+  // rotated problem, its diagonal and the rotation's blocks.
+  mutable std::vector<Eigen::Index> group_;
+  mutable std::vector<std::pair<Eigen::Index, Eigen::Index>> members_;
   mutable Eigen::MatrixXd rotated_A_, rotated_B_;
   mutable Eigen::VectorXd ell_;
-  mutable std::vector<PairTransform> pairs_;
-  mutable std::vector<char> solved_;  ///< k x k: the pair (p < q) was solved once
+  mutable std::vector<std::pair<Eigen::VectorXi, Eigen::MatrixXd>> blocks_;
 };
 
 }  // namespace specsimp::detail
