@@ -75,8 +75,12 @@ class EarlyEigenpairs {
     pairs_ = future_.get();
     return evaluate_spectral(pairs_->values, pairs_->vectors, coarse, P, options);
   }
-  /// The early eigenpairs once evaluate() used them (for the HTML report); null otherwise.
-  const EigenPairs* pairs() const { return pairs_ ? &*pairs_ : nullptr; }
+  /// The early eigenpairs (for the HTML report; waits for them, rethrows the solve's
+  /// error); null when they were not started.
+  const EigenPairs* pairs() {
+    if (!pairs_ && future_.valid()) pairs_ = future_.get();
+    return pairs_ ? &*pairs_ : nullptr;
+  }
 
  private:
   const Mesh& input_;

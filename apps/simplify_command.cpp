@@ -332,9 +332,11 @@ int run_simplify(SimplifyArgs& args) {
                  std::ceil(p.seconds_left / 60.0));
     return true;
   };
+  // The evaluation and the HTML report's metrics take the same eigenpairs of the input.
   EarlyEigenpairs early(
       input, args.eval_k,
-      !args.no_eval && EarlyEigenpairs::worth(input, target, args.eval_k, args.options.threads));
+      (!args.no_eval || !args.report_html.empty()) &&
+          EarlyEigenpairs::worth(input, target, args.eval_k, args.options.threads));
   const SimplifyResult r = naming_file(args.input, [&] { return simplify(input, args.options); });
   bar.finish();
 

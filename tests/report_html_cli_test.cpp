@@ -51,22 +51,25 @@ TEST(ReportHtml, SimplifyWritesOnePage) {
 }
 
 TEST(ReportHtml, SamePageWithTheEvaluationsEigenpairs) {
-  // With two threads the page takes the input's eigenpairs the evaluation computed
-  // during the run; with one it computes its own. Apart from the run's wall time and
-  // peak memory the pages are the same.
+  // With two threads the page takes the input's eigenpairs computed during the run (for
+  // the evaluation, or for the page alone under --no-eval); with one it computes its
+  // own. Apart from the run's wall time and peak memory the pages are the same.
   const fs::path dir = specsimp::test::fresh_dir("report_html_shared");
-  std::string page[2];
-  for (int threads : {1, 2}) {
-    const std::string html = (dir / ("p" + std::to_string(threads) + ".html")).string();
-    const CliRun r = run("simplify " + data("bunny.off") + " -o " + (dir / "out.off").string() +
-                         " --target 500 --eval-k 30 --quiet --threads " + std::to_string(threads) +
-                         " --report-html " + html);
-    ASSERT_EQ(r.code, 0) << r.err;
-    page[threads - 1] =
-        std::regex_replace(slurp(html), std::regex("\"(wall_seconds|peak_mb)\": *[-0-9.eE+]+"), "");
+  for (const char* eval : {"", " --no-eval"}) {
+    SCOPED_TRACE(eval);
+    std::string page[2];
+    for (int threads : {1, 2}) {
+      const std::string html = (dir / ("p" + std::to_string(threads) + ".html")).string();
+      const CliRun r = run("simplify " + data("bunny.off") + " -o " + (dir / "out.off").string() +
+                           " --target 500 --eval-k 30 --quiet --threads " +
+                           std::to_string(threads) + eval + " --report-html " + html);
+      ASSERT_EQ(r.code, 0) << r.err;
+      page[threads - 1] = std::regex_replace(
+          slurp(html), std::regex("\"(wall_seconds|peak_mb)\": *[-0-9.eE+]+"), "");
+    }
+    EXPECT_GT(page[0].size(), 10000u);
+    EXPECT_EQ(page[0], page[1]);
   }
-  EXPECT_GT(page[0].size(), 10000u);
-  EXPECT_EQ(page[0], page[1]);
 }
 
 TEST(ReportHtml, CompareWritesReportHtml) {
