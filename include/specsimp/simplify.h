@@ -143,7 +143,7 @@ struct FastOptions {
   /// at least k and at most 100; on one partition 2k (against 3k/2, over 15 cases of
   /// bench/results/quality-small.md and -real.md, session 14: error 1-100 -22 %, ||C||_L
   /// -9 %, ||C||_D -2 %, L_evd 1-15 +32 %, 6 % more time; 100 from 2 x target cut error
-  /// 1-100 no further, cost 58 % on bunny -> 600 and 2.5x on bunny -> 1500, and on the
+  /// 1-100 about as much, cost 58 % on bunny -> 600 and 2.5x on bunny -> 1500, and on the
   /// 642-vertex sphere -> 300 made L_evd 1-15 15x worse); at most target / 3 either way.
   /// The eigenvalues beyond the first k are what the functional map's quality (||C||,
   /// errors 1-100) rests on.
