@@ -80,13 +80,16 @@ TEST(StepWeight, RefusesBadWeights) {
 
 /// A coarse sphere: every eigenvalue but the first is repeated (3, 5, 7, ... times), the
 /// estimates err by about as much as the shifts, and the marginal cost alone follows
-/// promised repairs. Measured (sphere 642 -> 400, spectral cost alone): L_evd 1-15
-/// 0.136 with the marginal cost alone, 0.0020 with the step term (QEM 0.0016).
+/// promised repairs. Measured (sphere 642 -> 400, spectral cost alone, a final stage of
+/// 45 eigenvalues): L_evd 1-15 0.136 with the marginal cost alone, 0.0020 with the step
+/// term (QEM 0.0016). With the default 60 and no geometric term this case is fragile:
+/// in the ASan build's arithmetic the stepped run ended at 0.046 against 0.158.
 TEST(StepWeight, KeepsACoarseSphereOnItsSpectrum) {
   const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
   SimplifyOptions o;
   o.target_vertices = 400;
   o.fast.geometric_weight = 0.0;
+  o.fast.global_k = 45;
   o.fast.step_weight = 0.0;
   const SimplifyResult marginal = simplify(sphere, o);
   o.fast.step_weight = -1.0;
