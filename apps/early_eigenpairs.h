@@ -71,9 +71,9 @@ class EarlyEigenpairs {
   /// they were started (waits for them; rethrows the solve's error), else from the input.
   SpectralEvaluation evaluate(const Mesh& coarse, const Eigen::SparseMatrix<double>& P,
                               const EvaluationOptions& options) {
-    if (!future_.valid()) return evaluate_spectral(input_, coarse, P, options);
-    pairs_ = future_.get();
-    return evaluate_spectral(pairs_->values, pairs_->vectors, coarse, P, options);
+    const EigenPairs* input_pairs = pairs();
+    if (!input_pairs) return evaluate_spectral(input_, coarse, P, options);
+    return evaluate_spectral(input_pairs->values, input_pairs->vectors, coarse, P, options);
   }
   /// The early eigenpairs (for the HTML report; waits for them, rethrows the solve's
   /// error); null when they were not started.
