@@ -4,6 +4,7 @@
 // (detail::keep_area_shares); in the global stage each component tracks its share of the
 // mesh's eigenvalues (LevelReport::partition_k).
 #include <specsimp/edit_mesh.h>
+#include <specsimp/eigen.h>
 #include <specsimp/io.h>
 #include <specsimp/metrics.h>
 #include <specsimp/operators.h>
@@ -172,6 +173,85 @@ TEST(ComponentAreas, SimplifiedComponentsKeepTheirShares) {
   EditMesh check(r.mesh);
   std::string why;
   EXPECT_TRUE(check.validate(&why)) << why;
+}
+
+/// Component c of m (labels per vertex) as a mesh of its own.
+Mesh component_mesh(const Mesh& m, const std::vector<Index>& labels, Index c) {
+  std::vector<int> index(static_cast<size_t>(m.num_vertices()), -1);
+  Mesh out;
+  std::vector<Eigen::RowVector3d> V;
+  for (Index v = 0; v < m.num_vertices(); ++v)
+    if (labels[v] == c) {
+      index[static_cast<size_t>(v)] = static_cast<int>(V.size());
+      V.push_back(m.V.row(v));
+    }
+  std::vector<Eigen::RowVector3i> F;
+  for (Index f = 0; f < m.num_faces(); ++f)
+    if (labels[m.F(f, 0)] == c)
+      F.emplace_back(index[m.F(f, 0)], index[m.F(f, 1)], index[m.F(f, 2)]);
+  out.V.resize(static_cast<Eigen::Index>(V.size()), 3);
+  for (size_t i = 0; i < V.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = V[i];
+  out.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+  for (size_t i = 0; i < F.size(); ++i) out.F.row(static_cast<Eigen::Index>(i)) = F[i];
+  return out;
+}
+
+/// The first nonzero eigenvalue of a connected mesh times its area (scale-free).
+double first_eigenvalue_times_area(const Mesh& m) {
+  const Eigen::VectorXd mass = barycentric_mass(m);
+  const EigenPairs e = generalized_eigs(cotan_laplacian(m), mass, 2);
+  return e.values[1] * mass.sum();
+}
+
+/// A mesh of a large component and small ones: each small component's piece tracks its
+/// share of the mesh's eigenvalues from the first level on, not k of its own (L_evd
+/// weighs an eigenvalue's relative error by about the eigenvalue, so over k = 30 of a
+/// small ellipsoid's own the first ones were given up for the rest: one lost 47 % of
+/// its first eigenvalue in a 44-component case; here one of 40 vertices lost 44 %).
+/// Every small ellipsoid of 30 vertices or more keeps its first eigenvalue within 10 %.
+TEST(ComponentAreas, SmallComponentsKeepTheirFirstEigenvalue) {
+  Mesh input = read_mesh(test::data_path("bunny.off"));
+  normalize_unit_area(input);
+  const Mesh ball = test::icosphere(3, 1.0);
+  const Eigen::RowVector3d lo = input.V.colwise().minCoeff(), hi = input.V.colwise().maxCoeff();
+  const int parts = 8;
+  for (int i = 0; i < parts; ++i) {
+    Mesh e = ball;
+    const double size = 0.06 + 0.01 * i;  // area shares of about 1-3 %
+    const Eigen::RowVector3d axes(size, 0.7 * size, 0.5 * size);
+    e.V = e.V.array().rowwise() * axes.array();
+    const Eigen::RowVector3d at(lo.x() + (hi.x() - lo.x()) * i / (parts - 1.0), lo.y(),
+                                hi.z() + 0.5);
+    input = side_by_side(input, e, at);
+  }
+  Index n = 0;
+  const std::vector<Index> labels = component_labels(input, &n);
+  ASSERT_EQ(n, parts + 1);
+  SimplifyOptions o;
+  o.target_vertices = 900;
+  o.vertices_per_partition = 3000;  // partitioned, as a large scan would be
+  const SimplifyResult r = simplify(input, o);
+  ASSERT_TRUE(r.reached_target) << r.message;
+  ASSERT_FALSE(r.levels.empty());
+  // From the first level on, the small components track fewer than k eigenvalues.
+  const std::vector<int>& first = r.levels.front().partition_k;
+  ASSERT_GE(first.size(), static_cast<size_t>(parts + 1));
+  EXPECT_EQ(*std::max_element(first.begin(), first.end()), r.k);
+  EXPECT_LT(*std::min_element(first.begin(), first.end()), r.k);
+  Index m = 0;
+  const std::vector<Index> out_labels = component_labels(r.mesh, &m);
+  ASSERT_EQ(m, n);
+  // Input and output components by their first vertex (the output keeps the order).
+  for (Index c = 1; c < n; ++c) {  // component 0 is the bunny
+    const Mesh a = component_mesh(input, labels, c);
+    const Mesh b = component_mesh(r.mesh, out_labels, c);
+    ASSERT_GE(b.num_vertices(), 4);
+    const double before = first_eigenvalue_times_area(a), after = first_eigenvalue_times_area(b);
+    // Below about 30 vertices an ellipsoid's coarse discretisation itself lowers it.
+    const double tolerance = b.num_vertices() >= 30 ? 0.1 : 0.4;
+    EXPECT_NEAR(after / before, 1.0, tolerance)
+        << "component " << c << ": " << b.num_vertices() << " vertices";
+  }
 }
 
 }  // namespace

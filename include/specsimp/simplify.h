@@ -258,9 +258,11 @@ struct LevelReport {
   double seconds = 0;
   std::vector<Index> partition_sizes;  ///< vertices per partition at the start
   int k = 0;                   ///< eigenvalues preserved per partition in this level
-  /// Eigenvalues each partition tracks: k, except in the global stage of a mesh of
-  /// several components, where each component's tracks its share of the mesh's
-  /// (FastOptions::global_k times its share of the area, 1.5 times over, at least 4).
+  /// Eigenvalues each partition tracks: k, except on a mesh of several components with
+  /// the fast engine, where a piece that is a whole component tracks its share of the
+  /// mesh's (FastOptions::global_k times its share of the area, 1.5 times over, at
+  /// least 4; at most k before the global stage). The global stage's pieces are all
+  /// whole components.
   std::vector<int> partition_k;
   bool global = false;         ///< the fast engine's global stage (one partition, global_k)
 };

@@ -88,7 +88,7 @@ void finish_result(SimplifyResult& result) {
                      "flip, dihedral limit or input-surface fold refuses every remaining edge)";
 }
 
-/// component_k(): a component's piece of the global stage tracks this many times its
+/// component_k(): a piece that is a whole component tracks this many times its
 /// share of the mesh's eigenvalues.
 constexpr double kComponentKMargin = 1.5;
 /// ...and at least this many: its zero eigenvalue and the first nonzero ones (a sphere's
@@ -213,11 +213,12 @@ class LevelRunner {
     for (double a : component_area_) total_area_ += a;
   }
 
-  /// The global stage of several components: the eigenvalues component c's piece
-  /// tracks. Of the mesh's first K (plan.global_k) about K A_c / A are c's (Weyl's law:
-  /// below any bound a component has eigenvalues in proportion to its area); it tracks
-  /// kComponentKMargin times that, at least kMinComponentK and at most K, rather than K
-  /// of its own, most of which lie above the mesh's K-th.
+  /// Several components: the eigenvalues a piece that is the whole component c tracks
+  /// (in the global stage; at most the level's k before it). Of the mesh's first K
+  /// (plan.global_k) about K A_c / A are c's (Weyl's law: below any bound a component
+  /// has eigenvalues in proportion to its area); it tracks kComponentKMargin times
+  /// that, at least kMinComponentK and at most K, rather than K of its own, most of
+  /// which lie above the mesh's K-th.
   int component_k(int c) const {
     const int K = plan_.global_k;
     if (!(total_area_ > 0)) return K;
@@ -377,8 +378,16 @@ class LevelRunner {
       // A component's only piece may go down to the component's own final goal.
       const int c = l.piece_component[w.id];
       w.floor = l.members[c].size() == 1 ? std::min(floor_, final_goal[c]) : floor_;
-      if (l.phase == SimplifyPhase::GlobalStage && C_ > 1 && plan_.method == SimplifyMethod::Fast)
-        w.k = component_k(c);
+      // Several components (fast engine): a piece that is a whole component tracks its
+      // share of the mesh's eigenvalues at every level, not k of its own, most of which
+      // lie far above the mesh's (and weigh most in L_evd, so their errors would be
+      // bought with its first ones'); the global stage's pieces are all whole components.
+      if (C_ > 1 && plan_.method == SimplifyMethod::Fast) {
+        if (l.phase == SimplifyPhase::GlobalStage)
+          w.k = component_k(c);
+        else if (l.members[c].size() == 1)
+          w.k = std::min(component_k(c), l.options->k);
+      }
       l.report.partition_k.push_back(w.k > 0 ? w.k : l.options->k);
     }
     l.needed = alive_ - l.report.target;
