@@ -261,8 +261,9 @@ struct LevelReport {
   /// Eigenvalues each partition tracks: k, except on a mesh of several components with
   /// the fast engine, where a piece that is a whole component tracks its share of the
   /// mesh's (FastOptions::global_k times its share of the area, 1.5 times over, at
-  /// least 4; at most k before the global stage). The global stage's pieces are all
-  /// whole components.
+  /// least 4; at most k before the global stage; k when no global stage runs, as its
+  /// global_k is the share's reference). The global stage's pieces are all whole
+  /// components.
   std::vector<int> partition_k;
   bool global = false;         ///< the fast engine's global stage (one partition, global_k)
 };
