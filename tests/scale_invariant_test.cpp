@@ -1,8 +1,8 @@
 // The fast engine at the scale of the input's area (FastOptions::scale_invariant): the
 // key compares spectra times the partition's area over its area at the reference;
 // the components of a simplified mesh keep their shares of the area
-// (detail::keep_area_shares); in the global stage each component tracks its share of the
-// mesh's eigenvalues (LevelReport::partition_k).
+// (detail::keep_area_shares); a piece that is a whole component tracks its share of the
+// mesh's eigenvalues (LevelReport::partition_k), from the first level on.
 #include <specsimp/edit_mesh.h>
 #include <specsimp/eigen.h>
 #include <specsimp/io.h>
@@ -205,7 +205,7 @@ double first_eigenvalue_times_area(const Mesh& m) {
 
 /// A mesh of a large component and small ones: each small component's piece tracks its
 /// share of the mesh's eigenvalues from the first level on, not k of its own (L_evd
-/// weighs an eigenvalue's relative error by about the eigenvalue, so over k = 30 of a
+/// weighs an eigenvalue's relative error by about its square root, so over k = 30 of a
 /// small ellipsoid's own the first ones were given up for the rest: one lost 47 % of
 /// its first eigenvalue in a 44-component case; here one of 40 vertices lost 44 %).
 /// Every small ellipsoid of 30 vertices or more keeps its first eigenvalue within 10 %.
