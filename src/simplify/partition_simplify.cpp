@@ -381,13 +381,10 @@ class LevelRunner {
       // Several components (fast engine): a piece that is a whole component tracks its
       // share of the mesh's eigenvalues at every level, not k of its own, most of which
       // lie far above the mesh's (and weigh most in L_evd, so their errors would be
-      // bought with its first ones'); the global stage's pieces are all whole components.
-      if (C_ > 1 && plan_.method == SimplifyMethod::Fast) {
-        if (l.phase == SimplifyPhase::GlobalStage)
-          w.k = component_k(c);
-        else if (l.members[c].size() == 1)
-          w.k = std::min(component_k(c), l.options->k);
-      }
+      // bought with its first ones'). The global stage's pieces are all whole
+      // components, and its k is global_k, which component_k() never exceeds.
+      if (C_ > 1 && plan_.method == SimplifyMethod::Fast && l.members[c].size() == 1)
+        w.k = std::min(component_k(c), l.options->k);
       l.report.partition_k.push_back(w.k > 0 ? w.k : l.options->k);
     }
     l.needed = alive_ - l.report.target;
