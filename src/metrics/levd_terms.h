@@ -14,11 +14,14 @@ inline constexpr double kLevdZero = 1e-10;
 
 /// Term i of L_evd, before the factor 1/2: magnitudes a and b with square roots sqrt_a
 /// and sqrt_b, entries at most `tiny` counted as 0, times `weight` (0 when both are 0).
+/// Branch-free (the division always runs, by 1 where the term is 0), so that a loop of
+/// terms vectorises.
 inline double levd_term(double a, double sqrt_a, double b, double sqrt_b, double tiny,
                         double weight) {
   const double sa = a <= tiny ? 0.0 : sqrt_a, sb = b <= tiny ? 0.0 : sqrt_b;
   const double den = sa + sb;
-  return den > 0 ? weight * (sa - sb) * (sa - sb) / den : 0.0;
+  const double term = weight * (sa - sb) * (sa - sb) / (den > 0 ? den : 1.0);
+  return den > 0 ? term : 0.0;
 }
 
 /// L_evd over k pairs whose magnitudes are abs_a(i) and abs_b(i), `scale` the largest of

@@ -56,6 +56,24 @@ constexpr size_t kRebuildGrain = 32;
 /// more than this relative round-off (which would make equal keys trade places forever).
 constexpr double kKeyTolerance = 1e-15;
 
+/// Sorts [first, last) ascending, as std::sort would (the same values in the same
+/// order), in O(n + inversions): an estimate's eigenvalues move little from the sorted
+/// lambda, so insertion is cheaper than introsort's partitions. With a NaN, whose
+/// order std::sort leaves unspecified, std::sort itself.
+void sort_estimate(double* first, double* last) {
+  for (const double* p = first; p != last; ++p)
+    if (std::isnan(*p)) {
+      std::sort(first, last);
+      return;
+    }
+  for (double* p = first + (first != last); p < last; ++p) {
+    const double x = *p;
+    double* q = p;
+    for (; q != first && x < q[-1]; --q) *q = q[-1];
+    *q = x;
+  }
+}
+
 class FastPartition {
  public:
   FastPartition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
@@ -276,7 +294,7 @@ class FastPartition {
       for (Eigen::Index j = 0; j < np; ++j)
         if (c.legal[j]) {
           sc.sorted = sc.placements[j].screen;
-          std::sort(sc.sorted.data(), sc.sorted.data() + sc.sorted.size());
+          sort_estimate(sc.sorted.data(), sc.sorted.data() + sc.sorted.size());
           best = std::min(best, sc.placement_cost[j] =
                                     cost_.of_estimate(sc.sorted, scale(c.area[j])) + c.geo[j]);
         }
@@ -293,7 +311,7 @@ class FastPartition {
   /// shifts = sorted(estimate) - lambda, without temporaries.
   void set_shifts(Eigen::Ref<Eigen::VectorXd> shifts, const Eigen::VectorXd& estimate) const {
     shifts = estimate;
-    std::sort(shifts.data(), shifts.data() + shifts.size());
+    sort_estimate(shifts.data(), shifts.data() + shifts.size());
     shifts -= basis_.lambda();
   }
 

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "../../metrics/levd_terms.h"
 #include "../partition_work.h"
@@ -75,21 +76,54 @@ class MarginalCost {
       }
       return sum - base_ + step_ * step;
     }
-    const auto abs_after = [&](Eigen::Index i) { return std::abs(after(i)); };
-    if (!(step_ > 0)) return levd_between(k, abs_in_, sqrt_in_, abs_after) - base_;
-    // Both distances in one pass, each square root once: the same terms, summed in the
-    // same order, as two levd_between() calls.
+    // The magnitudes after and their square roots once, then each distance's terms in
+    // a loop that vectorises, summed in order: the same values as levd_between().
+    KeyBuffers buffers(k);
+    double* b = buffers.b;
+    double* sqrt_b = buffers.sqrt_b;
     double max_after = 0.0;
-    for (Eigen::Index i = 0; i < k; ++i) max_after = std::max(max_after, abs_after(i));
-    const double tiny_in = kLevdZero * std::max(abs_in_.head(k).maxCoeff(), max_after);
-    const double tiny_now = kLevdZero * std::max(abs_now_.head(k).maxCoeff(), max_after);
-    double to_in = 0.0, to_now = 0.0;
     for (Eigen::Index i = 0; i < k; ++i) {
-      const double b = abs_after(i), sqrt_b = std::sqrt(b);
-      to_in += levd_term(abs_in_[i], sqrt_in_[i], b, sqrt_b, tiny_in, w_[i]);
-      to_now += levd_term(abs_now_[i], sqrt_now_[i], b, sqrt_b, tiny_now, w_[i]);
+      b[i] = std::abs(after(i));
+      max_after = std::max(max_after, b[i]);
     }
+    for (Eigen::Index i = 0; i < k; ++i) sqrt_b[i] = std::sqrt(b[i]);
+    const double tiny_in = kLevdZero * std::max(abs_in_.head(k).maxCoeff(), max_after);
+    const double to_in =
+        sum_terms(k, abs_in_.data(), sqrt_in_.data(), b, sqrt_b, tiny_in, buffers.terms);
+    if (!(step_ > 0)) return 0.5 * to_in - base_;
+    const double tiny_now = kLevdZero * std::max(abs_now_.head(k).maxCoeff(), max_after);
+    const double to_now =
+        sum_terms(k, abs_now_.data(), sqrt_now_.data(), b, sqrt_b, tiny_now, buffers.terms);
     return (0.5 * to_in - base_) + step_ * (0.5 * to_now);
+  }
+
+  /// key()'s work space: on the stack up to kStackK eigenvalues (the defaults track at
+  /// most 100), on the heap beyond.
+  struct KeyBuffers {
+    static constexpr Eigen::Index kStackK = 128;
+    explicit KeyBuffers(Eigen::Index k) {
+      const Eigen::Index n = std::max(k, kStackK);
+      if (k > kStackK) heap.resize(static_cast<size_t>(3 * n));
+      double* base = k > kStackK ? heap.data() : stack;
+      b = base;
+      sqrt_b = base + n;
+      terms = base + 2 * n;
+    }
+    double stack[3 * kStackK];
+    std::vector<double> heap;
+    double *b, *sqrt_b, *terms;
+  };
+
+  /// The weighted sum of levd_term(a_i, sqrt_a_i, b_i, sqrt_b_i, tiny, w_i) over i < k, in
+  /// order; `terms` is k entries of work space.
+  double sum_terms(Eigen::Index k, const double* a, const double* sqrt_a, const double* b,
+                   const double* sqrt_b, double tiny, double* terms) const {
+    const double* w = w_.data();
+    for (Eigen::Index i = 0; i < k; ++i)
+      terms[i] = levd_term(a[i], sqrt_a[i], b[i], sqrt_b[i], tiny, w[i]);
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < k; ++i) sum += terms[i];
+    return sum;
   }
 
   /// The spectral cost of scale b against lambda_in: L_evd (Eq. 3.1; weighted with a
