@@ -268,13 +268,20 @@ void StarEstimator::first_order(Index u, Index v, double alpha, Scratch& sc,
         (out.rotations[ci].transpose() * sc.lx_u.segment(start, len).matrix()).array();
   }
   out.screen = out.est;
-  if (m_u > 0 && !sc.partial)  // a partial star lacks most of the merged vertex's row
+  if (m_u > 0 && !sc.partial) {  // a partial star lacks most of the merged vertex's row
+    // Branch-free (the divisions run by 1 where the step does not apply), so that the
+    // loop vectorises.
+    const double* est = out.est.data();
+    const double* lxu = sc.lx_u.data();
+    double* screen = out.screen.data();
     for (Eigen::Index i = 0; i < k; ++i) {
-      const double l = out.est[i], den = d_u - l * m_u;
-      if (!(den > 0) || !(b[i] > 0)) continue;
-      const double c = sc.lx_u[i] - l * m_u * xu[i];
-      out.screen[i] = (a[i] - c * c / den) / b[i];
+      const double l = est[i], den = d_u - l * m_u;
+      const bool step = den > 0 && b[i] > 0;
+      const double c = lxu[i] - l * m_u * xu[i];
+      const double stepped = (a[i] - c * c / (step ? den : 1.0)) / (step ? b[i] : 1.0);
+      screen[i] = step ? stepped : l;
     }
+  }
 }
 
 void StarEstimator::add_local_triangle(const LocalTriangle& tri,

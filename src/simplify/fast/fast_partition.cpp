@@ -52,6 +52,8 @@ namespace {
 
 /// Edges estimated per parallel task when every candidate is rebuilt.
 constexpr size_t kRebuildGrain = 32;
+/// Ritz rows cached per parallel task: about this many multiply-adds (k^2 per row).
+constexpr size_t kRowsGrainWork = 20000;
 /// A popped entry is still the cheapest unless its fresh key exceeds the next one's by
 /// more than this relative round-off (which would make equal keys trade places forever).
 constexpr double kKeyTolerance = 1e-15;
@@ -117,6 +119,7 @@ class FastPartition {
       return;
     }
     star_stamp_.assign(work_.vertices.size(), 0u);
+    wanted_.clear(view_.slots());
     rebuild_candidates();
     while (work_.done < work_.budget && work_.alive > work_.floor && !work_.stopped()) {
       Index u = -1, v = -1;
@@ -430,14 +433,20 @@ class FastPartition {
       return;
     }
     // Ahead only with a helper to do it: alone, the owner would correct both.
-    const int next = team_ && team_->helpers() > 0 ? speculation_target(index) : -1;
+    const bool helped = team_ && team_->helpers() > 0;
+    const int next = helped ? speculation_target(index) : -1;
     if (next < 0) {
+      if (helped) {  // its Ritz rows on the team first
+        cache_star_rows(c.u, c.v, true);
+        cache_rows();
+      }
       estimate_candidate(c.u, c.v, c, scratch_, true);
       return;
     }
     const Candidate& n = queue_.at(next);
     cache_star_rows(c.u, c.v, true);
     cache_star_rows(n.u, n.v, true);
+    cache_rows();
     spec_index_ = next;
     spec_version_ = n.version;
     const Index nu = n.u, nv = n.v;
@@ -464,22 +473,48 @@ class FastPartition {
     return top.index;
   }
 
-  /// Caches the Ritz rows that estimating edge (u, v) reads: those of the vertices of
-  /// the faces around u and v (the star: a screening estimate) and, with_correction,
-  /// around those too (the hat functions of the ring: the local correction).
+  /// Marks for cache_rows() the Ritz rows that estimating edge (u, v) reads: those of
+  /// the vertices of the faces around u and v (the star: a screening estimate) and,
+  /// with_correction, around those too (the hat functions of the ring: the local
+  /// correction).
   void cache_star_rows(Index u, Index v, bool with_correction = false) {
     for (Index c : {u, v})
       for (Index f : mesh_.star(c))
         if (mesh_.face_alive(f))
           for (Index w : mesh_.face(f)) {
             if (!inside(w)) continue;
-            basis_.ritz(slot(w));
+            want_row(slot(w));
             if (!with_correction || w == u || w == v) continue;
             for (Index g : mesh_.star(w))
               if (mesh_.face_alive(g))
                 for (Index x : mesh_.face(g))
-                  if (inside(x)) basis_.ritz(slot(x));
+                  if (inside(x)) want_row(slot(x));
           }
+  }
+
+  /// Marks the Ritz row of slot s for cache_rows(), unless it is cached or marked.
+  void want_row(int s) {
+    if (basis_.cached(s) || wanted_.find(s) >= 0) return;
+    wanted_.set(s, 1);
+    wanted_rows_.push_back(s);
+  }
+
+  /// Caches the rows marked since the last call: on the team when a helper serves it and
+  /// they are work enough (each row is k^2 multiply-adds, the same on any thread).
+  void cache_rows() {
+    const size_t n = wanted_rows_.size();
+    const size_t k = static_cast<size_t>(basis_.k());
+    const size_t grain = std::max<size_t>(1, kRowsGrainWork / std::max<size_t>(1, k * k));
+    if (team_ && team_->helpers() > 0 && n > grain) {
+      team_->run((n + grain - 1) / grain, [&](size_t chunk, int) {
+        const size_t end = std::min(n, (chunk + 1) * grain);
+        for (size_t i = chunk * grain; i < end; ++i) basis_.ritz(wanted_rows_[i]);
+      });
+    } else {
+      for (int s : wanted_rows_) basis_.ritz(s);
+    }
+    wanted_rows_.clear();
+    wanted_.clear(view_.slots());
   }
 
   /// Collapses, updates the Ritz basis exactly (k x k Rayleigh-Ritz, enriched by the
@@ -586,6 +621,7 @@ class FastPartition {
       return;
     }
     for (const auto& [a, b] : edges) cache_star_rows(a, b);
+    cache_rows();
     rescored_.clear();
     for (const auto& [a, b] : edges) rescored_.push_back(queue_.find_or_add(a, b));
     basis_.set_read_only(true);
@@ -626,6 +662,8 @@ class FastPartition {
   std::vector<std::pair<Index, Index>> edges_;
   std::vector<int> hat_slots_;
   std::vector<int> rescored_;  ///< rescore()'s candidate indices
+  std::vector<int> wanted_rows_;  ///< Ritz rows to cache (cache_rows()), by slot
+  SlotMap wanted_;                ///< marks the slots in wanted_rows_
   /// The threads helping with the estimates (null: none; PartitionWork::board), and a
   /// Scratch per member.
   std::shared_ptr<SpinTeam> team_;

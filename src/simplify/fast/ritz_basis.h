@@ -43,6 +43,8 @@ class RitzBasis {
 
   /// The Ritz vector entries at slot s (cached; see set_read_only()).
   Eigen::Ref<const Eigen::RowVectorXd> ritz(int s) const;
+  /// The row of slot s is cached (ritz(s) only reads it).
+  bool cached(int s) const { return cache_stamp_[s] == epoch_; }
   /// Fills the cache for every slot, so that ritz() only reads.
   void warm_cache() const;
   /// While set (parallel estimates), ritz() of a row not cached is an internal error.
