@@ -26,25 +26,18 @@ void StarEstimator::star_faces(Index u, Index v, std::vector<Index>& out, Index 
   }
 }
 
-void StarEstimator::accumulate_projected(Index u, Index v, double alpha, Scratch& sc,
-                                         Eigen::MatrixXd& A, Eigen::MatrixXd& B) const {
-  prepare_star(u, v, sc, false, changed_end(u, v, alpha));
-  collapsed_star(u, v, alpha, sc);
-  add_terms(sc, 0, basis_.k(), A, B);
-}
-
 void StarEstimator::add_terms(const Scratch& sc, Eigen::Index start, Eigen::Index len,
-                              Eigen::MatrixXd& A, Eigen::MatrixXd& B) {
+                              Eigen::MatrixXd& A, Eigen::MatrixXd& B, Terms terms) {
   using Segment = Eigen::Map<const Eigen::VectorXd>;
   auto row = [&](const double* r) { return Segment(r + start, len); };
   Eigen::VectorXd d(len);
   auto edge = [&](double w, const double* ra, const double* rb) {
-    if (w == 0.0) return;
+    if (w == 0.0 || terms == Terms::Mass) return;
     d = row(ra) - row(rb);
     A.noalias() += w * d * d.transpose();
   };
   auto vertex = [&](double m, const double* r) {
-    if (m == 0.0) return;
+    if (m == 0.0 || terms == Terms::Stiffness) return;
     B.noalias() += m * row(r) * row(r).transpose();
   };
   const double* ru = sc.rows[0];
@@ -453,29 +446,50 @@ bool StarEstimator::pencil_of(const LocalSystem& ls, Scratch& sc) {
 
 void StarEstimator::commit_system(Index u, Index v, double alpha, bool local_correction,
                                   Scratch& sc, Eigen::MatrixXd& Af, Eigen::MatrixXd& Bf,
-                                  Eigen::MatrixXd& W) const {
+                                  Eigen::MatrixXd& W, const ParallelFor& parallel) const {
   const Eigen::Index k = basis_.k();
-  Eigen::MatrixXd A = basis_.lambda().asDiagonal(), B = Eigen::MatrixXd::Identity(k, k);
-  accumulate_projected(u, v, alpha, sc, A, B);
+  prepare_star(u, v, sc, false, changed_end(u, v, alpha));
+  collapsed_star(u, v, alpha, sc);
   sc.topo_valid = false;
-  Af = A;
-  Bf = B;
   W.resize(0, 0);
-  if (local_correction && !high_valence_edge(mesh_, u, v)) {
-    assemble_local(u, v, alpha, sc, sc.local);
-    const LocalSystem& ls = sc.local;
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(ls.D);
-    if (ldlt.info() == Eigen::Success && (ldlt.vectorD().array() > 0).all()) {
-      const Eigen::MatrixXd LX = ls.LX;
-      const Eigen::MatrixXd MX = ls.m.asDiagonal() * ls.X;
+  const bool local = local_correction && !high_valence_edge(mesh_, u, v);
+  // Three independent parts: the stiffness terms, the mass terms, the local system and
+  // its correction W; then the correction's terms of Af beside those of Bf. Each part's
+  // sums are those of one thread.
+  bool have_w = false;
+  Eigen::MatrixXd LX, MX;
+  const ParallelFor& run = k >= kParallelK ? parallel : ParallelFor(serial_for);
+  run(local ? 3 : 2, [&](size_t part) {
+    if (part == 0) {
+      Af = basis_.lambda().asDiagonal();
+      add_terms(sc, 0, k, Af, Bf, Terms::Stiffness);
+    } else if (part == 1) {
+      Bf = Eigen::MatrixXd::Identity(k, k);
+      add_terms(sc, 0, k, Af, Bf, Terms::Mass);
+    } else {
+      assemble_local(u, v, alpha, sc, sc.local);
+      const LocalSystem& ls = sc.local;
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(ls.D);
+      if (!(ldlt.info() == Eigen::Success && (ldlt.vectorD().array() > 0).all())) return;
+      LX = ls.LX;
+      MX = ls.m.asDiagonal() * ls.X;
       const Eigen::MatrixXd W0 = ldlt.solve(LX - MX * basis_.lambda().asDiagonal());
       const Eigen::MatrixXd W1 = ldlt.solve(ls.m.asDiagonal() * W0);
       W = W0 + W1 * basis_.lambda().asDiagonal();
-      const Eigen::MatrixXd LW = LX.transpose() * W, MW = MX.transpose() * W;
+      have_w = true;
+    }
+  });
+  if (!have_w) return;
+  const LocalSystem& ls = sc.local;
+  run(2, [&](size_t part) {
+    if (part == 0) {
+      const Eigen::MatrixXd LW = LX.transpose() * W;
       Af += W.transpose() * ls.D * W - LW - LW.transpose();
+    } else {
+      const Eigen::MatrixXd MW = MX.transpose() * W;
       Bf += W.transpose() * ls.m.asDiagonal() * W - MW - MW.transpose();
     }
-  }
+  });
 }
 
 }  // namespace specsimp::detail

@@ -47,17 +47,14 @@ class StarEstimator {
   void star_faces(Index u, Index v, std::vector<Index>& out, Index only = -1) const;
 
   /// Adds the change of the projected matrices, (Q Phi)^T L' (Q Phi) - Phi^T L Phi and
-  /// the same for M, to A and B (k x k): sums of per-edge and per-vertex terms around
-  /// u and v.
-  void accumulate_projected(Index u, Index v, double alpha, Scratch& sc, Eigen::MatrixXd& A,
-                            Eigen::MatrixXd& B) const;
-
-  /// Adds the change of the projected matrices restricted to the basis vectors
-  /// [start, start + len) to A and B (len x len), from the star's terms:
+  /// the same for M, restricted to the basis vectors [start, start + len), to A and B
+  /// (len x len), from the star's terms (prepare_star(), collapsed_star()):
   /// sum over edges of w (x_a - x_b)(x_a - x_b)^T and over vertices of m x x^T, the
   /// edges and masses after the collapse minus those before.
+  /// Terms::Stiffness adds to A alone, Terms::Mass to B alone (the same sums as Both).
+  enum class Terms { Both, Stiffness, Mass };
   static void add_terms(const Scratch& sc, Eigen::Index start, Eigen::Index len, Eigen::MatrixXd& A,
-                        Eigen::MatrixXd& B);
+                        Eigen::MatrixXd& B, Terms terms = Terms::Both);
 
   /// The partition faces around u and v (each once) as local vertex ids, the star's
   /// edge weights and masses before the collapse, and (with diagonal) the terms of the
@@ -101,15 +98,17 @@ class StarEstimator {
   static bool pencil_of(const LocalSystem& ls, Scratch& sc);
 
   /// The k x k problem of committing (u <- v, alpha): Af = A, Bf = B, the projected
-  /// matrices of the restricted basis Q Phi (accumulate_projected()), enriched (with
+  /// matrices of the restricted basis Q Phi (add_terms()), enriched (with
   /// local_correction, when L'_SS is positive definite) by one local correction per
   /// eigenvector at its own eigenvalue (the directions of correct()),
   ///   x_i + E z_i, z_i = -(D - l_i M_SS)^-1 (L' - l_i M') x_i on S (first order in l_i),
   /// E the hat functions of S: the problem in the basis T = [I; Z] of [Q Phi, E], which
   /// matches the (k + |S|)-dimensional one to ~6 digits at a fraction of its cost.
-  /// W = -Z (|S| x k; empty without the enrichment); S is sc.local.S.
+  /// W = -Z (|S| x k; empty without the enrichment); S is sc.local.S. From k =
+  /// kParallelK on, its independent parts run through `parallel`.
   void commit_system(Index u, Index v, double alpha, bool local_correction, Scratch& sc,
-                     Eigen::MatrixXd& Af, Eigen::MatrixXd& Bf, Eigen::MatrixXd& W) const;
+                     Eigen::MatrixXd& Af, Eigen::MatrixXd& Bf, Eigen::MatrixXd& W,
+                     const ParallelFor& parallel = serial_for) const;
 
  private:
   const EditMesh& mesh_;

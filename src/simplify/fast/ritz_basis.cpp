@@ -130,8 +130,6 @@ bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::Ma
     members_.clear();
     for (Eigen::Index i = 0; i < k; ++i) members_.push_back({root(i), i});
     std::sort(members_.begin(), members_.end());
-    rotated_A_ = A_in;
-    rotated_B_ = B_in;
     for (size_t first = 0; first < members_.size();) {
       size_t last = first + 1;
       while (last < members_.size() && members_[last].first == members_[first].first) ++last;
@@ -139,18 +137,34 @@ bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::Ma
       if (g > 1) {
         Eigen::VectorXi idx(g);
         for (Eigen::Index t = 0; t < g; ++t) idx[t] = static_cast<int>(members_[first + t].second);
-        const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> block(
-            rotated_A_(idx, idx), rotated_B_(idx, idx));
-        if (block.info() != Eigen::Success) return false;
-        const Eigen::MatrixXd& Y = block.eigenvectors();
-        rotated_A_(Eigen::all, idx) = (rotated_A_(Eigen::all, idx) * Y).eval();
-        rotated_A_(idx, Eigen::all) = (Y.transpose() * rotated_A_(idx, Eigen::all)).eval();
-        rotated_B_(Eigen::all, idx) = (rotated_B_(Eigen::all, idx) * Y).eval();
-        rotated_B_(idx, Eigen::all) = (Y.transpose() * rotated_B_(idx, Eigen::all)).eval();
-        ell_(idx) = block.eigenvalues();
-        blocks_.push_back({idx, Y});
+        blocks_.push_back({idx, Eigen::MatrixXd()});
       }
       first = last;
+    }
+    // Each group's block is the input's (the rotations of the other groups touch only
+    // their own rows and columns), so the blocks are solved side by side; then A and B
+    // are rotated by every group in turn, A beside B.
+    const ParallelFor& parallel = k >= kParallelK ? parallel_ : ParallelFor(serial_for);
+    block_solvers_.resize(blocks_.size());
+    parallel(blocks_.size(), [&](size_t b) {
+      const Eigen::VectorXi& idx = blocks_[b].first;
+      block_solvers_[b].compute(A_in(idx, idx), B_in(idx, idx));
+    });
+    for (const auto& block : block_solvers_)
+      if (block.info() != Eigen::Success) return false;
+    parallel(2, [&](size_t side) {
+      Eigen::MatrixXd& R = side == 0 ? rotated_A_ : rotated_B_;
+      R = side == 0 ? A_in : B_in;
+      for (size_t b = 0; b < blocks_.size(); ++b) {
+        const Eigen::VectorXi& idx = blocks_[b].first;
+        const Eigen::MatrixXd& Y = block_solvers_[b].eigenvectors();
+        R(Eigen::all, idx) = (R(Eigen::all, idx) * Y).eval();
+        R(idx, Eigen::all) = (Y.transpose() * R(idx, Eigen::all)).eval();
+      }
+    });
+    for (size_t b = 0; b < blocks_.size(); ++b) {
+      ell_(blocks_[b].first) = block_solvers_[b].eigenvalues();
+      blocks_[b].second = block_solvers_[b].eigenvectors();
     }
     A = &rotated_A_;
     B = &rotated_B_;
@@ -189,7 +203,14 @@ void RitzBasis::rotate(const Eigen::VectorXd& values, const Eigen::MatrixXd& Yc,
   Eigen::MatrixXd Yrr(k + m, k);
   Yrr.topRows(k) = Yc;
   if (m > 0) Yrr.bottomRows(m) = -W * Yc;
-  Y_ = (Y_ * Yrr.topRows(k)).eval();
+  // Y_ Yc by two blocks of columns (each column's sums the same as in one product).
+  const Eigen::Index half = k >= kParallelK ? (k / 2) & ~Eigen::Index{7} : k;
+  Y_next_.resize(k, k);
+  parallel_(half < k ? 2 : 1, [&](size_t part) {
+    const Eigen::Index first = part == 0 ? 0 : half, cols = part == 0 ? half : k - half;
+    Y_next_.middleCols(first, cols).noalias() = Y_ * Yrr.topRows(k).middleCols(first, cols);
+  });
+  Y_.swap(Y_next_);
   if (m > 0) {
     // Rows X = Yrr_bottom Y^-1, from Y^T X^T = Yrr_bottom^T (m solves, not an inverse).
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Y_.transpose());

@@ -4,9 +4,11 @@
 #include <specsimp/mesh.h>
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <utility>
 #include <vector>
 
+#include "parallel.h"
 #include "star.h"
 
 namespace specsimp::detail {
@@ -19,6 +21,9 @@ inline constexpr double kClusterGapFloor = 1e-12;
 /// A commit's k x k problem is solved by first-order perturbation theory when every
 /// rotation it gives is at most this (solve_rayleigh_ritz()).
 inline constexpr double kFirstOrderRotation = 1e-3;
+/// From this k on, the k x k work of a commit is split (RitzBasis::set_parallel()):
+/// below, a part is a few microseconds, about what handing it to a helper costs.
+inline constexpr Eigen::Index kParallelK = 48;
 /// The accumulated rotation is applied to the stored rows after at least this many
 /// commits (more in larger partitions: #slots / k)...
 inline constexpr int kMinFlushInterval = 32;
@@ -35,6 +40,11 @@ class RitzBasis {
   /// `vectors` (a zero row where local[s] < 0, a vertex outside the submesh).
   void reset(const Eigen::VectorXd& values, const Eigen::MatrixXd& vectors,
              const std::vector<int>& local);
+
+  /// Where the k x k work of solve_rayleigh_ritz() and rotate() runs (serial_for()
+  /// unless set): their parts are split the same way on any threads, so the results do
+  /// not depend on them.
+  void set_parallel(ParallelFor parallel) { parallel_ = std::move(parallel); }
 
   Eigen::Index k() const { return lambda_.size(); }
   const Eigen::VectorXd& lambda() const { return lambda_; }
@@ -86,6 +96,7 @@ class RitzBasis {
   /// Groups of consecutive eigenvalues closer than kClusterGap (one eigenspace).
   void update_clusters();
 
+  ParallelFor parallel_ = serial_for;
   RowMatrix phi_;
   Eigen::MatrixXd Y_;  ///< k x k accumulated Rayleigh-Ritz rotation
   int since_flush_ = 0;
@@ -103,6 +114,8 @@ class RitzBasis {
   mutable Eigen::MatrixXd rotated_A_, rotated_B_;
   mutable Eigen::VectorXd ell_;
   mutable std::vector<std::pair<Eigen::VectorXi, Eigen::MatrixXd>> blocks_;
+  mutable std::vector<Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>> block_solvers_;
+  Eigen::MatrixXd Y_next_;  ///< rotate()'s product
 };
 
 }  // namespace specsimp::detail
