@@ -94,6 +94,11 @@ bool RitzBasis::solve_rayleigh_ritz(const Eigen::MatrixXd& Af, const Eigen::Matr
   return true;
 }
 
+void RitzBasis::rotations_column(const double* a, const double* b, double l, const double* ell,
+                                 double* z, Eigen::Index k) {
+  for (Eigen::Index i = 0; i < k; ++i) z[i] = (a[i] - l * b[i]) / (l - ell[i]);
+}
+
 bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::MatrixXd& B_in,
                                     Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const {
   const Eigen::Index k = lambda_.size();
@@ -108,17 +113,18 @@ bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::Ma
   vectors.resize(k, k);
   values.resize(k);
   bool coupled = false;
-  for (Eigen::Index j = 0; j < k; ++j)
-    for (Eigen::Index i = 0; i < k; ++i) {
-      if (i == j) continue;
-      const double z = (A_in(i, j) - lambda_[j] * B_in(i, j)) / (lambda_[j] - lambda_[i]);
-      vectors(i, j) = z;
-      if (!(std::abs(z) <= kFirstOrderRotation)) {
+  for (Eigen::Index j = 0; j < k; ++j) {
+    // A column's rotations in a loop that vectorises (z_jj, a division by 0, is not
+    // one: the diagonal is set below), then its couplings.
+    rotations_column(A_in.col(j).data(), B_in.col(j).data(), lambda_[j], lambda_.data(),
+                     &vectors(0, j), k);
+    for (Eigen::Index i = 0; i < k; ++i)
+      if (i != j && !(std::abs(vectors(i, j)) <= kFirstOrderRotation)) {
         coupled = true;
         const Eigen::Index a = root(i), b = root(j);
         if (a != b) group_[std::max(a, b)] = std::min(a, b);
       }
-    }
+  }
   // Each coupled group G: its block solved exactly (Y_G^T A_GG Y_G = diag(mu),
   // Y_G^T B_GG Y_G = I), and the problem rotated by T = blockdiag(Y_G), in which every
   // remaining coupling is small; first-order theory there, then vectors = T Y'.
@@ -169,19 +175,21 @@ bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::Ma
     A = &rotated_A_;
     B = &rotated_B_;
   }
+  if (coupled) {
+    roots_.resize(static_cast<size_t>(k));
+    for (Eigen::Index i = 0; i < k; ++i) roots_[i] = root(i);
+  }
   for (Eigen::Index j = 0; j < k; ++j) {
     const double lj = ell_[j];
     if (coupled) {  // the rotations again, in the rotated problem
-      const Eigen::Index gj = root(j);
+      rotations_column(A->col(j).data(), B->col(j).data(), lj, ell_.data(), &vectors(0, j), k);
       for (Eigen::Index i = 0; i < k; ++i) {
         if (i == j) continue;
-        if (root(i) == gj) {  // inside a group: solved exactly
+        if (roots_[i] == roots_[j]) {  // inside a group: solved exactly
           vectors(i, j) = 0;
           continue;
         }
-        const double z = ((*A)(i, j) - lj * (*B)(i, j)) / (lj - ell_[i]);
-        if (!(std::abs(z) <= kFirstOrderRotation)) return false;
-        vectors(i, j) = z;
+        if (!(std::abs(vectors(i, j)) <= kFirstOrderRotation)) return false;
       }
     }
     vectors(j, j) = 1.0 - 0.5 * ((*B)(j, j) - 1.0);

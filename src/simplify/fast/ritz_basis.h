@@ -90,6 +90,10 @@ class RitzBasis {
   /// rotation above kFirstOrderRotation. False when it does not apply.
   bool solve_near_diagonal(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                            Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const;
+  /// First-order rotations of one column j: z_i = (a_i - l b_i) / (l - ell_i), i < k
+  /// (a, b column j of A, B; l = ell_j; z_j is not a rotation).
+  static void rotations_column(const double* a, const double* b, double l, const double* ell,
+                               double* z, Eigen::Index k);
   void basis_changed();
   /// Applies the accumulated rotation to the stored rows.
   void flush();
@@ -109,7 +113,7 @@ class RitzBasis {
   std::vector<std::pair<int, int>> clusters_;
   // solve_near_diagonal()'s work space: union-find parents, (group, index) pairs, the
   // rotated problem, its diagonal and the rotation's blocks.
-  mutable std::vector<Eigen::Index> group_;
+  mutable std::vector<Eigen::Index> group_, roots_;
   mutable std::vector<std::pair<Eigen::Index, Eigen::Index>> members_;
   mutable Eigen::MatrixXd rotated_A_, rotated_B_;
   mutable Eigen::VectorXd ell_;
