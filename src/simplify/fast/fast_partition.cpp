@@ -63,11 +63,12 @@ constexpr double kKeyTolerance = 1e-15;
 /// lambda, so insertion is cheaper than introsort's partitions. With a NaN, whose
 /// order std::sort leaves unspecified, std::sort itself.
 void sort_estimate(double* first, double* last) {
-  for (const double* p = first; p != last; ++p)
-    if (std::isnan(*p)) {
-      std::sort(first, last);
-      return;
-    }
+  bool nan = false;  // without an early exit, so that the loop vectorises
+  for (const double* p = first; p != last; ++p) nan |= *p != *p;
+  if (nan) {
+    std::sort(first, last);
+    return;
+  }
   for (double* p = first + (first != last); p < last; ++p) {
     const double x = *p;
     double* q = p;
