@@ -335,12 +335,30 @@ void StarEstimator::assemble_local(Index u, Index v, double alpha, Scratch& sc,
           }
       }
     auto index_in_S = [&](Index w) { return view_.inside(w) ? sc.in_S.find(view_.slot(w)) : -1; };
-    // Faces touching S after the collapse (u's star includes v's).
+    // Faces touching S after the collapse (u's star includes v's), in order: each
+    // taken once, from the star of its first vertex in S (v counting as u).
+    const auto first_in_S = [&](Index f) {
+      int first = static_cast<int>(base.S.size());
+      for (Index w : mesh_.face(f)) {
+        const int i = w == v ? 0 : index_in_S(w);
+        if (i >= 0) first = std::min(first, i);
+      }
+      return first;
+    };
     sc.local_faces.clear();
-    for (Index a : base.S)
-      for (Index c : (a == u ? std::array<Index, 2>{u, v} : std::array<Index, 2>{a, a}))
-        for (Index f : mesh_.star(c))
-          if (mesh_.face_alive(f) && view_.inside_face(f)) sc.local_faces.push_back(f);
+    for (size_t i = 0; i < base.S.size(); ++i) {
+      const Index a = base.S[i];
+      for (Index c : {a, a == u ? v : -1}) {
+        if (c < 0) continue;
+        for (Index f : mesh_.star(c)) {
+          if (!mesh_.face_alive(f) || !view_.inside_face(f)) continue;
+          const auto& t = mesh_.face(f);
+          const bool taken = c == v ? t[0] != u && t[1] != u && t[2] != u  // else in u's star
+                                    : first_in_S(f) == static_cast<int>(i);
+          if (taken) sc.local_faces.push_back(f);
+        }
+      }
+    }
     std::sort(sc.local_faces.begin(), sc.local_faces.end());
     sc.local_faces.erase(std::unique(sc.local_faces.begin(), sc.local_faces.end()),
                          sc.local_faces.end());
