@@ -336,7 +336,8 @@ void StarEstimator::assemble_local(Index u, Index v, double alpha, Scratch& sc,
       }
     auto index_in_S = [&](Index w) { return view_.inside(w) ? sc.in_S.find(view_.slot(w)) : -1; };
     // Faces touching S after the collapse (u's star includes v's), in order: each
-    // taken once, from the star of its first vertex in S (v counting as u).
+    // taken once (a star lists each alive face once), from the star of its first vertex
+    // in S (v counting as u).
     const auto first_in_S = [&](Index f) {
       int first = static_cast<int>(base.S.size());
       for (Index w : mesh_.face(f)) {
@@ -360,8 +361,6 @@ void StarEstimator::assemble_local(Index u, Index v, double alpha, Scratch& sc,
       }
     }
     std::sort(sc.local_faces.begin(), sc.local_faces.end());
-    sc.local_faces.erase(std::unique(sc.local_faces.begin(), sc.local_faces.end()),
-                         sc.local_faces.end());
     const Eigen::Index m = static_cast<Eigen::Index>(base.S.size());
     base.X.setZero(m, k);  // row 0 (the merged vertex) is set per placement
     for (Eigen::Index i = 1; i < m; ++i) base.X.row(i) = basis_.ritz(view_.slot(base.S[i]));
@@ -464,7 +463,7 @@ bool StarEstimator::pencil_of(const LocalSystem& ls, Scratch& sc) {
 
 void StarEstimator::commit_system(Index u, Index v, double alpha, bool local_correction,
                                   Scratch& sc, Eigen::MatrixXd& Af, Eigen::MatrixXd& Bf,
-                                  Eigen::MatrixXd& W, const ParallelFor& parallel) const {
+                                  Eigen::MatrixXd& W) const {
   const Eigen::Index k = basis_.k();
   prepare_star(u, v, sc, false, changed_end(u, v, alpha));
   collapsed_star(u, v, alpha, sc);
@@ -476,7 +475,7 @@ void StarEstimator::commit_system(Index u, Index v, double alpha, bool local_cor
   // sums are those of one thread.
   bool have_w = false;
   Eigen::MatrixXd LX, MX;
-  const ParallelFor& run = k >= kParallelK ? parallel : ParallelFor(serial_for);
+  const ParallelFor& run = basis_.parallel();
   run(local ? 3 : 2, [&](size_t part) {
     if (part == 0) {
       Af = basis_.lambda().asDiagonal();

@@ -104,11 +104,10 @@ class StarEstimator {
   ///   x_i + E z_i, z_i = -(D - l_i M_SS)^-1 (L' - l_i M') x_i on S (first order in l_i),
   /// E the hat functions of S: the problem in the basis T = [I; Z] of [Q Phi, E], which
   /// matches the (k + |S|)-dimensional one to ~6 digits at a fraction of its cost.
-  /// W = -Z (|S| x k; empty without the enrichment); S is sc.local.S. From k =
-  /// kParallelK on, its independent parts run through `parallel`.
+  /// W = -Z (|S| x k; empty without the enrichment); S is sc.local.S. Its independent
+  /// parts run through RitzBasis::parallel().
   void commit_system(Index u, Index v, double alpha, bool local_correction, Scratch& sc,
-                     Eigen::MatrixXd& Af, Eigen::MatrixXd& Bf, Eigen::MatrixXd& W,
-                     const ParallelFor& parallel = serial_for) const;
+                     Eigen::MatrixXd& Af, Eigen::MatrixXd& Bf, Eigen::MatrixXd& W) const;
 
  private:
   const EditMesh& mesh_;

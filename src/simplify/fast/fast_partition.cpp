@@ -106,13 +106,12 @@ class FastPartition {
       team_ = std::make_shared<SpinTeam>(work_.team_capacity);
       team_scratch_.resize(static_cast<size_t>(team_->size()));
       work_.board->post(team_);
-      team_for_ = [this](size_t n, const std::function<void(size_t)>& body) {
+      basis_.set_parallel([this](size_t n, const std::function<void(size_t)>& body) {
         if (n > 1 && team_->helpers() > 0)
           team_->run(n, [&](size_t i, int) { body(i); });
         else
           serial_for(n, body);
-      };
-      basis_.set_parallel(team_for_);
+      });
     }
     mark_interior();
     refresh();
@@ -531,7 +530,7 @@ class FastPartition {
   void commit(Index u, Index v, double alpha) {
     Scratch& sc = scratch_;
     Eigen::MatrixXd Af, Bf, W;
-    estimator_.commit_system(u, v, alpha, options_.fast.local_correction, sc, Af, Bf, W, team_for_);
+    estimator_.commit_system(u, v, alpha, options_.fast.local_correction, sc, Af, Bf, W);
     area_ += area_change(sc);
     neighbors(v, rec_neighbors_v_);
     basis_.merge_rows(slot(u), slot(v), alpha);
@@ -676,8 +675,6 @@ class FastPartition {
   /// Scratch per member.
   std::shared_ptr<SpinTeam> team_;
   std::vector<Scratch> team_scratch_;
-  /// Loops on the team (serial_for() without one): the k x k parts of a commit.
-  ParallelFor team_for_ = serial_for;
   /// correct_top()'s correction made ahead: of candidate spec_index_ (-1: none) at
   /// version spec_version_.
   Candidate spec_;

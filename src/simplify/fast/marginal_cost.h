@@ -76,8 +76,31 @@ class MarginalCost {
       }
       return sum - base_ + step_ * step;
     }
-    // The magnitudes after and their square roots once, then each distance's terms in
-    // a loop that vectorises, summed in order: the same values as levd_between().
+    double to_in = 0.0, to_now = 0.0;
+    levd_of(k, after, to_in, step_ > 0 ? &to_now : nullptr);
+    if (!(step_ > 0)) return to_in - base_;
+    return (to_in - base_) + step_ * to_now;
+  }
+
+  /// The spectral cost of scale b against lambda_in: L_evd (Eq. 3.1; weighted with a
+  /// head) or L2.
+  double distance(const Eigen::VectorXd& b, double scale) const {
+    if (cost_ == SpectralCost::L2)
+      return spectral_cost(cost_, in_, scale == 1.0 ? b : (scale * b).eval());
+    const Eigen::Index k = std::min(in_.size(), b.size());
+    double to_in = 0.0;
+    if (k > 0)
+      levd_of(
+          k, [&](Eigen::Index i) { return scale * b[i]; }, to_in, nullptr);
+    return to_in;
+  }
+
+  /// L_evd (weighted by w_) over the first k pairs (k > 0) of lambda_in and a spectrum of
+  /// magnitudes |after(i)|, into to_in; with to_now, also of the current (scaled)
+  /// spectrum and that one. The magnitudes and their square roots once, then each
+  /// distance's terms in a loop that vectorises, summed in order (levd()'s terms).
+  template <class After>
+  void levd_of(Eigen::Index k, After after, double& to_in, double* to_now) const {
     KeyBuffers buffers(k);
     double* b = buffers.b;
     double* sqrt_b = buffers.sqrt_b;
@@ -88,17 +111,15 @@ class MarginalCost {
     }
     for (Eigen::Index i = 0; i < k; ++i) sqrt_b[i] = std::sqrt(b[i]);
     const double tiny_in = kLevdZero * std::max(abs_in_.head(k).maxCoeff(), max_after);
-    const double to_in =
-        sum_terms(k, abs_in_.data(), sqrt_in_.data(), b, sqrt_b, tiny_in, buffers.terms);
-    if (!(step_ > 0)) return 0.5 * to_in - base_;
+    to_in = 0.5 * sum_terms(k, abs_in_.data(), sqrt_in_.data(), b, sqrt_b, tiny_in, buffers.terms);
+    if (!to_now) return;
     const double tiny_now = kLevdZero * std::max(abs_now_.head(k).maxCoeff(), max_after);
-    const double to_now =
-        sum_terms(k, abs_now_.data(), sqrt_now_.data(), b, sqrt_b, tiny_now, buffers.terms);
-    return (0.5 * to_in - base_) + step_ * (0.5 * to_now);
+    *to_now =
+        0.5 * sum_terms(k, abs_now_.data(), sqrt_now_.data(), b, sqrt_b, tiny_now, buffers.terms);
   }
 
-  /// key()'s work space: on the stack up to kStackK eigenvalues (the defaults track at
-  /// most 100), on the heap beyond.
+  /// levd_of()'s work space: on the stack up to kStackK eigenvalues (the defaults track
+  /// at most 100), on the heap beyond.
   struct KeyBuffers {
     static constexpr Eigen::Index kStackK = 128;
     explicit KeyBuffers(Eigen::Index k) {
@@ -124,30 +145,6 @@ class MarginalCost {
     double sum = 0.0;
     for (Eigen::Index i = 0; i < k; ++i) sum += terms[i];
     return sum;
-  }
-
-  /// The spectral cost of scale b against lambda_in: L_evd (Eq. 3.1; weighted with a
-  /// head) or L2.
-  double distance(const Eigen::VectorXd& b, double scale) const {
-    if (cost_ == SpectralCost::L2)
-      return spectral_cost(cost_, in_, scale == 1.0 ? b : (scale * b).eval());
-    const Eigen::Index k = std::min(in_.size(), b.size());
-    return k == 0 ? 0.0 : levd_between(k, abs_in_, sqrt_in_, [&](Eigen::Index i) {
-      return std::abs(scale * b[i]);
-    });
-  }
-
-  /// levd()'s terms over the first k pairs (k > 0) of a spectrum of magnitudes abs_a
-  /// (cached with their square roots sqrt_a: lambda_in's or lambda's) and one of
-  /// magnitudes abs_b(i), weighted by w_.
-  template <class AbsB>
-  double levd_between(Eigen::Index k, const Eigen::VectorXd& abs_a, const Eigen::VectorXd& sqrt_a,
-                      AbsB abs_b) const {
-    double scale = abs_a.head(k).maxCoeff();
-    for (Eigen::Index i = 0; i < k; ++i) scale = std::max(scale, abs_b(i));
-    return weighted_levd_terms(
-        k, scale, [&](Eigen::Index i) { return abs_a[i]; }, [&](Eigen::Index i) { return sqrt_a[i]; },
-        abs_b, [&](Eigen::Index i) { return w_[i]; });
   }
 
   /// The terms' weights (FastOptions::cost_head): 1 in the head (and everywhere without

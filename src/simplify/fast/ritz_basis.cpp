@@ -131,7 +131,7 @@ bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::Ma
   const Eigen::MatrixXd* A = &A_in;
   const Eigen::MatrixXd* B = &B_in;
   ell_ = lambda_;
-  blocks_.clear();
+  groups_.clear();
   if (coupled) {
     members_.clear();
     for (Eigen::Index i = 0; i < k; ++i) members_.push_back({root(i), i});
@@ -143,35 +143,31 @@ bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::Ma
       if (g > 1) {
         Eigen::VectorXi idx(g);
         for (Eigen::Index t = 0; t < g; ++t) idx[t] = static_cast<int>(members_[first + t].second);
-        blocks_.push_back({idx, Eigen::MatrixXd()});
+        groups_.push_back(idx);
       }
       first = last;
     }
     // Each group's block is the input's (the rotations of the other groups touch only
     // their own rows and columns), so the blocks are solved side by side; then A and B
     // are rotated by every group in turn, A beside B.
-    const ParallelFor& parallel = k >= kParallelK ? parallel_ : ParallelFor(serial_for);
-    block_solvers_.resize(blocks_.size());
-    parallel(blocks_.size(), [&](size_t b) {
-      const Eigen::VectorXi& idx = blocks_[b].first;
-      block_solvers_[b].compute(A_in(idx, idx), B_in(idx, idx));
+    const ParallelFor& run = parallel();
+    block_solvers_.resize(groups_.size());
+    run(groups_.size(), [&](size_t b) {
+      block_solvers_[b].compute(A_in(groups_[b], groups_[b]), B_in(groups_[b], groups_[b]));
     });
     for (const auto& block : block_solvers_)
       if (block.info() != Eigen::Success) return false;
-    parallel(2, [&](size_t side) {
+    run(2, [&](size_t side) {
       Eigen::MatrixXd& R = side == 0 ? rotated_A_ : rotated_B_;
       R = side == 0 ? A_in : B_in;
-      for (size_t b = 0; b < blocks_.size(); ++b) {
-        const Eigen::VectorXi& idx = blocks_[b].first;
+      for (size_t b = 0; b < groups_.size(); ++b) {
+        const Eigen::VectorXi& idx = groups_[b];
         const Eigen::MatrixXd& Y = block_solvers_[b].eigenvectors();
         R(Eigen::all, idx) = (R(Eigen::all, idx) * Y).eval();
         R(idx, Eigen::all) = (Y.transpose() * R(idx, Eigen::all)).eval();
       }
     });
-    for (size_t b = 0; b < blocks_.size(); ++b) {
-      ell_(blocks_[b].first) = block_solvers_[b].eigenvalues();
-      blocks_[b].second = block_solvers_[b].eigenvectors();
-    }
+    for (size_t b = 0; b < groups_.size(); ++b) ell_(groups_[b]) = block_solvers_[b].eigenvalues();
     A = &rotated_A_;
     B = &rotated_B_;
   }
@@ -195,8 +191,9 @@ bool RitzBasis::solve_near_diagonal(const Eigen::MatrixXd& A_in, const Eigen::Ma
     vectors(j, j) = 1.0 - 0.5 * ((*B)(j, j) - 1.0);
     values[j] = (*A)(j, j) - lj * ((*B)(j, j) - 1.0);
   }
-  for (const auto& [idx, Y] : blocks_)
-    vectors(idx, Eigen::all) = (Y * vectors(idx, Eigen::all)).eval();
+  for (size_t b = 0; b < groups_.size(); ++b)
+    vectors(groups_[b], Eigen::all) =
+        (block_solvers_[b].eigenvectors() * vectors(groups_[b], Eigen::all)).eval();
   return std::is_sorted(values.data(), values.data() + k) && values.allFinite() &&
          vectors.allFinite();
 }
@@ -214,7 +211,7 @@ void RitzBasis::rotate(const Eigen::VectorXd& values, const Eigen::MatrixXd& Yc,
   // Y_ Yc by two blocks of columns (each column's sums the same as in one product).
   const Eigen::Index half = k >= kParallelK ? (k / 2) & ~Eigen::Index{7} : k;
   Y_next_.resize(k, k);
-  parallel_(half < k ? 2 : 1, [&](size_t part) {
+  parallel()(half < k ? 2 : 1, [&](size_t part) {
     const Eigen::Index first = part == 0 ? 0 : half, cols = part == 0 ? half : k - half;
     Y_next_.middleCols(first, cols).noalias() = Y_ * Yrr.topRows(k).middleCols(first, cols);
   });

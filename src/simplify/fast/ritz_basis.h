@@ -41,10 +41,13 @@ class RitzBasis {
   void reset(const Eigen::VectorXd& values, const Eigen::MatrixXd& vectors,
              const std::vector<int>& local);
 
-  /// Where the k x k work of solve_rayleigh_ritz() and rotate() runs (serial_for()
-  /// unless set): their parts are split the same way on any threads, so the results do
-  /// not depend on them.
+  /// Where the k x k work of a commit runs (solve_rayleigh_ritz(), rotate() and
+  /// StarEstimator::commit_system(); serial_for() unless set): their parts are split
+  /// the same way on any threads, so the results do not depend on them.
   void set_parallel(ParallelFor parallel) { parallel_ = std::move(parallel); }
+  /// The loop for a commit's k x k parts: set_parallel()'s from k = kParallelK on,
+  /// serial_for() below.
+  const ParallelFor& parallel() const { return k() >= kParallelK ? parallel_ : serial_; }
 
   Eigen::Index k() const { return lambda_.size(); }
   const Eigen::VectorXd& lambda() const { return lambda_; }
@@ -101,6 +104,7 @@ class RitzBasis {
   void update_clusters();
 
   ParallelFor parallel_ = serial_for;
+  ParallelFor serial_ = serial_for;
   RowMatrix phi_;
   Eigen::MatrixXd Y_;  ///< k x k accumulated Rayleigh-Ritz rotation
   int since_flush_ = 0;
@@ -112,12 +116,13 @@ class RitzBasis {
   Eigen::VectorXd lambda_;
   std::vector<std::pair<int, int>> clusters_;
   // solve_near_diagonal()'s work space: union-find parents, (group, index) pairs, the
-  // rotated problem, its diagonal and the rotation's blocks.
+  // rotated problem, its diagonal and the coupled groups.
   mutable std::vector<Eigen::Index> group_, roots_;
   mutable std::vector<std::pair<Eigen::Index, Eigen::Index>> members_;
   mutable Eigen::MatrixXd rotated_A_, rotated_B_;
   mutable Eigen::VectorXd ell_;
-  mutable std::vector<std::pair<Eigen::VectorXi, Eigen::MatrixXd>> blocks_;
+  mutable std::vector<Eigen::VectorXi> groups_;  ///< the coupled groups (2 or more)
+  /// Per group: its block's eigenpairs (the rotation Y_G).
   mutable std::vector<Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>> block_solvers_;
   Eigen::MatrixXd Y_next_;  ///< rotate()'s product
 };
