@@ -52,8 +52,6 @@ namespace {
 
 /// Edges estimated per parallel task when every candidate is rebuilt.
 constexpr size_t kRebuildGrain = 32;
-/// Ritz rows cached per parallel task: about this many multiply-adds (k^2 per row).
-constexpr size_t kRowsGrainWork = 20000;
 /// A popped entry is still the cheapest unless its fresh key exceeds the next one's by
 /// more than this relative round-off (which would make equal keys trade places forever).
 constexpr double kKeyTolerance = 1e-15;
@@ -126,7 +124,6 @@ class FastPartition {
       return;
     }
     star_stamp_.assign(work_.vertices.size(), 0u);
-    wanted_.clear(view_.slots());
     rebuild_candidates();
     while (work_.done < work_.budget && work_.alive > work_.floor && !work_.stopped()) {
       Index u = -1, v = -1;
@@ -212,6 +209,7 @@ class FastPartition {
 
   /// Exact eigenpairs of the current partition operator; Phi rows by slot.
   void refresh() {
+    spec_index_ = -1;
     std::vector<int> local;
     const Mesh sub = partition_submesh(mesh_, work_, local);
     const int n = sub.num_vertices();
@@ -339,6 +337,7 @@ class FastPartition {
   /// Estimates every edge of the partition, in parallel (the estimates only read the
   /// mesh; each thread has its own Scratch), then fills the heap in edge order.
   void rebuild_candidates() {
+    spec_index_ = -1;
     lazy_since_rebuild_ = false;
     queue_.clear();
     std::vector<std::pair<Index, Index>> edges;
@@ -347,11 +346,10 @@ class FastPartition {
       for (Index w : mesh_.neighbors(u))
         if (w > u && eligible(u, w)) edges.emplace_back(u, w);
     }
-    basis_.warm_cache();
     estimate_edges(edges, queue_.all());
     for (size_t i = 0; i < edges.size(); ++i) {
       queue_.name(edges[i].first, edges[i].second, static_cast<int>(i));
-      if (queue_.at(static_cast<int>(i)).valid) push(static_cast<int>(i));
+      push_keyed(static_cast<int>(i), keys_[i]);
     }
   }
 
@@ -373,11 +371,23 @@ class FastPartition {
     return best;
   }
 
-  void push(int index) {
+  /// A candidate's key and best placement (key_of(); placement -1: none legal).
+  struct Keyed {
+    double key = 0.0;
+    int placement = -1;
+  };
+  Keyed keyed(const Candidate& c) const {
+    Keyed k;
+    if (c.valid) k.key = key_of(c, k.placement);
+    return k;
+  }
+
+  void push(int index) { push_keyed(index, keyed(queue_.at(index))); }
+  /// Queues candidate `index` at its key computed beforehand (keyed(), with the same
+  /// spectrum: the parallel estimates key their candidates too).
+  void push_keyed(int index, const Keyed& k) {
     const Candidate& c = queue_.at(index);
-    int j = -1;
-    const double key = key_of(c, j);
-    if (j >= 0) queue_.push({key, c.u, c.v, index, c.version});
+    if (c.valid && k.placement >= 0) queue_.push({k.key, c.u, c.v, index, c.version});
   }
 
   /// Lazy greedy (thesis chapter 5, first item): the stored eigenvalue shifts are
@@ -386,7 +396,6 @@ class FastPartition {
   /// longer the cheapest. Shifts are re-estimated only around each collapse.
   bool select(Index& u, Index& v, double& alpha) {
     const auto& alphas = options_.fast.placements;
-    spec_index_ = -1;  // a correction made ahead holds until the mesh changes
     while (!queue_.empty()) {
       const HeapEntry top = queue_.top();
       queue_.pop();
@@ -430,7 +439,7 @@ class FastPartition {
   /// With a team, the next entry of the queue is corrected at the same time when it is
   /// current and screened too: it often comes up next, in this select() (which
   /// changes no mesh), and then takes that result. A result not taken is dropped; the
-  /// estimates are the same as one at a time.
+  /// estimates are the same as one at a time. (rescore() corrects one ahead too.)
   void correct_top(int index) {
     Candidate& c = queue_.at(index);
     if (spec_index_ == index && spec_version_ == c.version) {
@@ -443,21 +452,14 @@ class FastPartition {
     const bool helped = team_ && team_->helpers() > 0;
     const int next = helped ? speculation_target(index) : -1;
     if (next < 0) {
-      if (helped) {  // its Ritz rows on the team first
-        cache_star_rows(c.u, c.v, true);
-        cache_rows();
-      }
       estimate_candidate(c.u, c.v, c, scratch_, true);
       return;
     }
     const Candidate& n = queue_.at(next);
-    cache_star_rows(c.u, c.v, true);
-    cache_star_rows(n.u, n.v, true);
-    cache_rows();
     spec_index_ = next;
     spec_version_ = n.version;
     const Index nu = n.u, nv = n.v;
-    basis_.set_read_only(true);
+    basis_.set_concurrent(true);
     team_->run(2, [&](size_t i, int member) {
       Scratch& sc = team_scratch_[static_cast<size_t>(member)];
       if (i == 0)
@@ -465,7 +467,7 @@ class FastPartition {
       else
         estimate_candidate(nu, nv, spec_, sc, true);
     });
-    basis_.set_read_only(false);
+    basis_.set_concurrent(false);
   }
 
   /// The candidate of the queue's top entry, when that entry is current and its
@@ -480,54 +482,11 @@ class FastPartition {
     return top.index;
   }
 
-  /// Marks for cache_rows() the Ritz rows that estimating edge (u, v) reads: those of
-  /// the vertices of the faces around u and v (the star: a screening estimate) and,
-  /// with_correction, around those too (the hat functions of the ring: the local
-  /// correction).
-  void cache_star_rows(Index u, Index v, bool with_correction = false) {
-    for (Index c : {u, v})
-      for (Index f : mesh_.star(c))
-        if (mesh_.face_alive(f))
-          for (Index w : mesh_.face(f)) {
-            if (!inside(w)) continue;
-            want_row(slot(w));
-            if (!with_correction || w == u || w == v) continue;
-            for (Index g : mesh_.star(w))
-              if (mesh_.face_alive(g))
-                for (Index x : mesh_.face(g))
-                  if (inside(x)) want_row(slot(x));
-          }
-  }
-
-  /// Marks the Ritz row of slot s for cache_rows(), unless it is cached or marked.
-  void want_row(int s) {
-    if (basis_.cached(s) || wanted_.find(s) >= 0) return;
-    wanted_.set(s, 1);
-    wanted_rows_.push_back(s);
-  }
-
-  /// Caches the rows marked since the last call: on the team when a helper serves it and
-  /// they are work enough (each row is k^2 multiply-adds, the same on any thread).
-  void cache_rows() {
-    const size_t n = wanted_rows_.size();
-    const size_t k = static_cast<size_t>(basis_.k());
-    const size_t grain = std::max<size_t>(1, kRowsGrainWork / std::max<size_t>(1, k * k));
-    if (team_ && team_->helpers() > 0 && n > grain) {
-      team_->run((n + grain - 1) / grain, [&](size_t chunk, int) {
-        const size_t end = std::min(n, (chunk + 1) * grain);
-        for (size_t i = chunk * grain; i < end; ++i) basis_.ritz(wanted_rows_[i]);
-      });
-    } else {
-      for (int s : wanted_rows_) basis_.ritz(s);
-    }
-    wanted_rows_.clear();
-    wanted_.clear(view_.slots());
-  }
-
   /// Collapses, updates the Ritz basis exactly (k x k Rayleigh-Ritz, enriched by the
   /// local correction: StarEstimator::commit_system) and re-queues the edges whose cost
   /// changed.
   void commit(Index u, Index v, double alpha) {
+    spec_index_ = -1;  // a correction made ahead holds until the mesh changes
     Scratch& sc = scratch_;
     Eigen::MatrixXd Af, Bf, W;
     estimator_.commit_system(u, v, alpha, options_.fast.local_correction, sc, Af, Bf, W);
@@ -588,37 +547,43 @@ class FastPartition {
     rescore(edges);
   }
 
-  /// Estimates edges (u < v) into out[i] in parallel, per-thread Scratch, in edge
-  /// order (deterministic): on the team when this partition has one, else on TBB's
-  /// workers. The Ritz rows the estimates read must be cached first: ritz() refuses to
-  /// write while they run.
+  /// Estimates edges (u < v) into out[i] and their keys into keys_[i] in parallel,
+  /// per-thread Scratch, in edge order (deterministic): on the team when this partition
+  /// has one, else on TBB's workers.
   void estimate_edges(const std::vector<std::pair<Index, Index>>& edges,
                       std::vector<Candidate>& out) {
     out.resize(edges.size());
-    basis_.set_read_only(true);
+    keys_.resize(edges.size());
+    basis_.set_concurrent(true);
     const bool with_correction = !options_.fast.screening;
     if (team_) {
       const size_t chunks = (edges.size() + kRebuildGrain - 1) / kRebuildGrain;
       team_->run(chunks, [&](size_t chunk, int member) {
         Scratch& sc = team_scratch_[static_cast<size_t>(member)];
         const size_t end = std::min(edges.size(), (chunk + 1) * kRebuildGrain);
-        for (size_t i = chunk * kRebuildGrain; i < end; ++i)
+        for (size_t i = chunk * kRebuildGrain; i < end; ++i) {
           estimate_candidate(edges[i].first, edges[i].second, out[i], sc, with_correction);
+          keys_[i] = keyed(out[i]);
+        }
       });
     } else {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), kRebuildGrain),
                         [&](const tbb::blocked_range<size_t>& range) {
                           Scratch& sc = tls_.local();
-                          for (size_t i = range.begin(); i != range.end(); ++i)
+                          for (size_t i = range.begin(); i != range.end(); ++i) {
                             estimate_candidate(edges[i].first, edges[i].second, out[i], sc,
                                                with_correction);
+                            keys_[i] = keyed(out[i]);
+                          }
                         });
     }
-    basis_.set_read_only(false);
+    basis_.set_concurrent(false);
   }
 
-  /// Re-estimates the edges (u < v) around a commit: on the team (their Ritz rows
-  /// cached first) when a helper serves it, serially otherwise. (Through TBB the ~30
+  /// Re-estimates and keys the edges (u < v) around a commit: on the team when a
+  /// helper serves it, serially otherwise. On the team, the queue's top is corrected
+  /// meanwhile when it awaits its correction (it is none of these edges: their stars
+  /// changed), as correct_top() would in the next select() if it stays on top. (Through TBB the ~30
   /// edges of a commit gave no shorter wall time for 20 % more CPU, session 9: its
   /// workers sleep between commits; the team's helpers spin.)
   /// Queued in edge order either way: the output does not depend on the threads.
@@ -627,21 +592,35 @@ class FastPartition {
       for (const auto& [a, b] : edges) score_edge(a, b);
       return;
     }
-    for (const auto& [a, b] : edges) cache_star_rows(a, b);
-    cache_rows();
     rescored_.clear();
     for (const auto& [a, b] : edges) rescored_.push_back(queue_.find_or_add(a, b));
-    basis_.set_read_only(true);
-    team_->run(edges.size(), [&](size_t i, int member) {
+    keys_.resize(edges.size());
+    const int ahead = speculation_target(-1);
+    Index au = -1, av = -1;
+    if (ahead >= 0) {
+      spec_index_ = ahead;
+      spec_version_ = queue_.at(ahead).version;
+      au = queue_.at(ahead).u;
+      av = queue_.at(ahead).v;
+    }
+    basis_.set_concurrent(true);
+    // The correction first: it takes several re-estimates' time.
+    const size_t first = ahead >= 0 ? 1 : 0;
+    team_->run(edges.size() + first, [&](size_t item, int member) {
+      if (item < first) {
+        estimate_candidate(au, av, spec_, team_scratch_[static_cast<size_t>(member)], true);
+        return;
+      }
+      const size_t i = item - first;
       Candidate& c = queue_.at(rescored_[i]);
       const unsigned version = c.version + 1;
       estimate_candidate(edges[i].first, edges[i].second, c,
                          team_scratch_[static_cast<size_t>(member)], false);
       c.version = version;
+      keys_[i] = keyed(c);
     });
-    basis_.set_read_only(false);
-    for (int index : rescored_)
-      if (queue_.at(index).valid) push(index);
+    basis_.set_concurrent(false);
+    for (size_t i = 0; i < rescored_.size(); ++i) push_keyed(rescored_[i], keys_[i]);
   }
 
   EditMesh& mesh_;
@@ -669,8 +648,7 @@ class FastPartition {
   std::vector<std::pair<Index, Index>> edges_;
   std::vector<int> hat_slots_;
   std::vector<int> rescored_;  ///< rescore()'s candidate indices
-  std::vector<int> wanted_rows_;  ///< Ritz rows to cache (cache_rows()), by slot
-  SlotMap wanted_;                ///< marks the slots in wanted_rows_
+  std::vector<Keyed> keys_;    ///< the parallel estimates' keys (estimate_edges(), rescore())
   /// The threads helping with the estimates (null: none; PartitionWork::board), and a
   /// Scratch per member.
   std::shared_ptr<SpinTeam> team_;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <thread>
 
 namespace specsimp::detail {
 
@@ -35,23 +36,40 @@ void RitzBasis::reset(const Eigen::VectorXd& values, const Eigen::MatrixXd& vect
 }
 
 Eigen::Ref<const Eigen::RowVectorXd> RitzBasis::ritz(int s) const {
-  if (cache_stamp_[s] != epoch_) {
-    SPECSIMP_ASSERT(!read_only_, "Ritz row not cached before a parallel estimate");
-    cache_.row(s).noalias() = phi_.row(s) * Y_;
-    cache_stamp_[s] = epoch_;
+  std::atomic<unsigned>& stamp = cache_stamp_[static_cast<size_t>(s)];
+  unsigned seen = stamp.load(std::memory_order_acquire);
+  if (seen == epoch_) return cache_.row(s);
+  if (!concurrent_) {
+    compute_row(s);
+    return cache_.row(s);
   }
+  // Claim the row; a thread that loses the claim waits for the winner's row (a gemv of
+  // k^2, under a microsecond at the defaults).
+  if (seen != kComputing &&
+      stamp.compare_exchange_strong(seen, kComputing, std::memory_order_acquire)) {
+    compute_row(s);
+    return cache_.row(s);
+  }
+  for (int turn = 0; stamp.load(std::memory_order_acquire) != epoch_; ++turn)
+    if (turn > 64) std::this_thread::yield();
   return cache_.row(s);
 }
 
-void RitzBasis::warm_cache() const {
-  for (Eigen::Index i = 0; i < phi_.rows(); ++i) ritz(static_cast<int>(i));
+void RitzBasis::compute_row(int s) const {
+  cache_.row(s).noalias() = phi_.row(s) * Y_;
+  cache_stamp_[static_cast<size_t>(s)].store(epoch_, std::memory_order_release);
 }
 
 void RitzBasis::basis_changed() {
   ++epoch_;
+  if (epoch_ == kComputing) {  // wrapped: restamp every row as old
+    epoch_ = 1;
+    for (auto& stamp : cache_stamp_) stamp.store(0, std::memory_order_relaxed);
+  }
   if (cache_.rows() != phi_.rows() || cache_.cols() != phi_.cols()) {
     cache_.resize(phi_.rows(), phi_.cols());
-    cache_stamp_.assign(static_cast<size_t>(phi_.rows()), epoch_ - 1);
+    cache_stamp_ = std::vector<std::atomic<unsigned>>(static_cast<size_t>(phi_.rows()));
+    for (auto& stamp : cache_stamp_) stamp.store(epoch_ - 1, std::memory_order_relaxed);
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <atomic>
 #include <utility>
 #include <vector>
 
@@ -54,14 +55,14 @@ class RitzBasis {
   /// (first index, size) of each group of repeated eigenvalues (kClusterGap).
   const std::vector<std::pair<int, int>>& clusters() const { return clusters_; }
 
-  /// The Ritz vector entries at slot s (cached; see set_read_only()).
+  /// The Ritz vector entries at slot s, computed on first use after the basis changed
+  /// (one row of phi Y, k^2 multiply-adds) and cached. While set_concurrent() is on,
+  /// threads may call it at once: the first to ask for a row computes it, the others
+  /// wait for it. A row is the same whichever thread computes it.
   Eigen::Ref<const Eigen::RowVectorXd> ritz(int s) const;
-  /// The row of slot s is cached (ritz(s) only reads it).
-  bool cached(int s) const { return cache_stamp_[s] == epoch_; }
-  /// Fills the cache for every slot, so that ritz() only reads.
-  void warm_cache() const;
-  /// While set (parallel estimates), ritz() of a row not cached is an internal error.
-  void set_read_only(bool read_only) { read_only_ = read_only; }
+  /// While set (parallel estimates), ritz() takes each row it computes by an atomic
+  /// claim; the basis itself must not change meanwhile.
+  void set_concurrent(bool concurrent) { concurrent_ = concurrent; }
 
   /// The collapse of slot sv into su at alpha: row su becomes (1 - alpha) row su +
   /// alpha row sv, row sv zero (the restriction Q Phi).
@@ -109,10 +110,14 @@ class RitzBasis {
   Eigen::MatrixXd Y_;  ///< k x k accumulated Rayleigh-Ritz rotation
   int since_flush_ = 0;
   int flush_every_ = kMinFlushInterval;
+  /// A row's stamp while a thread computes it (epoch_ never reaches it).
+  static constexpr unsigned kComputing = ~0u;
+  /// ritz()'s row of slot s into the cache, stamped with epoch_ (release).
+  void compute_row(int s) const;
   mutable RowMatrix cache_;  ///< ritz() rows, valid where stamp == epoch_
-  mutable std::vector<unsigned> cache_stamp_;
+  mutable std::vector<std::atomic<unsigned>> cache_stamp_;
   unsigned epoch_ = 1;
-  bool read_only_ = false;
+  bool concurrent_ = false;
   Eigen::VectorXd lambda_;
   std::vector<std::pair<int, int>> clusters_;
   // solve_near_diagonal()'s work space: union-find parents, (group, index) pairs, the
