@@ -471,8 +471,16 @@ class FastPartition {
   }
 
   /// The candidate of the queue's top entry, when that entry is current and its
-  /// candidate (not `index`) awaits its correction; -1 otherwise.
+  /// candidate (not `index`) awaits its correction; -1 otherwise. The entries above it
+  /// that select() would drop (superseded, or of an invalid candidate) are dropped
+  /// first: the queue pops the rest in the same order.
   int speculation_target(int index) {
+    while (!queue_.empty()) {
+      const HeapEntry& top = queue_.top();
+      const Candidate& n = queue_.at(top.index);
+      if (top.index == index || (n.valid && n.version == top.version)) break;
+      queue_.pop();
+    }
     if (queue_.empty()) return -1;
     const HeapEntry& top = queue_.top();
     const Candidate& n = queue_.at(top.index);
