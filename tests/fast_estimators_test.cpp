@@ -7,7 +7,9 @@
 //    (far closer than the eigenvalues before the collapse), and the Schur correction
 //    over the merged vertex's ring is closer still;
 //  - the commit's k x k Rayleigh-Ritz problem matches the enriched (k + |S|)-dimensional
-//    problem on [Q Phi, hat functions of S] from above (it is a subspace of it).
+//    problem on [Q Phi, hat functions of S] from above (it is a subspace of it);
+//  - the basis's rows computed on demand by two threads at once are those of one thread,
+//    bit for bit.
 #include <specsimp/edit_mesh.h>
 #include <specsimp/eigen.h>
 #include <specsimp/io.h>
@@ -18,7 +20,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 #include "../src/simplify/fast/estimator.h"
@@ -290,5 +294,61 @@ TEST(FastEstimators, RayleighRitzMatchesTheDenseSolveToSecondOrder) {
     }
     const Eigen::MatrixXd G = Y.transpose() * B * Y - Eigen::MatrixXd::Identity(k, k);
     EXPECT_LT(G.cwiseAbs().maxCoeff(), 200 * eps * eps) << "eps " << eps;
+  }
+}
+
+// Two threads ask for every row of a rotated basis at once, in the same order (so
+// that one is often at a row the other is computing), over several rotations: each gets
+// the rows one thread computes alone, bit for bit, and they stay cached.
+TEST(FastEstimators, RowsComputedByTwoThreadsAtOnceAreThoseOfOne) {
+  const int n = 2000, k = 30;
+  Eigen::VectorXd lambda(k);
+  Eigen::MatrixXd vectors(n, k);
+  for (int j = 0; j < k; ++j) {
+    lambda[j] = j;
+    for (int i = 0; i < n; ++i) vectors(i, j) = std::sin(0.37 * i + 1.3 * j + 0.01 * i * j);
+  }
+  std::vector<int> local(n);
+  for (int i = 0; i < n; ++i) local[i] = i;
+  RitzBasis alone, shared;
+  alone.reset(lambda, vectors, local);
+  shared.reset(lambda, vectors, local);
+  for (int round = 0; round < 8; ++round) {
+    // A rotation (a Givens rotation per adjacent pair), so that a row is a product
+    // phi Y and not a copy; every row is stale after it.
+    Eigen::MatrixXd Yc = Eigen::MatrixXd::Identity(k, k);
+    for (int j = round % 2; j + 1 < k; j += 2) {
+      const double c = std::cos(0.1 * (j + 1 + round)), s = std::sin(0.1 * (j + 1 + round));
+      Yc(j, j) = c;
+      Yc(j + 1, j + 1) = c;
+      Yc(j, j + 1) = -s;
+      Yc(j + 1, j) = s;
+    }
+    alone.rotate(lambda, Yc, Eigen::MatrixXd(0, k), {});
+    shared.rotate(lambda, Yc, Eigen::MatrixXd(0, k), {});
+    Eigen::MatrixXd expected(n, k);
+    for (int s = 0; s < n; ++s) expected.row(s) = alone.ritz(s);
+
+    shared.set_concurrent(true);
+    Eigen::MatrixXd got[2] = {Eigen::MatrixXd(n, k), Eigen::MatrixXd(n, k)};
+    std::atomic<int> ready{0};
+    const auto ask = [&](int t) {
+      ready.fetch_add(1);
+      while (ready.load() < 2) {
+      }
+      for (int s = 0; s < n; ++s) got[t].row(s) = shared.ritz(s);
+    };
+    std::thread other(ask, 1);
+    ask(0);
+    other.join();
+    shared.set_concurrent(false);
+    for (int t = 0; t < 2; ++t)
+      for (int s = 0; s < n; ++s)
+        for (int j = 0; j < k; ++j)
+          ASSERT_EQ(got[t](s, j), expected(s, j)) << "round " << round << " thread " << t
+                                                  << " row " << s;
+    for (int s = 0; s < n; ++s)
+      for (int j = 0; j < k; ++j)
+        ASSERT_EQ(shared.ritz(s)[j], expected(s, j)) << "round " << round << " row " << s;
   }
 }
