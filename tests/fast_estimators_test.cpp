@@ -345,8 +345,8 @@ TEST(FastEstimators, RowsComputedByTwoThreadsAtOnceAreThoseOfOne) {
     for (int t = 0; t < 2; ++t)
       for (int s = 0; s < n; ++s)
         for (int j = 0; j < k; ++j)
-          ASSERT_EQ(got[t](s, j), expected(s, j)) << "round " << round << " thread " << t
-                                                  << " row " << s;
+          ASSERT_EQ(got[t](s, j), expected(s, j))
+              << "round " << round << " thread " << t << " row " << s;
     for (int s = 0; s < n; ++s)
       for (int j = 0; j < k; ++j)
         ASSERT_EQ(shared.ritz(s)[j], expected(s, j)) << "round " << round << " row " << s;

@@ -589,11 +589,11 @@ class FastPartition {
   }
 
   /// Re-estimates and keys the edges (u < v) around a commit: on the team when a
-  /// helper serves it, serially otherwise. On the team, the queue's top is corrected
+  /// helper serves it, serially otherwise. (Through TBB the ~30 edges of a commit gave
+  /// no shorter wall time for 20 % more CPU, session 9: its workers sleep between
+  /// commits; the team's helpers spin.) On the team, the queue's top is corrected
   /// meanwhile when it awaits its correction (it is none of these edges: their stars
-  /// changed), as correct_top() would in the next select() if it stays on top. (Through TBB the ~30
-  /// edges of a commit gave no shorter wall time for 20 % more CPU, session 9: its
-  /// workers sleep between commits; the team's helpers spin.)
+  /// changed), as correct_top() would in the next select() if it stays on top.
   /// Queued in edge order either way: the output does not depend on the threads.
   void rescore(const std::vector<std::pair<Index, Index>>& edges) {
     if (!team_ || team_->helpers() == 0 || !options_.fast.screening || edges.size() < 2) {
