@@ -209,7 +209,6 @@ class FastPartition {
 
   /// Exact eigenpairs of the current partition operator; Phi rows by slot.
   void refresh() {
-    spec_index_ = -1;
     std::vector<int> local;
     const Mesh sub = partition_submesh(mesh_, work_, local);
     const int n = sub.num_vertices();
@@ -384,10 +383,11 @@ class FastPartition {
 
   void push(int index) { push_keyed(index, keyed(queue_.at(index))); }
   /// Queues candidate `index` at its key computed beforehand (keyed(), with the same
-  /// spectrum: the parallel estimates key their candidates too).
+  /// spectrum: the parallel estimates key their candidates too); none when no placement
+  /// is legal.
   void push_keyed(int index, const Keyed& k) {
     const Candidate& c = queue_.at(index);
-    if (c.valid && k.placement >= 0) queue_.push({k.key, c.u, c.v, index, c.version});
+    if (k.placement >= 0) queue_.push({k.key, c.u, c.v, index, c.version});
   }
 
   /// Lazy greedy (thesis chapter 5, first item): the stored eigenvalue shifts are
@@ -564,25 +564,22 @@ class FastPartition {
     keys_.resize(edges.size());
     basis_.set_concurrent(true);
     const bool with_correction = !options_.fast.screening;
+    const auto estimate = [&](size_t i, Scratch& sc) {
+      estimate_candidate(edges[i].first, edges[i].second, out[i], sc, with_correction);
+      keys_[i] = keyed(out[i]);
+    };
     if (team_) {
       const size_t chunks = (edges.size() + kRebuildGrain - 1) / kRebuildGrain;
       team_->run(chunks, [&](size_t chunk, int member) {
         Scratch& sc = team_scratch_[static_cast<size_t>(member)];
         const size_t end = std::min(edges.size(), (chunk + 1) * kRebuildGrain);
-        for (size_t i = chunk * kRebuildGrain; i < end; ++i) {
-          estimate_candidate(edges[i].first, edges[i].second, out[i], sc, with_correction);
-          keys_[i] = keyed(out[i]);
-        }
+        for (size_t i = chunk * kRebuildGrain; i < end; ++i) estimate(i, sc);
       });
     } else {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), kRebuildGrain),
                         [&](const tbb::blocked_range<size_t>& range) {
                           Scratch& sc = tls_.local();
-                          for (size_t i = range.begin(); i != range.end(); ++i) {
-                            estimate_candidate(edges[i].first, edges[i].second, out[i], sc,
-                                               with_correction);
-                            keys_[i] = keyed(out[i]);
-                          }
+                          for (size_t i = range.begin(); i != range.end(); ++i) estimate(i, sc);
                         });
     }
     basis_.set_concurrent(false);

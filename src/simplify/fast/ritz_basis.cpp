@@ -8,7 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <thread>
+
+#include "spin_team.h"
 
 namespace specsimp::detail {
 
@@ -39,19 +40,14 @@ Eigen::Ref<const Eigen::RowVectorXd> RitzBasis::ritz(int s) const {
   std::atomic<unsigned>& stamp = cache_stamp_[static_cast<size_t>(s)];
   unsigned seen = stamp.load(std::memory_order_acquire);
   if (seen == epoch_) return cache_.row(s);
-  if (!concurrent_) {
+  // Concurrently, the row is claimed first; a thread that loses the claim waits for the
+  // winner's row (a gemv of k^2, under a microsecond at the defaults).
+  if (!concurrent_ || (seen != kComputing && stamp.compare_exchange_strong(
+                                                 seen, kComputing, std::memory_order_acquire))) {
     compute_row(s);
     return cache_.row(s);
   }
-  // Claim the row; a thread that loses the claim waits for the winner's row (a gemv of
-  // k^2, under a microsecond at the defaults).
-  if (seen != kComputing &&
-      stamp.compare_exchange_strong(seen, kComputing, std::memory_order_acquire)) {
-    compute_row(s);
-    return cache_.row(s);
-  }
-  for (int turn = 0; stamp.load(std::memory_order_acquire) != epoch_; ++turn)
-    if (turn > 64) std::this_thread::yield();
+  for (int turn = 0; stamp.load(std::memory_order_acquire) != epoch_; ++turn) wait_turn(turn);
   return cache_.row(s);
 }
 

@@ -10,10 +10,7 @@
 #endif
 
 namespace specsimp::detail {
-namespace {
 
-/// One turn of a wait: a pause instruction for the first SpinTeam::kPauses turns, then
-/// the core is yielded.
 void wait_turn(int turn) {
 #if defined(__x86_64__) || defined(__i386__)
   if (turn < SpinTeam::kPauses) {
@@ -24,8 +21,6 @@ void wait_turn(int turn) {
   (void)turn;
   std::this_thread::yield();
 }
-
-}  // namespace
 
 SpinTeam::SpinTeam(int capacity)
     : state_(static_cast<size_t>(std::max(capacity, 0))), owner_(std::this_thread::get_id()) {

@@ -17,6 +17,10 @@
 
 namespace specsimp::detail {
 
+/// One turn of a wait for another thread: a pause instruction for the first
+/// SpinTeam::kPauses turns, then the core is yielded.
+void wait_turn(int turn);
+
 /// One partition's team: its own thread (member 0, which makes it and calls run()) and
 /// up to `capacity` helpers, threads that come and serve() it while it runs.
 class SpinTeam {
