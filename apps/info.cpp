@@ -38,6 +38,7 @@ int run_info(const InfoArgs& args) {
   if (s.manifold && mesh.num_vertices() > args.k) {
     values = specsimp::cli::zero_round_off(naming_file(args.input, [&] {
       check_far_outlier(mesh, read_info.file_to_mesh);
+      check_laplacian_defined(mesh);
       const Mesh unit = unit_area_copy(mesh);
       EigenSolverOptions eo;
       eo.compute_vectors = false;

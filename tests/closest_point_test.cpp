@@ -131,8 +131,7 @@ TEST(ClosestPoint, ScaledIcosphereOntoCoarserIcosphere) {
     EXPECT_LE(r, 1.0 + 1e-12);
     EXPECT_GT(r, 0.95);
     const double d = (q.row(i) - points.row(i)).norm();
-    const double nearest_vertex =
-        (fine.V.rowwise() - points.row(i)).rowwise().norm().minCoeff();
+    const double nearest_vertex = (fine.V.rowwise() - points.row(i)).rowwise().norm().minCoeff();
     EXPECT_LE(d, nearest_vertex + 1e-12);
   }
 }
@@ -215,6 +214,37 @@ TEST(InputSurface, NearFaceHintDoesNotChangeTheClosestPoint) {
     for (Index f : {Index(0), Index(i % sphere.num_faces())})
       EXPECT_LT((surface.normal_near(q, f) - expected).norm(), 1e-12 * expected.norm());
   }
+}
+
+/// A flat disk fanned around vertex 0: `valence` triangles share it.
+Mesh fan_disk(int valence) {
+  Mesh m;
+  m.V.resize(valence + 1, 3);
+  m.V.row(0) << 0, 0, 0;
+  for (int i = 0; i < valence; ++i) {
+    const double a = 2.0 * M_PI * i / valence;
+    m.V.row(i + 1) << std::cos(a), std::sin(a), 0;
+  }
+  m.F.resize(valence, 3);
+  for (int i = 0; i < valence; ++i) m.F.row(i) << 0, i + 1, (i + 1) % valence + 1;
+  return m;
+}
+
+// Every triangle of the fan has the centre as its first corner, the point CGAL's
+// distance accelerator would take for each of them: equal points it splits one at a time,
+// which overflowed the stack from a valence of about 3 x 10^4.
+TEST(InputSurface, FanOfOneHundredThousandTrianglesAroundOneVertex) {
+  const Mesh fan = fan_disk(100000);
+  const InputSurface surface(fan);
+  const SurfacePoint centre = surface.closest(Eigen::Vector3d(0, 0, 0.5));
+  ASSERT_EQ(centre.count, 1);
+  EXPECT_EQ(centre.vertex[0], 0);
+  // Points above the rim land on the rim's vertices; the projection of the fan onto its
+  // own vertices is the identity.
+  const SpMat P = closest_point_projection(fan, fan.V);
+  for (Eigen::Index i :
+       {Eigen::Index(0), Eigen::Index(1), Eigen::Index(50000), Eigen::Index(100000)})
+    expect_unit_row(P, i, i);
 }
 
 }  // namespace

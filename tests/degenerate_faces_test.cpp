@@ -2,14 +2,18 @@
 // sound spectrum (issue: a 44-component model with 4 zero-area faces had input
 // eigenvalues of -1.2e12), and the evaluation pairs the non-zero eigenvalues.
 #include <specsimp/eigen.h>
+#include <specsimp/errors.h>
 #include <specsimp/io.h>
 #include <specsimp/metrics.h>
 #include <specsimp/operators.h>
+#include <specsimp/projection.h>
+#include <specsimp/simplify.h>
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <string>
 
 #include "test_meshes.h"
 
@@ -143,6 +147,36 @@ TEST(DegenerateFaces, PairingSkipsTheExtraZerosOfEachSide) {
   const SpectrumComparison d = compare_spectra(one, other, 15);
   EXPECT_EQ(d.compared, 3);
   EXPECT_NEAR(d.rel_err_all, 0.1, 1e-12);
+}
+
+// An icosphere scaled 1e-7 x 1e-7 x 1: every corner is within 1e-6 rad of 0 or pi, L is
+// zero, and its eigenvalues (all zero) once gave a perfect score. It is refused, alone or
+// beside a sound component, by simplify() and by the evaluation.
+TEST(DegenerateFaces, ComponentWithoutStiffnessIsRefused) {
+  Mesh needle = test::icosphere(2);
+  needle.V.col(0) *= 1e-7;
+  needle.V.col(1) *= 1e-7;
+  EXPECT_TRUE(cotan_laplacian(needle).norm() == 0.0);
+  EXPECT_THROW(check_laplacian_defined(needle), InputError);
+  SimplifyOptions o;
+  o.ratio = 0.5;
+  EXPECT_THROW(simplify(needle, o), InputError);
+  const Eigen::SparseMatrix<double> identity = closest_point_projection(needle, needle.V);
+  EXPECT_THROW(evaluate_spectral(needle, needle, identity), InputError);
+
+  const Mesh sound = test::icosphere(2);
+  Mesh both;
+  both.V.resize(2 * sound.num_vertices(), 3);
+  both.V << sound.V, needle.V.rowwise() + Eigen::RowVector3d(3, 0, 0);
+  both.F.resize(2 * sound.num_faces(), 3);
+  both.F << sound.F, sound.F.array() + sound.num_vertices();
+  try {
+    check_laplacian_defined(both);
+    ADD_FAILURE() << "a needle component was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("component 1"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(check_laplacian_defined(sound));
 }
 
 }  // namespace

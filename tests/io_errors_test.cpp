@@ -2,6 +2,9 @@
 // corrupted and lying files, unwritable outputs (include/specsimp/io.h).
 #include "io_test_support.h"
 
+#include <cmath>
+#include <string>
+
 namespace specsimp {
 namespace {
 
@@ -111,6 +114,25 @@ TEST_F(IoTest, DegenerateFaces) {
   expect_read_error(write("rep.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -2\n"), "twice");
   expect_read_error(write("short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n"),
                     "fewer than 4");
+}
+
+// One polygon of 200,000 corners: read in linear-log time (a pairwise check of distinct
+// corners took minutes from 10^5 corners); a repeated corner is named as for a triangle.
+TEST_F(IoTest, LongPolygonsAreReadAndTheirRepeatedCornersNamed) {
+  const int n = 200000;
+  std::string off = "OFF\n" + std::to_string(n) + " 1 0\n";
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n;
+    off += std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
+  }
+  std::string face = std::to_string(n);
+  for (int i = 0; i < n; ++i) face += " " + std::to_string(i);
+  const Mesh m = read_mesh(write("long.off", off + face + "\n"));
+  EXPECT_EQ(m.num_faces(), n - 2);
+  // Corners 7 and 150000 repeat vertices 5 and 3: the first repeat in the list is named.
+  std::string twice = std::to_string(n);
+  for (int i = 0; i < n; ++i) twice += " " + std::to_string(i == 7 ? 5 : i == 150000 ? 3 : i);
+  expect_read_error(write("long_twice.off", off + twice + "\n"), "uses vertex 5 twice");
 }
 
 TEST_F(IoTest, HeaderClaimingTooMuch) {

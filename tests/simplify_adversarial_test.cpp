@@ -115,6 +115,45 @@ TEST(SimplifyHighValence, FanDiskIsFast) {
 TEST(SimplifyHighValence, BiconeIsFast) { simplify_checked(bicone(kValence), halving()); }
 
 // Before: 60 + 4 (one sphere a tetrahedron).
+// The library computes at a power-of-two scale of its own (scale_exponent()): the same
+// mesh in any unit gives the same output, scaled alike, and the same P. Outside about
+// [2^-20, 2^30] absolute thresholds changed the collapses (L_evd 8x worse at 2^-25), and
+// beyond [1e-80, 1e77] squared areas under- or overflowed.
+TEST(SimplifyUnits, OutputDoesNotDependOnThePowerOfTwoScale) {
+  const Mesh sphere = test::icosphere(3);
+  SimplifyOptions o;
+  o.target_vertices = 200;
+  o.threads = 1;
+  const SimplifyResult reference = simplify(sphere, o);
+  ASSERT_TRUE(reference.reached_target);
+  for (const int e : {-900, -200, -25, 40, 300, 900}) {
+    Mesh scaled = sphere;
+    scale_by_power_of_two(scaled, e);
+    SCOPED_TRACE("scale 2^" + std::to_string(e));
+    SimplifyResult r;
+    ASSERT_NO_THROW(r = simplify(scaled, o));
+    scale_by_power_of_two(r.mesh, -e);
+    EXPECT_EQ(r.mesh.V, reference.mesh.V);
+    EXPECT_EQ(r.mesh.F, reference.mesh.F);
+    EXPECT_EQ(Eigen::MatrixXd(r.P), Eigen::MatrixXd(reference.P));
+  }
+}
+
+TEST(SimplifyUnits, ScaleExponentBringsTheExtentToOneTwo) {
+  Mesh m = test::icosphere(1);  // extent 2 (radius 1)
+  EXPECT_EQ(scale_exponent(m), -1);
+  scale_by_power_of_two(m, -700);
+  EXPECT_EQ(scale_exponent(m), 699);
+  Mesh far = test::icosphere(1);  // radius 2^-300 at 1e10 from the origin
+  scale_by_power_of_two(far, -300);
+  far.V.col(0).array() += 1e10;
+  const int e = scale_exponent(far);
+  Mesh moved = far;
+  scale_by_power_of_two(moved, e);
+  EXPECT_LE(moved.V.cwiseAbs().maxCoeff(), std::ldexp(1.0, 200));  // positions stay in range
+  EXPECT_EQ(scale_exponent(Mesh()), 0);
+}
+
 TEST(SimplifyComponents, TwoIdenticalSpheresEndAlike) {
   const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
   SimplifyOptions o;
@@ -176,8 +215,8 @@ TEST(ComponentTargets, PositiveAreaComponentsTakeWhatZeroAreaOnesCannot) {
 
 TEST(ComponentTargets, AllZeroOrNonFiniteAreasShareByVertexCount) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const std::vector<double>& area : {std::vector<double>{0.0, 0.0},
-                                          std::vector<double>{nan, 0.0},
+  for (const std::vector<double>& area :
+       {std::vector<double>{0.0, 0.0}, std::vector<double>{nan, 0.0},
                                           std::vector<double>{HUGE_VAL, HUGE_VAL}}) {
     const std::vector<Index> t = detail::component_targets(area, {30, 10}, 20);
     EXPECT_EQ(t[0], 15);

@@ -35,4 +35,10 @@ double cotangent(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen
 bool face_cotangents(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
                      const Eigen::Vector3d& p2, Eigen::Vector3d* cot);
 
+/// Throws InputError when cotan_laplacian() is zero on a whole connected component: every
+/// face of it is degenerate in face_cotangents()'s sense (a needle with corners within
+/// about 1e-6 radians of 0 or pi, at any scale). Such a component has no spectrum to
+/// keep or to compare; its eigenvalues would all be zero.
+void check_laplacian_defined(const Mesh& mesh);
+
 }  // namespace specsimp

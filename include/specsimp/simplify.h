@@ -128,10 +128,11 @@ struct FastOptions {
   /// four pairs of runs, bench/results/speed.md).
   /// The next run starts with that very refresh: the same output either way.
   bool take_turns = true;
-  /// Partitioned meshes: the partitions stop at global_stage x target vertices and one
-  /// partition over the whole mesh takes it to the target, keeping the global low
-  /// spectrum (armadillo 49,990 -> 1,500, 5 partitions: L_evd 1-15 0.0024 -> 0.0012,
-  /// bench/results/quality-real.md). At most 1: no global stage.
+  /// Partitioned meshes: the partitions stop at global_stage x target vertices (with the
+  /// automatic partition count, SimplifyOptions::partitions 0, earlier when they hold
+  /// 1,000 vertices each: p x 1,000 vertices, at most 20,000), and one partition over the
+  /// whole mesh takes it to the target, keeping the global low spectrum. At most 1: no
+  /// global stage.
   double global_stage = 2.0;
   /// One-partition meshes: the level stops at final_stage x target vertices and a
   /// final stage takes it to the target tracking more eigenvalues (global_k, by default
@@ -308,7 +309,8 @@ struct SimplifyPlan {
   /// The fast engine on more than one partition with FastOptions::global_stage > 1 (the
   /// global stage), or on one with FastOptions::final_stage > 1 (the final stage).
   bool global_stage = false;
-  /// Vertices at which the partition levels stop: round(global_stage x target), or
+  /// Vertices at which the partition levels stop: round(global_stage x target) (at
+  /// least min(partitions x 1,000, 20,000) with the automatic partition count), or
   /// round(final_stage x target) on one partition, within [target, #vertices - 1] with
   /// a global or final stage; the target without one.
   Index global_stage_from = 0;

@@ -51,16 +51,40 @@ double parse_coordinate(const std::string& path, std::size_t line, std::size_t v
 
 void check_distinct_corners(const std::string& path, std::size_t line, std::size_t face,
                             const std::vector<long long>& corners) {
-  // Faces are short: a quadratic check beats sorting a copy.
-  for (std::size_t i = 1; i < corners.size(); ++i)
+  // A triangle or quad compares its pairs; a long polygon sorts a copy (linear-log, where
+  // comparing pairs took minutes on a polygon of 10^6 corners).
+  constexpr std::size_t kPairwiseUpTo = 16;
+  long long repeated = 0;
+  bool found = false;
+  if (corners.size() <= kPairwiseUpTo) {
+    for (std::size_t i = 1; i < corners.size() && !found; ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (corners[i] == corners[j]) {
-        const std::string what = "face " + std::to_string(face) + " uses vertex " +
-                                 std::to_string(corners[i]) + " twice";
+          repeated = corners[i];
+          found = true;
+          break;
+        }
+  } else {
+    // The message names the corner whose earlier twin comes first in the list, as the
+    // pairwise scan does: the repeat with the smallest second position.
+    std::vector<std::pair<long long, std::size_t>> sorted(corners.size());
+    for (std::size_t i = 0; i < corners.size(); ++i) sorted[i] = {corners[i], i};
+    std::sort(sorted.begin(), sorted.end());
+    std::size_t first_repeat = corners.size();
+    for (std::size_t i = 1; i < sorted.size(); ++i)
+      if (sorted[i].first == sorted[i - 1].first && sorted[i].second < first_repeat)
+        first_repeat = sorted[i].second;
+    if (first_repeat < corners.size()) {
+      repeated = corners[first_repeat];
+      found = true;
+    }
+  }
+  if (!found) return;
+  const std::string what =
+      "face " + std::to_string(face) + " uses vertex " + std::to_string(repeated) + " twice";
         if (line) fail_at(path, line, what);
         fail(path, what);
       }
-}
 
 Mesh mesh_from_soup(const std::string& path, const PolygonSoup& soup, ReadInfo* info) {
   const std::size_t nv = soup.points.size();

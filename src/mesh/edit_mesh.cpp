@@ -43,6 +43,25 @@ inline double spoke_cosine(const Eigen::Vector3d& n1, const Eigen::Vector3d& n2)
   return std::isnan(c) ? 1.0 : c;
 }
 
+/// Stars up to this many faces are searched pair by pair; larger ones (a vertex of high
+/// valence) are sorted instead, so that a check costs O(d log d), not O(d^2).
+constexpr size_t kFewFaces = 32;
+
+/// The distinct entries of `all` in the order of their first appearance.
+void distinct_in_order(std::vector<Index>& all) {
+  thread_local std::vector<std::pair<Index, size_t>> order;
+  order.clear();
+  for (size_t i = 0; i < all.size(); ++i) order.emplace_back(all[i], i);
+  std::sort(order.begin(), order.end());
+  order.erase(std::unique(order.begin(), order.end(),
+                          [](const auto& a, const auto& b) { return a.first == b.first; }),
+              order.end());
+  std::sort(order.begin(), order.end(),
+            [](const auto& a, const auto& b) { return a.second < b.second; });
+  all.clear();
+  for (const auto& o : order) all.push_back(o.first);
+}
+
 /// Largest normal angle over the spoke edges (center, w) of a set of triangles that
 /// all contain `center`. corners[i] are the triangle's positions with center first.
 double max_spoke_angle(const std::vector<std::array<Index, 3>>& tris,
@@ -55,6 +74,7 @@ double max_spoke_angle(const std::vector<std::array<Index, 3>>& tris,
     normal[i] = tri_normal(corners[i][0], corners[i][1], corners[i][2]);
   bool any = false;
   double lowest = 1.0;
+  if (tris.size() <= kFewFaces) {
   for (size_t i = 0; i < tris.size(); ++i)
     for (size_t j = i + 1; j < tris.size(); ++j) {
       // shared spoke: a vertex other than center in both triangles
@@ -65,6 +85,28 @@ double max_spoke_angle(const std::vector<std::array<Index, 3>>& tris,
       any = true;
       lowest = std::min(lowest, spoke_cosine(normal[i], normal[j]));
     }
+  return any ? std::acos(lowest) : 0.0;
+}
+  // A large star: the triangles on each spoke, by sorting (spoke vertex, triangle); the
+  // same pairs as above, so the same minimum.
+  thread_local std::vector<std::pair<Index, size_t>> on_spoke;
+  on_spoke.clear();
+  for (size_t i = 0; i < tris.size(); ++i)
+    for (Index a : tris[i])
+      if (a != center) on_spoke.emplace_back(a, i);
+  std::sort(on_spoke.begin(), on_spoke.end());
+  for (size_t first = 0; first < on_spoke.size();) {
+    size_t last = first + 1;
+    while (last < on_spoke.size() && on_spoke[last].first == on_spoke[first].first) ++last;
+    for (size_t i = first; i < last; ++i)
+      for (size_t j = i + 1; j < last; ++j)
+        if (on_spoke[i].second != on_spoke[j].second) {
+          any = true;
+          lowest = std::min(lowest,
+                            spoke_cosine(normal[on_spoke[i].second], normal[on_spoke[j].second]));
+        }
+    first = last;
+  }
   return any ? std::acos(lowest) : 0.0;
 }
 
@@ -158,11 +200,13 @@ std::vector<Index> EditMesh::neighbors(Index v) const {
 
 void EditMesh::neighbors(Index v, std::vector<Index>& out) const {
   out.clear();
+  const bool few = star_[v].size() <= kFewFaces;
   for (Index f : star_[v]) {
     if (!face_alive_[f]) continue;
     for (Index w : faces_[f])
-      if (w != v && std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
+      if (w != v && (!few || std::find(out.begin(), out.end(), w) == out.end())) out.push_back(w);
   }
+  if (!few) distinct_in_order(out);
 }
 
 int EditMesh::edge_face_count(Index u, Index v) const {
@@ -176,6 +220,20 @@ int EditMesh::edge_face_count(Index u, Index v) const {
 
 bool EditMesh::is_boundary_vertex(Index v) const {
   // v is on the boundary iff some spoke (v, w) has exactly one face.
+  if (star_[v].size() > kFewFaces) {
+    thread_local std::vector<Index> ends;  // each spoke's far end, once per face on it
+    ends.clear();
+    for (Index f : star_[v]) {
+      if (!face_alive_[f]) continue;
+      for (Index w : faces_[f])
+        if (w != v) ends.push_back(w);
+    }
+    std::sort(ends.begin(), ends.end());
+    for (size_t i = 0; i < ends.size(); ++i)
+      if ((i == 0 || ends[i - 1] != ends[i]) && (i + 1 == ends.size() || ends[i + 1] != ends[i]))
+        return true;
+    return false;
+  }
   thread_local std::vector<std::pair<Index, int>> spokes;
   spokes.clear();
   for (Index f : star_[v]) {
@@ -213,11 +271,23 @@ bool EditMesh::link_condition_ok(Index u, Index v) const {
   }
   if (opposite.empty()) return false;
   int common = 0;
+  if (nu.size() + nv.size() <= 2 * kFewFaces) {
   for (Index w : nu) {
     if (w == v) continue;
     if (std::find(nv.begin(), nv.end(), w) != nv.end()) {
       ++common;
       if (std::find(opposite.begin(), opposite.end(), w) == opposite.end()) return false;
+    }
+  }
+  } else {  // a high-valence end: the same count by binary searches in sorted copies
+    thread_local std::vector<Index> sorted_v;
+    sorted_v.assign(nv.begin(), nv.end());
+    std::sort(sorted_v.begin(), sorted_v.end());
+    std::sort(opposite.begin(), opposite.end());
+    for (Index w : nu) {
+      if (w == v || !std::binary_search(sorted_v.begin(), sorted_v.end(), w)) continue;
+      ++common;
+      if (!std::binary_search(opposite.begin(), opposite.end(), w)) return false;
     }
   }
   if (common != static_cast<int>(opposite.size())) return false;

@@ -115,6 +115,34 @@ SurfacePoint barycentric(const Mesh& mesh, Index f, const Eigen::Vector3d& q) {
   return row;
 }
 
+/// The points CGAL's distance-query accelerator (a Kd-tree) starts a query from: every
+/// distinct corner position once, with the first triangle that has it as its first
+/// corner (CGAL's own choice of points), else the first that has it. CGAL's own set holds
+/// each triangle's first corner: where many triangles share a corner its equal points,
+/// which the Kd-tree's sliding-midpoint splitter separates one at a time, overflowed the
+/// stack (from a valence of about 3 x 10^4), and a fan of N triangles around one vertex
+/// gave every query that vertex to start from: N boxes to visit. The hint only starts
+/// the search; the closest point is exact either way.
+std::vector<Tree::Point_and_primitive_id> hint_points(const std::vector<Triangle>& triangles) {
+  const std::size_t nf = triangles.size();
+  std::vector<std::size_t> order(3 * nf);  // corner c of triangle f is entry c * nf + f
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto point = [&](std::size_t i) -> const Point& {
+    return triangles[i % nf].vertex(static_cast<int>(i / nf));
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return point(a) < point(b); });
+  order.erase(std::unique(order.begin(), order.end(),
+                          [&](std::size_t a, std::size_t b) { return point(a) == point(b); }),
+              order.end());
+  std::sort(order.begin(), order.end());
+  std::vector<Tree::Point_and_primitive_id> hints;
+  hints.reserve(order.size());
+  for (const std::size_t i : order)
+    hints.emplace_back(point(i), triangles.cbegin() + static_cast<std::ptrdiff_t>(i % nf));
+  return hints;
+}
+
 }  // namespace
 
 struct InputSurface::Impl {
@@ -143,7 +171,8 @@ InputSurface::InputSurface(const Mesh& mesh) {
     // built lazily on the first query, which must not race between threads.
     impl->tree.insert(impl->triangles.cbegin(), impl->triangles.cend());
     impl->tree.build();
-    impl->tree.accelerate_distance_queries();
+    const std::vector<Tree::Point_and_primitive_id> hints = hint_points(impl->triangles);
+    impl->tree.accelerate_distance_queries(hints.cbegin(), hints.cend());
   }
   impl_ = std::move(impl);
 }

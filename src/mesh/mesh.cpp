@@ -131,7 +131,8 @@ MeshStats mesh_stats(const Mesh& mesh) {
       ++s.non_manifold_edges;
       const Index a = static_cast<Index>(key >> 32), b = static_cast<Index>(key & 0xffffffffu);
       if (s.first_non_manifold_edge[0] < 0 ||
-          std::make_pair(a, b) < std::make_pair(s.first_non_manifold_edge[0], s.first_non_manifold_edge[1])) {
+          std::make_pair(a, b) <
+              std::make_pair(s.first_non_manifold_edge[0], s.first_non_manifold_edge[1])) {
         s.first_non_manifold_edge[0] = a;
         s.first_non_manifold_edge[1] = b;
       }
@@ -226,20 +227,49 @@ std::string describe_non_manifold(const MeshStats& stats) {
          " non-manifold vertices" + where + ")";
 }
 
+int scale_exponent(const Mesh& mesh) {
+  if (mesh.V.rows() == 0 || !mesh.V.allFinite()) return 0;
+  // Halves, so that the extent of coordinates near +-DBL_MAX does not overflow.
+  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff() * 0.5;
+  const Eigen::RowVector3d hi = mesh.V.colwise().maxCoeff() * 0.5;
+  const double half_extent = (hi - lo).maxCoeff();
+  const double magnitude = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
+  const double size = half_extent > 0.0 ? half_extent : magnitude;
+  if (!(size > 0.0)) return 0;
+  int p = 0;
+  std::frexp(size, &p);  // size = m 2^p, m in [0.5, 1): 2^(1-p) (2 size) lies in [1, 2)
+  int e = -p;
+  // A small mesh far from the origin: keep its coordinates below 2^200 after scaling, so
+  // that products of positions (plane offsets, their squares) stay in range.
+  int q = 0;
+  std::frexp(magnitude, &q);  // half the largest magnitude: below 2^q
+  return std::min(e, 199 - q);
+}
+
+void scale_by_power_of_two(Mesh& mesh, int e) {
+  if (e == 0) return;
+  mesh.V = mesh.V.unaryExpr([e](double x) { return std::ldexp(x, e); }).eval();
+}
+
 double normalize_unit_area(Mesh& mesh) {
+  // At the library's scale first (exact), so that the area neither under- nor overflows.
+  const int e = scale_exponent(mesh);
+  scale_by_power_of_two(mesh, e);
   const double area = surface_area(mesh);
   if (!(area > 0.0) || !std::isfinite(area))
     throw InputError("mesh has zero or non-finite surface area; cannot normalise to unit area");
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (Index f = 0; f < mesh.num_faces(); ++f) {
-    const Eigen::Vector3d c = (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) +
-                               mesh.V.row(mesh.F(f, 2))).transpose() / 3.0;
+    const Eigen::Vector3d c =
+        (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2)))
+            .transpose() /
+        3.0;
     centroid += face_area(mesh, f) * c;
   }
   centroid /= area;
   const double scale = 1.0 / std::sqrt(area);
   mesh.V = ((mesh.V.rowwise() - centroid.transpose()) * scale).eval();
-  return scale;
+  return std::ldexp(scale, e);
 }
 
 Index far_outlier_vertex(const Mesh& mesh, double* ratio) {

@@ -19,9 +19,27 @@ std::string joined(std::string what, const std::string& more, const char* separa
   return what.empty() ? more : what + separator + more;
 }
 
+/// Holds a mesh at the library's scale (scale_exponent()) while it lives, and puts it back
+/// at its own scale (exactly) when it goes, on a refusal too.
+class AtLibraryScale {
+ public:
+  explicit AtLibraryScale(Mesh& mesh) : mesh_(mesh), e_(scale_exponent(mesh)) {
+    scale_by_power_of_two(mesh_, e_);
+  }
+  ~AtLibraryScale() { scale_by_power_of_two(mesh_, -e_); }
+  AtLibraryScale(const AtLibraryScale&) = delete;
+  AtLibraryScale& operator=(const AtLibraryScale&) = delete;
+
+ private:
+  Mesh& mesh_;
+  int e_;
+};
+
 }  // namespace
 
 Preparation prepare_mesh(Mesh& mesh, const PrepareOptions& options) {
+  // Zero areas and coincident vertices are told at a scale where no area underflows.
+  const AtLibraryScale scaled(mesh);
   const std::string prefix = options.name.empty() ? "" : options.name + ": ";
   const Index before = mesh.num_vertices();
   Preparation p;
@@ -62,8 +80,7 @@ Preparation prepare_mesh(Mesh& mesh, const PrepareOptions& options) {
     throw InputError(
         prefix + "component " + std::to_string(repair.first_non_orientable_component) + " (" +
         detail::counted(repair.first_non_orientable_faces, "face", "faces") + ", face " +
-        std::to_string(face) +
-        " of " + options.face_source + " among them) is not orientable " +
+        std::to_string(face) + " of " + options.face_source + " among them) is not orientable " +
         "(a Moebius strip or similar" +
         (others > 0 ? "; " + detail::counted(others, "other component is", "other components are") +
                           " not orientable either"
@@ -72,9 +89,9 @@ Preparation prepare_mesh(Mesh& mesh, const PrepareOptions& options) {
   }
   if (mesh.num_faces() == 0 && repair.dropped_components > 0)
     throw InputError(prefix + "no component is orientable (" +
-                     detail::counted(repair.dropped_components, "component", "components") +
-                     ", " + detail::counted(repair.dropped_faces, "face", "faces") +
-                     ", all dropped); " + options.all_dropped_hint);
+                     detail::counted(repair.dropped_components, "component", "components") + ", " +
+                     detail::counted(repair.dropped_faces, "face", "faces") + ", all dropped); " +
+                     options.all_dropped_hint);
   if (repair.zero_area_faces > 0) {
     // A vertex with no area around it has no mass: the eigenproblem would be singular.
     std::vector<double> area(static_cast<size_t>(mesh.num_vertices()), 0.0);
@@ -82,13 +99,13 @@ Preparation prepare_mesh(Mesh& mesh, const PrepareOptions& options) {
       for (int c = 0; c < 3; ++c) area[mesh.F(f, c)] += face_area(mesh, f);
     for (Index v = 0; v < mesh.num_vertices(); ++v)
       if (area[v] == 0.0)
-        throw InputError(prefix + "vertex " + std::to_string(v) +
+        throw InputError(
+            prefix + "vertex " + std::to_string(v) +
                          " of the repaired mesh has only zero-area faces (" +
-                         detail::counted(repair.zero_area_faces, "zero-area face",
-                                         "zero-area faces") +
+            detail::counted(repair.zero_area_faces, "zero-area face", "zero-area faces") +
                          " in all)");
-    p.changes =
-        joined(p.changes,
+    p.changes = joined(
+        p.changes,
                (repair.zero_area_faces == 1
                     ? std::string("1 face has zero area (face ")
                     : std::to_string(repair.zero_area_faces) + " faces have zero area (first: face ") +

@@ -82,9 +82,10 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
                                      const Eigen::SparseMatrix<double>& P,
                                      const EvaluationOptions& options) {
   check_projection(P, coarse.num_vertices(), fine_vectors.rows());
+  check_laplacian_defined(coarse);
   const Mesh c = unit_area_copy(coarse);
-  const int k = std::min<int>({options.k_eval, c.num_vertices() - 1,
-                               static_cast<int>(fine_values.size())});
+  const int k =
+      std::min<int>({options.k_eval, c.num_vertices() - 1, static_cast<int>(fine_values.size())});
   if (k < 1) throw InputError("coarse mesh too small to evaluate");
   // One eigenpair more than used, as for the fine mesh (cut_gap): a mesh evaluated
   // against itself then gives the same values on both sides, not two solves' round-off.
@@ -119,6 +120,7 @@ SpectralEvaluation evaluate_spectral(const Mesh& fine, const Mesh& coarse,
                                      const Eigen::SparseMatrix<double>& P,
                                      const EvaluationOptions& options) {
   check_projection(P, coarse.num_vertices(), fine.num_vertices());
+  check_laplacian_defined(fine);
   const Mesh f = unit_area_copy(fine);
   const int k = std::min<int>({options.k_eval, coarse.num_vertices() - 1, f.num_vertices() - 1});
   if (k < 1) throw InputError("mesh too small to evaluate");
@@ -128,9 +130,8 @@ SpectralEvaluation evaluate_spectral(const Mesh& fine, const Mesh& coarse,
   return evaluate_spectral(fine_eigs.values, fine_eigs.vectors, coarse, P, options);
 }
 
-Eigen::VectorXd heat_kernel_signature(const Eigen::VectorXd& values,
-                                      const Eigen::MatrixXd& vectors, Index reference,
-                                      double t) {
+Eigen::VectorXd heat_kernel_signature(const Eigen::VectorXd& values, const Eigen::MatrixXd& vectors,
+                                      Index reference, double t) {
   if (vectors.cols() != values.size())
     throw ParameterError("heat kernel: eigenvalue and eigenvector counts differ");
   if (reference < 0 || reference >= vectors.rows())

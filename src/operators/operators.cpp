@@ -1,7 +1,9 @@
+#include <specsimp/errors.h>
 #include <specsimp/operators.h>
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace specsimp {
@@ -65,6 +67,30 @@ Eigen::VectorXd barycentric_mass(const Mesh& mesh) {
     for (int c = 0; c < 3; ++c) m[mesh.F(f, c)] += third;
   }
   return m;
+}
+
+void check_laplacian_defined(const Mesh& mesh) {
+  Index components = 0;
+  const std::vector<Index> label = component_labels(mesh, &components);
+  std::vector<char> stiff(static_cast<size_t>(components), 0);
+  std::vector<Index> faces(static_cast<size_t>(components), 0);
+  Eigen::Vector3d cot;
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Index c = label[mesh.F(f, 0)];
+    ++faces[c];
+    if (!stiff[c])
+      stiff[c] = face_cotangents(mesh.V.row(mesh.F(f, 0)).transpose(),
+                                 mesh.V.row(mesh.F(f, 1)).transpose(),
+                                 mesh.V.row(mesh.F(f, 2)).transpose(), &cot);
+  }
+  for (Index c = 0; c < components; ++c)
+    if (faces[c] > 0 && !stiff[c])
+      throw InputError(
+          (components > 1 ? "component " + std::to_string(c) + ": every one of its "
+                          : std::string("every one of the ")) +
+          std::to_string(faces[c]) +
+          " faces is numerically degenerate (zero area, or a corner within about 1e-6 rad of 0 "
+          "or 180 degrees), so its Laplacian is zero and it has no spectrum");
 }
 
 }  // namespace specsimp

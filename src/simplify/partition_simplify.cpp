@@ -480,8 +480,8 @@ class LevelRunner {
     auto pass = [&] {
       arena_.execute([&] {
         tbb::parallel_for(
-            0, helping ? plan_.threads : static_cast<int>(pieces.size()),
-            [&](int) { worker(); }, tbb::simple_partitioner());
+            0, helping ? plan_.threads : static_cast<int>(pieces.size()), [&](int) { worker(); },
+            tbb::simple_partitioner());
       });
     };
     try {
@@ -582,9 +582,8 @@ class LevelRunner {
   bool global_done_ = false;
 };
 
-}  // namespace
-
-SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
+/// simplify() on a mesh at the library's scale (scale_exponent() 0).
+SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options) {
   const auto t_start = Clock::now();
   SimplifyResult result;
   result.plan = plan_simplify(input, options);
@@ -619,6 +618,18 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
   reporter.set_level(0, 0);
   reporter.complete();
   report_or_stop(reporter, SimplifyPhase::Finishing, result.mesh.num_vertices(), 0.0);
+  return result;
+}
+
+}  // namespace
+
+SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
+  const int e = scale_exponent(input);
+  if (e == 0) return simplify_scaled(input, options);
+  Mesh scaled = input;
+  scale_by_power_of_two(scaled, e);
+  SimplifyResult result = simplify_scaled(scaled, options);
+  scale_by_power_of_two(result.mesh, -e);
   return result;
 }
 

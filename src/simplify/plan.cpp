@@ -1,6 +1,7 @@
 // simplify()'s first steps: the table of methods, the checks of the input and the
 // options, and the plan they resolve into (partitions, levels, global stage).
 #include <specsimp/errors.h>
+#include <specsimp/operators.h>
 #include <specsimp/simplify.h>
 
 #include <tbb/info.h>
@@ -33,6 +34,7 @@ void check_input(const Mesh& input) {
                      " (vertex indices are 0-based after dropping unreferenced vertices)");
   if (!stats.oriented)
     throw InputError("mesh is not consistently oriented (orient_consistently() can repair it)");
+  check_laplacian_defined(input);
 }
 
 void check_fast_options(const FastOptions& fast) {
@@ -89,6 +91,12 @@ constexpr double kOnePartitionStepWeight = 2.0;
 constexpr double kOnePartitionGeometricWeight = 30.0;
 constexpr double kPartitionedGeometricWeight = 300.0;
 
+/// The global stage's start on partitioned meshes: no later than when a partition holds
+/// this many vertices...
+constexpr Index kGlobalStagePartitionVertices = 1000;
+/// ...unless that is more than this many vertices over the whole mesh.
+constexpr Index kGlobalStageMaxStart = 20000;
+
 /// FastOptions::global_k, or target / 20 within [k, 100] (partitioned) or 2k (one
 /// partition: the final stage); at most target / 3, at least 1.
 int global_stage_k(const SimplifyPlan& plan, const FastOptions& fast, bool one_partition) {
@@ -120,11 +128,18 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
   const bool one = p == 1;
   const double factor = one ? options.fast.final_stage : options.fast.global_stage;
   plan.global_stage = plan.method == SimplifyMethod::Fast && factor > 1.0;
+  Index stage_from = static_cast<Index>(std::llround(factor * plan.target));
+  // On partitions of the automatic count the global stage also starts before a partition
+  // holds fewer than kGlobalStagePartitionVertices vertices: below that, a partition's k
+  // eigenpairs say little of the whole mesh's low spectrum (at 1 % of the input and less,
+  // the partitions reduced themselves to 150-200 vertices each). The start stays at most
+  // kGlobalStageMaxStart: a larger whole-mesh stage takes the partitions' parallel work.
+  // Partitions the caller counted (SimplifyOptions::partitions) keep global_stage alone.
+  if (!one && options.partitions == 0)
+    stage_from = std::max(stage_from,
+                          std::min<Index>(p * kGlobalStagePartitionVertices, kGlobalStageMaxStart));
   plan.global_stage_from =
-      plan.global_stage
-          ? std::clamp<Index>(static_cast<Index>(std::llround(factor * plan.target)), plan.target,
-                              n - 1)
-          : plan.target;
+      plan.global_stage ? std::clamp<Index>(stage_from, plan.target, n - 1) : plan.target;
   plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast, one) : 0;
   if (plan.method == SimplifyMethod::Fast) {
     plan.step_weight = options.fast.step_weight >= 0.0 ? options.fast.step_weight

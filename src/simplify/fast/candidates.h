@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <tuple>
@@ -23,7 +24,11 @@ struct Candidate {
   bool valid = false;       ///< some placement is legal and the edge exists
   bool corrected = false;   ///< shifts include the local correction (or it is off)
   unsigned version = 0;     ///< bumped at every re-estimate; older heap entries are stale
-  unsigned stamp = 0;       ///< its ends' star stamps (summed) when it was estimated
+  /// Its ends' (u, v) star stamps when it was estimated, and how many changes of each
+  /// end's star the estimate stands: none at an ordinary end, a share of the faces at a
+  /// high-valence one (FastPartition::star_slack()).
+  std::array<unsigned, 2> stamp{{0u, 0u}};
+  std::array<unsigned, 2> slack{{0u, 0u}};
 };
 
 struct HeapEntry {

@@ -181,9 +181,20 @@ class FastPartition {
     }
   }
 
-  /// Changes whenever the star of u or of v changes (commit() bumps the stamps).
-  unsigned star_stamp(Index u, Index v) const {
-    return star_stamp_[slot(u)] + star_stamp_[slot(v)];
+  /// Changes of v's star an estimate of one of its edges stands before it is estimated
+  /// again: none at an ordinary vertex; an eighth of its faces at a high-valence one.
+  /// Every collapse beside such a vertex takes a face or two from its star, and
+  /// re-estimating all its edges after each of them cost O(valence) estimates per
+  /// collapse (a disk fanned around one vertex of valence 20,000: minutes).
+  unsigned star_slack(Index v) const {
+    return high_valence(mesh_, v) ? static_cast<unsigned>(mesh_.star(v).size() / 8) : 0u;
+  }
+
+  /// The star of an end changed more than the candidate's estimate stands (commit()
+  /// bumps the stamps); the unsigned differences count the changes across a wrap.
+  bool stale(const Candidate& c) const {
+    return star_stamp_[slot(c.u)] - c.stamp[0] > c.slack[0] ||
+           star_stamp_[slot(c.v)] - c.stamp[1] > c.slack[1];
   }
 
   /// mesh_.neighbors(v, out), in the same order, in O(valence) rather than its
@@ -213,7 +224,8 @@ class FastPartition {
     const Mesh sub = partition_submesh(mesh_, work_, local);
     const int n = sub.num_vertices();
     basis_.clear(static_cast<Eigen::Index>(work_.vertices.size()));
-    refresh_at_ = static_cast<Index>(std::floor((1.0 - options_.fast.refresh_fraction) * work_.alive));
+    refresh_at_ =
+        static_cast<Index>(std::floor((1.0 - options_.fast.refresh_fraction) * work_.alive));
     if (n < 3) return;
     const int k = std::min(work_.k > 0 ? work_.k : options_.k, n - 1);
     EigenSolverOptions eo;
@@ -257,7 +269,8 @@ class FastPartition {
     c.geo.assign(alphas.size(), 0.0);
     c.area.assign(alphas.size(), 0.0);
     c.valid = false;
-    c.stamp = star_stamp(u, v);
+    c.stamp = {{star_stamp_[slot(u)], star_stamp_[slot(v)]}};
+    c.slack = {{star_slack(u), star_slack(v)}};
     c.corrected = with_correction || !options_.fast.local_correction;
     // A screening estimate skips the legality checks (a good part of its cost): the
     // candidate is checked when it reaches the top of the queue and is corrected.
@@ -401,7 +414,7 @@ class FastPartition {
       queue_.pop();
       Candidate& c = queue_.at(top.index);
       if (!c.valid || c.version != top.version) continue;  // superseded
-      if (c.stamp != star_stamp(c.u, c.v)) {               // a high-valence edge whose star changed
+      if (stale(c)) {                                      // a high-valence edge whose star changed
         estimate_candidate(c.u, c.v, c, scratch_, !options_.fast.screening);
         ++c.version;
         if (c.valid) push(top.index);
@@ -484,8 +497,7 @@ class FastPartition {
     if (queue_.empty()) return -1;
     const HeapEntry& top = queue_.top();
     const Candidate& n = queue_.at(top.index);
-    if (top.index == index || !n.valid || n.version != top.version || n.corrected ||
-        n.stamp != star_stamp(n.u, n.v))
+    if (top.index == index || !n.valid || n.version != top.version || n.corrected || stale(n))
       return -1;
     return top.index;
   }

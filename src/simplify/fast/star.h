@@ -43,10 +43,10 @@ inline void face_terms(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const
 /// A vertex with more alive faces than this has a high valence. Every collapse next
 /// to one changes the star of all its edges, and an edge's estimate sums over its
 /// star, so the eager scheme costs O(valence^2) per collapse (a 5,000-valence fan
-/// disk: hours). At such a vertex instead (issue 12 item 7; near-linear: that fan
-/// halves in 2 s):
-///  - its edges are re-estimated when they reach the top of the queue with a changed
-///    star (a stamp per vertex), not after every collapse nearby;
+/// disk: hours). At such a vertex instead:
+///  - its edges are re-estimated when they reach the top of the queue with a star
+///    changed by more than an eighth of its faces (a stamp per vertex), not after every
+///    collapse nearby;
 ///  - only the placement leaving it in place is tried, whose estimate sums over the
 ///    faces of the other end alone (changed_end());
 ///  - no local correction (its dense system would have the size of the ring), and it
