@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The specsimp subcommands, one file each (info.cpp, eval.cpp, simplify_command.cpp,
 // compare.cpp; main() in specsimp.cpp), and the helpers they share.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The command line's and the Python module's simplify: the evaluation's eigenpairs of
 // the input, computed while the simplification runs.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `specsimp eval`: spectral metrics of a coarse mesh against a fine one.
 #include "commands.h"
 #include "validators.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file hks_colors.cpp
 /// HKS colours for compare's PLY files (hks_colors.h).
 #include "hks_colors.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file hks_colors.h
 /// The colours of `compare`'s heat kernel signature files hks_<input|method>.ply: one

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `specsimp info`: topology, area, first eigenvalues and what simplify would do.
 #include "commands.h"
 #include "validators.h"

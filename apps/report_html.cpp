@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The interactive HTML report: the data (meshes, per-vertex fields, spectra, maps, table)
 // as JSON inside the prebuilt template of web/build.mjs. See report_html.h.
 #include "report_html.h"

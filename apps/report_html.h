@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The interactive HTML report (issue 19) of `compare --out DIR` (DIR/report.html) and
 // `simplify --report-html FILE`: one self-contained file with a linked 3D view per mesh

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The JSON documents shared by the CLI and the Python module.
 #include "report_json.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What the CLI and the Python module share: the JSON of `simplify --report` and of
 // `eval --json` (the preparation of an input, prepare_mesh(), is the library's).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `specsimp simplify`: read, repair, simplify, evaluate, write every output or none.
 #include "commands.h"
 #include "early_eigenpairs.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // specsimp command-line tool: parse -> options struct -> library call -> exit code.
 // Exit codes: 0 success, 1 input/numerical error, 2 usage error, 3 target not reached
 // (simplify) or a method failed (compare). Each subcommand lives in its own file

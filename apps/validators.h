@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Checks of command-line values shared by the subcommands: numbers (finite, in a range,
 // with messages that show the range as written), output paths, and errors that name the

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Valid but adversarial meshes for the timing cases of issue 12 item 7.
 
   fan      a disk: one centre vertex joined to a ring of N vertices, with R - 1 more

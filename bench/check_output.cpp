@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Checks a simplified mesh against its input (bench/robustness.sh):
 //   check_output INPUT OUTPUT [--repair]
 // The input is repaired as `specsimp simplify [--repair]` repairs it (repair_mesh). Prints

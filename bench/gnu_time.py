@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Reads the report of GNU time's -v option (/usr/bin/time -v), as written by
 bench/large.sh and bench/scaling.sh."""
 import re

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Meshes of several components (the kind issue 15 item 3 is about): the real quality
 # table's two (many_s1 = many.off, multi) and six held-out ones, bench/make_many.py with
 # other seeds, main meshes and parts. Five are partitioned, three have one partition. Each case: `specsimp simplify --no-eval`, then

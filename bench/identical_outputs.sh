@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Checks that two builds of the CLI write byte-identical outputs (mesh and P) for every
 # method on the refactoring set of issue 14: bunny, camel, falcon_statue and sphere
 # (the exact engine, minutes per large mesh, on bunny and sphere only).

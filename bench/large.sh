@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Issue 5 scaling run: a large input (armadillo Loop-subdivided twice, ~800k vertices,
 # the issue's example) simplified to 20,000 vertices by the fast engine; wall time and
 # peak memory of the `specsimp simplify` process. Appends to bench/results/large.md.

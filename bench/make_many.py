@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Writes one OFF mesh of many components: a main mesh and N ellipsoids of random axes,
 sizes (2-12 % of the main mesh's bounding-box diagonal) and orientations, floating above
 it (seeded, so the same file every time). The "many components" case of bench/quality.sh:

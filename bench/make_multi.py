@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Writes one OFF mesh holding several shared meshes side by side (separate components):
 the "several components" case of bench/quality.sh.
 usage: make_multi.py OUT.off MESH [MESH ...]   (OBJ or OFF, triangles)

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Writes a defective variant of a shared mesh, the kinds users bring that the quality
 tables do not hold (held-out checks of a default, bench/results/speed.md session 14):
   noise    vertices moved along their normals, normal noise of 0.3 mean edge lengths

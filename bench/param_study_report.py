@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Writes param-study.md and one plot per numeric study from param-study.csv.
 
 usage: param_study_report.py CSV OUT_DIR COMMAND

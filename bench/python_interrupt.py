@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Ctrl-C latency of specsimp.simplify from Python (issue 17 item 3).
 
 Runs simplify(MESH, target) in a child interpreter, sends SIGINT at several delays after

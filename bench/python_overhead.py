@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Overhead of the Python module over the C++ call it wraps, on one simplification.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python_overhead.py \

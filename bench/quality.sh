@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Issue 15: spectral quality of every method on the thesis set and on a "real-scan" set
 # (large and partitioned, strong reductions, open boundaries and holes, several
 # components), side by side (`specsimp compare`: each output evaluated like

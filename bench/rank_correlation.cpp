@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // How well the fast engine's eigenvalue estimates rank trial collapses compared with
 // exact eigensolves (issue 5): Spearman correlation of the L_evd costs over every
 // legal edge of sampled partitions, for the first-order estimate, for it plus the

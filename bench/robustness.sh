@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Robustness table (issue 6): every mesh of MESHES (read in place, never copied) through
 # `specsimp simplify` with each method, to RATIO of its vertices, each output checked by
 # build/bench/check_output (validate(), no zero-area or flipped face, same components and

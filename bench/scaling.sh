@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Issue 5 scaling series: one mesh Loop-subdivided 0, 1, 2, ... times, each simplified by
 # the fast engine to the same fraction of its vertices; wall time, CPU time and peak
 # memory of the `specsimp simplify` process, per removed and per input vertex. Appends

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Issue 5 speed comparison: the fast engine against the in-project qem and lowpass
 # baselines on the large meshes, side by side in one run (`specsimp compare`, each
 # method in its own process). Writes bench/results/speed.md.

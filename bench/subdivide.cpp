@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Loop-subdivides a mesh (OpenMesh's uniform Loop subdivider) to make large inputs for
 // the speed benchmark (issue 5: "a 1,000,000-vertex mesh, e.g. the armadillo subdivided
 // twice"):

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Summarises `specsimp compare` directories into one Markdown table.
 
 usage: summarize_compare.py WORK_DIR[:WORK_DIR...] OUT.md "COMMAND" [TITLE]

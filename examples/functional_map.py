@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The functional map between a fine mesh and its simplification, drawn.
 
     PYTHONPATH=build/python /usr/bin/python3 examples/functional_map.py \

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Simplify a mesh and transfer a scalar function to the coarse mesh with P.
 
     PYTHONPATH=build/python /usr/bin/python3 examples/transfer_function.py \

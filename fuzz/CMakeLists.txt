@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # libFuzzer targets (fuzz/README.md). Configured only with -DSPECSIMP_FUZZ=ON and clang:
 #   CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DSPECSIMP_FUZZ=ON
 # The top-level CMakeLists.txt instruments everything with

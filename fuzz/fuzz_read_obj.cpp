@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // libFuzzer target: read_mesh on .obj input (fuzz/README.md).
 #include <specsimp/io.h>
 

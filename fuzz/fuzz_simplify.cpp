@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // libFuzzer target: repair_mesh (every choice of its topology repairs: splits, cut or drop
 // of non-orientable components) + simplify on tiny meshes built from the input bytes
 // (fuzz/README.md). Coordinates lie on a coarse grid, so coincident vertices, zero-area

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Conversions between numpy arrays and the library's types for the Python module. The
 // arrays reaching these functions were checked by specsimp/_arrays.py (shape, dtype,

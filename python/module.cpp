@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // specsimp._specsimp: the compiled part of the Python module. The functions here take
 // arrays already checked by specsimp/_arrays.py and options already checked by
 // specsimp/__init__.py; the long ones release the GIL. Library exceptions become the

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Pictures for ``specsimp compare`` and for parameter studies: the entry point of the
 package specsimp_plots/ beside this file (its doc has the contract).
 

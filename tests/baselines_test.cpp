@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The comparison methods (issue 4): qem, lowpass and uniform through simplify().
 #include <specsimp/edit_mesh.h>
 #include <specsimp/errors.h>

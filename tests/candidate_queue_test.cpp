@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fast engine's candidate queue (src/simplify/fast/candidates.h): its edge index
 // against std::unordered_map, and its heap, which drops stale entries once they pile
 // up, against a plain priority queue that keeps them: the current entries must pop in

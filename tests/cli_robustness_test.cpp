@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The command-line tool against the findings of an outside robustness run
 // (tests/data/robust/README.md): outputs all or none, checked projections, errors that
 // name the file, parameter messages, quiet runs that are quiet.

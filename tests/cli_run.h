@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Running the specsimp command-line tool from a test.
 #include <filesystem>

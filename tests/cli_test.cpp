@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // End-to-end tests of the specsimp command-line tool (exit codes, messages, JSON).
 #include <specsimp/io.h>
 #include <specsimp/version.h>

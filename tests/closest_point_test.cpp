@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests for closest_point_projection (src/metrics/closest_point.cpp) and the
 // InputSurface it is built on (src/mesh/input_surface.cpp).
 #include <specsimp/errors.h>

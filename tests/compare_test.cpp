@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `specsimp compare` end to end: every file of the report is written, every PNG decodes,
 // the report's numbers agree with the files beside it.
 #include <specsimp/io.h>

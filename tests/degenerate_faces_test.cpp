@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Zero-area and needle faces, and meshes of several components: the operators keep a
 // sound spectrum (issue: a 44-component model with 4 zero-area faces had input
 // eigenvalues of -1.2e12), and the evaluation pairs the non-zero eigenvalues.

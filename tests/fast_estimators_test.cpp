@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fast engine's estimators (src/simplify/fast/estimator.h) against exact
 // eigensolves (issue 14 item 2): on an icosphere (repeated eigenvalues: clusters) and on
 // a partition of the bunny (a patch with a border), for trial collapses (u <- v, 1/2):

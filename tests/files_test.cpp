@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Input files that are not regular files, and outputs written all or none
 // (include/specsimp/io.h: read_mesh, check_output_path, write_files_atomic).
 #include <specsimp/errors.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fast engine's geometric term (SimplifyOptions::geometric_weight): the vertex
 // quadrics themselves, and what the term does to an output.
 #include <specsimp/errors.h>

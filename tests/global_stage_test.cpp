@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fast engine's global stage (issue 15: partitions must not cost the low spectrum
 // of the whole mesh): a partitioned run stops its partitions at global_stage x target
 // and finishes with one partition over the whole mesh and global_k eigenvalues; a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of mesh reading and writing on bad input: missing, malformed, truncated,
 // corrupted and lying files, unwritable outputs (include/specsimp/io.h).
 #include "io_test_support.h"

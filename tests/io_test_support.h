@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What the io tests share (io_test, io_errors_test, matrix_market_test): a fixture with
 // a fresh temporary directory, byte builders for binary formats, exact comparisons.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of Matrix Market reading and writing (include/specsimp/io.h).
 #include "io_test_support.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
 #include <specsimp/mesh.h>

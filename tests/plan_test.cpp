@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // plan_simplify(): the defaults, partitions, levels and global stage simplify() runs.
 #include <specsimp/errors.h>
 #include <specsimp/simplify.h>

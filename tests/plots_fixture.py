@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Writes synthetic `specsimp compare` output directories for the plots script.
 
     /usr/bin/python3 tests/plots_fixture.py DIR            synthetic tori

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Tests of scripts/specsimp_plots.py and its package (numpy/scipy/matplotlib).
 
     /usr/bin/python3 tests/plots_test.py [--script PATH/specsimp_plots.py]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Every valid PLY layout reads (issue: PLY files in unusual but legal layouts were
 // refused or read without bound). A generated corpus: every scalar type for x, y and z,
 // for list lengths and for face indices; extra scalar and list properties on both

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SimplifyOptions::progress (issue 16 item 6, issue 17 item 3): every method reports its
 // phases in order from the calling thread, with a share done that never goes back and
 // ends at 1; returning false (or throwing) cancels the run, which then throws Cancelled

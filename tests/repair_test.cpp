@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of repair_mesh() (include/specsimp/mesh.h) on tiny hand-made meshes.
 #include <specsimp/edit_mesh.h>
 #include <specsimp/errors.h>

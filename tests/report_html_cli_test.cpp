@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The HTML report from the command line (issue 19): what `compare` and `simplify
 // --report-html` write, bad paths and a missing template. What the page shows in a
 // browser is web/test/report_test.mjs's (report_html_test).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fast engine at the scale of the input's area (FastOptions::scale_invariant): the
 // key compares spectra times the partition's area over its area at the reference;
 // the components of a simplified mesh keep their shares of the area

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Issue 12, valid but adversarial inputs.
 // Item 7: vertices of very high valence made the default engine quadratic (or worse)
 // in the valence; the exact engine ran for minutes without a word.

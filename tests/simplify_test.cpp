@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include <specsimp/edit_mesh.h>
 #include <specsimp/errors.h>
 #include <specsimp/io.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The helpers of a running partition (src/simplify/fast/spin_team.h): every index runs
 // once whoever helps, errors reach the owner, a closed team sends its helpers away.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fast engine's step term (FastOptions::step_weight): a candidate's key is its
 // marginal cost against the input's spectrum plus step_weight times the distance between
 // the spectra before and after the collapse.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A test fixture owning a fresh temporary directory, removed after the test.
 #include <gtest/gtest.h>

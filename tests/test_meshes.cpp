@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "test_meshes.h"
 
 #include <specsimp/input_surface.h>

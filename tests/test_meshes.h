@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Tiny meshes built in code for the tests, and paths to the few data files.
 #include <specsimp/mesh.h>

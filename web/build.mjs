@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Builds the report template: web/src/report.js with three.js and uPlot bundled by esbuild
 // (minified, one IIFE) and its CSS, inlined into web/src/template.html together with the
 // libraries' licence texts. Usage: node build.mjs OUT_TEMPLATE.html

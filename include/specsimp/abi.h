@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file abi.h
 /// Eigen's memory layout as libspecsimp is built with it. Eigen objects cross the API

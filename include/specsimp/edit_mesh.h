@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file edit_mesh.h
 /// The mesh kernel for simplification: a triangle mesh that supports edge collapse,

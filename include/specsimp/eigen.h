@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file eigen.h
 /// Generalized symmetric eigenproblem L v = lambda M v for the smallest eigenvalues,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file errors.h
 /// Exceptions thrown at the specsimp API boundary.

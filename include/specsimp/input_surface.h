@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file input_surface.h
 /// The surface a simplification started from, as a query structure: closest points

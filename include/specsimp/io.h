@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file io.h
 /// Reading and writing triangle meshes and projection matrices.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file mesh.h
 /// The plain triangle mesh (vertex and face matrices) and its topology queries. The

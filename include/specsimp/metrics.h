@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file metrics.h
 /// Spectral quality of a coarse mesh against its fine original (thesis §4.1).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file operators.h
 /// Discrete Laplace-Beltrami operator: cotangent Laplacian and barycentric mass.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file partition.h
 /// Graph partitioning (METIS) and batch scheduling by greedy colouring (§3.1.1-3.1.4).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file projection.h
 /// Fine-to-coarse projection matrices P (#coarse by #fine, rows summing to 1) for meshes

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file repair.h
 /// Repairs of a triangle mesh (repair_mesh) and the preparation of an input for

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file simplify.h
 /// Spectrum-preserving simplification: the partition-based greedy L_evd method of the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file spectral_distance.h
 /// Distances between two spectra: the cost the simplifiers minimise (thesis Eq. 3.1) and

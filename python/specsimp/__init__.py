@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """specsimp: spectrum-preserving triangle mesh simplification (numpy in, numpy/scipy out).
 
 Meshes are a pair (V, F): V an n x 3 array of vertex positions, F an m x 3 array of

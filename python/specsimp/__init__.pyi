@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Type stubs of the specsimp package (docstrings: python/specsimp/__init__.py).
 from os import PathLike
 from typing import Any, Callable, Optional, Sequence, Tuple, Union

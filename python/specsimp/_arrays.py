@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Checks of the arrays handed to specsimp. Each returns a numpy array (the given one
 when it already is one: nothing is copied here) or raises InputError; the compiled
 part then converts it once, straight into the library's matrices."""

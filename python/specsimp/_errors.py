@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The exceptions of specsimp: one class per kind of the library's errors
 (include/specsimp/errors.h), each with the library's one-line message."""
 

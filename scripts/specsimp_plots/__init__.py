@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Pictures for ``specsimp compare`` and for parameter studies (the package behind
 scripts/specsimp_plots.py).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """python3 -m specsimp_plots (scripts/ on the path): the same as specsimp_plots.py."""
 
 import sys

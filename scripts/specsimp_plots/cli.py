@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The command line: DIR (compare mode) or --study CSV OUT.png; exit status 0, or 1 with
 one line `specsimp_plots: error: ...` on stderr (SPECSIMP_PLOTS_DEBUG=1: a traceback
 for unexpected errors instead)."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The pictures of `specsimp compare`: functional maps, eigenvalues and their errors,
 the heat kernel signature renders (file names in the package's doc)."""
 

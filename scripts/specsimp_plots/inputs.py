@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Reading and checking a `specsimp compare` directory: compare.json and the meshes
 (OFF), heat kernel signatures (one value a line) and functional maps (Matrix Market)
 it names. Every problem is an InputError with a one-line message naming the file.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """A software renderer for the HKS pictures: an orthographic camera and a numpy
 z-buffer rasteriser, flat Lambert shading, per-pixel interpolated colour field.
 Knows numpy only (the colour map is passed in)."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Study mode: line plots of columns of a CSV file (one panel per y column, one line
 per group), for bench/ and parameter studies. Callable as plot_study(...)."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """What the compare figures and the study plots share: matplotlib on the Agg backend,
 the resolution, saving, the line colours and the panel grid."""
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file file.cpp
 /// Reading input files under the shared rules, and writing outputs atomically: every
 /// output goes to a temporary in the target's directory and is renamed into place only

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file file.h
 /// Private to the io module: whole-file reading with the input rules every reader shares.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file formats.h
 /// Private to the io module: the per-format readers and what they share. Each reader

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file matrix_market.cpp
 /// Matrix Market coordinate files (the projection matrices specsimp writes and reads).
 ///

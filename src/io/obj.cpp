@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file obj.cpp
 /// Wavefront OBJ: the `v` and `f` records (v, v/vt, v//vn, v/vt/vn corners; negative
 /// indices count back from the last vertex); every other record is ignored.

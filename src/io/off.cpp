@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file off.cpp
 /// ASCII OFF (with the optional ST/C/N prefixes of the keyword; the per-vertex and
 /// per-face colours, normals and texture coordinates after the required fields are

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file ply.cpp
 /// PLY 1.0, ASCII and binary (little and big endian), any layout: every scalar type for
 /// the coordinates, list counts and indices; any further scalar or list properties on any

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file read_mesh.cpp
 /// read_mesh: the format by extension, the file read once by its reader (obj.cpp,
 /// off.cpp, ply.cpp, stl.cpp) into a polygon soup, then fan-triangulated.

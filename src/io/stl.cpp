@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file stl.cpp
 /// STL, binary (chosen when the size is exactly 84 + 50 per triangle) or ASCII. Facets
 /// store their corners' positions, so corners at the same position are merged into one

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file text.h
 /// Private to the io module: the text scanner shared by every reader (OBJ, OFF, PLY,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file write_mesh.cpp
 /// Mesh writers: OBJ, OFF and ASCII PLY (optional vertex colours), 17 significant digits.
 #include "text.h"

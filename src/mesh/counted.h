@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file counted.h
 /// Private helper of repair.cpp and prepare.cpp: a count with its noun in the right number

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file input_surface.cpp
 /// Closest points and interpolated normals on a triangle mesh via CGAL's AABB tree.
 

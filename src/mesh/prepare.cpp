@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file prepare.cpp
 /// prepare_mesh(): repair_mesh(), then the refusals of what simplify() cannot take, each
 /// naming the offending element by the index the user knows.

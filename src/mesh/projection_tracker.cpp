@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ProjectionTracker (edit_mesh.h): P = Q_n ... Q_1 through the collapses (Eq. 4.5).
 #include <specsimp/edit_mesh.h>
 #include <specsimp/errors.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file repair.cpp
 /// repair_mesh(): the repairs of RepairOptions, each one a pass over a working copy.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file topology.h
 /// Private helpers shared by mesh.cpp, repair.cpp and edit_mesh.cpp: union-find, undirected edge

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 /// @file closest_point.cpp
 /// Closest-point projection matrix (fine surface -> coarse points) via InputSurface.
 

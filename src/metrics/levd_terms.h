@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the library: the terms of L_evd (Eq. 3.1), shared by levd() and the fast
 // engine's allocation-free cost of shifted eigenvalues (simplify/fast/spectral_cost.h),

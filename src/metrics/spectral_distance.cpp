@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Distances between spectra (spectral_distance.h).
 #include <specsimp/spectral_distance.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // How a mesh of several components shares its vertex budget (component_budget.h).
 #include "component_budget.h"
 

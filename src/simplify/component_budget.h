@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the simplify module: how a mesh of several components shares its vertex
 // budget among them (issue 12 item 8, issue 15 item 3).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // simplify(): the plan (plan.cpp) run, by a baseline or by the levels of partitions
 // of the thesis's method (chapter 3) with one per-partition engine, fast or exact.
 #include <specsimp/edit_mesh.h>

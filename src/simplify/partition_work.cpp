@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The state of a partition at a level and the helpers that build it (partition_work.h).
 #include "partition_work.h"
 

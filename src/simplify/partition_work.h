@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the simplify module: the state of one partition at one level, shared by
 // the exact (thesis) and the fast per-partition engines.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // simplify()'s first steps: the table of methods, the checks of the input and the
 // options, and the plan they resolve into (partitions, levels, global stage).
 #include <specsimp/errors.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SimplifyOptions::progress reports and cancellation (progress.h).
 #include "progress.h"
 

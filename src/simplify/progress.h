@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the library: SimplifyOptions::progress reports and cancellation, shared by
 // simplify()'s engines and the baselines.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to simplify: per-vertex plane quadrics (Garland-Heckbert), the geometric
 // term of the fast engine's key (SimplifyOptions::geometric_weight). Each vertex holds

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Eigen objects allocated on one side of the API and freed or resized on the other, in
 // both directions (package_test.sh builds this with the package's flags and its own
 // -march, under AddressSanitizer): repair_mesh() replaces matrices allocated here, and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Shared fixtures of the Python module's tests (tests/python/).
 
     PYTHONPATH=BUILD/python SPECSIMP_CLI=BUILD/specsimp /usr/bin/python3 -m pytest tests/python

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The functions of the specsimp module: what they return and the properties it has."""
 
 import threading

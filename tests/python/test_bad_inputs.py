@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Bad arrays raise specsimp exceptions (InputError, ParameterError, NumericalError),
 never crash: a few hundred random bad inputs from a fixed seed, to every function."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Python results equal the CLI's byte for byte for the same options."""
 
 import json

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """`cmake --install` puts a working module into PREFIX/SPECSIMP_PYTHON_INSTALL_DIR: it
 imports from there with nothing of the build tree, and loads the installed libspecsimp."""
 

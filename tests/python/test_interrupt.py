@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Ctrl-C stops a long simplify() with KeyboardInterrupt, promptly and cleanly."""
 
 import os

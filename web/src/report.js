@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // specsimp's HTML report (issue 19): the meshes in linked three.js views coloured by one
 // field on one shared scale, the spectra in uPlot charts, the functional maps as heat
 // maps and the sortable metrics table. The data is the JSON in <script id="specsimp-data">

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Browser test of the HTML report (issue 19), run by ctest (tests/CMakeLists.txt):
 // `specsimp compare` and `specsimp simplify --report-html` write reports of the test
 // meshes; headless Chromium (Debian's /usr/bin/chromium, driven by playwright-core, WebGL

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the library: the comparison methods of issue 4, behind simplify()'s
 // SimplifyMethod::{Qem, Lowpass, Uniform}. Each takes a validated (manifold, oriented)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Greedy midpoint edge collapse with a lazily updated priority queue, and the two
 // baselines built on it: shortest edge first ("uniform") and the eigenvector residual
 // cost of Lescoat et al. 2020 ("lowpass").

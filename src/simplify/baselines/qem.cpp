@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // QEM baseline: CGAL's Garland-Heckbert plane-quadric edge collapse, with the
 // projection P tracked through its collapses.
 #include "baselines.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The thesis's engine on one partition (Algorithms 1 and 2, §3.1): every legal edge is
 // scored by a trial collapse and an eigensolve of the partition, the best is collapsed,
 // then `similar` more among the best `candidates` (§3.1.3), re-scored each time.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the simplify module: the exact engine's estimate of the time left.
 #include <specsimp/mesh.h>

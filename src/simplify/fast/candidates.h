@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the fast engine: candidate collapses and their priority queue. An entry is
 // keyed by its marginal cost (marginal_cost.h) when pushed; a candidate re-estimated

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the fast engine: the estimators of a trial collapse (u <- v, alpha) in the
 // partition's Ritz basis, reading the mesh only (so candidates are estimated in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Fast per-partition engine (issue 5; thesis chapter 5's two future-work items).
 //
 // The partition's first k eigenpairs (Lambda, Phi) are computed exactly once, then

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the fast engine: the key of a candidate collapse, the increase of the
 // partition's spectral cost (L_evd, Eq. 3.1, or L2, against its reference spectrum

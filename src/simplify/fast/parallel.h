@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the fast engine: a loop that may run on the partition's team (spin_team.h).
 #include <cstddef>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fast engine's tracked eigenbasis (ritz_basis.h).
 #include "ritz_basis.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the fast engine: the partition's tracked eigenbasis (Ritz values and
 // vectors), carried through the collapses between exact eigensolves.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Helpers for the partitions still running (spin_team.h).
 #include "spin_team.h"
 

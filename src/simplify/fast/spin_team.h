@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the simplify module: the threads of a pass that have no partition left
 // help the partitions still running (the fast engine's parallel estimates). The ~30

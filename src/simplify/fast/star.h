@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Private to the fast engine (fast_partition.cpp): the star of an edge (u, v), the faces
 // around u and v, as the estimators (estimator.h) see it: per-face terms, the local
