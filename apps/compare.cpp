@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // `specsimp compare`: every method side by side on one input (issue 4).
 #include "commands.h"
 #include "hks_colors.h"
@@ -148,9 +149,9 @@ std::string plots_script() {
   return data_file("SPECSIMP_PLOTS", SPECSIMP_SOURCE_PLOTS_SCRIPT, SPECSIMP_INSTALLED_PLOTS_SCRIPT);
 }
 
-/// The end of report.md (issue 16 item 9): what each number means, which values are
-/// good (measured on the thesis set, bench/results/quality.md) and how to read the
-/// pictures.
+/// The end of report.md: what each number means, which values are good (the default
+/// engine and QEM on two meshes of the thesis set, bench/results/quality-thesis.md) and
+/// how to read the pictures.
 constexpr const char* kReadingTheNumbers = R"(
 ## Reading the numbers
 
@@ -168,14 +169,14 @@ Lower is better in every column; 0 is a perfect copy of the input's spectrum.
   the input's carried over by P (t as above).
 - `own` and `closest` differ only in P; the eigenvalue columns do not depend on it.
 
-Typical values (unit area, closest-point P, k_eval 100; bench/results/quality.md):
+Typical values (unit area, closest-point P, k_eval 100; bench/results/quality-thesis.md):
 
 | mesh | method | ‖C‖_L | ‖C‖_D | L_evd 1-15 | err 1-15 | err 1-100 |
 |---|---|---|---|---|---|---|
-| bunny 3,485 -> 600 | fast | 92 | 2.0 | 0.00047 | 0.0073 | 0.062 |
-| bunny 3,485 -> 600 | qem | 121 | 2.4 | 0.0027 | 0.015 | 0.078 |
-| camel 9,757 -> 800 | fast | 91 | 2.1 | 0.0008 | 0.012 | 0.059 |
-| camel 9,757 -> 800 | qem | 135 | 3.1 | 0.0068 | 0.032 | 0.055 |
+| bunny 3,485 -> 600 | fast | 67 | 1.7 | 0.00011 | 0.0033 | 0.028 |
+| bunny 3,485 -> 600 | qem | 123 | 2.4 | 0.0028 | 0.015 | 0.079 |
+| camel 9,757 -> 800 | fast | 62 | 1.4 | 0.000017 | 0.0015 | 0.026 |
+| camel 9,757 -> 800 | qem | 137 | 3.2 | 0.0071 | 0.033 | 0.054 |
 
 Pictures: `fmap_*.png` show C (red positive, blue negative; a good map is a diagonal
 band, a blurred or broken band is where the spectra part); `eigenvalues.png` the first
