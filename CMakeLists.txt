@@ -1,5 +1,6 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 cmake_minimum_required(VERSION 3.20)
-project(specsimp VERSION 0.1.0 LANGUAGES CXX)
+project(specsimp VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -15,6 +16,9 @@ option(SPECSIMP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitiz
 option(SPECSIMP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ASan + UBSan)" OFF)
 option(SPECSIMP_BUILD_PYTHON
        "Build the Python module (pybind11; skipped when pybind11 or the interpreter is missing)" ON)
+option(SPECSIMP_PYTHON_WHEEL
+       "Install rules of a Python wheel (component `wheel`, used by setup.py): the module and libspecsimp side by side"
+       OFF)
 
 # Instruction set of the library's own code: the fast engine's O(k) vector updates gain
 # 10-15 % from AVX2 + FMA (camel -> 250 vertices, bench/results/speed.md notes). "auto":
@@ -173,6 +177,27 @@ target_compile_options(specsimp_app_support PRIVATE ${SPECSIMP_WARNINGS})
 add_executable(specsimp_cli apps/specsimp.cpp apps/info.cpp apps/eval.cpp apps/simplify_command.cpp
   apps/compare.cpp apps/hks_colors.cpp apps/validators.cpp
   apps/report_html.cpp)
+
+# ---- what `make install` builds, checked before anything is installed ----
+# `make install PREFIX=DIR` builds specsimp_installables first; a plain `cmake --install BUILD` after
+# a partial build (`make cli`) stops here, before copying anything, naming what is missing
+# (rather than installing half a prefix).
+# (The CLI depends on the report template; python/CMakeLists.txt adds the module.)
+add_custom_target(specsimp_installables)
+add_dependencies(specsimp_installables specsimp specsimp_cli)
+set(SPECSIMP_INSTALLED_FILES "$<TARGET_FILE:specsimp>;$<TARGET_FILE:specsimp_cli>")
+string(APPEND SPECSIMP_INSTALLED_FILES "$<$<TARGET_EXISTS:_specsimp>:;$<TARGET_FILE:_specsimp>>")
+string(APPEND SPECSIMP_INSTALLED_FILES
+       "$<$<TARGET_EXISTS:specsimp_report_template>:;${PROJECT_BINARY_DIR}/report_template.html>")
+install(CODE "
+  foreach(f IN ITEMS ${SPECSIMP_INSTALLED_FILES})
+    if(NOT EXISTS \"\${f}\")
+      message(FATAL_ERROR \"specsimp: \${f} is not built; nothing was installed. Run \"
+                          \"`make install PREFIX=DIR` or `cmake --build ${PROJECT_BINARY_DIR} \"
+                          \"--target specsimp_installables` first.\")
+    endif()
+  endforeach()")
+
 # `compare` draws its pictures with scripts/specsimp_plots.py (python3-matplotlib; the
 # entry point of the package scripts/specsimp_plots/, installed beside it): the
 # source tree's when the executable runs from this build directory, else the installed
@@ -225,7 +250,7 @@ target_link_libraries(specsimp_cli PRIVATE specsimp::specsimp specsimp_app_suppo
                                            nlohmann_json::nlohmann_json)
 target_compile_options(specsimp_cli PRIVATE ${SPECSIMP_WARNINGS})
 
-# ---- installation: cmake --install BUILD [--prefix DIR] (README, "Using the library") ----
+# ---- installation: make install PREFIX=DIR (docs/library.md) ----
 include(CMakePackageConfigHelpers)
 set(SPECSIMP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/specsimp)
 install(TARGETS specsimp EXPORT specsimpTargets

@@ -1,10 +1,11 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # specsimp: every set-up step lives here and in scripts/install-deps.
 BUILD  ?= build
 JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 PREFIX ?= /usr/local
 
-.PHONY: all deps configure cli build test test-quick sanitize fuzz-short demo install clean
+.PHONY: all deps configure cli build test test-quick sanitize fuzz-short demo install wheel clean
 
 all: build
 
@@ -39,10 +40,16 @@ fuzz-short: deps
 demo: cli
 	./scripts/demo $(BUILD)
 
-# Headers, libspecsimp.so, the CLI, its plots script, the CMake package and specsimp.pc
-# (README, "Using the library").
-install: cli
+# Headers, libspecsimp.so, the CLI, its plots script and the HTML report's page, the CMake
+# package, specsimp.pc and the Python module (docs/library.md, "Installing"): builds what it
+# installs (specsimp_installables), whatever was built before.
+install: configure
+	cmake --build $(BUILD) -j $(JOBS) --target specsimp_installables
 	cmake --install $(BUILD) --prefix $(PREFIX)
+
+# The Python package as a wheel in dist/ (pyproject.toml, setup.py; docs/python.md).
+wheel: deps
+	/usr/bin/python3 -m build --wheel --no-isolation --outdir dist .
 
 clean:
 	rm -rf $(BUILD)

@@ -2,8 +2,11 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The functional map between a fine mesh and its simplification, drawn.
 
-    PYTHONPATH=build/python /usr/bin/python3 examples/functional_map.py \
+    python3 examples/functional_map.py \
         [MESH] [--target N] [--k 50] [--out fmap.png]
+
+from any directory, with specsimp installed (docs/python.md) or PYTHONPATH=build/python
+and /usr/bin/python3; MESH defaults to the source tree's tests/data/bunny.off.
 
 C = Phi~^T M~ P Phi maps the fine Laplace-Beltrami eigenbasis to the coarse one (unit
 area, thesis Eq. 4.1). A simplification that preserves the spectrum gives a C close to
@@ -11,6 +14,7 @@ diagonal (up to signs, and rotations within repeated eigenvalues): |C| is drawn.
 """
 
 import argparse
+import os
 
 import matplotlib
 
@@ -20,10 +24,14 @@ import numpy as np  # noqa: E402
 
 import specsimp  # noqa: E402
 
+# The source tree's bunny, wherever the script is run from.
+DEFAULT_MESH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "data",
+                            "bunny.off")
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mesh", nargs="?", default="tests/data/bunny.off")
+    ap.add_argument("mesh", nargs="?", default=DEFAULT_MESH)
     ap.add_argument("--target", type=int, default=500)
     ap.add_argument("--k", type=int, default=50)
     ap.add_argument("--out", default="fmap.png")

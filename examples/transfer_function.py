@@ -2,14 +2,18 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """Simplify a mesh and transfer a scalar function to the coarse mesh with P.
 
-    PYTHONPATH=build/python /usr/bin/python3 examples/transfer_function.py \
+    python3 examples/transfer_function.py \
         [MESH] [--target N] [--out transfer.png]
+
+from any directory, with specsimp installed (docs/python.md) or PYTHONPATH=build/python
+and /usr/bin/python3; MESH defaults to the source tree's tests/data/bunny.off.
 
 The function is the heat kernel signature at t = 0.01 (unit area) on the fine mesh;
 f_coarse = P @ f_fine. Both are drawn as coloured vertices, side by side.
 """
 
 import argparse
+import os
 
 import matplotlib
 
@@ -18,6 +22,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import specsimp  # noqa: E402
+
+# The source tree's bunny, wherever the script is run from.
+DEFAULT_MESH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "data",
+                            "bunny.off")
 
 
 def draw(ax, V, F, f, title):
@@ -34,7 +42,7 @@ def draw(ax, V, F, f, title):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mesh", nargs="?", default="tests/data/bunny.off")
+    ap.add_argument("mesh", nargs="?", default=DEFAULT_MESH)
     ap.add_argument("--target", type=int, default=500)
     ap.add_argument("--out", default="transfer.png")
     args = ap.parse_args()

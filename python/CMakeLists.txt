@@ -1,9 +1,11 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The Python module `specsimp` (pybind11): a compiled part, specsimp._specsimp, and the
 # pure Python package around it (python/specsimp/*.py: keyword arguments, checks of the
 # arrays, scipy.sparse results, the exception classes).
 #
 # From the build tree:  PYTHONPATH=BUILD/python /usr/bin/python3 -c "import specsimp"
-# Installed by `cmake --install BUILD [--prefix DIR]` into DIR/SPECSIMP_PYTHON_INSTALL_DIR.
+# Installed by `make install PREFIX=DIR` into DIR/SPECSIMP_PYTHON_INSTALL_DIR, or by
+# `pip install .` (setup.py: SPECSIMP_PYTHON_WHEEL, below).
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   # The system interpreter: the one with numpy and scipy (Debian packages).
   set(Python3_EXECUTABLE /usr/bin/python3)
@@ -46,5 +48,17 @@ foreach(f IN LISTS SPECSIMP_PYTHON_SOURCES)
   list(APPEND SPECSIMP_PYTHON_FILES ${CMAKE_CURRENT_SOURCE_DIR}/specsimp/${f})
 endforeach()
 
+add_dependencies(specsimp_installables _specsimp)
 install(TARGETS _specsimp LIBRARY DESTINATION ${SPECSIMP_PYTHON_INSTALL_DIR}/specsimp)
 install(FILES ${SPECSIMP_PYTHON_FILES} DESTINATION ${SPECSIMP_PYTHON_INSTALL_DIR}/specsimp)
+
+# A wheel (setup.py runs `cmake --install BUILD --component wheel --prefix BUILD_LIB`): the
+# compiled module and libspecsimp, under its soname, in the package directory, where the
+# module finds it by RPATH $ORIGIN; setuptools adds the pure Python files. The library's
+# own dependencies (TBB, CGAL's GMP and MPFR, METIS, CHOLMOD) stay the system's.
+if(SPECSIMP_PYTHON_WHEEL)
+  set_property(TARGET _specsimp PROPERTY INSTALL_RPATH "$ORIGIN")
+  install(TARGETS _specsimp LIBRARY DESTINATION specsimp COMPONENT wheel EXCLUDE_FROM_ALL)
+  install(FILES $<TARGET_FILE:specsimp> DESTINATION specsimp COMPONENT wheel EXCLUDE_FROM_ALL
+          RENAME libspecsimp.so.${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+endif()

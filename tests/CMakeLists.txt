@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -108,7 +109,27 @@ if(NOT SPECSIMP_SANITIZE AND NOT SPECSIMP_FUZZ)
   set_tests_properties(package_install PROPERTIES FIXTURES_SETUP specsimp_package
                                                   FIXTURES_REQUIRED "")
 endif()
-# The README's library example is tests/package/main.cpp, verbatim.
+# The library example of docs/library.md is tests/package/main.cpp, verbatim.
 add_test(NAME package_readme_example
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/readme_example_test.sh)
 set_tests_properties(package_readme_example PROPERTIES LABELS package)
+# The README's command-line quick start, as written, with this build's CLI.
+add_test(NAME readme_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/readme_cli_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(readme_cli PROPERTIES LABELS "package;slow" TIMEOUT 600)
+if(TARGET _specsimp)
+  # The README's Python quick start, as written, with the module of this build tree.
+  add_test(NAME readme_python
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/readme_python_test.sh ${SPECSIMP_PYTHON_EXECUTABLE})
+  set_tests_properties(readme_python PROPERTIES LABELS package TIMEOUT 300
+                                                ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  # `pip install` of a clean copy of the source into a virtual environment, then the pytest
+  # suite and the README's Python quick start against the installed package
+  # (package/pip_install_test.sh; its CMake build directory is kept in pip/cmake).
+  if(NOT SPECSIMP_SANITIZE AND NOT SPECSIMP_FUZZ)
+    add_test(NAME package_pip_install
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/pip_install_test.sh
+              ${CMAKE_CURRENT_BINARY_DIR}/pip $<TARGET_FILE:specsimp_cli>)
+    set_tests_properties(package_pip_install PROPERTIES LABELS "package;slow" TIMEOUT 1800)
+  endif()
+endif()

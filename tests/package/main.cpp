@@ -1,7 +1,8 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Simplifies a mesh to a vertex count and prints its spectral metrics, as
-// `specsimp simplify IN -o OUT --target N --repair` does. This file is the README's
-// library example; the package test builds it against the installed package and checks
-// that the README shows it unchanged.
+// `specsimp simplify IN -o OUT --target N --repair` does. This file is the library example
+// of docs/library.md; the package test builds it against the installed package and checks
+// that docs/library.md shows it unchanged.
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
 #include <specsimp/mesh.h>

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The installed package, used as a new user would use it (CTest label "package"):
 #   package_test.sh STEP BUILD_DIR WORK_DIR VERSION
-#   install    cmake --install BUILD_DIR into WORK_DIR/prefix, check the installed tree and
-#              run the installed CLI on bunny (the reference for the consumers)
+#   install    `make install BUILD=BUILD_DIR PREFIX=WORK_DIR/prefix` (the README's command),
+#              check the installed tree and run the installed CLI on bunny (the reference
+#              for the consumers)
 #   cmake      out-of-tree consumer (this directory) with find_package(specsimp CONFIG)
 #   pkgconfig  the same main.cpp built with `pkg-config --cflags --libs specsimp`
 #   asan       main.cpp under AddressSanitizer + UBSan, no -march, and abi_probe.cpp with
@@ -46,7 +48,9 @@ case $STEP in
   install)
     rm -rf "$WORK"
     mkdir -p "$WORK"
-    cmake --install "$BUILD" --prefix "$PREFIX" >"$WORK/install.txt"
+    # From ctest under `make test`: this make is no child of that one's job server.
+    env -u MAKEFLAGS -u MAKELEVEL -u MFLAGS make -C "$SRC" install BUILD="$BUILD" PREFIX="$PREFIX" \
+      >"$WORK/install.txt" 2>&1 || fail "make install exited with $? ($WORK/install.txt: $(tail -n 2 "$WORK/install.txt"))"
     (cd "$PREFIX" && find . -type f -o -type l | sort) >"$WORK/installed.txt"
     for f in bin/specsimp include/specsimp/simplify.h include/specsimp/version.h \
              include/specsimp/abi.h share/specsimp/specsimp_plots.py \
