@@ -283,7 +283,7 @@ string(REGEX REPLACE "/$" "" SPECSIMP_PREFIX_FROM_PCDIR "${SPECSIMP_PREFIX_FROM_
 configure_file(cmake/specsimp.pc.in ${PROJECT_BINARY_DIR}/specsimp.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/specsimp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
-# ---- the Python module (python/README section of README.md, "Python") ----
+# ---- the Python module (docs/python.md) ----
 # Not in sanitizer or fuzz builds: an interpreter cannot load an ASan-instrumented
 # extension without LD_PRELOAD of the sanitizer runtime.
 if(SPECSIMP_BUILD_PYTHON AND NOT SPECSIMP_SANITIZE AND NOT SPECSIMP_FUZZ)

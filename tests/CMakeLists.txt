@@ -113,10 +113,13 @@ endif()
 add_test(NAME package_readme_example
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/readme_example_test.sh)
 set_tests_properties(package_readme_example PROPERTIES LABELS package)
-# The README's command-line quick start, as written, with this build's CLI.
-add_test(NAME readme_cli
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/readme_cli_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(readme_cli PROPERTIES LABELS "package;slow" TIMEOUT 600)
+# The README's command-line quick start, as written, with this build's CLI (not in sanitizer
+# or fuzz builds: what it checks is the README, not memory errors).
+if(NOT SPECSIMP_SANITIZE AND NOT SPECSIMP_FUZZ)
+  add_test(NAME readme_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/readme_cli_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(readme_cli PROPERTIES LABELS "package;slow" TIMEOUT 600)
+endif()
 if(TARGET _specsimp)
   # The README's Python quick start, as written, with the module of this build tree.
   add_test(NAME readme_python

@@ -184,7 +184,7 @@ TEST(Simplify, KeepsComponents) {
 
 TEST(Simplify, FastBeatsShortestEdgeOnEigenvalues) {
   // Known weakness, not hidden here: on the highly symmetric sphere.obj the fast
-  // engine does worse than this baseline (repeated eigenvalues; see the README).
+  // engine does worse than this baseline (repeated eigenvalues; see docs/benchmarks.md).
   SimplifyOptions o;
   o.target_vertices = 1500;
   expect_beats_shortest_edge(read_mesh(test::data_path("bunny.off")), o);

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# A project outside specsimp's tree that uses the installed package as the README says
-# (built by package_test.sh, never by specsimp's own build): main.cpp is the README's
+# A project outside specsimp's tree that uses the installed package as docs/library.md says
+# (built by package_test.sh, never by specsimp's own build): main.cpp is docs/library.md's
 # library example.
 cmake_minimum_required(VERSION 3.20)
 project(specsimp_consumer LANGUAGES CXX)

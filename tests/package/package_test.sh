@@ -13,7 +13,7 @@
 #   cli        the installed CLI: --version, and `compare` drawing its pictures with the
 #              installed plots script
 # The consumers are compiled without any -march flag, whatever libspecsimp was built
-# with: each runs the README example (main.cpp) on tests/data/bunny.off and must print
+# with: each runs the library example of docs/library.md (main.cpp) on tests/data/bunny.off and must print
 # the metrics and write the mesh the installed `specsimp simplify --repair` does.
 set -euo pipefail
 
