@@ -4,8 +4,9 @@
 #   pip_install_test.sh WORK_DIR [CLI]
 # copies the source (git's files, or the tree without build directories) to WORK_DIR/src,
 # makes a virtual environment with /usr/bin/python3 -m venv --system-site-packages (numpy,
-# scipy, pytest from Debian), runs `pip install --no-build-isolation --no-index` on the copy,
-# checks that the module and libspecsimp load from the environment, then runs the pytest
+# scipy, pytest from Debian), runs `pip install --no-build-isolation --no-index` on the copy
+# and `python3 -m build --wheel --no-isolation` (make wheel), checks the wheel's content and
+# that the module and libspecsimp load from the environment, then runs the pytest
 # suite (tests/python) and the README's Python snippet from a directory outside the source,
 # without PYTHONPATH or LD_LIBRARY_PATH. CLI (optional) enables the byte comparisons with
 # the command-line tool. WORK_DIR/cmake, the CMake build directory, is kept: a second run
@@ -39,8 +40,22 @@ SPECSIMP_WHEEL_BUILD_DIR=$WORK/cmake CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PA
   "$VPY" -m pip install --no-build-isolation --no-index "$WORK/src" >"$WORK/pip.txt" 2>&1 ||
   fail "pip install exited with $? ($WORK/pip.txt: $(tail -n 3 "$WORK/pip.txt"))"
 
+# `python3 -m build --wheel` (make wheel) from the same CMake build: the wheel holds the
+# module and libspecsimp, the module's RUNPATH is $ORIGIN.
+"$VPY" -m build --wheel --no-isolation --outdir "$WORK/dist" "$WORK/src" >"$WORK/build.txt" 2>&1 ||
+  fail "python3 -m build --wheel exited with $? ($WORK/build.txt: $(tail -n 3 "$WORK/build.txt"))"
+"$VPY" - "$WORK"/dist/specsimp-*.whl <<'PYEOF' || fail "the wheel lacks the module or the library"
+import sys, zipfile
+names = zipfile.ZipFile(sys.argv[1]).namelist()
+for want in ("specsimp/__init__.py", "specsimp/_specsimp.", "specsimp/libspecsimp.so."):
+    assert any(n.startswith(want) for n in names), (want, names)
+print("wheel:", sys.argv[1].rsplit("/", 1)[-1], len(names), "files")
+PYEOF
+
 cd "$WORK/run"
 site=$("$VPY" -c 'import sysconfig; print(sysconfig.get_path("platlib"))')
+runpath=$(readelf -d "$site"/specsimp/_specsimp*.so | sed -n 's/.*(RUNPATH).*\[\(.*\)\]/\1/p')
+[ "$runpath" = '$ORIGIN' ] || fail "the installed module's RUNPATH is '$runpath', not \$ORIGIN"
 loaded=$("$VPY" -c '
 import specsimp
 V, F = specsimp.read_mesh(__import__("sys").argv[1])
