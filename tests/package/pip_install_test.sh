@@ -36,8 +36,9 @@ fi
 "$PY" -m venv --system-site-packages "$WORK/venv"
 VPY=$WORK/venv/bin/python
 unset PYTHONPATH LD_LIBRARY_PATH MAKEFLAGS MAKELEVEL MFLAGS
-SPECSIMP_WHEEL_BUILD_DIR=$WORK/cmake CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-2} \
-  "$VPY" -m pip install --no-build-isolation --no-index "$WORK/src" >"$WORK/pip.txt" 2>&1 ||
+# One CMake build directory for pip and build (setup.py), so the second build is incremental.
+export SPECSIMP_WHEEL_BUILD_DIR=$WORK/cmake CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-2}
+"$VPY" -m pip install --no-build-isolation --no-index "$WORK/src" >"$WORK/pip.txt" 2>&1 ||
   fail "pip install exited with $? ($WORK/pip.txt: $(tail -n 3 "$WORK/pip.txt"))"
 
 # `python3 -m build --wheel` (make wheel) from the same CMake build: the wheel holds the
