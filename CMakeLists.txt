@@ -87,6 +87,7 @@ add_library(specsimp
   src/mesh/edit_mesh.cpp
   src/mesh/projection_tracker.cpp
   src/mesh/input_surface.cpp
+  src/errors.cpp
   src/io/text.cpp
   src/io/file.cpp
   src/io/obj.cpp

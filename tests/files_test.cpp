@@ -1,5 +1,6 @@
 // Input files that are not regular files, and outputs written all or none
-// (include/specsimp/io.h: read_mesh, check_output_path, write_files_atomic).
+// (include/specsimp/io.h: read_mesh, check_output_path, write_files_atomic; a failing
+// rename is simulated through src/io/file.h's set_rename_for_testing).
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
 
@@ -12,12 +13,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "../src/io/file.h"
 #include "temp_dir.h"
 #include "test_meshes.h"
 
@@ -137,20 +141,120 @@ TEST_F(FilesTest, AllOrNoneWhenTheDiskFillsUp) {
   EXPECT_EQ(names(), (std::vector<std::string>{"P.mtx", "mesh.obj"}));
 }
 
-TEST_F(FilesTest, StaleTemporariesOfDeadProcessesAreRemoved) {
-  // A process that has exited: its pid names a stale temporary.
+/// A pid that names no process: one of a child that has exited and been waited for.
+pid_t dead_pid() {
   const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
   if (child == 0) ::_exit(0);
-  ASSERT_EQ(::waitpid(child, nullptr, 0), child);
-  const std::string stale = ".out.obj.tmp." + std::to_string(child) + ".0";
-  const std::string live = ".out.obj.tmp." + std::to_string(::getpid()) + ".999";
-  const std::string other = ".other.obj.tmp." + std::to_string(child) + ".0";
-  for (const std::string& n : {stale, live, other}) std::ofstream(path(n)) << "partial";
+  ::waitpid(child, nullptr, 0);
+  return child;
+}
+
+/// Sets a file's modification time `seconds` into the past.
+void age(const std::string& file, int seconds) {
+  const auto t = fs::last_write_time(file);
+  fs::last_write_time(file, t - std::chrono::seconds(seconds));
+}
+
+TEST_F(FilesTest, OnlyOldTemporariesOfThisProgramAreRemoved) {
+  const std::string pid = std::to_string(dead_pid());
+  ASSERT_NE(pid, "-1");
+  const std::string token = "0123456789abcdef";
+  const std::string stale = ".out.obj.specsimp-" + pid + "-" + token + ".tmp";
+  const std::string young = ".out.obj.specsimp-" + pid + "-fedcba9876543210.tmp";
+  const std::string kept_old = ".out.obj.specsimp-" + pid + "-" + token + ".old";
+  // Names this program never makes, of a dead pid: a user's files.
+  const std::vector<std::string> users = {
+      ".out.obj.tmp." + pid + ".0",             // the pattern of earlier versions
+      ".out.obj.specsimp-" + pid + "-" + token + ".tmp.mine",
+      ".out.obj.specsimp-" + pid + "-0123.tmp",  // a short token
+      ".out.obj.specsimp-+" + pid + "-" + token + ".tmp"};
+  for (const std::string& n : users) std::ofstream(path(n)) << "user data";
+  for (const std::string& n : {stale, young, kept_old}) std::ofstream(path(n)) << "partial";
+  constexpr int kTwoDays = 2 * 24 * 60 * 60;
+  for (const std::string& n : users) age(path(n), kTwoDays);
+  age(path(stale), kTwoDays);
+  age(path(kept_old), kTwoDays);
   write_mesh(path("out.obj"), test::tetrahedron());
-  std::vector<std::string> kept{live, other, "out.obj"};
+  std::vector<std::string> kept = users;
+  kept.insert(kept.end(), {young, kept_old, "out.obj"});
   std::sort(kept.begin(), kept.end());
-  EXPECT_EQ(names(), kept);
+  EXPECT_EQ(names(), kept) << "only the old temporary of a dead process is removed";
+  for (const std::string& n : users) EXPECT_EQ(contents(n), "user data");
+}
+
+/// rename(2) that fails with EBUSY (a bind-mounted target) for targets named `busy_name`.
+const char* busy_name = nullptr;
+int busy_rename(const char* from, const char* to) {
+  if (std::string(to).find(busy_name) != std::string::npos) {
+    errno = EBUSY;
+    return -1;
+  }
+  return ::rename(from, to);
+}
+
+class BusyRename : public FilesTest {
+ protected:
+  void TearDown() override {
+    io_detail::set_rename_for_testing(nullptr);
+    FilesTest::TearDown();
+  }
+};
+
+TEST_F(BusyRename, AFailingRenameUndoesTheOthers) {
+  std::ofstream(path("mesh.obj")) << "old mesh\n";
+  std::ofstream(path("r.json")) << "old report\n";
+  // P.mtx is new: undoing removes it.
+  busy_name = "r.json";
+  io_detail::set_rename_for_testing(&busy_rename);
+  expect_input_error(
+      [&] {
+        write_files_atomic({{path("mesh.obj"), "new mesh\n"},
+                            {path("P.mtx"), "new P\n"},
+                            {path("r.json"), "new report\n"}});
+      },
+      "no output was changed");
+  EXPECT_EQ(contents("mesh.obj"), "old mesh\n");
+  EXPECT_EQ(contents("r.json"), "old report\n");
+  EXPECT_EQ(names(), (std::vector<std::string>{"mesh.obj", "r.json"})) << "nothing left beside";
+  // The busy file in the middle: the first is undone, the last never renamed.
+  busy_name = "P.mtx";
+  std::ofstream(path("P.mtx")) << "old P\n";
+  EXPECT_THROW(write_files_atomic({{path("mesh.obj"), "new mesh\n"},
+                                   {path("P.mtx"), "new P\n"},
+                                   {path("r.json"), "new report\n"}}),
+               InputError);
+  EXPECT_EQ(contents("mesh.obj"), "old mesh\n");
+  EXPECT_EQ(contents("P.mtx"), "old P\n");
+  EXPECT_EQ(contents("r.json"), "old report\n");
+  EXPECT_EQ(names(), (std::vector<std::string>{"P.mtx", "mesh.obj", "r.json"}));
+  // Without the failure all three change.
+  io_detail::set_rename_for_testing(nullptr);
+  write_files_atomic({{path("mesh.obj"), "new mesh\n"},
+                      {path("P.mtx"), "new P\n"},
+                      {path("r.json"), "new report\n"}});
+  EXPECT_EQ(contents("mesh.obj"), "new mesh\n");
+  EXPECT_EQ(contents("r.json"), "new report\n");
+  EXPECT_EQ(names(), (std::vector<std::string>{"P.mtx", "mesh.obj", "r.json"}));
+}
+
+TEST_F(FilesTest, TwoOutputsThatAreOneFileAreRefused) {
+  std::ofstream(path("a.json")) << "old\n";
+  fs::create_symlink(path("a.json"), path("b.json"));
+  expect_input_error(
+      [&] { write_files_atomic({{path("a.json"), "1"}, {path("b.json"), "2"}}); },
+      "same file");
+  EXPECT_EQ(contents("a.json"), "old\n");
+}
+
+TEST_F(FilesTest, NamesWithANulOrASymlinkLoopAreRefusedClearly) {
+  const std::string nul = path("a.obj") + std::string(1, '\0') + ".off";
+  std::ofstream(path("a.obj")) << "v 0 0 0\n";
+  expect_input_error([&] { read_mesh(nul); }, "NUL character");
+  expect_input_error([&] { check_output_path(nul); }, "NUL character");
+  fs::create_symlink(path("loop2.obj"), path("loop1.obj"));
+  fs::create_symlink(path("loop1.obj"), path("loop2.obj"));
+  expect_input_error([&] { check_output_path(path("loop1.obj")); },
+                     "too many levels of symbolic links");
 }
 
 TEST_F(FilesTest, SeveralFilesAreWrittenAndNoTemporaryIsLeft) {

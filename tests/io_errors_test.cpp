@@ -62,6 +62,30 @@ TEST_F(IoTest, GarbageText) {
                     "line 2: vertex 1");
 }
 
+TEST(Messages, PrintableEscapesControlBytesAndKeepsUtf8) {
+  EXPECT_EQ(printable("plain text: caf\xC3\xA9 \xE2\x82\xAC"), "plain text: caf\xC3\xA9 \xE2\x82\xAC");
+  EXPECT_EQ(printable("a\nb\tc\x1B[2J\x7F"), "a\\x0Ab\\x09c\\x1B[2J\\x7F");
+  // A C1 control (U+009B, CSI), invalid and overlong sequences, a surrogate, a lone byte.
+  EXPECT_EQ(printable("\xC2\x9B" "1m"), "\\xC2\\x9B" "1m");
+  EXPECT_EQ(printable("\xC0\xAF|\xED\xA0\x80|\xFF|\xE2\x82"),
+            "\\xC0\\xAF|\\xED\\xA0\\x80|\\xFF|\\xE2\\x82");
+  EXPECT_EQ(printable(std::string("nul\0x", 5)), "nul\\x00x");
+}
+
+TEST_F(IoTest, QuotedTokensAreEscaped) {
+  // A token that would retitle and clear the terminal.
+  const std::string p =
+      write("ansi.obj", "v 0 0 0\nv 1 0 0\nv 0 1 \x1B]0;PWNED\a\x1B[2J\nf 1 2 3\n");
+  try {
+    read_mesh(p);
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'\\x1B]0;PWNED\\x07\\x1B[2J'"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\x1B'), std::string::npos) << what;
+  }
+}
+
 TEST_F(IoTest, NonFiniteCoordinates) {
   expect_read_error(write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"), "vertex 1");
   expect_read_error(write("inf.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 -inf 0\n3 0 1 2\n"), "vertex 2");

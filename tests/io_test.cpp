@@ -1,4 +1,5 @@
 // Tests of mesh reading and writing on valid files (include/specsimp/io.h).
+#include "cli_run.h"
 #include "io_test_support.h"
 
 namespace specsimp {
@@ -342,6 +343,27 @@ TEST_F(IoTest, CrlfWorksForEveryTextFormat) {
     EXPECT_TRUE(bit_identical(r.V, m.V));
     EXPECT_TRUE(same_faces(r.F, m.F));
   }
+}
+
+TEST_F(IoTest, AUtf8ByteOrderMarkIsSkipped) {
+  const Mesh m = awkward_mesh();
+  const std::string bom = "\xEF\xBB\xBF";
+  for (const char* ext : {".obj", ".off", ".ply"}) {
+    SCOPED_TRACE(ext);
+    write_mesh(path(std::string("plain") + ext), m);
+    const std::string plain = test::slurp(path(std::string("plain") + ext));
+    const Mesh r = read_mesh(write(std::string("bom") + ext, bom + plain));
+    EXPECT_TRUE(bit_identical(r.V, m.V));
+    EXPECT_TRUE(same_faces(r.F, m.F));
+  }
+  // ASCII STL (not taken for binary), and a Matrix Market file.
+  const Mesh s = read_mesh(write("bom.stl", bom + "solid t\nfacet normal 0 0 1\nouter loop\n"
+                                                "vertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+                                                "endloop\nendfacet\nendsolid t\n"));
+  EXPECT_EQ(s.num_faces(), 1);
+  const auto A = read_matrix_market(
+      write("bom.mtx", bom + "%%MatrixMarket matrix coordinate real general\n1 1 1\n1 1 2\n"));
+  EXPECT_EQ(A.coeff(0, 0), 2.0);
 }
 
 TEST_F(IoTest, OffHeaderVariants) {

@@ -163,5 +163,23 @@ TEST_F(IoTest, MatrixMarketClaimingHugeColumnsIsRefused) {
   EXPECT_EQ(A.cols(), 1000);
 }
 
+TEST_F(IoTest, MatrixMarketOfAnotherShapeIsRefusedAtItsSizeLine) {
+  // The size line is the file's third line; the entry after it would be refused later.
+  const std::string p = write("shape.mtx",
+                              "%%MatrixMarket matrix coordinate real general\n% comment\n"
+                              "134217728 134217728 1\n9 9 x\n");
+  try {
+    read_matrix_market(p, 300, 642);
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              p + ": line 3: the matrix is 134217728 x 134217728 but 300 x 642 is needed");
+  }
+  const auto A = read_matrix_market(
+      write("right.mtx", "%%MatrixMarket matrix coordinate real general\n2 3 1\n1 3 0.5\n"), 2,
+      3);
+  EXPECT_EQ(A.coeff(0, 2), 0.5);
+}
+
 }  // namespace
 }  // namespace specsimp

@@ -8,6 +8,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace specsimp {
 
@@ -41,6 +42,12 @@ class Cancelled : public Error {
  public:
   using Error::Error;
 };
+
+/// `text` safe to print on a terminal or in a log: control bytes (C0, DEL, and the C1
+/// controls U+0080-U+009F) and bytes that are not valid UTF-8 become "\xNN", so a file
+/// name or a token quoted from a file can neither send escape sequences to the terminal
+/// nor start a line of its own. Valid UTF-8 text is kept.
+std::string printable(std::string_view text);
 
 }  // namespace specsimp
 

@@ -65,10 +65,15 @@ std::string matrix_market_contents(const std::string& path, const Eigen::SparseM
 /// Reads a Matrix Market coordinate real (general or symmetric) matrix.
 Eigen::SparseMatrix<double> read_matrix_market(const std::string& path);
 
+/// Reads a Matrix Market matrix that must be `rows` by `cols`: a file declaring another
+/// shape is refused (InputError) at its size line, before anything is allocated.
+Eigen::SparseMatrix<double> read_matrix_market(const std::string& path, Index rows, Index cols);
+
 /// Throws InputError unless `path` can be written as an output: its directory exists and
-/// is writable, and it is not a directory, a dangling symbolic link, or an existing file
-/// that is not a regular file (a device, FIFO or socket, directly or through a symbolic
-/// link). Outputs through a symbolic link replace the file it names; the link stays.
+/// is writable, and it is not a directory, a dangling symbolic link or a loop of them, an
+/// existing file that is not a regular file (a device, FIFO or socket, directly or through
+/// a symbolic link), or a name with a NUL character. Outputs through a symbolic link
+/// replace the file it names; the link stays.
 void check_output_path(const std::string& path);
 
 /// Writes `contents` to `path` atomically (temporary file + rename). Checks the path as
@@ -81,9 +86,14 @@ struct FileContents {
   std::string contents;
 };
 
-/// Writes several files all or none: every path is checked, every file written to a
-/// temporary, and only when all are complete are they renamed into place. On failure no
-/// target is touched and no temporary is left.
+/// Writes several files all or none: every path is checked (two paths naming one file are
+/// refused), every file written to a temporary, and only when all are complete are they
+/// renamed into place, each target's previous contents kept beside it (a hard link, or a
+/// copy) until the last rename succeeded. When a rename fails (a busy, bind-mounted
+/// target), those already made are undone. On failure no target is changed and no
+/// temporary is left. What remains: a process killed by SIGKILL (or a power cut) during
+/// the renames can leave some new outputs beside old ones, the previous versions kept as
+/// ".<name>.specsimp-<pid>-<token>.old" beside them.
 void write_files_atomic(const std::vector<FileContents>& files);
 
 }  // namespace specsimp

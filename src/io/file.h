@@ -16,4 +16,10 @@ constexpr std::uint64_t kMaxInputBytes = std::uint64_t{16} << 30;
 /// file had when opened.
 std::string read_file_bytes(const std::string& path);
 
+/// The rename(2) write_files_atomic uses to put outputs in place and to undo that.
+using RenameFunction = int (*)(const char* from, const char* to);
+/// For tests: makes write_files_atomic rename with `rename` (nullptr: rename(2) again), to
+/// make a rename fail as a busy target (a bind-mounted file) does.
+void set_rename_for_testing(RenameFunction rename);
+
 }  // namespace specsimp::io_detail

@@ -77,9 +77,16 @@ void write_matrix_market(const std::string& path, const Eigen::SparseMatrix<doub
   write_file_atomic(path, matrix_market_contents(path, A));
 }
 
-Eigen::SparseMatrix<double> read_matrix_market(const std::string& path) {
-  const std::string text = read_file_bytes(path);
-  if (text.empty()) fail(path, "file is empty");
+namespace {
+
+/// read_matrix_market(); `expected_rows` and `expected_cols` >= 0: the shape the file must
+/// declare, checked at the size line, before anything is allocated.
+Eigen::SparseMatrix<double> read_matrix_market_shaped(const std::string& path,
+                                                      long long expected_rows,
+                                                      long long expected_cols) {
+  const std::string bytes = read_file_bytes(path);
+  if (bytes.empty()) fail(path, "file is empty");
+  const std::string_view text = io_detail::without_bom(bytes);
 
   LineCursor cursor(text);
   // Next line that is neither blank nor a comment.
@@ -121,6 +128,11 @@ Eigen::SparseMatrix<double> read_matrix_market(const std::string& path) {
   if (rows < 0 || cols < 0 || nnz < 0 || rows > kMaxDim || cols > kMaxDim)
     fail_at(path, size_line, "matrix size out of range");
   if (symmetric && rows != cols) fail_at(path, size_line, "a symmetric matrix must be square");
+  if (expected_rows >= 0 && (rows != expected_rows || cols != expected_cols))
+    fail_at(path, size_line,
+            "the matrix is " + std::to_string(rows) + " x " + std::to_string(cols) + " but " +
+                std::to_string(expected_rows) + " x " + std::to_string(expected_cols) +
+                " is needed");
   const long double capacity = symmetric ? static_cast<long double>(rows) * (rows + 1) / 2
                                          : static_cast<long double>(rows) * cols;
   if (static_cast<long double>(nnz) > capacity)
@@ -180,6 +192,16 @@ Eigen::SparseMatrix<double> read_matrix_market(const std::string& path) {
   } catch (const std::bad_alloc&) {
     fail(path, "matrix too large (" + std::to_string(rows) + " by " + std::to_string(cols) + ")");
   }
+}
+
+}  // namespace
+
+Eigen::SparseMatrix<double> read_matrix_market(const std::string& path) {
+  return read_matrix_market_shaped(path, -1, -1);
+}
+
+Eigen::SparseMatrix<double> read_matrix_market(const std::string& path, Index rows, Index cols) {
+  return read_matrix_market_shaped(path, rows, cols);
 }
 
 }  // namespace specsimp

@@ -140,8 +140,10 @@ Mesh read_mesh(const std::string& path, ReadInfo* info) {
 
   const std::string bytes = read_file_bytes(path);
   if (bytes.empty()) fail(path, "file is empty");
-  if ((e == ".obj" || e == ".off") && is_blank(bytes)) fail(path, "file contains no data");
-  const PolygonSoup soup = reader(path, bytes);
+  // A binary STL's 80-byte header may start with any bytes: read_stl looks for a BOM itself.
+  const std::string_view text = e == ".stl" ? std::string_view(bytes) : without_bom(bytes);
+  if ((e == ".obj" || e == ".off") && is_blank(text)) fail(path, "file contains no data");
+  const PolygonSoup soup = reader(path, text);
   return mesh_from_soup(path, soup, info);
 }
 

@@ -3,7 +3,7 @@
 /// store their corners' positions, so corners at the same position are merged into one
 /// vertex (in order of first appearance; exact equality, -0 equals 0) and facets with two
 /// corners at one position are dropped. Binary STL stores floats; ASCII coordinates are
-/// kept exactly as written.
+/// kept exactly as written. An ASCII file may start with a UTF-8 byte order mark.
 #include "formats.h"
 #include "text.h"
 
@@ -137,16 +137,17 @@ PolygonSoup read_stl(const std::string& path, std::string_view text) {
       return merge_corners(binary_corners(path, text, static_cast<std::size_t>(n)));
     }
   }
+  const std::string_view ascii = without_bom(text);
   std::size_t first = 0;
-  while (first < text.size() && is_space(text[first])) ++first;
-  if (to_lower(text.substr(first, 5)) != "solid") {
+  while (first < ascii.size() && is_space(ascii[first])) ++first;
+  if (to_lower(ascii.substr(first, 5)) != "solid") {
     if (text.size() >= kBinaryHeader)
       fail(path, "binary STL header claims " + std::to_string(read_u32_le(data + 80)) +
                      " triangles but the file is " + std::to_string(text.size()) +
                      " bytes (expected 84 + 50 per triangle)");
     fail(path, "not an STL file");
   }
-  return merge_corners(ascii_corners(path, text));
+  return merge_corners(ascii_corners(path, ascii));
 }
 
 }  // namespace specsimp::io_detail

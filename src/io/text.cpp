@@ -53,7 +53,7 @@ void split(std::string_view text, std::vector<std::string_view>& out) {
 
 std::string quoted(std::string_view token) {
   constexpr std::size_t kMaxShown = 40;
-  std::string t(token.substr(0, kMaxShown));
+  std::string t = printable(token.substr(0, kMaxShown));
   if (token.size() > kMaxShown) t += "...";
   return "'" + t + "'";
 }

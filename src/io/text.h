@@ -23,6 +23,12 @@ inline bool is_space(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
 }
 bool is_blank(std::string_view s);
+/// The text without a leading UTF-8 byte order mark (EF BB BF), which some editors write
+/// at the start of a text file and which is not part of the data.
+inline std::string_view without_bom(std::string_view text) {
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  return text.substr(0, kBom.size()) == kBom ? text.substr(kBom.size()) : text;
+}
 /// The extension of the file name, dot included, as spelled in the path ("" if none).
 std::string extension_of(const std::string& path);
 /// ASCII lower case.

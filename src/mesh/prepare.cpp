@@ -75,6 +75,11 @@ Preparation prepare_mesh(Mesh& mesh, const PrepareOptions& options) {
                      detail::counted(repair.dropped_components, "component", "components") +
                      ", " + detail::counted(repair.dropped_faces, "face", "faces") +
                      ", all dropped); " + options.all_dropped_hint);
+  if (mesh.num_faces() == 0)
+    throw InputError(prefix +
+                     "the mesh has no area: every face is degenerate (two of its corners "
+                     "coincide once coincident vertices are merged; do all vertices lie at "
+                     "one point?)");
   if (repair.zero_area_faces > 0) {
     // A vertex with no area around it has no mass: the eigenproblem would be singular.
     std::vector<double> area(static_cast<size_t>(mesh.num_vertices()), 0.0);
