@@ -3,6 +3,8 @@
 #include <specsimp/eigen.h>
 #include <specsimp/metrics.h>
 #include <specsimp/operators.h>
+#include <specsimp/projection.h>
+#include <specsimp/simplify.h>
 
 #include <gtest/gtest.h>
 
@@ -140,4 +142,28 @@ TEST(Metrics, CutGapFlagsANearRepeatedPairAtTheCut) {
   const SpectralEvaluation unknown = evaluate_spectral(two.values, two.vectors, sphere, I, eo);
   EXPECT_TRUE(std::isnan(unknown.cut_gap));
   EXPECT_FALSE(narrow_cut(unknown));
+}
+
+TEST(Metrics, AProjectionOfOtherMeshesDoesNotFit) {
+  const Mesh fine = specsimp::test::icosphere(3);
+  SimplifyOptions o;
+  o.target_vertices = 100;
+  o.threads = 1;
+  const SimplifyResult r = simplify(fine, o);
+  EXPECT_NO_THROW(check_projection_fits(r.P, fine, r.mesh));  // exact: P V = V~
+  EXPECT_NO_THROW(check_projection_fits(closest_point_projection(fine, r.mesh.V), fine, r.mesh));
+  // The same sphere with its vertices numbered backwards: a mesh of the same size.
+  Mesh reversed = fine;
+  reversed.V = fine.V.colwise().reverse().eval();
+  try {
+    check_projection_fits(r.P, reversed, r.mesh);
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not belong to these meshes"), std::string::npos)
+        << e.what();
+  }
+  // Every coarse vertex a little off (2 % of the radius): still this mesh's P.
+  Mesh moved = r.mesh;
+  moved.V *= 1.02;
+  EXPECT_NO_THROW(check_projection_fits(r.P, fine, moved));
 }

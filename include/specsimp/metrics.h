@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <atomic>
 #include <limits>
 
 namespace specsimp {
@@ -59,6 +60,9 @@ constexpr double kNarrowCutGap = 0.25;
 struct EvaluationOptions {
   int k_eval = 100;  ///< eigenvectors in the functional map
   int k_levd = 15;   ///< eigenvalues in L_evd and the first relative error
+  /// When set, the eigensolves look at it at every Lanczos step and factorization: once
+  /// it is true the evaluation stops and throws Cancelled (EigenSolverOptions::stop).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// Everything `specsimp eval` reports.

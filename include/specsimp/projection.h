@@ -27,4 +27,19 @@ Eigen::SparseMatrix<double> closest_point_projection(const Mesh& fine,
 /// names the first offending row or entry.
 void check_projection(const Eigen::SparseMatrix<double>& P, Index coarse, Index fine);
 
+/// How far check_projection_fits() lets P carry the fine vertices from the coarse ones:
+/// the root mean square of the distances, in root-mean-square edge lengths of the coarse
+/// mesh.
+inline constexpr double kProjectionFitTolerance = 1.0;
+
+/// Throws InputError unless P (already through check_projection()) belongs to these two
+/// meshes: carried by P, the fine vertices must land near the coarse ones (root mean
+/// square of |(P V_fine)_i - V_coarse_i| at most kProjectionFitTolerance coarse edge
+/// lengths). specsimp's own P carries them exactly onto the coarse vertices (QEM's, which
+/// places vertices elsewhere, within half an edge), a closest-point P onto the fine
+/// surface beside them; the P of another numbering or another mesh of the same size lands
+/// several edge lengths away. The message names the coarse vertex farthest off.
+void check_projection_fits(const Eigen::SparseMatrix<double>& P, const Mesh& fine,
+                           const Mesh& coarse);
+
 }  // namespace specsimp

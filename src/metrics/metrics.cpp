@@ -88,8 +88,10 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
   if (k < 1) throw InputError("coarse mesh too small to evaluate");
   // One eigenpair more than used, as for the fine mesh (cut_gap): a mesh evaluated
   // against itself then gives the same values on both sides, not two solves' round-off.
+  EigenSolverOptions solver;
+  solver.stop = options.stop;
   const EigenPairs coarse_eigs = generalized_eigs(cotan_laplacian(c), barycentric_mass(c),
-                                                  std::min(k + 1, c.num_vertices() - 1));
+                                                  std::min(k + 1, c.num_vertices() - 1), solver);
   const Eigen::VectorXd mass = barycentric_mass(c);
 
   SpectralEvaluation e;
@@ -123,8 +125,10 @@ SpectralEvaluation evaluate_spectral(const Mesh& fine, const Mesh& coarse,
   const int k = std::min<int>({options.k_eval, coarse.num_vertices() - 1, f.num_vertices() - 1});
   if (k < 1) throw InputError("mesh too small to evaluate");
   // One more than used when the mesh has it: the gap at the cut (cut_gap).
+  EigenSolverOptions solver;
+  solver.stop = options.stop;
   const EigenPairs fine_eigs = generalized_eigs(cotan_laplacian(f), barycentric_mass(f),
-                                                std::min(k + 1, f.num_vertices() - 1));
+                                                std::min(k + 1, f.num_vertices() - 1), solver);
   return evaluate_spectral(fine_eigs.values, fine_eigs.vectors, coarse, P, options);
 }
 

@@ -39,4 +39,31 @@ void check_projection(const Eigen::SparseMatrix<double>& P, Index coarse, Index 
   }
 }
 
+void check_projection_fits(const Eigen::SparseMatrix<double>& P, const Mesh& fine,
+                           const Mesh& coarse) {
+  SPECSIMP_ASSERT(P.rows() == coarse.num_vertices() && P.cols() == fine.num_vertices(),
+                  "check_projection_fits before check_projection");
+  if (coarse.num_faces() == 0) return;
+  const Eigen::VectorXd offset = (P * fine.V - coarse.V).rowwise().norm();
+  double edge_squares = 0;
+  for (Index f = 0; f < coarse.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c)
+      edge_squares +=
+          (coarse.V.row(coarse.F(f, c)) - coarse.V.row(coarse.F(f, (c + 1) % 3))).squaredNorm();
+  const double edge = std::sqrt(edge_squares / (3.0 * coarse.num_faces()));
+  const double rms = std::sqrt(offset.squaredNorm() / static_cast<double>(offset.size()));
+  if (rms <= kProjectionFitTolerance * edge) return;
+  Eigen::Index worst = 0;
+  offset.maxCoeff(&worst);
+  char buffer[320];
+  std::snprintf(buffer, sizeof buffer,
+                "projection P does not belong to these meshes: it carries the fine vertices "
+                "%.3g edge lengths of the coarse mesh away from the coarse ones (root mean "
+                "square; coarse vertex %d: %.3g), where at most %.3g is expected (is it the P "
+                "of another mesh, or of the fine mesh with other repairs?)",
+                rms / edge, static_cast<int>(worst), offset[worst] / edge,
+                kProjectionFitTolerance);
+  throw InputError(buffer);
+}
+
 }  // namespace specsimp
