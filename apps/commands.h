@@ -68,12 +68,16 @@ struct EvalArgs {
   int k = 100;
   int k_levd = 15;
   bool json = false;
+  bool repair = false;              ///< --repair, as given to simplify
+  bool drop_nonorientable = false;  ///< --drop-nonorientable, as given to simplify
 };
 
 /// Registers `eval` on the app.
 CLI::App* add_eval_command(CLI::App& app, EvalArgs& args);
 /// Prints ||C||_L, ||C||_D, L_evd and the eigenvalue errors of COARSE against FINE, with
-/// --P or the closest-point projection. Returns 0.
+/// --P or the closest-point projection. FINE is prepared as simplify prepares its input
+/// (prepare_input(): the same repairs, so the columns of simplify's P are its vertices);
+/// a --P of other meshes is refused (shape, rows, and check_projection_fits()). Returns 0.
 int run_eval(const EvalArgs& args);
 /// After the metrics of `eval` and `simplify`: a note line when the functional map's cut
 /// splits a near-repeated pair of the input's eigenvalues (narrow_cut()).
@@ -92,6 +96,7 @@ struct SimplifyArgs {
   bool verbose = false;
   bool repair = false;
   bool drop_nonorientable = false;  ///< --drop-nonorientable
+  bool overwrite = false;           ///< --overwrite: an output may replace the input
   bool no_surface_check = false, no_screening = false, no_local_correction = false,
        raw_eigenvalues = false;
 };
@@ -103,7 +108,8 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args);
 /// none. Returns 0, or 3 when the target was not reached.
 int run_simplify(SimplifyArgs& args);
 /// Termination signals (Ctrl-C, kill, hang-up, quit) end the process, except while
-/// run_simplify renames its outputs into place: then they wait until it is done.
+/// run_simplify renames its outputs into place: then they wait until it is done. SIGXFSZ
+/// is ignored: a write past `ulimit -f` fails with an error message instead.
 void install_termination_handlers();
 
 // ---- compare ------------------------------------------------------------------------
@@ -121,6 +127,7 @@ struct CompareArgs {
   bool quiet = false;
   bool repair = false;
   bool drop_nonorientable = false;  ///< --drop-nonorientable
+  bool overwrite = false;  ///< --overwrite: write into a directory that is not compare's
 };
 
 /// Inputs above this size leave the thesis engine (`partition`, one eigensolve per trial

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -185,9 +186,28 @@ input's).
 `report.html` shows the same fields on the meshes, in 3D.
 )";
 
+/// Text shown as itself in Markdown and in the HTML a Markdown renderer makes of it: the
+/// characters of HTML and of Markdown's markup escaped, control bytes as printable() has them.
+std::string markdown_text(const std::string& text) {
+  std::string out;
+  for (const char c : printable(text)) {
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (std::strchr("\\`*_[]()#!|~", c))
+      out += std::string("\\") + c;
+    else
+      out += c;
+  }
+  return out;
+}
+
 std::string markdown_report(const CompareArgs& args, const json& report) {
   std::ostringstream md;
-  md << "# specsimp compare: " << fs::path(args.input).filename().string() << " ("
+  md << "# specsimp compare: " << markdown_text(fs::path(args.input).filename().string()) << " ("
      << report["input"]["vertices"].get<int>() << " vertices) -> " << args.target
      << " vertices\n\n";
   md << "Metrics with k_eval " << args.k_eval
@@ -205,7 +225,7 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
          << fmt(m["wall_seconds"].get<double>(), "%.2f") << " | "
          << fmt(m["cpu_seconds"].get<double>(), "%.2f") << " | "
          << fmt(m["peak_mb"].get<double>(), "%.0f") << " | | | | | | | "
-         << m["message"].get<std::string>() << " |\n";
+         << markdown_text(m["message"].get<std::string>()) << " |\n";
       continue;
     }
     for (const char* kind : {"own", "closest"}) {
@@ -280,9 +300,44 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {
                   "farthest from the centroid)")
       ->check(integer_in(0, std::numeric_limits<int>::max()));
   cmd->add_flag("--no-plots", args.no_plots, "Do not draw the PNG pictures nor write hks_*.ply");
+  cmd->add_flag("--overwrite", args.overwrite,
+                "Write into a directory that is not empty and not an earlier compare's "
+                "output, or replace the input when it lies in the directory");
   cmd->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
   return cmd;
 }
+
+namespace {
+
+/// The file that marks a directory as compare's output: compare replaces the files of such
+/// a directory, or of a new or empty one, and of no other unless --overwrite.
+constexpr const char* kMarker = ".specsimp-compare";
+
+/// Throws ParameterError unless compare may write into `out` (already created): it is
+/// empty or an earlier compare's output, and the input is not in it (compare replaces the
+/// files there, input.off first); --overwrite allows both.
+void check_output_directory(const CompareArgs& args, const fs::path& out) {
+  if (args.overwrite) return;
+  std::error_code ec;
+  const fs::path dir = fs::canonical(out, ec);
+  const fs::path input = fs::canonical(args.input, ec);
+  if (!ec)
+    for (fs::path p = input.parent_path(); !p.empty(); p = p.parent_path()) {
+      if (p == dir)
+        throw ParameterError("the input " + args.input + " is in the output directory " +
+                             args.out_dir +
+                             ", whose files compare replaces; give another --out, or "
+                             "--overwrite to let compare replace them");
+      if (p == p.root_path()) break;
+    }
+  if (fs::exists(out / kMarker, ec) || fs::is_empty(out, ec)) return;
+  throw ParameterError("--out " + args.out_dir +
+                       " is not empty and not the output of an earlier compare; give a new "
+                       "or empty directory, or --overwrite to replace the files compare "
+                       "writes there");
+}
+
+}  // namespace
 
 int run_compare(const CompareArgs& args) {
   const fs::path out(args.out_dir);
@@ -290,6 +345,7 @@ int run_compare(const CompareArgs& args) {
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out))
     throw InputError("cannot create output directory " + args.out_dir);
+  check_output_directory(args, out);
   check_writable((out / "report.json").string(), {".json"}, "--out", "the report");
   // The input as every method sees it: repaired as simplify repairs it, written once, so
   // that all outputs and projections refer to the same vertices.
@@ -316,6 +372,9 @@ int run_compare(const CompareArgs& args) {
   if (args.hks_vertex >= n0)
     throw ParameterError("--hks-vertex " + std::to_string(args.hks_vertex) +
                          " is not a vertex of the input (it has " + std::to_string(n0) + ")");
+  write_file_atomic((out / kMarker).string(),
+                    "This directory is the output of specsimp compare, which replaces its "
+                    "files when run again with this --out.\n");
   const std::string input_copy = (out / "input.off").string();
   write_mesh(input_copy, input);
 
@@ -377,7 +436,7 @@ int run_compare(const CompareArgs& args) {
       html_views.back().name = method;
       html_views.back().error = run.message.empty() ? "failed" : run.message;
       std::fprintf(stderr, "compare: warning: %s failed: %s\n", method.c_str(),
-                   run.message.c_str());
+                   printable(run.message).c_str());
       continue;
     }
     if (run.exit_code == 3) all_ok = false;
@@ -429,7 +488,7 @@ int run_compare(const CompareArgs& args) {
                                 {"hks", method + "/hks.txt"}});
     html_views.push_back({method, "", coarse, e_cp, P_cp, cref});
   }
-  write_file_atomic((out / "compare.json").string(), plots.dump(1) + "\n");
+  write_file_atomic((out / "compare.json").string(), json_text(plots, 1) + "\n");
 
   // Pictures (python3-matplotlib); a missing interpreter or script is a warning.
   const std::string script = plots_script();
@@ -443,7 +502,7 @@ int run_compare(const CompareArgs& args) {
         report["pictures"] = true;
       else
         std::fprintf(stderr, "compare: warning: drawing the pictures failed: %s\n",
-                     last_line(out / "plots_log.txt").c_str());
+                     printable(last_line(out / "plots_log.txt")).c_str());
     }
   }
   // The interactive report (report_html.h); a missing template is a warning.
@@ -465,7 +524,7 @@ int run_compare(const CompareArgs& args) {
                     "and peak memory are those of the `specsimp simplify` child process.";
   report["html"] = write_report_html((out / "report.html").string(), html, "compare");
   report["cut_note"] = narrow_cut_text.empty() ? json(nullptr) : json(narrow_cut_text);
-  write_file_atomic((out / "report.json").string(), report.dump(2) + "\n");
+  write_file_atomic((out / "report.json").string(), json_text(report, 2) + "\n");
   if (!runs.empty() && std::none_of(runs.begin(), runs.end(),
                    [](const MethodRun& r) { return r.exit_code == 0 || r.exit_code == 3; }))
     throw InputError(args.input + ": every method failed (" + runs.front().name + ": " +

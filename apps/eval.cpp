@@ -35,6 +35,12 @@ CLI::App* add_eval_command(CLI::App& app, EvalArgs& args) {
   eval_cmd->add_option("--k-levd", args.k_levd, "Eigenvalues in L_evd and the first error")
       ->check(integer_in(1, 2000));
   eval_cmd->add_flag("--json", args.json, "Print JSON");
+  eval_cmd->add_flag("--repair", args.repair,
+                     "Repair the fine mesh as simplify --repair does (give it when simplify "
+                     "had it: P's columns are the vertices of the repaired mesh)");
+  eval_cmd->add_flag("--drop-nonorientable", args.drop_nonorientable,
+                     "Remove non-orientable components of the fine mesh, as simplify "
+                     "--drop-nonorientable does");
   return eval_cmd;
 }
 
@@ -45,16 +51,20 @@ void print_cut_note(const SpectralEvaluation& e) {
 
 int run_eval(const EvalArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
-  ReadInfo fine_info, coarse_info;
-  const Mesh fine = read_mesh(args.fine, &fine_info);
+  // The fine mesh as simplify saw it: its P's columns are the prepared mesh's vertices.
+  const Mesh fine = prepare_input(args.fine, repair_options(args.repair, args.drop_nonorientable));
+  ReadInfo coarse_info;
   const Mesh coarse = read_mesh(args.coarse, &coarse_info);
-  naming_file(args.fine, [&] { check_far_outlier(fine, fine_info.file_to_mesh); });
   naming_file(args.coarse, [&] { check_far_outlier(coarse, coarse_info.file_to_mesh); });
   Eigen::SparseMatrix<double> P;
   std::string p_source;
   if (!args.P.empty()) {
-    P = read_matrix_market(args.P);
-    naming_file(args.P, [&] { check_projection(P, coarse.num_vertices(), fine.num_vertices()); });
+    // The shape first, before a large matrix is allocated.
+    P = read_matrix_market(args.P, coarse.num_vertices(), fine.num_vertices());
+    naming_file(args.P, [&] {
+      check_projection(P, coarse.num_vertices(), fine.num_vertices());
+      check_projection_fits(P, fine, coarse);
+    });
     p_source = args.P;
   } else {
     P = closest_point_projection(fine, coarse.V);
@@ -71,12 +81,13 @@ int run_eval(const EvalArgs& args) {
     json j = specsimp::cli::eval_json(args.fine, args.coarse, p_source, fine.num_vertices(),
                                       coarse.num_vertices(), e);
     j["seconds"] = seconds;
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j, 2) << "\n";
     return 0;
   }
-  std::printf("fine:    %s (%d vertices)\n", args.fine.c_str(), fine.num_vertices());
-  std::printf("coarse:  %s (%d vertices)\n", args.coarse.c_str(), coarse.num_vertices());
-  std::printf("P:       %s\n", p_source.c_str());
+  std::printf("fine:    %s (%d vertices)\n", printable(args.fine).c_str(), fine.num_vertices());
+  std::printf("coarse:  %s (%d vertices)\n", printable(args.coarse).c_str(),
+              coarse.num_vertices());
+  std::printf("P:       %s\n", printable(p_source).c_str());
   std::printf("||C||_L (k=%d):              %.6g\n", e.k_used, e.CL);
   std::printf("||C||_D (k=%d):              %.6g\n", e.k_used, e.CD);
   if (e.fine_zero_eigenvalues > 1 || e.coarse_zero_eigenvalues > 1)

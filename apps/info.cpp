@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -32,12 +33,17 @@ CLI::App* add_info_command(CLI::App& app, InfoArgs& args) {
 int run_info(const InfoArgs& args) {
   ReadInfo read_info;
   const Mesh mesh = read_mesh(args.input, &read_info);
+  // What simplify refuses before looking at the mesh's topology, info refuses too.
+  naming_file(args.input, [&] { check_far_outlier(mesh, read_info.file_to_mesh); });
   const MeshStats s = naming_file(args.input, [&] { return mesh_stats(mesh); });
+  if (!std::isfinite(s.area))
+    throw InputError(args.input +
+                     ": the surface area overflows (is not a finite number): the coordinates "
+                     "are too large to compute with");
   Eigen::VectorXd values;
   std::string eig_note;
   if (s.manifold && mesh.num_vertices() > args.k) {
     values = specsimp::cli::zero_round_off(naming_file(args.input, [&] {
-      check_far_outlier(mesh, read_info.file_to_mesh);
       const Mesh unit = unit_area_copy(mesh);
       EigenSolverOptions eo;
       eo.compute_vectors = false;
@@ -85,10 +91,10 @@ int run_info(const InfoArgs& args) {
               {"dropped_unreferenced", read_info.dropped_unreferenced},
               {"triangulated_polygons", read_info.triangulated_polygons},
               {"eigenvalues_unit_area", to_vector(values)}};
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j, 2) << "\n";
     return 0;
   }
-  std::printf("file:            %s\n", args.input.c_str());
+  std::printf("file:            %s\n", printable(args.input).c_str());
   std::printf("vertices:        %d\n", s.vertices);
   std::printf("faces:           %d\n", s.faces);
   std::printf("edges:           %d\n", s.edges);
@@ -105,7 +111,7 @@ int run_info(const InfoArgs& args) {
     std::printf(" (%d non-manifold edges, %d non-manifold vertices)", s.non_manifold_edges,
                 s.non_manifold_vertices);
   std::printf("\noriented:        %s\n", s.oriented ? "yes" : "no");
-  std::printf("simplify:        %s\n", verdict.c_str());
+  std::printf("simplify:        %s\n", printable(verdict).c_str());
   std::printf("area:            %.10g\n", s.area);
   if (read_info.dropped_unreferenced)
     std::printf("dropped:         %d unreferenced vertices\n", read_info.dropped_unreferenced);

@@ -319,7 +319,7 @@ std::string render_report_html(const HtmlReport& r) {
   const std::string marker = "@SPECSIMP_REPORT_DATA@";
   const size_t at = page.find(marker);
   if (at == std::string::npos) throw Error("the report template has no data marker");
-  return page.substr(0, at) + script_safe(data.dump()) + page.substr(at + marker.size());
+  return page.substr(0, at) + script_safe(json_text(data)) + page.substr(at + marker.size());
 }
 
 bool write_report_html(const std::string& path, const HtmlReport& report, const char* command) {
@@ -328,7 +328,7 @@ bool write_report_html(const std::string& path, const HtmlReport& report, const 
     std::fprintf(stderr,
                  "%s: warning: %s not written: no report template %s (run scripts/install-deps, "
                  "then rebuild; or set SPECSIMP_REPORT_TEMPLATE)\n",
-                 command, path.c_str(), tmpl.c_str());
+                 command, printable(path).c_str(), printable(tmpl).c_str());
     return false;
   }
   write_file_atomic(path, render_report_html(report));
@@ -344,7 +344,7 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
     std::fprintf(stderr,
                  "specsimp: warning: the HTML report is not written: no report template %s "
                  "(run scripts/install-deps, then rebuild; or set SPECSIMP_REPORT_TEMPLATE)\n",
-                 tmpl.c_str());
+                 printable(tmpl).c_str());
     return "";
   }
   HtmlReport html;

@@ -11,6 +11,10 @@ namespace specsimp::cli {
 
 using json = nlohmann::json;
 
+std::string json_text(const nlohmann::json& j, int indent) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 Eigen::VectorXd zero_round_off(Eigen::VectorXd values) {
   const int zeros = leading_zero_count(values);
   values.head(zeros).setZero();

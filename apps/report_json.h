@@ -17,6 +17,11 @@ inline std::vector<double> to_vector(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
+/// The text of a JSON document (`indent` as nlohmann's dump: -1 compact). Strings that are
+/// not valid UTF-8 (a file name is any bytes) have each invalid byte replaced by U+FFFD,
+/// so writing a report never fails on a path.
+std::string json_text(const nlohmann::json& j, int indent = -1);
+
 /// Eigenvalues with round-off around each zero eigenvalue (one per component) set to 0.
 Eigen::VectorXd zero_round_off(Eigen::VectorXd values);
 

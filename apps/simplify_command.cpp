@@ -72,7 +72,8 @@ Mesh prepare_input(const std::string& path, const RepairOptions& repair) {
   const std::string changes =
       prepare_mesh(mesh, file_prepare_options(path, read_info, repair)).changes;
   if (!changes.empty())
-    std::fprintf(stderr, "specsimp: warning: %s: %s\n", path.c_str(), changes.c_str());
+    std::fprintf(stderr, "specsimp: warning: %s: %s\n", printable(path).c_str(),
+                 printable(changes).c_str());
   return mesh;
 }
 
@@ -175,6 +176,9 @@ std::string method_defaults(int MethodInfo::*field) {
 
 void install_termination_handlers() {
   for (int sig : kTerminationSignals) signal(sig, on_termination);
+  // Past a file size limit (ulimit -f) a write then fails with EFBIG, which the writers
+  // report in one line, instead of the process being killed without a word.
+  signal(SIGXFSZ, SIG_IGN);
 }
 
 CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
@@ -291,6 +295,8 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
   simp_cmd->add_flag("--drop-nonorientable", args.drop_nonorientable,
                      "Remove the components that cannot be oriented (a Moebius strip) "
                      "instead of refusing the mesh or cutting them open");
+  simp_cmd->add_flag("--overwrite", args.overwrite,
+                     "Allow an output to replace the input file (otherwise refused)");
   simp_cmd->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
   simp_cmd->add_flag("-v,--verbose", args.verbose, "Print per-level details");
   return simp_cmd;
@@ -309,6 +315,13 @@ int run_simplify(SimplifyArgs& args) {
   if (!args.report.empty()) check_writable(args.report, {".json"}, "--report", "the report");
   if (!args.report_html.empty())
     check_writable(args.report_html, {".html"}, "--report-html", "the HTML report");
+  const std::pair<const char*, const std::string*> outputs_given[] = {
+      {"-o", &args.output},
+      {"--P", &args.P},
+      {"--report", &args.report},
+      {"--report-html", &args.report_html}};
+  for (const auto& [option, path] : outputs_given)
+    if (!path->empty()) check_not_input(args.input, *path, option, args.overwrite);
   args.options.threads = specsimp::cli::capped_threads(args.options.threads, args.quiet);
 
   const RepairOptions repair = repair_options(args.repair, args.drop_nonorientable);
@@ -369,7 +382,7 @@ int run_simplify(SimplifyArgs& args) {
     in.eval_seconds = eval_seconds;
     in.wall_seconds = total;
     const json j = specsimp::cli::simplify_report_json(r, in);
-    outputs.push_back({args.report, j.dump(2) + "\n"});
+    outputs.push_back({args.report, json_text(j, 2) + "\n"});
   }
   if (!args.report_html.empty()) {
     const std::string page = specsimp::cli::simplify_report_html(
@@ -382,12 +395,13 @@ int run_simplify(SimplifyArgs& args) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  if (!r.reached_target) std::fprintf(stderr, "specsimp: warning: %s\n", r.message.c_str());
+  if (!r.reached_target)
+    std::fprintf(stderr, "specsimp: warning: %s\n", printable(r.message).c_str());
   if (!args.quiet) {
     std::printf(
         "%s: %d -> %d vertices in %.2f s wall (reading and repair %.2f s, simplify "
         "%.2f s, evaluation %.2f s, %ld eigensolves)\n",
-        args.output.c_str(), r.input_vertices, r.mesh.num_vertices(), wall,
+        printable(args.output).c_str(), r.input_vertices, r.mesh.num_vertices(), wall,
         total - r.seconds_total - eval_seconds, r.seconds_total, eval_seconds, r.eigensolves);
     if (args.verbose)
       for (const LevelReport& l : r.levels)

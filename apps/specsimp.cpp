@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
   CLI::App* compare_cmd = specsimp::cli::add_compare_command(app, compare);
 
   if (const std::string problem = specsimp::cli::check_command(app, argc, argv); !problem.empty()) {
-    std::fprintf(stderr, "specsimp: usage error: %s (see --help)\n", problem.c_str());
+    std::fprintf(stderr, "specsimp: usage error: %s (see --help)\n",
+                 specsimp::printable(problem).c_str());
     return 2;
   }
   try {
@@ -52,7 +53,8 @@ int main(int argc, char** argv) {
     std::string msg = specsimp::cli::explain_parse_error(app, e);
     for (char& c : msg)
       if (c == '\n') c = ' ';
-    std::fprintf(stderr, "specsimp: usage error: %s (see --help)\n", msg.c_str());
+    std::fprintf(stderr, "specsimp: usage error: %s (see --help)\n",
+                 specsimp::printable(msg).c_str());
     return 2;
   }
 
@@ -62,13 +64,13 @@ int main(int argc, char** argv) {
     if (*simp_cmd) return specsimp::cli::run_simplify(simp);
     if (*compare_cmd) return specsimp::cli::run_compare(compare);
   } catch (const specsimp::ParameterError& e) {
-    std::fprintf(stderr, "specsimp: error: %s\n", e.what());
+    std::fprintf(stderr, "specsimp: error: %s\n", specsimp::printable(e.what()).c_str());
     return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "specsimp: error: out of memory\n");
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "specsimp: error: %s\n", e.what());
+    std::fprintf(stderr, "specsimp: error: %s\n", specsimp::printable(e.what()).c_str());
     return 1;
   }
   return 2;

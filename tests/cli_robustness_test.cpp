@@ -20,15 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::count_lines;
+using test::expect_one_line;
 using test::data_path;
 using test::run_cli;
 
-/// Expects exit `code`, exactly one line on stderr, containing every one of `needles`.
-void expect_one_line(const test::CliRun& r, int code, const std::vector<std::string>& needles) {
-  EXPECT_EQ(r.code, code) << r.err;
-  EXPECT_EQ(count_lines(r.err), 1) << r.err;
-  for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << r.err;
-}
 
 TEST(CliRobustness, OutputPathsAreCheckedBeforeAnyWork) {
   const fs::path dir = test::fresh_dir("cli_outputs");

@@ -18,15 +18,16 @@ std::string slurp(const fs::path& path) {
   return ss.str();
 }
 
-CliRun run_cli(const std::string& args) {
+CliRun run_cli(const std::string& args, const std::string& shell_setup) {
   const fs::path dir = fs::temp_directory_path() / "specsimp_cli_test";
   fs::create_directories(dir);
   // Unique per process and call: CTest runs test cases in parallel processes.
   static int calls = 0;
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(++calls);
   const fs::path out = dir / ("out_" + tag + ".txt"), err = dir / ("err_" + tag + ".txt");
-  const std::string cmd =
-      std::string(SPECSIMP_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const std::string run = std::string(SPECSIMP_CLI) + " " + args;
+  const std::string cmd = (shell_setup.empty() ? run : "(" + shell_setup + "; exec " + run + ")") +
+                          " >" + out.string() + " 2>" + err.string();
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
