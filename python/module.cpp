@@ -19,7 +19,9 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <chrono>
+#include <future>
 #include <string>
 
 namespace specsimp::python {
@@ -235,7 +237,7 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
       in.evaluation = &e;
     }
     in.wall_seconds = seconds_since(t0);
-    report = cli::simplify_report_json(r, in).dump(2);
+    report = cli::json_text(cli::simplify_report_json(r, in), 2);
   }
   return py::make_tuple(vertices_array(r.mesh.V), faces_array(r.mesh.F), csr_parts(r.P), report,
                         prep.changes, index_array(prep.repair.old_to_new), vertices_array(input.V),
@@ -265,6 +267,38 @@ py::tuple eigs_py(const py::array& V, const py::array& F, int k, bool unit_area)
   return py::make_tuple(vector_array(pairs.values), dense_array(pairs.vectors));
 }
 
+/// Runs `work` on a worker thread while this thread, the GIL released between looks,
+/// handles Python's pending signals every 0.1 s. A Ctrl-C sets `stop`, which the work's
+/// eigensolves look at every step (they end with Cancelled); once the worker has ended,
+/// the KeyboardInterrupt is raised. Otherwise returns as `work` does or rethrows its error.
+template <class F>
+void interruptible(F&& work, std::atomic<bool>& stop) {
+  std::future<void> done = std::async(std::launch::async, std::forward<F>(work));
+  constexpr auto kLook = std::chrono::milliseconds(100);
+  for (;;) {
+    std::future_status status;
+    {
+      py::gil_scoped_release release;
+      status = done.wait_for(kLook);
+    }
+    if (status == std::future_status::ready) break;
+    if (PyErr_CheckSignals() != 0) {
+      stop = true;
+      {
+        py::gil_scoped_release release;
+        done.wait();
+      }
+      try {
+        done.get();
+      } catch (const Cancelled&) {
+      } catch (...) {  // the Python error (KeyboardInterrupt) is the one reported
+      }
+      throw py::error_already_set();
+    }
+  }
+  done.get();
+}
+
 /// `specsimp eval --json` of two meshes (P: CSR parts, or None for the closest-point
 /// projection). Returns (JSON text, C).
 py::tuple evaluate_py(const py::array& V, const py::array& F, const py::array& Vc,
@@ -281,23 +315,28 @@ py::tuple evaluate_py(const py::array& V, const py::array& F, const py::array& V
   }
   SpectralEvaluation e;
   std::string text;
-  {
-    py::gil_scoped_release release;
-    check_far_outlier(fine);
-    check_far_outlier(coarse);
-    if (given)
-      check_projection(P, coarse.num_vertices(), fine.num_vertices());
-    else
-      P = closest_point_projection(fine, coarse.V);
-    EvaluationOptions eo;
-    eo.k_eval = k;
-    eo.k_levd = k_levd;
-    e = evaluate_spectral(fine, coarse, P, eo);
-    nlohmann::json j = cli::eval_json("", "", given ? "given" : "closest-point",
-                                      fine.num_vertices(), coarse.num_vertices(), e);
-    j["seconds"] = seconds_since(t0);
-    text = j.dump();
-  }
+  std::atomic<bool> stop{false};
+  interruptible(
+      [&] {
+        check_far_outlier(fine);
+        check_far_outlier(coarse);
+        if (given) {
+          check_projection(P, coarse.num_vertices(), fine.num_vertices());
+          check_projection_fits(P, fine, coarse);
+        } else {
+          P = closest_point_projection(fine, coarse.V);
+        }
+        EvaluationOptions eo;
+        eo.k_eval = k;
+        eo.k_levd = k_levd;
+        eo.stop = &stop;
+        e = evaluate_spectral(fine, coarse, P, eo);
+        nlohmann::json j = cli::eval_json("", "", given ? "given" : "closest-point",
+                                          fine.num_vertices(), coarse.num_vertices(), e);
+        j["seconds"] = seconds_since(t0);
+        text = cli::json_text(j);
+      },
+      stop);
   return py::make_tuple(text, dense_array(e.C));
 }
 

@@ -41,14 +41,14 @@ def read_mesh(path):
     """Reads a triangle mesh (.obj .off .ply .stl) as (V, F): float64 n x 3 and int32
     m x 3. Polygons are fan-triangulated and unreferenced vertices dropped, as the CLI
     reads. Raises InputError."""
-    return _specsimp.read_mesh(os.fspath(path))
+    return _specsimp.read_mesh(_arrays.path(path))
 
 
 def write_mesh(path, V, F):
     """Writes (V, F) to .obj, .off or .ply (by extension; 17 significant digits),
     atomically, exactly as the CLI writes its output mesh. Raises InputError."""
     V, F = _arrays.mesh(V, F)
-    _specsimp.write_mesh(os.fspath(path), V, F)
+    _specsimp.write_mesh(_arrays.path(path), V, F)
 
 
 NONORIENTABLE = ("refuse", "cut", "drop")
@@ -94,14 +94,18 @@ def _csr_parts(P, rows, cols, name="P"):
         P = np.asarray(P)
         if P.dtype.kind not in "iuf" or P.ndim != 2:
             raise InputError(f"{name}: expected a 2-d sparse or dense real matrix")
+        if P.dtype.kind == "f" and P.dtype.itemsize > 8:
+            with np.errstate(over="ignore"):  # scipy.sparse has no long double
+                P = P.astype(np.float64)
     P = scipy.sparse.csr_matrix(P)
     if P.shape != (rows, cols):
         raise InputError(f"{name}: expected shape ({rows}, {cols}), got {P.shape}")
     if P.dtype.kind not in "iuf":
         raise InputError(f"{name}: expected real entries, got dtype {P.dtype}")
-    if not np.isfinite(P.data).all():
+    data = P.data.astype(np.float64, copy=False)  # checked as the library gets it
+    if not np.isfinite(data).all():
         raise InputError(f"{name}: an entry is not finite")
-    return (P.data.astype(np.float64, copy=False), P.indices.astype(np.int32, copy=False),
+    return (data, P.indices.astype(np.int32, copy=False),
             P.indptr.astype(np.int32, copy=False))
 
 
@@ -110,12 +114,12 @@ def write_matrix_market(path, P):
     general, 1-based, 17 significant digits), atomically."""
     P = scipy.sparse.csr_matrix(P)
     data, indices, indptr = _csr_parts(P, *P.shape)
-    _specsimp.write_matrix_market(os.fspath(path), data, indices, indptr, *P.shape)
+    _specsimp.write_matrix_market(_arrays.path(path), data, indices, indptr, *P.shape)
 
 
 def read_matrix_market(path):
     """Reads a Matrix Market coordinate real matrix as a scipy.sparse.csr_matrix."""
-    return _csr(_specsimp.read_matrix_market(os.fspath(path)))
+    return _csr(_specsimp.read_matrix_market(_arrays.path(path)))
 
 
 class Result:
@@ -152,7 +156,11 @@ def _check_range(name, value, lo, hi, kind=int, open_low=False, open_high=False)
     else:
         if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
             raise ParameterError(f"{name}: expected a number, got {value!r}")
-        if not np.isfinite(value):
+        try:  # finite as the library gets it: a long double or a large int may overflow
+            finite = np.isfinite(float(value))
+        except OverflowError:
+            finite = False
+        if not finite:
             raise ParameterError(f"{name}: expected a finite number, got {value!r}")
     if lo is None:
         return kind(value)
@@ -285,8 +293,10 @@ def evaluate(V, F, Vc, Fc, P=None, k=100, k_levd=15):
     a near-repeated pair and CL, CD hinge on it), both spectra (unit area,
     zero round-off removed) and the counts, plus "C", the k_eval x k_eval functional map
     (numpy; rows: coarse basis, columns: fine basis). P: the coarse x fine projection
-    (sparse or dense; None: the closest-point projection, as the CLI without --P).
-    "fine" and "coarse" are None, "P" is "given" or "closest-point"."""
+    (sparse or dense; None: the closest-point projection, as the CLI without --P); a P
+    that carries the fine vertices far from the coarse ones (the P of another mesh) raises
+    InputError. "fine" and "coarse" are None, "P" is "given" or "closest-point". Ctrl-C
+    raises KeyboardInterrupt at the eigensolver's next step."""
     V, F = _arrays.mesh(V, F)
     Vc, Fc = _arrays.mesh(Vc, Fc, "coarse ")
     k = _check_range("k", k, 1, 2000)

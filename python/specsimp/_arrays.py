@@ -1,12 +1,33 @@
-"""Checks of the arrays handed to specsimp. Each returns a numpy array (the given one
-when it already is one: nothing is copied here) or raises InputError; the compiled
-part then converts it once, straight into the library's matrices."""
+"""Checks of the arrays and file names handed to specsimp. Each array check returns a
+numpy array (the given one when it already is one: nothing is copied here, except that
+extended-precision floats become float64 before they are checked) or raises InputError;
+the compiled part then converts it once, straight into the library's matrices."""
+
+import os
 
 import numpy as np
 
 from ._errors import InputError
 
 _NUMERIC_KINDS = "iuf"  # signed, unsigned, floating point
+
+
+def path(p):
+    """A file name (str, bytes or os.PathLike) as the bytes the operating system gets:
+    os.fsencode, so a str from os.fsdecode (undecodable bytes as surrogates) names the file
+    it came from. Raises InputError for a name that no file can have (an embedded NUL, a
+    str that cannot be encoded)."""
+    try:
+        raw = os.fsencode(p)
+    except TypeError:
+        raise InputError(f"expected a file name (str, bytes or os.PathLike), got "
+                         f"{type(p).__name__}") from None
+    except UnicodeEncodeError as e:
+        raise InputError(f"file name {p!r} cannot be encoded for the file system ({e.reason} "
+                         f"at position {e.start})") from None
+    if b"\0" in raw:
+        raise InputError(f"file name {p!r} contains a NUL character")
+    return raw
 
 
 def _as_array(a, name):
@@ -16,6 +37,10 @@ def _as_array(a, name):
         raise InputError(f"{name}: not an array ({e})") from None
     if arr.dtype.kind not in _NUMERIC_KINDS:
         raise InputError(f"{name}: expected a real numeric array, got dtype {arr.dtype}")
+    if arr.dtype.kind == "f" and arr.dtype.itemsize > 8:
+        # Checked as the library gets it: a long double beyond float64's range is inf there.
+        with np.errstate(over="ignore"):
+            arr = arr.astype(np.float64)
     return arr
 
 

@@ -1,6 +1,8 @@
 """Bad arrays raise specsimp exceptions (InputError, ParameterError, NumericalError),
 never crash: a few hundred random bad inputs from a fixed seed, to every function."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -127,3 +129,43 @@ def test_layouts_and_dtypes_give_the_same_result(sphere):
         assert same == (i != 2), i
     lam = specsimp.eigs(V.astype(np.float32), F.astype(np.int16), 5)[0]
     assert np.allclose(lam, specsimp.eigs(V.astype(np.float32).astype(float), F, 5)[0])
+
+
+def test_long_double_beyond_float64_is_not_finite():
+    if np.finfo(np.longdouble).max <= np.finfo(np.float64).max:
+        pytest.skip("long double is float64 here")
+    V = V0.astype(np.longdouble)
+    V[2, 1] = np.longdouble("1e400")  # finite as a long double, inf as a double
+    with pytest.raises(specsimp.InputError, match="vertex 2 has a coordinate that is not finite"):
+        specsimp.laplacian(V, F0)
+    with pytest.raises(specsimp.ParameterError, match="placement_margin: expected a finite"):
+        specsimp.simplify(V0, F0, target=4, placement_margin=np.longdouble("1e400"))
+    P = np.full((V0.shape[0], V0.shape[0]), 1.0 / V0.shape[0], dtype=np.longdouble)
+    P[0, 0] = np.longdouble("1e400")
+    with pytest.raises(specsimp.InputError, match="not finite"):
+        specsimp.evaluate(V0, F0, V0, F0, P=P, k=3)
+
+
+def test_file_names_that_name_no_file(tmp_path):
+    real = tmp_path / "a.obj"
+    specsimp.write_mesh(real, V0, F0)
+    # The system would read the name up to the NUL: a.obj, another file than the one named.
+    for name in (str(real) + "\0.off", os.fsencode(real) + b"\0x"):
+        with pytest.raises(specsimp.InputError, match="NUL"):
+            specsimp.read_mesh(name)
+        with pytest.raises(specsimp.InputError, match="NUL"):
+            specsimp.write_mesh(name, V0, F0)
+    # A str that no bytes encode (a lone high surrogate is not from os.fsdecode).
+    with pytest.raises(specsimp.InputError, match="cannot be encoded"):
+        specsimp.read_mesh(str(tmp_path / "\ud800.obj"))
+    with pytest.raises(specsimp.InputError, match="expected a file name"):
+        specsimp.read_mesh(3)
+
+
+def test_undecodable_file_names_work_as_bytes_and_as_str(tmp_path):
+    raw = os.path.join(os.fsencode(tmp_path), b"caf\xe9.obj")  # Latin-1: not UTF-8
+    specsimp.write_mesh(raw, V0, F0)
+    V, F = specsimp.read_mesh(os.fsdecode(raw))  # a str holding a surrogate escape
+    assert V.shape == V0.shape and F.shape == F0.shape
+    V, F = specsimp.read_mesh(raw)
+    assert V.shape == V0.shape

@@ -30,19 +30,22 @@ CHILD = textwrap.dedent("""
 """)
 
 
-def test_sigint_raises_keyboard_interrupt():
-    child = subprocess.Popen([sys.executable, "-c", CHILD, data("bunny.off")],
+def interrupted(script, wait, within):
+    """Runs `script` on the bunny in a child, sends it SIGINT `wait` seconds after it printed
+    "started", and checks that it then ended with KeyboardInterrupt within `within` seconds
+    (far less than the whole run), quietly."""
+    child = subprocess.Popen([sys.executable, "-c", script, data("bunny.off")],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                              env=os.environ.copy())
     try:
         assert child.stdout.readline().strip() == "started"
-        # Well inside the run (a few minutes in all): a wait, not a measurement.
+        # Well inside the run (far longer in all): a wait, not a measurement.
         try:
-            child.wait(timeout=1.0)
+            child.wait(timeout=wait)
         except subprocess.TimeoutExpired:
             pass
         child.send_signal(signal.SIGINT)
-        out, err = child.communicate(timeout=20)  # stopped: far less than the run
+        out, err = child.communicate(timeout=within)
     finally:
         if child.poll() is None:
             child.kill()
@@ -50,3 +53,27 @@ def test_sigint_raises_keyboard_interrupt():
     assert child.returncode == 42, (out, err)
     assert out.strip() == "interrupted"
     assert "Traceback" not in err
+
+
+def test_sigint_raises_keyboard_interrupt():
+    interrupted(CHILD, 1.0, 20)
+
+
+# A long evaluation: the bunny against itself with a thousand eigenvectors.
+EVAL_CHILD = textwrap.dedent("""
+    import sys
+    import specsimp
+    V, F = specsimp.read_mesh(sys.argv[1])
+    print("started", flush=True)
+    try:
+        specsimp.evaluate(V, F, V, F, k=1000)
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+        sys.exit(42)
+    print("finished", flush=True)
+""")
+
+
+def test_sigint_stops_a_long_evaluation():
+    # Ctrl-C is looked for inside the eigensolve, not only after it.
+    interrupted(EVAL_CHILD, 2.0, 8)
