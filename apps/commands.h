@@ -127,7 +127,7 @@ struct CompareArgs {
   bool quiet = false;
   bool repair = false;
   bool drop_nonorientable = false;  ///< --drop-nonorientable
-  bool overwrite = false;  ///< --overwrite: write into a directory that is not compare's
+  bool overwrite = false;           ///< --overwrite: write into a directory that is not compare's
 };
 
 /// Inputs above this size leave the thesis engine (`partition`, one eigensolve per trial

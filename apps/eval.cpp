@@ -85,8 +85,7 @@ int run_eval(const EvalArgs& args) {
     return 0;
   }
   std::printf("fine:    %s (%d vertices)\n", printable(args.fine).c_str(), fine.num_vertices());
-  std::printf("coarse:  %s (%d vertices)\n", printable(args.coarse).c_str(),
-              coarse.num_vertices());
+  std::printf("coarse:  %s (%d vertices)\n", printable(args.coarse).c_str(), coarse.num_vertices());
   std::printf("P:       %s\n", printable(p_source).c_str());
   std::printf("||C||_L (k=%d):              %.6g\n", e.k_used, e.CL);
   std::printf("||C||_D (k=%d):              %.6g\n", e.k_used, e.CD);

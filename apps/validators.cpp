@@ -90,8 +90,8 @@ void check_writable(const std::string& path, const std::vector<std::string>& ext
   check_output_path(path);
 }
 
-void check_not_input(const std::string& input, const std::string& output,
-                     const std::string& option, bool overwrite) {
+void check_not_input(const std::string& input, const std::string& output, const std::string& option,
+                     bool overwrite) {
   std::error_code ec;
   if (overwrite || !std::filesystem::equivalent(input, output, ec)) return;
   throw ParameterError(option + " " + output + " is the input file " + input +

@@ -31,8 +31,8 @@ void check_writable(const std::string& path, const std::vector<std::string>& ext
 /// Throws ParameterError when `output` is the file `input` (the same file through any
 /// symbolic or hard link: the same device and inode), unless `overwrite`: an output never
 /// replaces the input unasked. `option` names the option in the message ("-o").
-void check_not_input(const std::string& input, const std::string& output,
-                     const std::string& option, bool overwrite);
+void check_not_input(const std::string& input, const std::string& output, const std::string& option,
+                     bool overwrite);
 
 /// `message` prefixed with "<path>: " unless it already names the path.
 std::string naming(const std::string& path, const std::string& message);

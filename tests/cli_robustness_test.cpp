@@ -20,10 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::count_lines;
-using test::expect_one_line;
 using test::data_path;
+using test::expect_one_line;
 using test::run_cli;
-
 
 TEST(CliRobustness, OutputPathsAreCheckedBeforeAnyWork) {
   const fs::path dir = test::fresh_dir("cli_outputs");

@@ -20,11 +20,10 @@ namespace specsimp {
 namespace {
 
 namespace fs = std::filesystem;
-using test::expect_one_line;
 using test::data_path;
+using test::expect_one_line;
 using test::run_cli;
 using test::slurp;
-
 
 /// `path` single-quoted for the shell (any byte but a single quote).
 std::string quoted(const std::string& path) { return "'" + path + "'"; }
@@ -177,9 +176,8 @@ TEST(CliSafety, EvalRefusesTheProjectionOfAnotherMesh) {
   const fs::path dir = test::fresh_dir("cli_safety_eval_other");
   const std::string sphere = data_path("sphere.obj"), out = (dir / "o.obj").string(),
                     P = (dir / "P.mtx").string();
-  ASSERT_EQ(run_cli("simplify " + sphere + " -o " + out + " --target 300 --no-eval -q --P " + P)
-                .code,
-            0);
+  ASSERT_EQ(
+      run_cli("simplify " + sphere + " -o " + out + " --target 300 --no-eval -q --P " + P).code, 0);
   // The same sphere, its vertices numbered backwards: a mesh of the same size, so the
   // shape of P fits, but P belongs to the other numbering.
   Mesh reversed = read_mesh(sphere);
@@ -199,10 +197,12 @@ TEST(CliSafety, EvalRefusesTheProjectionOfAnotherMesh) {
     std::ofstream f(huge);
     const long long m = 1LL << 27;
     f << "%%MatrixMarket matrix coordinate real general\n%" << std::string(m / 16 + 100, 'x')
-      << "\n" << m << " " << m << " 1\n1 1 1\n";
+      << "\n"
+      << m << " " << m << " 1\n1 1 1\n";
   }
-  expect_one_line(run_cli("eval --k 10 " + sphere + " " + out + " --P " + huge, "ulimit -v 1000000"),
-                  1, {huge, "the matrix is 134217728 x 134217728 but 300 x 642 is needed"});
+  expect_one_line(
+      run_cli("eval --k 10 " + sphere + " " + out + " --P " + huge, "ulimit -v 1000000"), 1,
+      {huge, "the matrix is 134217728 x 134217728 but 300 x 642 is needed"});
 }
 
 TEST(CliSafety, LimitsAndUnusualFilesGetOneLine) {

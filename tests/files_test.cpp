@@ -164,7 +164,7 @@ TEST_F(FilesTest, OnlyOldTemporariesOfThisProgramAreRemoved) {
   const std::string kept_old = ".out.obj.specsimp-" + pid + "-" + token + ".old";
   // Names this program never makes, of a dead pid: a user's files.
   const std::vector<std::string> users = {
-      ".out.obj.tmp." + pid + ".0",             // the pattern of earlier versions
+      ".out.obj.tmp." + pid + ".0",  // the pattern of earlier versions
       ".out.obj.specsimp-" + pid + "-" + token + ".tmp.mine",
       ".out.obj.specsimp-" + pid + "-0123.tmp",  // a short token
       ".out.obj.specsimp-+" + pid + "-" + token + ".tmp"};
@@ -241,7 +241,9 @@ TEST_F(FilesTest, TwoOutputsThatAreOneFileAreRefused) {
   std::ofstream(path("a.json")) << "old\n";
   fs::create_symlink(path("a.json"), path("b.json"));
   expect_input_error(
-      [&] { write_files_atomic({{path("a.json"), "1"}, {path("b.json"), "2"}}); },
+      [&] {
+        write_files_atomic({{path("a.json"), "1"}, {path("b.json"), "2"}});
+      },
       "same file");
   EXPECT_EQ(contents("a.json"), "old\n");
 }

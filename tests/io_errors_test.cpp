@@ -63,10 +63,14 @@ TEST_F(IoTest, GarbageText) {
 }
 
 TEST(Messages, PrintableEscapesControlBytesAndKeepsUtf8) {
-  EXPECT_EQ(printable("plain text: caf\xC3\xA9 \xE2\x82\xAC"), "plain text: caf\xC3\xA9 \xE2\x82\xAC");
+  EXPECT_EQ(printable("plain text: caf\xC3\xA9 \xE2\x82\xAC"),
+            "plain text: caf\xC3\xA9 \xE2\x82\xAC");
   EXPECT_EQ(printable("a\nb\tc\x1B[2J\x7F"), "a\\x0Ab\\x09c\\x1B[2J\\x7F");
   // A C1 control (U+009B, CSI), invalid and overlong sequences, a surrogate, a lone byte.
-  EXPECT_EQ(printable("\xC2\x9B" "1m"), "\\xC2\\x9B" "1m");
+  EXPECT_EQ(printable("\xC2\x9B"
+                      "1m"),
+            "\\xC2\\x9B"
+            "1m");
   EXPECT_EQ(printable("\xC0\xAF|\xED\xA0\x80|\xFF|\xE2\x82"),
             "\\xC0\\xAF|\\xED\\xA0\\x80|\\xFF|\\xE2\\x82");
   EXPECT_EQ(printable(std::string("nul\0x", 5)), "nul\\x00x");

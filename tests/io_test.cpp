@@ -358,8 +358,8 @@ TEST_F(IoTest, AUtf8ByteOrderMarkIsSkipped) {
   }
   // ASCII STL (not taken for binary), and a Matrix Market file.
   const Mesh s = read_mesh(write("bom.stl", bom + "solid t\nfacet normal 0 0 1\nouter loop\n"
-                                                "vertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
-                                                "endloop\nendfacet\nendsolid t\n"));
+                                                  "vertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+                                                  "endloop\nendfacet\nendsolid t\n"));
   EXPECT_EQ(s.num_faces(), 1);
   const auto A = read_matrix_market(
       write("bom.mtx", bom + "%%MatrixMarket matrix coordinate real general\n1 1 1\n1 1 2\n"));

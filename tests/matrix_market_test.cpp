@@ -176,8 +176,7 @@ TEST_F(IoTest, MatrixMarketOfAnotherShapeIsRefusedAtItsSizeLine) {
               p + ": line 3: the matrix is 134217728 x 134217728 but 300 x 642 is needed");
   }
   const auto A = read_matrix_market(
-      write("right.mtx", "%%MatrixMarket matrix coordinate real general\n2 3 1\n1 3 0.5\n"), 2,
-      3);
+      write("right.mtx", "%%MatrixMarket matrix coordinate real general\n2 3 1\n1 3 0.5\n"), 2, 3);
   EXPECT_EQ(A.coeff(0, 2), 0.5);
 }
 

@@ -1,6 +1,6 @@
+#include <specsimp/eigen.h>
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
-#include <specsimp/eigen.h>
 #include <specsimp/metrics.h>
 #include <specsimp/operators.h>
 #include <specsimp/projection.h>

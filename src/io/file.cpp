@@ -136,7 +136,7 @@ std::string resolve_output(const std::string& path) {
   }
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
-    throw write_error(path, errno == ENOENT ? "is a dangling symbolic link"
+    throw write_error(path, errno == ENOENT  ? "is a dangling symbolic link"
                             : errno == ELOOP ? "too many levels of symbolic links (a loop?)"
                                              : errno_message(errno));
   if (S_ISDIR(st.st_mode)) throw write_error(path, "is a directory");
@@ -170,8 +170,7 @@ std::string side_name(const std::string& dir, const std::string& base, const cha
   }
   char hex[kTokenDigits + 1];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(token));
-  return dir + "." + base + std::string(kTag) + std::to_string(::getpid()) + "-" + hex + "." +
-         kind;
+  return dir + "." + base + std::string(kTag) + std::to_string(::getpid()) + "-" + hex + "." + kind;
 }
 
 /// A temporary left by a process that was killed between naming it and renaming it is
@@ -404,8 +403,7 @@ void write_files_atomic(const std::vector<FileContents>& files) {
       for (std::size_t j = i; j-- > 0;)
         if (const std::string name = pending[j].undo(); !name.empty())
           kept += "; the previous " + pending[j].path() + " is kept as " + name;
-      throw InputError(std::string(e.what()) +
-                       (kept.empty() ? "; no output was changed" : kept));
+      throw InputError(std::string(e.what()) + (kept.empty() ? "; no output was changed" : kept));
     }
   }
   for (PendingFile& p : pending) p.forget_previous();

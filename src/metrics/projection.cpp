@@ -61,8 +61,7 @@ void check_projection_fits(const Eigen::SparseMatrix<double>& P, const Mesh& fin
                 "%.3g edge lengths of the coarse mesh away from the coarse ones (root mean "
                 "square; coarse vertex %d: %.3g), where at most %.3g is expected (is it the P "
                 "of another mesh, or of the fine mesh with other repairs?)",
-                rms / edge, static_cast<int>(worst), offset[worst] / edge,
-                kProjectionFitTolerance);
+                rms / edge, static_cast<int>(worst), offset[worst] / edge, kProjectionFitTolerance);
   throw InputError(buffer);
 }
 
