@@ -172,7 +172,7 @@ target_compile_options(specsimp_app_support PRIVATE ${SPECSIMP_WARNINGS})
 # ---- the command-line tool ----
 add_executable(specsimp_cli apps/specsimp.cpp apps/info.cpp apps/eval.cpp apps/simplify_command.cpp
   apps/compare.cpp apps/hks_colors.cpp apps/validators.cpp
-  apps/report_html.cpp)
+  apps/report_html.cpp apps/progress_line.cpp)
 # `compare` draws its pictures with scripts/specsimp_plots.py (python3-matplotlib; the
 # entry point of the package scripts/specsimp_plots/, installed beside it): the
 # source tree's when the executable runs from this build directory, else the installed

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,10 @@ PrepareOptions file_prepare_options(const std::string& name, const ReadInfo& rea
 
 /// Reads a mesh for simplification and prepares it (prepare_mesh(): the repairs, then
 /// the refusal of what simplify cannot take, naming elements by their index in the file),
-/// with one warning line on stderr saying what changed. Throws InputError naming the file.
-Mesh prepare_input(const std::string& path, const RepairOptions& repair);
+/// with one warning line saying what changed (given to `warn`; without it, printed on
+/// stderr). Throws InputError naming the file.
+Mesh prepare_input(const std::string& path, const RepairOptions& repair,
+                   const std::function<void(const std::string&)>& warn = {});
 
 /// Path of the running specsimp executable (/proc/self/exe); throws Error if unknown.
 std::string self_executable();

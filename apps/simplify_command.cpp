@@ -1,6 +1,7 @@
 // `specsimp simplify`: read, repair, simplify, evaluate, write every output or none.
 #include "commands.h"
 #include "early_eigenpairs.h"
+#include "progress_line.h"
 #include "report_html.h"
 #include "validators.h"
 
@@ -17,12 +18,13 @@
 #include <nlohmann/json.hpp>
 
 #include <signal.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <functional>
 #include <limits>
 #include <string>
 #include <utility>
@@ -65,18 +67,24 @@ PrepareOptions file_prepare_options(const std::string& name, const ReadInfo& rea
   return o;
 }
 
-Mesh prepare_input(const std::string& path, const RepairOptions& repair) {
+Mesh prepare_input(const std::string& path, const RepairOptions& repair,
+                   const std::function<void(const std::string&)>& warn) {
   ReadInfo read_info;
   Mesh mesh = read_mesh(path, &read_info);
   naming_file(path, [&] { check_far_outlier(mesh, read_info.file_to_mesh); });
   const std::string changes =
       prepare_mesh(mesh, file_prepare_options(path, read_info, repair)).changes;
-  if (!changes.empty())
-    std::fprintf(stderr, "specsimp: warning: %s: %s\n", path.c_str(), changes.c_str());
+  if (changes.empty()) return mesh;
+  const std::string line = "specsimp: warning: " + path + ": " + changes;
+  if (warn)
+    warn(line);
+  else
+    std::fprintf(stderr, "%s\n", line.c_str());
   return mesh;
 }
 
 using json = nlohmann::json;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -106,34 +114,6 @@ class TerminationDeferred {
   }
   TerminationDeferred(const TerminationDeferred&) = delete;
   TerminationDeferred& operator=(const TerminationDeferred&) = delete;
-};
-
-/// Progress bar on stderr, only when stderr is a terminal.
-class ProgressBar {
- public:
-  ProgressBar(Index start, bool enabled) : start_(start), enabled_(enabled && isatty(2)) {}
-  void update(Index current, Index target) {
-    if (!enabled_) return;
-    const double f = start_ > target ? double(start_ - current) / double(start_ - target) : 1.0;
-    const int width = 40, filled = static_cast<int>(std::clamp(f, 0.0, 1.0) * width);
-    std::fprintf(stderr, "\r[%s%s] %3d%%  %d vertices", std::string(filled, '#').c_str(),
-                 std::string(width - filled, ' ').c_str(), static_cast<int>(100 * f), current);
-    if (seconds_left_ >= 0) std::fprintf(stderr, "  ~%.0f s left   ", seconds_left_);
-    std::fflush(stderr);
-    drawn_ = true;
-  }
-  void finish() {
-    if (drawn_) std::fprintf(stderr, "\n");
-    drawn_ = false;
-  }
-  /// Shown after the count; negative: unknown.
-  void set_seconds_left(double seconds) { seconds_left_ = seconds; }
-
- private:
-  Index start_;
-  bool enabled_;
-  bool drawn_ = false;
-  double seconds_left_ = -1;
 };
 
 }  // namespace
@@ -180,119 +160,179 @@ void install_termination_handlers() {
 CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
   CLI::App* simp_cmd = app.add_subcommand(
       "simplify", "Simplify a mesh, preserving its Laplacian spectrum (default: the fast engine)");
+  // --help lists the options in these groups, in this order. An option whose value is
+  // absent or chosen per method unless given shows no "=default" (the help says it).
+  const std::string essentials = "Essentials", output = "Output", evaluation = "Evaluation",
+                    input_repair = "Input repair", tuning = "Engine tuning",
+                    fast = "Engine tuning: fast", exact = "Engine tuning: partition (thesis)";
   simp_cmd->add_option("input", args.input, "Input mesh (.obj .off .ply .stl)")->required();
-  simp_cmd->add_option("-o,--output", args.output, "Output mesh (.obj .off .ply)")->required();
-  auto* target_opt =
-      simp_cmd->add_option("--target", args.options.target_vertices, "Vertices to keep")
-          ->check(integer_in(1, std::numeric_limits<Index>::max()));
-  auto* ratio_opt =
-      simp_cmd->add_option("--ratio", args.options.ratio, "Fraction of vertices to keep, in (0, 1)")
-          ->check(real_in(0.0, 1.0, true, true));
+  simp_cmd->add_option("-o,--output", args.output, "Output mesh (.obj .off .ply)")
+      ->required()
+      ->group(essentials);
+  auto* target_opt = simp_cmd
+                         ->add_option("--target", args.options.target_vertices,
+                                      "Vertices to keep (this or --ratio)")
+                         ->check(integer_in(1, std::numeric_limits<Index>::max()))
+                         ->default_str("")
+                         ->group(essentials);
+  auto* ratio_opt = simp_cmd
+                        ->add_option("--ratio", args.options.ratio,
+                                     "Fraction of vertices to keep, in (0, 1) (this or --target)")
+                        ->check(real_in(0.0, 1.0, true, true))
+                        ->default_str("")
+                        ->group(essentials);
   target_opt->excludes(ratio_opt);
   simp_cmd->add_option("--method", args.method, methods_help())
-      ->check(CLI::IsMember(method_names()));
+      ->check(CLI::IsMember(method_names()))
+      ->group(essentials);
   simp_cmd
       ->add_option("--k", args.options.k,
                    "Eigenvalues preserved per partition (default: " +
                        method_defaults(&MethodInfo::default_k) + ")")
-      ->check(integer_in(1, 500));
+      ->check(integer_in(1, 500))
+      ->default_str("")
+      ->group(essentials);
   simp_cmd
       ->add_option("--partitions", args.options.partitions,
                    "Partitions at the finest level (default: one per N input vertices, N = " +
                        method_defaults(&MethodInfo::vertices_per_partition) + ")")
-      ->check(integer_in(0, 1000000));
-  simp_cmd
-      ->add_option("--similar", args.options.exact.similar, "Similar collapses after each full sweep (x)")
-      ->check(integer_in(0, 1000));
-  simp_cmd
-      ->add_option("--candidates", args.options.exact.candidates,
-                   "Candidate set for the similar collapses (n)")
-      ->check(integer_in(1, 100000));
-  simp_cmd->add_option("--cost", args.cost, "Eigenvalue distance")
-      ->check(CLI::IsMember({"levd", "l2"}));
+      ->check(integer_in(0, 1000000))
+      ->default_str("")
+      ->group(essentials);
   simp_cmd->add_option("--threads", args.options.threads, "Worker threads (0: all cores)")
-      ->check(integer_in(0, 1024));
+      ->check(integer_in(0, 1024))
+      ->group(essentials);
+
+  simp_cmd->add_option("--P", args.P, "Write the projection P (Matrix Market .mtx)")
+      ->default_str("")
+      ->group(output);
+  simp_cmd->add_option("--report", args.report, "Write a JSON report")
+      ->default_str("")
+      ->group(output);
+  simp_cmd
+      ->add_option("--report-html", args.report_html,
+                   "Write an interactive HTML report: input and output side by side")
+      ->default_str("")
+      ->group(output);
+  simp_cmd->add_flag("-q,--quiet", args.quiet, "Print nothing but errors")->group(output);
+  simp_cmd->add_flag("-v,--verbose", args.verbose, "Print per-level details")->group(output);
+
+  simp_cmd->add_option("--eval-k", args.eval_k, "Eigenvectors in the evaluation's functional map")
+      ->check(integer_in(1, 2000))
+      ->group(evaluation);
+  simp_cmd->add_flag("--no-eval", args.no_eval, "Skip the spectral evaluation")->group(evaluation);
+
+  simp_cmd
+      ->add_flag("--repair", args.repair,
+                 "Split non-manifold edges into a manifold mesh and cut non-orientable "
+                 "components open along a seam (otherwise such input is refused)")
+      ->group(input_repair);
+  simp_cmd
+      ->add_flag("--drop-nonorientable", args.drop_nonorientable,
+                 "Remove the components that cannot be oriented (a Moebius strip) "
+                 "instead of refusing the mesh or cutting them open")
+      ->group(input_repair);
+
+  simp_cmd->add_option("--cost", args.cost, "Eigenvalue distance")
+      ->check(CLI::IsMember({"levd", "l2"}))
+      ->group(tuning);
   simp_cmd
       ->add_option("--max-dihedral", args.options.legality.max_dihedral_degrees,
                    "Dihedral-angle limit in degrees (legality rule 4)")
-      ->check(real_in(0.0, 180.0));
-  simp_cmd->add_flag("--no-surface-check", args.no_surface_check,
-                     "Allow collapses that turn a triangle against the input surface where "
-                     "it lies (legality rule 5 off; every method)");
+      ->check(real_in(0.0, 180.0))
+      ->group(tuning);
+  simp_cmd
+      ->add_flag("--no-surface-check", args.no_surface_check,
+                 "Allow collapses that turn a triangle against the input surface where "
+                 "it lies (legality rule 5 off; every method)")
+      ->group(tuning);
+
   simp_cmd
       ->add_option("--placements", args.options.fast.placements,
-                   "fast: merged positions tried, as alpha in (1-alpha) u + alpha v")
+                   "Merged positions tried, as alpha in (1-alpha) u + alpha v")
       ->delimiter(',')
-      ->check(real_in(0.0, 1.0));
+      ->check(real_in(0.0, 1.0))
+      ->group(fast);
   simp_cmd
       ->add_option("--refresh", args.options.fast.refresh_fraction,
-                   "fast: exact eigensolve after losing this fraction of a partition")
-      ->check(real_in(0.001, 1.0));
+                   "Exact eigensolve after losing this fraction of a partition")
+      ->check(real_in(0.001, 1.0))
+      ->group(fast);
   simp_cmd
       ->add_option("--placement-margin", args.options.fast.placement_margin,
-                   "fast: correct only the placements whose screened cost is within this "
+                   "Correct only the placements whose screened cost is within this "
                    "relative margin of the best one (negative: all)")
-      ->check(finite_real());
+      ->check(finite_real())
+      ->group(fast);
   simp_cmd
       ->add_option("--global-stage", args.options.fast.global_stage,
-                   "fast, partitioned meshes: the partitions stop at this many times the "
+                   "Partitioned meshes: the partitions stop at this many times the "
                    "target and one partition over the whole mesh finishes (<= 1: none)")
-      ->check(real_in(0.0, 1000.0));
+      ->check(real_in(0.0, 1000.0))
+      ->group(fast);
   simp_cmd
       ->add_option("--final-stage", args.options.fast.final_stage,
-                   "fast, one-partition meshes: the level stops at this many times the target "
+                   "One-partition meshes: the level stops at this many times the target "
                    "and a final stage with more eigenvalues finishes (<= 1: none)")
-      ->check(real_in(0.0, 1000.0));
+      ->check(real_in(0.0, 1000.0))
+      ->group(fast);
   simp_cmd
       ->add_option("--global-k", args.options.fast.global_k,
-                   "fast: eigenvalues of the global or final stage (0: target/20 in [k, 100] "
+                   "Eigenvalues of the global or final stage (0: target/20 in [k, 100] "
                    "when partitioned, 2k on one partition; at most target/3)")
-      ->check(integer_in(0, 500));
+      ->check(integer_in(0, 500))
+      ->group(fast);
   simp_cmd
       ->add_option("--cost-head", args.options.fast.cost_head,
-                   "fast: eigenvalues the key weighs by L_evd's terms, those beyond by their "
+                   "Eigenvalues the key weighs by L_evd's terms, those beyond by their "
                    "relative error (-1: k/2 in the final stage, none elsewhere; 0: none)")
-      ->check(integer_in(-1, 500));
+      ->check(integer_in(-1, 500))
+      ->group(fast);
   simp_cmd
       ->add_option("--step-weight", args.options.fast.step_weight,
-                   "fast: weight of a collapse's own spectral change (L_evd between the "
+                   "Weight of a collapse's own spectral change (L_evd between the "
                    "spectra before and after) beside its change of the distance to the input's "
                    "spectrum (-1: 2 on one-partition meshes, 0 on partitioned ones; 0: that "
                    "change alone)")
-      ->check(real_in(-1.0, 1e12));
+      ->check(real_in(-1.0, 1e12))
+      ->group(fast);
   simp_cmd
       ->add_option("--geometric-weight", args.options.fast.geometric_weight,
-                   "fast: weight of the plane-quadric (shape) error beside the spectral cost "
+                   "Weight of the plane-quadric (shape) error beside the spectral cost "
                    "in a collapse's key (-1: 30 on one-partition meshes, 300 on partitioned "
                    "ones; 0: spectral cost alone)")
-      ->check(real_in(-1.0, 1e12));
+      ->check(real_in(-1.0, 1e12))
+      ->group(fast);
   simp_cmd
       ->add_option("--rescore-every", args.options.fast.rescore_every,
-                   "fast: re-estimate all candidates after this many collapses (0: local only)")
-      ->check(integer_in(0, 1000000000));
-  simp_cmd->add_flag("--no-screening", args.no_screening,
-                     "fast: correct every candidate's estimate, not only the one at the top "
-                     "of the queue (slower, slightly better)");
-  simp_cmd->add_flag("--no-local-correction", args.no_local_correction,
-                     "fast: plain first-order estimates (no local enrichment)");
-  simp_cmd->add_flag("--raw-eigenvalues", args.raw_eigenvalues,
-                     "fast: compare eigenvalues as they are, not at the scale of the input's "
-                     "area (a collapse that shrinks the surface is then not charged for it)");
-  simp_cmd->add_option("--P", args.P, "Write the projection P (Matrix Market .mtx)");
-  simp_cmd->add_option("--report", args.report, "Write a JSON report");
-  simp_cmd->add_option("--report-html", args.report_html,
-                       "Write an interactive HTML report: input and output side by side");
-  simp_cmd->add_option("--eval-k", args.eval_k, "Eigenvectors in the evaluation's functional map")
-      ->check(integer_in(1, 2000));
-  simp_cmd->add_flag("--no-eval", args.no_eval, "Skip the spectral evaluation");
-  simp_cmd->add_flag("--repair", args.repair,
-                     "Split non-manifold edges into a manifold mesh and cut non-orientable "
-                     "components open along a seam (otherwise such input is refused)");
-  simp_cmd->add_flag("--drop-nonorientable", args.drop_nonorientable,
-                     "Remove the components that cannot be oriented (a Moebius strip) "
-                     "instead of refusing the mesh or cutting them open");
-  simp_cmd->add_flag("-q,--quiet", args.quiet, "Print nothing but errors");
-  simp_cmd->add_flag("-v,--verbose", args.verbose, "Print per-level details");
+                   "Re-estimate all candidates after this many collapses (0: local only)")
+      ->check(integer_in(0, 1000000000))
+      ->group(fast);
+  simp_cmd
+      ->add_flag("--no-screening", args.no_screening,
+                 "Correct every candidate's estimate, not only the one at the top "
+                 "of the queue (slower, slightly better)")
+      ->group(fast);
+  simp_cmd
+      ->add_flag("--no-local-correction", args.no_local_correction,
+                 "Plain first-order estimates (no local enrichment)")
+      ->group(fast);
+  simp_cmd
+      ->add_flag("--raw-eigenvalues", args.raw_eigenvalues,
+                 "Compare eigenvalues as they are, not at the scale of the input's "
+                 "area (a collapse that shrinks the surface is then not charged for it)")
+      ->group(fast);
+
+  simp_cmd
+      ->add_option("--similar", args.options.exact.similar,
+                   "Similar collapses after each full sweep (x)")
+      ->check(integer_in(0, 1000))
+      ->group(exact);
+  simp_cmd
+      ->add_option("--candidates", args.options.exact.candidates,
+                   "Candidate set for the similar collapses (n)")
+      ->check(integer_in(1, 100000))
+      ->group(exact);
   return simp_cmd;
 }
 
@@ -311,25 +351,25 @@ int run_simplify(SimplifyArgs& args) {
     check_writable(args.report_html, {".html"}, "--report-html", "the HTML report");
   args.options.threads = specsimp::cli::capped_threads(args.options.threads, args.quiet);
 
+  ProgressLine line(!args.quiet, t0);
+  line.phase("reading and repairing " + fs::path(args.input).filename().string());
   const RepairOptions repair = repair_options(args.repair, args.drop_nonorientable);
-  Mesh input = specsimp::cli::prepare_input(args.input, repair);
+  Mesh input = specsimp::cli::prepare_input(args.input, repair,
+                                            [&](const std::string& w) { line.print(w); });
   const Index target = resolve_target(input.num_vertices(), args.options);  // validates
-  ProgressBar bar(input.num_vertices(), !args.quiet);
-  // The bar shows the share done and, for the exact engine (whose cost model is worth
-  // showing), the time left; one warning line suggests a faster setting when that run
-  // looks long.
+  // One warning line suggests a faster setting when a run of the exact engine looks long.
   const bool exact = args.options.method == SimplifyMethod::Exact;
   bool warned_slow = false;
   args.options.progress = [&](const SimplifyProgress& p) {
-    if (exact) bar.set_seconds_left(p.seconds_left);
-    bar.update(p.vertices, p.target);
+    line.update(p);
     if (!exact || warned_slow || args.quiet || p.seconds_left < kSlowRunSeconds) return true;
     warned_slow = true;
-    bar.finish();
-    std::fprintf(stderr,
-                 "specsimp: warning: the thesis engine needs about %.0f more minutes here; "
-                 "--method fast (the default) or more --partitions is much faster\n",
-                 std::ceil(p.seconds_left / 60.0));
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "specsimp: warning: the thesis engine needs about %.0f more minutes here; "
+                  "--method fast (the default) or more --partitions is much faster",
+                  std::ceil(p.seconds_left / 60.0));
+    line.print(text);
     return true;
   };
   // The evaluation and the HTML report's metrics take the same eigenpairs of the input.
@@ -338,12 +378,16 @@ int run_simplify(SimplifyArgs& args) {
       (!args.no_eval || !args.report_html.empty()) &&
           EarlyEigenpairs::worth(input, target, args.eval_k, args.options.threads));
   const SimplifyResult r = naming_file(args.input, [&] { return simplify(input, args.options); });
-  bar.finish();
 
   SpectralEvaluation e;
   double eval_seconds = 0;  // after the simplification (the early eigenpairs: during it)
   if (!args.no_eval) {
     const auto te = std::chrono::steady_clock::now();
+    const std::string k = " (k " + std::to_string(args.eval_k) + ")";
+    line.phase("evaluation: eigenpairs of the input" + k);
+    const bool early_pairs = naming_file(args.input, [&] { return early.pairs() != nullptr; });
+    line.phase(early_pairs ? "evaluation: eigenpairs of the output" + k
+                           : "evaluation: eigenpairs of the input and the output" + k);
     EvaluationOptions eo;
     eo.k_eval = args.eval_k;
     e = naming_file(args.input, [&] { return early.evaluate(r.mesh, r.P, eo); });
@@ -351,8 +395,13 @@ int run_simplify(SimplifyArgs& args) {
   }
 
   // Every output is made in memory first, then all are written together: all or none.
+  line.phase("writing");
   std::vector<FileContents> outputs{{args.output, mesh_file_contents(args.output, r.mesh)}};
-  if (!args.P.empty()) outputs.push_back({args.P, matrix_market_contents(args.P, r.P)});
+  std::vector<std::pair<std::string, std::string>> written{{args.output, "the mesh"}};
+  if (!args.P.empty()) {
+    outputs.push_back({args.P, matrix_market_contents(args.P, r.P)});
+    written.push_back({args.P, "the projection P"});
+  }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (!args.report.empty()) {
@@ -370,16 +419,24 @@ int run_simplify(SimplifyArgs& args) {
     in.wall_seconds = total;
     const json j = specsimp::cli::simplify_report_json(r, in);
     outputs.push_back({args.report, j.dump(2) + "\n"});
+    written.push_back({args.report, "the JSON report"});
   }
   if (!args.report_html.empty()) {
+    line.phase("HTML report: eigenpairs and fields of both meshes (k " +
+               std::to_string(args.eval_k) + ")");
     const std::string page = specsimp::cli::simplify_report_html(
         args.input, input, args.method, r.mesh, r.P, args.eval_k, total, early.pairs());
-    if (!page.empty()) outputs.push_back({args.report_html, page});
+    if (!page.empty()) {
+      outputs.push_back({args.report_html, page});
+      written.push_back({args.report_html, "the HTML report"});
+    }
   }
+  line.phase("writing");
   {
     TerminationDeferred deferred;  // Ctrl-C or kill now waits until the outputs are renamed
     write_files_atomic(outputs);
   }
+  line.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (!r.reached_target) std::fprintf(stderr, "specsimp: warning: %s\n", r.message.c_str());
@@ -401,7 +458,10 @@ int run_simplify(SimplifyArgs& args) {
           e.CL, e.CD, e.k_used, e.k_levd_used, e.levd15, e.k_levd_used, e.eig_rel_err_15,
           e.compared, e.eig_rel_err_100);
       print_cut_note(e);
+      if (const std::string words = quality_words(e); !words.empty())
+        std::printf("%s\n", words.c_str());
     }
+    std::printf("%s\n", written_files_line(written).c_str());
   }
   return r.reached_target ? 0 : 3;
 }

@@ -55,6 +55,12 @@ specsimp_add_test(compare_test SLOW)
 target_link_libraries(compare_test PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 add_dependencies(compare_test specsimp_cli)
 add_dependencies(cli_test specsimp_cli)
+# The progress line and closing words of `simplify`: on a pseudo-terminal end to end, and
+# their text from apps/progress_line.cpp itself.
+specsimp_add_test(cli_progress_test)
+add_dependencies(cli_progress_test specsimp_cli)
+target_sources(cli_progress_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/progress_line.cpp)
+target_include_directories(cli_progress_test PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(cli_robustness_test specsimp_cli)
 specsimp_add_test(report_html_cli_test)
