@@ -347,6 +347,12 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
                  tmpl.c_str());
     return "";
   }
+  // CPU time (user and system, all threads) of the run up to its outputs, as
+  // wall_seconds; the report's own work below is not counted.
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  const double cpu_seconds = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   HtmlReport html;
   html.input_name = fs::path(input_path).filename().string();
   html.title = "specsimp simplify: " + html.input_name + " -> " +
@@ -376,20 +382,20 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
   const Eigen::VectorXd mass = barycentric_mass(unit_area_copy(output));
   const double hks_err = std::sqrt(mass.dot((h - carried).cwiseAbs2()) /
                                    std::max(mass.dot(carried.cwiseAbs2()), 1e-300));
-  rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   const json entry = {
       {"name", method},
       {"vertices", output.num_vertices()},
       {"wall_seconds", wall_seconds},
+      {"cpu_seconds", cpu_seconds},
       {"peak_mb", usage.ru_maxrss / 1024.0},
       {"hks_rel_err", hks_err},
       {"metrics", {{"own", metrics_json(own)}, {"closest", metrics_json(view.eval)}}}};
   html.table = metrics_table(json::array({entry}));
   html.table_note =
-      "own: the method's own P; closest: the closest-point P. Wall time: this "
-      "simplify run up to its outputs (reading the input included); peak memory: "
-      "this process's.";
+      "own: the method's own P; closest: the closest-point P. Wall and CPU time (user and "
+      "system, all threads): this simplify run up to its outputs (reading the input "
+      "included); peak memory: this process's.";
   html.methods.push_back(std::move(view));
   return render_report_html(html);
 }

@@ -70,9 +70,37 @@ let wireframe = false;
 // One WebGL context for all views (browsers limit their number and each costs start-up
 // time): each view is drawn off screen, then copied into its own 2D canvas.
 let renderer = null;
+// Why the 3D views cannot be drawn (no WebGL: disabled, blocked or without a GPU
+// driver); null while they can. The rest of the page does not need WebGL.
+let noWebGL = null;
 
-/** Renders every view with the shared camera. */
+/**
+ * Creates the shared renderer on a WebGL2 context (what three.js needs) asked for first,
+ * as three.js throws without one; when there is none, records why in noWebGL.
+ */
+function makeRenderer() {
+  try {
+    const canvas = document.createElement('canvas');
+    // The attributes three.js would ask for itself, the drawing buffer kept.
+    const context = canvas.getContext('webgl2', {
+      alpha: false, depth: true, stencil: false, antialias: false, premultipliedAlpha: true,
+      preserveDrawingBuffer: true});
+    if (!context) {
+      noWebGL = 'this browser gives the page no WebGL 2 context (WebGL disabled or blocked, ' +
+                'or no graphics driver)';
+      return;
+    }
+    renderer = new THREE.WebGLRenderer({canvas, context});
+    renderer.setPixelRatio(1);
+    renderer.setClearColor(0xffffff, 1);
+  } catch (e) {
+    noWebGL = `WebGL failed: ${e.message}`;
+  }
+}
+
+/** Renders every view with the shared camera (nothing without WebGL). */
 function renderAll() {
+  if (!renderer) return;
   for (const v of views) {
     if (!v.scene) continue;
     const w = v.canvas.width, h = v.canvas.height;
@@ -100,14 +128,19 @@ function buildView(view, container, centre, scale) {
     views.push({view});
     return;
   }
+  if (!renderer && !noWebGL) makeRenderer();
+  if (noWebGL) {
+    const note = document.createElement('div');
+    note.className = 'view-nowebgl';
+    note.textContent = `No 3D view: ${noWebGL}. The spectra, functional maps and metrics ` +
+        'below do not need it; a browser with WebGL enabled shows this mesh.';
+    box.appendChild(note);
+    views.push({view});
+    return;
+  }
   const canvas = document.createElement('canvas');
   canvas.className = 'view-canvas';
   box.appendChild(canvas);
-  if (!renderer) {
-    renderer = new THREE.WebGLRenderer({antialias: false, preserveDrawingBuffer: true});
-    renderer.setPixelRatio(1);
-    renderer.setClearColor(0xffffff, 1);
-  }
   const ctx = canvas.getContext('2d');
   const positions = decode(view.positions, Float32Array);
   for (let i = 0; i < positions.length; i += 3)
@@ -243,6 +276,26 @@ function buildControls() {
 }
 
 // ---- charts ------------------------------------------------------------------------------
+/** A tick label of a log axis: 1e-5, 0.002, 0.5, 20 (never rounded to 0). */
+function logTick(v) {
+  if (v == null) return '';
+  return v >= 1e-3 && v < 1e4 ? String(Number(v.toPrecision(2))) : v.toExponential(0).replace('e+', 'e');
+}
+/**
+ * uPlot `values` of a log axis: the labels of the decades and of the first few steps
+ * above one when they have room; each axis's labels stay readable in `el.dataset.ticks`.
+ */
+function logAxisValues(el) {
+  return (u, splits) => {
+    const labels = splits.map((v) => {
+      if (v == null || !(v > 0)) return '';
+      const m = v / 10 ** Math.floor(Math.log10(v) + 1e-9);
+      return Math.abs(m - 1) < 1e-6 || Math.abs(m - 2) < 1e-6 || Math.abs(m - 5) < 1e-6 ? logTick(v) : '';
+    });
+    el.dataset.ticks = labels.filter((t) => t !== '').join(' ');
+    return labels;
+  };
+}
 const SERIES_COLOURS = ['#000000', '#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd',
                         '#8c564b', '#e377c2'];
 function buildCharts() {
@@ -260,12 +313,18 @@ function buildCharts() {
             [xs, ...spectra.map((s) => pad(s.values))], document.getElementById('chart-eig'));
   const input = spectra[0].values;
   const methods = spectra.slice(1);
-  const rel = (a) => pad(a.map((v, i) => (i < input.length && Math.abs(input[i]) > 1e-8 * Math.abs(input[input.length - 1])
-      ? Math.abs(v - input[i]) / Math.abs(input[i]) : null)));
-  new uPlot({title: 'Relative eigenvalue error |λ̃_i − λ_i| / λ_i', width, height: 280,
+  // An error of exactly 0 has no place on the log axis: left out (a gap).
+  const rel = (a) => pad(a.map((v, i) => {
+    if (!(i < input.length && Math.abs(input[i]) > 1e-8 * Math.abs(input[input.length - 1]))) return null;
+    const e = Math.abs(v - input[i]) / Math.abs(input[i]);
+    return e > 0 ? e : null;
+  }));
+  const errEl = document.getElementById('chart-err');
+  new uPlot({title: 'Relative eigenvalue error |λ̃_i − λ_i| / λ_i (log scale)', width, height: 280,
              series: series(methods.map((s) => s.name)).map((s, j) => (j === 0 ? s : {...s, stroke: SERIES_COLOURS[j]})),
-             scales: {x: {time: false}, y: {distr: 3}}, axes: [{label: 'index i'}, {label: 'relative error'}]},
-            [xs, ...methods.map((s) => rel(s.values))], document.getElementById('chart-err'));
+             scales: {x: {time: false}, y: {distr: 3, log: 10}},
+             axes: [{label: 'index i'}, {label: 'relative error', values: logAxisValues(errEl), size: 60}]},
+            [xs, ...methods.map((s) => rel(s.values))], errEl);
 }
 
 // ---- functional maps ---------------------------------------------------------------------
@@ -299,6 +358,25 @@ function buildMaps() {
     box.appendChild(fig);
   }
   if (data.maps.length === 0) box.textContent = 'No functional map (no method succeeded).';
+  else buildMapScale();
+}
+
+/** The maps' colour bar: viridis over |C| from 0 to 1 (entries above 1 take its top). */
+function buildMapScale() {
+  const box = document.getElementById('map-scale');
+  const bar = document.createElement('canvas');
+  bar.className = 'map-scale-bar';
+  bar.width = 200; bar.height = 1;
+  const ctx = bar.getContext('2d');
+  const img = ctx.createImageData(bar.width, 1);
+  const rgb = [0, 0, 0];
+  for (let x = 0; x < bar.width; ++x) {
+    colormap(VIRIDIS, x / (bar.width - 1), rgb, 0);
+    img.data.set([rgb[0] * 255, rgb[1] * 255, rgb[2] * 255, 255], 4 * x);
+  }
+  ctx.putImageData(img, 0, 0);
+  const label = (text) => { const s = document.createElement('span'); s.textContent = text; return s; };
+  box.append(label('|C|: 0'), bar, label('1 and above'));
 }
 
 // ---- metrics table -----------------------------------------------------------------------
@@ -315,8 +393,15 @@ function buildTable() {
     th.addEventListener('click', () => sortBy(ci));
     head.appendChild(th);
   });
-  // The best (lowest) value per "lower is better" column among the rows that have it.
-  const best = cols.map((c) => (c.lower_is_better
+  // The best (lowest) value per "lower is better" column among the rows that have it;
+  // with one method there is nothing to compare (its own and closest P are two rows of
+  // the same output), so nothing is marked.
+  const methods = new Set(data.table.rows.map((r) => r.method));
+  const compared = methods.size > 1;
+  document.getElementById('metrics-note').textContent = compared
+    ? 'Lower is better in every numeric column; the best value of each is marked green. Click a header to sort.'
+    : 'Lower is better in every numeric column (one method: nothing is marked best). Click a header to sort.';
+  const best = cols.map((c) => (compared && c.lower_is_better
       ? Math.min(...data.table.rows.map((r) => r[c.key]).filter((v) => typeof v === 'number'))
       : null));
   for (const r of data.table.rows) {
@@ -366,6 +451,8 @@ function main() {
   const timings = {};
   stage('views', () => { for (const view of data.views) buildView(view, container, input.centre, 1 / input.radius); });
   resize(false);
+  // Without WebGL the colour controls and the orbit help have nothing to act on.
+  if (noWebGL) for (const id of ['toolbar', 'views-note']) document.getElementById(id).hidden = true;
   stage('controls', buildControls);  // colours the views and draws them
   stage('charts', buildCharts);
   stage('maps', buildMaps);

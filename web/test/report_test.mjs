@@ -6,7 +6,12 @@
 //   - every mesh view is drawn (pixel statistics of a screenshot), a failed method shows
 //     its one-line error instead;
 //   - switching the colour field changes the pixels;
-//   - the metrics table's best cells are the lowest values of report.json.
+//   - the metrics table's best cells are the lowest values of report.json (none marked
+//     on the one-run page of simplify, which has nothing to compare), its times filled;
+//   - the functional maps have a colour bar, the log axis of the error chart labels
+//     every tick with its (positive) value;
+//   - without WebGL (chromium --disable-webgl) each 3D view says why it is missing and
+//     the charts, maps and table are all there.
 // Usage: node report_test.mjs --cli build/specsimp --data tests/data --work DIR
 //        [--chromium /usr/bin/chromium] [--images docs/images] [--mesh FILE --target N]
 import {chromium} from 'playwright-core';
@@ -44,8 +49,8 @@ const browser = await chromium.launch({
 });
 
 /** Opens a report; returns the page and how long it took to become ready (ms). */
-async function open(file) {
-  const page = await browser.newPage({viewport: {width: 1400, height: 1000}});
+async function open(file, from = browser) {
+  const page = await from.newPage({viewport: {width: 1400, height: 1000}});
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e)));
@@ -122,7 +127,10 @@ async function checkReport(file, reportJson, expectFailed = []) {
   (await difference(page, 'eig', 'wire')).forEach((d, i) =>
     assert.ok(d > 0.5, `${file}: view ${i} unchanged by the wireframe (${d})`));
   await page.uncheck('#wireframe');
+  assert.equal(await page.$$eval('.view-nowebgl', (els) => els.length), 0, `${file}: WebGL views`);
+  assert.ok(await page.isVisible('#toolbar'), `${file}: toolbar hidden`);
   if (reportJson) checkTable(await tableBest(page), reportJson, file);
+  await checkMapsAndCharts(page, file);
   // Sorting: a click on the ‖C‖_L header orders the rows by it.
   await page.click('#metrics th[data-col="CL"]');
   const cl = await page.$$eval('#metrics tbody td[data-col="CL"]',
@@ -130,6 +138,41 @@ async function checkReport(file, reportJson, expectFailed = []) {
   assert.deepEqual(cl, [...cl].sort((x, y) => x - y), `${file}: sorted by ‖C‖_L`);
   assert.deepEqual(errors, [], `${file}: console errors`);
   return {page, ms};
+}
+
+/**
+ * The parts of a page that need no WebGL: the eigenvalue charts (the error chart's log
+ * axis labels every tick it labels with a positive value, never "0"), the functional
+ * maps and their colour bar (viridis from its dark end to its light end), the table.
+ */
+async function checkMapsAndCharts(page, file) {
+  for (const id of ['chart-eig', 'chart-err'])
+    assert.ok(await page.$(`#${id} canvas`), `${file}: no chart ${id}`);
+  const ticks = (await page.$eval('#chart-err', (el) => el.dataset.ticks ?? '')).split(' ').filter((t) => t);
+  assert.ok(ticks.length >= 2, `${file}: error axis ticks ${ticks}`);
+  for (const t of ticks) assert.ok(Number(t) > 0, `${file}: error axis tick '${t}' (of ${ticks})`);
+  const values = ticks.map(Number);
+  assert.deepEqual(values, [...values].sort((x, y) => x - y), `${file}: ticks in order`);
+  const maps = await page.$$eval('canvas.map', (cs) => cs.map((c) => {
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    const colours = new Set();
+    for (let i = 0; i < d.length; i += 4) colours.add(`${d[i]},${d[i + 1]},${d[i + 2]}`);
+    return colours.size;
+  }));
+  assert.ok(maps.length >= 1, `${file}: no functional map`);
+  maps.forEach((n, i) => assert.ok(n > 10, `${file}: map ${i} has ${n} colours`));
+  const bar = await page.$eval('#map-scale', (box) => {
+    const c = box.querySelector('canvas');
+    if (!c) return null;
+    const d = c.getContext('2d').getImageData(0, 0, c.width, 1).data;
+    return {first: Array.from(d.slice(0, 3)), last: Array.from(d.slice(d.length - 4, d.length - 1)),
+            text: box.textContent};
+  });
+  assert.ok(bar, `${file}: no colour bar for the maps`);
+  assert.deepEqual(bar.first, [68, 1, 84], `${file}: the colour bar starts at viridis's 0`);
+  assert.deepEqual(bar.last, [253, 231, 37], `${file}: the colour bar ends at viridis's 1`);
+  assert.match(bar.text, /0.*1/, `${file}: colour bar labels`);
+  assert.ok((await page.$$('#metrics tbody tr')).length >= 2, `${file}: table rows`);
 }
 
 /** The marked cells: {column: ["method/P", ...]}. */
@@ -186,7 +229,16 @@ if (opt.images) {
 const sphereHtml = join(opt.work, 'sphere.html');
 run(['simplify', join(opt.data, 'sphere.obj'), '-o', join(opt.work, 'sphere_out.off'),
      '--target', '150', '--eval-k', '20', '--quiet', '--report-html', sphereHtml]);
-timings.sphere_open_ms = (await checkReport(sphereHtml, null)).ms;
+const sphere = await checkReport(sphereHtml, null);
+timings.sphere_open_ms = sphere.ms;
+// One method: its own and closest P are the same output, so no cell is marked best, and
+// the times are filled (cpu s too).
+assert.equal(await sphere.page.$$eval('td.best', (tds) => tds.length), 0, 'sphere: cells marked best');
+for (const col of ['wall_seconds', 'cpu_seconds', 'peak_mb']) {
+  const v = await sphere.page.$$eval(`#metrics tbody td[data-col="${col}"]`, (tds) => tds.map((td) => Number(td.dataset.value)));
+  assert.ok(v.length === 2 && v.every((x) => x > 0), `sphere: ${col} ${v}`);
+}
+assert.match(await sphere.page.$eval('#metrics-note', (e) => e.textContent), /nothing is marked best/);
 // An open mesh and a multi-component one.
 const camel = join(opt.work, 'camelhead');
 run(['compare', join(opt.data, 'camelhead.off'), '--target', '800', '--methods', 'fast,qem',
@@ -209,6 +261,22 @@ const failedHtml = join(multi, 'report_failed.html');
 writeFileSync(failedHtml, page2.slice(0, at) + JSON.stringify(data).replaceAll('<', '\\u003c') + page2.slice(end));
 await checkReport(failedHtml, multiReport, ['qem']);
 await browser.close();
+
+// Without WebGL: each view says why it is missing, the rest of the page is all there.
+const noGL = await chromium.launch({executablePath: opt.chromium, args: ['--disable-webgl']});
+for (const [file, views] of [[sphereHtml, 2], [join(bunny, 'report.html'), 4]]) {
+  const {page, errors} = await open(file, noGL);
+  const notes = await page.$$eval('.view-nowebgl', (els) => els.map((e) => e.textContent));
+  assert.equal(notes.length, views, `no WebGL, ${file}: ${notes.length} notes`);
+  for (const n of notes) assert.match(n, /No 3D view: .*WebGL/, `no WebGL, ${file}`);
+  assert.equal(await page.$$eval('canvas.view-canvas', (cs) => cs.length), 0);
+  await checkMapsAndCharts(page, `no WebGL, ${file}`);
+  // The colour menu and the orbit help are hidden: there is nothing for them to act on.
+  assert.ok(!(await page.isVisible('#toolbar')), `no WebGL, ${file}: toolbar shown`);
+  assert.ok(!(await page.isVisible('#views-note')), `no WebGL, ${file}: help shown`);
+  assert.deepEqual(errors, [], `no WebGL, ${file}: console errors`);
+}
+await noGL.close();
 timings.total_s = (Date.now() - t0) / 1000;
 timings.cli_s = runSeconds;
 writeFileSync(join(opt.work, 'timings.json'), JSON.stringify(timings, null, 1));
