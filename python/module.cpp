@@ -242,12 +242,13 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
                         faces_array(input.F));
 }
 
-py::tuple laplacian_py(const py::array& V, const py::array& F) {
-  const Mesh mesh = to_mesh(V, F);
+py::tuple laplacian_py(const py::array& V, const py::array& F, bool unit_area) {
+  Mesh mesh = to_mesh(V, F);
   Eigen::SparseMatrix<double> L;
   Eigen::VectorXd mass;
   {
     py::gil_scoped_release release;
+    if (unit_area) mesh = unit_area_copy(mesh);  // as eigs_py, so that both agree
     L = cotan_laplacian(mesh);
     mass = barycentric_mass(mesh);
   }

@@ -6,6 +6,12 @@ have any real numeric dtype and any memory layout (C or Fortran order, strided v
 each is checked, then converted once into the library's matrices. Outputs are float64
 positions, int32 faces and scipy.sparse.csr_matrix operators.
 
+Scale: every function works on the mesh scaled to surface area 1 unless told otherwise
+(unit_area=True, the default of laplacian(), eigs() and heat_kernel_signature();
+evaluate() and functional_map() always do, as their metrics are defined so). Eigenpairs
+returned by eigs() carry their scale (Eigenpairs.unit_area), and a function given
+eigenpairs checks that they are M-orthonormal eigenpairs of the mesh at its own scale.
+
 Errors raise InputError, ParameterError or NumericalError (ValueError / RuntimeError
 subclasses) with the library's message. simplify() releases the GIL while it works;
 Ctrl-C stops it with KeyboardInterrupt at the engine's next collapse or trial.
@@ -23,7 +29,7 @@ from ._errors import Cancelled, Error, InputError, NumericalError, ParameterErro
 from . import _specsimp
 
 __all__ = [
-    "Cancelled", "Error", "InputError", "NumericalError", "ParameterError", "Result",
+    "Cancelled", "Eigenpairs", "Error", "InputError", "NumericalError", "ParameterError", "Result",
     "eigs", "evaluate", "functional_map", "heat_kernel_signature", "laplacian",
     "read_matrix_market", "read_mesh", "repair", "simplify", "version", "write_matrix_market",
     "write_mesh",
@@ -184,7 +190,9 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     not orientable or has a vertex with only zero-area faces (InputError); a warning
     (warnings.warn) says what was repaired. With evaluate=True (the CLI's default) the
     result is evaluated against the input with eval_k eigenvectors, and report["metrics"]
-    holds CL, CD, levd15 and the errors.
+    holds CL, CD, levd15 and the errors. When the target cannot be reached (the CLI
+    exits 3) the result is returned with a UserWarning saying how far it got and why
+    (report["reached_target"] is False, report["message"] the reason).
 
     Keywords mirror SimplifyOptions (include/specsimp/simplify.h) and the CLI's options:
     method ("fast", "partition" = the thesis's exact engine, "qem", "lowpass",
@@ -254,33 +262,113 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     if changes:
         warnings.warn(f"specsimp: mesh: {changes}", stacklevel=2)
     report = json.loads(report)
+    if not report["reached_target"]:  # the CLI's exit status 3
+        warnings.warn(f"specsimp: target not reached: {report['message']}", UserWarning,
+                      stacklevel=2)
     report["input"] = report["output"] = None
     return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new)
 
 
-def laplacian(V, F):
+def laplacian(V, F, unit_area=True):
     """The cotangent Laplacian L (n x n, symmetric positive semi-definite: L_ii =
     sum_j w_ij, L_ij = -w_ij) and the barycentric mass matrix M (n x n diagonal), both
-    scipy.sparse.csr_matrix, of the generalized eigenproblem L v = lambda M v."""
+    scipy.sparse.csr_matrix, of the generalized eigenproblem L v = lambda M v.
+    unit_area=True (as every function here): of the mesh scaled to surface area 1
+    (M sums to 1; L does not depend on the scale), so that scipy's eigsh(L, M=M) gives
+    eigs()'s eigenpairs; unit_area=False: of the mesh as given (M sums to its area)."""
     V, F = _arrays.mesh(V, F)
-    L_parts, mass = _specsimp.laplacian(V, F)
+    L_parts, mass = _specsimp.laplacian(V, F, bool(unit_area))
     return _csr(L_parts), scipy.sparse.diags(mass, format="csr")
 
 
-def eigs(V, F, k, unit_area=False):
-    """The k smallest eigenpairs of L v = lambda M v: (lam, phi), lam ascending (k,),
-    phi n x k M-orthonormal (phi.T @ M @ phi = I), signs fixed (the largest-magnitude
-    entry of each vector is positive). unit_area=True: of the mesh scaled to surface
-    area 1, as evaluate() uses. Raises ParameterError unless 1 <= k < n."""
+class Eigenpairs(tuple):
+    """What eigs() returns: the pair (values, vectors), unpacked as `lam, phi = ...`, that
+    also says at which scale it was computed: unit_area True for the mesh scaled to
+    surface area 1, False for the mesh as given."""
+
+    def __new__(cls, values, vectors, unit_area):
+        self = super().__new__(cls, (values, vectors))
+        self.unit_area = bool(unit_area)
+        return self
+
+    def __getnewargs__(self):
+        return (self[0], self[1], self.unit_area)
+
+    @property
+    def values(self):
+        return self[0]
+
+    @property
+    def vectors(self):
+        return self[1]
+
+    def __repr__(self):
+        return (f"specsimp.Eigenpairs({len(self[0])} eigenpairs, "
+                f"unit_area={self.unit_area})")
+
+
+def eigs(V, F, k, unit_area=True):
+    """The k smallest eigenpairs of L v = lambda M v as Eigenpairs (lam, phi): lam
+    ascending (k,), phi n x k M-orthonormal (phi.T @ M @ phi = I), signs fixed (the
+    largest-magnitude entry of each vector is positive). unit_area=True (as every function
+    here, evaluate() included): of the mesh scaled to surface area 1; unit_area=False: of
+    the mesh as given (lam times the area is the unit-area lam). Raises ParameterError
+    unless 1 <= k < n."""
     V, F = _arrays.mesh(V, F)
     k = _check_range("k", k, 1, max(1, V.shape[0] - 1))
-    return _specsimp.eigs(V, F, k, bool(unit_area))
+    lam, phi = _specsimp.eigs(V, F, k, bool(unit_area))
+    return Eigenpairs(lam, phi, unit_area)
+
+
+def _scale_name(unit_area):
+    return "the unit-area mesh" if unit_area else "the mesh at its own scale (unit_area=False)"
+
+
+def _checked_eigenpairs(V, F, eig, unit_area):
+    """eig as float64 (lam, phi) once it is shown to be eigenpairs of (V, F) at the scale
+    unit_area asks for: of that scale when it says so (Eigenpairs), phi n x k and
+    M-orthonormal for that scale's M, lam its Rayleigh quotients (a lam or phi of the
+    other scale is off by the area). Raises ParameterError."""
+    if isinstance(eig, Eigenpairs) and eig.unit_area != bool(unit_area):
+        raise ParameterError(
+            f"eig: eigenpairs of {_scale_name(eig.unit_area)}, but unit_area={bool(unit_area)}"
+            f" asks for {_scale_name(unit_area)}: compute them with "
+            f"eigs(V, F, k, unit_area={bool(unit_area)})")
+    try:
+        lam, phi = eig
+    except (TypeError, ValueError):
+        raise ParameterError("eig: expected a pair (lam, phi), as eigs() returns") from None
+    lam = np.asarray(lam, dtype=np.float64)
+    phi = np.asarray(phi, dtype=np.float64)
+    if lam.ndim != 1 or phi.ndim != 2 or phi.shape != (V.shape[0], lam.shape[0]):
+        raise ParameterError(f"eig: expected lam (k,) and phi ({V.shape[0]}, k), got shapes "
+                             f"{lam.shape} and {phi.shape}")
+    if not (np.isfinite(lam).all() and np.isfinite(phi).all()):
+        raise ParameterError("eig: an entry is not finite")
+    L, M = laplacian(V, F, unit_area=unit_area)
+    norms = M.diagonal() @ (phi ** 2)
+    worst = int(np.argmax(np.abs(norms - 1)))
+    if abs(norms[worst] - 1) > 1e-6:
+        raise ParameterError(
+            f"eig: phi is not M-orthonormal on {_scale_name(unit_area)} (vector {worst} has "
+            f"M-norm^2 {norms[worst]:.6g}, not 1): eigenpairs of another scale or mesh? "
+            f"Compute them with eigs(V, F, k, unit_area={bool(unit_area)})")
+    rayleigh = np.einsum("ij,ij->j", phi, L @ phi)
+    tol = 1e-6 * max(1.0, float(np.abs(lam).max()))
+    worst = int(np.argmax(np.abs(rayleigh - lam)))
+    if abs(rayleigh[worst] - lam[worst]) > tol:
+        raise ParameterError(
+            f"eig: lam[{worst}] = {lam[worst]:.6g} is not the eigenvalue of phi[:, {worst}] on "
+            f"{_scale_name(unit_area)} ({rayleigh[worst]:.6g}): lam and phi of different "
+            f"scales or meshes?")
+    return lam, phi
 
 
 def evaluate(V, F, Vc, Fc, P=None, k=100, k_levd=15):
     """Spectral quality of a coarse mesh (Vc, Fc) against the fine (V, F), as
-    `specsimp eval --json`: a dict with CL and CD (||C||_L, ||C||_D over k_eval
-    eigenvectors), levd15, eig_rel_err_15, eig_rel_err_100, cut_gap (the relative gap
+    `specsimp eval --json`, on both meshes scaled to surface area 1 (the metrics are
+    defined at that scale; eigs() and heat_kernel_signature() use it too): a dict with
+    CL and CD (||C||_L, ||C||_D over k_eval eigenvectors), levd15, eig_rel_err_15, eig_rel_err_100, cut_gap (the relative gap
     between the fine eigenvalues k_eval and k_eval + 1; below 0.25 / k_eval the cut splits
     a near-repeated pair and CL, CD hinge on it), both spectra (unit area,
     zero round-off removed) and the counts, plus "C", the k_eval x k_eval functional map
@@ -313,12 +401,15 @@ def heat_kernel_signature(V, F, t, k=100, reference=None, unit_area=True, eig=No
     per vertex; t may be a sequence of times (then an n x len(t) array).
     reference a vertex index: the library's heat_kernel_signature, k_t(reference, x) =
     sum_i exp(-lambda_i t) phi_i(reference) phi_i(x) (thesis §4.2.6), t a number.
-    eig: precomputed (lam, phi) to use instead of computing k eigenpairs."""
+    eig: precomputed eigenpairs of (V, F), eigs(V, F, k, unit_area=unit_area), to use
+    instead of computing k of them; they must be of the scale unit_area asks for
+    (checked: ParameterError otherwise, as the HKS of another scale is a different
+    function)."""
     V, F = _arrays.mesh(V, F)
     if eig is None:
         lam, phi = eigs(V, F, min(k, V.shape[0] - 1), unit_area=unit_area)
     else:
-        lam, phi = (np.asarray(a, dtype=np.float64) for a in eig)
+        lam, phi = _checked_eigenpairs(V, F, eig, unit_area)
     times = np.atleast_1d(np.asarray(t, dtype=np.float64))
     if times.ndim != 1 or not np.isfinite(times).all() or (times < 0).any():
         raise ParameterError(f"t: expected finite times >= 0, got {t!r}")

@@ -6,6 +6,7 @@ import warnings
 import numpy as np
 import pytest
 import scipy.sparse
+import scipy.sparse.linalg
 
 import specsimp
 from conftest import data, octahedron
@@ -39,14 +40,18 @@ def test_laplacian_properties(sphere):
     assert L.diagonal().min() > 0
     area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
                                 axis=1).sum()
-    assert M.diagonal().sum() == pytest.approx(area, rel=1e-12)
+    assert M.diagonal().sum() == pytest.approx(1.0, rel=1e-12)  # unit area by default
     assert M.nnz == V.shape[0]
+    L_raw, M_raw = specsimp.laplacian(V, F, unit_area=False)
+    assert M_raw.diagonal().sum() == pytest.approx(area, rel=1e-12)
+    assert abs(L_raw - L).max() < 1e-9 * abs(L).max()  # the cotan weights have no scale
 
 
 def test_eigs_solve_the_generalized_problem(sphere):
     V, F = sphere
     L, M = specsimp.laplacian(V, F)
-    lam, phi = specsimp.eigs(V, F, 10)
+    eig = specsimp.eigs(V, F, 10)
+    lam, phi = eig
     assert lam.shape == (10,) and phi.shape == (V.shape[0], 10)
     assert np.all(np.diff(lam) >= -1e-9) and abs(lam[0]) < 1e-8
     assert np.abs(phi.T @ (M @ phi) - np.eye(10)).max() < 1e-8
@@ -54,8 +59,10 @@ def test_eigs_solve_the_generalized_problem(sphere):
     assert np.abs(residual).max() < 1e-6 * lam[-1]
     # The sphere's first non-zero eigenvalue has multiplicity 3.
     assert lam[1:4] == pytest.approx(np.full(3, lam[2]), rel=1e-3)
-    lam_u, _ = specsimp.eigs(V, F, 10, unit_area=True)
-    assert lam_u[1:] == pytest.approx(lam[1:] * M.diagonal().sum(), rel=1e-8)
+    raw = specsimp.eigs(V, F, 10, unit_area=False)
+    _, M_raw = specsimp.laplacian(V, F, unit_area=False)
+    assert raw.unit_area is False and eig.unit_area is True
+    assert lam[1:] == pytest.approx(raw.values[1:] * M_raw.diagonal().sum(), rel=1e-8)
     with pytest.raises(specsimp.ParameterError):
         specsimp.eigs(V, F, V.shape[0])
 
@@ -252,6 +259,49 @@ def test_heat_kernel_signature(sphere):
         specsimp.heat_kernel_signature(V, F, -1.0, eig=(lam, phi))
     with pytest.raises(specsimp.ParameterError):
         specsimp.heat_kernel_signature(V, F, 0.1, reference=V.shape[0], eig=(lam, phi))
+
+
+def test_one_scale_for_every_function(sphere):
+    V, F = sphere
+    _, M_raw = specsimp.laplacian(V, F, unit_area=False)
+    area = M_raw.diagonal().sum()
+    assert abs(area - 1) > 0.5  # else both scales would agree and this test show nothing
+    eig = specsimp.eigs(V, F, 30)
+    assert eig.unit_area and np.array_equal(eig.values, specsimp.eigs(V, F, 30, True).values)
+    e = specsimp.evaluate(V, F, V, F, P=scipy.sparse.identity(V.shape[0]), k=29)
+    assert np.allclose(e["fine_eigenvalues"][1:], eig.values[1:29], rtol=1e-8)
+    h = specsimp.heat_kernel_signature(V, F, 0.01, k=30)
+    assert np.allclose(h, specsimp.heat_kernel_signature(V, F, 0.01, eig=eig), rtol=1e-12)
+    # Raw-scale eigenpairs give the raw-scale HKS when asked for it...
+    raw = specsimp.eigs(V, F, 30, unit_area=False)
+    h_raw = specsimp.heat_kernel_signature(V, F, 0.01, k=30, unit_area=False)
+    assert np.allclose(h_raw, specsimp.heat_kernel_signature(V, F, 0.01, eig=raw, unit_area=False))
+    assert np.abs(h_raw / h - 1).max() > 0.1  # a different function
+    # ...and are refused where the unit-area one is asked for: flagged or not, or mixed.
+    with pytest.raises(specsimp.ParameterError, match="unit_area=True"):
+        specsimp.heat_kernel_signature(V, F, 0.01, eig=raw)
+    with pytest.raises(specsimp.ParameterError, match="not M-orthonormal on the unit-area"):
+        specsimp.heat_kernel_signature(V, F, 0.01, eig=(raw.values, raw.vectors))
+    with pytest.raises(specsimp.ParameterError, match="not the eigenvalue"):
+        specsimp.heat_kernel_signature(V, F, 0.01, eig=(raw.values, eig.vectors))
+    with pytest.raises(specsimp.ParameterError, match="shapes"):
+        specsimp.heat_kernel_signature(V, F, 0.01, eig=(eig.values, eig.vectors[:-1]))
+    # scipy's solver on laplacian()'s matrices gives the same (unit-area) eigenpairs.
+    L, M = specsimp.laplacian(V, F)
+    lam, phi = scipy.sparse.linalg.eigsh(L, k=10, M=M, sigma=-1e-3)
+    assert np.allclose(lam[1:], eig.values[1:10], rtol=1e-8)
+    specsimp.heat_kernel_signature(V, F, 0.01, eig=(lam, phi))  # accepted
+
+
+def test_unreachable_target_warns(sphere):
+    V, F = sphere
+    with pytest.warns(UserWarning, match="target not reached") as caught:
+        r = specsimp.simplify(V, F, target=2, evaluate=False)
+    assert not r.report["reached_target"] and r.V.shape[0] > 2
+    assert r.report["message"] in str(caught[-1].message)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert specsimp.simplify(V, F, target=200, evaluate=False).report["reached_target"]
 
 
 def test_progress_and_exceptions_from_it(bunny):
