@@ -1,6 +1,7 @@
 // `specsimp compare`: every method side by side on one input (issue 4).
 #include "commands.h"
 #include "hks_colors.h"
+#include "progress_line.h"
 #include "report_html.h"
 #include "validators.h"
 
@@ -285,6 +286,7 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {
 }
 
 int run_compare(const CompareArgs& args) {
+  ProgressLine line(!args.quiet, std::chrono::steady_clock::now());
   const fs::path out(args.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
@@ -293,19 +295,19 @@ int run_compare(const CompareArgs& args) {
   check_writable((out / "report.json").string(), {".json"}, "--out", "the report");
   // The input as every method sees it: repaired as simplify repairs it, written once, so
   // that all outputs and projections refer to the same vertices.
-  const Mesh input =
-      prepare_input(args.input, repair_options(args.repair, args.drop_nonorientable));
+  line.phase("reading and repairing " + fs::path(args.input).filename().string());
+  const Mesh input = prepare_input(args.input, repair_options(args.repair, args.drop_nonorientable),
+                                   [&](const std::string& w) { line.print(w); });
   const Index n0 = input.num_vertices();
   std::vector<std::string> methods;  // in the given order, each once
   for (const std::string& m : args.methods) {
     if (std::find(methods.begin(), methods.end(), m) != methods.end()) continue;
     if (m == "partition" && !args.methods_given && n0 > kExactDefaultMaxVertices) {
       if (!args.quiet)
-        std::fprintf(stderr,
-                     "compare: the thesis engine (partition) is left out above %d vertices "
-                     "(one eigensolve per trial collapse: ~95 s for 3,485 -> 600); ask for it "
-                     "with --methods\n",
-                     static_cast<int>(kExactDefaultMaxVertices));
+        line.print("compare: the thesis engine (partition) is left out above " +
+                   std::to_string(kExactDefaultMaxVertices) +
+                   " vertices (one eigensolve per trial collapse: ~95 s for 3,485 -> 600); ask "
+                   "for it with --methods");
       continue;
     }
     methods.push_back(m);
@@ -324,9 +326,23 @@ int run_compare(const CompareArgs& args) {
   std::vector<MethodRun> runs;
   for (const std::string& method : methods) {
     fs::create_directories(out / method, ec);
-    if (!args.quiet) std::fprintf(stderr, "compare: %s ...\n", method.c_str());
+    const std::string which = "method " + std::to_string(runs.size() + 1) + " of " +
+                              std::to_string(methods.size()) + ": " + method;
+    if (!args.quiet) line.print("compare: " + which + " ...");
+    line.phase(which + " (simplify " + std::to_string(n0) + " -> " + std::to_string(args.target) +
+               " vertices)");
     runs.push_back(run_method(args, input_copy, method, out / method));
+    if (!args.quiet) {
+      char done[160];
+      std::snprintf(done, sizeof done, "compare: %s: %s in %.2f s", method.c_str(),
+                    runs.back().exit_code == 0   ? "done"
+                    : runs.back().exit_code == 3 ? "target not reached"
+                                                 : "failed",
+                    runs.back().wall_seconds);
+      line.print(done);
+    }
   }
+  line.phase("evaluation: eigenpairs of the input (k " + std::to_string(args.k_eval) + ")");
 
   // Input spectrum and heat kernel, once.
   const Mesh unit = unit_area_copy(input);
@@ -363,6 +379,7 @@ int run_compare(const CompareArgs& args) {
   for (const MethodRun& run : runs) {
     const std::string& method = run.name;
     const fs::path dir = out / method;
+    line.phase("evaluation: " + method + " (both projections, heat kernel signature)");
     json m = {{"name", method},
               {"exit_code", run.exit_code},
               {"wall_seconds", run.wall_seconds},
@@ -376,8 +393,7 @@ int run_compare(const CompareArgs& args) {
       html_views.emplace_back();
       html_views.back().name = method;
       html_views.back().error = run.message.empty() ? "failed" : run.message;
-      std::fprintf(stderr, "compare: warning: %s failed: %s\n", method.c_str(),
-                   run.message.c_str());
+      line.print("compare: warning: " + method + " failed: " + run.message);
       continue;
     }
     if (run.exit_code == 3) all_ok = false;
@@ -435,18 +451,24 @@ int run_compare(const CompareArgs& args) {
   const std::string script = plots_script();
   report["pictures"] = false;
   if (!args.no_plots) {
+    line.phase("pictures (matplotlib)");
     if (!fs::exists(script) || access("/usr/bin/python3", X_OK) != 0) {
-      std::fprintf(stderr, "compare: warning: pictures skipped (no /usr/bin/python3 or no "
-                           "plots script %s; set SPECSIMP_PLOTS)\n", script.c_str());
+      line.print("compare: warning: pictures skipped (no /usr/bin/python3 or no plots script " +
+                 script + "; set SPECSIMP_PLOTS)");
     } else {
       if (run_child({"/usr/bin/python3", script, out.string()}, out / "plots_log.txt").exit_code == 0)
         report["pictures"] = true;
       else
-        std::fprintf(stderr, "compare: warning: drawing the pictures failed: %s\n",
-                     last_line(out / "plots_log.txt").c_str());
+        line.print("compare: warning: drawing the pictures failed: " +
+                   last_line(out / "plots_log.txt"));
     }
   }
   // The interactive report (report_html.h); a missing template is a warning.
+  // Without a template write_report_html() prints a warning of its own: the line goes first.
+  if (fs::exists(report_template_path()))
+    line.phase("HTML report");
+  else
+    line.finish();
   HtmlReport html;
   html.title = "specsimp compare: " + fs::path(args.input).filename().string() + " -> " +
                std::to_string(args.target) + " vertices";
@@ -472,7 +494,17 @@ int run_compare(const CompareArgs& args) {
                      runs.front().message + ")");
   const std::string md = markdown_report(args, report);
   write_file_atomic((out / "report.md").string(), md);
-  if (!args.quiet) std::fputs(md.c_str(), stdout);
+  line.finish();
+  if (!args.quiet) {
+    std::fputs(md.c_str(), stdout);
+    std::vector<std::pair<std::string, std::string>> written{
+        {(out / "report.md").string(), "this report"},
+        {(out / "report.json").string(), "its numbers"}};
+    if (report["html"].get<bool>())
+      written.push_back({(out / "report.html").string(), "the interactive page"});
+    written.push_back({(out / "METHOD").string() + "/", "each method's mesh, P and maps"});
+    std::printf("\n%s\n", written_files_line(written).c_str());
+  }
   return all_ok ? 0 : 3;
 }
 

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "cli_run.h"
 #include "progress_line.h"
@@ -71,6 +72,25 @@ TEST(CliProgress, ATerminalSeesEveryPhaseThenTheFilesAndTheQualityInWords) {
   EXPECT_NE(find(plain.out, "wrote " + out), std::string::npos);
   // --quiet on a terminal: nothing.
   EXPECT_EQ(run_on_terminal(args + " --quiet", dir), "");
+}
+
+TEST(CliProgress, CompareShowsEachMethodAndItsPhases) {
+  const fs::path dir = specsimp::test::fresh_dir("cli_progress_compare");
+  const std::string out = (dir / "c").string();
+  const std::string tty =
+      run_on_terminal("compare " + specsimp::test::data_path("sphere.obj") +
+                          " --target 200 --methods qem,uniform --k-eval 20 --no-plots --out " + out,
+                      dir);
+  size_t at = 0;
+  for (const std::string& phase : std::vector<std::string>{
+           "reading and repairing sphere.obj", "compare: method 1 of 2: qem ...",
+           "compare: qem: done in ", "method 2 of 2: uniform (simplify 642 -> 200 vertices)",
+           "evaluation: eigenpairs of the input", "evaluation: qem", "evaluation: uniform",
+           "wrote " + out + "/report.md (this report)"}) {
+    const size_t next = tty.find(phase, at);
+    ASSERT_NE(next, std::string::npos) << phase << " after " << at << " in\n" << tty;
+    at = next;
+  }
 }
 
 TEST(CliProgress, TheVerdictFollowsTheScaleOfTheFirstEigenvalues) {
