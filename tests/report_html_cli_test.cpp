@@ -53,7 +53,7 @@ TEST(ReportHtml, SimplifyWritesOnePage) {
 TEST(ReportHtml, SamePageWithTheEvaluationsEigenpairs) {
   // With two threads the page takes the input's eigenpairs computed during the run (for
   // the evaluation, or for the page alone under --no-eval); with one it computes its
-  // own. Apart from the run's wall time and peak memory the pages are the same.
+  // own. Apart from the run's wall time, CPU time and peak memory the pages are the same.
   const fs::path dir = specsimp::test::fresh_dir("report_html_shared");
   for (const char* eval : {"", " --no-eval"}) {
     SCOPED_TRACE(eval);
@@ -65,7 +65,7 @@ TEST(ReportHtml, SamePageWithTheEvaluationsEigenpairs) {
                            std::to_string(threads) + eval + " --report-html " + html);
       ASSERT_EQ(r.code, 0) << r.err;
       page[threads - 1] = std::regex_replace(
-          slurp(html), std::regex("\"(wall_seconds|peak_mb)\": *[-0-9.eE+]+"), "");
+          slurp(html), std::regex("\"(wall_seconds|cpu_seconds|peak_mb)\": *[-0-9.eE+]+"), "");
     }
     EXPECT_GT(page[0].size(), 10000u);
     EXPECT_EQ(page[0], page[1]);
