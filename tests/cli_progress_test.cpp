@@ -34,9 +34,13 @@ std::string run_on_terminal(const std::string& args, const fs::path& dir) {
 
 size_t find(const std::string& text, const std::string& what) { return text.find(what); }
 
+/// util-linux's script (Debian's bsdutils, an essential package) makes the terminal.
+bool have_script() { return std::system("command -v script >/dev/null 2>&1") == 0; }
+
 }  // namespace
 
 TEST(CliProgress, ATerminalSeesEveryPhaseThenTheFilesAndTheQualityInWords) {
+  if (!have_script()) GTEST_SKIP() << "no script(1) to make a terminal";
   const fs::path dir = specsimp::test::fresh_dir("cli_progress");
   const std::string out = (dir / "s.off").string(), P = (dir / "s.mtx").string(),
                     report = (dir / "s.json").string();
@@ -75,6 +79,7 @@ TEST(CliProgress, ATerminalSeesEveryPhaseThenTheFilesAndTheQualityInWords) {
 }
 
 TEST(CliProgress, CompareShowsEachMethodAndItsPhases) {
+  if (!have_script()) GTEST_SKIP() << "no script(1) to make a terminal";
   const fs::path dir = specsimp::test::fresh_dir("cli_progress_compare");
   const std::string out = (dir / "c").string();
   const std::string tty =
