@@ -177,7 +177,7 @@ target_compile_options(specsimp_app_support PRIVATE ${SPECSIMP_WARNINGS})
 # ---- the command-line tool ----
 add_executable(specsimp_cli apps/specsimp.cpp apps/info.cpp apps/eval.cpp apps/simplify_command.cpp
   apps/compare.cpp apps/hks_colors.cpp apps/validators.cpp
-  apps/report_html.cpp)
+  apps/report_html.cpp apps/progress_line.cpp)
 
 # ---- what `make install` builds, checked before anything is installed ----
 # `make install PREFIX=DIR` builds specsimp_installables first; a plain `cmake --install BUILD` after
