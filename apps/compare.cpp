@@ -352,7 +352,7 @@ int run_compare(const CompareArgs& args) {
   check_writable((out / "report.json").string(), {".json"}, "--out", "the report");
   // The input as every method sees it: repaired as simplify repairs it, written once, so
   // that all outputs and projections refer to the same vertices.
-  line.phase("reading and repairing " + fs::path(args.input).filename().string());
+  line.phase("reading and repairing " + printable(fs::path(args.input).filename().string()));
   const Mesh input = prepare_input(args.input, repair_options(args.repair, args.drop_nonorientable),
                                    [&](const std::string& w) { line.print(w); });
   const Index n0 = input.num_vertices();

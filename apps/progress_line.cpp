@@ -1,6 +1,8 @@
 // The progress line and the closing words of `specsimp simplify` (progress_line.h).
 #include "progress_line.h"
 
+#include <specsimp/errors.h>
+
 #include <sys/ioctl.h>
 #include <unistd.h>
 
@@ -188,7 +190,7 @@ std::string quality_words(const SpectralEvaluation& e) {
 std::string written_files_line(const std::vector<std::pair<std::string, std::string>>& files) {
   std::string text = "wrote ";
   for (size_t i = 0; i < files.size(); ++i)
-    text += (i ? ", " : "") + files[i].first + " (" + files[i].second + ")";
+    text += (i ? ", " : "") + printable(files[i].first) + " (" + files[i].second + ")";
   return text;
 }
 

@@ -367,7 +367,7 @@ int run_simplify(SimplifyArgs& args) {
   args.options.threads = specsimp::cli::capped_threads(args.options.threads, args.quiet);
 
   ProgressLine line(!args.quiet, t0);
-  line.phase("reading and repairing " + fs::path(args.input).filename().string());
+  line.phase("reading and repairing " + printable(fs::path(args.input).filename().string()));
   const RepairOptions repair = repair_options(args.repair, args.drop_nonorientable);
   Mesh input = specsimp::cli::prepare_input(args.input, repair,
                                             [&](const std::string& w) { line.print(w); });

@@ -5,7 +5,7 @@
 # components), side by side (`specsimp compare`: each output evaluated like
 # `specsimp eval`, unit area, k_eval 100, with the method's own P and the closest-point P).
 #   usage: bench/quality.sh [BUILD] [MESHDIR] [WORK_DIR]
-#   env:   SET=real|thesis|small  METHODS=fast,qem,lowpass  CASES="mesh:target ..." (overrides SET)
+#   env:   SET=real|thesis|small|sweep  METHODS=fast,qem,lowpass  CASES="mesh:target ..." (overrides SET)
 # Writes bench/results/quality-$SET.md. The real set builds three inputs in WORK_DIR:
 # armadillo Loop-subdivided once (build/bench/subdivide, ~200k vertices) and
 # multi.off (bench/make_multi.py: bunny, cactus, camel, teddy and lion side by side) and
@@ -41,10 +41,17 @@ case "$SET" in
     DEFAULT_CASES="$MESHES/bunny.off:300 $MESHES/camel.off:400 $MESHES/teddy.off:500
       $MESHES/teddy.off:1000 $MESHES/lion.off:300 $MESHES/lion.off:600
       $MESHES/camelhead.off:1500 $MESHES/sphere.obj:200 $WORK/inputs/pair.off:800" ;;
+  sweep)
+    # Strong reductions of big meshes (1 %, 0.5 % and a 300-vertex output of 50k), where
+    # functional-map pipelines take scans.
+    [ -f "$WORK/inputs/armadillo_loop1.off" ] ||
+      "$BUILD/bench/subdivide" "$MESHES/armadillo.off" "$WORK/inputs/armadillo_loop1.off" 1
+    DEFAULT_CASES="$MESHES/armadillo.off:500 $MESHES/armadillo.off:250 $MESHES/armadillo.off:300
+      $WORK/inputs/armadillo_loop1.off:2000 $WORK/inputs/armadillo_loop1.off:1000" ;;
   thesis)
     DEFAULT_CASES="$MESHES/bunny.off:600 $MESHES/camel.off:800 $MESHES/falcon_statue.obj:2000
       $MESHES/armadillo.off:3000" ;;
-  *) echo "SET must be real, thesis or small" >&2; exit 2 ;;
+  *) echo "SET must be real, thesis, small or sweep" >&2; exit 2 ;;
 esac
 CASES="${CASES:-$DEFAULT_CASES}"
 dirs=""

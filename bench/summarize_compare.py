@@ -56,7 +56,8 @@ def main():
              f"Machine: {machine()}.  ", f"Command: `{command}`.", "",
              "Per mesh and method: output vertices, wall time, CPU time and peak memory of the "
              "`specsimp simplify` child (CPU: user + system over all threads), then the metrics (k_eval 100, unit area) with the "
-             "method's own P and with the closest-point P. Lower is better everywhere.", ""]
+             "method's own P and with the closest-point P. Lower is better everywhere; the best "
+             "closest-point value of each column is in bold.", ""]
     wins = {}
     for r in reports:
         name = pathlib.Path(r["input"]["file"]).stem
@@ -65,6 +66,18 @@ def main():
                   " | ".join(m[1] for m in METRICS) + " | HKS err |",
                   "|---" * (7 + len(METRICS)) + "|"]
         best = {}
+        for m in r["methods"]:
+            if "metrics" in m:
+                for k, _ in METRICS:
+                    v = m["metrics"]["closest"][k]
+                    if k not in best or v < best[k][0]:
+                        best[k] = (v, m["name"])
+
+        def cell(m, kind, k):
+            # The best closest-point value of each column in bold.
+            text = f"{m['metrics'][kind][k]:.4g}"
+            return f"**{text}**" if kind == "closest" and best[k][1] == m["name"] else text
+
         for m in r["methods"]:
             if "metrics" not in m:
                 lines.append(f"| {m['name']} | failed | {m['wall_seconds']:.2f} | "
@@ -76,12 +89,8 @@ def main():
                 lines.append(f"| {m['name']} | {m['vertices']} | {m['wall_seconds']:.2f} | "
                              f"{m.get('cpu_seconds', float('nan')):.2f} | "
                              f"{m['peak_mb']:.0f} | {kind} | " +
-                             " | ".join(f"{e[k]:.4g}" for k, _ in METRICS) +
+                             " | ".join(cell(m, kind, k) for k, _ in METRICS) +
                              f" | {m['hks_rel_err']:.3g} |")
-            for k, _ in METRICS:
-                v = m["metrics"]["closest"][k]
-                if k not in best or v < best[k][0]:
-                    best[k] = (v, m["name"])
         walls = {m["name"]: m["wall_seconds"] for m in r["methods"]}
         cpus = {m["name"]: m["cpu_seconds"] for m in r["methods"] if "cpu_seconds" in m}
         if "qem" in cpus and cpus["qem"] > 0:
