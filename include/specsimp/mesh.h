@@ -102,13 +102,21 @@ std::string describe_non_manifold(const MeshStats& stats);
 /// The exponent e for which 2^e times the mesh's largest bounding-box extent lies in
 /// [1, 2) (the largest coordinate magnitude when every vertex coincides; 0 for a mesh
 /// without vertices or with a non-finite coordinate). Multiplying coordinates by a power of
-/// two is exact, so the library computes at this scale and scales its results back: what
-/// it does to a mesh does not depend on the input's unit, from lengths of 1e-300 to 1e300
-/// (products of four coordinates, as in squared areas, stay in range).
+/// two is exact, so the library computes at such a scale (working_scale_exponent()) and
+/// scales its results back: lengths of 1e-300 to 1e300 are computed with (products of four
+/// coordinates, as in squared areas, stay in range).
 int scale_exponent(const Mesh& mesh);
 
 /// Multiplies every coordinate by 2^e (exact while the results stay normal numbers).
 void scale_by_power_of_two(Mesh& mesh, int e);
+
+/// The exponent simplify() and prepare_mesh() scale a mesh by before they compute:
+/// scale_exponent() when the mesh's largest extent lies outside [2^-20, 2^20], else 0.
+/// Inside that range nothing under- or overflows; the fast engine on partitioned meshes
+/// is not exactly invariant under scaling, and leaving such meshes at their own scale
+/// keeps its outputs what they were.
+int working_scale_exponent(const Mesh& mesh);
+inline constexpr int kWorkingScaleWindow = 20;
 
 /// Scales the mesh about its area-weighted centroid so its surface area is 1.
 /// Returns the scale factor applied. Throws InputError for zero area.

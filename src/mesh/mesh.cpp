@@ -247,6 +247,11 @@ int scale_exponent(const Mesh& mesh) {
   return std::min(e, 199 - q);
 }
 
+int working_scale_exponent(const Mesh& mesh) {
+  const int e = scale_exponent(mesh);
+  return std::abs(e) > kWorkingScaleWindow ? e : 0;
+}
+
 void scale_by_power_of_two(Mesh& mesh, int e) {
   if (e == 0) return;
   mesh.V = mesh.V.unaryExpr([e](double x) { return std::ldexp(x, e); }).eval();

@@ -20,11 +20,11 @@ std::string joined(std::string what, const std::string& more, const char* separa
   return what.empty() ? more : what + separator + more;
 }
 
-/// Holds a mesh at the library's scale (scale_exponent()) while it lives, and puts it back
+/// Holds a mesh at the library's scale (working_scale_exponent()) while it lives, and puts it back
 /// at its own scale (exactly) when it goes, on a refusal too.
 class AtLibraryScale {
  public:
-  explicit AtLibraryScale(Mesh& mesh) : mesh_(mesh), e_(scale_exponent(mesh)) {
+  explicit AtLibraryScale(Mesh& mesh) : mesh_(mesh), e_(working_scale_exponent(mesh)) {
     scale_by_power_of_two(mesh_, e_);
   }
   ~AtLibraryScale() { scale_by_power_of_two(mesh_, -e_); }

@@ -583,7 +583,7 @@ class LevelRunner {
   bool global_done_ = false;
 };
 
-/// simplify() on a mesh at the library's scale (scale_exponent() 0).
+/// simplify() on a mesh at the library's scale (working_scale_exponent() 0).
 SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options) {
   const auto t_start = Clock::now();
   SimplifyResult result;
@@ -625,7 +625,7 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
 }  // namespace
 
 SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
-  const int e = scale_exponent(input);
+  const int e = working_scale_exponent(input);
   if (e == 0) return simplify_scaled(input, options);
   Mesh scaled = input;
   scale_by_power_of_two(scaled, e);
