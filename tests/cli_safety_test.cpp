@@ -200,9 +200,15 @@ TEST(CliSafety, EvalRefusesTheProjectionOfAnotherMesh) {
       << "\n"
       << m << " " << m << " 1\n1 1 1\n";
   }
-  expect_one_line(
-      run_cli("eval --k 10 " + sphere + " " + out + " --P " + huge, "ulimit -v 1000000"), 1,
-      {huge, "the matrix is 134217728 x 134217728 but 300 x 642 is needed"});
+  // Under AddressSanitizer, whose shadow memory needs terabytes of address space, the
+  // message is checked without the limit.
+#if defined(__SANITIZE_ADDRESS__)
+  const std::string address_limit;
+#else
+  const std::string address_limit = "ulimit -v 1000000";
+#endif
+  expect_one_line(run_cli("eval --k 10 " + sphere + " " + out + " --P " + huge, address_limit), 1,
+                  {huge, "the matrix is 134217728 x 134217728 but 300 x 642 is needed"});
 }
 
 TEST(CliSafety, LimitsAndUnusualFilesGetOneLine) {
