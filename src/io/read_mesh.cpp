@@ -52,15 +52,15 @@ double parse_coordinate(const std::string& path, std::size_t line, std::size_t v
 
 void check_distinct_corners(const std::string& path, std::size_t line, std::size_t face,
                             const std::vector<long long>& corners) {
-  // A triangle or quad compares its pairs; a long polygon sorts a copy (linear-log, where
-  // comparing pairs took minutes on a polygon of 10^6 corners).
+  // A short face compares its pairs; a long polygon sorts a copy, so that the check stays
+  // linear-log in the number of corners.
   constexpr std::size_t kPairwiseUpTo = 16;
   long long repeated = 0;
   bool found = false;
   if (corners.size() <= kPairwiseUpTo) {
     for (std::size_t i = 1; i < corners.size() && !found; ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (corners[i] == corners[j]) {
+      for (std::size_t j = 0; j < i; ++j)
+        if (corners[i] == corners[j]) {
           repeated = corners[i];
           found = true;
           break;
@@ -83,9 +83,9 @@ void check_distinct_corners(const std::string& path, std::size_t line, std::size
   if (!found) return;
   const std::string what =
       "face " + std::to_string(face) + " uses vertex " + std::to_string(repeated) + " twice";
-        if (line) fail_at(path, line, what);
-        fail(path, what);
-      }
+  if (line) fail_at(path, line, what);
+  fail(path, what);
+}
 
 Mesh mesh_from_soup(const std::string& path, const PolygonSoup& soup, ReadInfo* info) {
   const std::size_t nv = soup.points.size();

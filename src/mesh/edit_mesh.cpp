@@ -76,18 +76,18 @@ double max_spoke_angle(const std::vector<std::array<Index, 3>>& tris,
   bool any = false;
   double lowest = 1.0;
   if (tris.size() <= kFewFaces) {
-  for (size_t i = 0; i < tris.size(); ++i)
-    for (size_t j = i + 1; j < tris.size(); ++j) {
-      // shared spoke: a vertex other than center in both triangles
-      bool share = false;
-      for (Index a : tris[i])
-        if (a != center && contains(tris[j], a)) share = true;
-      if (!share) continue;
-      any = true;
-      lowest = std::min(lowest, spoke_cosine(normal[i], normal[j]));
-    }
-  return any ? std::acos(lowest) : 0.0;
-}
+    for (size_t i = 0; i < tris.size(); ++i)
+      for (size_t j = i + 1; j < tris.size(); ++j) {
+        // shared spoke: a vertex other than center in both triangles
+        bool share = false;
+        for (Index a : tris[i])
+          if (a != center && contains(tris[j], a)) share = true;
+        if (!share) continue;
+        any = true;
+        lowest = std::min(lowest, spoke_cosine(normal[i], normal[j]));
+      }
+    return any ? std::acos(lowest) : 0.0;
+  }
   // A large star: the triangles on each spoke, by sorting (spoke vertex, triangle); the
   // same pairs as above, so the same minimum.
   thread_local std::vector<std::pair<Index, size_t>> on_spoke;
@@ -273,13 +273,13 @@ bool EditMesh::link_condition_ok(Index u, Index v) const {
   if (opposite.empty()) return false;
   int common = 0;
   if (nu.size() + nv.size() <= 2 * kFewFaces) {
-  for (Index w : nu) {
-    if (w == v) continue;
-    if (std::find(nv.begin(), nv.end(), w) != nv.end()) {
-      ++common;
-      if (std::find(opposite.begin(), opposite.end(), w) == opposite.end()) return false;
+    for (Index w : nu) {
+      if (w == v) continue;
+      if (std::find(nv.begin(), nv.end(), w) != nv.end()) {
+        ++common;
+        if (std::find(opposite.begin(), opposite.end(), w) == opposite.end()) return false;
+      }
     }
-  }
   } else {  // a high-valence end: the same count by binary searches in sorted copies
     thread_local std::vector<Index> sorted_v;
     sorted_v.assign(nv.begin(), nv.end());

@@ -120,9 +120,10 @@ SurfacePoint barycentric(const Mesh& mesh, Index f, const Eigen::Vector3d& q) {
 /// distinct corner position once, with the first triangle that has it as its first
 /// corner (CGAL's own choice of points), else the first that has it. CGAL's own set holds
 /// each triangle's first corner: where many triangles share a corner its equal points,
-/// which the Kd-tree's sliding-midpoint splitter separates one at a time, overflowed the
-/// stack (from a valence of about 3 x 10^4), and a fan of N triangles around one vertex
-/// gave every query that vertex to start from: N boxes to visit. The hint only starts
+/// which the Kd-tree's sliding-midpoint splitter separates one at a time, make its
+/// recursion as deep as the valence (a stack overflow at high valence), and a fan of N
+/// triangles around one vertex gives every query that vertex to start from: N boxes to
+/// visit. The hint only starts
 /// the search; the closest point is exact either way.
 std::vector<Tree::Point_and_primitive_id> hint_points(const std::vector<Triangle>& triangles) {
   const std::size_t nf = triangles.size();

@@ -20,8 +20,8 @@ std::string joined(std::string what, const std::string& more, const char* separa
   return what.empty() ? more : what + separator + more;
 }
 
-/// Holds a mesh at the library's scale (working_scale_exponent()) while it lives, and puts it back
-/// at its own scale (exactly) when it goes, on a refusal too.
+/// Holds a mesh at the library's scale (working_scale_exponent()) while it lives, and puts
+/// it back at its own scale (exactly) when it goes, on a refusal too.
 class AtLibraryScale {
  public:
   explicit AtLibraryScale(Mesh& mesh) : mesh_(mesh), e_(working_scale_exponent(mesh)) {
@@ -107,16 +107,16 @@ Preparation prepare_mesh(Mesh& mesh, const PrepareOptions& options) {
       if (area[v] == 0.0)
         throw InputError(
             prefix + "vertex " + std::to_string(v) +
-                         " of the repaired mesh has only zero-area faces (" +
+            " of the repaired mesh has only zero-area faces (" +
             detail::counted(repair.zero_area_faces, "zero-area face", "zero-area faces") +
-                         " in all)");
+            " in all)");
     p.changes = joined(
         p.changes,
-               (repair.zero_area_faces == 1
-                    ? std::string("1 face has zero area (face ")
-                    : std::to_string(repair.zero_area_faces) + " faces have zero area (first: face ") +
-                   std::to_string(repair.first_zero_area_face) + " of the repaired mesh), kept",
-               "; ");
+        (repair.zero_area_faces == 1
+             ? std::string("1 face has zero area (face ")
+             : std::to_string(repair.zero_area_faces) + " faces have zero area (first: face ") +
+            std::to_string(repair.first_zero_area_face) + " of the repaired mesh), kept",
+        "; ");
   }
   return p;
 }

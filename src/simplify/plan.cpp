@@ -132,8 +132,8 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
   Index stage_from = static_cast<Index>(std::llround(factor * plan.target));
   // On partitions of the automatic count the global stage also starts before a partition
   // holds fewer than kGlobalStagePartitionVertices vertices: below that, a partition's k
-  // eigenpairs say little of the whole mesh's low spectrum (at 1 % of the input and less,
-  // the partitions reduced themselves to 150-200 vertices each). The start stays at most
+  // eigenpairs say little of the whole mesh's low spectrum (bench/results/quality-sweep.md:
+  // strong reductions, where partitions ended far below that). The start stays at most
   // kGlobalStageMaxStart: a larger whole-mesh stage takes the partitions' parallel work.
   // Partitions the caller counted (SimplifyOptions::partitions) keep global_stage alone.
   if (!one && options.partitions == 0)

@@ -185,8 +185,8 @@ class FastPartition {
   /// Changes of v's star an estimate of one of its edges stands before it is estimated
   /// again: none at an ordinary vertex; an eighth of its faces at a high-valence one.
   /// Every collapse beside such a vertex takes a face or two from its star, and
-  /// re-estimating all its edges after each of them cost O(valence) estimates per
-  /// collapse (a disk fanned around one vertex of valence 20,000: minutes).
+  /// re-estimating all its edges after each of them costs O(valence) estimates per
+  /// collapse.
   unsigned star_slack(Index v) const {
     return high_valence(mesh_, v) ? static_cast<unsigned>(mesh_.star(v).size() / 8) : 0u;
   }
