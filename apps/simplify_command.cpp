@@ -275,7 +275,9 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
   simp_cmd
       ->add_option("--global-stage", args.options.fast.global_stage,
                    "Partitioned meshes: the partitions stop at this many times the "
-                   "target and one partition over the whole mesh finishes (<= 1: none)")
+                   "target (automatic partitions: no later than at 1,000 vertices each, "
+                   "20,000 in all) and one partition over the whole mesh finishes (<= 1: "
+                   "none)")
       ->check(real_in(0.0, 1000.0))
       ->group(fast);
   simp_cmd
