@@ -109,6 +109,7 @@ add_library(specsimp
   src/metrics/projection.cpp
   src/partition/partition.cpp
   src/simplify/plan.cpp
+  src/simplify/options.cpp
   src/simplify/partition_simplify.cpp
   src/simplify/partition_work.cpp
   src/simplify/exact/exact_partition.cpp
@@ -121,6 +122,8 @@ add_library(specsimp
   src/simplify/fast/spin_team.cpp
   src/simplify/baselines/greedy.cpp
   src/simplify/baselines/qem.cpp
+  src/job/job.cpp
+  src/job/report.cpp
 )
 add_library(specsimp::specsimp ALIAS specsimp)
 target_sources(specsimp PRIVATE src/version.cpp)
@@ -135,7 +138,7 @@ target_include_directories(specsimp
 # with this line.
 target_link_libraries(specsimp
   PUBLIC Eigen3::Eigen
-  PRIVATE TBB::tbb CGAL::CGAL ${METIS_LIBRARY} ${CHOLMOD_LIBRARY})
+  PRIVATE TBB::tbb CGAL::CGAL nlohmann_json::nlohmann_json ${METIS_LIBRARY} ${CHOLMOD_LIBRARY})
 set(SPECSIMP_PUBLIC_PACKAGES "Eigen3 3.3 NO_MODULE")  # find_dependency() arguments, one per entry
 set(SPECSIMP_PC_REQUIRES "eigen3 >= 3.3")
 # -fno-semantic-interposition: a shared library's own functions may be inlined into each
@@ -165,17 +168,9 @@ set_target_properties(specsimp PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})  # 0.x: a minor release may break the ABI
 
-# ---- what the command-line tool and the Python module share ----
-# The --report and eval --json documents and the input preparation of `simplify`: one
-# source for both front ends, so that they give the same content.
-add_library(specsimp_app_support STATIC apps/report_json.cpp)
-set_target_properties(specsimp_app_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(specsimp_app_support PUBLIC specsimp::specsimp nlohmann_json::nlohmann_json)
-target_include_directories(specsimp_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps)
-target_compile_options(specsimp_app_support PRIVATE ${SPECSIMP_WARNINGS})
-
 # ---- the command-line tool ----
 add_executable(specsimp_cli apps/specsimp.cpp apps/info.cpp apps/eval.cpp apps/simplify_command.cpp
+  apps/report_json.cpp
   apps/compare.cpp apps/hks_colors.cpp apps/validators.cpp
   apps/report_html.cpp apps/progress_line.cpp)
 
@@ -247,7 +242,7 @@ set_target_properties(specsimp_cli PROPERTIES
   OUTPUT_NAME specsimp
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
   INSTALL_RPATH "$ORIGIN/${SPECSIMP_LIBDIR_FROM_BINDIR}")
-target_link_libraries(specsimp_cli PRIVATE specsimp::specsimp specsimp_app_support CLI11::CLI11
+target_link_libraries(specsimp_cli PRIVATE specsimp::specsimp CLI11::CLI11
                                            nlohmann_json::nlohmann_json)
 target_compile_options(specsimp_cli PRIVATE ${SPECSIMP_WARNINGS})
 

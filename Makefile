@@ -5,7 +5,7 @@ JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 PREFIX ?= /usr/local
 
-.PHONY: all deps configure cli build test test-quick sanitize fuzz-short demo install wheel clean
+.PHONY: all deps configure cli build test test-quick sanitize fuzz-short demo install wheel docs clean
 
 all: build
 
@@ -50,6 +50,14 @@ install: configure
 # The Python package as a wheel in dist/ (pyproject.toml, setup.py; docs/python.md).
 wheel: deps
 	/usr/bin/python3 -m build --wheel --no-isolation --outdir dist .
+
+# The C++ API reference from the public headers (include/specsimp) into $(BUILD)/docs/html
+# (doxygen; docs/Doxyfile). Fails on any undocumented or misdocumented declaration.
+docs:
+	./scripts/install-deps docs
+	mkdir -p $(BUILD)/docs
+	SPECSIMP_DOCS_OUT=$(BUILD)/docs doxygen docs/Doxyfile
+	@echo "docs: $(BUILD)/docs/html/index.html"
 
 clean:
 	rm -rf $(BUILD)

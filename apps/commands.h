@@ -5,6 +5,7 @@
 #include "report_json.h"
 
 #include <specsimp/io.h>
+#include <specsimp/job.h>
 #include <specsimp/metrics.h>
 #include <specsimp/repair.h>
 #include <specsimp/simplify.h>
@@ -50,8 +51,6 @@ std::string data_file(const char* env_var, const std::string& in_build,
 std::vector<std::string> method_names();
 /// `--method`'s help: every method's name and summary (simplify_methods()).
 std::string methods_help();
-/// "30 for fast, 15 for partition and lowpass": a MethodInfo field's non-zero defaults.
-std::string method_defaults(int MethodInfo::*field);
 
 // ---- info ---------------------------------------------------------------------------
 struct InfoArgs {
@@ -91,18 +90,15 @@ void print_cut_note(const SpectralEvaluation& e);
 struct SimplifyArgs {
   std::string input, output, P, report;
   std::string report_html;  ///< --report-html FILE (report_html.h)
-  std::string method = "fast";
-  std::string cost = "levd";
-  SimplifyOptions options;
-  int eval_k = 100;
+  /// The job: the simplification's options (set from the library's option table), the
+  /// evaluation's k; the rest is set by run_simplify().
+  SimplifyJobOptions job;
   bool no_eval = false;
   bool quiet = false;
   bool verbose = false;
   bool repair = false;
   bool drop_nonorientable = false;  ///< --drop-nonorientable
   bool overwrite = false;           ///< --overwrite: an output may replace the input
-  bool no_surface_check = false, no_screening = false, no_local_correction = false,
-       raw_eigenvalues = false;
 };
 
 /// Registers `simplify` on the app (the check that --target or --ratio is given is

@@ -44,7 +44,7 @@ int run_info(const InfoArgs& args) {
   Eigen::VectorXd values;
   std::string eig_note;
   if (s.manifold && mesh.num_vertices() > args.k) {
-    values = specsimp::cli::zero_round_off(naming_file(args.input, [&] {
+    values = specsimp::zero_round_off(naming_file(args.input, [&] {
       check_laplacian_defined(mesh);
       const Mesh unit = unit_area_copy(mesh);
       EigenSolverOptions eo;

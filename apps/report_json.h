@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// What the CLI and the Python module share: the JSON of `simplify --report` and of
-// `eval --json` (the preparation of an input, prepare_mesh(), is the library's).
-// Compiled into specsimp_app_support, a static library linked by the CLI and the Python
-// module, so both give the same content.
+// The command line's JSON helpers: the library's documents (job.h: the simplify report,
+// eval's document, the metrics) as nlohmann::json, for the commands that add to them.
+#include <specsimp/job.h>
 #include <specsimp/metrics.h>
 #include <specsimp/simplify.h>
 
@@ -23,9 +22,6 @@ inline std::vector<double> to_vector(const Eigen::VectorXd& v) {
 /// so writing a report never fails on a path.
 std::string json_text(const nlohmann::json& j, int indent = -1);
 
-/// Eigenvalues with round-off around each zero eigenvalue (one per component) set to 0.
-Eigen::VectorXd zero_round_off(Eigen::VectorXd values);
-
 /// The metrics of an evaluation as JSON: k_eval, CL, CD, levd15, eig_rel_err_15 and
 /// eig_rel_err_100 (the keys of `eval --json`, the simplify report and compare).
 nlohmann::json metrics_json(const SpectralEvaluation& e);
@@ -34,31 +30,10 @@ nlohmann::json metrics_json(const SpectralEvaluation& e);
 /// splits a near-repeated pair of the input's eigenvalues (narrow_cut()); "" otherwise.
 std::string cut_note(const SpectralEvaluation& e);
 
-/// `eval --json` without its "seconds" key (the caller adds it where it wants it): file
-/// names or descriptions of the fine mesh, the coarse mesh and P, both sizes, both
-/// spectra with zero round-off removed, and metrics_json().
+/// `eval --json` (evaluation_json()) without its "seconds" key (the caller adds it where
+/// it wants it).
 nlohmann::json eval_json(const std::string& fine, const std::string& coarse,
                          const std::string& p_source, Index fine_vertices, Index coarse_vertices,
                          const SpectralEvaluation& e);
-
-/// What a `simplify --report` describes besides the SimplifyResult.
-struct ReportInputs {
-  std::string input, output;                 ///< file names as given
-  std::string method, cost;                  ///< command-line names ("fast", "levd")
-  const SimplifyOptions* options = nullptr;  ///< the options that ran
-  bool repair = false;                       ///< non-manifold splitting asked for
-  /// What was done with non-orientable components: "refuse", "cut" or "drop".
-  std::string nonorientable = "refuse";
-  int eval_k = 0;                            ///< 0: no evaluation (then `evaluation` is ignored)
-  const SpectralEvaluation* evaluation = nullptr;
-  double eval_seconds = 0, wall_seconds = 0;
-};
-
-/// A SimplifyPlan as JSON: its fields under their C++ names, the method by its
-/// command-line name, the levels as {partitions, target, k, global}.
-nlohmann::json plan_json(const SimplifyPlan& plan);
-
-/// The `simplify --report` document (the plan that ran under "plan").
-nlohmann::json simplify_report_json(const SimplifyResult& r, const ReportInputs& in);
 
 }  // namespace specsimp::cli

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
-    if (*simp_cmd && simp.options.target_vertices == 0 && simp.options.ratio == 0.0)
+    if (*simp_cmd && !simp.job.simplify.target_vertices && !simp.job.simplify.ratio)
       throw CLI::ValidationError("simplify", "give --target N or --ratio r");
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

@@ -33,7 +33,7 @@ set(SPECSIMP_PYTHON_INSTALL_DIR "${SPECSIMP_DEFAULT_PYTHON_DIR}" CACHE STRING
 
 set(SPECSIMP_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/specsimp)
 pybind11_add_module(_specsimp MODULE NO_EXTRAS module.cpp convert.cpp)
-target_link_libraries(_specsimp PRIVATE specsimp::specsimp specsimp_app_support)
+target_link_libraries(_specsimp PRIVATE specsimp::specsimp)
 target_compile_options(_specsimp PRIVATE ${SPECSIMP_WARNINGS})
 file(RELATIVE_PATH SPECSIMP_LIBDIR_FROM_PYTHON
      ${CMAKE_INSTALL_PREFIX}/${SPECSIMP_PYTHON_INSTALL_DIR}/specsimp ${CMAKE_INSTALL_FULL_LIBDIR})

@@ -5,14 +5,13 @@
 // classes of specsimp/_errors.py with the library's message.
 #include "convert.h"
 
-#include "early_eigenpairs.h"
-#include "report_json.h"
-
 #include <specsimp/eigen.h>
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
+#include <specsimp/job.h>
 #include <specsimp/metrics.h>
 #include <specsimp/operators.h>
+#include <specsimp/options.h>
 #include <specsimp/projection.h>
 #include <specsimp/simplify.h>
 #include <specsimp/version.h>
@@ -24,6 +23,7 @@
 #include <chrono>
 #include <future>
 #include <string>
+#include <variant>
 
 namespace specsimp::python {
 namespace {
@@ -110,65 +110,72 @@ py::list methods_py() {
   return out;
 }
 
-/// SimplifyOptions' defaults, under the keyword names of specsimp.simplify().
-py::dict default_options() {
-  const SimplifyOptions o;
-  py::dict d;
-  d["method"] = method_name(o.method);
-  d["target"] = o.target_vertices;
-  d["ratio"] = o.ratio;
-  d["k"] = o.k;
-  d["partitions"] = o.partitions;
-  d["vertices_per_partition"] = o.vertices_per_partition;
-  d["similar"] = o.exact.similar;
-  d["candidates"] = o.exact.candidates;
-  d["cost"] = o.cost == SpectralCost::L2 ? "l2" : "levd";
-  d["placements"] = o.fast.placements;
-  d["refresh_fraction"] = o.fast.refresh_fraction;
-  d["local_correction"] = o.fast.local_correction;
-  d["screening"] = o.fast.screening;
-  d["placement_margin"] = o.fast.placement_margin;
-  d["global_stage"] = o.fast.global_stage;
-  d["global_k"] = o.fast.global_k;
-  d["final_stage"] = o.fast.final_stage;
-  d["cost_head"] = o.fast.cost_head;
-  d["geometric_weight"] = o.fast.geometric_weight;
-  d["step_weight"] = o.fast.step_weight;
-  d["scale_invariant"] = o.fast.scale_invariant;
-  d["rescore_every"] = o.fast.rescore_every;
-  d["threads"] = o.threads;
-  d["max_dihedral_degrees"] = o.legality.max_dihedral_degrees;
-  d["surface_check"] = o.legality.check_input_surface;
-  return d;
+/// An OptionValue as a Python object (None: automatic).
+py::object to_python(const std::optional<OptionValue>& value) {
+  if (!value) return py::none();
+  return std::visit([](const auto& v) -> py::object { return py::cast(v); }, *value);
 }
 
-SimplifyOptions options_from(const py::dict& d) {
+/// The option table (options.h) for specsimp/__init__.py, which builds simplify()'s
+/// keywords, their checks of type and their documentation from it: one dict per row
+/// (key, flag, type, default, automatic, range, choices, help, methods).
+py::list option_table_py() {
+  const SimplifyOptions defaults;
+  py::list out;
+  for (const OptionSpec& s : simplify_option_table()) {
+    py::dict d;
+    d["key"] = s.key;
+    d["flag"] = s.flag;
+    d["type"] = option_type_name(s.type);
+    d["default"] = to_python(s.get(defaults));
+    d["automatic"] = !s.automatic_help.empty();
+    d["optional"] = s.automatic;
+    d["range"] = s.type == OptionType::Integer || s.type == OptionType::Real ||
+                         s.type == OptionType::RealList
+                     ? py::object(py::str(s.range_text()))
+                     : py::object(py::none());
+    d["choices"] = s.choices;
+    d["help"] = s.help;
+    d["automatic_help"] = s.automatic_help;
+    py::list methods;
+    for (SimplifyMethod m : s.methods) methods.append(method_name(m));
+    d["methods"] = methods;
+    out.append(d);
+  }
+  return out;
+}
+
+/// SimplifyOptions from the keywords (key -> value; absent or None: the default or
+/// automatic), each checked by the library (check_option(): ParameterError naming the
+/// keyword). Python has converted the values to bool, int, float, list of float or str.
+SimplifyOptions options_from(const py::dict& given) {
   SimplifyOptions o;
-  o.method = method_from_name(d["method"].cast<std::string>());
-  o.target_vertices = d["target"].cast<Index>();
-  o.ratio = d["ratio"].cast<double>();
-  o.k = d["k"].cast<int>();
-  o.partitions = d["partitions"].cast<int>();
-  o.vertices_per_partition = d["vertices_per_partition"].cast<int>();
-  o.exact.similar = d["similar"].cast<int>();
-  o.exact.candidates = d["candidates"].cast<int>();
-  o.cost = d["cost"].cast<std::string>() == "l2" ? SpectralCost::L2 : SpectralCost::Levd;
-  o.fast.placements = d["placements"].cast<std::vector<double>>();
-  o.fast.refresh_fraction = d["refresh_fraction"].cast<double>();
-  o.fast.local_correction = d["local_correction"].cast<bool>();
-  o.fast.screening = d["screening"].cast<bool>();
-  o.fast.placement_margin = d["placement_margin"].cast<double>();
-  o.fast.global_stage = d["global_stage"].cast<double>();
-  o.fast.global_k = d["global_k"].cast<int>();
-  o.fast.final_stage = d["final_stage"].cast<double>();
-  o.fast.cost_head = d["cost_head"].cast<int>();
-  o.fast.geometric_weight = d["geometric_weight"].cast<double>();
-  o.fast.step_weight = d["step_weight"].cast<double>();
-  o.fast.scale_invariant = d["scale_invariant"].cast<bool>();
-  o.fast.rescore_every = d["rescore_every"].cast<int>();
-  o.threads = d["threads"].cast<int>();
-  o.legality.max_dihedral_degrees = d["max_dihedral_degrees"].cast<double>();
-  o.legality.check_input_surface = d["surface_check"].cast<bool>();
+  for (const OptionSpec& s : simplify_option_table()) {
+    if (!given.contains(s.key)) continue;
+    const py::object v = given[py::str(s.key)];
+    std::optional<OptionValue> value;
+    if (!v.is_none()) switch (s.type) {
+        case OptionType::Flag:
+          value = v.cast<bool>();
+          break;
+        case OptionType::Integer:
+          value = v.cast<long long>();
+          break;
+        case OptionType::Real:
+          value = v.cast<double>();
+          break;
+        case OptionType::RealList:
+          value = v.cast<std::vector<double>>();
+          break;
+        case OptionType::Choice:
+          value = v.cast<std::string>();
+          break;
+      }
+    else if (!s.automatic)
+      continue;  // None for an option without an automatic value: its default
+    check_option(s, value, s.key);
+    s.set(o, value);
+  }
   return o;
 }
 
@@ -191,24 +198,20 @@ void set_progress(SimplifyOptions& options, const py::object& callable) {
   };
 }
 
-/// simplify() as `specsimp simplify` runs it: the input prepared (automatic repairs,
-/// refusals), the library call, the evaluation unless eval_k is 0, the --report document.
+/// run_simplify_job() as `specsimp simplify` runs it (the input prepared with the
+/// automatic repairs and refusals, the evaluation unless `evaluate` is false, the report).
 /// Returns (V, F, P parts, report JSON text, warning text, old_to_new, input V, input F).
 py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& opts,
                       const py::object& progress, bool split_non_manifold,
-                      const std::string& nonorientable, int eval_k) {
+                      const std::string& nonorientable, bool evaluate, int eval_k) {
   const auto t0 = Clock::now();
   Mesh input = to_mesh(V, F);
-  SimplifyOptions options = options_from(opts);
-  set_progress(options, progress);
-  cli::ReportInputs in;
-  in.method = opts["method"].cast<std::string>();
-  in.cost = opts["cost"].cast<std::string>();
-  in.options = &options;
-  in.repair = split_non_manifold;
-  in.nonorientable = nonorientable;
-  in.eval_k = eval_k;
-  PrepareOptions prepare;
+  SimplifyJobOptions job;
+  job.simplify = options_from(opts);
+  set_progress(job.simplify, progress);
+  job.evaluate = evaluate;
+  job.eval_k = eval_k;
+  PrepareOptions& prepare = job.prepare;
   prepare.repair = repair_options(split_non_manifold, nonorientable);
   prepare.index_note = "0-based vertex indices of V";
   prepare.face_source = "F";
@@ -216,33 +219,17 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
   prepare.non_orientable_hint =
       "nonorientable='cut' cuts it open along a seam, nonorientable='drop' removes it";
   prepare.all_dropped_hint = "nonorientable='cut' cuts them open instead";
-  Preparation prep;
-  SimplifyResult r;
-  SpectralEvaluation e;
+  SimplifyJobResult r;
   std::string report;
   {
     py::gil_scoped_release release;
-    check_far_outlier(input);
-    prep = prepare_mesh(input, prepare);
-    const Index target = resolve_target(input.num_vertices(), options);  // validates
-    cli::EarlyEigenpairs early(
-        input, eval_k,
-        eval_k > 0 && cli::EarlyEigenpairs::worth(input, target, eval_k, options.threads));
-    r = simplify(input, options);
-    if (eval_k > 0) {
-      const auto te = Clock::now();
-      EvaluationOptions eo;
-      eo.k_eval = eval_k;
-      e = early.evaluate(r.mesh, r.P, eo);
-      in.eval_seconds = seconds_since(te);
-      in.evaluation = &e;
-    }
-    in.wall_seconds = seconds_since(t0);
-    report = cli::json_text(cli::simplify_report_json(r, in), 2);
+    r = run_simplify_job(std::move(input), job);
+    report = simplify_report_json(r, job, ReportContext{"", "", seconds_since(t0)});
   }
-  return py::make_tuple(vertices_array(r.mesh.V), faces_array(r.mesh.F), csr_parts(r.P), report,
-                        prep.changes, index_array(prep.repair.old_to_new), vertices_array(input.V),
-                        faces_array(input.F));
+  return py::make_tuple(vertices_array(r.result.mesh.V), faces_array(r.result.mesh.F),
+                        csr_parts(r.result.P), report, r.preparation.changes,
+                        index_array(r.preparation.repair.old_to_new), vertices_array(r.input.V),
+                        faces_array(r.input.F));
 }
 
 py::tuple laplacian_py(const py::array& V, const py::array& F, bool unit_area) {
@@ -333,10 +320,8 @@ py::tuple evaluate_py(const py::array& V, const py::array& F, const py::array& V
         eo.k_levd = k_levd;
         eo.stop = &stop;
         e = evaluate_spectral(fine, coarse, P, eo);
-        nlohmann::json j = cli::eval_json("", "", given ? "given" : "closest-point",
-                                          fine.num_vertices(), coarse.num_vertices(), e);
-        j["seconds"] = seconds_since(t0);
-        text = cli::json_text(j);
+        text = evaluation_json(e, "", "", given ? "given" : "closest-point", fine.num_vertices(),
+                               coarse.num_vertices(), seconds_since(t0));
       },
       stop);
   return py::make_tuple(text, dense_array(e.C));
@@ -397,7 +382,8 @@ PYBIND11_MODULE(_specsimp, m) {
   m.def("read_mesh", &read_mesh_py);
   m.def("write_mesh", &write_mesh_py);
   m.def("repair", &repair_py);
-  m.def("default_options", &default_options);
+  m.def("option_table", &option_table_py);
+  m.attr("max_eval_k") = sp::kMaxEvalK;
   m.def("methods", &methods_py);
   m.def("simplify", &simplify_py);
   m.def("laplacian", &laplacian_py);

@@ -157,21 +157,21 @@ TEST(CliProgress, HelpGroupsTheOptionsAndShowsOnlyRealDefaults) {
   size_t at = 0;
   for (const char* group :
        {"Essentials:", "Output:", "Evaluation:", "Input repair:", "Engine tuning:",
-        "Engine tuning: fast:", "Engine tuning: partition (thesis):"}) {
+        "Engine tuning: fast:", "Engine tuning: exact (thesis):"}) {
     const size_t next = h.find(std::string("\n") + group + "\n", at);
     ASSERT_NE(next, std::string::npos) << group << " in\n" << h;
     at = next;
   }
   // Each option in its group: --target among the essentials, --refresh in fast's.
   const size_t essentials = h.find("Essentials:"), output = h.find("\nOutput:"),
-               fast = h.find("Engine tuning: fast:"), exact = h.find("partition (thesis):");
+               fast = h.find("Engine tuning: fast:"), exact = h.find("exact (thesis):");
   const size_t target = h.find("--target"), refresh = h.find("--refresh"),
                report = h.find("--report-html"), similar = h.find("--similar");
   EXPECT_TRUE(essentials < target && target < output);
   EXPECT_TRUE(output < report && report < fast);
   EXPECT_TRUE(fast < refresh && refresh < exact && exact < similar);
   // No invented default for what has none (the target) or is chosen per method (k)...
-  for (const char* line : {"--target INT", "--ratio FLOAT", "--k INT", "--partitions INT",
+  for (const char* line : {"--target INT", "--ratio REAL", "--k INT", "--partitions INT",
                            "--P TEXT", "--report TEXT"}) {
     const size_t l = h.find(line);
     ASSERT_NE(l, std::string::npos) << line;

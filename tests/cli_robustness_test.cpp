@@ -5,6 +5,7 @@
 #include <specsimp/io.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <Eigen/SparseCore>
 #include <cmath>
@@ -109,14 +110,17 @@ TEST(CliRobustness, ParameterMessages) {
   const fs::path dir = test::fresh_dir("cli_param_messages");
   const std::string out = (dir / "o.obj").string();
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--ratio nan", "--ratio: expected a number in (0, 1), got 'nan'"},
-      {"--ratio 1.5", "--ratio: expected a number in (0, 1), got '1.5'"},
+      {"--ratio nan", "--ratio: expected a number in (0, 1), got nan"},
+      {"--ratio 1.5", "--ratio: expected a number in (0, 1), got 1.5"},
+      {"--ratio 0.5x", "--ratio: expected a number in (0, 1), got '0.5x'"},
       {"--ratio 1e-9", "ratio 1e-09 keeps no vertex of the 642 (the smallest ratio for this mesh"},
       {"--target 300 --max-dihedral nan",
-       "--max-dihedral: expected a number in [0, 180], got 'nan'"},
+       "--max-dihedral: expected a number in [0, 180], got nan"},
       {"--target 300 --partitions -1",
-       "--partitions: expected an integer in [0, 1000000], got '-1'"},
-      {"--target 300 --placement-margin inf", "expected a finite number, got 'inf'"},
+       "--partitions: expected an integer in [1, 1000000], or left automatic, got -1"},
+      {"--target 300 --placement-margin inf", "expected a finite number, got inf"},
+      {"--target 300 --global-k 0",
+       "--global-k: expected an integer in [1, 500], or left automatic, got 0"},
       {"--target 300 --P " + (dir / "P.txt").string(),
        "cannot write '.txt' files; the projection can be written as .mtx"},
   };
@@ -175,7 +179,7 @@ TEST(CliGuidance, CommandsAndOptionsAreNamed) {
   expect_one_line(typo, 2, {"unknown option --targte (did you mean --target?)"});
   const auto help = run_cli("simplify --help");
   EXPECT_EQ(help.code, 0);
-  EXPECT_NE(help.out.find("--refresh FLOAT:in [0.001, 1]=0.3"), std::string::npos)
+  EXPECT_NE(help.out.find("--refresh REAL in [0.001, 1]=0.3"), std::string::npos)
       << "defaults shown";
   EXPECT_EQ(help.out.find("{false}"), std::string::npos) << help.out;
   EXPECT_EQ(help.out.find("thesis method"), std::string::npos);
@@ -191,7 +195,7 @@ TEST(CliGuidance, ReportRecordsWhatRan) {
   for (const char* resolved : {"\"partitions\": 3", "\"k\": 30", "\"global_k\": 30",
                                "\"global\": true", "\"refresh_fraction\": 0.3", "\"placements\""})
     EXPECT_NE(j.find(resolved), std::string::npos) << resolved << "\n" << j;
-  EXPECT_EQ(j.find("\"threads\": 0"), std::string::npos) << "threads resolved";
+  EXPECT_NE(nlohmann::json::parse(j).at("parameters").at("threads"), 0) << "threads resolved";
   EXPECT_NE(r.out.find("s wall (reading and repair"), std::string::npos) << r.out;
 }
 

@@ -184,10 +184,10 @@ TEST(Cli, ReportHasThePlanThatRan) {
   EXPECT_EQ(levels.back().at("partitions"), 1);
   EXPECT_EQ(levels.back().at("cost_head"), 0);  // the global stage: plain L_evd
   EXPECT_EQ(plan.at("step_weight"), 0.0);       // partitioned: the marginal cost alone
-  EXPECT_EQ(report.at("engine").at("step_weight"), -1.0);
+  EXPECT_EQ(report.at("options").at("step_weight"), nullptr);
   EXPECT_EQ(plan.at("geometric_weight"), 300.0);  // partitioned
-  EXPECT_EQ(report.at("engine").at("geometric_weight"), -1.0);
-  EXPECT_EQ(report.at("engine").at("scale_invariant"), true);
+  EXPECT_EQ(report.at("options").at("geometric_weight"), nullptr);
+  EXPECT_EQ(report.at("options").at("scale_invariant"), true);
   // One partition: the final stage, its options on the command line.
   const CliRun one = run("simplify " + data("sphere.obj") + " -o " + (dir / "t.off").string() +
                          " --target 150 --final-stage 2 --cost-head 10 --no-eval --report " + rep);
@@ -212,14 +212,15 @@ TEST(Cli, ReportHasThePlanThatRan) {
           " --target 150 --raw-eigenvalues --geometric-weight 50 --no-eval --report " + rep);
   ASSERT_EQ(raw.code, 0) << raw.err;
   const nlohmann::json raw_report = nlohmann::json::parse(specsimp::test::slurp(rep));
-  EXPECT_EQ(raw_report.at("engine").at("scale_invariant"), false);
+  EXPECT_EQ(raw_report.at("options").at("scale_invariant"), false);
   EXPECT_EQ(raw_report.at("plan").at("geometric_weight"), 50.0);
   EXPECT_NE(specsimp::test::slurp((dir / "r.off").string()),
             specsimp::test::slurp((dir / "v.off").string()));
   const CliRun bad = run("simplify " + data("sphere.obj") + " -o " + (dir / "w.off").string() +
                          " --target 150 --step-weight -0.5");
   EXPECT_NE(bad.code, 0);
-  EXPECT_NE(bad.err.find("step weight"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--step-weight: expected a number in [0, 1e+12]"), std::string::npos)
+      << bad.err;
   EXPECT_FALSE(fs::exists(dir / "w.off"));
 }
 
@@ -332,8 +333,8 @@ TEST(Cli, BadParametersAreOneLineExit2AndNoOutput) {
   const std::string out = (dir / "o.obj").string();
   const std::string sphere = data("sphere.obj");  // 642 vertices
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--target 0", "expected an integer in [1, "},
-      {"--target -5", "expected an integer in [1, "},
+      {"--target 0", "--target: expected a positive integer, got 0"},
+      {"--target -5", "--target: expected a positive integer, got -5"},
       {"--target 642", "not below the input's 642"},
       {"--target 5000", "not below"},
       {"--ratio 0", "ratio"},

@@ -105,7 +105,7 @@ TEST(GeometricTerm, ResolvedByThePlan) {
   o.fast.geometric_weight = 0.0;
   EXPECT_EQ(plan_simplify(bunny, o).geometric_weight, 0.0);
   o.fast.geometric_weight = 7.5;
-  o.partitions = 0;
+  o.partitions.reset();  // automatic
   EXPECT_EQ(plan_simplify(bunny, o).geometric_weight, 7.5);
   o.method = SimplifyMethod::Qem;
   EXPECT_EQ(plan_simplify(bunny, o).geometric_weight, 0.0);  // not the fast engine

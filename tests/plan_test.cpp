@@ -16,7 +16,7 @@ SimplifyOptions to(Index target, int partitions = 0, SimplifyMethod method = Sim
   SimplifyOptions o;
   o.method = method;
   o.target_vertices = target;
-  o.partitions = partitions;
+  if (partitions > 0) o.partitions = partitions;  // 0: automatic
   return o;
 }
 

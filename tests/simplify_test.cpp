@@ -202,7 +202,7 @@ TEST(Simplify, BadParameters) {
   o.target_vertices = 300;
   o.k = -1;
   EXPECT_THROW(simplify(sphere, o), ParameterError);
-  o.k = 0;  // engine default
+  o.k.reset();  // engine default
   o.fast.placements = {};
   EXPECT_THROW(simplify(sphere, o), ParameterError);
   o.fast.placements = {1.5};
@@ -277,7 +277,7 @@ TEST(SimplifyFast, InteriorOnlyPassLeavesThePartitionBorderUntouched) {
     if (labels[t[0]] == 0 && labels[t[1]] == 0 && labels[t[2]] == 0) w.faces.push_back(f);
   }
   w.alive = static_cast<Index>(w.vertices.size());
-  w.floor = 3 * o.k;
+  w.floor = 3 * *o.k;
   w.budget = w.alive;  // as many as it can
   w.interior_only = true;
   detail::run_fast_partition(mesh, tracker, labels, o, w);

@@ -60,7 +60,7 @@ TEST(StepWeight, ResolvedByThePlan) {
   EXPECT_EQ(plan_simplify(bunny, o).step_weight, 0.0);  // partitioned
   o.fast.step_weight = 0.5;
   EXPECT_EQ(plan_simplify(bunny, o).step_weight, 0.5);
-  o.partitions = 0;
+  o.partitions.reset();  // automatic
   EXPECT_EQ(plan_simplify(bunny, o).step_weight, 0.5);
   o.method = SimplifyMethod::Qem;
   EXPECT_EQ(plan_simplify(bunny, o).step_weight, 0.0);  // not the fast engine
@@ -75,7 +75,7 @@ TEST(StepWeight, RefusesBadWeights) {
     o.fast.step_weight = w;
     EXPECT_THROW(plan_simplify(m, o), ParameterError) << w;
   }
-  o.fast.step_weight = -1.0;  // automatic
+  o.fast.step_weight.reset();  // automatic
   EXPECT_NO_THROW(plan_simplify(m, o));
 }
 
@@ -93,7 +93,7 @@ TEST(StepWeight, KeepsACoarseSphereOnItsSpectrum) {
   o.fast.global_k = 45;
   o.fast.step_weight = 0.0;
   const SimplifyResult marginal = simplify(sphere, o);
-  o.fast.step_weight = -1.0;
+  o.fast.step_weight.reset();
   const SimplifyResult stepped = simplify(sphere, o);
   ASSERT_TRUE(marginal.reached_target && stepped.reached_target);
   EXPECT_EQ(stepped.plan.step_weight, 2.0);

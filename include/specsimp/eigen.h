@@ -42,6 +42,7 @@ struct EigenPairs {
 /// @param L     n by n symmetric positive semi-definite (e.g. cotan_laplacian)
 /// @param mass  n diagonal entries of M, all > 0
 /// @param k     number of eigenpairs, 1 <= k < n
+/// @param options  vectors or values only, the solver's tolerances, cancellation
 /// Throws ParameterError when k is out of range and NumericalError if the solver fails.
 EigenPairs generalized_eigs(const Eigen::SparseMatrix<double>& L, const Eigen::VectorXd& mass,
                             int k, const EigenSolverOptions& options = {});

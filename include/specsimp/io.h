@@ -45,6 +45,8 @@ Mesh read_mesh(const std::string& path, ReadInfo* info = nullptr);
 /// Writes a mesh; the format follows the extension. The file is written to a
 /// temporary name beside it and renamed, so a failure never leaves a partial file.
 /// Throws InputError when the path cannot be written or the extension is unknown.
+/// @param path           .obj, .off or .ply
+/// @param mesh           the mesh written (17 significant digits)
 /// @param vertex_colors  optional #V by 3 RGB in [0,1] (PLY only; ignored otherwise)
 void write_mesh(const std::string& path, const Mesh& mesh,
                 const Eigen::MatrixXd* vertex_colors = nullptr);

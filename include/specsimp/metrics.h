@@ -116,6 +116,8 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
 /// t from a unit of heat placed at `reference` (sum_x m_x h(x) = 1 for all t).
 /// @param values   k eigenvalues
 /// @param vectors  #V by k eigenvectors
+/// @param reference  the vertex the heat starts from
+/// @param t        the time, >= 0
 /// @return #V values; throws ParameterError for a bad reference or t < 0
 Eigen::VectorXd heat_kernel_signature(const Eigen::VectorXd& values,
                                       const Eigen::MatrixXd& vectors, Index reference,

@@ -9,6 +9,7 @@
 
 #include <Eigen/SparseCore>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,13 +47,13 @@ enum class SimplifyMethod {
 /// module's parsing, help and defaults, and simplify()'s defaults.
 struct MethodInfo {
   SimplifyMethod method;
-  const char* name;     ///< command-line name: "fast", "partition", "qem", "lowpass", "uniform"
+  const char* name;     ///< command-line name: "fast", "exact", "qem", "lowpass", "uniform"
   const char* summary;  ///< one line for help texts
-  /// SimplifyOptions::k when it is 0 (lowered to #vertices / 3 on small meshes); 0: the
-  /// method preserves no eigenvalues (k is not used).
+  /// SimplifyOptions::k when it is automatic (lowered to #vertices / 3 on small meshes);
+  /// 0: the method preserves no eigenvalues (k is not used).
   int default_k;
-  /// SimplifyOptions::vertices_per_partition when it is 0; 0: the method does not
-  /// partition.
+  /// SimplifyOptions::vertices_per_partition when it is automatic; 0: the method does
+  /// not partition.
   int vertices_per_partition;
 };
 
@@ -62,7 +63,8 @@ const std::vector<MethodInfo>& simplify_methods();
 const MethodInfo& method_info(SimplifyMethod method);
 /// Command-line name of a method (method_info(method).name).
 const char* method_name(SimplifyMethod method);
-/// Inverse of method_name; throws ParameterError for an unknown name.
+/// Inverse of method_name, which also takes "partition", the exact engine's former name;
+/// throws ParameterError for an unknown name.
 SimplifyMethod method_from_name(const std::string& name);
 
 /// What simplify() is doing when it reports progress (SimplifyOptions::progress).
@@ -83,8 +85,7 @@ const char* phase_name(SimplifyPhase phase);
 /// model: a collapse in a partition of n vertices scores its ~3n edges with one
 /// eigensolve each, O(n) apiece, shared by the 1 + `exact.similar` collapses of a sweep, so
 /// a partition going from a to b vertices costs ~c (a^3 - b^3) / (1 + similar), c measured
-/// on the sweeps so far (levels still to come included; within a factor of 2 on
-/// sphere.obj). The fast engine's is elapsed time x (1 - fraction) / fraction.
+/// on the sweeps so far (levels still to come included). The fast engine's is elapsed time x (1 - fraction) / fraction.
 struct SimplifyProgress {
   SimplifyPhase phase = SimplifyPhase::Preparing;
   double fraction = 0;
@@ -100,13 +101,14 @@ struct SimplifyProgress {
 /// fast engine, or more partitions for the exact one).
 constexpr double kSlowRunSeconds = 60.0;
 
-/// Options of the fast engine (SimplifyMethod::Fast) alone.
+/// Options of the fast engine (SimplifyMethod::Fast) alone. Ranges, help and the
+/// automatic choices: simplify_option_table() (options.h); the defaults are these
+/// initializers. An std::nullopt member is automatic: chosen per mesh by plan_simplify().
 struct FastOptions {
   /// Merged positions tried, as alpha in u' = (1-alpha) u + alpha v.
   std::vector<double> placements = {0.5, 0.0, 1.0};
   /// Exact eigensolve again once the partition lost this fraction of its vertices since
-  /// the last one. (0.3 against 0.2: 19 % fewer instructions on bunny -> 600 with
-  /// placement_margin, L_evd within +-20 % on six meshes, bench/results/speed.md notes.)
+  /// the last one: the tracked basis drifts from the true eigenvectors as the mesh changes.
   double refresh_fraction = 0.3;
   /// Enrich the restricted eigenbasis with the hat functions around the merged vertex
   /// (Schur-complement correction when ranking, enriched Rayleigh-Ritz when
@@ -114,8 +116,7 @@ struct FastOptions {
   bool local_correction = true;
   /// With local_correction: rank candidates by first-order estimates and compute the
   /// local correction only for a candidate that reaches the top of the queue (then
-  /// queued again with its corrected cost). 2.2-2.6x less CPU on bunny and camel for
-  /// slightly higher L_evd (bench/results/fast-screening.md).
+  /// queued again with its corrected cost): most candidates never reach the top.
   bool screening = true;
   /// With screening: a candidate reaching the top of the queue is corrected only at the
   /// placements whose screened marginal cost c satisfies
@@ -124,72 +125,52 @@ struct FastOptions {
   double placement_margin = 1.0;
   /// A pass over several partitions: each gives its thread to the next partition at
   /// each refresh of its eigenbasis and comes back to the end of the queue, so that at
-  /// the pass's end no thread is left with a whole partition while the others wait
-  /// (falcon_statue -> 2000, three partitions on two threads: 6-21 % less wall time over
-  /// four pairs of runs, bench/results/speed.md).
+  /// the pass's end no thread is left with a whole partition while the others wait.
   /// The next run starts with that very refresh: the same output either way.
   bool take_turns = true;
   /// Partitioned meshes: the partitions stop at global_stage x target vertices (with the
-  /// automatic partition count, SimplifyOptions::partitions 0, earlier when they hold
-  /// 1,000 vertices each: p x 1,000 vertices, at most 20,000), and one partition over the
-  /// whole mesh takes it to the target, keeping the global low spectrum. At most 1: no
+  /// automatic partition count, earlier when they hold 1,000 vertices each: p x 1,000
+  /// vertices, at most 20,000), and one partition over the whole mesh takes it to the
+  /// target, keeping the global low spectrum, which no partition sees. At most 1: no
   /// global stage.
   double global_stage = 2.0;
   /// One-partition meshes: the level stops at final_stage x target vertices and a
-  /// final stage takes it to the target tracking more eigenvalues (global_k, by default
-  /// 2k) with a key weighted toward the first ones (cost_head): errors 1-100 and
-  /// ||C||_L fall on most meshes of bench/results/quality-*.md (camel -> 800 error 1-100
-  /// 0.055 -> 0.051, below QEM's 0.054) for 10-30 % more time. At most 1: none.
+  /// final stage takes it to the target tracking more eigenvalues (global_k) with a key
+  /// weighted toward the first ones (cost_head): the eigenvalues beyond the first k are
+  /// what the functional map's quality rests on. At most 1: none.
   double final_stage = 3.0;
-  /// Eigenvalues of the global or the final stage. 0: on partitioned meshes target / 20,
-  /// at least k and at most 100; on one partition 2k (against 3k/2, over 15 cases of
-  /// bench/results/quality-small.md and -real.md, session 14: error 1-100 -22 %, ||C||_L
-  /// -9 %, ||C||_D -2 %, L_evd 1-15 +32 %, 6 % more time; 100 from 2 x target cut error
-  /// 1-100 about as much, cost 58 % on bunny -> 600 and 2.5x on bunny -> 1500, and on the
-  /// 642-vertex sphere -> 300 made L_evd 1-15 15x worse); at most target / 3 either way.
-  /// The eigenvalues beyond the first k are what the functional map's quality (||C||,
-  /// errors 1-100) rests on.
-  int global_k = 0;
+  /// Eigenvalues of the global or the final stage. Automatic: on partitioned meshes
+  /// target / 20 within [k, 100]; on one partition 2k; at most target / 3 either way.
+  std::optional<int> global_k;
   /// Eigenvalues the key weighs by L_evd's own terms: each one beyond weighs its
   /// relative error as the last of them does, times cost_head / k (the tail's total
   /// weight about the head's), instead of L_evd's weight, which grows with the
-  /// eigenvalue and lets a long tail outweigh the head. -1: k/2 in the final stage of a
-  /// one-partition mesh, none elsewhere (at k 100 in the global stage it measured worse
-  /// ||C||: armadillo -> 3000 ||C||_D 0.81 -> 1.04); 0: none (plain L_evd).
-  int cost_head = -1;
+  /// eigenvalue and lets a long tail outweigh the head. 0: none (plain L_evd).
+  /// Automatic: k/2 in the final stage of a one-partition mesh, none elsewhere.
+  std::optional<int> cost_head;
   /// Weight of the geometric term of a candidate's key, the plane-quadric error
   /// (Garland-Heckbert: area-weighted squared distances to the input faces the merged
   /// vertex stands for, and to planes through the boundary) of its placement, made
   /// scale-free by the input's area (error / A^2.5, an inverse length as L_evd is). The
   /// spectral cost sees only the first k eigenvalues; the shape keeps those beyond them
-  /// and the functional map. -1: 300 on partitioned meshes (on the partitioned real scans
-  /// of bench/results/quality-real.md, armadillo -> 1500 and five components -> 2000,
-  /// lower L_evd 1-15, error 1-100 and ||C||_D than 0; against 100, ||C||_D 0.90 / 1.16
-  /// on falcon_statue, 1.07 / 1.26 on armadillo -> 1500), 30 on one partition, where
-  /// with the key at the input's scale (scale_invariant) the spectral cost keeps the
-  /// shape itself (10 cases against 300: ||C||_L -6 %, ||C||_D -13 %, L_evd 1-15 / 3.6,
-  /// error 1-100 +1 %; the sphere's ||C||_L is the exception, 165 -> 203). 0: the
-  /// spectral cost alone.
-  double geometric_weight = -1.0;
+  /// and the functional map. 0: the spectral cost alone. Automatic: 300 on partitioned
+  /// meshes, 30 on one partition, where the key at the input's scale (scale_invariant)
+  /// keeps more of the shape itself.
+  std::optional<double> geometric_weight;
   /// Weight of a candidate's own spectral change beside its marginal cost: the key is
   /// L(Lambda_in, Lambda') - L(Lambda_in, Lambda) + step_weight L(Lambda, Lambda') for
   /// the estimated spectrum Lambda' after the collapse (L: L_evd or L2, cost_head's
   /// weights). The marginal cost alone lets a collapse that seems to move the tracked
   /// spectrum back toward the input's look better than free, and the estimates err by
-  /// about as much as such a move (on a coarse sphere the predicted shifts were off by
-  /// 30-170 %), so the queue fills with promised repairs that are noise: sphere 642 ->
-  /// 400 with the spectral cost alone ended at L_evd 1-15 0.136 (QEM 0.0016; with the
-  /// step term 0.0020). The thesis's key is the step alone. -1: 2 on one-partition
-  /// meshes (14 cases: ||C||_L -8.5 %, ||C||_D -13 %, L_evd 1-15 +22 %, error 1-100 +6 %,
-  /// bench/results/quality-small.md), 0 on partitioned ones, where it raised error 1-100
-  /// by 1-24 % (five components -> 2,000 above QEM's); 0: the marginal cost alone.
-  double step_weight = -1.0;
+  /// about as much as such a move, so the queue would fill with promised repairs that
+  /// are noise. The thesis's key is the step alone. 0: the marginal cost alone.
+  /// Automatic: 2 on one-partition meshes, 0 on partitioned ones.
+  std::optional<double> step_weight;
   /// Compare spectra at the scale of the input's area: the key weighs a partition's
   /// eigenvalues times its area over its area at the start, so a collapse that shrinks
   /// the surface is charged for what that does to the eigenvalues of the unit-area mesh,
   /// the scale the thesis evaluates at (chapter 4) and `specsimp eval` measures. false:
-  /// the eigenvalues as they are (a run kept them within 0.5 % on camel -> 800 but lost
-  /// 2 % of the area, which made the unit-area errors 1-15 three times as large).
+  /// the eigenvalues as they are.
   bool scale_invariant = true;
   /// Re-estimate every candidate of the partition after this many collapses (0: only
   /// those around each collapse, and at refreshes).
@@ -204,25 +185,26 @@ struct ExactOptions {
   int candidates = 20;
 };
 
+/// What simplify() is asked to do. Ranges and help: simplify_option_table() (options.h),
+/// which check_simplify_options() checks; an std::nullopt member is automatic.
 struct SimplifyOptions {
   SimplifyMethod method = SimplifyMethod::Fast;
-  /// Vertices wanted in the output. 0: use `ratio`.
-  Index target_vertices = 0;
-  /// Fraction of the input's vertices to keep when target_vertices is 0.
-  double ratio = 0.0;
-  /// Eigenvalues preserved per partition (the thesis's k). 0: the method's default
-  /// (MethodInfo::default_k: 30 for Fast, 15 for Exact and Lowpass; Qem and Uniform use
-  /// none), lowered to #vertices / 3 on smaller meshes. An explicit k needs at least 3k
-  /// vertices (ParameterError otherwise).
-  int k = 0;
-  /// Partitions at the finest level (the thesis's p). 0: one per
+  /// Vertices wanted in the output; or, instead, `ratio`: the fraction of the input's
+  /// vertices to keep (one of the two).
+  std::optional<Index> target_vertices;
+  std::optional<double> ratio;
+  /// Eigenvalues preserved per partition (the thesis's k). Automatic: the method's
+  /// default (MethodInfo::default_k; Qem and Uniform use none), lowered to #vertices / 3
+  /// on smaller meshes. An explicit k needs at least 3k vertices (ParameterError
+  /// otherwise).
+  std::optional<int> k;
+  /// Partitions at the finest level (the thesis's p). Automatic: one per
   /// `vertices_per_partition` input vertices (at least 1). Lowered so that every
   /// partition has at least 3k vertices; more partitions than vertices is a
   /// ParameterError.
-  int partitions = 0;
-  /// 0: the method's default (MethodInfo::vertices_per_partition: 10000 for Fast, 200
-  /// for Exact).
-  int vertices_per_partition = 0;
+  std::optional<int> partitions;
+  /// Automatic: the method's default (MethodInfo::vertices_per_partition).
+  std::optional<int> vertices_per_partition;
   SpectralCost cost = SpectralCost::Levd;
   /// The fast engine's options (used by SimplifyMethod::Fast only).
   FastOptions fast;

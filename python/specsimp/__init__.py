@@ -30,7 +30,8 @@ from ._errors import Cancelled, Error, InputError, NumericalError, ParameterErro
 from . import _specsimp
 
 __all__ = [
-    "Cancelled", "Eigenpairs", "Error", "InputError", "NumericalError", "ParameterError", "Result",
+    "Cancelled", "Eigenpairs", "Error", "InputError", "NumericalError", "OPTIONS", "ParameterError",
+    "Result",
     "eigs", "evaluate", "functional_map", "heat_kernel_signature", "laplacian",
     "read_matrix_market", "read_mesh", "repair", "simplify", "version", "write_matrix_market",
     "write_mesh",
@@ -156,39 +157,73 @@ class Result:
 
 
 def _check_range(name, value, lo, hi, kind=int, open_low=False, open_high=False):
-    """The CLI's range check of an option, as ParameterError."""
-    if kind is int:
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-            raise ParameterError(f"{name}: expected an integer, got {value!r}")
-    else:
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-            raise ParameterError(f"{name}: expected a number, got {value!r}")
-        try:  # finite as the library gets it: a long double or a large int may overflow
-            finite = np.isfinite(float(value))
-        except OverflowError:
-            finite = False
-        if not finite:
-            raise ParameterError(f"{name}: expected a finite number, got {value!r}")
+    """The CLI's range check of an argument that is not one of simplify()'s options (k of
+    eigs(), a vertex index), as ParameterError."""
+    value = _checked_type(name, value, kind)
     if lo is None:
-        return kind(value)
+        return value
     below = value <= lo if open_low else value < lo
     above = value >= hi if open_high else value > hi
     if below or above:
         brackets = ("(" if open_low else "[", ")" if open_high else "]")
         raise ParameterError(f"{name}: expected a value in {brackets[0]}{lo}, {hi}{brackets[1]},"
                              f" got {value!r}")
-    return kind(value)
+    return value
+
+
+def _checked_type(name, value, kind):
+    """value as `kind` (int, float or bool), refusing what is not of that kind (a bool for
+    a number, a string, a long double that overflows) with ParameterError."""
+    if kind is bool:
+        return bool(value)
+    if kind is int:
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            raise ParameterError(f"{name}: expected an integer, got {value!r}")
+        return int(value)
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ParameterError(f"{name}: expected a number, got {value!r}")
+    try:  # finite as the library gets it: a long double or a large int may overflow
+        number = float(value)
+    except OverflowError:
+        number = float("inf")
+    if not np.isfinite(number):
+        raise ParameterError(f"{name}: expected a finite number, got {value!r}")
+    return number
+
+
+# simplify()'s options: the library's table (include/specsimp/options.h), one dict per
+# option: key (the keyword), flag (the CLI's), type, default (None: automatic), range,
+# choices, help, automatic_help, methods (those that read it; empty: all).
+OPTIONS = tuple(_specsimp.option_table())
+_OPTION = {o["key"]: o for o in OPTIONS}
+# The keywords simplify() takes besides the options of the table.
+_POSITIONAL = ("target", "ratio", "method", "k", "threads")
+
+
+def _option_value(spec, value):
+    """A keyword's value converted to the type the library checks (None: automatic)."""
+    name, kind = spec["key"], spec["type"]
+    if value is None:
+        return None
+    if kind == "flag":
+        return bool(value)
+    if kind == "choice":
+        if not isinstance(value, str):
+            raise ParameterError(f"{name}: expected one of {', '.join(spec['choices'])}, "
+                                 f"got {value!r}")
+        return value
+    if kind == "real_list":
+        try:
+            items = list(value)
+        except TypeError:
+            raise ParameterError(f"{name}: expected a sequence of numbers, got {value!r}") from None
+        return [_checked_type(name, a, float) for a in items]
+    return _checked_type(name, value, int if kind == "integer" else float)
 
 
 def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None, *,
-             partitions=0, vertices_per_partition=0, similar=4, candidates=20, cost="levd",
-             placements=(0.5, 0.0, 1.0), refresh_fraction=0.3, local_correction=True,
-             screening=True, placement_margin=1.0, global_stage=2.0, global_k=0,
-             final_stage=3.0, cost_head=-1, geometric_weight=-1.0, step_weight=-1.0,
-             scale_invariant=True, rescore_every=0,
-             max_dihedral=150.0, surface_check=True,
              split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
-             progress=None):
+             progress=None, **options):
     """Simplifies (V, F) to `target` vertices (or `ratio` of them), preserving the
     Laplace-Beltrami spectrum; returns a Result (.V, .F, .P, .report).
 
@@ -203,15 +238,10 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     exits 3) the result is returned with a UserWarning saying how far it got and why
     (report["reached_target"] is False, report["message"] the reason).
 
-    Keywords mirror SimplifyOptions (include/specsimp/simplify.h) and the CLI's options:
-    method ("fast", "partition" = the thesis's exact engine, "qem", "lowpass",
-    "uniform"), k (None: the engine's default), threads (None or 0: all cores; capped
-    at the machine's), partitions (--partitions), similar, candidates, cost ("levd",
-    "l2"), placements, refresh_fraction (--refresh), placement_margin, global_stage,
-    global_k, final_stage, cost_head, geometric_weight, step_weight, scale_invariant
-    (--raw-eigenvalues), rescore_every, local_correction and
-    screening (--no-local-correction, --no-screening), max_dihedral (degrees),
-    surface_check (--no-surface-check).
+    The other keywords are the library's simplify options (specsimp.OPTIONS, listed
+    below): each takes a value of its type in its range (ParameterError otherwise);
+    None leaves an option marked automatic to the library, which chooses it per mesh
+    and method. threads=None or 0: all cores (capped at the machine's).
 
     progress: a callable receiving (phase, fraction) on the calling thread ("preparing",
     "partitioning", "collapsing", "global stage", "finishing"; fraction in [0, 1]);
@@ -223,59 +253,63 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     V, F = _arrays.mesh(V, F)
     if (target is None) == (ratio is None):
         raise ParameterError("give target or ratio (one of them)")
-    if method not in METHODS:
-        raise ParameterError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
-    if cost not in ("levd", "l2"):
-        raise ParameterError(f"cost: expected 'levd' or 'l2', got {cost!r}")
     if progress is not None and not callable(progress):
         raise ParameterError("progress: expected a callable or None")
-    if threads is None:
-        threads = 0
-    threads = _check_range("threads", threads, 0, 1024)
+    unknown = sorted(set(options) - set(_OPTION) | set(options) & set(_POSITIONAL))
+    if unknown:  # as Python says it of any function, with the keywords there are
+        raise TypeError(f"simplify() got an unexpected keyword argument {unknown[0]!r} "
+                        f"(options: {', '.join(o['key'] for o in OPTIONS)})")
+    threads = _checked_type("threads", 0 if threads is None else threads, int)
     cores = os.cpu_count() or 1
     if threads > cores:
         warnings.warn(f"threads={threads} is more than the {cores} cores; using {cores}")
         threads = cores
-    opts = dict(_specsimp.default_options())
-    opts.update(
-        method=method, cost=cost, threads=threads,
-        target=0 if target is None else _check_range("target", target, 1, 2**31 - 1),
-        ratio=0.0 if ratio is None else _check_range("ratio", ratio, 0.0, 1.0, float, True, True),
-        k=0 if k is None else _check_range("k", k, 1, 500),
-        partitions=_check_range("partitions", partitions, 0, 1000000),
-        vertices_per_partition=_check_range("vertices_per_partition", vertices_per_partition,
-                                            0, 2**31 - 1),
-        similar=_check_range("similar", similar, 0, 1000),
-        candidates=_check_range("candidates", candidates, 1, 100000),
-        placements=[_check_range("placements", a, 0.0, 1.0, float) for a in placements],
-        refresh_fraction=_check_range("refresh_fraction", refresh_fraction, 0.001, 1.0, float),
-        local_correction=bool(local_correction), screening=bool(screening),
-        placement_margin=_check_range("placement_margin", placement_margin, None, None, float),
-        global_stage=_check_range("global_stage", global_stage, 0.0, 1000.0, float),
-        global_k=_check_range("global_k", global_k, 0, 500),
-        final_stage=_check_range("final_stage", final_stage, 0.0, 1000.0, float),
-        cost_head=_check_range("cost_head", cost_head, -1, 500),
-        geometric_weight=_check_range("geometric_weight", geometric_weight, -1.0, 1e12, float),
-        step_weight=_check_range("step_weight", step_weight, -1.0, 1e12, float),
-        scale_invariant=bool(scale_invariant),
-        rescore_every=_check_range("rescore_every", rescore_every, 0, 1000000000),
-        max_dihedral_degrees=_check_range("max_dihedral", max_dihedral, 0.0, 180.0, float),
-        surface_check=bool(surface_check))
-    eval_k = _check_range("eval_k", eval_k, 1, 2000) if evaluate else 0
-    if not opts["placements"]:
-        raise ParameterError("placements: expected at least one value")
+    options = dict(options, target=target, ratio=ratio, method=method, k=k, threads=threads)
+    opts = {key: _option_value(_OPTION[key], value) for key, value in options.items()}
+    evaluate = bool(evaluate)
+    eval_k = _check_range("eval_k", eval_k, 1, _specsimp.max_eval_k)
     split_nonmanifold = bool(split_nonmanifold)
     nonorientable = _nonorientable(nonorientable, split_nonmanifold)
     (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin) = _specsimp.simplify(
-        V, F, opts, progress, split_nonmanifold, nonorientable, eval_k)
+        V, F, opts, progress, split_nonmanifold, nonorientable, evaluate, eval_k)
     if changes:
         warnings.warn(f"specsimp: mesh: {changes}", stacklevel=2)
     report = json.loads(report)
     if not report["reached_target"]:  # the CLI's exit status 3
         warnings.warn(f"specsimp: target not reached: {report['message']}", UserWarning,
                       stacklevel=2)
-    report["input"] = report["output"] = None
     return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new)
+
+
+def _options_doc():
+    """simplify()'s signature and the documentation of its options, from the table."""
+    import inspect
+    P = inspect.Parameter
+    params = [P("V", P.POSITIONAL_OR_KEYWORD), P("F", P.POSITIONAL_OR_KEYWORD)]
+    params += [P(key, P.POSITIONAL_OR_KEYWORD,
+                 default=_OPTION[key]["default"] if key in ("method",) else None)
+               for key in _POSITIONAL]
+    job = dict(split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
+               progress=None)
+    params += [P(key, P.KEYWORD_ONLY, default=value) for key, value in job.items()]
+    params += [P(o["key"], P.KEYWORD_ONLY, default=o["default"])
+               for o in OPTIONS if o["key"] not in _POSITIONAL]
+    lines = ["", "    Options (CLI flag; default; range):"]
+    for o in OPTIONS:
+        default = "automatic" if o["default"] is None and o["automatic"] else repr(o["default"])
+        if o["default"] is None and not o["automatic"]:
+            default = "None"
+        what = o["range"] or (", ".join(o["choices"]) if o["choices"] else "True/False")
+        used = f" [{', '.join(o['methods'])}]" if o["methods"] else ""
+        lines.append(f"    {o['key']} ({o['flag']}; {default}; {what}){used}: {o['help']}"
+                     + (f" (automatic: {o['automatic_help']})" if o["automatic_help"] else ""))
+    return inspect.Signature(params), "\n".join(lines) + "\n"
+
+
+simplify.__signature__, _doc = _options_doc()
+if simplify.__doc__:  # None under python -OO
+    simplify.__doc__ += _doc
+del _doc
 
 
 def laplacian(V, F, unit_area=True):
@@ -388,8 +422,8 @@ def evaluate(V, F, Vc, Fc, P=None, k=100, k_levd=15):
     raises KeyboardInterrupt at the eigensolver's next step."""
     V, F = _arrays.mesh(V, F)
     Vc, Fc = _arrays.mesh(Vc, Fc, "coarse ")
-    k = _check_range("k", k, 1, 2000)
-    k_levd = _check_range("k_levd", k_levd, 1, 2000)
+    k = _check_range("k", k, 1, _specsimp.max_eval_k)
+    k_levd = _check_range("k_levd", k_levd, 1, _specsimp.max_eval_k)
     parts = None if P is None else _csr_parts(P, Vc.shape[0], V.shape[0])
     text, C = _specsimp.evaluate(V, F, Vc, Fc, parts, k, k_levd)
     out = json.loads(text)

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Type stubs of the specsimp package (docstrings: python/specsimp/__init__.py).
 from os import PathLike
-from typing import Any, Callable, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -39,6 +39,8 @@ class Result:
     input_F: _I32
     old_to_new: _I32
 
+OPTIONS: Tuple[Dict[str, Any], ...]
+
 def simplify(
     V: _Array,
     F: _Array,
@@ -48,8 +50,8 @@ def simplify(
     k: Optional[int] = ...,
     threads: Optional[int] = ...,
     *,
-    partitions: int = ...,
-    vertices_per_partition: int = ...,
+    partitions: Optional[int] = ...,
+    vertices_per_partition: Optional[int] = ...,
     similar: int = ...,
     candidates: int = ...,
     cost: str = ...,
@@ -59,11 +61,11 @@ def simplify(
     screening: bool = ...,
     placement_margin: float = ...,
     global_stage: float = ...,
-    global_k: int = ...,
+    global_k: Optional[int] = ...,
     final_stage: float = ...,
-    cost_head: int = ...,
-    geometric_weight: float = ...,
-    step_weight: float = ...,
+    cost_head: Optional[int] = ...,
+    geometric_weight: Optional[float] = ...,
+    step_weight: Optional[float] = ...,
     scale_invariant: bool = ...,
     rescore_every: int = ...,
     max_dihedral: float = ...,

@@ -261,7 +261,7 @@ class LevelRunner {
     if (level_ > 0) report_or_stop(reporter_, SimplifyPhase::Partitioning, alive_);
     partition_level(l);
     l.report.partitions = static_cast<int>(l.piece_component.size());
-    l.report.k = l.options->k;
+    l.report.k = l.options->k.value_or(0);
     l.report.global = kind == LevelKind::Global;
     l.report.batches = static_cast<int>(l.batches.size());
     l.report.vertices_before = alive_;
@@ -385,8 +385,8 @@ class LevelRunner {
       // bought with its first ones'). The global stage's pieces are all whole
       // components, and its k is global_k, which component_k() never exceeds.
       if (C_ > 1 && plan_.method == SimplifyMethod::Fast && l.members[c].size() == 1)
-        w.k = std::min(component_k(c), l.options->k);
-      l.report.partition_k.push_back(w.k > 0 ? w.k : l.options->k);
+        w.k = std::min(component_k(c), l.options->k.value_or(0));
+      l.report.partition_k.push_back(w.k > 0 ? w.k : l.options->k.value_or(0));
     }
     l.needed = alive_ - l.report.target;
     for (int c = 0; c < C_; ++c) distribute(l.members[c], l.component_alive[c] - l.goal[c]);

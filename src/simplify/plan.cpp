@@ -3,6 +3,7 @@
 // options, and the plan they resolve into (partitions, levels, global stage).
 #include <specsimp/errors.h>
 #include <specsimp/operators.h>
+#include <specsimp/options.h>
 #include <specsimp/simplify.h>
 
 #include <tbb/info.h>
@@ -17,14 +18,15 @@ namespace {
 /// The method's default k, capped so that the mesh has 3k vertices (§3.1.1), or the
 /// explicit k, which needs them.
 int resolve_k(Index n, const SimplifyOptions& options, const MethodInfo& info) {
-  if (options.k == 0 && info.default_k > 0)
-    return std::max<int>(1, std::min<Index>(info.default_k, n / 3));
-  if (options.k > 0 && 3 * static_cast<long>(options.k) > n)
-    throw ParameterError("k = " + std::to_string(options.k) +
-                         " needs a mesh of at least 3k = " + std::to_string(3L * options.k) +
+  if (!options.k)
+    return info.default_k > 0 ? std::max<int>(1, std::min<Index>(info.default_k, n / 3)) : 0;
+  const int k = *options.k;
+  if (3 * static_cast<long>(k) > n)
+    throw ParameterError("k = " + std::to_string(k) +
+                         " needs a mesh of at least 3k = " + std::to_string(3L * k) +
                          " vertices (thesis 3.1.1); this one has " + std::to_string(n) +
                          " (use k <= " + std::to_string(std::max<Index>(1, n / 3)) + ")");
-  return options.k;
+  return k;
 }
 
 /// InputError unless `input` is manifold and consistently oriented.
@@ -38,57 +40,23 @@ void check_input(const Mesh& input) {
   check_laplacian_defined(input);
 }
 
-void check_fast_options(const FastOptions& fast) {
-  if (fast.placements.empty()) throw ParameterError("at least one placement is needed");
-  for (double a : fast.placements)
-    if (!(a >= 0.0 && a <= 1.0)) throw ParameterError("placements must lie in [0, 1]");
-  if (!(fast.refresh_fraction > 0.0 && fast.refresh_fraction <= 1.0))
-    throw ParameterError("refresh fraction must lie in (0, 1]");
-  if (std::isnan(fast.placement_margin)) throw ParameterError("placement margin must be a number");
-  if (!std::isfinite(fast.global_stage))
-    throw ParameterError("global stage factor must be a finite number");
-  if (fast.global_k < 0) throw ParameterError("global k must be >= 0");
-  if (!std::isfinite(fast.final_stage))
-    throw ParameterError("final stage factor must be a finite number");
-  if (fast.cost_head < -1) throw ParameterError("cost head must be >= 0, or -1 (automatic)");
-  if (!(fast.geometric_weight == -1.0 ||
-        (fast.geometric_weight >= 0.0 && std::isfinite(fast.geometric_weight))))
-    throw ParameterError("geometric weight must be a finite number >= 0, or -1 (automatic)");
-  if (!(fast.step_weight == -1.0 || (fast.step_weight >= 0.0 && std::isfinite(fast.step_weight))))
-    throw ParameterError("step weight must be a finite number >= 0, or -1 (automatic)");
-}
-
 /// ParameterError for options out of range (every method's engine options are checked,
-/// used or not).
+/// used or not) or partitions more than the mesh's vertices.
 void check_options(Index n, const SimplifyOptions& options) {
-  if (options.k < 0) throw ParameterError("k must be at least 1");
-  if (options.exact.similar < 0) throw ParameterError("similar collapses must be >= 0");
-  if (options.exact.candidates < 1) throw ParameterError("candidates must be >= 1");
-  if (options.partitions < 0) throw ParameterError("partitions must be >= 0");
-  if (options.partitions > n)
-    throw ParameterError(std::to_string(options.partitions) +
+  check_simplify_options(options);
+  if (options.partitions && *options.partitions > n)
+    throw ParameterError(std::to_string(*options.partitions) +
                          " partitions requested for a mesh of " + std::to_string(n) + " vertices");
-  if (options.threads < 0) throw ParameterError("threads must be >= 0");
-  if (options.vertices_per_partition < 0)
-    throw ParameterError("vertices per partition must be >= 0");
-  check_fast_options(options.fast);
 }
 
-/// FastOptions::step_weight's automatic value on one partition. On 14 one-partition cases
-/// (bench/results/quality-small.md and the one-partition rows of quality-thesis.md and
-/// quality-real.md) against 0: ||C||_L -8.5 %, ||C||_D -13 %, L_evd 1-15 +22 %, error 1-100
-/// +6 % (geometric means), cells behind QEM or lowpass 7 -> 5. Weight 1 gave about -5 %,
-/// -9 %, +2 %, +2 % and 6 cells, 0.5 less still.
+/// FastOptions::step_weight's automatic value on one partition (bench/results/
+/// quality-small.md: the one-partition cases against 0 and 1). Partitioned meshes use 0.
 constexpr double kOnePartitionStepWeight = 2.0;
 
-/// FastOptions::geometric_weight's automatic values. With the key at the input's scale
-/// (FastOptions::scale_invariant), on the 10 one-partition cases of session 12 (bunny,
-/// camel, cactus, teddy, lion, camelhead, plane_holes; geometric means against 300,
-/// ||C||_L, ||C||_D, L_evd 1-15, error 1-100): 100 -5 %, -7 %, / 1.9, -1 %; 30 -6 %, -13 %,
-/// / 3.6, +1 %; 10 -8 %, -12 %, / 4.9, +1 %; 0 -1 %, -5 %, / 6.6, +6 %. 30 and 10 miss
-/// the same cells; 30 is the nearer to 300. The sphere goes the other way (||C||_L 165 at
-/// 300, 183 at 100, 203 at 30). On the 8 partitioned ones 100 raised ||C||_D on 4
-/// (falcon_statue 0.90 -> 1.16, armadillo -> 1500 1.07 -> 1.26).
+/// FastOptions::geometric_weight's automatic values. On one partition the key at the
+/// input's scale (FastOptions::scale_invariant) keeps much of the shape itself, so the
+/// geometric term weighs less there (the choice among 0, 10, 30, 100 and 300 is recorded
+/// in bench/results and the changelog).
 constexpr double kOnePartitionGeometricWeight = 30.0;
 constexpr double kPartitionedGeometricWeight = 300.0;
 
@@ -101,7 +69,7 @@ constexpr Index kGlobalStageMaxStart = 20000;
 /// FastOptions::global_k, or target / 20 within [k, 100] (partitioned) or 2k (one
 /// partition: the final stage); at most target / 3, at least 1.
 int global_stage_k(const SimplifyPlan& plan, const FastOptions& fast, bool one_partition) {
-  const int k = fast.global_k > 0 ? fast.global_k
+  const int k = fast.global_k ? *fast.global_k
                 : one_partition
                     ? 2 * plan.k
                     : std::clamp<int>(static_cast<int>(plan.target / kGlobalVerticesPerEigenvalue),
@@ -113,10 +81,10 @@ int global_stage_k(const SimplifyPlan& plan, const FastOptions& fast, bool one_p
 void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const MethodInfo& info) {
   const Index n = plan.input_vertices;
   const Index floor = 3 * plan.k;  // §3.1.1: at least 3k vertices per partition
-  plan.vertices_per_partition = options.vertices_per_partition > 0 ? options.vertices_per_partition
-                                                                   : info.vertices_per_partition;
-  int p = options.partitions > 0
-              ? options.partitions
+  plan.vertices_per_partition =
+      options.vertices_per_partition.value_or(info.vertices_per_partition);
+  int p = options.partitions
+              ? *options.partitions
               : std::max<int>(
                     1, static_cast<int>(std::lround(double(n) / plan.vertices_per_partition)));
   p = std::clamp<int>(p, 1, std::max<Index>(1, n / std::max<Index>(1, floor)));
@@ -136,19 +104,16 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
   // strong reductions, where partitions ended far below that). The start stays at most
   // kGlobalStageMaxStart: a larger whole-mesh stage takes the partitions' parallel work.
   // Partitions the caller counted (SimplifyOptions::partitions) keep global_stage alone.
-  if (!one && options.partitions == 0)
+  if (!one && !options.partitions)
     stage_from = std::max(stage_from,
                           std::min<Index>(p * kGlobalStagePartitionVertices, kGlobalStageMaxStart));
   plan.global_stage_from =
       plan.global_stage ? std::clamp<Index>(stage_from, plan.target, n - 1) : plan.target;
   plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast, one) : 0;
   if (plan.method == SimplifyMethod::Fast) {
-    plan.step_weight = options.fast.step_weight >= 0.0 ? options.fast.step_weight
-                       : one                           ? kOnePartitionStepWeight
-                                                       : 0.0;
-    plan.geometric_weight = options.fast.geometric_weight >= 0.0 ? options.fast.geometric_weight
-                            : one                                ? kOnePartitionGeometricWeight
-                                                                 : kPartitionedGeometricWeight;
+    plan.step_weight = options.fast.step_weight.value_or(one ? kOnePartitionStepWeight : 0.0);
+    plan.geometric_weight = options.fast.geometric_weight.value_or(
+        one ? kOnePartitionGeometricWeight : kPartitionedGeometricWeight);
   }
   int levels = 1;
   while ((p >> (levels - 1)) > 1 &&
@@ -165,7 +130,7 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
   }
   plan.partitions = plan.levels.front().partitions;
   if (plan.global_stage) {
-    const int head = options.fast.cost_head >= 0 ? options.fast.cost_head : one ? plan.k / 2 : 0;
+    const int head = options.fast.cost_head.value_or(one ? plan.k / 2 : 0);
     plan.levels.push_back({1, plan.target, plan.global_k, true, std::min(head, plan.global_k)});
   }
 }
@@ -173,20 +138,26 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
 }  // namespace
 
 Index resolve_target(Index input_vertices, const SimplifyOptions& options) {
-  Index target = options.target_vertices;
-  if (target == 0 && options.ratio > 0.0)
-    target = static_cast<Index>(std::llround(options.ratio * input_vertices));
-  if (options.target_vertices < 0) throw ParameterError("target must be positive");
-  if (!(options.ratio >= 0.0 && options.ratio < 1.0))
-    throw ParameterError("ratio " + std::to_string(options.ratio) + " is not in (0, 1)");
-  if (options.target_vertices == 0 && options.ratio == 0.0)
+  if (options.target_vertices && options.ratio)
+    throw ParameterError("target and ratio: give one of them, not both");
+  if (!options.target_vertices && !options.ratio)
     throw ParameterError("no target: give a target vertex count or a ratio in (0, 1)");
-  if (target <= 0) {
-    char buffer[160];
-    std::snprintf(buffer, sizeof buffer,
-                  "ratio %g keeps no vertex of the %d (the smallest ratio for this mesh is %.3g)",
-                  options.ratio, static_cast<int>(input_vertices), 0.5 / input_vertices);
-    throw ParameterError(buffer);
+  Index target = 0;
+  if (options.target_vertices) {
+    target = *options.target_vertices;
+    if (target < 1) throw ParameterError("target must be positive");
+  } else {
+    const double ratio = *options.ratio;
+    if (!(ratio > 0.0 && ratio < 1.0))
+      throw ParameterError("ratio " + std::to_string(ratio) + " is not in (0, 1)");
+    target = static_cast<Index>(std::llround(ratio * input_vertices));
+    if (target <= 0) {
+      char buffer[160];
+      std::snprintf(buffer, sizeof buffer,
+                    "ratio %g keeps no vertex of the %d (the smallest ratio for this mesh is %.3g)",
+                    ratio, static_cast<int>(input_vertices), 0.5 / input_vertices);
+      throw ParameterError(buffer);
+    }
   }
   if (target >= input_vertices)
     throw ParameterError("target " + std::to_string(target) + " is not below the input's " +
@@ -195,15 +166,15 @@ Index resolve_target(Index input_vertices, const SimplifyOptions& options) {
 }
 
 const std::vector<MethodInfo>& simplify_methods() {
-  // k: 30 for Fast (measured better on every metric of bench/results/quality.md than 15,
-  // including L_evd over the first 15), 15 for Exact (the thesis) and Lowpass (Lescoat et
+  // k: 30 for Fast (better than 15 on every metric of bench/results/quality-*.md,
+  // L_evd over the first 15 included), 15 for Exact (the thesis) and Lowpass (Lescoat et
   // al.'s setting). Partitions: 10000 vertices for Fast (its cost per collapse does not
   // grow with the partition), 200 for Exact (the thesis's: every trial collapse costs an
   // eigensolve of the partition).
   static const std::vector<MethodInfo> table = {
       {SimplifyMethod::Fast, "fast",
        "estimated eigenvalues on a tracked eigenbasis, priority queue", 30, 10000},
-      {SimplifyMethod::Exact, "partition", "the thesis: an exact eigensolve per trial collapse", 15,
+      {SimplifyMethod::Exact, "exact", "the thesis: an exact eigensolve per trial collapse", 15,
        200},
       {SimplifyMethod::Qem, "qem", "baseline: Garland-Heckbert plane quadrics, CGAL", 0, 0},
       {SimplifyMethod::Lowpass, "lowpass", "baseline: Lescoat et al. 2020, restricted eigenvectors",
@@ -222,6 +193,7 @@ const MethodInfo& method_info(SimplifyMethod method) {
 const char* method_name(SimplifyMethod method) { return method_info(method).name; }
 
 SimplifyMethod method_from_name(const std::string& name) {
+  if (name == "partition") return SimplifyMethod::Exact;  // the exact engine's former name
   std::string names;
   for (const MethodInfo& m : simplify_methods()) {
     if (name == m.name) return m.method;

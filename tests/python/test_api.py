@@ -112,7 +112,7 @@ def test_simplify_final_stage_keywords():
     levels = r.report["plan"]["levels"]
     assert [(l["target"], l["k"], l["global"], l["cost_head"]) for l in levels] == [
         (450, 30, False, 0), (150, 50, True, 15)]
-    assert r.report["engine"]["final_stage"] == 3.0 and r.report["engine"]["cost_head"] == -1
+    assert r.report["options"]["final_stage"] == 3.0 and r.report["options"]["cost_head"] is None
     r = specsimp.simplify(V, F, target=150, final_stage=1.0, evaluate=False)
     assert [l["k"] for l in r.report["plan"]["levels"]] == [30]
     r = specsimp.simplify(V, F, target=150, cost_head=0, global_k=40, evaluate=False)
@@ -124,7 +124,7 @@ def test_simplify_final_stage_keywords():
 def test_simplify_step_weight_keyword():
     V, F = specsimp.read_mesh(data("sphere.obj"))  # one partition: step weight 2
     r = specsimp.simplify(V, F, target=300, evaluate=False)
-    assert r.report["plan"]["step_weight"] == 2.0 and r.report["engine"]["step_weight"] == -1.0
+    assert r.report["plan"]["step_weight"] == 2.0 and r.report["options"]["step_weight"] is None
     r0 = specsimp.simplify(V, F, target=300, step_weight=0.0, evaluate=False)
     assert r0.report["plan"]["step_weight"] == 0.0
     assert not np.array_equal(r.V, r0.V)  # the key changed, so did the collapses
@@ -138,10 +138,10 @@ def test_simplify_scale_and_geometric_weight_keywords():
     V, F = specsimp.read_mesh(data("sphere.obj"))  # one partition: geometric weight 30
     r = specsimp.simplify(V, F, target=300, evaluate=False)
     assert r.report["plan"]["geometric_weight"] == 30.0
-    assert r.report["engine"]["geometric_weight"] == -1.0
-    assert r.report["engine"]["scale_invariant"] is True
+    assert r.report["options"]["geometric_weight"] is None
+    assert r.report["options"]["scale_invariant"] is True
     raw = specsimp.simplify(V, F, target=300, scale_invariant=False, evaluate=False)
-    assert raw.report["engine"]["scale_invariant"] is False
+    assert raw.report["options"]["scale_invariant"] is False
     assert not np.array_equal(r.V, raw.V)  # the key changed, so did the collapses
     g = specsimp.simplify(V, F, target=300, geometric_weight=30.0, evaluate=False)
     assert np.array_equal(r.V, g.V) and np.array_equal(r.F, g.F)

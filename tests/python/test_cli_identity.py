@@ -61,18 +61,24 @@ def test_evaluate_equals_cli_eval(cli, tmp_path, bunny):
         assert got["P"] == ("given" if P is not None else "closest-point")
 
 
-def test_defaults_are_the_library_defaults():
+def test_keywords_are_the_library_option_table():
+    """simplify()'s keywords, their defaults and its documentation come from the table."""
     import inspect
-    lib = specsimp._specsimp.default_options()
     sig = inspect.signature(specsimp.simplify).parameters
-    names = {"max_dihedral": "max_dihedral_degrees"}
-    for p in sig.values():
-        key = names.get(p.name, p.name)
-        if key in lib and p.default is not None:
-            want = lib[key]
-            got = list(p.default) if isinstance(p.default, tuple) else p.default
-            assert got == want, p.name
-    assert sig["eval_k"].default == 100 and sig["evaluate"].default is True
+    for o in specsimp.OPTIONS:
+        assert o["key"] in sig, o["key"]
+        if o["key"] not in ("target", "ratio", "k", "threads"):
+            want = o["default"]
+            assert sig[o["key"]].default == want, o["key"]
+        assert o["key"] in specsimp.simplify.__doc__
+    assert sig["method"].default == "fast" and sig["eval_k"].default == 100
+    assert sig["evaluate"].default is True
+    # The stub lists the same keywords.
+    stub = open(os.path.join(os.path.dirname(specsimp.__file__), "__init__.pyi")).read()
+    body = stub[stub.index("def simplify("):]
+    body = body[:body.index(") ->")]
+    names = {line.split(":")[0].strip() for line in body.splitlines()[1:] if ":" in line}
+    assert names == set(sig), sorted(names ^ set(sig))
 
 
 def test_ratio_equals_target(sphere):

@@ -221,7 +221,7 @@ void simplify_uniform(const Mesh& input, Index target, const SimplifyOptions& op
 void simplify_lowpass(const Mesh& input, Index target, const SimplifyOptions& options,
                       ProgressReporter& reporter, SimplifyResult& result) {
   const auto t0 = Clock::now();
-  const int k = options.k;  // simplify() resolved the default (15)
+  const int k = options.k.value_or(0);  // simplify() resolved the default (15)
   if (k >= input.num_vertices())
     throw ParameterError("k = " + std::to_string(k) + " must be below the input's " +
                          std::to_string(input.num_vertices()) + " vertices");

@@ -111,7 +111,7 @@ class PartitionSimplifier {
     const Mesh sub = detail::partition_submesh(mesh_, *work_, local_);
     const int n = sub.num_vertices();
     if (n < 2) return Eigen::VectorXd::Zero(0);
-    const int k = std::min(options_.k, n - 1);
+    const int k = std::min(options_.k.value_or(0), n - 1);
     EigenSolverOptions eo;
     eo.compute_vectors = false;
     eo.stop = work_->stop;

@@ -86,8 +86,8 @@ class FastPartition {
         work_(work),
         view_{mesh, labels, work},
         estimator_(mesh, view_, basis_),
-        cost_(options.cost, work.lambda_in, basis_.lambda(), std::max(options.fast.cost_head, 0),
-              std::max(options.fast.step_weight, 0.0)) {
+        cost_(options.cost, work.lambda_in, basis_.lambda(), options.fast.cost_head.value_or(0),
+              options.fast.step_weight.value_or(0.0)) {
     cheap_legality_ = options.legality;
     cheap_legality_.check_input_surface = false;
   }
@@ -228,7 +228,7 @@ class FastPartition {
     refresh_at_ =
         static_cast<Index>(std::floor((1.0 - options_.fast.refresh_fraction) * work_.alive));
     if (n < 3) return;
-    const int k = std::min(work_.k > 0 ? work_.k : options_.k, n - 1);
+    const int k = std::min(work_.k > 0 ? work_.k : options_.k.value_or(0), n - 1);
     EigenSolverOptions eo;
     eo.stop = work_.stop;  // a cancelled run does not wait for a large partition's solve
     const Eigen::VectorXd mass = barycentric_mass(sub);

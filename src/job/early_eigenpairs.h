@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The command line's and the Python module's simplify: the evaluation's eigenpairs of
-// the input, computed while the simplification runs.
+// run_simplify_job()'s evaluation eigenpairs of the input, computed while the
+// simplification runs.
 #include <specsimp/eigen.h>
 #include <specsimp/mesh.h>
 #include <specsimp/metrics.h>
@@ -19,7 +19,7 @@
 #include <optional>
 #include <thread>
 
-namespace specsimp::cli {
+namespace specsimp::detail {
 
 /// Inputs of up to this many vertices have the evaluation's eigenpairs computed while
 /// the simplification runs; larger ones after it, so that the memory of the two (the
@@ -50,8 +50,7 @@ class EarlyEigenpairs {
     future_ = std::async(std::launch::async, [this, k_eval] {
 #ifdef __linux__
       // A lower priority (kNice; on Linux per thread): it takes what the engine's
-      // threads leave (the ends of passes, a helper's waits), not their cores
-      // (armadillo -> 3000: 14.8-15.2 s at the same priority, 13.5-13.8 s so).
+      // threads leave (the ends of passes, a helper's waits), not their cores.
       setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kNice);
 #endif
       const Mesh f = unit_area_copy(input_);
@@ -76,11 +75,17 @@ class EarlyEigenpairs {
     if (!input_pairs) return evaluate_spectral(input_, coarse, P, options);
     return evaluate_spectral(input_pairs->values, input_pairs->vectors, coarse, P, options);
   }
-  /// The early eigenpairs (for the HTML report; waits for them, rethrows the solve's
-  /// error); null when they were not started.
+  /// The early eigenpairs (waits for them, rethrows the solve's error); null when they
+  /// were not started.
   const EigenPairs* pairs() {
     if (!pairs_ && future_.valid()) pairs_ = future_.get();
     return pairs_ ? &*pairs_ : nullptr;
+  }
+
+  /// Moves the early eigenpairs out (waits for them); empty when they were not started.
+  std::optional<EigenPairs> take() {
+    pairs();
+    return std::move(pairs_);
   }
 
  private:
@@ -90,4 +95,4 @@ class EarlyEigenpairs {
   std::optional<EigenPairs> pairs_;
 };
 
-}  // namespace specsimp::cli
+}  // namespace specsimp::detail

@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file job.h
+/// The whole simplify job, as `specsimp simplify` and Python's specsimp.simplify() run
+/// it: prepare the input (repairs and refusals), resolve the target, compute the
+/// evaluation's eigenpairs of the input on a spare core while the simplification runs,
+/// simplify, evaluate, and describe it all in one report.
+
+#include <specsimp/eigen.h>
+#include <specsimp/mesh.h>
+#include <specsimp/metrics.h>
+#include <specsimp/repair.h>
+#include <specsimp/simplify.h>
+
+#include <atomic>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+
+namespace specsimp {
+
+/// Eigenvectors an evaluation may ask for (EvaluationOptions::k_eval).
+inline constexpr int kMaxEvalK = 2000;
+
+struct SimplifyJobOptions {
+  SimplifyOptions simplify;
+  /// prepare_mesh()'s options: the repairs, and how messages name the input.
+  PrepareOptions prepare;
+  /// Evaluate the output against the input (evaluate_spectral()).
+  bool evaluate = true;
+  /// Eigenvectors of the evaluation's functional map, in [1, kMaxEvalK].
+  int eval_k = 100;
+  /// Compute the input's eigenpairs of the evaluation (eval_k + 1, unit area) on a spare
+  /// core while the simplification runs even without an evaluation, for a page that
+  /// draws them (SimplifyJobResult::input_eigenpairs).
+  bool early_input_eigenpairs = false;
+  /// Told prepare_mesh()'s warning line (Preparation::changes: what was repaired) as soon
+  /// as the input is prepared, when it changed anything.
+  std::function<void(const std::string&)> warn;
+  /// Told what the job starts next ("simplifying", "evaluation: eigenpairs of the output
+  /// (k 100)"), on the calling thread.
+  std::function<void(const std::string&)> phase;
+  /// Set to true to stop the evaluation's eigensolves (Cancelled is thrown);
+  /// SimplifyOptions::progress cancels the simplification.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+struct SimplifyJobResult {
+  Mesh input;               ///< the input as simplified: after prepare_mesh()
+  Preparation preparation;  ///< what prepare_mesh() changed (changes: "" for none)
+  SimplifyResult result;    ///< the output mesh, P (#output by #input), the levels
+  std::optional<SpectralEvaluation> evaluation;  ///< with `evaluate`
+  /// The input's unit-area eigenpairs of the evaluation (eval_k + 1), when they were
+  /// computed on a spare core while the simplification ran (a core to spare, an input of
+  /// at most 300,000 vertices, a target above eval_k + 1).
+  std::optional<EigenPairs> input_eigenpairs;
+  double seconds_prepare = 0;     ///< prepare_mesh()
+  double seconds_evaluation = 0;  ///< after the simplification (the early solve: during it)
+  double seconds_total = 0;
+};
+
+/// Runs the job on `input` (a mesh as read: prepare_mesh() repairs it first; its
+/// refusals throw InputError). Throws ParameterError for options out of range, Cancelled
+/// when the progress callback or `stop` ends it.
+SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options);
+
+/// Names the report gives the job's files, and the front end's own timing.
+struct ReportContext {
+  std::string input, output;  ///< file names as given ("" in Python: null)
+  double wall_seconds = 0;    ///< the front end's wall time (reading and writing included)
+};
+
+/// The `simplify --report` JSON document (2-space indent): "parameters" (what ran, the
+/// defaults resolved), "options" (every option the method reads, as given: null when
+/// automatic), "plan", "levels", "seconds" and, with an evaluation, "metrics"
+/// (evaluation_json()'s metrics).
+std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJobOptions& options,
+                                 const ReportContext& context);
+
+/// The metrics of an evaluation as one JSON object (compact): k_eval, CL, CD, levd15,
+/// k_levd, compared_eigenvalues, the zero counts, eig_rel_err_15, eig_rel_err_100,
+/// cut_gap (null when unknown). The "metrics" of the report and of compare.
+std::string evaluation_metrics_json(const SpectralEvaluation& e);
+
+/// Eigenvalues with the round-off around each zero eigenvalue (one per component) set to 0.
+Eigen::VectorXd zero_round_off(Eigen::VectorXd values);
+
+/// `specsimp eval --json`'s document (compact): the file names or descriptions of the
+/// fine mesh, the coarse mesh and P ("given", "closest-point"), both sizes, both spectra
+/// with round-off around their zero eigenvalues set to 0, the metrics, and "seconds"
+/// unless `seconds` is NaN.
+std::string evaluation_json(const SpectralEvaluation& e, const std::string& fine,
+                            const std::string& coarse, const std::string& p_source,
+                            Index fine_vertices, Index coarse_vertices,
+                            double seconds = std::numeric_limits<double>::quiet_NaN());
+
+}  // namespace specsimp

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// run_simplify_job(): prepare, resolve, early eigenpairs, simplify, evaluate.
+#include "job/early_eigenpairs.h"
+
+#include <specsimp/errors.h>
+#include <specsimp/job.h>
+#include <specsimp/operators.h>
+#include <specsimp/options.h>
+
+#include <chrono>
+#include <string>
+
+namespace specsimp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options) {
+  const auto t0 = Clock::now();
+  const int eval_k = options.eval_k;
+  if (eval_k < 1 || eval_k > kMaxEvalK)
+    throw ParameterError("eval_k: expected an integer in [1, " + std::to_string(kMaxEvalK) +
+                         "], got " + std::to_string(eval_k));
+  check_simplify_options(options.simplify);
+  auto phase = [&](const std::string& text) {
+    if (options.phase) options.phase(text);
+  };
+  SimplifyJobResult job;
+  check_far_outlier(input, options.prepare.source_to_mesh);
+  job.preparation = prepare_mesh(input, options.prepare);
+  job.seconds_prepare = seconds_since(t0);
+  if (options.warn && !job.preparation.changes.empty()) options.warn(job.preparation.changes);
+  const Index target = resolve_target(input.num_vertices(), options.simplify);
+  // The evaluation (and a page drawing the input's eigenvectors) takes these eigenpairs
+  // of the input: computed on a spare core while the simplification runs, when worth it.
+  detail::EarlyEigenpairs early(
+      input, eval_k,
+      (options.evaluate || options.early_input_eigenpairs) &&
+          detail::EarlyEigenpairs::worth(input, target, eval_k, options.simplify.threads));
+  phase("simplifying");
+  job.result = simplify(input, options.simplify);
+
+  const auto te = Clock::now();
+  if (options.evaluate) {
+    const std::string k = " (k " + std::to_string(eval_k) + ")";
+    phase("evaluation: eigenpairs of the input" + k);
+    const bool early_pairs = early.pairs() != nullptr;
+    phase(early_pairs ? "evaluation: eigenpairs of the output" + k
+                      : "evaluation: eigenpairs of the input and the output" + k);
+    EvaluationOptions eo;
+    eo.k_eval = eval_k;
+    eo.stop = options.stop;
+    job.evaluation = early.evaluate(job.result.mesh, job.result.P, eo);
+  }
+  job.input_eigenpairs = early.take();
+  job.seconds_evaluation = seconds_since(te);
+  job.input = std::move(input);
+  job.seconds_total = seconds_since(t0);
+  return job;
+}
+
+}  // namespace specsimp
