@@ -76,6 +76,8 @@ TEST(Metrics, ScaleInvariant) {
   const SpectralEvaluation e = evaluate_spectral(a, b, I, o);
   EXPECT_LT(e.levd15, 1e-10) << e.fine_values.head(15).transpose() << "\n" << e.coarse_values.head(15).transpose();
   EXPECT_LT(e.eig_rel_err_100, 1e-8);
+  ASSERT_EQ(e.hks_diag_err.size(), 3u);
+  for (const HksDiagonalError& h : e.hks_diag_err) EXPECT_LT(h.err, 1e-6) << h.t;
 }
 
 TEST(Metrics, SizeMismatchIsInputError) {
@@ -167,4 +169,103 @@ TEST(Metrics, AProjectionOfOtherMeshesDoesNotFit) {
   Mesh moved = r.mesh;
   moved.V *= 1.02;
   EXPECT_NO_THROW(check_projection_fits(r.P, fine, moved));
+}
+
+// ---- the diagonal heat kernel signature and its error (SpectralEvaluation::hks_diag_err)
+
+TEST(Metrics, DiagonalHeatKernelSignatureIsTheKernelsDiagonalAndIntegratesToTheHeatTrace) {
+  // Any M-orthonormal eigenpairs: sum_x m_x phi_i(x)^2 = 1, so sum_x m_x h_t(x) =
+  // sum_i exp(-lambda_i t), the heat trace of the pairs used.
+  const Mesh bunny = unit_area_copy(read_mesh(test::data_path("bunny.off")));
+  const Eigen::VectorXd m = barycentric_mass(bunny);
+  const EigenPairs e = generalized_eigs(cotan_laplacian(bunny), m, 30);
+  for (double t : {0.0, 0.001, 0.01, 0.1}) {
+    const Eigen::VectorXd h = diagonal_heat_kernel_signature(e.values, e.vectors, t);
+    ASSERT_EQ(h.size(), bunny.num_vertices());
+    EXPECT_NEAR(m.dot(h), (-t * e.values.array()).exp().sum(), 1e-9) << t;
+    for (Index x : {0, 100, 2000})  // h_t(x) = k_t(x, x)
+      EXPECT_NEAR(h[x], heat_kernel_signature(e.values, e.vectors, x, t)[x], 1e-12 * h[x]);
+    EXPECT_GE(h.minCoeff(), 0.0);
+  }
+  // The full basis of a tetrahedron: at t = 0, sum_i phi_i(x)^2 = 1 / m_x.
+  const Mesh tet = test::tetrahedron();
+  const Eigen::VectorXd mt = barycentric_mass(tet);
+  const EigenPairs all =
+      dense_generalized_eigs(Eigen::MatrixXd(cotan_laplacian(tet)), mt, /*vectors=*/true);
+  const Eigen::VectorXd h0 = diagonal_heat_kernel_signature(all.values, all.vectors, 0.0);
+  for (Index x = 0; x < 4; ++x) EXPECT_NEAR(h0[x], 1.0 / mt[x], 1e-10);
+  EXPECT_THROW(diagonal_heat_kernel_signature(all.values, all.vectors, -0.1), ParameterError);
+  EXPECT_THROW(diagonal_heat_kernel_signature(all.values, all.vectors, NAN), ParameterError);
+  EXPECT_THROW(diagonal_heat_kernel_signature(all.values.head(2), all.vectors, 0.1),
+               ParameterError);
+}
+
+TEST(Metrics, TransferErrorHandComputed) {
+  Eigen::SparseMatrix<double> P(2, 3);
+  P.insert(0, 0) = 1.0;
+  P.insert(1, 1) = 0.5;
+  P.insert(1, 2) = 0.5;
+  Eigen::VectorXd g(2), f(3), m(2);
+  g << 1, 2;
+  f << 1, 0, 2;  // P f = (1, 1)
+  m << 1, 3;
+  // ||g - P f||^2 = 3 (0, 1), ||P f||^2 = 4
+  EXPECT_NEAR(transfer_error(g, P, f, m), std::sqrt(3.0 / 4.0), 1e-15);
+  EXPECT_EQ(transfer_error(P * f, P, f, m), 0.0);
+  EXPECT_EQ(transfer_error(Eigen::VectorXd::Zero(2), P, Eigen::VectorXd::Zero(3), m), 0.0);
+  EXPECT_THROW(transfer_error(g, P, g, m), InputError);
+  EXPECT_THROW(transfer_error(g, P, f, f), InputError);
+}
+
+TEST(Metrics, DiagonalHksErrorIsZeroForTheIdentity) {
+  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
+  const SpectralEvaluation e = test::self_evaluation(bunny, 40);
+  ASSERT_EQ(e.hks_diag_err.size(), 3u);
+  const double times[] = {0.001, 0.01, 0.1};
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(e.hks_diag_err[i].t, times[i]);
+    EXPECT_LT(e.hks_diag_err[i].err, 1e-8) << times[i];
+  }
+  EXPECT_EQ(e.coarse_mass.size(), bunny.num_vertices());
+  EXPECT_NEAR(e.coarse_mass.sum(), 1.0, 1e-12);
+}
+
+TEST(Metrics, DiagonalHksErrorGrowsWithACoarserMesh) {
+  const Mesh bunny = read_mesh(test::data_path("bunny.off"));
+  EvaluationOptions o;
+  o.k_eval = 40;
+  std::vector<SpectralEvaluation> e;
+  for (Index target : {1500, 300}) {
+    SimplifyOptions so;
+    so.method = SimplifyMethod::Qem;
+    so.target_vertices = target;
+    const Mesh coarse = simplify(bunny, so).mesh;
+    e.push_back(evaluate_spectral(bunny, coarse, closest_point_projection(bunny, coarse.V), o));
+  }
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_GT(e[0].hks_diag_err[i].err, 0.0);
+    EXPECT_GT(e[1].hks_diag_err[i].err, e[0].hks_diag_err[i].err) << e[0].hks_diag_err[i].t;
+  }
+  // Small scales see the lost detail most.
+  EXPECT_GT(e[1].hks_diag_err[0].err, e[1].hks_diag_err[2].err);
+}
+
+TEST(Metrics, DiagonalHksTimesAreTheOptions) {
+  const Mesh sphere = test::icosphere(2);
+  Eigen::SparseMatrix<double> I(sphere.num_vertices(), sphere.num_vertices());
+  I.setIdentity();
+  EvaluationOptions o;
+  o.k_eval = 10;
+  o.hks_times = {0.5, 0.0, 0.02};
+  const SpectralEvaluation e = evaluate_spectral(sphere, sphere, I, o);
+  ASSERT_EQ(e.hks_diag_err.size(), 3u);
+  EXPECT_EQ(e.hks_diag_err[0].t, 0.5);
+  EXPECT_EQ(e.hks_diag_err[1].t, 0.0);
+  EXPECT_EQ(e.hks_diag_err[2].t, 0.02);
+  o.hks_times.clear();
+  EXPECT_TRUE(evaluate_spectral(sphere, sphere, I, o).hks_diag_err.empty());
+  for (double bad : {-1.0, double(NAN), double(INFINITY)}) {
+    o.hks_times = {0.01, bad};
+    EXPECT_THROW(evaluate_spectral(sphere, sphere, I, o), ParameterError) << bad;
+  }
 }

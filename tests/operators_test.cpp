@@ -66,3 +66,24 @@ TEST(Operators, EquilateralCotangentWeights) {
   EXPECT_NEAR(L.coeff(0, 1), -1.0 / std::sqrt(3.0), 1e-12);
   EXPECT_NEAR(L.coeff(1, 2), -0.5 / std::sqrt(3.0), 1e-12);  // rim edge: one angle
 }
+
+TEST(Operators, MeanCurvatureOfASphereIsOneOverItsRadius) {
+  // On average over the area 1/r (barycentric mass is off by up to 15 % at an
+  // icosphere's valence-5 vertices), and exactly 1/length under scaling.
+  const Mesh unit = test::icosphere(4, 1.0);
+  const Eigen::VectorXd H1 = mean_curvature(unit);
+  const Eigen::VectorXd m = barycentric_mass(unit);
+  EXPECT_NEAR(m.dot(H1) / m.sum(), 1.0, 0.01);
+  EXPECT_GT(H1.minCoeff(), 0.9);
+  EXPECT_LT(H1.maxCoeff(), 1.2);
+  Mesh big = unit;
+  big.V *= 2.5;
+  EXPECT_LT((mean_curvature(big) - H1 / 2.5).cwiseAbs().maxCoeff(), 1e-12);
+  // Reversed faces (inward normals) flip the sign.
+  Mesh inward = unit;
+  inward.F.col(1).swap(inward.F.col(2));
+  EXPECT_LT((mean_curvature(inward) + H1).cwiseAbs().maxCoeff(), 1e-12);
+  // A flat grid: zero inside.
+  const Eigen::VectorXd Hg = mean_curvature(test::grid(6, 6));
+  EXPECT_NEAR(Hg[3 * 7 + 3], 0.0, 1e-12);
+}

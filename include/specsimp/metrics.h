@@ -10,6 +10,7 @@
 #include <Eigen/SparseCore>
 #include <atomic>
 #include <limits>
+#include <vector>
 
 namespace specsimp {
 
@@ -61,9 +62,21 @@ constexpr double kNarrowCutGap = 0.25;
 struct EvaluationOptions {
   int k_eval = 100;  ///< eigenvectors in the functional map
   int k_levd = 15;   ///< eigenvalues in L_evd and the first relative error
+  /// Times t of the diagonal heat kernel signature errors (SpectralEvaluation::hks_diag_err)
+  /// on the unit-area meshes, each finite and >= 0 (ParameterError otherwise); empty: none.
+  /// The default: small, middle and large scales (heat spreads about sqrt(t), 3 %, 10 %
+  /// and 30 % of a unit-area surface's side).
+  std::vector<double> hks_times = {0.001, 0.01, 0.1};
   /// When set, the eigensolves look at it at every Lanczos step and factorization: once
   /// it is true the evaluation stops and throws Cancelled (EigenSolverOptions::stop).
   const std::atomic<bool>* stop = nullptr;
+};
+
+/// The error of the diagonal heat kernel signature at one time t: see
+/// SpectralEvaluation::hks_diag_err.
+struct HksDiagonalError {
+  double t = 0;
+  double err = 0;
 };
 
 /// Everything `specsimp eval` reports.
@@ -89,6 +102,13 @@ struct SpectralEvaluation {
   Eigen::VectorXd coarse_values;  ///< k_used eigenvalues of the (unit-area) coarse mesh
   Eigen::MatrixXd coarse_vectors; ///< #coarse by k_used, M~-orthonormal (unit area)
   Eigen::MatrixXd C;              ///< k_used by k_used functional map
+  /// The diagonal heat kernel signature's error through P, one entry per
+  /// EvaluationOptions::hks_times in its order: err = transfer_error(h~, P, h, M~) =
+  /// ||h~ - P h||_M~ / ||P h||_M~, h = diagonal_heat_kernel_signature() of the first
+  /// k_used fine eigenpairs, h~ that of the first k_used coarse ones (both unit area),
+  /// M~ = coarse_mass. 0 when the coarse mesh is the fine one and P = I.
+  std::vector<HksDiagonalError> hks_diag_err;
+  Eigen::VectorXd coarse_mass;  ///< #coarse barycentric mass of the unit-area coarse mesh
 };
 
 /// Whether the functional map's cut splits a near-repeated pair of fine eigenvalues:
@@ -120,6 +140,28 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
 Eigen::VectorXd heat_kernel_signature(const Eigen::VectorXd& values,
                                       const Eigen::MatrixXd& vectors, Index reference,
                                       double t);
+
+/// The (diagonal) heat kernel signature h(x) = k_t(x, x) = sum_i exp(-lambda_i t) phi_i(x)^2
+/// (Sun, Ovsjanikov and Guibas 2009) over the given eigenpairs (vectors M-orthonormal).
+/// With every eigenpair, sum_x m_x h(x) = sum_i exp(-lambda_i t) (the heat trace).
+/// @param values   k eigenvalues
+/// @param vectors  #V by k eigenvectors
+/// @return #V values; throws ParameterError for mismatched counts or t not finite >= 0
+Eigen::VectorXd diagonal_heat_kernel_signature(const Eigen::VectorXd& values,
+                                               const Eigen::MatrixXd& vectors, double t);
+
+/// The relative error of a field on the coarse mesh against a fine field carried by P,
+/// in the coarse mesh's mass norm: ||g - P f||_M~ / ||P f||_M~, with ||u||_M~^2 =
+/// sum_x m~_x u_x^2 (0 / 0 is 0; the denominator is at least 1e-300). `specsimp compare`'s
+/// "HKS err" (g, f the heat kernel signatures from a reference vertex and the coarse
+/// vertex nearest it) and SpectralEvaluation::hks_diag_err (the diagonal ones).
+/// @param coarse_field #coarse values g
+/// @param P            #coarse by #fine projection
+/// @param fine_field   #fine values f
+/// @param coarse_mass  #coarse diagonal of M~ (barycentric_mass(), unit area for the metrics)
+/// Throws InputError for mismatched sizes.
+double transfer_error(const Eigen::VectorXd& coarse_field, const Eigen::SparseMatrix<double>& P,
+                      const Eigen::VectorXd& fine_field, const Eigen::VectorXd& coarse_mass);
 
 /// Unit-area copy of a mesh (surface area 1, so tr(M) = 1).
 Mesh unit_area_copy(const Mesh& mesh);

@@ -26,6 +26,14 @@ Eigen::SparseMatrix<double> cotan_laplacian(const Mesh& mesh);
 /// @return #V diagonal entries of M (sum = surface area)
 Eigen::VectorXd barycentric_mass(const Mesh& mesh);
 
+/// Mean curvature H_i = (M^-1 L V)_i . n_i / 2 at every vertex (L the positive
+/// semi-definite cotan Laplacian, M the barycentric mass, n_i the unit area-weighted vertex
+/// normal): 1/r on a sphere of radius r with outward (counter-clockwise) faces, negative in
+/// saddles' concave direction. NaN at a vertex of zero mass or zero normal. Scales as
+/// 1/length (apply to unit_area_copy() for scale-free values).
+/// @return #V values
+Eigen::VectorXd mean_curvature(const Mesh& mesh);
+
 /// Cotangent of the angle at `a` in triangle (a, b, c), clamped to +-kMaxCotangent for
 /// degenerate triangles.
 double cotangent(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace specsimp {
 
@@ -74,6 +75,17 @@ Mesh unit_area_copy(const Mesh& mesh) {
   return m;
 }
 
+namespace {
+
+/// Throws ParameterError unless t is a finite time >= 0.
+void check_time(double t, const char* what) {
+  if (!(t >= 0.0) || !std::isfinite(t))
+    throw ParameterError(std::string(what) + ": time must be finite and >= 0, got " +
+                         std::to_string(t));
+}
+
+}  // namespace
+
 bool narrow_cut(const SpectralEvaluation& e) {
   return e.cut_gap * e.k_used < kNarrowCutGap;  // false for NaN
 }
@@ -83,6 +95,7 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
                                      const Eigen::SparseMatrix<double>& P,
                                      const EvaluationOptions& options) {
   check_projection(P, coarse.num_vertices(), fine_vectors.rows());
+  for (double t : options.hks_times) check_time(t, "hks_times");
   check_laplacian_defined(coarse);
   const Mesh c = unit_area_copy(coarse);
   const int k =
@@ -94,9 +107,9 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
   solver.stop = options.stop;
   const EigenPairs coarse_eigs = generalized_eigs(cotan_laplacian(c), barycentric_mass(c),
                                                   std::min(k + 1, c.num_vertices() - 1), solver);
-  const Eigen::VectorXd mass = barycentric_mass(c);
-
   SpectralEvaluation e;
+  e.coarse_mass = barycentric_mass(c);
+  const Eigen::VectorXd& mass = e.coarse_mass;
   e.k_used = k;
   e.fine_values = fine_values.head(k);
   e.coarse_values = coarse_eigs.values.head(k);
@@ -116,6 +129,14 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
   e.eig_rel_err_100 = cmp.rel_err_all;
   if (fine_values.size() > k && std::abs(fine_values[k]) > 0)
     e.cut_gap = (fine_values[k] - fine_values[k - 1]) / std::abs(fine_values[k]);
+  // The diagonal heat kernel signatures over the k pairs used (not the one past the cut).
+  for (double t : options.hks_times) {
+    const Eigen::VectorXd h_fine =
+        diagonal_heat_kernel_signature(e.fine_values, fine_vectors.leftCols(k), t);
+    const Eigen::VectorXd h_coarse =
+        diagonal_heat_kernel_signature(e.coarse_values, e.coarse_vectors, t);
+    e.hks_diag_err.push_back({t, transfer_error(h_coarse, P, h_fine, mass)});
+  }
   return e;
 }
 
@@ -123,6 +144,7 @@ SpectralEvaluation evaluate_spectral(const Mesh& fine, const Mesh& coarse,
                                      const Eigen::SparseMatrix<double>& P,
                                      const EvaluationOptions& options) {
   check_projection(P, coarse.num_vertices(), fine.num_vertices());
+  for (double t : options.hks_times) check_time(t, "hks_times");  // before the solve
   check_laplacian_defined(fine);
   const Mesh f = unit_area_copy(fine);
   const int k = std::min<int>({options.k_eval, coarse.num_vertices() - 1, f.num_vertices() - 1});
@@ -146,6 +168,29 @@ Eigen::VectorXd heat_kernel_signature(const Eigen::VectorXd& values, const Eigen
   const Eigen::VectorXd weights =
       (-t * values.array()).exp().matrix().cwiseProduct(vectors.row(reference).transpose());
   return vectors * weights;
+}
+
+Eigen::VectorXd diagonal_heat_kernel_signature(const Eigen::VectorXd& values,
+                                               const Eigen::MatrixXd& vectors, double t) {
+  if (vectors.cols() != values.size())
+    throw ParameterError("heat kernel signature: eigenvalue and eigenvector counts differ");
+  check_time(t, "heat kernel signature");
+  const Eigen::VectorXd weights = (-t * values.array()).exp().matrix();
+  return vectors.cwiseAbs2() * weights;
+}
+
+double transfer_error(const Eigen::VectorXd& coarse_field, const Eigen::SparseMatrix<double>& P,
+                      const Eigen::VectorXd& fine_field, const Eigen::VectorXd& coarse_mass) {
+  if (P.rows() != coarse_field.size() || P.cols() != fine_field.size() ||
+      coarse_mass.size() != coarse_field.size())
+    throw InputError("transfer error: P is " + std::to_string(P.rows()) + " x " +
+                     std::to_string(P.cols()) + ", the fields and the mass have " +
+                     std::to_string(coarse_field.size()) + ", " +
+                     std::to_string(fine_field.size()) + " and " +
+                     std::to_string(coarse_mass.size()) + " values");
+  const Eigen::VectorXd carried = P * fine_field;
+  return std::sqrt(coarse_mass.dot((coarse_field - carried).cwiseAbs2()) /
+                   std::max(coarse_mass.dot(carried.cwiseAbs2()), 1e-300));
 }
 
 }  // namespace specsimp

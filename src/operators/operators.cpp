@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,25 @@ Eigen::VectorXd barycentric_mass(const Mesh& mesh) {
     for (int c = 0; c < 3; ++c) m[mesh.F(f, c)] += third;
   }
   return m;
+}
+
+Eigen::VectorXd mean_curvature(const Mesh& mesh) {
+  const Eigen::MatrixXd LV = cotan_laplacian(mesh) * Eigen::MatrixXd(mesh.V);
+  const Eigen::VectorXd mass = barycentric_mass(mesh);
+  Eigen::MatrixXd normals = Eigen::MatrixXd::Zero(mesh.V.rows(), 3);  // area-weighted
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                          c = mesh.V.row(mesh.F(f, 2));
+    const Eigen::RowVector3d n = (b - a).cross(c - a).transpose();
+    for (int j = 0; j < 3; ++j) normals.row(mesh.F(f, j)) += n;
+  }
+  Eigen::VectorXd H(mesh.V.rows());
+  for (Eigen::Index i = 0; i < H.size(); ++i) {
+    const double len = normals.row(i).norm();
+    H[i] = mass[i] > 0 && len > 0 ? 0.5 * LV.row(i).dot(normals.row(i)) / (len * mass[i])
+                                  : std::numeric_limits<double>::quiet_NaN();
+  }
+  return H;
 }
 
 void check_laplacian_defined(const Mesh& mesh) {
