@@ -169,6 +169,10 @@ Lower is better in every column; 0 is a perfect copy of the input's spectrum.
   higher frequencies, where a coarse mesh must lose most.
 - **HKS err**: the relative difference between the output's heat kernel signature and
   the input's carried over by P (t as above).
+- **HKS diag t**: the same relative M̃-norm error, ‖h̃ − P h‖ / ‖P h‖, for the diagonal
+  heat kernel signature h(x) = k_t(x, x) = Σᵢ exp(−λᵢ t) φᵢ(x)² at every vertex (the
+  classic HKS descriptor; eigenpairs 1-k_eval of each mesh, through the row's P) at
+  t = 0.001, 0.01, 0.1: small, middle and large scales.
 - `own` and `closest` differ only in P; the eigenvalue columns do not depend on it.
 
 Typical values (unit area, closest-point P, k_eval 100; bench/results/quality-thesis.md):
@@ -207,6 +211,19 @@ std::string markdown_text(const std::string& text) {
   return out;
 }
 
+/// The times of the diagonal HKS errors in a report's first evaluated method (every
+/// method's evaluation has the same).
+std::vector<double> hks_diag_times(const json& report) {
+  std::vector<double> times;
+  for (const json& m : report["methods"]) {
+    if (!m.contains("metrics")) continue;
+    for (const json& h : m["metrics"]["closest"].value("hks_diag_err", json::array()))
+      times.push_back(h["t"].get<double>());
+    break;
+  }
+  return times;
+}
+
 std::string markdown_report(const CompareArgs& args, const json& report) {
   std::ostringstream md;
   md << "# specsimp compare: " << markdown_text(fs::path(args.input).filename().string()) << " ("
@@ -217,17 +234,25 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
         "`own` is the method's own P (tracked through its collapses), `closest` the "
         "closest-point P. HKS error: relative M~-norm difference between the output's heat "
         "kernel signature and the input's carried by the closest-point P (t = "
-     << args.hks_t << ").\n\n";
-  md << "| method | vertices | wall s | cpu s | peak MB | P | ‖C‖_L | ‖C‖_D | L_evd 1-15 | err 1-15 "
-        "| err 1-100 | HKS err |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << args.hks_t
+     << "); HKS diag t: the same error for the diagonal signature k_t(x, x) of every vertex "
+        "(eigenpairs 1-k_eval), with the row's P.\n\n";
+  const std::vector<double> diag_times = hks_diag_times(report);
+  md << "| method | vertices | wall s | cpu s | peak MB | P | ‖C‖_L | ‖C‖_D | L_evd 1-15 "
+        "| err 1-15 | err 1-100 | HKS err |";
+  for (double t : diag_times) md << " HKS diag " << fmt(t, "%g") << " |";
+  md << "\n|---|---|---|---|---|---|---|---|---|---|---|---|";
+  for (size_t i = 0; i < diag_times.size(); ++i) md << "---|";
+  md << "\n";
   for (const json& m : report["methods"]) {
     if (!m.contains("metrics")) {
       md << "| " << m["name"].get<std::string>() << " | failed | "
          << fmt(m["wall_seconds"].get<double>(), "%.2f") << " | "
          << fmt(m["cpu_seconds"].get<double>(), "%.2f") << " | "
          << fmt(m["peak_mb"].get<double>(), "%.0f") << " | | | | | | | "
-         << markdown_text(m["message"].get<std::string>()) << " |\n";
+         << markdown_text(m["message"].get<std::string>()) << " |";
+      for (size_t i = 0; i < diag_times.size(); ++i) md << " |";
+      md << "\n";
       continue;
     }
     for (const char* kind : {"own", "closest"}) {
@@ -239,7 +264,10 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
          << fmt(e["CL"].get<double>()) << " | " << fmt(e["CD"].get<double>()) << " | "
          << fmt(e["levd15"].get<double>()) << " | " << fmt(e["eig_rel_err_15"].get<double>())
          << " | " << fmt(e["eig_rel_err_100"].get<double>()) << " | "
-         << fmt(m["hks_rel_err"].get<double>()) << " |\n";
+         << fmt(m["hks_rel_err"].get<double>()) << " |";
+      for (const json& h : e.value("hks_diag_err", json::array()))
+        md << " " << (h["err"].is_number() ? fmt(h["err"].get<double>()) : "") << " |";
+      md << "\n";
     }
   }
   if (report.contains("cut_note") && report["cut_note"].is_string())
@@ -480,10 +508,7 @@ int run_compare(const CompareArgs& args) {
       const Eigen::MatrixXd rgb = hks_colors(hks_scale_in, hks);
       write_mesh((out / ("hks_" + method + ".ply")).string(), coarse, &rgb);
     }
-    const Eigen::VectorXd carried = P_cp * hks_in;
-    const Eigen::VectorXd mass = barycentric_mass(unit_area_copy(coarse));
-    const double hks_err = std::sqrt(mass.dot((hks - carried).cwiseAbs2()) /
-                                     std::max(mass.dot(carried.cwiseAbs2()), 1e-300));
+    const double hks_err = transfer_error(hks, P_cp, hks_in, e_cp.coarse_mass);
 
     json simplify_report;
     std::ifstream(dir / "simplify.json") >> simplify_report;

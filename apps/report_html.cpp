@@ -68,27 +68,6 @@ std::vector<double> hks_times(double t) {
   return ts;
 }
 
-/// Mean curvature H = (M^-1 L V) . n / 2 (L the positive semi-definite cotan Laplacian,
-/// n the area-weighted vertex normal): positive on a sphere with outward normals.
-Eigen::VectorXd mean_curvature(const Mesh& mesh) {
-  const Eigen::MatrixXd LV = cotan_laplacian(mesh) * Eigen::MatrixXd(mesh.V);
-  const Eigen::VectorXd mass = barycentric_mass(mesh);
-  Eigen::MatrixXd normals = Eigen::MatrixXd::Zero(mesh.V.rows(), 3);
-  for (Index f = 0; f < mesh.num_faces(); ++f) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
-                          c = mesh.V.row(mesh.F(f, 2));
-    const Eigen::RowVector3d n = (b - a).cross(c - a).transpose();
-    for (int j = 0; j < 3; ++j) normals.row(mesh.F(f, j)) += n;
-  }
-  Eigen::VectorXd H(mesh.V.rows());
-  for (Eigen::Index i = 0; i < H.size(); ++i) {
-    const double len = normals.row(i).norm();
-    H[i] = mass[i] > 0 && len > 0 ? 0.5 * LV.row(i).dot(normals.row(i)) / (len * mass[i])
-                                  : std::numeric_limits<double>::quiet_NaN();
-  }
-  return H;
-}
-
 /// The per-vertex fields of one mesh, by the menu's keys.
 using Fields = std::vector<std::pair<std::string, Eigen::VectorXd>>;
 
@@ -204,6 +183,21 @@ json metrics_table(const json& methods) {
   col("eig_rel_err_15", "err 1-15", true, "real");
   col("eig_rel_err_100", "err 1-100", true, "real");
   col("hks_rel_err", "HKS err", true, "real");
+  // The diagonal HKS errors, one column per time (those of the first evaluated method:
+  // all have the same), keyed "hks_diag_err@<t>".
+  const auto diag_key = [](const json& h) {
+    char key[64];
+    std::snprintf(key, sizeof key, "hks_diag_err@%g", h.at("t").get<double>());
+    return std::string(key);
+  };
+  for (const json& m : methods) {
+    if (!m.contains("metrics") || !m["metrics"].contains("closest")) continue;
+    for (const json& h : m["metrics"]["closest"].value("hks_diag_err", json::array())) {
+      const std::string key = diag_key(h), label = "HKS diag t=" + key.substr(key.find('@') + 1);
+      col(key.c_str(), label.c_str(), true, "real");
+    }
+    break;
+  }
   json rows = json::array();
   for (const json& m : methods) {
     json base = {{"method", m.at("name")}};
@@ -223,6 +217,8 @@ json metrics_table(const json& methods) {
       for (const char* key : {"CL", "CD", "levd15", "eig_rel_err_15", "eig_rel_err_100"})
         r[key] = m["metrics"][kind].at(key);
       if (m.contains("hks_rel_err")) r["hks_rel_err"] = m["hks_rel_err"];
+      for (const json& h : m["metrics"][kind].value("hks_diag_err", json::array()))
+        r[diag_key(h)] = h.at("err");
       rows.push_back(r);
     }
   }
@@ -240,9 +236,17 @@ std::string render_report_html(const HtmlReport& r) {
   const int m = std::min<int>(kReportEigenfunctions, static_cast<int>(r.fine.values.size()));
   const Mesh unit_in = unit_area_copy(r.input);
   const double scale_in = std::sqrt(std::max(surface_area(r.input), 1e-300));
-  std::vector<Eigen::VectorXd> hks_in;
-  for (double t : ts)
+  std::vector<Eigen::VectorXd> hks_in, diag_in;
+  for (double t : ts) {
     hks_in.push_back(heat_kernel_signature(r.fine.values, r.fine.vectors, r.hks_reference, t));
+    diag_in.push_back(diagonal_heat_kernel_signature(r.fine.values, r.fine.vectors, t));
+  }
+  // A coarse field's per-vertex error against the input's carried by P, on the scale of
+  // the input's largest value.
+  const auto error_field = [](const Eigen::VectorXd& h, const Eigen::SparseMatrix<double>& P,
+                              const Eigen::VectorXd& h_in) -> Eigen::VectorXd {
+    return (h - P * h_in).cwiseAbs() / std::max(h_in.cwiseAbs().maxCoeff(), 1e-300);
+  };
 
   std::vector<std::string> decimated;
   json views = json::array(), spectra = json::array(), maps = json::array();
@@ -253,6 +257,8 @@ std::string render_report_html(const HtmlReport& r) {
     for (size_t j = 0; j < ts.size(); ++j) {
       f.emplace_back("hks" + std::to_string(j), hks_in[j]);
       f.emplace_back("hkserr" + std::to_string(j), zeros);
+      f.emplace_back("hksdiag" + std::to_string(j), diag_in[j]);
+      f.emplace_back("hksdiagerr" + std::to_string(j), zeros);
     }
     f.emplace_back("curv", mean_curvature(unit_in));
     f.emplace_back("dist", zeros);
@@ -283,10 +289,12 @@ std::string render_report_html(const HtmlReport& r) {
     for (size_t j = 0; j < ts.size(); ++j) {
       const Eigen::VectorXd h =
           heat_kernel_signature(e.coarse_values, e.coarse_vectors, mv.hks_reference, ts[j]);
-      const Eigen::VectorXd carried = mv.P * hks_in[j];
-      const double nj = std::max(hks_in[j].cwiseAbs().maxCoeff(), 1e-300);
       f.emplace_back("hks" + std::to_string(j), h);
-      f.emplace_back("hkserr" + std::to_string(j), (h - carried).cwiseAbs() / nj);
+      f.emplace_back("hkserr" + std::to_string(j), error_field(h, mv.P, hks_in[j]));
+      const Eigen::VectorXd d =
+          diagonal_heat_kernel_signature(e.coarse_values, e.coarse_vectors, ts[j]);
+      f.emplace_back("hksdiag" + std::to_string(j), d);
+      f.emplace_back("hksdiagerr" + std::to_string(j), error_field(d, mv.P, diag_in[j]));
     }
     f.emplace_back("curv", mean_curvature(unit_area_copy(mv.mesh)));
     const Eigen::MatrixXd on_input = mv.P * Eigen::MatrixXd(r.input.V);
@@ -379,10 +387,7 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
       heat_kernel_signature(html.fine.values, html.fine.vectors, html.hks_reference, html.hks_t);
   const Eigen::VectorXd h = heat_kernel_signature(view.eval.coarse_values, view.eval.coarse_vectors,
                                                   view.hks_reference, html.hks_t);
-  const Eigen::VectorXd carried = view.P * h_in;
-  const Eigen::VectorXd mass = barycentric_mass(unit_area_copy(output));
-  const double hks_err = std::sqrt(mass.dot((h - carried).cwiseAbs2()) /
-                                   std::max(mass.dot(carried.cwiseAbs2()), 1e-300));
+  const double hks_err = transfer_error(h, view.P, h_in, view.eval.coarse_mass);
   getrusage(RUSAGE_SELF, &usage);
   const json entry = {
       {"name", method},

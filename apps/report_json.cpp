@@ -33,7 +33,25 @@ json metrics_json(const SpectralEvaluation& e) {
           {"coarse_zero_eigenvalues", e.coarse_zero_eigenvalues},
           {"eig_rel_err_15", e.eig_rel_err_15},
           {"eig_rel_err_100", e.eig_rel_err_100},
-          {"cut_gap", std::isnan(e.cut_gap) ? json(nullptr) : json(e.cut_gap)}};
+          {"cut_gap", std::isnan(e.cut_gap) ? json(nullptr) : json(e.cut_gap)},
+          {"hks_diag_err", hks_diag_err_json(e)}};
+}
+
+json hks_diag_err_json(const SpectralEvaluation& e) {
+  json list = json::array();
+  for (const HksDiagonalError& h : e.hks_diag_err)
+    list.push_back({{"t", h.t}, {"err", std::isfinite(h.err) ? json(h.err) : json(nullptr)}});
+  return list;
+}
+
+std::string hks_diag_text(const SpectralEvaluation& e) {
+  std::string text;
+  char item[64];
+  for (const HksDiagonalError& h : e.hks_diag_err) {
+    std::snprintf(item, sizeof item, "%st=%g %.4g", text.empty() ? "" : "  ", h.t, h.err);
+    text += item;
+  }
+  return text;
 }
 
 std::string cut_note(const SpectralEvaluation& e) {

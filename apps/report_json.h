@@ -26,9 +26,18 @@ std::string json_text(const nlohmann::json& j, int indent = -1);
 /// Eigenvalues with round-off around each zero eigenvalue (one per component) set to 0.
 Eigen::VectorXd zero_round_off(Eigen::VectorXd values);
 
-/// The metrics of an evaluation as JSON: k_eval, CL, CD, levd15, eig_rel_err_15 and
-/// eig_rel_err_100 (the keys of `eval --json`, the simplify report and compare).
+/// The metrics of an evaluation as JSON: k_eval, CL, CD, levd15, eig_rel_err_15,
+/// eig_rel_err_100, cut_gap and hks_diag_err (the keys of `eval --json`, the simplify
+/// report and compare).
 nlohmann::json metrics_json(const SpectralEvaluation& e);
+
+/// SpectralEvaluation::hks_diag_err as JSON, the "hks_diag_err" of metrics_json(): a list,
+/// in the order of the times, of {"t": time, "err": relative error (null if not finite)}.
+nlohmann::json hks_diag_err_json(const SpectralEvaluation& e);
+
+/// The diagonal HKS errors on one line, "t=0.001 0.0123  t=0.01 0.00456  t=0.1 0.000789"
+/// ("" when none were computed).
+std::string hks_diag_text(const SpectralEvaluation& e);
 
 /// The sentence `eval`, `simplify` and the HTML report add when the functional map's cut
 /// splits a near-repeated pair of the input's eigenvalues (narrow_cut()); "" otherwise.

@@ -475,6 +475,8 @@ int run_simplify(SimplifyArgs& args) {
           "1-%d %.4g\n",
           e.CL, e.CD, e.k_used, e.k_levd_used, e.levd15, e.k_levd_used, e.eig_rel_err_15,
           e.compared, e.eig_rel_err_100);
+      if (!e.hks_diag_err.empty())
+        std::printf("diag. HKS rel. err. %s\n", hks_diag_text(e).c_str());
       print_cut_note(e);
       if (const std::string words = quality_words(e); !words.empty())
         std::printf("%s\n", words.c_str());

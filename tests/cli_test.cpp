@@ -90,6 +90,18 @@ TEST(Cli, EvalAgainstItselfWithIdentity) {
   EXPECT_LT(cd, 1e-8);
   for (const char* key : {"\"CL\"", "\"levd15\"", "\"eig_rel_err_15\"", "\"eig_rel_err_100\""})
     EXPECT_NE(r.out.find(key), std::string::npos) << key;
+  // The diagonal heat kernel signature errors: one {t, err} per default time, 0 here.
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("hks_diag_err").size(), 3u);
+  const double times[] = {0.001, 0.01, 0.1};
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(j["hks_diag_err"][i].at("t").get<double>(), times[i]);
+    EXPECT_LT(j["hks_diag_err"][i].at("err").get<double>(), 1e-8);
+  }
+  const CliRun text =
+      run("eval " + data("bunny.off") + " " + data("bunny.off") + " --P " + p + " --k 30");
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("diag. HKS rel. error (k=30): t=0.001 "), std::string::npos) << text.out;
 }
 
 TEST(Cli, EvalWithClosestPointProjection) {
@@ -549,6 +561,13 @@ TEST(Cli, EvaluationIsTheSameWithTheInputsEigenpairsComputedDuringTheRun) {
   for (const char* key : {"CL", "CD", "levd15", "eig_rel_err_15", "eig_rel_err_100", "cut_gap"}) {
     ASSERT_TRUE(metrics[0].contains(key)) << key;
     EXPECT_EQ(metrics[0][key].get<double>(), metrics[1][key].get<double>()) << key;
+  }
+  ASSERT_EQ(metrics[0].at("hks_diag_err").size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    const double err = metrics[0]["hks_diag_err"][i].at("err").get<double>();
+    EXPECT_GT(err, 0.0);
+    EXPECT_LT(err, 1.0);
+    EXPECT_EQ(err, metrics[1]["hks_diag_err"][i].at("err").get<double>());
   }
   EXPECT_GT(metrics[0]["CL"].get<double>(), 0.0);
 }

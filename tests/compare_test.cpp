@@ -74,6 +74,8 @@ TEST(Compare, BunnyWritesEveryFileAndPicture) {
       if (header_cells < 0) {
         header_cells = cells;
         EXPECT_NE(line.find("‖C‖_L"), std::string::npos) << line;
+        for (const char* column : {"HKS err", "HKS diag 0.001", "HKS diag 0.01", "HKS diag 0.1"})
+          EXPECT_NE(line.find(column), std::string::npos) << column;
       }
       EXPECT_EQ(cells, header_cells) << line;
       ++rows;
@@ -115,6 +117,15 @@ TEST(Compare, BunnyWritesEveryFileAndPicture) {
       EXPECT_EQ(e["k_eval"], 40);
       EXPECT_GT(e["CL"].get<double>(), 0.0);
       EXPECT_LT(e["eig_rel_err_15"].get<double>(), 0.2);
+      // The diagonal HKS errors at the default times, finite and positive (a coarser mesh).
+      ASSERT_EQ(e["hks_diag_err"].size(), 3u) << kind;
+      const double times[] = {0.001, 0.01, 0.1};
+      for (size_t j = 0; j < 3; ++j) {
+        EXPECT_EQ(e["hks_diag_err"][j]["t"].get<double>(), times[j]);
+        const double err = e["hks_diag_err"][j]["err"].get<double>();
+        EXPECT_GT(err, 0.0);
+        EXPECT_LT(err, 1.0);
+      }
     }
   }
   int pngs = 0;
