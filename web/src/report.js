@@ -40,17 +40,19 @@ function cssColor(table, s) {
 }
 
 // ---- the fields of the menu ------------------------------------------------------------
+// The fields at one of the heat kernel times (the slider).
+const HKS_KINDS = new Set(['hks', 'hkserr', 'hksdiag', 'hksdiagerr']);
 /** Field key for the menu state; eigenfunction and HKS fields take an index. */
 function fieldKey(kind, index) {
   if (kind === 'eig') return `eig${index}`;
-  if (kind === 'hks' || kind === 'hkserr') return `${kind}${index}`;
+  if (HKS_KINDS.has(kind)) return `${kind}${index}`;
   return kind;
 }
 const DIVERGING_KINDS = new Set(['eig', 'curv']);
 // Fields spanning orders of magnitude (the heat kernel decays away from its source):
 // coloured by log10, clamped at 1e-2 of the largest value over all views (below, the
 // truncated eigenbasis rings).
-const LOG_KINDS = new Set(['hks', 'hkserr']);
+const LOG_KINDS = new Set(['hks', 'hkserr', 'hksdiagerr']);
 
 /** The largest finite value of a field over all views. */
 function sharedMax(key) {
@@ -260,7 +262,7 @@ function buildControls() {
   const update = () => {
     const k = kind.value;
     document.getElementById('eig-box').style.display = k === 'eig' ? '' : 'none';
-    document.getElementById('hks-box').style.display = k === 'hks' || k === 'hkserr' ? '' : 'none';
+    document.getElementById('hks-box').style.display = HKS_KINDS.has(k) ? '' : 'none';
     hksLabel.textContent = `t = ${Number(data.hks.t[hks.value]).toPrecision(3)}`;
     document.getElementById('eig-label').textContent = `i = ${eig.value}`;
     applyField(k, k === 'eig' ? Number(eig.value) : Number(hks.value));

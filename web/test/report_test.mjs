@@ -122,6 +122,10 @@ async function checkReport(file, reportJson, expectFailed = []) {
   await canvasStats(page, 'hks');
   (await difference(page, 'eig', 'hks')).forEach((d, i) =>
     assert.ok(d > 2, `${file}: view ${i} unchanged by the colour field (${d})`));
+  await page.selectOption('#field', 'hksdiag');
+  await canvasStats(page, 'hksdiag');
+  (await difference(page, 'hks', 'hksdiag')).forEach((d, i) =>
+    assert.ok(d > 2, `${file}: view ${i} the same in the diagonal HKS (${d})`));
   await page.selectOption('#field', 'eig');
   await page.check('#wireframe');
   await canvasStats(page, 'wire');
@@ -206,6 +210,13 @@ function checkTable(best, report, file) {
     const low = Math.min(...values.map((r) => r[col]));
     const want = values.filter((r) => r[col] === low).map((r) => r.id).sort();
     assert.deepEqual((best[col] ?? []).sort(), want, `${file}: best of ${col}`);
+  }  // The diagonal HKS errors: one column per time, "hks_diag_err@<t>".
+  for (const {t} of rows[0].hks_diag_err ?? []) {
+    const err = (r) => r.hks_diag_err?.find((h) => h.t === t)?.err;
+    const values = rows.filter((r) => typeof err(r) === 'number');
+    const low = Math.min(...values.map(err));
+    const want = values.filter((r) => err(r) === low).map((r) => r.id).sort();
+    assert.deepEqual((best[`hks_diag_err@${t}`] ?? []).sort(), want, `${file}: best of HKS diag ${t}`);
   }
 }
 
