@@ -379,7 +379,11 @@ def evaluate(V, F, Vc, Fc, P=None, k=100, k_levd=15):
     defined at that scale; eigs() and heat_kernel_signature() use it too): a dict with
     CL and CD (||C||_L, ||C||_D over k_eval eigenvectors), levd15, eig_rel_err_15, eig_rel_err_100, cut_gap (the relative gap
     between the fine eigenvalues k_eval and k_eval + 1; below 0.25 / k_eval the cut splits
-    a near-repeated pair and CL, CD hinge on it), both spectra (unit area,
+    a near-repeated pair and CL, CD hinge on it), hks_diag_err (a list of {"t", "err"}
+    for t = 0.001, 0.01, 0.1: the relative error ||h~ - P h||_M~ / ||P h||_M~ of the
+    diagonal heat kernel signature h(x) = sum_i exp(-lambda_i t) phi_i(x)^2 over the
+    first k_eval eigenpairs of each mesh, M~ the coarse mass; heat_kernel_signature()
+    with reference None is that h), both spectra (unit area,
     zero round-off removed) and the counts, plus "C", the k_eval x k_eval functional map
     (numpy; rows: coarse basis, columns: fine basis). P: the coarse x fine projection
     (sparse or dense; None: the closest-point projection, as the CLI without --P); a P

@@ -240,9 +240,31 @@ def test_evaluate_identity_is_perfect(sphere):
     assert e["levd15"] == 0 and e["eig_rel_err_100"] == 0
     assert e["fine_eigenvalues"] == e["coarse_eigenvalues"]
     assert e["cut_gap"] < 1e-3  # k 20 cuts the sphere's nine-fold eigenvalue (17-25)
+    assert [h["t"] for h in e["hks_diag_err"]] == [0.001, 0.01, 0.1]
+    assert all(0 <= h["err"] < 1e-8 for h in e["hks_diag_err"])
     assert np.abs(np.abs(np.diag(e["C"])) - 1).max() < 0.05 or e["CD"] < 1e-6
     with pytest.raises(specsimp.InputError):
         specsimp.evaluate(V, F, V, F, P[:10], k=20)
+
+
+def test_evaluate_diagonal_hks_error_is_its_definition(bunny):
+    # hks_diag_err = ||h~ - P h||_M~ / ||P h||_M~ for the diagonal HKS of each unit-area
+    # mesh over its first k eigenpairs (evaluate solves k + 1 of each, for cut_gap).
+    V, F = bunny
+    r = specsimp.simplify(V, F, target=600, evaluate=False)
+    k = 40
+    e = specsimp.evaluate(V, F, r.V, r.F, r.P, k=k)
+    fine, coarse = specsimp.eigs(V, F, k + 1), specsimp.eigs(r.V, r.F, k + 1)
+    _, Mc = specsimp.laplacian(r.V, r.F)
+    m = Mc.diagonal()
+    for h in e["hks_diag_err"]:
+        hf = specsimp.heat_kernel_signature(V, F, h["t"], eig=(fine[0][:k], fine[1][:, :k]))
+        hc = specsimp.heat_kernel_signature(r.V, r.F, h["t"],
+                                            eig=(coarse[0][:k], coarse[1][:, :k]))
+        carried = r.P @ hf
+        want = np.sqrt(m @ (hc - carried) ** 2 / (m @ carried ** 2))
+        assert np.isfinite(h["err"]) and 0 < h["err"] < 1
+        assert h["err"] == pytest.approx(want, rel=1e-6), h["t"]
 
 
 def test_heat_kernel_signature(sphere):
