@@ -6,6 +6,10 @@ usage: summarize_compare.py WORK_DIR[:WORK_DIR...] OUT.md "COMMAND" [TITLE]
 Reads WORK_DIR/*/report.json (one per mesh) and writes, per mesh, one row per method
 with both P kinds, plus which method is best on each metric (closest-point P, the one
 every method has).
+
+After "HKS err" (the single-source heat kernel signature's error) come the diagonal HKS
+errors, one column "HKS diag t" per time of the reports' "hks_diag_err" (absent from
+reports of specsimp before it, whose tables then have no such columns).
 """
 import datetime
 import json
@@ -15,6 +19,20 @@ import sys
 
 METRICS = [("CL", "‖C‖_L"), ("CD", "‖C‖_D"), ("levd15", "L_evd 1-15"),
            ("eig_rel_err_15", "err 1-15"), ("eig_rel_err_100", "err 1-100")]
+
+
+def diag_times(report):
+    """The times of the diagonal HKS errors of a report (its first evaluated method's)."""
+    for m in report["methods"]:
+        if "metrics" in m:
+            return [h["t"] for h in m["metrics"]["closest"].get("hks_diag_err", [])]
+    return []
+
+
+def diag_errors(e, times):
+    """{t: err} of one evaluation's diagonal HKS errors at the given times."""
+    have = {h["t"]: h["err"] for h in e.get("hks_diag_err", [])}
+    return [have.get(t) for t in times]
 
 
 def machine():
@@ -61,10 +79,28 @@ def main():
     wins = {}
     for r in reports:
         name = pathlib.Path(r["input"]["file"]).stem
+        times = diag_times(r)
         lines += [f"## {name}: {r['input']['vertices']} -> {r['target']} vertices", "",
                   "| method | vertices | wall s | cpu s | peak MB | P | " +
-                  " | ".join(m[1] for m in METRICS) + " | HKS err |",
-                  "|---" * (7 + len(METRICS)) + "|"]
+                  " | ".join(m[1] for m in METRICS) + " | HKS err |" +
+                  "".join(f" HKS diag {t:g} |" for t in times),
+                  "|---" * (7 + len(METRICS) + len(times)) + "|"]
+        best_diag = {}  # t: (err, method), closest-point P
+        for m in r["methods"]:
+            if "metrics" in m:
+                for t, v in zip(times, diag_errors(m["metrics"]["closest"], times)):
+                    if v is not None and (t not in best_diag or v < best_diag[t][0]):
+                        best_diag[t] = (v, m["name"])
+
+        def diag_cells(m, kind):
+            cells = []
+            for t, v in zip(times, diag_errors(m["metrics"][kind], times)):
+                text = "" if v is None else f"{v:.3g}"
+                if v is not None and kind == "closest" and best_diag[t][1] == m["name"]:
+                    text = f"**{text}**"
+                cells.append(f" {text} |")
+            return "".join(cells)
+
         best = {}
         for m in r["methods"]:
             if "metrics" in m:
@@ -82,7 +118,8 @@ def main():
             if "metrics" not in m:
                 lines.append(f"| {m['name']} | failed | {m['wall_seconds']:.2f} | "
                              f"{m.get('cpu_seconds', float('nan')):.2f} | "
-                             f"{m['peak_mb']:.0f} | | " + " | " * len(METRICS) + m["message"] + " |")
+                             f"{m['peak_mb']:.0f} | | " + " | " * len(METRICS) + m["message"] + " |" +
+                             " |" * len(times))
                 continue
             for kind in ("own", "closest"):
                 e = m["metrics"][kind]
@@ -90,7 +127,7 @@ def main():
                              f"{m.get('cpu_seconds', float('nan')):.2f} | "
                              f"{m['peak_mb']:.0f} | {kind} | " +
                              " | ".join(cell(m, kind, k) for k, _ in METRICS) +
-                             f" | {m['hks_rel_err']:.3g} |")
+                             f" | {m['hks_rel_err']:.3g} |" + diag_cells(m, kind))
         walls = {m["name"]: m["wall_seconds"] for m in r["methods"]}
         cpus = {m["name"]: m["cpu_seconds"] for m in r["methods"] if "cpu_seconds" in m}
         if "qem" in cpus and cpus["qem"] > 0:
@@ -103,6 +140,9 @@ def main():
             lines += ["", f"fast / lowpass wall time: {walls['fast'] / walls['lowpass']:.2f}"]
         lines += ["", "Best (closest-point P): " +
                   ", ".join(f"{label} {best[k][1]}" for k, label in METRICS if k in best), ""]
+        if best_diag:
+            lines += ["Best diagonal HKS (closest-point P): " +
+                      ", ".join(f"t={t:g} {best_diag[t][1]}" for t in times if t in best_diag), ""]
         # compare's note on a near-repeated pair of input eigenvalues at the cut
         # (narrow_cut(), metrics.h); older reports have none.
         if r.get("cut_note"):
