@@ -235,18 +235,11 @@ std::string render_report_html(const HtmlReport& r) {
   const std::vector<double> ts = hks_times(r.hks_t);
   const int m = std::min<int>(kReportEigenfunctions, static_cast<int>(r.fine.values.size()));
   const Mesh unit_in = unit_area_copy(r.input);
-  const double scale_in = std::sqrt(std::max(surface_area(r.input), 1e-300));
   std::vector<Eigen::VectorXd> hks_in, diag_in;
   for (double t : ts) {
     hks_in.push_back(heat_kernel_signature(r.fine.values, r.fine.vectors, r.hks_reference, t));
     diag_in.push_back(diagonal_heat_kernel_signature(r.fine.values, r.fine.vectors, t));
   }
-  // A coarse field's per-vertex error against the input's carried by P, on the scale of
-  // the input's largest value.
-  const auto error_field = [](const Eigen::VectorXd& h, const Eigen::SparseMatrix<double>& P,
-                              const Eigen::VectorXd& h_in) -> Eigen::VectorXd {
-    return (h - P * h_in).cwiseAbs() / std::max(h_in.cwiseAbs().maxCoeff(), 1e-300);
-  };
 
   std::vector<std::string> decimated;
   json views = json::array(), spectra = json::array(), maps = json::array();
@@ -290,15 +283,14 @@ std::string render_report_html(const HtmlReport& r) {
       const Eigen::VectorXd h =
           heat_kernel_signature(e.coarse_values, e.coarse_vectors, mv.hks_reference, ts[j]);
       f.emplace_back("hks" + std::to_string(j), h);
-      f.emplace_back("hkserr" + std::to_string(j), error_field(h, mv.P, hks_in[j]));
+      f.emplace_back("hkserr" + std::to_string(j), transfer_error_field(h, mv.P, hks_in[j]));
       const Eigen::VectorXd d =
           diagonal_heat_kernel_signature(e.coarse_values, e.coarse_vectors, ts[j]);
       f.emplace_back("hksdiag" + std::to_string(j), d);
-      f.emplace_back("hksdiagerr" + std::to_string(j), error_field(d, mv.P, diag_in[j]));
+      f.emplace_back("hksdiagerr" + std::to_string(j), transfer_error_field(d, mv.P, diag_in[j]));
     }
     f.emplace_back("curv", mean_curvature(unit_area_copy(mv.mesh)));
-    const Eigen::MatrixXd on_input = mv.P * Eigen::MatrixXd(r.input.V);
-    f.emplace_back("dist", (Eigen::MatrixXd(mv.mesh.V) - on_input).rowwise().norm() / scale_in);
+    f.emplace_back("dist", projection_distances(r.input, mv.mesh, mv.P));
     views.push_back(
         view_json(mv.name, mv.name + " (" + std::to_string(mv.mesh.num_vertices()) + " vertices)",
                   mv.mesh, f, decimated));

@@ -215,6 +215,31 @@ TEST(Metrics, TransferErrorHandComputed) {
   EXPECT_EQ(transfer_error(Eigen::VectorXd::Zero(2), P, Eigen::VectorXd::Zero(3), m), 0.0);
   EXPECT_THROW(transfer_error(g, P, g, m), InputError);
   EXPECT_THROW(transfer_error(g, P, f, f), InputError);
+  // Per vertex, on the fine field's scale (max |f| = 2): |g - P f| / 2 = (0, 0.5).
+  const Eigen::VectorXd field = transfer_error_field(g, P, f);
+  EXPECT_EQ(field[0], 0.0);
+  EXPECT_NEAR(field[1], 0.5, 1e-15);
+  EXPECT_THROW(transfer_error_field(f, P, f), InputError);
+}
+
+TEST(Metrics, ProjectionDistancesAreOnTheUnitAreaScale) {
+  // A unit square (two triangles) and a coarse "mesh" of its corners lifted by 0.5: the
+  // identity-like P puts each on its corner, 0.5 away; scaled by 3, still 0.5.
+  Mesh square;
+  square.V.resize(4, 3);
+  square.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
+  square.F.resize(2, 3);
+  square.F << 0, 1, 2, 0, 2, 3;
+  Mesh lifted = square;
+  lifted.V.col(2).setConstant(0.5);
+  Eigen::SparseMatrix<double> I(4, 4);
+  I.setIdentity();
+  EXPECT_LT((projection_distances(square, lifted, I).array() - 0.5).abs().maxCoeff(), 1e-15);
+  square.V *= 3.0;
+  lifted.V *= 3.0;
+  EXPECT_LT((projection_distances(square, lifted, I).array() - 0.5).abs().maxCoeff(), 1e-15);
+  EXPECT_EQ(projection_distances(square, square, I).maxCoeff(), 0.0);
+  EXPECT_THROW(projection_distances(square, lifted, Eigen::SparseMatrix<double>(3, 4)), InputError);
 }
 
 TEST(Metrics, DiagonalHksErrorIsZeroForTheIdentity) {

@@ -163,6 +163,20 @@ Eigen::VectorXd diagonal_heat_kernel_signature(const Eigen::VectorXd& values,
 double transfer_error(const Eigen::VectorXd& coarse_field, const Eigen::SparseMatrix<double>& P,
                       const Eigen::VectorXd& fine_field, const Eigen::VectorXd& coarse_mass);
 
+/// The per-vertex error of a fine field carried by P: |g - P f| / max |f| at every coarse
+/// vertex (transfer_error()'s integrand on the fine field's scale; the HTML report's HKS
+/// error fields). Throws InputError for mismatched sizes.
+Eigen::VectorXd transfer_error_field(const Eigen::VectorXd& coarse_field,
+                                     const Eigen::SparseMatrix<double>& P,
+                                     const Eigen::VectorXd& fine_field);
+
+/// The distance of every coarse vertex from the fine point P puts it on:
+/// |v~_i - (P V)_i| / sqrt(area of fine), the unit-area fine mesh's scale (0 for P's own
+/// vertices, the closest-point P's distances to the surface). Throws InputError for a P
+/// of another shape.
+Eigen::VectorXd projection_distances(const Mesh& fine, const Mesh& coarse,
+                                     const Eigen::SparseMatrix<double>& P);
+
 /// Unit-area copy of a mesh (surface area 1, so tr(M) = 1).
 Mesh unit_area_copy(const Mesh& mesh);
 

@@ -179,15 +179,40 @@ Eigen::VectorXd diagonal_heat_kernel_signature(const Eigen::VectorXd& values,
   return vectors.cwiseAbs2() * weights;
 }
 
+namespace {
+
+/// Throws InputError unless P (coarse by fine) fits the fields (and the mass).
+void check_transfer(const Eigen::SparseMatrix<double>& P, const Eigen::VectorXd& coarse_field,
+                    const Eigen::VectorXd& fine_field, Eigen::Index mass_size) {
+  if (P.rows() != coarse_field.size() || P.cols() != fine_field.size() ||
+      mass_size != coarse_field.size())
+    throw InputError(
+        "transfer error: P is " + std::to_string(P.rows()) + " x " + std::to_string(P.cols()) +
+        ", the fields and the mass have " + std::to_string(coarse_field.size()) + ", " +
+        std::to_string(fine_field.size()) + " and " + std::to_string(mass_size) + " values");
+}
+
+}  // namespace
+
+Eigen::VectorXd transfer_error_field(const Eigen::VectorXd& coarse_field,
+                                     const Eigen::SparseMatrix<double>& P,
+                                     const Eigen::VectorXd& fine_field) {
+  check_transfer(P, coarse_field, fine_field, coarse_field.size());
+  const double scale = fine_field.size() ? fine_field.cwiseAbs().maxCoeff() : 0.0;
+  return (coarse_field - P * fine_field).cwiseAbs() / std::max(scale, 1e-300);
+}
+
+Eigen::VectorXd projection_distances(const Mesh& fine, const Mesh& coarse,
+                                     const Eigen::SparseMatrix<double>& P) {
+  check_projection(P, coarse.num_vertices(), fine.num_vertices());
+  const Eigen::MatrixXd on_fine = P * Eigen::MatrixXd(fine.V);
+  return (Eigen::MatrixXd(coarse.V) - on_fine).rowwise().norm() /
+         std::sqrt(std::max(surface_area(fine), 1e-300));
+}
+
 double transfer_error(const Eigen::VectorXd& coarse_field, const Eigen::SparseMatrix<double>& P,
                       const Eigen::VectorXd& fine_field, const Eigen::VectorXd& coarse_mass) {
-  if (P.rows() != coarse_field.size() || P.cols() != fine_field.size() ||
-      coarse_mass.size() != coarse_field.size())
-    throw InputError("transfer error: P is " + std::to_string(P.rows()) + " x " +
-                     std::to_string(P.cols()) + ", the fields and the mass have " +
-                     std::to_string(coarse_field.size()) + ", " +
-                     std::to_string(fine_field.size()) + " and " +
-                     std::to_string(coarse_mass.size()) + " values");
+  check_transfer(P, coarse_field, fine_field, coarse_mass.size());
   const Eigen::VectorXd carried = P * fine_field;
   return std::sqrt(coarse_mass.dot((coarse_field - carried).cwiseAbs2()) /
                    std::max(coarse_mass.dot(carried.cwiseAbs2()), 1e-300));
