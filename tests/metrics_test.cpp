@@ -225,11 +225,7 @@ TEST(Metrics, TransferErrorHandComputed) {
 TEST(Metrics, ProjectionDistancesAreOnTheUnitAreaScale) {
   // A unit square (two triangles) and a coarse "mesh" of its corners lifted by 0.5: the
   // identity-like P puts each on its corner, 0.5 away; scaled by 3, still 0.5.
-  Mesh square;
-  square.V.resize(4, 3);
-  square.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
-  square.F.resize(2, 3);
-  square.F << 0, 1, 2, 0, 2, 3;
+  Mesh square = test::grid(1, 1);
   Mesh lifted = square;
   lifted.V.col(2).setConstant(0.5);
   Eigen::SparseMatrix<double> I(4, 4);
