@@ -168,21 +168,24 @@ Lower is better in every column; 0 is a perfect copy of the input's spectrum.
   descriptors rest on. **err 1-100**: the mean relative error up to k_eval, mostly the
   higher frequencies, where a coarse mesh must lose most.
 - **HKS err**: the relative difference between the output's heat kernel signature and
-  the input's carried over by P (t as above).
+  the input's carried over by P (t as above). It starts from one vertex (by
+  default a tip, the farthest from the centroid) and weighs the output near it most; HKS
+  diag weighs every vertex alike.
 - **HKS diag t**: the same relative M̃-norm error, ‖h̃ − P h‖ / ‖P h‖, for the diagonal
   heat kernel signature h(x) = k_t(x, x) = Σᵢ exp(−λᵢ t) φᵢ(x)² at every vertex (the
   classic HKS descriptor; eigenpairs 1-k_eval of each mesh, through the row's P) at
   t = 0.001, 0.01, 0.1: small, middle and large scales.
 - `own` and `closest` differ only in P; the eigenvalue columns do not depend on it.
 
-Typical values (unit area, closest-point P, k_eval 100; bench/results/quality-thesis.md):
+Typical values (unit area, closest-point P, k_eval 100; bench/results/quality-thesis.md,
+bench/results/hks-diag.md):
 
-| mesh | method | ‖C‖_L | ‖C‖_D | L_evd 1-15 | err 1-15 | err 1-100 |
-|---|---|---|---|---|---|---|
-| bunny 3,485 -> 600 | fast | 67 | 1.7 | 0.00011 | 0.0033 | 0.028 |
-| bunny 3,485 -> 600 | qem | 123 | 2.4 | 0.0028 | 0.015 | 0.079 |
-| camel 9,757 -> 800 | fast | 62 | 1.4 | 0.000017 | 0.0015 | 0.026 |
-| camel 9,757 -> 800 | qem | 137 | 3.2 | 0.0071 | 0.033 | 0.054 |
+| mesh | method | ‖C‖_L | ‖C‖_D | L_evd 1-15 | err 1-15 | err 1-100 | HKS diag 0.01 |
+|---|---|---|---|---|---|---|---|
+| bunny 3,485 -> 600 | fast | 67 | 1.7 | 0.00011 | 0.0033 | 0.028 | 0.030 |
+| bunny 3,485 -> 600 | qem | 123 | 2.4 | 0.0028 | 0.015 | 0.079 | 0.050 |
+| camel 9,757 -> 800 | fast | 62 | 1.4 | 0.000017 | 0.0015 | 0.026 | 0.024 |
+| camel 9,757 -> 800 | qem | 137 | 3.2 | 0.0071 | 0.033 | 0.054 | 0.061 |
 
 Pictures: `fmap_*.png` show C (red positive, blue negative; a good map is a diagonal
 band, a blurred or broken band is where the spectra part); `eigenvalues.png` the first
