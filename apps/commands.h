@@ -117,7 +117,7 @@ struct CompareArgs {
   std::string input;
   std::string out_dir;
   int target = 0;
-  std::vector<std::string> methods = {"fast", "partition", "qem", "lowpass", "uniform"};
+  std::vector<std::string> methods = {"fast", "exact", "qem", "lowpass", "uniform"};
   bool methods_given = false;  ///< --methods was on the command line
   int k_eval = 100;
   int threads = 0;
@@ -130,7 +130,7 @@ struct CompareArgs {
   bool overwrite = false;           ///< --overwrite: write into a directory that is not compare's
 };
 
-/// Inputs above this size leave the thesis engine (`partition`, one eigensolve per trial
+/// Inputs above this size leave the thesis engine (`exact`, one eigensolve per trial
 /// collapse) out of compare's default methods: it takes ~95 s on 3,485 -> 600 vertices
 /// and grows with the size; --methods can still ask for it.
 inline constexpr Index kExactDefaultMaxVertices = 5000;

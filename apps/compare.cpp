@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `specsimp compare`: every method side by side on one input (issue 4).
+// `specsimp compare`: every method side by side on one input.
 #include "commands.h"
 #include "hks_colors.h"
 #include "progress_line.h"
@@ -168,17 +168,18 @@ Lower is better in every column; 0 is a perfect copy of the input's spectrum.
   descriptors rest on. **err 1-100**: the mean relative error up to k_eval, mostly the
   higher frequencies, where a coarse mesh must lose most.
 - **HKS err**: the relative difference between the output's heat kernel signature and
-  the input's carried over by P (t as above).
+  the input's carried over by P (t as above). It starts from one vertex (by
+  default a tip, the farthest from the centroid) and weighs the output near it most; HKS
+  diag weighs every vertex alike.
+- **HKS diag t**: the same relative M̃-norm error, ‖h̃ − P h‖ / ‖P h‖, for the diagonal
+  heat kernel signature h(x) = k_t(x, x) = Σᵢ exp(−λᵢ t) φᵢ(x)² at every vertex (the
+  classic HKS descriptor; eigenpairs 1-k_eval of each mesh, through the row's P) at
+  t = 0.001, 0.01, 0.1: small, middle and large scales.
 - `own` and `closest` differ only in P; the eigenvalue columns do not depend on it.
 
-Typical values (unit area, closest-point P, k_eval 100; bench/results/quality-thesis.md):
-
-| mesh | method | ‖C‖_L | ‖C‖_D | L_evd 1-15 | err 1-15 | err 1-100 |
-|---|---|---|---|---|---|---|
-| bunny 3,485 -> 600 | fast | 67 | 1.7 | 0.00011 | 0.0033 | 0.028 |
-| bunny 3,485 -> 600 | qem | 123 | 2.4 | 0.0028 | 0.015 | 0.079 |
-| camel 9,757 -> 800 | fast | 62 | 1.4 | 0.000017 | 0.0015 | 0.026 |
-| camel 9,757 -> 800 | qem | 137 | 3.2 | 0.0071 | 0.033 | 0.054 |
+What values to expect of each method on meshes of several kinds (unit area, closest-point
+P, k_eval 100) is tabulated in the specsimp sources, bench/results/quality-*.md and
+bench/results/hks-diag.md.
 
 Pictures: `fmap_*.png` show C (red positive, blue negative; a good map is a diagonal
 band, a blurred or broken band is where the spectra part); `eigenvalues.png` the first
@@ -207,6 +208,19 @@ std::string markdown_text(const std::string& text) {
   return out;
 }
 
+/// The times of the diagonal HKS errors in a report's first evaluated method (every
+/// method's evaluation has the same).
+std::vector<double> hks_diag_times(const json& report) {
+  std::vector<double> times;
+  for (const json& m : report["methods"]) {
+    if (!m.contains("metrics")) continue;
+    for (const json& h : m["metrics"]["closest"].value("hks_diag_err", json::array()))
+      times.push_back(h["t"].get<double>());
+    break;
+  }
+  return times;
+}
+
 std::string markdown_report(const CompareArgs& args, const json& report) {
   std::ostringstream md;
   md << "# specsimp compare: " << markdown_text(fs::path(args.input).filename().string()) << " ("
@@ -217,17 +231,25 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
         "`own` is the method's own P (tracked through its collapses), `closest` the "
         "closest-point P. HKS error: relative M~-norm difference between the output's heat "
         "kernel signature and the input's carried by the closest-point P (t = "
-     << args.hks_t << ").\n\n";
-  md << "| method | vertices | wall s | cpu s | peak MB | P | ‖C‖_L | ‖C‖_D | L_evd 1-15 | err 1-15 "
-        "| err 1-100 | HKS err |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << args.hks_t
+     << "); HKS diag t: the same error for the diagonal signature k_t(x, x) of every vertex "
+        "(eigenpairs 1-k_eval), with the row's P.\n\n";
+  const std::vector<double> diag_times = hks_diag_times(report);
+  md << "| method | vertices | wall s | cpu s | peak MB | P | ‖C‖_L | ‖C‖_D | L_evd 1-15 "
+        "| err 1-15 | err 1-100 | HKS err |";
+  for (double t : diag_times) md << " HKS diag " << fmt(t, "%g") << " |";
+  md << "\n|---|---|---|---|---|---|---|---|---|---|---|---|";
+  for (size_t i = 0; i < diag_times.size(); ++i) md << "---|";
+  md << "\n";
   for (const json& m : report["methods"]) {
     if (!m.contains("metrics")) {
       md << "| " << m["name"].get<std::string>() << " | failed | "
          << fmt(m["wall_seconds"].get<double>(), "%.2f") << " | "
          << fmt(m["cpu_seconds"].get<double>(), "%.2f") << " | "
          << fmt(m["peak_mb"].get<double>(), "%.0f") << " | | | | | | | "
-         << markdown_text(m["message"].get<std::string>()) << " |\n";
+         << markdown_text(m["message"].get<std::string>()) << " |";
+      for (size_t i = 0; i < diag_times.size(); ++i) md << " |";
+      md << "\n";
       continue;
     }
     for (const char* kind : {"own", "closest"}) {
@@ -239,7 +261,10 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
          << fmt(e["CL"].get<double>()) << " | " << fmt(e["CD"].get<double>()) << " | "
          << fmt(e["levd15"].get<double>()) << " | " << fmt(e["eig_rel_err_15"].get<double>())
          << " | " << fmt(e["eig_rel_err_100"].get<double>()) << " | "
-         << fmt(m["hks_rel_err"].get<double>()) << " |\n";
+         << fmt(m["hks_rel_err"].get<double>()) << " |";
+      for (const json& h : e.value("hks_diag_err", json::array()))
+        md << " " << (h["err"].is_number() ? fmt(h["err"].get<double>()) : "") << " |";
+      md << "\n";
     }
   }
   if (report.contains("cut_note") && report["cut_note"].is_string())
@@ -279,9 +304,12 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {
   std::string names;
   for (const std::string& n : method_names()) names += (names.empty() ? "" : ", ") + n;
   cmd->add_option("--methods", args.methods,
-                  "Comma-separated: " + names + " (default: all; partition only up to " +
+                  "Comma-separated: " + names + " (default: all; exact only up to " +
                       std::to_string(kExactDefaultMaxVertices) + " input vertices)")
       ->delimiter(',')
+      ->transform([](const std::string& m) {  // the exact engine's former name
+        return std::string(m == "partition" ? "exact" : m);
+      })
       ->check(CLI::IsMember(method_names()))
       ->each([&args](const std::string&) { args.methods_given = true; });
   cmd->add_flag("--repair", args.repair,
@@ -292,7 +320,7 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {
                 "--drop-nonorientable)");
   cmd->add_option("--out", args.out_dir, "Output directory (created if missing)")->required();
   cmd->add_option("--k-eval", args.k_eval, "Eigenvectors in the functional maps")
-      ->check(integer_in(2, 2000));
+      ->check(integer_in(2, kMaxEvalK));
   cmd->add_option("--threads", args.threads, "Worker threads per method (0: all cores)")
       ->check(integer_in(0, 1024));
   cmd->add_option("--hks-t", args.hks_t, "Heat kernel time on the unit-area meshes")
@@ -359,12 +387,12 @@ int run_compare(const CompareArgs& args) {
   std::vector<std::string> methods;  // in the given order, each once
   for (const std::string& m : args.methods) {
     if (std::find(methods.begin(), methods.end(), m) != methods.end()) continue;
-    if (m == "partition" && !args.methods_given && n0 > kExactDefaultMaxVertices) {
+    if (m == "exact" && !args.methods_given && n0 > kExactDefaultMaxVertices) {
       if (!args.quiet)
-        line.print("compare: the thesis engine (partition) is left out above " +
+        line.print("compare: the thesis engine (exact) is left out above " +
                    std::to_string(kExactDefaultMaxVertices) +
-                   " vertices (one eigensolve per trial collapse: ~95 s for 3,485 -> 600); ask "
-                   "for it with --methods");
+                   " vertices (one eigensolve per trial collapse: minutes); ask for it with "
+                   "--methods");
       continue;
     }
     methods.push_back(m);
@@ -480,10 +508,7 @@ int run_compare(const CompareArgs& args) {
       const Eigen::MatrixXd rgb = hks_colors(hks_scale_in, hks);
       write_mesh((out / ("hks_" + method + ".ply")).string(), coarse, &rgb);
     }
-    const Eigen::VectorXd carried = P_cp * hks_in;
-    const Eigen::VectorXd mass = barycentric_mass(unit_area_copy(coarse));
-    const double hks_err = std::sqrt(mass.dot((hks - carried).cwiseAbs2()) /
-                                     std::max(mass.dot(carried.cwiseAbs2()), 1e-300));
+    const double hks_err = transfer_error(hks, P_cp, hks_in, e_cp.coarse_mass);
 
     json simplify_report;
     std::ifstream(dir / "simplify.json") >> simplify_report;

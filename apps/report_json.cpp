@@ -19,6 +19,16 @@ std::string json_text(const nlohmann::json& j, int indent) {
 
 json metrics_json(const SpectralEvaluation& e) { return json::parse(evaluation_metrics_json(e)); }
 
+std::string hks_diag_text(const SpectralEvaluation& e) {
+  std::string text;
+  char item[64];
+  for (const HksDiagonalError& h : e.hks_diag_err) {
+    std::snprintf(item, sizeof item, "%st=%g %.4g", text.empty() ? "" : "  ", h.t, h.err);
+    text += item;
+  }
+  return text;
+}
+
 std::string cut_note(const SpectralEvaluation& e) {
   if (!narrow_cut(e)) return "";
   char text[320];

@@ -22,9 +22,13 @@ inline std::vector<double> to_vector(const Eigen::VectorXd& v) {
 /// so writing a report never fails on a path.
 std::string json_text(const nlohmann::json& j, int indent = -1);
 
-/// The metrics of an evaluation as JSON: k_eval, CL, CD, levd15, eig_rel_err_15 and
-/// eig_rel_err_100 (the keys of `eval --json`, the simplify report and compare).
+/// The metrics of an evaluation as JSON (evaluation_metrics_json()): the keys of
+/// `eval --json`, the simplify report and compare.
 nlohmann::json metrics_json(const SpectralEvaluation& e);
+
+/// The diagonal HKS errors on one line, "t=0.001 0.0123  t=0.01 0.00456  t=0.1 0.000789"
+/// ("" when none were computed).
+std::string hks_diag_text(const SpectralEvaluation& e);
 
 /// The sentence `eval`, `simplify` and the HTML report add when the functional map's cut
 /// splits a near-repeated pair of the input's eigenvalues (narrow_cut()); "" otherwise.

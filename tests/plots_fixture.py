@@ -133,7 +133,7 @@ def make_synthetic(root):
     """Input torus (1152 v) and three coarser tori; "uniform" has no own P; HKS
     with a large dynamic range (log colour scale)."""
     methods = [
-        {"name": "partition", "mesh": torus(24, 12), "own": True,
+        {"name": "exact", "mesh": torus(24, 12), "own": True,
          "distortion": 0.02, "noise": 0.1},
         {"name": "qem", "mesh": torus(20, 10), "own": True,
          "distortion": 0.2, "noise": 0.4},

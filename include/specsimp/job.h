@@ -80,7 +80,8 @@ std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJob
 
 /// The metrics of an evaluation as one JSON object (compact): k_eval, CL, CD, levd15,
 /// k_levd, compared_eigenvalues, the zero counts, eig_rel_err_15, eig_rel_err_100,
-/// cut_gap (null when unknown). The "metrics" of the report and of compare.
+/// cut_gap (null when unknown), hks_diag_err (a list of {"t", "err"}, in the order of
+/// EvaluationOptions::hks_times). The "metrics" of the report and of compare.
 std::string evaluation_metrics_json(const SpectralEvaluation& e);
 
 /// Eigenvalues with the round-off around each zero eigenvalue (one per component) set to 0.

@@ -29,6 +29,15 @@ json option_json(const std::optional<OptionValue>& value) {
   return std::visit([](const auto& v) { return json(v); }, *value);
 }
 
+/// SpectralEvaluation::hks_diag_err: a list, in the order of the times, of {"t": time,
+/// "err": relative error (null if not finite)}.
+json hks_diag_err_object(const SpectralEvaluation& e) {
+  json list = json::array();
+  for (const HksDiagonalError& h : e.hks_diag_err)
+    list.push_back({{"t", h.t}, {"err", std::isfinite(h.err) ? json(h.err) : json(nullptr)}});
+  return list;
+}
+
 json metrics_object(const SpectralEvaluation& e) {
   return {{"k_eval", e.k_used},
           {"CL", e.CL},
@@ -40,7 +49,8 @@ json metrics_object(const SpectralEvaluation& e) {
           {"coarse_zero_eigenvalues", e.coarse_zero_eigenvalues},
           {"eig_rel_err_15", e.eig_rel_err_15},
           {"eig_rel_err_100", e.eig_rel_err_100},
-          {"cut_gap", std::isnan(e.cut_gap) ? json(nullptr) : json(e.cut_gap)}};
+          {"cut_gap", std::isnan(e.cut_gap) ? json(nullptr) : json(e.cut_gap)},
+          {"hks_diag_err", hks_diag_err_object(e)}};
 }
 
 json plan_object(const SimplifyPlan& plan) {

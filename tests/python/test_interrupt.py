@@ -22,7 +22,7 @@ CHILD = textwrap.dedent("""
             print("started", flush=True)
     t0 = time.monotonic()
     try:
-        specsimp.simplify(V, F, target=300, method="partition", evaluate=False,
+        specsimp.simplify(V, F, target=300, method="exact", evaluate=False,
                           progress=progress)
     except KeyboardInterrupt:
         print("interrupted", flush=True)
