@@ -226,8 +226,11 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
   md << "# specsimp compare: " << markdown_text(fs::path(args.input).filename().string()) << " ("
      << report["input"]["vertices"].get<int>() << " vertices) -> " << args.target
      << " vertices\n\n";
+  const std::string first = "1-" + std::to_string(EvaluationOptions{}.k_levd),
+                    all = "1-" + std::to_string(args.k_eval);
   md << "Metrics with k_eval " << args.k_eval
-     << " on unit-area meshes (tr M = 1); L_evd and the first error over eigenvalues 1-15. "
+     << " on unit-area meshes (tr M = 1); L_evd and the first error over eigenvalues " << first
+     << ". "
         "`own` is the method's own P (tracked through its collapses), `closest` the "
         "closest-point P. HKS error: relative M~-norm difference between the output's heat "
         "kernel signature and the input's carried by the closest-point P (t = "
@@ -235,8 +238,8 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
      << "); HKS diag t: the same error for the diagonal signature k_t(x, x) of every vertex "
         "(eigenpairs 1-k_eval), with the row's P.\n\n";
   const std::vector<double> diag_times = hks_diag_times(report);
-  md << "| method | vertices | wall s | cpu s | peak MB | P | ‖C‖_L | ‖C‖_D | L_evd 1-15 "
-        "| err 1-15 | err 1-100 | HKS err |";
+  md << "| method | vertices | wall s | cpu s | peak MB | P | ‖C‖_L | ‖C‖_D | L_evd " << first
+     << " | err " << first << " | err " << all << " | HKS err |";
   for (double t : diag_times) md << " HKS diag " << fmt(t, "%g") << " |";
   md << "\n|---|---|---|---|---|---|---|---|---|---|---|---|";
   for (size_t i = 0; i < diag_times.size(); ++i) md << "---|";
@@ -259,8 +262,8 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
          << fmt(m["cpu_seconds"].get<double>(), "%.2f") << " | "
          << fmt(m["peak_mb"].get<double>(), "%.0f") << " | " << kind << " | "
          << fmt(e["CL"].get<double>()) << " | " << fmt(e["CD"].get<double>()) << " | "
-         << fmt(e["levd15"].get<double>()) << " | " << fmt(e["eig_rel_err_15"].get<double>())
-         << " | " << fmt(e["eig_rel_err_100"].get<double>()) << " | "
+         << fmt(e["levd"].get<double>()) << " | " << fmt(e["eig_rel_err_first"].get<double>())
+         << " | " << fmt(e["eig_rel_err_all"].get<double>()) << " | "
          << fmt(m["hks_rel_err"].get<double>()) << " |";
       for (const json& h : e.value("hks_diag_err", json::array()))
         md << " " << (h["err"].is_number() ? fmt(h["err"].get<double>()) : "") << " |";

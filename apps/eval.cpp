@@ -95,9 +95,9 @@ int run_eval(const EvalArgs& args) {
         "components (zero eigenvalues): fine %d, coarse %d; compared: one zero and "
         "the next %d eigenvalues\n",
         e.fine_zero_eigenvalues, e.coarse_zero_eigenvalues, e.compared - 1);
-  std::printf("L_evd (first %d):            %.6g\n", e.k_levd_used, e.levd15);
-  std::printf("mean rel. eig. error 1-%d:   %.6g\n", e.k_levd_used, e.eig_rel_err_15);
-  std::printf("mean rel. eig. error 1-%d:  %.6g\n", e.compared, e.eig_rel_err_100);
+  std::printf("L_evd (first %d):            %.6g\n", e.k_levd_used, e.levd);
+  std::printf("mean rel. eig. error 1-%d:   %.6g\n", e.k_levd_used, e.eig_rel_err_first);
+  std::printf("mean rel. eig. error 1-%d:  %.6g\n", e.compared, e.eig_rel_err_all);
   if (!e.hks_diag_err.empty())
     std::printf("diag. HKS rel. error (k=%d): %s\n", e.k_used, hks_diag_text(e).c_str());
   print_cut_note(e);

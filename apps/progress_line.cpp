@@ -165,11 +165,11 @@ void ProgressLine::tick() {
 }
 
 std::string quality_words(const SpectralEvaluation& e) {
-  if (e.k_levd_used < 1 || !std::isfinite(e.eig_rel_err_15)) return "";
+  if (e.k_levd_used < 1 || !std::isfinite(e.eig_rel_err_first)) return "";
   // The scale: the mean relative error of the first eigenvalues (the low frequencies the
   // simplifiers preserve). Its bands put the default engine's results on the thesis set
   // in "very good" and QEM's mostly in "good" (bench/results/quality.md).
-  const double err = e.eig_rel_err_15;
+  const double err = e.eig_rel_err_first;
   const char* verdict = err <= 0.01   ? "very good"
                         : err <= 0.03 ? "good"
                         : err <= 0.10 ? "fair"
@@ -177,8 +177,8 @@ std::string quality_words(const SpectralEvaluation& e) {
   std::string text = std::string("quality: ") + verdict + ": the first " +
                      std::to_string(e.k_levd_used) + " eigenvalues are within " + percent(err) +
                      " of the input's on average";
-  if (e.compared > e.k_levd_used && std::isfinite(e.eig_rel_err_100))
-    text += ", the first " + std::to_string(e.compared) + " within " + percent(e.eig_rel_err_100);
+  if (e.compared > e.k_levd_used && std::isfinite(e.eig_rel_err_all))
+    text += ", the first " + std::to_string(e.compared) + " within " + percent(e.eig_rel_err_all);
   text += " (mean relative error: up to 1 % very good, 3 % good, 10 % fair, beyond poor)";
   if (e.coarse_zero_eigenvalues != e.fine_zero_eigenvalues)
     text += "; the output has " + std::to_string(e.coarse_zero_eigenvalues) +

@@ -69,7 +69,7 @@ class ProgressLine {
 };
 
 /// A verdict on the result in words, from the mean relative error of the first
-/// eigenvalues (SpectralEvaluation::eig_rel_err_15) on a fixed scale, e.g. "very good: the
+/// eigenvalues (SpectralEvaluation::eig_rel_err_first) on a fixed scale, e.g. "very good: the
 /// first 15 eigenvalues are within 0.73 % of the input's on average (the first 100
 /// within 6.2 %)". Says so too when the output has another number of components than
 /// the input (zero eigenvalues).

@@ -179,9 +179,19 @@ json metrics_table(const json& methods) {
   col("peak_mb", "peak MB", true, "real");
   col("CL", "‖C‖_L", true, "real");
   col("CD", "‖C‖_D", true, "real");
-  col("levd15", "L_evd 1-15", true, "real");
-  col("eig_rel_err_15", "err 1-15", true, "real");
-  col("eig_rel_err_100", "err 1-100", true, "real");
+  // The eigenvalue columns say which eigenvalues they compare: 1-k_levd and 1-compared
+  // of the first evaluated method (every method's evaluation has the same k).
+  int k_levd = 15, compared = 100;
+  for (const json& m : methods)
+    if (m.contains("metrics") && m["metrics"].contains("closest")) {
+      k_levd = m["metrics"]["closest"].value("k_levd", k_levd);
+      compared = m["metrics"]["closest"].value("compared_eigenvalues", compared);
+      break;
+    }
+  const std::string first = "1-" + std::to_string(k_levd), all = "1-" + std::to_string(compared);
+  col("levd", ("L_evd " + first).c_str(), true, "real");
+  col("eig_rel_err_first", ("err " + first).c_str(), true, "real");
+  col("eig_rel_err_all", ("err " + all).c_str(), true, "real");
   col("hks_rel_err", "HKS err", true, "real");
   // The diagonal HKS errors, one column per time (those of the first evaluated method:
   // all have the same), keyed "hks_diag_err@<t>".
@@ -214,7 +224,7 @@ json metrics_table(const json& methods) {
       json r = base;
       r["P"] = kind;
       r["vertices"] = m.at("vertices");
-      for (const char* key : {"CL", "CD", "levd15", "eig_rel_err_15", "eig_rel_err_100"})
+      for (const char* key : {"CL", "CD", "levd", "eig_rel_err_first", "eig_rel_err_all"})
         r[key] = m["metrics"][kind].at(key);
       if (m.contains("hks_rel_err")) r["hks_rel_err"] = m["hks_rel_err"];
       for (const json& h : m["metrics"][kind].value("hks_diag_err", json::array()))

@@ -365,8 +365,8 @@ int run_simplify(SimplifyArgs& args) {
       std::printf(
           "||C||_L %.6g  ||C||_D %.6g  (k=%d)  L_evd(1-%d) %.6g  eig. rel. err. 1-%d %.4g  "
           "1-%d %.4g\n",
-          e.CL, e.CD, e.k_used, e.k_levd_used, e.levd15, e.k_levd_used, e.eig_rel_err_15,
-          e.compared, e.eig_rel_err_100);
+          e.CL, e.CD, e.k_used, e.k_levd_used, e.levd, e.k_levd_used, e.eig_rel_err_first,
+          e.compared, e.eig_rel_err_all);
       if (!e.hks_diag_err.empty())
         std::printf("diag. HKS rel. err. %s\n", hks_diag_text(e).c_str());
       print_cut_note(e);

@@ -41,6 +41,6 @@ echo "$CASES" | while read -r name main part n seed target; do
 import json, sys
 d = json.load(sys.stdin)
 print("%-14s %6.2f s  CL %7.3f  CD %6.3f  L_evd 1-15 %.3g  err 1-15 %.4g  err 1-100 %.4g" % (
-    sys.argv[1], float(sys.argv[3]) - float(sys.argv[2]), d["CL"], d["CD"], d["levd15"], d["eig_rel_err_15"],
-    d["eig_rel_err_100"]))' "${name}_$target" "$start" "$end"
+    sys.argv[1], float(sys.argv[3]) - float(sys.argv[2]), d["CL"], d["CD"], d["levd"], d["eig_rel_err_first"],
+    d["eig_rel_err_all"]))' "${name}_$target" "$start" "$end"
 done

@@ -17,8 +17,8 @@ import pathlib
 import platform
 import sys
 
-METRICS = [("CL", "‖C‖_L"), ("CD", "‖C‖_D"), ("levd15", "L_evd 1-15"),
-           ("eig_rel_err_15", "err 1-15"), ("eig_rel_err_100", "err 1-100")]
+METRICS = [("CL", "‖C‖_L"), ("CD", "‖C‖_D"), ("levd", "L_evd 1-15"),
+           ("eig_rel_err_first", "err 1-15"), ("eig_rel_err_all", "err 1-100")]
 
 
 def diag_times(report):

@@ -59,7 +59,7 @@ def main():
     fig.suptitle("heat kernel signature, t = 0.01 (unit area)")
     fig.savefig(args.out, dpi=120)
     m = r.report["metrics"]
-    print(f"{args.out}: L_evd(1-15) {m['levd15']:.3g}, ||C||_L {m['CL']:.3g}")
+    print(f"{args.out}: L_evd(1-15) {m['levd']:.3g}, ||C||_L {m['CL']:.3g}")
 
 
 if __name__ == "__main__":

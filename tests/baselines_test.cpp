@@ -85,7 +85,7 @@ TEST(Baselines, BunnyOutputsAreValidAndMeaningful) {
     EXPECT_EQ(mesh_stats(r.mesh).euler_characteristic, mesh_stats(bunny).euler_characteristic);
     // Every baseline keeps the low spectrum roughly (a broken P or placement does not).
     const SpectralEvaluation e = evaluate_spectral(bunny, r.mesh, r.P, eo);
-    EXPECT_LT(e.eig_rel_err_15, 0.1) << method_name(m);
+    EXPECT_LT(e.eig_rel_err_first, 0.1) << method_name(m);
     EXPECT_LT(e.CD, 3.0) << method_name(m);
   }
 }

@@ -102,9 +102,9 @@ TEST(CliProgress, TheVerdictFollowsTheScaleOfTheFirstEigenvalues) {
   specsimp::SpectralEvaluation e;
   e.k_levd_used = 15;
   e.compared = 100;
-  e.eig_rel_err_100 = 0.062;
+  e.eig_rel_err_all = 0.062;
   const auto words = [&](double err) {
-    e.eig_rel_err_15 = err;
+    e.eig_rel_err_first = err;
     return specsimp::cli::quality_words(e);
   };
   EXPECT_EQ(words(0.0073).rfind("quality: very good: the first 15 eigenvalues are within "

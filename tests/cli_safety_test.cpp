@@ -168,8 +168,8 @@ TEST(CliSafety, EvalPreparesTheInputAsSimplifyDoes) {
   const nlohmann::json e = nlohmann::json::parse(r.out);
   EXPECT_NEAR(e["CL"].get<double>(), metrics["CL"].get<double>(),
               1e-6 * metrics["CL"].get<double>());
-  EXPECT_NEAR(e["levd15"].get<double>(), metrics["levd15"].get<double>(),
-              1e-6 * metrics["levd15"].get<double>() + 1e-12);
+  EXPECT_NEAR(e["levd"].get<double>(), metrics["levd"].get<double>(),
+              1e-6 * metrics["levd"].get<double>() + 1e-12);
 }
 
 TEST(CliSafety, EvalRefusesTheProjectionOfAnotherMesh) {

@@ -88,7 +88,7 @@ TEST(Cli, EvalAgainstItselfWithIdentity) {
   ASSERT_NE(pos, std::string::npos);
   const double cd = std::atof(r.out.c_str() + pos + 6);
   EXPECT_LT(cd, 1e-8);
-  for (const char* key : {"\"CL\"", "\"levd15\"", "\"eig_rel_err_15\"", "\"eig_rel_err_100\""})
+  for (const char* key : {"\"CL\"", "\"levd\"", "\"eig_rel_err_first\"", "\"eig_rel_err_all\""})
     EXPECT_NE(r.out.find(key), std::string::npos) << key;
   // The diagonal heat kernel signature errors: one {t, err} per default time, 0 here.
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -559,7 +559,7 @@ TEST(Cli, EvaluationIsTheSameWithTheInputsEigenpairsComputedDuringTheRun) {
     std::ifstream in(rep);
     metrics[threads - 1] = nlohmann::json::parse(in).at("metrics");
   }
-  for (const char* key : {"CL", "CD", "levd15", "eig_rel_err_15", "eig_rel_err_100", "cut_gap"}) {
+  for (const char* key : {"CL", "CD", "levd", "eig_rel_err_first", "eig_rel_err_all", "cut_gap"}) {
     ASSERT_TRUE(metrics[0].contains(key)) << key;
     EXPECT_EQ(metrics[0][key].get<double>(), metrics[1][key].get<double>()) << key;
   }

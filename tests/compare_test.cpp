@@ -116,7 +116,7 @@ TEST(Compare, BunnyWritesEveryFileAndPicture) {
       const json& e = r["metrics"][kind];
       EXPECT_EQ(e["k_eval"], 40);
       EXPECT_GT(e["CL"].get<double>(), 0.0);
-      EXPECT_LT(e["eig_rel_err_15"].get<double>(), 0.2);
+      EXPECT_LT(e["eig_rel_err_first"].get<double>(), 0.2);
       // The diagonal HKS errors at the default times, finite and positive (a coarser mesh).
       ASSERT_EQ(e["hks_diag_err"].size(), 3u) << kind;
       const double times[] = {0.001, 0.01, 0.1};

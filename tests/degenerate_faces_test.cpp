@@ -125,8 +125,8 @@ TEST(DegenerateFaces, SeveralComponentsWithSliversPairNonZeroEigenvalues) {
   EXPECT_EQ(self.coarse_zero_eigenvalues, 5);
   EXPECT_EQ(self.compared, 30 - 4);
   EXPECT_EQ(self.k_levd_used, 15);
-  EXPECT_LT(self.levd15, 1e-12);
-  EXPECT_LT(self.eig_rel_err_100, 1e-9);
+  EXPECT_LT(self.levd, 1e-12);
+  EXPECT_LT(self.eig_rel_err_all, 1e-9);
   EXPECT_LT(self.CD, 1e-6);
 }
 

@@ -54,8 +54,8 @@ TEST(GlobalStage, KeepsTheWholeMeshsSpectrumBetterThanPartitionsAlone) {
   eo.k_eval = 30;
   const SpectralEvaluation ea = evaluate_spectral(bunny, a.mesh, a.P, eo);
   const SpectralEvaluation eb = evaluate_spectral(bunny, b.mesh, b.P, eo);
-  EXPECT_LT(ea.levd15, eb.levd15);
-  EXPECT_LT(ea.eig_rel_err_100, eb.eig_rel_err_100);
+  EXPECT_LT(ea.levd, eb.levd);
+  EXPECT_LT(ea.eig_rel_err_all, eb.eig_rel_err_all);
 }
 
 TEST(GlobalStage, ThreadsDoNotMatter) {
@@ -96,8 +96,8 @@ TEST(GlobalStage, OnePartitionMeshesEndWithTheFinalStage) {
   const SpectralEvaluation eb = evaluate_spectral(bunny, b.mesh, b.P, eo);
   // It trades some of the first eigenvalues' accuracy, far below QEM's, for the rest:
   // measured error 1-100 0.038 vs 0.047, L_evd 1-15 0.00014 vs 0.000073 (QEM 0.0028).
-  EXPECT_LT(ea.eig_rel_err_100, 0.95 * eb.eig_rel_err_100);
-  EXPECT_LT(ea.levd15, 3.0 * eb.levd15);
+  EXPECT_LT(ea.eig_rel_err_all, 0.95 * eb.eig_rel_err_all);
+  EXPECT_LT(ea.levd, 3.0 * eb.levd);
   EditMesh check(a.mesh);
   std::string why;
   EXPECT_TRUE(check.validate(&why)) << why;
@@ -119,8 +119,8 @@ TEST(GlobalStage, TheFinalStageKeepsACoarseSphereAheadOfQem) {
   EvaluationOptions eo;  // k_eval 100
   const SpectralEvaluation f = evaluate_spectral(sphere, fast.mesh, fast.P, eo);
   const SpectralEvaluation q = evaluate_spectral(sphere, qem.mesh, qem.P, eo);
-  EXPECT_LT(f.levd15, 0.7 * q.levd15);
-  EXPECT_LT(f.eig_rel_err_100, q.eig_rel_err_100);
+  EXPECT_LT(f.levd, 0.7 * q.levd);
+  EXPECT_LT(f.eig_rel_err_all, q.eig_rel_err_all);
 }
 
 /// FastOptions::cost_head: the final stage's key with and without the weighting differ
@@ -138,8 +138,8 @@ TEST(GlobalStage, TheCostHeadKeepsTheFirstEigenvalues) {
   EXPECT_NE(a.mesh.V, b.mesh.V);
   EvaluationOptions eo;
   eo.k_eval = 30;
-  EXPECT_LT(evaluate_spectral(bunny, a.mesh, a.P, eo).levd15,
-            evaluate_spectral(bunny, b.mesh, b.P, eo).levd15);
+  EXPECT_LT(evaluate_spectral(bunny, a.mesh, a.P, eo).levd,
+            evaluate_spectral(bunny, b.mesh, b.P, eo).levd);
 }
 
 }  // namespace

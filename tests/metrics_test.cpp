@@ -54,8 +54,8 @@ TEST(Metrics, MeshAgainstItselfWithIdentity) {
   EXPECT_EQ(e.k_used, 40);
   EXPECT_LT(e.CD, 1e-8);
   EXPECT_LT(e.CL, 1e-6);
-  EXPECT_LT(e.levd15, 1e-12);
-  EXPECT_LT(e.eig_rel_err_15, 1e-12);
+  EXPECT_LT(e.levd, 1e-12);
+  EXPECT_LT(e.eig_rel_err_first, 1e-12);
 }
 
 TEST(Metrics, UnitAreaNormalisation) {
@@ -74,8 +74,8 @@ TEST(Metrics, ScaleInvariant) {
   EvaluationOptions o;
   o.k_eval = 20;
   const SpectralEvaluation e = evaluate_spectral(a, b, I, o);
-  EXPECT_LT(e.levd15, 1e-10) << e.fine_values.head(15).transpose() << "\n" << e.coarse_values.head(15).transpose();
-  EXPECT_LT(e.eig_rel_err_100, 1e-8);
+  EXPECT_LT(e.levd, 1e-10) << e.fine_values.head(15).transpose() << "\n" << e.coarse_values.head(15).transpose();
+  EXPECT_LT(e.eig_rel_err_all, 1e-8);
   ASSERT_EQ(e.hks_diag_err.size(), 3u);
   for (const HksDiagonalError& h : e.hks_diag_err) EXPECT_LT(h.err, 1e-6) << h.t;
 }

@@ -125,8 +125,8 @@ TEST(ScaleInvariant, KeepsTheUnitAreaSpectrum) {
   eo.k_eval = 30;
   const SpectralEvaluation a = evaluate_spectral(bunny, scaled.mesh, scaled.P, eo);
   const SpectralEvaluation b = evaluate_spectral(bunny, raw.mesh, raw.P, eo);
-  EXPECT_LT(a.levd15, 0.5 * b.levd15);
-  EXPECT_LT(a.eig_rel_err_15, b.eig_rel_err_15);
+  EXPECT_LT(a.levd, 0.5 * b.levd);
+  EXPECT_LT(a.eig_rel_err_first, b.eig_rel_err_first);
 }
 
 /// A mesh of two components of different sizes: simplified, both keep the same share of

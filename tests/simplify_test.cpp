@@ -56,8 +56,8 @@ void expect_beats_shortest_edge(const Mesh& mesh, const SimplifyOptions& o) {
   eo.k_eval = 30;
   const SpectralEvaluation e = evaluate_spectral(mesh, r.mesh, r.P, eo);
   const SpectralEvaluation eb = evaluate_spectral(mesh, base.mesh, base.P, eo);
-  EXPECT_LT(e.eig_rel_err_15, eb.eig_rel_err_15);
-  EXPECT_LT(e.levd15, eb.levd15);
+  EXPECT_LT(e.eig_rel_err_first, eb.eig_rel_err_first);
+  EXPECT_LT(e.levd, eb.levd);
   expect_valid(r.mesh);
   EXPECT_EQ(test::count_folded_faces(mesh, r.mesh), 0);
   EXPECT_EQ(test::count_folded_faces(mesh, base.mesh), 0);

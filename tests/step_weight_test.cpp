@@ -101,7 +101,7 @@ TEST(StepWeight, KeepsACoarseSphereOnItsSpectrum) {
   eo.k_eval = 30;
   const SpectralEvaluation a = evaluate_spectral(sphere, marginal.mesh, marginal.P, eo);
   const SpectralEvaluation b = evaluate_spectral(sphere, stepped.mesh, stepped.P, eo);
-  EXPECT_LT(b.levd15, 0.1 * a.levd15);
+  EXPECT_LT(b.levd, 0.1 * a.levd);
   EXPECT_LT(b.CL, a.CL);
 }
 

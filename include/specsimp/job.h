@@ -78,8 +78,8 @@ struct ReportContext {
 std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJobOptions& options,
                                  const ReportContext& context);
 
-/// The metrics of an evaluation as one JSON object (compact): k_eval, CL, CD, levd15,
-/// k_levd, compared_eigenvalues, the zero counts, eig_rel_err_15, eig_rel_err_100,
+/// The metrics of an evaluation as one JSON object (compact): k_eval, CL, CD, levd,
+/// k_levd, compared_eigenvalues, the zero counts, eig_rel_err_first, eig_rel_err_all,
 /// cut_gap (null when unknown), hks_diag_err (a list of {"t", "err"}, in the order of
 /// EvaluationOptions::hks_times). The "metrics" of the report and of compare.
 std::string evaluation_metrics_json(const SpectralEvaluation& e);

@@ -84,16 +84,16 @@ struct SpectralEvaluation {
   int k_used = 0;            ///< min(k_eval, #coarse - 1, #fine - 1)
   double CL = 0;             ///< ||C||_L over k_used
   double CD = 0;             ///< ||C||_D over k_used
-  /// Eigenvalues compared (levd15 and the errors): the first k_used of each mesh, with
+  /// Eigenvalues compared (levd and the errors): the first k_used of each mesh, with
   /// all but one of its zero eigenvalues (one per component) left out, paired in order.
   /// For connected meshes this is simply the first k_used eigenvalues of both.
   int compared = 0;
   int k_levd_used = 0;           ///< min(k_levd, compared)
   int fine_zero_eigenvalues = 0;   ///< zero eigenvalues among the fine ones (components)
   int coarse_zero_eigenvalues = 0; ///< zero eigenvalues among the coarse ones
-  double levd15 = 0;         ///< L_evd over the first k_levd_used compared eigenvalues
-  double eig_rel_err_15 = 0;   ///< mean relative error over the first k_levd_used
-  double eig_rel_err_100 = 0;  ///< mean relative error over all compared eigenvalues
+  double levd = 0;         ///< L_evd over the first k_levd_used compared eigenvalues
+  double eig_rel_err_first = 0;   ///< mean relative error over the first k_levd_used
+  double eig_rel_err_all = 0;  ///< mean relative error over all compared eigenvalues
   /// (lambda_{k+1} - lambda_k) / lambda_{k+1} of the fine mesh at k = k_used (see
   /// kNarrowCutGap). NaN when eigenvalue k_used + 1 is not known (evaluate_spectral()
   /// with precomputed eigenpairs has it when given a (k_used + 1)-th one).

@@ -234,7 +234,7 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     not orientable or has a vertex with only zero-area faces (InputError); a warning
     (warnings.warn) says what was repaired. With evaluate=True (the CLI's default) the
     result is evaluated against the input with eval_k eigenvectors, and report["metrics"]
-    holds CL, CD, levd15 and the errors. When the target cannot be reached (the CLI
+    holds CL, CD, levd and the errors. When the target cannot be reached (the CLI
     exits 3) the result is returned with a UserWarning saying how far it got and why
     (report["reached_target"] is False, report["message"] the reason).
 
@@ -411,7 +411,7 @@ def evaluate(V, F, Vc, Fc, P=None, k=100, k_levd=15):
     """Spectral quality of a coarse mesh (Vc, Fc) against the fine (V, F), as
     `specsimp eval --json`, on both meshes scaled to surface area 1 (the metrics are
     defined at that scale; eigs() and heat_kernel_signature() use it too): a dict with
-    CL and CD (||C||_L, ||C||_D over k_eval eigenvectors), levd15, eig_rel_err_15, eig_rel_err_100, cut_gap (the relative gap
+    CL and CD (||C||_L, ||C||_D over k_eval eigenvectors), levd, eig_rel_err_first, eig_rel_err_all, cut_gap (the relative gap
     between the fine eigenvalues k_eval and k_eval + 1; below 0.25 / k_eval the cut splits
     a near-repeated pair and CL, CD hinge on it), hks_diag_err (a list of {"t", "err"}
     for t = 0.001, 0.01, 0.1: the relative error ||h~ - P h||_M~ / ||P h||_M~ of the

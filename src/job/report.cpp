@@ -42,13 +42,13 @@ json metrics_object(const SpectralEvaluation& e) {
   return {{"k_eval", e.k_used},
           {"CL", e.CL},
           {"CD", e.CD},
-          {"levd15", e.levd15},
+          {"levd", e.levd},
           {"k_levd", e.k_levd_used},
           {"compared_eigenvalues", e.compared},
           {"fine_zero_eigenvalues", e.fine_zero_eigenvalues},
           {"coarse_zero_eigenvalues", e.coarse_zero_eigenvalues},
-          {"eig_rel_err_15", e.eig_rel_err_15},
-          {"eig_rel_err_100", e.eig_rel_err_100},
+          {"eig_rel_err_first", e.eig_rel_err_first},
+          {"eig_rel_err_all", e.eig_rel_err_all},
           {"cut_gap", std::isnan(e.cut_gap) ? json(nullptr) : json(e.cut_gap)},
           {"hks_diag_err", hks_diag_err_object(e)}};
 }

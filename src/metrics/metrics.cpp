@@ -124,9 +124,9 @@ SpectralEvaluation evaluate_spectral(const Eigen::VectorXd& fine_values,
   e.k_levd_used = cmp.k_levd_used;
   e.fine_zero_eigenvalues = cmp.fine_zero_eigenvalues;
   e.coarse_zero_eigenvalues = cmp.coarse_zero_eigenvalues;
-  e.levd15 = cmp.levd;
-  e.eig_rel_err_15 = cmp.rel_err_first;
-  e.eig_rel_err_100 = cmp.rel_err_all;
+  e.levd = cmp.levd;
+  e.eig_rel_err_first = cmp.rel_err_first;
+  e.eig_rel_err_all = cmp.rel_err_all;
   if (fine_values.size() > k && std::abs(fine_values[k]) > 0)
     e.cut_gap = (fine_values[k] - fine_values[k - 1]) / std::abs(fine_values[k]);
   // The diagonal heat kernel signatures over the k pairs used (not the one past the cut).

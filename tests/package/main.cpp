@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     std::printf("%d -> %d vertices\n", mesh.num_vertices(), r.mesh.num_vertices());
     std::printf("||C||_L %.6g  ||C||_D %.6g  (k=%d)  L_evd(1-15) %.6g  "
                 "eig. rel. err. 1-15 %.4g  1-%d %.4g\n",
-                e.CL, e.CD, e.k_used, e.levd15, e.eig_rel_err_15, e.k_used, e.eig_rel_err_100);
+                e.CL, e.CD, e.k_used, e.levd, e.eig_rel_err_first, e.k_used, e.eig_rel_err_all);
   } catch (const specsimp::Error& e) {  // InputError, ParameterError, NumericalError
     std::fprintf(stderr, "%s: %s\n", argv[1], e.what());
     return 1;

@@ -237,7 +237,7 @@ def test_evaluate_identity_is_perfect(sphere):
     P = scipy.sparse.identity(V.shape[0], format="csr")
     e = specsimp.evaluate(V, F, V, F, P, k=20)
     assert e["k_eval"] == 20 and e["C"].shape == (20, 20)
-    assert e["levd15"] == 0 and e["eig_rel_err_100"] == 0
+    assert e["levd"] == 0 and e["eig_rel_err_all"] == 0
     assert e["fine_eigenvalues"] == e["coarse_eigenvalues"]
     assert e["cut_gap"] < 1e-3  # k 20 cuts the sphere's nine-fold eigenvalue (17-25)
     assert [h["t"] for h in e["hks_diag_err"]] == [0.001, 0.01, 0.1]

@@ -204,8 +204,8 @@ function checkTable(best, report, file) {
     }
   }
   for (const m of report.methods) if (!m.metrics) rows.push({id: `${m.name}/failed`, wall_seconds: m.wall_seconds, cpu_seconds: m.cpu_seconds, peak_mb: m.peak_mb});
-  for (const col of ['wall_seconds', 'cpu_seconds', 'peak_mb', 'CL', 'CD', 'levd15',
-                     'eig_rel_err_15', 'eig_rel_err_100', 'hks_rel_err']) {
+  for (const col of ['wall_seconds', 'cpu_seconds', 'peak_mb', 'CL', 'CD', 'levd',
+                     'eig_rel_err_first', 'eig_rel_err_all', 'hks_rel_err']) {
     const values = rows.filter((r) => typeof r[col] === 'number');
     const low = Math.min(...values.map((r) => r[col]));
     const want = values.filter((r) => r[col] === low).map((r) => r.id).sort();
