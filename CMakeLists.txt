@@ -170,7 +170,7 @@ set_target_properties(specsimp PROPERTIES
 
 # ---- the command-line tool ----
 add_executable(specsimp_cli apps/specsimp.cpp apps/info.cpp apps/eval.cpp apps/simplify_command.cpp
-  apps/report_json.cpp
+  apps/simplify_many.cpp apps/report_json.cpp
   apps/compare.cpp apps/hks_colors.cpp apps/validators.cpp
   apps/report_html.cpp apps/progress_line.cpp)
 

@@ -88,8 +88,14 @@ void print_cut_note(const SpectralEvaluation& e);
 
 // ---- simplify -----------------------------------------------------------------------
 struct SimplifyArgs {
-  std::string input, output, P, report;
-  std::string report_html;  ///< --report-html FILE (report_html.h)
+  /// The inputs as given: one mesh with -o; with --out (many meshes) files,
+  /// directories, quoted glob patterns and @list files.
+  std::vector<std::string> inputs;
+  std::string input;  ///< inputs[0] (one mesh)
+  std::string output, P, report;
+  std::string out_dir;        ///< --out DIR: many meshes, each into DIR
+  std::string output_format;  ///< --format obj|off|ply with --out ("": the input's)
+  std::string report_html;    ///< --report-html FILE (report_html.h)
   /// The job: the simplification's options (set from the library's option table), the
   /// evaluation's k; the rest is set by run_simplify().
   SimplifyJobOptions job;
@@ -105,8 +111,17 @@ struct SimplifyArgs {
 /// main()'s, after parsing).
 CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args);
 /// Simplifies, evaluates and writes the mesh, --P, --report and --report-html, all or
-/// none. Returns 0, or 3 when the target was not reached.
+/// none. Returns 0, or 3 when the target was not reached. With --out: run_simplify_many().
 int run_simplify(SimplifyArgs& args);
+/// `simplify IN... --out DIR`: every mesh (directories, globs and @list files expanded)
+/// into DIR/NAME.EXT with DIR/NAME.mtx and DIR/NAME.json, each all or none, large inputs
+/// one at a time with every thread and small ones one per thread; DIR/summary.md and
+/// summary.json list every mesh with its metrics or its failure. A failing mesh never
+/// stops the others. Returns 0, 3 when a mesh missed its target, 1 when one failed.
+int run_simplify_many(SimplifyArgs& args);
+/// Writes files all or none (write_files_atomic()) with termination signals held until
+/// they are renamed into place; one writer at a time (thread-safe).
+void write_outputs_atomic(const std::vector<FileContents>& files);
 /// Termination signals (Ctrl-C, kill, hang-up, quit) end the process, except while
 /// run_simplify renames its outputs into place: then they wait until it is done. SIGXFSZ
 /// is ignored: a write past `ulimit -f` fails with an error message instead.
@@ -122,7 +137,7 @@ struct CompareArgs {
   int k_eval = 100;
   int threads = 0;
   double hks_t = 0.01;
-  int hks_vertex = -1;   ///< -1: the vertex farthest from the area centroid
+  int hks_vertex = -1;  ///< -1: the vertex farthest from the area centroid
   bool no_plots = false;
   bool quiet = false;
   bool repair = false;

@@ -29,6 +29,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -209,9 +210,24 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
   // options come from the library's table (options.h), in its order and groups.
   const std::string essentials = option_group_title(OptionGroup::Essentials), output = "Output",
                     evaluation = "Evaluation", input_repair = "Input repair";
-  simp_cmd->add_option("input", args.input, "Input mesh (.obj .off .ply .stl)")->required();
-  simp_cmd->add_option("-o,--output", args.output, "Output mesh (.obj .off .ply)")
-      ->required()
+  simp_cmd
+      ->add_option("input", args.inputs,
+                   "Input mesh (.obj .off .ply .stl); with --out any number of meshes, "
+                   "directories, quoted glob patterns and @list files")
+      ->required();
+  auto* output_opt =
+      simp_cmd->add_option("-o,--output", args.output, "Output mesh (.obj .off .ply)")
+          ->group(essentials);
+  simp_cmd
+      ->add_option("--out", args.out_dir,
+                   "Many meshes: write each into this directory (NAME.EXT, NAME.mtx, NAME.json) "
+                   "and a summary (summary.md, summary.json)")
+      ->excludes(output_opt)
+      ->group(essentials);
+  simp_cmd
+      ->add_option("--format", args.output_format,
+                   "With --out: the meshes' format (default: the input's; .stl as .ply)")
+      ->check(CLI::IsMember({"obj", "off", "ply"}))
       ->group(essentials);
   SimplifyOptions& options = args.job.simplify;
   for (const OptionSpec& spec : simplify_option_table()) {
@@ -260,7 +276,20 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
   return simp_cmd;
 }
 
+void write_outputs_atomic(const std::vector<FileContents>& files) {
+  static std::mutex writing;
+  std::lock_guard<std::mutex> lock(writing);
+  TerminationDeferred deferred;  // Ctrl-C or kill now waits until the outputs are renamed
+  write_files_atomic(files);
+}
+
 int run_simplify(SimplifyArgs& args) {
+  if (!args.out_dir.empty()) return run_simplify_many(args);
+  if (args.output.empty()) throw ParameterError("give -o OUT (one mesh) or --out DIR (many)");
+  if (args.inputs.size() != 1)
+    throw ParameterError("-o writes one mesh, but " + std::to_string(args.inputs.size()) +
+                         " inputs were given; --out DIR simplifies many");
+  args.input = args.inputs.front();
   const auto t0 = std::chrono::steady_clock::now();
   SimplifyJobOptions& job = args.job;
   SimplifyOptions& options = job.simplify;
@@ -339,10 +368,7 @@ int run_simplify(SimplifyArgs& args) {
     }
   }
   line.phase("writing");
-  {
-    TerminationDeferred deferred;  // Ctrl-C or kill now waits until the outputs are renamed
-    write_files_atomic(outputs);
-  }
+  write_outputs_atomic(outputs);
   line.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
