@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The interactive HTML report (issue 19) of `compare --out DIR` (DIR/report.html) and
+// The interactive HTML report of `compare --out DIR` (DIR/report.html) and
 // `simplify --report-html FILE`: one self-contained file with a linked 3D view per mesh
 // (three.js), a colour field on one shared scale, the spectra (uPlot), the functional
 // maps and the metrics table. The JavaScript and CSS come prebuilt as a template

@@ -55,8 +55,7 @@ double orthonormality_norm(const Eigen::MatrixXd& C);
 /// this fraction of the mean relative spacing there, 1/k by Weyl's law (lambda_k grows
 /// like k); with independent-looking spacings about 1 cut in 20. Any coarse mesh mixes
 /// such a pair's eigenvectors, and ||C||_D and ||C||_L at k then depend on how much of
-/// eigenvector k falls past the cut (armadillo, eigenvalues 100 and 101 0.13 % apart:
-/// column 100 held 0.74 of a ||C||_D of 0.81). narrow_cut().
+/// eigenvector k falls past the cut: its column can hold most of ||C||_D. narrow_cut().
 constexpr double kNarrowCutGap = 0.25;
 
 struct EvaluationOptions {
