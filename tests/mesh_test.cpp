@@ -2,6 +2,7 @@
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
 #include <specsimp/mesh.h>
+#include <specsimp/repair.h>
 
 #include <gtest/gtest.h>
 #include <array>

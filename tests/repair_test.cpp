@@ -3,6 +3,7 @@
 #include <specsimp/edit_mesh.h>
 #include <specsimp/errors.h>
 #include <specsimp/mesh.h>
+#include <specsimp/repair.h>
 
 #include <gtest/gtest.h>
 

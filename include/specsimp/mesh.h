@@ -2,9 +2,11 @@
 #pragma once
 /// @file mesh.h
 /// The plain triangle mesh (vertex and face matrices) and its topology queries. The
-/// repairs (repair_mesh, prepare_mesh) are in repair.h, included at the end.
+/// repairs (repair_mesh, prepare_mesh) are declared in repair.h, which this header
+/// includes.
 
 #include <specsimp/abi.h>
+#include <specsimp/repair.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -123,5 +125,3 @@ inline constexpr int kWorkingScaleWindow = 20;
 double normalize_unit_area(Mesh& mesh);
 
 }  // namespace specsimp
-
-#include <specsimp/repair.h>  // repair_mesh() and prepare_mesh(), declared with Mesh

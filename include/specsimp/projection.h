@@ -5,7 +5,6 @@
 /// made elsewhere, and their check. The P of specsimp's own collapses is tracked by
 /// ProjectionTracker (edit_mesh.h, beside the collapse record it applies).
 
-#include <specsimp/edit_mesh.h>
 #include <specsimp/mesh.h>
 
 #include <Eigen/SparseCore>

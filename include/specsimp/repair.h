@@ -3,14 +3,18 @@
 /// @file repair.h
 /// Repairs of a triangle mesh (repair_mesh) and the preparation of an input for
 /// simplification (prepare_mesh: the repairs, then the refusal, with a message naming the
-/// offending element, of what simplify() cannot take). Included by mesh.h.
+/// offending element, of what simplify() cannot take). Included by mesh.h; it needs
+/// only the declaration of Mesh, so that the two headers do not include each other.
 
-#include <specsimp/mesh.h>
+#include <specsimp/abi.h>
 
 #include <string>
 #include <vector>
 
 namespace specsimp {
+
+struct Mesh;        // mesh.h
+using Index = int;  ///< vertex / face index (as in mesh.h)
 
 /// What repair_mesh() does with a component that cannot be oriented (a Moebius strip, a
 /// Klein bottle). A component is a set of faces joined through edges with two faces.

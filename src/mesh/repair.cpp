@@ -4,6 +4,7 @@
 
 #include <specsimp/errors.h>
 #include <specsimp/mesh.h>
+#include <specsimp/repair.h>
 
 #include "counted.h"
 #include "topology.h"
