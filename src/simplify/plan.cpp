@@ -74,21 +74,17 @@ void check_options(Index n, const SimplifyOptions& options) {
   check_fast_options(options.fast);
 }
 
-/// FastOptions::step_weight's automatic value on one partition. On 14 one-partition cases
-/// (bench/results/quality-small.md and the one-partition rows of quality-thesis.md and
-/// quality-real.md) against 0: ||C||_L -8.5 %, ||C||_D -13 %, L_evd 1-15 +22 %, error 1-100
-/// +6 % (geometric means), cells behind QEM or lowpass 7 -> 5. Weight 1 gave about -5 %,
-/// -9 %, +2 %, +2 % and 6 cells, 0.5 less still.
+/// FastOptions::step_weight's automatic value on one partition. On the one-partition cases
+/// of bench/results (quality-small.md and the one-partition rows of quality-thesis.md and
+/// quality-real.md), against 0, it lowers ||C||_L and ||C||_D for some L_evd 1-15 and
+/// leaves fewer cells behind QEM or lowpass; smaller weights gain less.
 constexpr double kOnePartitionStepWeight = 2.0;
 
-/// FastOptions::geometric_weight's automatic values. With the key at the input's scale
-/// (FastOptions::scale_invariant), on the 10 one-partition cases of session 12 (bunny,
-/// camel, cactus, teddy, lion, camelhead, plane_holes; geometric means against 300,
-/// ||C||_L, ||C||_D, L_evd 1-15, error 1-100): 100 -5 %, -7 %, / 1.9, -1 %; 30 -6 %, -13 %,
-/// / 3.6, +1 %; 10 -8 %, -12 %, / 4.9, +1 %; 0 -1 %, -5 %, / 6.6, +6 %. 30 and 10 miss
-/// the same cells; 30 is the nearer to 300. The sphere goes the other way (||C||_L 165 at
-/// 300, 183 at 100, 203 at 30). On the 8 partitioned ones 100 raised ||C||_D on 4
-/// (falcon_statue 0.90 -> 1.16, armadillo -> 1500 1.07 -> 1.26).
+/// FastOptions::geometric_weight's automatic values, with the key at the input's scale
+/// (FastOptions::scale_invariant). On one partition a weaker geometric term than 300
+/// lowers ||C||_L and ||C||_D at a higher L_evd 1-15; 30 and 10 miss the same cells, and
+/// 30 is the nearer to 300 (a sphere goes the other way). On partitioned meshes a weaker
+/// term raised ||C||_D on half the cases. The tables are in bench/results.
 constexpr double kOnePartitionGeometricWeight = 30.0;
 constexpr double kPartitionedGeometricWeight = 300.0;
 

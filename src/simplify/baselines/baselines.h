@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// Private to the library: the comparison methods of issue 4, behind simplify()'s
+// Private to the library: the comparison methods, behind simplify()'s
 // SimplifyMethod::{Qem, Lowpass, Uniform}. Each takes a validated (manifold, oriented)
 // input and a resolved target, and fills mesh, P, eigensolves and seconds_simplify of
 // the result; simplify() fills the rest.

@@ -73,14 +73,14 @@ class RitzBasis {
   ///   y_j = e_j (1 - dB_jj / 2) + sum_i e_i (A_ij - l_j B_ij) / (l_j - l_i),
   ///   l_j' = A_jj - l_j dB_jj,
   /// when every rotation z_ij it gives is at most kFirstOrderRotation (B-orthonormal and
-  /// Ritz to first order, errors O(z^2) until the next refresh; camel -> 250: 9 % fewer
-  /// instructions, L_evd and ||C|| within +-5 % on bunny, camel, fat_dragon). Where some
+  /// Ritz to first order, errors O(z^2) until the next refresh: cheaper than the dense
+  /// solve, with L_evd and ||C|| about the same; bench/results). Where some
   /// rotations are larger (close eigenvalues, larger changes), the basis vectors they
   /// couple form groups: each group's block is solved exactly, and first-order theory
   /// runs in the basis those blocks rotate to (solve_near_diagonal()); a dense k x k
-  /// solve only when that fails. The global stage's k = 100 had taken the dense solve at
-  /// almost every commit (falcon_statue 4,000 -> 2,000: 30 % less time). False when
-  /// that fails too (the basis broke down).
+  /// solve only when that fails. (A large k, as in the global stage, has close
+  /// eigenvalues at almost every commit: without the groups it would take the dense
+  /// solve there.) False when that fails too (the basis broke down).
   bool solve_rayleigh_ritz(const Eigen::MatrixXd& Af, const Eigen::MatrixXd& Bf,
                            Eigen::VectorXd& values, Eigen::MatrixXd& vectors) const;
   /// After merge_rows(): the basis becomes [phi Y, E] [Yc; -W Yc] with Ritz values
