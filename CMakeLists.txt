@@ -110,13 +110,15 @@ add_library(specsimp
   src/metrics/projection.cpp
   src/partition/partition.cpp
   src/simplify/plan.cpp
-  src/simplify/partition_simplify.cpp
-  src/simplify/partition_work.cpp
-  src/simplify/exact/exact_partition.cpp
+  src/simplify/simplify.cpp
+  src/simplify/level_driver.cpp
+  src/simplify/piece_work.cpp
+  src/simplify/exact/exact_engine.cpp
   src/simplify/component_budget.cpp
   src/simplify/progress.cpp
   src/simplify/quadrics.cpp
-  src/simplify/fast/fast_partition.cpp
+  src/simplify/fast/fast_engine.cpp
+  src/simplify/fast/fast_piece.cpp
   src/simplify/fast/ritz_basis.cpp
   src/simplify/fast/estimator.cpp
   src/simplify/fast/spin_team.cpp

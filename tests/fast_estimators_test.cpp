@@ -29,7 +29,7 @@
 #include "../src/simplify/fast/estimator.h"
 #include "../src/simplify/fast/ritz_basis.h"
 #include "../src/simplify/fast/star.h"
-#include "../src/simplify/partition_work.h"
+#include "../src/simplify/piece_work.h"
 #include "test_meshes.h"
 
 using namespace specsimp;
@@ -55,7 +55,7 @@ class Partition {
       if (labels_[t[0]] == 0 && labels_[t[1]] == 0 && labels_[t[2]] == 0) work_.faces.push_back(f);
     }
     std::vector<int> local;
-    const Mesh sub = partition_submesh(mesh_, work_, local);
+    const Mesh sub = piece_submesh(mesh_, work_, local);
     const EigenPairs e = generalized_eigs(cotan_laplacian(sub), barycentric_mass(sub), k);
     basis_.reset(e.values, e.vectors, local);
   }
@@ -63,7 +63,7 @@ class Partition {
   const EditMesh& mesh() const { return mesh_; }
   const RitzBasis& basis() const { return basis_; }
   StarEstimator estimator() const { return StarEstimator(mesh_, view(), basis_); }
-  PartitionView view() const { return PartitionView{mesh_, labels_, work_}; }
+  PieceView view() const { return PieceView{mesh_, labels_, work_}; }
 
   /// Edges (u < v) with both ends inside whose midpoint collapse is legal, every
   /// `stride`-th of them.
@@ -90,12 +90,12 @@ class Partition {
     EditMesh after = mesh_;
     after.collapse(u, v, 0.5);
     std::vector<int> local;
-    const Mesh sub = partition_submesh(after, work_, local);
+    const Mesh sub = piece_submesh(after, work_, local);
     Collapsed c;
     c.L = Eigen::MatrixXd(cotan_laplacian(sub));
     c.M = barycentric_mass(sub).asDiagonal();
     c.lambda = generalized_eigs(cotan_laplacian(sub), barycentric_mass(sub), k).values;
-    const PartitionView v0 = view();
+    const PieceView v0 = view();
     c.X = Eigen::MatrixXd::Zero(sub.num_vertices(), basis_.k());
     for (size_t s = 0; s < work_.vertices.size(); ++s) {
       if (local[s] < 0) continue;
@@ -115,7 +115,7 @@ class Partition {
  private:
   EditMesh mesh_;
   std::vector<int> labels_;
-  PartitionWork work_;
+  PieceWork work_;
   RitzBasis basis_;
 };
 

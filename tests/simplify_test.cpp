@@ -11,7 +11,8 @@
 
 #include <limits>
 
-#include "../src/simplify/partition_work.h"
+#include "../src/simplify/fast/fast_piece.h"
+#include "../src/simplify/piece_work.h"
 #include "test_meshes.h"
 
 using namespace specsimp;
@@ -268,7 +269,7 @@ TEST(SimplifyFast, InteriorOnlyPassLeavesThePartitionBorderUntouched) {
   ProjectionTracker tracker(mesh.vertex_capacity());
   SimplifyOptions o;
   o.k = 8;
-  detail::PartitionWork w;
+  detail::PieceWork w;
   w.id = 0;
   for (Index v = 0; v < mesh.vertex_capacity(); ++v)
     if (labels[v] == 0) w.vertices.push_back(v);
@@ -279,8 +280,10 @@ TEST(SimplifyFast, InteriorOnlyPassLeavesThePartitionBorderUntouched) {
   w.alive = static_cast<Index>(w.vertices.size());
   w.floor = 3 * o.k;
   w.budget = w.alive;  // as many as it can
-  w.interior_only = true;
-  detail::run_fast_partition(mesh, tracker, labels, o, w);
+  detail::FastPieceState state;
+  detail::FastRun how;
+  how.interior_only = true;
+  EXPECT_FALSE(detail::run_fast_piece(mesh, tracker, labels, o, w, state, how));
   EXPECT_GT(w.done, w.alive / 2);  // the interior was simplified
   for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
     bool border = labels[v] != 0;

@@ -26,7 +26,7 @@ class ProgressReporter {
   bool active() const { return static_cast<bool>(options_.progress); }
 
   /// Reports `vertices` now in `phase`; a negative `seconds_left` is replaced by the
-  /// extrapolation elapsed x (1 - fraction) / fraction once 1 % is done. Returns false
+  /// extrapolation elapsed x (1 - fraction) / fraction once a hundredth is done. Returns false
   /// once the run is cancelled (then never calls the callback again).
   bool report(SimplifyPhase phase, Index vertices, double seconds_left = -1);
   /// report() when `progress_seconds` have passed since the last report (or none was
@@ -58,5 +58,11 @@ class ProgressReporter {
   std::atomic<bool> stop_{false};
   std::exception_ptr error_;
 };
+
+/// Reports `vertices` in `phase`; ends the run (throws) when it is found cancelled.
+inline void report_or_stop(ProgressReporter& reporter, SimplifyPhase phase, Index vertices,
+                           double seconds_left = -1) {
+  if (!reporter.report(phase, vertices, seconds_left)) reporter.throw_if_cancelled();
+}
 
 }  // namespace specsimp::detail

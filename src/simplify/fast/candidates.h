@@ -27,7 +27,7 @@ struct Candidate {
   unsigned version = 0;     ///< bumped at every re-estimate; older heap entries are stale
   /// Its ends' (u, v) star stamps when it was estimated, and how many changes of each
   /// end's star the estimate stands: none at an ordinary end, a share of the faces at a
-  /// high-valence one (FastPartition::star_slack()).
+  /// high-valence one (FastPiece::star_slack()).
   std::array<unsigned, 2> stamp{{0u, 0u}};
   std::array<unsigned, 2> slack{{0u, 0u}};
 };
@@ -43,7 +43,7 @@ struct HeapEntry {
 };
 
 /// Edge keys to candidate indices: open addressing with linear probing, which the
-/// queue's lookups (a commit's ~40) find faster than std::unordered_map's nodes. Keys
+/// queue's lookups (a few dozen per commit) find faster than std::unordered_map's nodes. Keys
 /// are only added until clear(), which keeps the table's room.
 class EdgeIndex {
  public:

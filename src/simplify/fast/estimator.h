@@ -32,7 +32,7 @@ inline constexpr Eigen::Index kMinScratchColumns = 32;
 
 class StarEstimator {
  public:
-  StarEstimator(const EditMesh& mesh, const PartitionView& view, const RitzBasis& basis)
+  StarEstimator(const EditMesh& mesh, const PieceView& view, const RitzBasis& basis)
       : mesh_(mesh), view_(view), basis_(basis) {}
 
   /// For a collapse (u, v, alpha) that leaves a high-valence end where it is (alpha 0
@@ -104,7 +104,7 @@ class StarEstimator {
   /// eigenvector at its own eigenvalue (the directions of correct()),
   ///   x_i + E z_i, z_i = -(D - l_i M_SS)^-1 (L' - l_i M') x_i on S (first order in l_i),
   /// E the hat functions of S: the problem in the basis T = [I; Z] of [Q Phi, E], which
-  /// matches the (k + |S|)-dimensional one to ~6 digits at a fraction of its cost.
+  /// matches the (k + |S|)-dimensional one closely at a fraction of its cost.
   /// W = -Z (|S| x k; empty without the enrichment); S is sc.local.S. Its independent
   /// parts run through RitzBasis::parallel().
   void commit_system(Index u, Index v, double alpha, bool local_correction, Scratch& sc,
@@ -112,7 +112,7 @@ class StarEstimator {
 
  private:
   const EditMesh& mesh_;
-  PartitionView view_;
+  PieceView view_;
   const RitzBasis& basis_;
 };
 

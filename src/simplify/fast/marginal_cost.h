@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "../../metrics/levd_terms.h"
-#include "../partition_work.h"
+#include "../piece_work.h"
 
 namespace specsimp::detail {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Helpers for the partitions still running (spin_team.h).
+// Helpers for the pieces still running (spin_team.h).
 #include "spin_team.h"
 
 #include <algorithm>
@@ -158,8 +158,11 @@ bool SpinTeam::serve() {
 }
 
 void TeamBoard::post(std::shared_ptr<SpinTeam> team) {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  teams_.push_back(std::move(team));
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    teams_.push_back(std::move(team));
+  }
+  if (on_post_) on_post_();
 }
 
 void TeamBoard::withdraw(const SpinTeam* team) {

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// Private to the simplify module: the threads of a pass that have no partition left
-// help the partitions still running (the fast engine's parallel estimates). The ~30
-// re-estimates of a commit take ~0.1 ms; a task pool's worker sleeps between two
-// commits, and waking it took about as long (through TBB they gave no shorter wall
-// time, session 9). A helper here waits spinning for up to kSpinSeconds after its last
-// loop, then sleeps until the next one.
+// Private to the fast engine: the threads of a pass that have no piece left help the
+// pieces still running (the fast engine's parallel estimates). A commit's re-estimates
+// are a loop of a fraction of a millisecond; a task pool's worker sleeps between two
+// commits, and waking it takes about as long as the loop (through TBB they gave no
+// shorter wall time; bench/results/speed.md). A helper here waits spinning for up to
+// kSpinSeconds after its last loop, then sleeps until the next one.
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
@@ -14,6 +14,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace specsimp::detail {
@@ -22,7 +23,7 @@ namespace specsimp::detail {
 /// SpinTeam::kPauses turns, then the core is yielded.
 void wait_turn(int turn);
 
-/// One partition's team: its own thread (member 0, which makes it and calls run()) and
+/// One piece's team: its own thread (member 0, which makes it and calls run()) and
 /// up to `capacity` helpers, threads that come and serve() it while it runs.
 class SpinTeam {
  public:
@@ -93,10 +94,13 @@ class SpinTeam {
   std::exception_ptr error_;
 };
 
-/// The teams of a pass's running partitions, for the pass's threads that have no
-/// partition left to start.
+/// The teams of a pass's running pieces, for the pass's threads that have no piece left
+/// to start.
 class TeamBoard {
  public:
+  /// `on_post` is called after each post() (without the board's lock held), so that the
+  /// pass's idle threads can wait for a team rather than poll.
+  explicit TeamBoard(std::function<void()> on_post = {}) : on_post_(std::move(on_post)) {}
   void post(std::shared_ptr<SpinTeam> team);
   void withdraw(const SpinTeam* team);
   /// The most recently posted team that takes helpers (it has the most work left), null
@@ -104,6 +108,7 @@ class TeamBoard {
   std::shared_ptr<SpinTeam> pick();
 
  private:
+  std::function<void()> on_post_;
   std::mutex mutex_;
   std::vector<std::shared_ptr<SpinTeam>> teams_;
 };

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// Private to the fast engine (fast_partition.cpp): the star of an edge (u, v), the faces
+// Private to the fast engine (fast_piece.cpp): the star of an edge (u, v), the faces
 // around u and v, as the estimators (estimator.h) see it: per-face terms, the local
 // system of the merged vertex and the per-thread work space.
 #include <specsimp/edit_mesh.h>
@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "../partition_work.h"
+#include "../piece_work.h"
 
 namespace specsimp::detail {
 
@@ -69,12 +69,12 @@ inline bool high_valence_edge(const EditMesh& mesh, Index u, Index v) {
   return high_valence(mesh, u) || high_valence(mesh, v);
 }
 
-/// One partition as the fast engine's parts see it: which vertices and faces are inside,
+/// One piece as the fast engine's parts see it: which vertices and faces are inside,
 /// and each vertex's slot (its index in work.vertices, the row of its Ritz vector).
-struct PartitionView {
+struct PieceView {
   const EditMesh& mesh;
   const std::vector<int>& labels;
-  const PartitionWork& work;
+  const PieceWork& work;
 
   bool inside(Index v) const { return labels[v] == work.id; }
   bool inside_face(Index f) const {

@@ -1,17 +1,23 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The thesis's engine on one partition (Algorithms 1 and 2, §3.1): every legal edge is
-// scored by a trial collapse and an eigensolve of the partition, the best is collapsed,
-// then `similar` more among the best `candidates` (§3.1.3), re-scored each time.
+// The thesis's engine (Algorithms 1 and 2, §3.1): in each piece every legal edge is
+// scored by a trial collapse and an eigensolve of the piece, the best is collapsed,
+// then `similar` more among the best `candidates` (§3.1.3), re-scored each time. The
+// pieces of a pass run on TBB's workers, one task each.
 #include <specsimp/eigen.h>
 #include <specsimp/operators.h>
 #include <specsimp/spectral_distance.h>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <tuple>
 #include <utility>
 #include <vector>
 
-#include "../partition_work.h"
+#include "../piece_engine.h"
+#include "../piece_work.h"
+#include "time_estimate.h"
 
 namespace specsimp::detail {
 namespace {
@@ -24,16 +30,16 @@ struct Candidate {
   }
 };
 
-/// Runs Algorithms 1 (inner loop) and 2 on one partition. Touches only the partition's
-/// vertices, the faces around them and their projection rows, so partitions that are
-/// not neighbours run concurrently.
-class PartitionSimplifier {
+/// Runs Algorithms 1 (inner loop) and 2 on one piece. Touches only the piece's
+/// vertices, the faces around them and their projection rows, so pieces that are not
+/// neighbours run concurrently.
+class ExactPiece {
  public:
-  PartitionSimplifier(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
-                      const SimplifyOptions& options)
+  ExactPiece(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
+             const SimplifyOptions& options)
       : mesh_(mesh), tracker_(tracker), labels_(labels), options_(options) {}
 
-  void run(PartitionWork& work) {
+  void run(PieceWork& work) {
     work_ = &work;
     if (!work.has_reference) {
       work.lambda_in = spectrum();
@@ -71,7 +77,7 @@ class PartitionSimplifier {
  private:
   bool inside(Index v) const { return labels_[v] == work_->id; }
 
-  /// Edges with both ends in the partition, (u < v), in a deterministic order.
+  /// Edges with both ends in the piece, (u < v), in a deterministic order.
   std::vector<std::pair<Index, Index>> edges() const {
     std::vector<std::pair<Index, Index>> result;
     for (Index u : work_->vertices) {
@@ -106,9 +112,9 @@ class PartitionSimplifier {
     work_->count_collapse();
   }
 
-  /// First k eigenvalues of the Laplacian built on the partition's faces alone.
+  /// First k eigenvalues of the Laplacian built on the piece's faces alone.
   Eigen::VectorXd spectrum() {
-    const Mesh sub = detail::partition_submesh(mesh_, *work_, local_);
+    const Mesh sub = piece_submesh(mesh_, *work_, local_);
     const int n = sub.num_vertices();
     if (n < 2) return Eigen::VectorXd::Zero(0);
     const int k = std::min(options_.k, n - 1);
@@ -123,15 +129,60 @@ class PartitionSimplifier {
   ProjectionTracker& tracker_;
   const std::vector<int>& labels_;
   const SimplifyOptions& options_;
-  PartitionWork* work_ = nullptr;
+  PieceWork* work_ = nullptr;
   std::vector<int> local_;
+};
+
+/// The exact engine: ExactPiece on every piece of a pass, the time estimate of the
+/// progress reports.
+class ExactEngine final : public PieceEngine {
+ public:
+  ExactEngine(const SimplifyPlan& plan, const SimplifyOptions& options)
+      : plan_(plan),
+        partition_levels_(static_cast<int>(plan.levels.size()) - (plan.global_stage ? 1 : 0)),
+        arena_(plan.threads),
+        time_estimate_(options.exact.similar) {}
+
+  /// The estimate of this level and the planned ones after it.
+  void start_level(const LevelStart& level) override {
+    double later = 0;
+    Index from = level.target;
+    for (int next = level.level + 1; next < partition_levels_; ++next) {
+      const PlannedLevel& p = plan_.levels[next];
+      later += time_estimate_.units(p.partitions, from, p.target);
+      from = p.target;
+    }
+    time_estimate_.start_level(level.parts, level.alive, level.target, later);
+  }
+
+  void run_pass(const PiecePass& pass) override {
+    const std::vector<PieceWork*>& pieces = pass.pieces;
+    arena_.execute([&] {
+      tbb::parallel_for(
+          size_t{0}, pieces.size(),
+          [&](size_t i) {
+            ExactPiece(pass.mesh, pass.tracker, pass.labels, pass.options).run(*pieces[i]);
+          },
+          tbb::simple_partitioner());
+    });
+  }
+
+  double seconds_left(Index level_done, Index run_done, double seconds) override {
+    return time_estimate_.seconds_left(level_done, run_done, seconds);
+  }
+
+ private:
+  const SimplifyPlan& plan_;
+  const int partition_levels_;  ///< the plan's levels but the global stage
+  tbb::task_arena arena_;
+  TimeEstimate time_estimate_;
 };
 
 }  // namespace
 
-void run_exact_partition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
-                         const SimplifyOptions& options, PartitionWork& work) {
-  PartitionSimplifier(mesh, tracker, labels, options).run(work);
+std::unique_ptr<PieceEngine> make_exact_engine(const SimplifyPlan& plan,
+                                               const SimplifyOptions& options) {
+  return std::make_unique<ExactEngine>(plan, options);
 }
 
 }  // namespace specsimp::detail

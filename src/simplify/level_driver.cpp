@@ -1,53 +1,42 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// simplify(): the plan (plan.cpp) run, by a baseline or by the levels of partitions
-// of the thesis's method (chapter 3) with one per-partition engine, fast or exact.
+// The level driver: the levels of partitions of the thesis's method (chapter 3), the
+// collapses in the pieces of each level by one per-piece engine (piece_engine.h),
+// batches of non-neighbouring pieces at a time (§3.1.4).
+#include "level_driver.h"
+
 #include <specsimp/edit_mesh.h>
 #include <specsimp/errors.h>
 #include <specsimp/operators.h>
 #include <specsimp/partition.h>
 #include <specsimp/simplify.h>
 
-#include "baselines/baselines.h"
 #include "component_budget.h"
-#include "exact/time_estimate.h"
-#include "fast/spin_team.h"
-#include "partition_work.h"
+#include "piece_engine.h"
+#include "piece_work.h"
 #include "progress.h"
-#include "quadrics.h"
-
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <deque>
 #include <exception>
 #include <mutex>
 #include <numeric>
 #include <optional>
 #include <thread>
 
-namespace specsimp {
+namespace specsimp::detail {
 namespace {
-
-using detail::compact_graph;
-using detail::distribute;
-using detail::PartitionWork;
-using detail::run_exact_partition;
-using detail::run_fast_partition;
-using detail::TimeEstimate;
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-/// Runs `work` on a helper thread (which enters the task arena) while the calling
-/// thread calls `report` every `interval` seconds, until it returns false (cancelled:
-/// the work then stops by itself): an exact engine's batch can run for minutes, and the
-/// progress callbacks belong to the calling thread.
+/// Runs `work` (an engine's pass) on a helper thread while the calling thread calls
+/// `report` every `interval` seconds, until it returns false (cancelled: the work then
+/// stops by itself): an exact engine's batch can run for minutes, and the progress
+/// callbacks belong to the calling thread.
 template <class Work, class Report>
 void run_reporting(double interval, Work&& work, Report&& report) {
   std::mutex mutex;
@@ -79,35 +68,14 @@ void run_reporting(double interval, Work&& work, Report&& report) {
   if (error) std::rethrow_exception(error);
 }
 
-/// Sets reached_target and, when it was missed, the message saying why.
-void finish_result(SimplifyResult& result) {
-  result.reached_target = result.mesh.num_vertices() == result.target_vertices;
-  if (!result.reached_target)
-    result.message = "stopped at " + std::to_string(result.mesh.num_vertices()) +
-                     " vertices (target " + std::to_string(result.target_vertices) +
-                     "): no legal collapse is left (boundary rule, link condition, normal "
-                     "flip, dihedral limit or input-surface fold refuses every remaining edge)";
-}
-
 /// component_k(): a piece that is a whole component tracks this many times its
 /// share of the mesh's eigenvalues.
 constexpr double kComponentKMargin = 1.5;
 /// ...and at least this many: its zero eigenvalue and the first nonzero ones (a sphere's
-/// come three at a time). The 44-component case of bench/quality.sh (camel and 43
-/// ellipsoids, whose first triples are most of the mesh's eigenvalues 60-100), against
-/// at least k (30): ||C||_L 65.0 -> 48.3, ||C||_D 2.20 -> 1.86, error 1-100 0.048 ->
-/// 0.025; five components ||C||_D 0.41 -> 0.33.
+/// come three at a time). With many small components whose first eigenvalues are most
+/// of the mesh's, at least k of its own would track eigenvalues far above the mesh's
+/// (bench/quality.sh's many-component cases).
 constexpr int kMinComponentK = 4;
-
-/// Reports `vertices` in `phase`; ends the run (throws) when it is found cancelled.
-void report_or_stop(detail::ProgressReporter& reporter, SimplifyPhase phase, Index vertices,
-                    double seconds_left = -1) {
-  if (!reporter.report(phase, vertices, seconds_left)) reporter.throw_if_cancelled();
-}
-
-/// A per-partition engine: run_fast_partition or run_exact_partition.
-using Engine = void (*)(EditMesh&, ProjectionTracker&, const std::vector<int>&,
-                        const SimplifyOptions&, PartitionWork&);
 
 /// How a level partitions the mesh: the plan's hierarchy, one partition (the global
 /// stage), or METIS again with half the partitions of the level before (a level the
@@ -120,30 +88,31 @@ struct Level {
   LevelKind kind = LevelKind::Planned;
   const SimplifyOptions* options = nullptr;  ///< k of the level
   SimplifyPhase phase = SimplifyPhase::Collapsing;
-  bool last = false;                                 ///< the target comes before the balance
-  int parts = 0;                                     ///< partitions of the whole mesh
-  std::vector<int> labels;                           ///< per kernel vertex: its piece (-1: dead)
-  std::vector<int> piece_component;                  ///< per piece
-  std::vector<std::vector<int>> batches;             ///< pieces by colour (§3.1.4)
-  std::vector<int> slot_of;                          ///< per kernel vertex (PartitionWork::slot_of)
-  std::vector<PartitionWork> works;                  ///< per piece
-  std::vector<std::vector<PartitionWork*>> members;  ///< per component
-  std::vector<Index> component_alive, goal;          ///< per component
+  bool last = false;                             ///< the target comes before the balance
+  int parts = 0;                                 ///< partitions of the whole mesh
+  std::vector<int> labels;                       ///< per kernel vertex: its piece (-1: dead)
+  std::vector<int> piece_component;              ///< per piece
+  std::vector<std::vector<int>> batches;         ///< pieces by colour (§3.1.4)
+  std::vector<int> slot_of;                      ///< per kernel vertex (PieceWork::slot_of)
+  std::vector<PieceWork> works;                  ///< per piece
+  std::vector<std::vector<PieceWork*>> members;  ///< per component
+  std::vector<Index> component_alive, goal;      ///< per component
   Index collapsed_before = 0, needed = 0;
   LevelReport report;
 };
 
-/// Fast and Exact: the levels of a plan (§3.1.2), collapses in the partitions of each
-/// by one engine, batches of non-neighbouring partitions in parallel (§3.1.4).
-class LevelRunner {
+/// The levels of a plan (§3.1.2), collapses in the pieces of each by one engine,
+/// batches of non-neighbouring pieces in parallel (§3.1.4).
+class LevelDriver {
  public:
-  LevelRunner(const Mesh& input, const SimplifyPlan& plan, const SimplifyOptions& options,
-              detail::ProgressReporter& reporter, Clock::time_point t_start, SimplifyResult& result)
+  LevelDriver(const Mesh& input, const SimplifyPlan& plan, const SimplifyOptions& options,
+              PieceEngine& engine, ProgressReporter& reporter, Clock::time_point t_start,
+              SimplifyResult& result)
       : input_(input),
         plan_(plan),
         options_(options),
         global_options_(options),
-        engine_(plan.method == SimplifyMethod::Fast ? run_fast_partition : run_exact_partition),
+        engine_(engine),
         reporter_(reporter),
         t_start_(t_start),
         result_(result),
@@ -151,13 +120,9 @@ class LevelRunner {
         tracker_(input.num_vertices()),
         floor_(3 * plan.k),
         alive_(input.num_vertices()),
-        partition_levels_(static_cast<int>(plan.levels.size()) - (plan.global_stage ? 1 : 0)),
-        arena_(plan.threads),
-        time_estimate_(options.exact.similar) {
+        partition_levels_(static_cast<int>(plan.levels.size()) - (plan.global_stage ? 1 : 0)) {
     global_options_.k = plan.global_k;
     if (plan.global_stage) global_options_.fast.cost_head = plan.levels.back().cost_head;
-    if (plan.method == SimplifyMethod::Fast && plan.geometric_weight > 0.0)
-      quadrics_ = detail::QuadricField(input, plan.geometric_weight);
   }
 
   /// Runs levels until the target or until nothing can move; the mesh and P into the
@@ -173,8 +138,7 @@ class LevelRunner {
     }
     reporter_.set_level(0, 0);
     report_or_stop(reporter_, SimplifyPhase::Finishing, alive_);
-    if (plan_.method == SimplifyMethod::Fast && options_.fast.scale_invariant && C_ > 1)
-      detail::keep_area_shares(mesh_, component_, component_area_);
+    engine_.finish(mesh_, component_, component_area_);
     std::vector<Index> old_to_new;
     result_.mesh = mesh_.to_mesh(&old_to_new);
     result_.P = tracker_.matrix(old_to_new);
@@ -199,8 +163,8 @@ class LevelRunner {
     parts_now_ = hierarchy_.parts[0];
   }
 
-  /// Components (issue 12 item 8): partitions are split by component and each
-  /// component's collapses are budgeted by its share of the area (component_targets).
+  /// Components: partitions are split by component and each component's collapses are
+  /// budgeted by its share of the area (component_targets).
   void find_components() {
     Index num_components = 0;
     component_ = component_labels(input_, &num_components);
@@ -229,7 +193,7 @@ class LevelRunner {
 
   /// Per component: its share of `total` vertices (all of them with one component).
   std::vector<Index> component_goals(const std::vector<Index>& alive_per, Index total) const {
-    return C_ > 1 ? detail::component_targets(component_area_, alive_per, total)
+    return C_ > 1 ? component_targets(component_area_, alive_per, total)
                   : std::vector<Index>{total};
   }
 
@@ -266,12 +230,13 @@ class LevelRunner {
     l.report.batches = static_cast<int>(l.batches.size());
     l.report.vertices_before = alive_;
     l.report.target = level_target(kind);
-    if (plan_.method == SimplifyMethod::Exact) start_time_estimate(l);
+    engine_.start_level(
+        {level_, l.parts, static_cast<int>(l.piece_component.size()), alive_, l.report.target});
     l.collapsed_before = collapsed_.load();
     const auto t_level = Clock::now();
     make_works(l);
     if (!report_progress(l)) reporter_.throw_if_cancelled();
-    if (plan_.method == SimplifyMethod::Fast && l.works.size() > 1) interior_pass(l);
+    if (engine_.interior_passes() && l.works.size() > 1) interior_pass(l);
     batch_rounds(l);
     for (const auto& w : l.works) l.report.eigensolves += w.eigensolves;
     alive_ -= collapses_done(l);
@@ -327,18 +292,6 @@ class LevelRunner {
     return static_cast<int>(keys.size());
   }
 
-  /// The exact engine's time estimate of this level and the planned ones after it.
-  void start_time_estimate(const Level& l) {
-    double later = 0;
-    Index from = l.report.target;
-    for (int next = level_ + 1; next < partition_levels_; ++next) {
-      const PlannedLevel& p = plan_.levels[next];
-      later += time_estimate_.units(p.partitions, from, p.target);
-      from = p.target;
-    }
-    time_estimate_.start_level(l.parts, alive_, l.report.target, later);
-  }
-
   /// Every piece's vertices, inner faces and floor; the level's collapses shared among
   /// the pieces of each component by its goal.
   void make_works(Level& l) {
@@ -356,7 +309,6 @@ class LevelRunner {
       w.slot_of = &l.slot_of;
       w.collapsed = &collapsed_;
       w.stop = &reporter_.stop_flag();
-      if (!quadrics_.empty()) w.quadrics = &quadrics_;
     }
     for (Index f = 0; f < mesh_.face_capacity(); ++f) {
       if (!mesh_.face_alive(f)) continue;
@@ -379,12 +331,13 @@ class LevelRunner {
       // A component's only piece may go down to the component's own final goal.
       const int c = l.piece_component[w.id];
       w.floor = l.members[c].size() == 1 ? std::min(floor_, final_goal[c]) : floor_;
-      // Several components (fast engine): a piece that is a whole component tracks its
-      // share of the mesh's eigenvalues at every level, not k of its own, most of which
-      // lie far above the mesh's (and weigh most in L_evd, so their errors would be
-      // bought with its first ones'). The global stage's pieces are all whole
-      // components, and its k is global_k, which component_k() never exceeds.
-      if (C_ > 1 && plan_.method == SimplifyMethod::Fast && l.members[c].size() == 1)
+      // Several components (an engine with a k per piece): a piece that is a whole
+      // component tracks its share of the mesh's eigenvalues at every level, not k of
+      // its own, most of which lie far above the mesh's (and weigh most in L_evd, so
+      // their errors would be bought with its first ones'). The global stage's pieces
+      // are all whole components, and its k is global_k, which component_k() never
+      // exceeds.
+      if (C_ > 1 && engine_.per_piece_k() && l.members[c].size() == 1)
         w.k = std::min(component_k(c), l.options->k);
       l.report.partition_k.push_back(w.k > 0 ? w.k : l.options->k);
     }
@@ -392,7 +345,7 @@ class LevelRunner {
     for (int c = 0; c < C_; ++c) distribute(l.members[c], l.component_alive[c] - l.goal[c]);
   }
 
-  /// Collapses of this level so far (every collapse of either engine counts itself).
+  /// Collapses of this level so far (every collapse of an engine counts itself).
   Index collapses_done(const Level& l) const { return collapsed_.load() - l.collapsed_before; }
 
   /// During a batch (from the counter the workers update) or after one; false once
@@ -400,122 +353,48 @@ class LevelRunner {
   bool report_progress(const Level& l) {
     const Index done = collapses_done(l);
     const double seconds_left =
-        plan_.method == SimplifyMethod::Exact
-            ? time_estimate_.seconds_left(done, collapsed_.load(), seconds_since(t_start_))
-            : -1.0;
+        engine_.seconds_left(done, collapsed_.load(), seconds_since(t_start_));
     return reporter_.report(l.phase, l.report.vertices_before - done, seconds_left);
   }
 
   /// Runs the engine on the pieces `chosen(i)` of `indices` in parallel, reporting while
   /// it runs; ends the run if cancelled.
   template <class Chosen>
-  void run_pass(Level& l, const std::vector<int>& indices, Chosen&& chosen) {
-    std::vector<PartitionWork*> pieces;
+  void run_pass(Level& l, const std::vector<int>& indices, bool interior_only, Chosen&& chosen) {
+    PiecePass pass{mesh_, tracker_, l.labels, *l.options, interior_only, {}};
     for (int i : indices)
-      if (chosen(l.works[i])) pieces.push_back(&l.works[i]);
-    // The fast engine: a thread with no piece left to start helps the pieces still
-    // running (spin_team.h), so a lone piece (one partition, the global stage, the
-    // last of an odd count) is not left to one core. The output is the same.
-    const bool helping = plan_.method == SimplifyMethod::Fast && plan_.threads > 1;
-    // Several pieces of the fast engine take turns at their refreshes (take_turns,
-    // yield_at_refresh), so that no thread is left with a whole piece at the end while
-    // the others idle. (rescore_every counts collapses across refreshes: not with it.)
-    // The same collapses either way and for any thread count.
-    const bool turns = plan_.method == SimplifyMethod::Fast && pieces.size() > 1 &&
-                       options_.fast.take_turns && options_.fast.rescore_every <= 0;
-    detail::TeamBoard board;
-    for (PartitionWork* w : pieces) {
-      w->board = helping ? &board : nullptr;
-      w->team_capacity = helping ? plan_.threads - 1 : 0;
-      w->yield_at_refresh = turns;
-    }
-    std::mutex queue_mutex;
-    std::deque<PartitionWork*> queue(pieces.begin(), pieces.end());
-    auto take = [&]() -> PartitionWork* {
-      std::lock_guard<std::mutex> lock(queue_mutex);
-      if (queue.empty()) return nullptr;
-      PartitionWork* w = queue.front();
-      queue.pop_front();
-      return w;
-    };
-    std::atomic<size_t> unfinished{pieces.size()};
-    std::atomic<bool> failed{false};  // a piece threw: start no other, stop helping
-    // Runs a piece until it ends or yields; a yielded one goes to the back of the queue.
-    auto run_piece = [&](PartitionWork* w) {
-      try {
-        w->yielded = false;
-        engine_(mesh_, tracker_, l.labels, *l.options, *w);
-      } catch (...) {
-        failed.store(true);
-        throw;
-      }
-      if (w->yielded) {
-        std::lock_guard<std::mutex> lock(queue_mutex);
-        queue.push_back(w);
-      } else {
-        --unfinished;
-      }
-    };
-    auto worker = [&] {
-      for (PartitionWork* w = take(); w && !failed.load(); w = take()) run_piece(w);
-      if (!helping) return;
-      // Nothing to start or serve (yet: a piece posts its team as it starts, or comes
-      // back to the queue at its refresh; or its team sent its helpers away): look
-      // again after a pause that doubles up to 2 ms.
-      auto pause = std::chrono::microseconds(50);
-      while (unfinished.load() > 0 && !failed.load()) {
-        if (PartitionWork* w = take()) {
-          run_piece(w);
-          pause = std::chrono::microseconds(50);
-          continue;
-        }
-        const auto team = board.pick();
-        if (team && team->serve()) {
-          pause = std::chrono::microseconds(50);
-          continue;
-        }
-        std::this_thread::sleep_for(pause);
-        pause = std::min(2 * pause, std::chrono::microseconds(2000));
-      }
-    };
-    auto pass = [&] {
-      arena_.execute([&] {
-        tbb::parallel_for(
-            0, helping ? plan_.threads : static_cast<int>(pieces.size()), [&](int) { worker(); },
-            tbb::simple_partitioner());
-      });
-    };
+      if (chosen(l.works[i])) pass.pieces.push_back(&l.works[i]);
+    auto run = [&] { engine_.run_pass(pass); };
     try {
       if (reporter_.active())
-        run_reporting(options_.progress_seconds, pass, [&] { return report_progress(l); });
+        run_reporting(options_.progress_seconds, run, [&] { return report_progress(l); });
       else
-        pass();
+        run();
     } catch (const Cancelled&) {  // an eigensolve stopped by the cancellation
       if (!reporter_.cancelled()) throw;
     }
     if (!report_progress(l)) reporter_.throw_if_cancelled();  // false once cancelled
   }
 
-  /// Fast engine, several pieces: first every piece at once, away from its border (an
-  /// interior-only pass touches nothing another piece reads), with the share of its
-  /// budget its interior holds; then the colour batches finish the borders and the
-  /// rest. Same passes for any thread count: the output does not depend on it.
+  /// An engine with interior-only passes, several pieces: first every piece at once,
+  /// away from its border (an interior-only pass touches nothing another piece reads),
+  /// with the share of its budget its interior holds; then the colour batches finish
+  /// the borders and the rest. Same passes for any thread count: the output does not
+  /// depend on it.
   void interior_pass(Level& l) {
     std::vector<Index> full_budget(l.works.size());
     for (size_t i = 0; i < l.works.size(); ++i) {
-      PartitionWork& w = l.works[i];
+      PieceWork& w = l.works[i];
       full_budget[i] = w.budget;
       Index interior = 0;
-      for (Index v : w.vertices) interior += detail::interior_vertex(mesh_, l.labels, v);
+      for (Index v : w.vertices) interior += interior_vertex(mesh_, l.labels, v);
       w.budget = w.alive > 0 ? w.budget * interior / w.alive : 0;
-      w.interior_only = true;
     }
     std::vector<int> every(l.works.size());
     std::iota(every.begin(), every.end(), 0);
-    run_pass(l, every, [](const PartitionWork& w) { return w.done < w.budget; });
+    run_pass(l, every, true, [](const PieceWork& w) { return w.done < w.budget; });
     for (size_t i = 0; i < l.works.size(); ++i) {
       l.works[i].budget = full_budget[i];
-      l.works[i].interior_only = false;
       l.works[i].exhausted = false;
     }
   }
@@ -525,8 +404,8 @@ class LevelRunner {
     for (int round = 0; round < kMaxRounds; ++round) {
       ++l.report.rounds;
       for (const auto& batch : l.batches)
-        run_pass(l, batch,
-                 [](const PartitionWork& w) { return w.done < w.budget && !w.exhausted; });
+        run_pass(l, batch, false,
+                 [](const PieceWork& w) { return w.done < w.budget && !w.exhausted; });
       const Index done = collapses_done(l);
       if (done >= l.needed || hand_on(l, done) == 0) break;
     }
@@ -540,11 +419,11 @@ class LevelRunner {
     Index given = 0;
     for (int c = 0; c < C_; ++c) {
       Index left = l.component_alive[c] - l.goal[c];
-      for (const PartitionWork* w : l.members[c]) left -= w->done;
+      for (const PieceWork* w : l.members[c]) left -= w->done;
       if (left > 0) given += distribute(l.members[c], left);
     }
     if (l.last && given < l.needed - done) {
-      std::vector<PartitionWork*> all;
+      std::vector<PieceWork*> all;
       for (auto& w : l.works) all.push_back(&w);
       given += distribute(all, l.needed - done - given);
     }
@@ -558,80 +437,33 @@ class LevelRunner {
   const SimplifyPlan& plan_;
   const SimplifyOptions& options_;  ///< k resolved
   SimplifyOptions global_options_;  ///< the global stage's: k = plan.global_k
-  const Engine engine_;
-  detail::ProgressReporter& reporter_;
+  PieceEngine& engine_;
+  ProgressReporter& reporter_;
   const Clock::time_point t_start_;
   SimplifyResult& result_;
   EditMesh mesh_;
   ProjectionTracker tracker_;
-  detail::QuadricField quadrics_;
   const Index floor_;  ///< §3.1.1: at least 3k vertices per partition
   Index alive_;
   const int partition_levels_;  ///< the plan's levels but the global stage
-  tbb::task_arena arena_;
   PartitionHierarchy hierarchy_;
   std::vector<Index> component_;  ///< per input vertex
   int C_ = 1;
   std::vector<double> component_area_;
   double total_area_ = 0.0;  ///< sum of component_area_
-  /// Collapses counted while partitions run (progress), and the exact engine's time
-  /// estimate.
+  /// Collapses counted while pieces run (progress).
   std::atomic<Index> collapsed_{0};
-  TimeEstimate time_estimate_;
   int level_ = 0;  ///< levels run so far
   int parts_now_ = 0;
   bool global_done_ = false;
 };
 
-/// simplify() on a mesh at the library's scale (working_scale_exponent() 0).
-SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options) {
-  const auto t_start = Clock::now();
-  SimplifyResult result;
-  result.plan = plan_simplify(input, options);
-  const SimplifyPlan& plan = result.plan;
-  result.input_vertices = plan.input_vertices;
-  result.target_vertices = plan.target;
-  result.k = plan.k;
-  result.global_k = plan.global_k;
-  SimplifyOptions resolved = options;
-  resolved.k = plan.k;
-  resolved.fast.step_weight = plan.step_weight;
-  resolved.fast.geometric_weight = plan.geometric_weight;
-  detail::ProgressReporter reporter(resolved, plan.input_vertices, plan.target, t_start);
-  report_or_stop(reporter, SimplifyPhase::Preparing, plan.input_vertices);
-  switch (plan.method) {
-    case SimplifyMethod::Qem:
-      detail::simplify_qem(input, plan.target, resolved, reporter, result);
-      break;
-    case SimplifyMethod::Lowpass:
-      detail::simplify_lowpass(input, plan.target, resolved, reporter, result);
-      break;
-    case SimplifyMethod::Uniform:
-      detail::simplify_uniform(input, plan.target, resolved, reporter, result);
-      break;
-    case SimplifyMethod::Fast:
-    case SimplifyMethod::Exact:
-      LevelRunner(input, plan, resolved, reporter, t_start, result).run();
-      break;
-  }
-  finish_result(result);
-  result.seconds_total = seconds_since(t_start);
-  reporter.set_level(0, 0);
-  reporter.complete();
-  report_or_stop(reporter, SimplifyPhase::Finishing, result.mesh.num_vertices(), 0.0);
-  return result;
-}
-
 }  // namespace
 
-SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
-  const int e = working_scale_exponent(input);
-  if (e == 0) return simplify_scaled(input, options);
-  Mesh scaled = input;
-  scale_by_power_of_two(scaled, e);
-  SimplifyResult result = simplify_scaled(scaled, options);
-  scale_by_power_of_two(result.mesh, -e);
-  return result;
+void run_levels(const Mesh& input, const SimplifyPlan& plan, const SimplifyOptions& options,
+                PieceEngine& engine, ProgressReporter& reporter, Clock::time_point t_start,
+                SimplifyResult& result) {
+  LevelDriver(input, plan, options, engine, reporter, t_start, result).run();
 }
 
-}  // namespace specsimp
+}  // namespace specsimp::detail

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Fast per-partition engine (issue 5; thesis chapter 5's two future-work items).
+// The fast engine on one piece (thesis chapter 5's two future-work items).
 //
-// The partition's first k eigenpairs (Lambda, Phi) are computed exactly once, then
+// The piece's first k eigenpairs (Lambda, Phi) are computed exactly once, then
 // carried through the collapses: a collapse (u <- v, alpha) restricts the basis with
 // its Q (row u' = (1-alpha) Phi_u + alpha Phi_v) and changes L and M only on the
 // faces around u and v. In the M-orthonormal Ritz basis the new projected matrices
@@ -18,11 +18,11 @@
 //  - an exact eigensolve refreshes (Lambda, Phi) every `refresh_fraction` collapses.
 // Candidates live in a priority queue keyed by the marginal L_evd increase; an entry
 // is re-keyed when popped (lazy update) and edges around a collapse are re-estimated.
-// Threads of the pass with no partition left join this one's team (spin_team.h): they
+// Threads of the pass with no piece left join this one's team (spin_team.h): they
 // share the re-estimates and correct the queue's next entry ahead, with the same
 // results as one thread.
 //
-// This file is the driver (candidate selection, commits, refreshes); its parts:
+// This file runs one piece (candidate selection, commits, refreshes); its parts:
 // star.h (a trial collapse's neighbourhood), ritz_basis.h (the tracked eigenbasis),
 // estimator.h (first order, Schur correction, the commit's Rayleigh-Ritz problem),
 // marginal_cost.h (the queue's key) and candidates.h (the queue).
@@ -30,19 +30,16 @@
 #include <specsimp/errors.h>
 #include <specsimp/operators.h>
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 
-#include "../partition_work.h"
+#include "../piece_work.h"
 #include "../quadrics.h"
 #include "candidates.h"
 #include "estimator.h"
+#include "fast_piece.h"
 #include "marginal_cost.h"
 #include "ritz_basis.h"
 #include "spin_team.h"
@@ -76,14 +73,17 @@ void sort_estimate(double* first, double* last) {
   }
 }
 
-class FastPartition {
+class FastPiece {
  public:
-  FastPartition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
-                const SimplifyOptions& options, PartitionWork& work)
+  FastPiece(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
+            const SimplifyOptions& options, PieceWork& work, FastPieceState& state,
+            const FastRun& how)
       : mesh_(mesh),
         tracker_(tracker),
         options_(options),
         work_(work),
+        state_(state),
+        how_(how),
         view_{mesh, labels, work},
         estimator_(mesh, view_, basis_),
         cost_(options.cost, work.lambda_in, basis_.lambda(), std::max(options.fast.cost_head, 0),
@@ -92,19 +92,20 @@ class FastPartition {
     cheap_legality_.check_input_surface = false;
   }
 
-  ~FastPartition() {
+  ~FastPiece() {
     if (!team_) return;
-    work_.board->withdraw(team_.get());
+    how_.board->withdraw(team_.get());
     team_->close();
   }
-  FastPartition(const FastPartition&) = delete;
-  FastPartition& operator=(const FastPartition&) = delete;
+  FastPiece(const FastPiece&) = delete;
+  FastPiece& operator=(const FastPiece&) = delete;
 
-  void run() {
-    if (work_.board && work_.team_capacity > 0) {
-      team_ = std::make_shared<SpinTeam>(work_.team_capacity);
+  /// True when it yielded at a refresh (FastRun::yield_at_refresh).
+  bool run() {
+    if (how_.board && how_.team_capacity > 0) {
+      team_ = std::make_shared<SpinTeam>(how_.team_capacity);
       team_scratch_.resize(static_cast<size_t>(team_->size()));
-      work_.board->post(team_);
+      how_.board->post(team_);
       basis_.set_parallel([this](size_t n, const std::function<void(size_t)>& body) {
         if (n > 1 && team_->helpers() > 0)
           team_->run(n, [&](size_t i, int) { body(i); });
@@ -116,13 +117,13 @@ class FastPartition {
     refresh();
     if (!work_.has_reference) {
       work_.lambda_in = basis_.lambda();
-      work_.area_in = area_;
+      state_.area_in = area_;
       work_.has_reference = true;
       cost_.update(true, scale());
     }
     if (basis_.k() == 0) {
       work_.exhausted = true;
-      return;
+      return false;
     }
     star_stamp_.assign(work_.vertices.size(), 0u);
     rebuild_candidates();
@@ -133,7 +134,7 @@ class FastPartition {
         // Lazily handled edges that were refused may have become legal since.
         if (!lazy_since_rebuild_) {
           work_.exhausted = true;
-          return;
+          return false;
         }
         rebuild_candidates();
         continue;
@@ -144,37 +145,35 @@ class FastPartition {
         rebuild_candidates();
       }
       if (work_.alive <= refresh_at_ && work_.done < work_.budget && work_.alive > work_.floor) {
-        if (work_.yield_at_refresh) {  // run() starts with the same refresh and rebuild
-          work_.yielded = true;
-          return;
-        }
+        if (how_.yield_at_refresh) return true;  // run() starts with the same refresh
         refresh();
         if (basis_.k() == 0) {
           work_.exhausted = true;
-          return;
+          return false;
         }
         // Re-estimate everything in the fresh basis (keeping the old shifts and only
-        // re-keying is cheaper but was measured worse in session 2).
+        // re-keying is cheaper but measured worse).
         rebuild_candidates();
       }
     }
+    return false;
   }
 
  private:
   bool inside(Index v) const { return view_.inside(v); }
   int slot(Index v) const { return view_.slot(v); }
   /// May (a, b) be collapsed here: both inside and, in an interior-only pass, both
-  /// away from the partition's border (all their neighbours inside).
+  /// away from the piece's border (all their neighbours inside).
   bool eligible(Index a, Index b) const {
     return inside(a) && inside(b) &&
-           (!work_.interior_only || (interior_[slot(a)] && interior_[slot(b)]));
+           (!how_.interior_only || (interior_[slot(a)] && interior_[slot(b)]));
   }
 
   /// Interior-only passes: marks the vertices whose neighbours all lie inside. A
   /// collapse of two such vertices keeps the merged one interior and touches nothing
-  /// outside, so partitions in such a pass can run side by side, adjacent or not.
+  /// outside, so pieces in such a pass can run side by side, adjacent or not.
   void mark_interior() {
-    if (!work_.interior_only) return;
+    if (!how_.interior_only) return;
     interior_.assign(work_.vertices.size(), 0);
     for (size_t i = 0; i < work_.vertices.size(); ++i) {
       const Index v = work_.vertices[i];
@@ -219,10 +218,10 @@ class FastPartition {
     for (Index w : out) seen_[w] = 0;
   }
 
-  /// Exact eigenpairs of the current partition operator; Phi rows by slot.
+  /// Exact eigenpairs of the current piece operator; Phi rows by slot.
   void refresh() {
     std::vector<int> local;
-    const Mesh sub = partition_submesh(mesh_, work_, local);
+    const Mesh sub = piece_submesh(mesh_, work_, local);
     const int n = sub.num_vertices();
     basis_.clear(static_cast<Eigen::Index>(work_.vertices.size()));
     refresh_at_ =
@@ -230,7 +229,7 @@ class FastPartition {
     if (n < 3) return;
     const int k = std::min(work_.k > 0 ? work_.k : options_.k, n - 1);
     EigenSolverOptions eo;
-    eo.stop = work_.stop;  // a cancelled run does not wait for a large partition's solve
+    eo.stop = work_.stop;  // a cancelled run does not wait for a large piece's solve
     const Eigen::VectorXd mass = barycentric_mass(sub);
     area_ = mass.sum();  // exact again (commits add their estimated changes)
     const EigenPairs e = generalized_eigs(cotan_laplacian(sub), mass, k, eo);
@@ -241,14 +240,14 @@ class FastPartition {
   }
 
   /// The scale the key compares spectra at (FastOptions::scale_invariant): the
-  /// partition's area over its area at the reference, after a change of `change`.
+  /// piece's area over its area at the reference, after a change of `change`.
   double scale(double change = 0.0) const {
-    if (!options_.fast.scale_invariant || !(work_.area_in > 0)) return 1.0;
-    const double s = (area_ + change) / work_.area_in;
+    if (!options_.fast.scale_invariant || !(state_.area_in > 0)) return 1.0;
+    const double s = (area_ + change) / state_.area_in;
     return s > 0 && std::isfinite(s) ? s : 1.0;
   }
 
-  /// The change of the partition's area by the trial collapse in sc (collapsed_star()
+  /// The change of the piece's area by the trial collapse in sc (collapsed_star()
   /// after prepare_star()): its star's masses after minus before.
   static double area_change(const Scratch& sc) {
     double change = 0.0;
@@ -293,8 +292,8 @@ class FastPartition {
       if (!c.valid) estimator_.prepare_star(u, v, sc, true, only);
       estimator_.first_order(u, v, alphas[j], sc, sc.placements[j]);
       c.area[j] = area_change(sc);
-      if (work_.quadrics)
-        c.geo[j] = work_.quadrics->key_term(u, v, mesh_.merged_position(u, v, alphas[j]));
+      if (how_.quadrics)
+        c.geo[j] = how_.quadrics->key_term(u, v, mesh_.merged_position(u, v, alphas[j]));
       c.legal[j] = 1;
       c.valid = true;
     }
@@ -347,7 +346,7 @@ class FastPartition {
     if (c.valid) push(index);
   }
 
-  /// Estimates every edge of the partition, in parallel (the estimates only read the
+  /// Estimates every edge of the piece, in parallel (the estimates only read the
   /// mesh; each thread has its own Scratch), then fills the heap in edge order.
   void rebuild_candidates() {
     spec_index_ = -1;
@@ -405,7 +404,7 @@ class FastPartition {
   }
 
   /// Lazy greedy (thesis chapter 5, first item): the stored eigenvalue shifts are
-  /// local, but their L_evd weighting moves with the partition's spectrum, so a popped
+  /// local, but their L_evd weighting moves with the piece's spectrum, so a popped
   /// entry is re-keyed against the current spectrum and pushed back when it is no
   /// longer the cheapest. Shifts are re-estimated only around each collapse.
   bool select(Index& u, Index& v, double& alpha) {
@@ -516,7 +515,7 @@ class FastPartition {
     basis_.merge_rows(slot(u), slot(v), alpha);
     const CollapseRecord rec = mesh_.collapse(u, v, alpha);
     tracker_.apply(rec);
-    if (work_.quadrics) work_.quadrics->merge(u, v);
+    if (how_.quadrics) how_.quadrics->merge(u, v);
     work_.count_collapse();
     Eigen::VectorXd lambda_rr;
     Eigen::MatrixXd Yc;
@@ -568,9 +567,9 @@ class FastPartition {
     rescore(edges);
   }
 
-  /// Estimates edges (u < v) into out[i] and their keys into keys_[i] in parallel,
-  /// per-thread Scratch, in edge order (deterministic): on the team when this partition
-  /// has one, else on TBB's workers.
+  /// Estimates edges (u < v) into out[i] and their keys into keys_[i], on the team when
+  /// this piece has one (a Scratch per member), else in order on this thread; in edge
+  /// order either way (deterministic).
   void estimate_edges(const std::vector<std::pair<Index, Index>>& edges,
                       std::vector<Candidate>& out) {
     out.resize(edges.size());
@@ -589,19 +588,15 @@ class FastPartition {
         for (size_t i = chunk * kRebuildGrain; i < end; ++i) estimate(i, sc);
       });
     } else {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), kRebuildGrain),
-                        [&](const tbb::blocked_range<size_t>& range) {
-                          Scratch& sc = tls_.local();
-                          for (size_t i = range.begin(); i != range.end(); ++i) estimate(i, sc);
-                        });
+      for (size_t i = 0; i < edges.size(); ++i) estimate(i, scratch_);
     }
     basis_.set_concurrent(false);
   }
 
   /// Re-estimates and keys the edges (u < v) around a commit: on the team when a
-  /// helper serves it, serially otherwise. (Through TBB the ~30 edges of a commit gave
-  /// no shorter wall time for 20 % more CPU, session 9: its workers sleep between
-  /// commits; the team's helpers spin.) On the team, the queue's top is corrected
+  /// helper serves it, serially otherwise. (A commit's few dozen edges are too short a
+  /// loop for a task pool whose workers sleep between commits; the team's helpers
+  /// spin.) On the team, the queue's top is corrected
   /// meanwhile when it awaits its correction (it is none of these edges: their stars
   /// changed), as correct_top() would in the next select() if it stays on top.
   /// Queued in edge order either way: the output does not depend on the threads.
@@ -644,17 +639,18 @@ class FastPartition {
   EditMesh& mesh_;
   ProjectionTracker& tracker_;
   const SimplifyOptions& options_;
-  PartitionWork& work_;
-  PartitionView view_;
+  PieceWork& work_;
+  FastPieceState& state_;
+  const FastRun& how_;
+  PieceView view_;
   RitzBasis basis_;
   StarEstimator estimator_;
   MarginalCost cost_;
   LegalityOptions cheap_legality_;  ///< options_.legality without the input-surface rule
   Scratch scratch_;                 ///< for the serial parts
-  tbb::enumerable_thread_specific<Scratch> tls_;  ///< for the parallel rebuilds
-  std::vector<char> interior_;  ///< per slot, interior-only passes
+  std::vector<char> interior_;      ///< per slot, interior-only passes
   Index refresh_at_ = 0;
-  double area_ = 0.0;  ///< the partition's area (exact at refreshes, then estimated)
+  double area_ = 0.0;  ///< the piece's area (exact at refreshes, then estimated)
   int since_rescore_ = 0;
   CandidateQueue queue_;
   std::vector<Index> rec_neighbors_v_;
@@ -667,7 +663,7 @@ class FastPartition {
   std::vector<int> hat_slots_;
   std::vector<int> rescored_;  ///< rescore()'s candidate indices
   std::vector<Keyed> keys_;    ///< the parallel estimates' keys (estimate_edges(), rescore())
-  /// The threads helping with the estimates (null: none; PartitionWork::board), and a
+  /// The threads helping with the estimates (null: none; FastRun::board), and a
   /// Scratch per member.
   std::shared_ptr<SpinTeam> team_;
   std::vector<Scratch> team_scratch_;
@@ -680,9 +676,10 @@ class FastPartition {
 
 }  // namespace
 
-void run_fast_partition(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
-                        const SimplifyOptions& options, PartitionWork& work) {
-  FastPartition(mesh, tracker, labels, options, work).run();
+bool run_fast_piece(EditMesh& mesh, ProjectionTracker& tracker, const std::vector<int>& labels,
+                    const SimplifyOptions& options, PieceWork& work, FastPieceState& state,
+                    const FastRun& how) {
+  return FastPiece(mesh, tracker, labels, options, work, state, how).run();
 }
 
 }  // namespace specsimp::detail

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The state of a partition at a level and the helpers that build it (partition_work.h).
-#include "partition_work.h"
+// The state of a piece at a level and the helpers that build it (piece_work.h).
+#include "piece_work.h"
 
 #include <algorithm>
 
@@ -27,8 +27,7 @@ Graph compact_graph(const EditMesh& mesh, std::vector<Index>& alive) {
   return g;
 }
 
-Mesh partition_submesh(const EditMesh& mesh, const PartitionWork& work,
-                       std::vector<int>& slot_to_local) {
+Mesh piece_submesh(const EditMesh& mesh, const PieceWork& work, std::vector<int>& slot_to_local) {
   const auto& verts = work.vertices;
   slot_to_local.assign(verts.size(), -1);
   std::vector<Eigen::Vector3i> tris;
@@ -54,16 +53,16 @@ Mesh partition_submesh(const EditMesh& mesh, const PartitionWork& work,
   return sub;
 }
 
-Index distribute(const std::vector<PartitionWork*>& works, Index needed) {
+Index distribute(const std::vector<PieceWork*>& works, Index needed) {
   Index given = 0;
   while (needed > given) {
-    std::vector<PartitionWork*> open;
-    for (PartitionWork* w : works)
+    std::vector<PieceWork*> open;
+    for (PieceWork* w : works)
       if (!w->exhausted && w->alive - (w->budget - w->done) > w->floor) open.push_back(w);
     if (open.empty()) break;
     const Index share = std::max<Index>(1, (needed - given) / static_cast<Index>(open.size()));
     bool progressed = false;
-    for (PartitionWork* w : open) {
+    for (PieceWork* w : open) {
       if (given >= needed) break;
       const Index capacity = w->alive - (w->budget - w->done) - w->floor;
       const Index take = std::min({share, capacity, needed - given});
