@@ -5,6 +5,7 @@
 #include "report_json.h"
 
 #include <specsimp/io.h>
+#include <specsimp/job.h>
 #include <specsimp/metrics.h>
 #include <specsimp/repair.h>
 #include <specsimp/simplify.h>
@@ -50,8 +51,6 @@ std::string data_file(const char* env_var, const std::string& in_build,
 std::vector<std::string> method_names();
 /// `--method`'s help: every method's name and summary (simplify_methods()).
 std::string methods_help();
-/// "30 for fast, 15 for partition and lowpass": a MethodInfo field's non-zero defaults.
-std::string method_defaults(int MethodInfo::*field);
 
 // ---- info ---------------------------------------------------------------------------
 struct InfoArgs {
@@ -91,18 +90,15 @@ void print_cut_note(const SpectralEvaluation& e);
 struct SimplifyArgs {
   std::string input, output, P, report;
   std::string report_html;  ///< --report-html FILE (report_html.h)
-  std::string method = "fast";
-  std::string cost = "levd";
-  SimplifyOptions options;
-  int eval_k = 100;
+  /// The job: the simplification's options (set from the library's option table), the
+  /// evaluation's k; the rest is set by run_simplify().
+  SimplifyJobOptions job;
   bool no_eval = false;
   bool quiet = false;
   bool verbose = false;
   bool repair = false;
   bool drop_nonorientable = false;  ///< --drop-nonorientable
   bool overwrite = false;           ///< --overwrite: an output may replace the input
-  bool no_surface_check = false, no_screening = false, no_local_correction = false,
-       raw_eigenvalues = false;
 };
 
 /// Registers `simplify` on the app (the check that --target or --ratio is given is
@@ -121,7 +117,7 @@ struct CompareArgs {
   std::string input;
   std::string out_dir;
   int target = 0;
-  std::vector<std::string> methods = {"fast", "partition", "qem", "lowpass", "uniform"};
+  std::vector<std::string> methods = {"fast", "exact", "qem", "lowpass", "uniform"};
   bool methods_given = false;  ///< --methods was on the command line
   int k_eval = 100;
   int threads = 0;
@@ -134,7 +130,7 @@ struct CompareArgs {
   bool overwrite = false;           ///< --overwrite: write into a directory that is not compare's
 };
 
-/// Inputs above this size leave the thesis engine (`partition`, one eigensolve per trial
+/// Inputs above this size leave the thesis engine (`exact`, one eigensolve per trial
 /// collapse) out of compare's default methods: it takes ~95 s on 3,485 -> 600 vertices
 /// and grows with the size; --methods can still ask for it.
 inline constexpr Index kExactDefaultMaxVertices = 5000;

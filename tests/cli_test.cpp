@@ -88,8 +88,20 @@ TEST(Cli, EvalAgainstItselfWithIdentity) {
   ASSERT_NE(pos, std::string::npos);
   const double cd = std::atof(r.out.c_str() + pos + 6);
   EXPECT_LT(cd, 1e-8);
-  for (const char* key : {"\"CL\"", "\"levd15\"", "\"eig_rel_err_15\"", "\"eig_rel_err_100\""})
+  for (const char* key : {"\"CL\"", "\"levd\"", "\"eig_rel_err_first\"", "\"eig_rel_err_all\""})
     EXPECT_NE(r.out.find(key), std::string::npos) << key;
+  // The diagonal heat kernel signature errors: one {t, err} per default time, 0 here.
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("hks_diag_err").size(), 3u);
+  const double times[] = {0.001, 0.01, 0.1};
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(j["hks_diag_err"][i].at("t").get<double>(), times[i]);
+    EXPECT_LT(j["hks_diag_err"][i].at("err").get<double>(), 1e-8);
+  }
+  const CliRun text =
+      run("eval " + data("bunny.off") + " " + data("bunny.off") + " --P " + p + " --k 30");
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("diag. HKS rel. error (k=30): t=0.001 "), std::string::npos) << text.out;
 }
 
 TEST(Cli, EvalWithClosestPointProjection) {
@@ -184,10 +196,10 @@ TEST(Cli, ReportHasThePlanThatRan) {
   EXPECT_EQ(levels.back().at("partitions"), 1);
   EXPECT_EQ(levels.back().at("cost_head"), 0);  // the global stage: plain L_evd
   EXPECT_EQ(plan.at("step_weight"), 0.0);       // partitioned: the marginal cost alone
-  EXPECT_EQ(report.at("engine").at("step_weight"), -1.0);
+  EXPECT_EQ(report.at("options").at("step_weight"), nullptr);
   EXPECT_EQ(plan.at("geometric_weight"), 300.0);  // partitioned
-  EXPECT_EQ(report.at("engine").at("geometric_weight"), -1.0);
-  EXPECT_EQ(report.at("engine").at("scale_invariant"), true);
+  EXPECT_EQ(report.at("options").at("geometric_weight"), nullptr);
+  EXPECT_EQ(report.at("options").at("scale_invariant"), true);
   // One partition: the final stage, its options on the command line.
   const CliRun one = run("simplify " + data("sphere.obj") + " -o " + (dir / "t.off").string() +
                          " --target 150 --final-stage 2 --cost-head 10 --no-eval --report " + rep);
@@ -212,14 +224,15 @@ TEST(Cli, ReportHasThePlanThatRan) {
           " --target 150 --raw-eigenvalues --geometric-weight 50 --no-eval --report " + rep);
   ASSERT_EQ(raw.code, 0) << raw.err;
   const nlohmann::json raw_report = nlohmann::json::parse(specsimp::test::slurp(rep));
-  EXPECT_EQ(raw_report.at("engine").at("scale_invariant"), false);
+  EXPECT_EQ(raw_report.at("options").at("scale_invariant"), false);
   EXPECT_EQ(raw_report.at("plan").at("geometric_weight"), 50.0);
   EXPECT_NE(specsimp::test::slurp((dir / "r.off").string()),
             specsimp::test::slurp((dir / "v.off").string()));
   const CliRun bad = run("simplify " + data("sphere.obj") + " -o " + (dir / "w.off").string() +
                          " --target 150 --step-weight -0.5");
   EXPECT_NE(bad.code, 0);
-  EXPECT_NE(bad.err.find("step weight"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--step-weight: expected a number in [0, 1e+12]"), std::string::npos)
+      << bad.err;
   EXPECT_FALSE(fs::exists(dir / "w.off"));
 }
 
@@ -332,8 +345,8 @@ TEST(Cli, BadParametersAreOneLineExit2AndNoOutput) {
   const std::string out = (dir / "o.obj").string();
   const std::string sphere = data("sphere.obj");  // 642 vertices
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--target 0", "expected an integer in [1, "},
-      {"--target -5", "expected an integer in [1, "},
+      {"--target 0", "--target: expected a positive integer, got 0"},
+      {"--target -5", "--target: expected a positive integer, got -5"},
       {"--target 642", "not below the input's 642"},
       {"--target 5000", "not below"},
       {"--ratio 0", "ratio"},
@@ -546,9 +559,16 @@ TEST(Cli, EvaluationIsTheSameWithTheInputsEigenpairsComputedDuringTheRun) {
     std::ifstream in(rep);
     metrics[threads - 1] = nlohmann::json::parse(in).at("metrics");
   }
-  for (const char* key : {"CL", "CD", "levd15", "eig_rel_err_15", "eig_rel_err_100", "cut_gap"}) {
+  for (const char* key : {"CL", "CD", "levd", "eig_rel_err_first", "eig_rel_err_all", "cut_gap"}) {
     ASSERT_TRUE(metrics[0].contains(key)) << key;
     EXPECT_EQ(metrics[0][key].get<double>(), metrics[1][key].get<double>()) << key;
+  }
+  ASSERT_EQ(metrics[0].at("hks_diag_err").size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    const double err = metrics[0]["hks_diag_err"][i].at("err").get<double>();
+    EXPECT_GT(err, 0.0);
+    EXPECT_LT(err, 1.0);
+    EXPECT_EQ(err, metrics[1]["hks_diag_err"][i].at("err").get<double>());
   }
   EXPECT_GT(metrics[0]["CL"].get<double>(), 0.0);
 }

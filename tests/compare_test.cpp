@@ -42,7 +42,7 @@ long png_pixels(const fs::path& path) {
 }  // namespace
 
 TEST(Compare, BunnyWritesEveryFileAndPicture) {
-  // The thesis engine (partition) is left out to keep the suite fast; it runs through
+  // The thesis engine (exact) is left out to keep the suite fast; it runs through
   // the same code path as the others (a child `specsimp simplify --method ...`).
   const fs::path dir = fs::temp_directory_path() / ("specsimp_compare_" + std::to_string(getpid()));
   fs::remove_all(dir);
@@ -74,15 +74,17 @@ TEST(Compare, BunnyWritesEveryFileAndPicture) {
       if (header_cells < 0) {
         header_cells = cells;
         EXPECT_NE(line.find("‖C‖_L"), std::string::npos) << line;
+        for (const char* column : {"HKS err", "HKS diag 0.001", "HKS diag 0.01", "HKS diag 0.1"})
+          EXPECT_NE(line.find(column), std::string::npos) << column;
       }
       EXPECT_EQ(cells, header_cells) << line;
       ++rows;
     }
     EXPECT_EQ(rows, 2 + 2 * static_cast<int>(methods.size()));  // header, rule, own + closest
     for (std::string rest; std::getline(md, rest);) text += rest + "\n";
-    // How to read it (issue 16 item 9).
+    // How to read it.
     for (const char* phrase : {"## Reading the numbers", "Lower is better in every column",
-                               "sign is arbitrary", "Typical values"})
+                               "sign is arbitrary", "What values to expect"})
       EXPECT_NE(text.find(phrase), std::string::npos) << phrase;
   }
   ASSERT_EQ(report["methods"].size(), methods.size());
@@ -114,7 +116,16 @@ TEST(Compare, BunnyWritesEveryFileAndPicture) {
       const json& e = r["metrics"][kind];
       EXPECT_EQ(e["k_eval"], 40);
       EXPECT_GT(e["CL"].get<double>(), 0.0);
-      EXPECT_LT(e["eig_rel_err_15"].get<double>(), 0.2);
+      EXPECT_LT(e["eig_rel_err_first"].get<double>(), 0.2);
+      // The diagonal HKS errors at the default times, finite and positive (a coarser mesh).
+      ASSERT_EQ(e["hks_diag_err"].size(), 3u) << kind;
+      const double times[] = {0.001, 0.01, 0.1};
+      for (size_t j = 0; j < 3; ++j) {
+        EXPECT_EQ(e["hks_diag_err"][j]["t"].get<double>(), times[j]);
+        const double err = e["hks_diag_err"][j]["err"].get<double>();
+        EXPECT_GT(err, 0.0);
+        EXPECT_LT(err, 1.0);
+      }
     }
   }
   int pngs = 0;

@@ -57,8 +57,8 @@ void expect_beats_shortest_edge(const Mesh& mesh, const SimplifyOptions& o) {
   eo.k_eval = 30;
   const SpectralEvaluation e = evaluate_spectral(mesh, r.mesh, r.P, eo);
   const SpectralEvaluation eb = evaluate_spectral(mesh, base.mesh, base.P, eo);
-  EXPECT_LT(e.eig_rel_err_15, eb.eig_rel_err_15);
-  EXPECT_LT(e.levd15, eb.levd15);
+  EXPECT_LT(e.eig_rel_err_first, eb.eig_rel_err_first);
+  EXPECT_LT(e.levd, eb.levd);
   expect_valid(r.mesh);
   EXPECT_EQ(test::count_folded_faces(mesh, r.mesh), 0);
   EXPECT_EQ(test::count_folded_faces(mesh, base.mesh), 0);
@@ -203,7 +203,7 @@ TEST(Simplify, BadParameters) {
   o.target_vertices = 300;
   o.k = -1;
   EXPECT_THROW(simplify(sphere, o), ParameterError);
-  o.k = 0;  // engine default
+  o.k.reset();  // engine default
   o.fast.placements = {};
   EXPECT_THROW(simplify(sphere, o), ParameterError);
   o.fast.placements = {1.5};
@@ -278,7 +278,7 @@ TEST(SimplifyFast, InteriorOnlyPassLeavesThePartitionBorderUntouched) {
     if (labels[t[0]] == 0 && labels[t[1]] == 0 && labels[t[2]] == 0) w.faces.push_back(f);
   }
   w.alive = static_cast<Index>(w.vertices.size());
-  w.floor = 3 * o.k;
+  w.floor = 3 * *o.k;
   w.budget = w.alive;  // as many as it can
   detail::FastPieceState state;
   detail::FastRun how;

@@ -112,7 +112,7 @@ def test_simplify_final_stage_keywords():
     levels = r.report["plan"]["levels"]
     assert [(l["target"], l["k"], l["global"], l["cost_head"]) for l in levels] == [
         (450, 30, False, 0), (150, 50, True, 15)]
-    assert r.report["engine"]["final_stage"] == 3.0 and r.report["engine"]["cost_head"] == -1
+    assert r.report["options"]["final_stage"] == 3.0 and r.report["options"]["cost_head"] is None
     r = specsimp.simplify(V, F, target=150, final_stage=1.0, evaluate=False)
     assert [l["k"] for l in r.report["plan"]["levels"]] == [30]
     r = specsimp.simplify(V, F, target=150, cost_head=0, global_k=40, evaluate=False)
@@ -124,7 +124,7 @@ def test_simplify_final_stage_keywords():
 def test_simplify_step_weight_keyword():
     V, F = specsimp.read_mesh(data("sphere.obj"))  # one partition: step weight 2
     r = specsimp.simplify(V, F, target=300, evaluate=False)
-    assert r.report["plan"]["step_weight"] == 2.0 and r.report["engine"]["step_weight"] == -1.0
+    assert r.report["plan"]["step_weight"] == 2.0 and r.report["options"]["step_weight"] is None
     r0 = specsimp.simplify(V, F, target=300, step_weight=0.0, evaluate=False)
     assert r0.report["plan"]["step_weight"] == 0.0
     assert not np.array_equal(r.V, r0.V)  # the key changed, so did the collapses
@@ -138,10 +138,10 @@ def test_simplify_scale_and_geometric_weight_keywords():
     V, F = specsimp.read_mesh(data("sphere.obj"))  # one partition: geometric weight 30
     r = specsimp.simplify(V, F, target=300, evaluate=False)
     assert r.report["plan"]["geometric_weight"] == 30.0
-    assert r.report["engine"]["geometric_weight"] == -1.0
-    assert r.report["engine"]["scale_invariant"] is True
+    assert r.report["options"]["geometric_weight"] is None
+    assert r.report["options"]["scale_invariant"] is True
     raw = specsimp.simplify(V, F, target=300, scale_invariant=False, evaluate=False)
-    assert raw.report["engine"]["scale_invariant"] is False
+    assert raw.report["options"]["scale_invariant"] is False
     assert not np.array_equal(r.V, raw.V)  # the key changed, so did the collapses
     g = specsimp.simplify(V, F, target=300, geometric_weight=30.0, evaluate=False)
     assert np.array_equal(r.V, g.V) and np.array_equal(r.F, g.F)
@@ -237,12 +237,34 @@ def test_evaluate_identity_is_perfect(sphere):
     P = scipy.sparse.identity(V.shape[0], format="csr")
     e = specsimp.evaluate(V, F, V, F, P, k=20)
     assert e["k_eval"] == 20 and e["C"].shape == (20, 20)
-    assert e["levd15"] == 0 and e["eig_rel_err_100"] == 0
+    assert e["levd"] == 0 and e["eig_rel_err_all"] == 0
     assert e["fine_eigenvalues"] == e["coarse_eigenvalues"]
     assert e["cut_gap"] < 1e-3  # k 20 cuts the sphere's nine-fold eigenvalue (17-25)
+    assert [h["t"] for h in e["hks_diag_err"]] == [0.001, 0.01, 0.1]
+    assert all(0 <= h["err"] < 1e-8 for h in e["hks_diag_err"])
     assert np.abs(np.abs(np.diag(e["C"])) - 1).max() < 0.05 or e["CD"] < 1e-6
     with pytest.raises(specsimp.InputError):
         specsimp.evaluate(V, F, V, F, P[:10], k=20)
+
+
+def test_evaluate_diagonal_hks_error_is_its_definition(bunny):
+    # hks_diag_err = ||h~ - P h||_M~ / ||P h||_M~ for the diagonal HKS of each unit-area
+    # mesh over its first k eigenpairs (evaluate solves k + 1 of each, for cut_gap).
+    V, F = bunny
+    r = specsimp.simplify(V, F, target=600, evaluate=False)
+    k = 40
+    e = specsimp.evaluate(V, F, r.V, r.F, r.P, k=k)
+    fine, coarse = specsimp.eigs(V, F, k + 1), specsimp.eigs(r.V, r.F, k + 1)
+    _, Mc = specsimp.laplacian(r.V, r.F)
+    m = Mc.diagonal()
+    for h in e["hks_diag_err"]:
+        hf = specsimp.heat_kernel_signature(V, F, h["t"], eig=(fine[0][:k], fine[1][:, :k]))
+        hc = specsimp.heat_kernel_signature(r.V, r.F, h["t"],
+                                            eig=(coarse[0][:k], coarse[1][:, :k]))
+        carried = r.P @ hf
+        want = np.sqrt(m @ (hc - carried) ** 2 / (m @ carried ** 2))
+        assert np.isfinite(h["err"]) and 0 < h["err"] < 1
+        assert h["err"] == pytest.approx(want, rel=1e-6), h["t"]
 
 
 def test_heat_kernel_signature(sphere):

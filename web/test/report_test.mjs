@@ -122,6 +122,10 @@ async function checkReport(file, reportJson, expectFailed = []) {
   await canvasStats(page, 'hks');
   (await difference(page, 'eig', 'hks')).forEach((d, i) =>
     assert.ok(d > 2, `${file}: view ${i} unchanged by the colour field (${d})`));
+  await page.selectOption('#field', 'hksdiag');
+  await canvasStats(page, 'hksdiag');
+  (await difference(page, 'hks', 'hksdiag')).forEach((d, i) =>
+    assert.ok(d > 2, `${file}: view ${i} the same in the diagonal HKS (${d})`));
   await page.selectOption('#field', 'eig');
   await page.check('#wireframe');
   await canvasStats(page, 'wire');
@@ -200,12 +204,19 @@ function checkTable(best, report, file) {
     }
   }
   for (const m of report.methods) if (!m.metrics) rows.push({id: `${m.name}/failed`, wall_seconds: m.wall_seconds, cpu_seconds: m.cpu_seconds, peak_mb: m.peak_mb});
-  for (const col of ['wall_seconds', 'cpu_seconds', 'peak_mb', 'CL', 'CD', 'levd15',
-                     'eig_rel_err_15', 'eig_rel_err_100', 'hks_rel_err']) {
+  for (const col of ['wall_seconds', 'cpu_seconds', 'peak_mb', 'CL', 'CD', 'levd',
+                     'eig_rel_err_first', 'eig_rel_err_all', 'hks_rel_err']) {
     const values = rows.filter((r) => typeof r[col] === 'number');
     const low = Math.min(...values.map((r) => r[col]));
     const want = values.filter((r) => r[col] === low).map((r) => r.id).sort();
     assert.deepEqual((best[col] ?? []).sort(), want, `${file}: best of ${col}`);
+  }  // The diagonal HKS errors: one column per time, "hks_diag_err@<t>".
+  for (const {t} of rows[0].hks_diag_err ?? []) {
+    const err = (r) => r.hks_diag_err?.find((h) => h.t === t)?.err;
+    const values = rows.filter((r) => typeof err(r) === 'number');
+    const low = Math.min(...values.map(err));
+    const want = values.filter((r) => err(r) === low).map((r) => r.id).sort();
+    assert.deepEqual((best[`hks_diag_err@${t}`] ?? []).sort(), want, `${file}: best of HKS diag ${t}`);
   }
 }
 
