@@ -49,7 +49,8 @@ endif()
 
 # ---- dependencies (all from Debian packages; see scripts/install-deps) ----
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenMesh REQUIRED)
+# OpenMesh: only bench/subdivide needs it (built when it is found).
+find_package(OpenMesh QUIET)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -110,13 +111,15 @@ add_library(specsimp
   src/partition/partition.cpp
   src/simplify/plan.cpp
   src/simplify/options.cpp
-  src/simplify/partition_simplify.cpp
-  src/simplify/partition_work.cpp
-  src/simplify/exact/exact_partition.cpp
+  src/simplify/simplify.cpp
+  src/simplify/level_driver.cpp
+  src/simplify/piece_work.cpp
+  src/simplify/exact/exact_engine.cpp
   src/simplify/component_budget.cpp
   src/simplify/progress.cpp
   src/simplify/quadrics.cpp
-  src/simplify/fast/fast_partition.cpp
+  src/simplify/fast/fast_engine.cpp
+  src/simplify/fast/fast_piece.cpp
   src/simplify/fast/ritz_basis.cpp
   src/simplify/fast/estimator.cpp
   src/simplify/fast/spin_team.cpp
@@ -304,7 +307,12 @@ if(SPECSIMP_BUILD_BENCH)
   target_link_libraries(rank_correlation PRIVATE specsimp::specsimp)
   add_executable(check_output bench/check_output.cpp)
   target_link_libraries(check_output PRIVATE specsimp::specsimp)
-  add_executable(subdivide bench/subdivide.cpp)
-  target_link_libraries(subdivide PRIVATE specsimp::specsimp OpenMeshCore OpenMeshTools)
-  set_target_properties(rank_correlation check_output subdivide PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  set_target_properties(rank_correlation check_output PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  if(OpenMesh_FOUND)
+    add_executable(subdivide bench/subdivide.cpp)
+    target_link_libraries(subdivide PRIVATE specsimp::specsimp OpenMeshCore OpenMeshTools)
+    set_target_properties(subdivide PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  else()
+    message(STATUS "OpenMesh not found: bench/subdivide is not built (apt-get install libopenmesh-dev)")
+  endif()
 endif()
