@@ -146,8 +146,8 @@ struct CompareArgs {
 };
 
 /// Inputs above this size leave the thesis engine (`exact`, one eigensolve per trial
-/// collapse) out of compare's default methods: it takes ~95 s on 3,485 -> 600 vertices
-/// and grows with the size; --methods can still ask for it.
+/// collapse) out of compare's default methods: it takes minutes on a few thousand
+/// vertices and grows with the size; --methods can still ask for it.
 inline constexpr Index kExactDefaultMaxVertices = 5000;
 
 /// Registers `compare` on the app.
