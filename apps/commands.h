@@ -38,6 +38,17 @@ PrepareOptions file_prepare_options(const std::string& name, const ReadInfo& rea
 Mesh prepare_input(const std::string& path, const RepairOptions& repair,
                    const std::function<void(const std::string&)>& warn = {});
 
+/// The warning line of the repairs made to the mesh read from `path`:
+/// "specsimp: warning: PATH: CHANGES" (both printable()).
+std::string repair_warning(const std::string& path, const std::string& changes);
+
+struct SimplifyArgs;
+/// Reads `path` as run_simplify_job()'s input (naming the file in its errors) and sets
+/// job.prepare (file_prepare_options() with the repairs of args.repair and
+/// args.drop_nonorientable) and job.warn (the repairs' warning line, given to `warn`).
+Mesh read_job_input(const std::string& path, const SimplifyArgs& args, SimplifyJobOptions& job,
+                    const std::function<void(const std::string&)>& warn);
+
 /// Path of the running specsimp executable (/proc/self/exe); throws Error if unknown.
 std::string self_executable();
 

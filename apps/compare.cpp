@@ -138,12 +138,6 @@ void write_values(const fs::path& path, const Eigen::VectorXd& v) {
   write_file_atomic(path.string(), out.str());
 }
 
-std::string fmt(double v, const char* f = "%.4g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 /// The plots script: $SPECSIMP_PLOTS; else, for the executable in its build directory,
 /// the source tree's scripts/specsimp_plots.py; else (installed) the one installed with it,
 /// <bindir>/../share/specsimp/specsimp_plots.py.
@@ -188,25 +182,6 @@ from one reference vertex on one colour scale (HKS err says how far each is from
 input's).
 `report.html` shows the same fields on the meshes, in 3D.
 )";
-
-/// Text shown as itself in Markdown and in the HTML a Markdown renderer makes of it: the
-/// characters of HTML and of Markdown's markup escaped, control bytes as printable() has them.
-std::string markdown_text(const std::string& text) {
-  std::string out;
-  for (const char c : printable(text)) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else if (std::strchr("\\`*_[]()#!|~", c))
-      out += std::string("\\") + c;
-    else
-      out += c;
-  }
-  return out;
-}
 
 /// The times of the diagonal HKS errors in a report's first evaluated method (every
 /// method's evaluation has the same).

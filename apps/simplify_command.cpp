@@ -71,6 +71,20 @@ PrepareOptions file_prepare_options(const std::string& name, const ReadInfo& rea
   return o;
 }
 
+std::string repair_warning(const std::string& path, const std::string& changes) {
+  return "specsimp: warning: " + printable(path) + ": " + printable(changes);
+}
+
+Mesh read_job_input(const std::string& path, const SimplifyArgs& args, SimplifyJobOptions& job,
+                    const std::function<void(const std::string&)>& warn) {
+  ReadInfo read_info;
+  Mesh input = naming_file(path, [&] { return read_mesh(path, &read_info); });
+  job.prepare =
+      file_prepare_options(path, read_info, repair_options(args.repair, args.drop_nonorientable));
+  job.warn = [path, warn](const std::string& changes) { warn(repair_warning(path, changes)); };
+  return input;
+}
+
 Mesh prepare_input(const std::string& path, const RepairOptions& repair,
                    const std::function<void(const std::string&)>& warn) {
   ReadInfo read_info;
@@ -79,7 +93,7 @@ Mesh prepare_input(const std::string& path, const RepairOptions& repair,
   const std::string changes =
       prepare_mesh(mesh, file_prepare_options(path, read_info, repair)).changes;
   if (changes.empty()) return mesh;
-  const std::string line = "specsimp: warning: " + printable(path) + ": " + printable(changes);
+  const std::string line = repair_warning(path, changes);
   if (warn)
     warn(line);
   else
@@ -309,15 +323,9 @@ int run_simplify(SimplifyArgs& args) {
 
   ProgressLine line(!args.quiet, t0);
   line.phase("reading and repairing " + printable(fs::path(args.input).filename().string()));
-  const RepairOptions repair = repair_options(args.repair, args.drop_nonorientable);
-  ReadInfo read_info;
-  Mesh input = naming_file(args.input, [&] { return read_mesh(args.input, &read_info); });
-  job.prepare = file_prepare_options(args.input, read_info, repair);
+  Mesh input = read_job_input(args.input, args, job, [&](const std::string& w) { line.print(w); });
   job.evaluate = !args.no_eval;
   job.early_input_eigenpairs = !args.report_html.empty();
-  job.warn = [&](const std::string& changes) {
-    line.print("specsimp: warning: " + printable(args.input) + ": " + printable(changes));
-  };
   job.phase = [&](const std::string& phase) {
     if (phase != "simplifying") line.phase(phase);
   };

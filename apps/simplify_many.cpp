@@ -41,9 +41,7 @@ const std::vector<std::string> kMeshExtensions = {".obj", ".off", ".ply", ".stl"
 constexpr std::uintmax_t kSmallMeshBytes = 4u << 20;
 
 bool is_mesh_file(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lower_extension(p.string());
   return std::find(kMeshExtensions.begin(), kMeshExtensions.end(), ext) != kMeshExtensions.end();
 }
 
@@ -107,8 +105,7 @@ struct Item {
 
 /// Simplifies one mesh into its outputs, all or none; every error ends as the item's
 /// message (a failing mesh never stops the others).
-void run_item(Item& item, const SimplifyArgs& args, int threads, const std::atomic<bool>& stop,
-              ProgressLine& line) {
+void run_item(Item& item, const SimplifyArgs& args, int threads, ProgressLine& line) {
   const auto t0 = Clock::now();
   try {
     if (!args.overwrite)
@@ -117,19 +114,11 @@ void run_item(Item& item, const SimplifyArgs& args, int threads, const std::atom
           throw InputError(printable(*out) + " exists (--overwrite replaces it)");
     SimplifyJobOptions job = args.job;
     job.simplify.threads = threads;
-    job.simplify.progress = [&stop](const SimplifyProgress&) { return !stop.load(); };
-    job.stop = &stop;
     job.evaluate = !args.no_eval;
-    ReadInfo read_info;
-    Mesh input = naming_file(item.input, [&] { return read_mesh(item.input, &read_info); });
-    job.prepare = file_prepare_options(item.input, read_info,
-                                       repair_options(args.repair, args.drop_nonorientable));
-    job.warn = [&](const std::string& changes) {
-      const std::string w =
-          "specsimp: warning: " + printable(item.input) + ": " + printable(changes);
+    Mesh input = read_job_input(item.input, args, job, [&](const std::string& w) {
       item.warnings.push_back(w);
       line.print(w);
-    };
+    });
     const SimplifyJobResult r =
         naming_file(item.input, [&] { return run_simplify_job(std::move(input), job); });
     item.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -144,8 +133,6 @@ void run_item(Item& item, const SimplifyArgs& args, int threads, const std::atom
     item.evaluation = r.evaluation;
     item.status = r.result.reached_target ? "ok" : "target not reached";
     item.message = r.result.message;
-  } catch (const Cancelled&) {
-    item.message = "cancelled";
   } catch (const std::bad_alloc&) {
     item.message = "out of memory";
   } catch (const std::exception& e) {
@@ -154,36 +141,30 @@ void run_item(Item& item, const SimplifyArgs& args, int threads, const std::atom
   item.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string number(double v, const char* format = "%.4g") {
-  char text[32];
-  std::snprintf(text, sizeof text, format, v);
-  return text;
-}
-
 /// summary.md: one row a mesh, in the order given.
 std::string summary_markdown(const std::vector<Item>& items, double wall) {
   std::string md = "# specsimp simplify: " + std::to_string(items.size()) + " meshes\n\n";
-  md += "Wall time " + number(wall, "%.1f") +
+  md += "Wall time " + fmt(wall, "%.1f") +
         " s. Metrics on unit-area meshes with the tracked P (`eval` of each report).\n\n"
         "| input | vertices | output | seconds | ‖C‖_L | ‖C‖_D | L_evd | err first | err all "
         "| status |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Item& it : items) {
-    md += "| " + printable(it.input) + " | ";
+    md += "| " + markdown_text(it.input) + " | ";
     if (it.status == "failed") {
-      md += "| | " + number(it.seconds, "%.2f") + " | | | | | | failed: " + printable(it.message) +
+      md += "| | " + fmt(it.seconds, "%.2f") + " | | | | | | failed: " + markdown_text(it.message) +
             " |\n";
       continue;
     }
     md += std::to_string(it.input_vertices) + " | " + std::to_string(it.output_vertices) + " | " +
-          number(it.seconds, "%.2f") + " | ";
+          fmt(it.seconds, "%.2f") + " | ";
     if (it.evaluation) {
       const SpectralEvaluation& e = *it.evaluation;
-      md += number(e.CL) + " | " + number(e.CD) + " | " + number(e.levd) + " | " +
-            number(e.eig_rel_err_first) + " | " + number(e.eig_rel_err_all) + " | ";
+      md += fmt(e.CL) + " | " + fmt(e.CD) + " | " + fmt(e.levd) + " | " + fmt(e.eig_rel_err_first) +
+            " | " + fmt(e.eig_rel_err_all) + " | ";
     } else {
       md += "| | | | | ";
     }
-    md += it.status + (it.message.empty() ? "" : ": " + printable(it.message)) + " |\n";
+    md += it.status + (it.message.empty() ? "" : ": " + markdown_text(it.message)) + " |\n";
   }
   return md;
 }
@@ -238,17 +219,16 @@ int run_simplify_many(SimplifyArgs& args) {
     Item& it = items[i];
     it.input = inputs[i];
     const fs::path in = inputs[i];
+    // The input's format unless --format says (.stl, and no extension, as .ply).
     std::string ext =
-        args.output_format.empty() ? in.extension().string().substr(1) : args.output_format;
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
-    if (ext == "stl" || (ext != "obj" && ext != "off" && ext != "ply")) ext = "ply";
+        args.output_format.empty() ? lower_extension(inputs[i]) : "." + args.output_format;
+    if (ext != ".obj" && ext != ".off" && ext != ".ply") ext = ".ply";
     const std::string stem = in.stem().string();
     if (auto [at, fresh] = taken.emplace(stem, it.input); !fresh)
       throw ParameterError("two inputs would write " + printable((dir / stem).string()) +
                            ".*: " + printable(at->second) + " and " + printable(it.input) +
                            " (rename one, or run them into two --out directories)");
-    it.mesh = (dir / (stem + "." + ext)).string();
+    it.mesh = (dir / (stem + ext)).string();
     it.P = (dir / (stem + ".mtx")).string();
     it.report = (dir / (stem + ".json")).string();
     it.bytes = fs::file_size(in, ec);
@@ -267,7 +247,6 @@ int run_simplify_many(SimplifyArgs& args) {
                    [&](size_t a, size_t b) { return items[a].bytes > items[b].bytes; });
 
   ProgressLine line(!args.quiet, t0);
-  std::atomic<bool> stop{false};
   std::atomic<int> done{0};
   std::mutex print_mutex;
   auto finished = [&](const Item& it) {
@@ -282,11 +261,11 @@ int run_simplify_many(SimplifyArgs& args) {
       return;
     }
     text = printable(it.mesh) + ": " + std::to_string(it.input_vertices) + " -> " +
-           std::to_string(it.output_vertices) + " vertices in " + number(it.seconds, "%.2f") + " s";
+           std::to_string(it.output_vertices) + " vertices in " + fmt(it.seconds, "%.2f") + " s";
     if (it.evaluation)
-      text += ", ||C||_L " + number(it.evaluation->CL) + ", err 1-" +
+      text += ", ||C||_L " + fmt(it.evaluation->CL) + ", err 1-" +
               std::to_string(it.evaluation->k_levd_used) + " " +
-              number(it.evaluation->eig_rel_err_first);
+              fmt(it.evaluation->eig_rel_err_first);
     if (it.status != "ok") text += " (" + it.status + ": " + printable(it.message) + ")";
     if (line.enabled())
       line.print(text);  // above the progress line, on stderr
@@ -295,13 +274,13 @@ int run_simplify_many(SimplifyArgs& args) {
   };
   line.phase("0 of " + std::to_string(items.size()) + " meshes done");
   for (size_t i : large) {
-    run_item(items[i], args, cores, stop, line);
+    run_item(items[i], args, cores, line);
     finished(items[i]);
   }
   std::atomic<size_t> next{0};
   auto worker = [&] {
     for (size_t at; (at = next++) < small.size();) {
-      run_item(items[small[at]], args, 1, stop, line);
+      run_item(items[small[at]], args, 1, line);
       finished(items[small[at]]);
     }
   };

@@ -6,10 +6,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <thread>
@@ -72,6 +74,36 @@ CLI::Validator integer_in(long long lo, long long hi) {
       "in " + range);
 }
 
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+std::string fmt(double v, const char* format) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+std::string markdown_text(const std::string& text) {
+  std::string out;
+  for (const char c : printable(text)) {
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (std::strchr("\\`*_[]()#!|~", c))
+      out += std::string("\\") + c;
+    else
+      out += c;
+  }
+  return out;
+}
+
 void check_writable(const std::string& path, const std::vector<std::string>& extensions,
                     const std::string& option, const std::string& what) {
   namespace fs = std::filesystem;
@@ -81,8 +113,7 @@ void check_writable(const std::string& path, const std::vector<std::string>& ext
   std::error_code ec;
   if ((!path.empty() && path.back() == '/') || fs::is_directory(path, ec))
     throw ParameterError(option + " " + path + " is a directory; give a file name (" + list + ")");
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  const std::string ext = lower_extension(path);
   if (!extensions.empty() &&
       std::find(extensions.begin(), extensions.end(), ext) == extensions.end())
     throw ParameterError(option + " " + path + ": " +

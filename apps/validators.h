@@ -2,7 +2,7 @@
 #pragma once
 // Checks of command-line values shared by the subcommands: numbers (finite, in a range,
 // with messages that show the range as written), output paths, and errors that name the
-// file they are about.
+// file they are about; and the small text helpers of their reports.
 #include <specsimp/errors.h>
 
 #include <CLI/CLI.hpp>
@@ -21,6 +21,16 @@ CLI::Validator finite_real();
 
 /// An integer in [lo, hi]. Message: "expected an integer in [0, 1000000], got '-1'".
 CLI::Validator integer_in(long long lo, long long hi);
+
+/// The extension of `path` in lower case, with its dot (".ply"); "" without one.
+std::string lower_extension(const std::string& path);
+
+/// `v` through printf's `format` ("%.4g" by default).
+std::string fmt(double v, const char* format = "%.4g");
+
+/// Text shown as itself in Markdown and in the HTML a Markdown renderer makes of it: the
+/// characters of HTML and of Markdown's markup escaped, control bytes as printable() has them.
+std::string markdown_text(const std::string& text);
 
 /// Fails early (before a long run) when an output path cannot be written: an extension not
 /// in `extensions` (ParameterError: a usage error, listing what can be written), a missing

@@ -120,6 +120,15 @@ TEST(CliMany, ListsGlobsAndRefusals) {
                              (dir / "d").string() + " --ratio 0.5");
   test::expect_one_line(clash, 2, {"two inputs would write"});
   EXPECT_FALSE(fs::exists(dir / "d" / "summary.json"));
+  // An input without an extension fails alone (its output would have been .ply).
+  fs::copy_file(data("sphere.obj"), dir / "in" / "noext");
+  const auto bare = run_cli("simplify " + (dir / "in" / "noext").string() + " " +
+                            (dir / "in" / "sphere.obj").string() + " --out " +
+                            (dir / "f").string() + " --ratio 0.5 --no-eval -q");
+  EXPECT_EQ(bare.code, 1) << bare.err;
+  EXPECT_NE(bare.err.find("unknown mesh format"), std::string::npos) << bare.err;
+  EXPECT_TRUE(fs::exists(dir / "f" / "sphere.obj"));
+  EXPECT_FALSE(fs::exists(dir / "f" / "noext.ply"));
   // One-file options name one file.
   const auto one = run_cli("simplify " + (dir / "in").string() + " --out " + (dir / "e").string() +
                            " --ratio 0.5 --report r.json");
