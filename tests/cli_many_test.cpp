@@ -83,7 +83,8 @@ TEST(CliMany, OutputsDoNotDependOnTheThreadsAndMetricsAreSummed) {
     const std::string mtx = fs::path(m).stem().string() + ".mtx";
     EXPECT_EQ(slurp(dir / "out1" / mtx), slurp(dir / "out2" / mtx)) << mtx;
   }
-  for (const nlohmann::json& m : summary(dir / "out2")["meshes"]) {
+  const nlohmann::json s = summary(dir / "out2");  // the loop below must not outlive it
+  for (const nlohmann::json& m : s.at("meshes")) {
     ASSERT_TRUE(m.contains("metrics")) << m;
     EXPECT_GT(m["metrics"].at("CL").get<double>(), 0.0);
     EXPECT_EQ(m["metrics"].at("k_eval").get<int>(), 20);
