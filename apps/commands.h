@@ -107,6 +107,11 @@ struct SimplifyArgs {
   std::string out_dir;        ///< --out DIR: many meshes, each into DIR
   std::string output_format;  ///< --format obj|off|ply with --out ("": the input's)
   std::string report_html;    ///< --report-html FILE (report_html.h)
+  /// --levels N,N,... (vertex counts) or r,r,... (fractions): a hierarchy; -o, --P and
+  /// --P-step then name one file per level with {n} (the level's count).
+  std::vector<std::string> levels;
+  std::string P_step;  ///< --P-step: each level's P from the level before
+  std::string prolongation;  ///< --prolongation: each level's prolongation to the level before
   /// The job: the simplification's options (set from the library's option table), the
   /// evaluation's k; the rest is set by run_simplify().
   SimplifyJobOptions job;

@@ -347,8 +347,8 @@ bool write_report_html(const std::string& path, const HtmlReport& report, const 
 }
 
 std::string simplify_report_html(const std::string& input_path, const Mesh& input,
-                                 const std::string& method, const Mesh& output,
-                                 const Eigen::SparseMatrix<double>& P_own, int k_eval,
+                                 const std::string& method,
+                                 const std::vector<HtmlOutput>& outputs, int k_eval,
                                  double wall_seconds, const EigenPairs* input_pairs) {
   const std::string tmpl = report_template_path();
   if (!fs::exists(tmpl)) {
@@ -366,8 +366,11 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
   const double cpu_seconds = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   HtmlReport html;
   html.input_name = fs::path(input_path).filename().string();
-  html.title = "specsimp simplify: " + html.input_name + " -> " +
-               std::to_string(output.num_vertices()) + " vertices (" + method + ")";
+  std::string sizes;
+  for (const HtmlOutput& o : outputs)
+    sizes += (sizes.empty() ? "" : ", ") + std::to_string(o.mesh->num_vertices());
+  html.title = "specsimp simplify: " + html.input_name + " -> " + sizes + " vertices (" + method +
+               (outputs.size() > 1 ? ", a hierarchy" : "") + ")";
   html.input = input;
   const Mesh unit = unit_area_copy(input);
   const int k = std::min<int>(k_eval, static_cast<int>(input.num_vertices()) - 1);
@@ -377,34 +380,39 @@ std::string simplify_report_html(const std::string& input_path, const Mesh& inpu
   html.subtitle = "Metrics with k_eval " + std::to_string(k) +
                   " on unit-area meshes (tr M = 1); heat kernel signature from input vertex " +
                   std::to_string(html.hks_reference) + ".";
-  HtmlMethodView view = make_method_view(method, input, html.fine, html.hks_reference, output);
-  EvaluationOptions eo;
-  eo.k_eval = k;
-  const SpectralEvaluation own =
-      evaluate_spectral(fine_cut.values, fine_cut.vectors, output, P_own, eo);
-  const std::string note = cut_note(own);
-  if (!note.empty()) html.subtitle += " Note: " + note + ".";
-  // The relative M~-norm error of the transferred heat kernel signature, as compare's.
-  const Eigen::VectorXd h_in =
-      heat_kernel_signature(html.fine.values, html.fine.vectors, html.hks_reference, html.hks_t);
-  const Eigen::VectorXd h = heat_kernel_signature(view.eval.coarse_values, view.eval.coarse_vectors,
-                                                  view.hks_reference, html.hks_t);
-  const double hks_err = transfer_error(h, view.P, h_in, view.eval.coarse_mass);
+  json entries = json::array();
+  for (const HtmlOutput& o : outputs) {
+    HtmlMethodView view = make_method_view(o.name, input, html.fine, html.hks_reference, *o.mesh);
+    EvaluationOptions eo;
+    eo.k_eval = k;
+    const SpectralEvaluation own =
+        evaluate_spectral(fine_cut.values, fine_cut.vectors, *o.mesh, *o.P, eo);
+    if (const std::string note = cut_note(own); !note.empty() && &o == &outputs.back())
+      html.subtitle += " Note: " + note + ".";
+    // The relative M~-norm error of the transferred heat kernel signature, as compare's.
+    const Eigen::VectorXd h_in =
+        heat_kernel_signature(html.fine.values, html.fine.vectors, html.hks_reference, html.hks_t);
+    const Eigen::VectorXd h = heat_kernel_signature(
+        view.eval.coarse_values, view.eval.coarse_vectors, view.hks_reference, html.hks_t);
+    const double hks_err = transfer_error(h, view.P, h_in, view.eval.coarse_mass);
+    entries.push_back(
+        {{"name", o.name},
+         {"vertices", o.mesh->num_vertices()},
+         {"wall_seconds", wall_seconds},
+         {"cpu_seconds", cpu_seconds},
+         {"peak_mb", 0.0},
+         {"hks_rel_err", hks_err},
+         {"metrics", {{"own", metrics_json(own)}, {"closest", metrics_json(view.eval)}}}});
+    html.methods.push_back(std::move(view));
+  }
   getrusage(RUSAGE_SELF, &usage);
-  const json entry = {
-      {"name", method},
-      {"vertices", output.num_vertices()},
-      {"wall_seconds", wall_seconds},
-      {"cpu_seconds", cpu_seconds},
-      {"peak_mb", usage.ru_maxrss / 1024.0},
-      {"hks_rel_err", hks_err},
-      {"metrics", {{"own", metrics_json(own)}, {"closest", metrics_json(view.eval)}}}};
-  html.table = metrics_table(json::array({entry}));
+  for (json& e : entries) e["peak_mb"] = usage.ru_maxrss / 1024.0;
+  html.table = metrics_table(entries);
   html.table_note =
       "own: the method's own P; closest: the closest-point P. Wall and CPU time (user and "
       "system, all threads): this simplify run up to its outputs (reading the input "
-      "included); peak memory: this process's.";
-  html.methods.push_back(std::move(view));
+      "included"+ std::string(outputs.size() > 1 ? "; one run for every level" : "") +
+      "); peak memory: this process's.";
   return render_report_html(html);
 }
 

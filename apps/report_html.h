@@ -85,14 +85,21 @@ std::string render_report_html(const HtmlReport& report);
 /// fix, prefixed by `command`, and returns false; other failures throw.
 bool write_report_html(const std::string& path, const HtmlReport& report, const char* command);
 
-/// `simplify --report-html`: the page for one run (input and output, the metrics with
-/// the method's own and the closest-point P, this process's wall time and peak memory),
-/// or "" after one warning line when the template is missing. `input_pairs`: the
-/// input's unit-area eigenpairs when already computed (the evaluation's, k_eval + 1 of
-/// them), null to compute them.
+/// One output of a simplify run for its page: a mesh and the method's own P.
+struct HtmlOutput {
+  std::string name;  ///< the method's name, or a hierarchy level's ("level 2: 5000")
+  const Mesh* mesh = nullptr;
+  const Eigen::SparseMatrix<double>* P = nullptr;  ///< #output by #input
+};
+
+/// `simplify --report-html`: the page for one run (input and its outputs, one for a
+/// plain run, one per level for a hierarchy; the metrics with the method's own and the
+/// closest-point P, this process's wall time and peak memory), or "" after one warning
+/// line when the template is missing. `input_pairs`: the input's unit-area eigenpairs
+/// when already computed (the evaluation's, k_eval + 1 of them), null to compute them.
 std::string simplify_report_html(const std::string& input_path, const Mesh& input,
-                                 const std::string& method, const Mesh& output,
-                                 const Eigen::SparseMatrix<double>& P_own, int k_eval,
+                                 const std::string& method,
+                                 const std::vector<HtmlOutput>& outputs, int k_eval,
                                  double wall_seconds, const EigenPairs* input_pairs = nullptr);
 
 }  // namespace specsimp::cli

@@ -23,7 +23,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -249,8 +251,31 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
     add_table_option(simp_cmd, spec, options);
   }
   simp_cmd->get_option("--target")->excludes(simp_cmd->get_option("--ratio"));
+  simp_cmd
+      ->add_option("--levels", args.levels,
+                   "A hierarchy from one run: every level's vertex count (20000,5000,1000) or "
+                   "fraction of the input (0.1,0.01); -o, --P and --P-step then hold {n}, "
+                   "replaced by each level's count")
+      ->delimiter(',')
+      ->type_name("N,N,... or r,r,...")
+      ->excludes(simp_cmd->get_option("--target"))
+      ->excludes(simp_cmd->get_option("--ratio"))
+      ->group(essentials);
 
   simp_cmd->add_option("--P", args.P, "Write the projection P (Matrix Market .mtx)")
+      ->default_str("")
+      ->group(output);
+  simp_cmd
+      ->add_option("--P-step", args.P_step,
+                   "With --levels: write each level's P from the level before (the input "
+                   "for the first), with {n} in the name")
+      ->default_str("")
+      ->group(output);
+  simp_cmd
+      ->add_option("--prolongation", args.prolongation,
+                   "With --levels: write each level's multigrid prolongation to the level "
+                   "before (#before by #level: the barycentric coordinates of each vertex "
+                   "before on the level's surface), with {n} in the name")
       ->default_str("")
       ->group(output);
   simp_cmd->add_option("--report", args.report, "Write a JSON report")
@@ -297,7 +322,59 @@ void write_outputs_atomic(const std::vector<FileContents>& files) {
   write_files_atomic(files);
 }
 
+namespace {
+
+/// `pattern` with every {n} replaced by `n`.
+std::string level_file(std::string pattern, Index n) {
+  const std::string count = std::to_string(n);
+  for (size_t at = pattern.find("{n}"); at != std::string::npos; at = pattern.find("{n}", at))
+    pattern.replace(at, 3, count), at += count.size();
+  return pattern;
+}
+
+/// --levels into the job (counts or fractions) and the checks of the files it names.
+void set_levels(SimplifyArgs& args) {
+  if (args.levels.empty()) {
+    if (!args.P_step.empty()) throw ParameterError("--P-step needs --levels");
+    if (!args.prolongation.empty()) throw ParameterError("--prolongation needs --levels");
+    return;
+  }
+  if (!args.out_dir.empty())
+    throw ParameterError("--levels writes the hierarchy of one mesh: give -o OUT_{n}.EXT, not --out");
+  SimplifyJobOptions& job = args.job;
+  for (const std::string& text : args.levels) {
+    const std::string value = text.substr(0, text.find_last_not_of(" \t") + 1);
+    char* end = nullptr;
+    errno = 0;
+    const double x = std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size() || errno != 0 || !(x > 0))
+      throw ParameterError("--levels: '" + text + "' is not a vertex count or a fraction in (0, 1)");
+    if (x < 1) {
+      job.level_ratios.push_back(x);
+    } else if (x == std::floor(x) && x < 2e9) {
+      job.level_vertices.push_back(static_cast<Index>(x));
+    } else {
+      throw ParameterError("--levels: '" + text + "' is not a vertex count or a fraction in (0, 1)");
+    }
+  }
+  if (!job.level_ratios.empty() && !job.level_vertices.empty())
+    throw ParameterError("--levels: give vertex counts or fractions, not both");
+  const std::pair<const char*, const std::string*> named[] = {
+      {"-o", &args.output},
+      {"--P", &args.P},
+      {"--P-step", &args.P_step},
+      {"--prolongation", &args.prolongation}};
+  for (const auto& [option, path] : named)
+    if (!path->empty() && path->find("{n}") == std::string::npos)
+      throw ParameterError(std::string(option) + " " + *path +
+                           ": with --levels the name needs {n} (the level's vertex count), "
+                           "as in OUT_{n}.off");
+}
+
+}  // namespace
+
 int run_simplify(SimplifyArgs& args) {
+  set_levels(args);
   if (!args.out_dir.empty()) return run_simplify_many(args);
   if (args.output.empty()) throw ParameterError("give -o OUT (one mesh) or --out DIR (many)");
   if (args.inputs.size() != 1)
@@ -309,6 +386,10 @@ int run_simplify(SimplifyArgs& args) {
   SimplifyOptions& options = job.simplify;
   check_writable(args.output, {".obj", ".off", ".ply"}, "-o", "the output mesh");
   if (!args.P.empty()) check_writable(args.P, {".mtx"}, "--P", "the projection");
+  if (!args.P_step.empty())
+    check_writable(args.P_step, {".mtx"}, "--P-step", "the projection from the level before");
+  if (!args.prolongation.empty())
+    check_writable(args.prolongation, {".mtx"}, "--prolongation", "the prolongation");
   if (!args.report.empty()) check_writable(args.report, {".json"}, "--report", "the report");
   if (!args.report_html.empty())
     check_writable(args.report_html, {".html"}, "--report-html", "the HTML report");
@@ -350,25 +431,66 @@ int run_simplify(SimplifyArgs& args) {
 
   // Every output is made in memory first, then all are written together: all or none.
   line.phase("writing");
-  std::vector<FileContents> outputs{{args.output, mesh_file_contents(args.output, r.mesh)}};
-  std::vector<std::pair<std::string, std::string>> written{{args.output, "the mesh"}};
-  if (!args.P.empty()) {
-    outputs.push_back({args.P, matrix_market_contents(args.P, r.P)});
-    written.push_back({args.P, "the projection P"});
+  std::vector<FileContents> outputs;
+  std::vector<std::pair<std::string, std::string>> written;
+  ReportContext context{args.input, args.output, 0.0, {}};
+  if (result.levels.empty()) {
+    outputs.push_back({args.output, mesh_file_contents(args.output, r.mesh)});
+    written.push_back({args.output, "the mesh"});
+    if (!args.P.empty()) {
+      outputs.push_back({args.P, matrix_market_contents(args.P, r.P)});
+      written.push_back({args.P, "the projection P"});
+    }
+  } else {  // a hierarchy: every level's files
+    context.output = level_file(args.output, result.levels.back().target);
+    for (size_t i = 0; i < result.levels.size(); ++i) {
+      const HierarchyLevel& l = result.levels[i];
+      const std::string mesh = level_file(args.output, l.target);
+      outputs.push_back({mesh, mesh_file_contents(mesh, l.mesh)});
+      context.level_outputs.push_back(mesh);
+      if (!args.P.empty()) {
+        const std::string P = level_file(args.P, l.target);
+        outputs.push_back({P, matrix_market_contents(P, l.P)});
+      }
+      if (!args.P_step.empty()) {
+        const std::string P = level_file(args.P_step, l.target);
+        outputs.push_back({P, matrix_market_contents(P, l.P_step)});
+      }
+      if (!args.prolongation.empty()) {
+        const std::string R = level_file(args.prolongation, l.target);
+        const Mesh& before = i == 0 ? result.input : result.levels[i - 1].mesh;
+        outputs.push_back({R, matrix_market_contents(R, prolongation(l.mesh, before))});
+      }
+    }
+    for (const FileContents& f : outputs)
+      check_not_input(args.input, f.path, "-o", args.overwrite);
+    const auto levels = std::to_string(result.levels.size());
+    written.push_back({args.output, "the " + levels + " levels"});
+    if (!args.P.empty()) written.push_back({args.P, "their projections P"});
+    if (!args.P_step.empty()) written.push_back({args.P_step, "the P from each level before"});
+    if (!args.prolongation.empty())
+      written.push_back({args.prolongation, "the prolongations to each level before"});
   }
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  context.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double total = context.wall_seconds;
 
   if (!args.report.empty()) {
-    const std::string report =
-        simplify_report_json(result, job, ReportContext{args.input, args.output, total});
+    const std::string report = simplify_report_json(result, job, context);
     outputs.push_back({args.report, report + "\n"});
     written.push_back({args.report, "the JSON report"});
   }
   if (!args.report_html.empty()) {
     line.phase("HTML report: eigenpairs and fields of both meshes (k " +
                std::to_string(job.eval_k) + ")");
+    std::vector<HtmlOutput> shown;
+    if (result.levels.empty()) shown.push_back({method_name(options.method), &r.mesh, &r.P});
+    for (size_t i = 0; i < result.levels.size(); ++i)
+      shown.push_back({"level " + std::to_string(i + 1) + ": " +
+                           std::to_string(result.levels[i].target),
+                       &result.levels[i].mesh, &result.levels[i].P});
     const std::string page = specsimp::cli::simplify_report_html(
-        args.input, result.input, method_name(options.method), r.mesh, r.P, job.eval_k, total,
+        args.input, result.input, method_name(options.method), shown, job.eval_k, total,
         result.input_eigenpairs ? &*result.input_eigenpairs : nullptr);
     if (!page.empty()) {
       outputs.push_back({args.report_html, page});
@@ -386,7 +508,7 @@ int run_simplify(SimplifyArgs& args) {
     std::printf(
         "%s: %d -> %d vertices in %.2f s wall (reading and repair %.2f s, simplify "
         "%.2f s, evaluation %.2f s, %ld eigensolves)\n",
-        printable(args.output).c_str(), r.input_vertices, r.mesh.num_vertices(), wall,
+        printable(context.output).c_str(), r.input_vertices, r.mesh.num_vertices(), wall,
         total - r.seconds_total - result.seconds_evaluation, r.seconds_total,
         result.seconds_evaluation, r.eigensolves);
     if (args.verbose)
@@ -394,6 +516,13 @@ int run_simplify(SimplifyArgs& args) {
         std::printf(
             "  level: %d partitions, %d batches, %d -> %d vertices, %ld eigensolves, %.2f s\n",
             l.partitions, l.batches, l.vertices_before, l.vertices_after, l.eigensolves, l.seconds);
+    for (size_t i = 0; i + 1 < result.level_evaluations.size(); ++i) {
+      const SpectralEvaluation& e = result.level_evaluations[i];
+      std::printf("  level %zu, %s: %d vertices  ||C||_L %.6g  ||C||_D %.6g  eig. rel. err. 1-%d %.4g\n",
+                  i + 1, printable(context.level_outputs[i]).c_str(),
+                  result.levels[i].mesh.num_vertices(), e.CL, e.CD, e.compared,
+                  e.eig_rel_err_all);
+    }
     if (result.evaluation) {
       const SpectralEvaluation& e = *result.evaluation;
       std::printf(

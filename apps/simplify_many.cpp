@@ -126,7 +126,7 @@ void run_item(Item& item, const SimplifyArgs& args, int threads, ProgressLine& l
         {item.mesh, mesh_file_contents(item.mesh, r.result.mesh)},
         {item.P, matrix_market_contents(item.P, r.result.P)},
         {item.report,
-         simplify_report_json(r, job, ReportContext{item.input, item.mesh, item.seconds}) + "\n"}};
+         simplify_report_json(r, job, ReportContext{item.input, item.mesh, item.seconds, {}}) + "\n"}};
     write_outputs_atomic(outputs);
     item.input_vertices = r.result.input_vertices;
     item.output_vertices = r.result.mesh.num_vertices();

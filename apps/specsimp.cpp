@@ -42,8 +42,9 @@ int main(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
-    if (*simp_cmd && !simp.job.simplify.target_vertices && !simp.job.simplify.ratio)
-      throw CLI::ValidationError("simplify", "give --target N or --ratio r");
+    if (*simp_cmd && !simp.job.simplify.target_vertices && !simp.job.simplify.ratio &&
+        simp.levels.empty())
+      throw CLI::ValidationError("simplify", "give --target N, --ratio r or --levels N,N,...");
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

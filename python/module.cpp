@@ -203,7 +203,9 @@ void set_progress(SimplifyOptions& options, const py::object& callable) {
 /// Returns (V, F, P parts, report JSON text, warning text, old_to_new, input V, input F).
 py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& opts,
                       const py::object& progress, bool split_non_manifold,
-                      const std::string& nonorientable, bool evaluate, int eval_k) {
+                      const std::string& nonorientable, bool evaluate, int eval_k,
+                      const std::vector<Index>& level_vertices,
+                      const std::vector<double>& level_ratios) {
   const auto t0 = Clock::now();
   Mesh input = to_mesh(V, F);
   SimplifyJobOptions job;
@@ -211,6 +213,8 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
   set_progress(job.simplify, progress);
   job.evaluate = evaluate;
   job.eval_k = eval_k;
+  job.level_vertices = level_vertices;
+  job.level_ratios = level_ratios;
   PrepareOptions& prepare = job.prepare;
   prepare.repair = repair_options(split_non_manifold, nonorientable);
   prepare.index_note = "0-based vertex indices of V";
@@ -224,12 +228,16 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
   {
     py::gil_scoped_release release;
     r = run_simplify_job(std::move(input), job);
-    report = simplify_report_json(r, job, ReportContext{"", "", seconds_since(t0)});
+    report = simplify_report_json(r, job, ReportContext{"", "", seconds_since(t0), {}});
   }
+  py::list levels;  // a hierarchy's: (V, F, P, P_step, target, reached_target)
+  for (const HierarchyLevel& l : r.levels)
+    levels.append(py::make_tuple(vertices_array(l.mesh.V), faces_array(l.mesh.F), csr_parts(l.P),
+                                 csr_parts(l.P_step), l.target, l.reached_target));
   return py::make_tuple(vertices_array(r.result.mesh.V), faces_array(r.result.mesh.F),
                         csr_parts(r.result.P), report, r.preparation.changes,
                         index_array(r.preparation.repair.old_to_new), vertices_array(r.input.V),
-                        faces_array(r.input.F));
+                        faces_array(r.input.F), levels);
 }
 
 py::tuple laplacian_py(const py::array& V, const py::array& F, bool unit_area) {
@@ -332,6 +340,18 @@ py::array_t<double> hks_reference_py(const Eigen::VectorXd& values, const Eigen:
   return vector_array(heat_kernel_signature(values, vectors, reference, t));
 }
 
+py::tuple prolongation_py(const py::array& Vc, const py::array& Fc, const py::array& V,
+                          const py::array& F) {
+  const Mesh coarse = to_mesh(Vc, Fc);
+  const Mesh fine = to_mesh(V, F);
+  Eigen::SparseMatrix<double> R;
+  {
+    py::gil_scoped_release release;
+    R = prolongation(coarse, fine);
+  }
+  return csr_parts(R);
+}
+
 void write_matrix_market_py(const std::string& path, const py::array& data,
                             const py::array& indices, const py::array& indptr, Index rows,
                             Index cols) {
@@ -390,6 +410,7 @@ PYBIND11_MODULE(_specsimp, m) {
   m.def("eigs", &eigs_py);
   m.def("evaluate", &evaluate_py);
   m.def("hks_reference", &hks_reference_py);
+  m.def("prolongation", &prolongation_py);
   m.def("write_matrix_market", &write_matrix_market_py);
   m.def("read_matrix_market", &read_matrix_market_py);
   m.def("version", [] { return std::string(sp::version()); });

@@ -51,6 +51,19 @@ TEST(ReportHtml, SimplifyWritesOnePage) {
   EXPECT_TRUE(fs::exists(dir / "out.off"));
 }
 
+TEST(ReportHtml, HierarchyShowsEveryLevel) {
+  const fs::path dir = specsimp::test::fresh_dir("report_html_hierarchy");
+  const std::string html = (dir / "h.html").string();
+  const CliRun r = run("simplify " + data("sphere.obj") + " -o " + (dir / "s_{n}.off").string() +
+                       " --levels 400,200 --eval-k 20 --quiet --report-html " + html);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string page = slurp(html);
+  expect_self_contained(page);
+  EXPECT_NE(page.find("-> 400, 200 vertices (fast, a hierarchy)"), std::string::npos);
+  EXPECT_NE(page.find("\"name\":\"level 1: 400\""), std::string::npos);
+  EXPECT_NE(page.find("\"name\":\"level 2: 200\""), std::string::npos);
+}
+
 TEST(ReportHtml, SamePageWithTheEvaluationsEigenpairs) {
   // With two threads the page takes the input's eigenpairs computed during the run (for
   // the evaluation, or for the page alone under --no-eval); with one it computes its

@@ -201,8 +201,22 @@ class ProjectionTracker {
   /// @return #coarse by #fine sparse matrix, rows summing to 1
   Eigen::SparseMatrix<double> matrix(const std::vector<Index>& old_to_new) const;
 
+  /// Starts (or restarts) a segment: from now on the collapses are also tracked from
+  /// the vertices alive now, for segment_matrix(), the P between two snapshots of one
+  /// run (a hierarchy's consecutive levels).
+  void start_segment();
+  /// P of the collapses applied since start_segment(): #coarse by #(vertices alive at
+  /// its start), rows summing to 1.
+  /// @param old_to_new    kernel vertex -> coarse vertex or -1, now
+  /// @param start_to_new  kernel vertex -> vertex of the snapshot taken at the
+  ///                      segment's start or -1 (EditMesh::to_mesh's maps)
+  Eigen::SparseMatrix<double> segment_matrix(const std::vector<Index>& old_to_new,
+                                             const std::vector<Index>& start_to_new) const;
+
  private:
-  std::vector<std::vector<std::pair<Index, double>>> rows_;
+  using Row = std::vector<std::pair<Index, double>>;
+  std::vector<Row> rows_;
+  std::vector<Row> segment_rows_;  ///< by kernel vertex of the segment's start (empty: none)
 };
 
 }  // namespace specsimp

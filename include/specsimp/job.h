@@ -17,6 +17,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace specsimp {
 
@@ -27,6 +28,11 @@ struct SimplifyJobOptions {
   SimplifyOptions simplify;
   /// prepare_mesh()'s options: the repairs, and how messages name the input.
   PrepareOptions prepare;
+  /// A hierarchy instead of one output (simplify_hierarchy()): its levels' vertex
+  /// counts, or their fractions of the prepared input's vertices (one of the two; the
+  /// simplify options' target and ratio then unset).
+  std::vector<Index> level_vertices;
+  std::vector<double> level_ratios;
   /// Evaluate the output against the input (evaluate_spectral()).
   bool evaluate = true;
   /// Eigenvectors of the evaluation's functional map, in [1, kMaxEvalK].
@@ -50,6 +56,11 @@ struct SimplifyJobResult {
   Mesh input;               ///< the input as simplified: after prepare_mesh()
   Preparation preparation;  ///< what prepare_mesh() changed (changes: "" for none)
   SimplifyResult result;    ///< the output mesh, P (#output by #input), the levels
+  /// A hierarchy's levels, finest first (the last is `result`'s output); empty for one
+  /// output.
+  std::vector<HierarchyLevel> levels;
+  /// With `evaluate`, each level's evaluation against the input (the last is `evaluation`).
+  std::vector<SpectralEvaluation> level_evaluations;
   std::optional<SpectralEvaluation> evaluation;  ///< with `evaluate`
   /// The input's unit-area eigenpairs of the evaluation (eval_k + 1), when they were
   /// computed on a spare core while the simplification ran (a core to spare, an input of
@@ -69,12 +80,15 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
 struct ReportContext {
   std::string input, output;  ///< file names as given ("" in Python: null)
   double wall_seconds = 0;    ///< the front end's wall time (reading and writing included)
+  /// A hierarchy's mesh files, finest first (empty: null in the report).
+  std::vector<std::string> level_outputs;
 };
 
 /// The `simplify --report` JSON document (2-space indent): "parameters" (what ran, the
 /// defaults resolved), "options" (every option the method reads, as given: null when
-/// automatic), "plan", "levels", "seconds" and, with an evaluation, "metrics"
-/// (evaluation_json()'s metrics).
+/// automatic), "plan", "levels", "seconds", with an evaluation "metrics"
+/// (evaluation_json()'s metrics) and, for a hierarchy, "hierarchy": per level its
+/// target, vertices, faces, reached_target, output file and metrics.
 std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJobOptions& options,
                                  const ReportContext& context);
 

@@ -21,6 +21,16 @@ namespace specsimp {
 Eigen::SparseMatrix<double> closest_point_projection(const Mesh& fine,
                                                      const MatrixX3d& coarse_points);
 
+/// The prolongation of a multigrid hierarchy from `coarse` to `fine` (a hierarchy's
+/// level and the level before it, simplify_hierarchy()): #fine by #coarse, row j the
+/// barycentric coordinates of the point of the coarse surface closest to fine vertex j,
+/// that is closest_point_projection(coarse, fine.V). It interpolates functions on the
+/// coarse mesh, exactly those linear on its triangles. (HierarchyLevel::P_step's
+/// transpose is no such interpolation: a fine vertex's row there holds only the coarse
+/// vertex it was merged into, and none when the collapse that removed it placed the
+/// merged vertex at an end.)
+Eigen::SparseMatrix<double> prolongation(const Mesh& coarse, const Mesh& fine);
+
 /// Throws InputError unless P is a projection from `fine` to `coarse` vertices: #coarse
 /// by #fine, finite, no entry below -1e-12, every row summing to 1 within 1e-9 (each
 /// coarse vertex an affine, in practice convex, combination of fine vertices). The message

@@ -347,4 +347,36 @@ SimplifyPlan plan_simplify(const Mesh& input, const SimplifyOptions& options = {
 /// options out of range.
 SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options = {});
 
+/// One level of a hierarchy (simplify_hierarchy()).
+struct HierarchyLevel {
+  Index target = 0;                    ///< vertices asked for
+  Mesh mesh;                           ///< the level: `target` vertices when reached
+  Eigen::SparseMatrix<double> P;       ///< #level by #input (rows sum to 1)
+  /// #level by #(the level before): the input for the first level (then equal to P),
+  /// so that P of level i is P_step of level i times P of level i - 1.
+  Eigen::SparseMatrix<double> P_step;
+  bool reached_target = false;
+};
+
+struct HierarchyResult {
+  /// Finest first; the last is the run's output (run.mesh, run.P).
+  std::vector<HierarchyLevel> levels;
+  /// The run to the coarsest level: its plan, levels of partitions, times; mesh and P
+  /// are the coarsest level's. With a baseline (Qem, Lowpass, Uniform), which runs
+  /// once per level from the level before, the times and eigensolves add up and
+  /// `levels` is empty.
+  SimplifyResult run;
+};
+
+/// Simplifies `input` to every count of `level_vertices` in one run: the plan is
+/// simplify()'s to the smallest count, and the run stops at each larger one on the way
+/// down (every partition's budget aims at it) to take a snapshot, then goes on with the
+/// same pieces, reference spectra and tracked eigenpairs. The baselines instead run
+/// once per level from the level before. Counts in any order, each in
+/// [1, #vertices); `options.target_vertices` and `options.ratio` must be unset (the
+/// coarsest level is the target). Throws what simplify() throws, and ParameterError
+/// for a count given twice or out of range.
+HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& level_vertices,
+                                   const SimplifyOptions& options = {});
+
 }  // namespace specsimp

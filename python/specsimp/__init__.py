@@ -30,11 +30,12 @@ from ._errors import Cancelled, Error, InputError, NumericalError, ParameterErro
 from . import _specsimp
 
 __all__ = [
-    "Cancelled", "Eigenpairs", "Error", "InputError", "NumericalError", "OPTIONS", "ParameterError",
-    "Result",
+    "Cancelled", "Eigenpairs", "Error", "Hierarchy", "InputError", "Level", "NumericalError",
+    "OPTIONS", "ParameterError", "Result",
     "eigs", "evaluate", "functional_map", "heat_kernel_signature", "laplacian",
-    "read_matrix_market", "read_mesh", "repair", "simplify", "version", "write_matrix_market",
-    "write_mesh",
+    "prolongation", "read_matrix_market", "read_mesh", "repair", "simplify",
+    "simplify_hierarchy", "version",
+    "write_matrix_market", "write_mesh",
 ]
 
 METHODS = tuple(m["name"] for m in _specsimp.methods())
@@ -156,6 +157,72 @@ class Result:
                 f"reached_target={self.report['reached_target']})")
 
 
+class Level:
+    """One level of a Hierarchy.
+
+    V, F    the level's mesh (float64 positions, int32 triangles)
+    P       scipy.sparse.csr_matrix, level x input: from the (prepared) input's vertices
+    P_step  scipy.sparse.csr_matrix, level x (level before): from the level before's
+            vertices (the input's for the first), so that P == P_step @ previous.P
+    target  the vertex count asked for; reached_target whether the level has it
+    metrics dict of the level's evaluation against the input (evaluate=True), or None
+    """
+
+    def __init__(self, V, F, P, P_step, target, reached_target, metrics):
+        self.V, self.F, self.P, self.P_step = V, F, P, P_step
+        self.target, self.reached_target, self.metrics = target, reached_target, metrics
+
+    def __repr__(self):
+        return f"specsimp.Level({self.V.shape[0]} vertices, target {self.target})"
+
+
+class Hierarchy:
+    """What simplify_hierarchy() returns.
+
+    levels  list of Level, finest first (the last is the coarsest)
+    report  dict, the CLI's `simplify --levels ... --report` JSON: the run's plan and
+            levels of partitions, and report["hierarchy"] (per level: target, vertices,
+            metrics)
+    input_V, input_F, old_to_new  as in Result
+    """
+
+    def __init__(self, levels, report, input_V, input_F, old_to_new):
+        self.levels, self.report = levels, report
+        self.input_V, self.input_F, self.old_to_new = input_V, input_F, old_to_new
+
+    def __len__(self):
+        return len(self.levels)
+
+    def __getitem__(self, i):
+        return self.levels[i]
+
+    def prolongation(self, i):
+        """The multigrid prolongation from level i to the level before (the input for
+        level 0): scipy.sparse.csr_matrix, #(level before) x #(level i), see
+        specsimp.prolongation()."""
+        if not 0 <= i < len(self.levels):
+            raise ParameterError(f"prolongation: level {i!r} is not in 0..{len(self.levels) - 1}")
+        fine = (self.input_V, self.input_F) if i == 0 else (self.levels[i - 1].V,
+                                                             self.levels[i - 1].F)
+        return prolongation(self.levels[i].V, self.levels[i].F, *fine)
+
+    def __repr__(self):
+        counts = " -> ".join(str(l.V.shape[0]) for l in self.levels)
+        return f"specsimp.Hierarchy({self.input_V.shape[0]} -> {counts} vertices)"
+
+
+def prolongation(Vc, Fc, V, F):
+    """The prolongation from the coarse mesh (Vc, Fc) to the fine one (V, F), as a
+    multigrid solver interpolates: scipy.sparse.csr_matrix, #fine x #coarse, row j the
+    barycentric coordinates of the point of the coarse surface closest to fine vertex j
+    (exact for functions linear on the coarse triangles). For a hierarchy's levels:
+    Hierarchy.prolongation(i). A level's P_step transposed is no such interpolation (a
+    fine vertex holds only the coarse vertex it was merged into)."""
+    Vc, Fc = _arrays.mesh(Vc, Fc)
+    V, F = _arrays.mesh(V, F)
+    return _csr(_specsimp.prolongation(Vc, Fc, V, F))
+
+
 def _check_range(name, value, lo, hi, kind=int, open_low=False, open_high=False):
     """The CLI's range check of an argument that is not one of simplify()'s options (k of
     eigs(), a vertex index), as ParameterError."""
@@ -253,42 +320,102 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     V, F = _arrays.mesh(V, F)
     if (target is None) == (ratio is None):
         raise ParameterError("give target or ratio (one of them)")
+    (Vc, Fc, P_parts, report, Vin, Fin, old_to_new, _) = _run(
+        "simplify", V, F, dict(options, target=target, ratio=ratio, method=method, k=k,
+                               threads=threads), [], [], progress, split_nonmanifold,
+        nonorientable, evaluate, eval_k)
+    return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new)
+
+
+def _run(caller, V, F, options, level_vertices, level_ratios, progress, split_nonmanifold,
+         nonorientable, evaluate, eval_k):
+    """simplify() and simplify_hierarchy(): the options checked, the job run, its warnings."""
     if progress is not None and not callable(progress):
         raise ParameterError("progress: expected a callable or None")
-    unknown = sorted(set(options) - set(_OPTION) | set(options) & set(_POSITIONAL))
+    named = ("target", "ratio", "method", "k", "threads")
+    unknown = sorted(set(options) - set(_OPTION) - set(named))
     if unknown:  # as Python says it of any function, with the keywords there are
-        raise TypeError(f"simplify() got an unexpected keyword argument {unknown[0]!r} "
+        raise TypeError(f"{caller}() got an unexpected keyword argument {unknown[0]!r} "
                         f"(options: {', '.join(o['key'] for o in OPTIONS)})")
+    threads = options["threads"]
     threads = _checked_type("threads", 0 if threads is None else threads, int)
     cores = os.cpu_count() or 1
     if threads > cores:
         warnings.warn(f"threads={threads} is more than the {cores} cores; using {cores}")
         threads = cores
-    options = dict(options, target=target, ratio=ratio, method=method, k=k, threads=threads)
+    options = dict(options, threads=threads)
     opts = {key: _option_value(_OPTION[key], value) for key, value in options.items()}
     evaluate = bool(evaluate)
     eval_k = _check_range("eval_k", eval_k, 1, _specsimp.max_eval_k)
     split_nonmanifold = bool(split_nonmanifold)
     nonorientable = _nonorientable(nonorientable, split_nonmanifold)
-    (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin) = _specsimp.simplify(
-        V, F, opts, progress, split_nonmanifold, nonorientable, evaluate, eval_k)
+    (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin, levels) = _specsimp.simplify(
+        V, F, opts, progress, split_nonmanifold, nonorientable, evaluate, eval_k,
+        level_vertices, level_ratios)
     if changes:
-        warnings.warn(f"specsimp: mesh: {changes}", stacklevel=2)
+        warnings.warn(f"specsimp: mesh: {changes}", stacklevel=3)
     report = json.loads(report)
     if not report["reached_target"]:  # the CLI's exit status 3
         warnings.warn(f"specsimp: target not reached: {report['message']}", UserWarning,
-                      stacklevel=2)
-    return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new)
+                      stacklevel=3)
+    return Vc, Fc, P_parts, report, Vin, Fin, old_to_new, levels
 
 
-def _options_doc():
-    """simplify()'s signature and the documentation of its options, from the table."""
+def simplify_hierarchy(V, F, levels, method="fast", k=None, threads=None, *,
+                       split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
+                       progress=None, **options):
+    """Simplifies (V, F) to every count of `levels` in one run (a multigrid or multiscale
+    hierarchy); returns a Hierarchy (.levels, each with .V, .F, .P, .P_step, .metrics).
+
+    levels: vertex counts (ints, e.g. [20000, 5000, 1000]) or fractions of the prepared
+    input's vertices (floats in (0, 1)), in any order; the levels come out finest first.
+    The run is simplify()'s to the smallest count, stopping at each larger one on the
+    way down to keep a snapshot (the baselines qem, lowpass and uniform instead run
+    once per level from the level before). Every other argument is simplify()'s; with
+    evaluate=True each level is evaluated against the input (Level.metrics).
+    """
+    V, F = _arrays.mesh(V, F)
+    for key in ("target", "ratio"):
+        if key in options:
+            raise TypeError(f"simplify_hierarchy() got an unexpected keyword argument {key!r} "
+                            "(the levels are the targets)")
+    try:
+        values = list(levels)
+    except TypeError:
+        raise ParameterError(f"levels: expected a sequence of vertex counts or fractions, "
+                             f"got {levels!r}") from None
+    if not values:
+        raise ParameterError("levels: no level given")
+    counts, fractions = [], []
+    for x in values:
+        if isinstance(x, (int, np.integer)) and not isinstance(x, bool):
+            counts.append(int(x))
+        else:
+            fractions.append(_check_range("levels", x, 0.0, 1.0, float, True, True))
+    if counts and fractions:
+        raise ParameterError("levels: give vertex counts or fractions, not both")
+    (_, _, _, report, Vin, Fin, old_to_new, parts) = _run(
+        "simplify_hierarchy", V, F, dict(options, target=None, ratio=None, method=method, k=k,
+                                         threads=threads), counts, fractions, progress,
+        split_nonmanifold, nonorientable, evaluate, eval_k)
+    described = report.get("hierarchy", [])
+    out = []
+    for i, (Vl, Fl, P, P_step, target, reached) in enumerate(parts):
+        metrics = described[i].get("metrics") if i < len(described) else None
+        out.append(Level(Vl, Fl, _csr(P), _csr(P_step), target, reached, metrics))
+    return Hierarchy(out, report, Vin, Fin, old_to_new)
+
+
+def _options_doc(positional=_POSITIONAL, first=()):
+    """The signature of simplify() (or simplify_hierarchy(): its `first` positional
+    parameters, then `positional` of the table) and the documentation of its options,
+    from the table."""
     import inspect
     P = inspect.Parameter
-    params = [P("V", P.POSITIONAL_OR_KEYWORD), P("F", P.POSITIONAL_OR_KEYWORD)]
+    params = [P(key, P.POSITIONAL_OR_KEYWORD) for key in ("V", "F") + first]
     params += [P(key, P.POSITIONAL_OR_KEYWORD,
                  default=_OPTION[key]["default"] if key in ("method",) else None)
-               for key in _POSITIONAL]
+               for key in positional]
     job = dict(split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
                progress=None)
     params += [P(key, P.KEYWORD_ONLY, default=value) for key, value in job.items()]
@@ -296,6 +423,8 @@ def _options_doc():
                for o in OPTIONS if o["key"] not in _POSITIONAL]
     lines = ["", "    Options (CLI flag; default; range):"]
     for o in OPTIONS:
+        if o["key"] in _POSITIONAL and o["key"] not in positional:
+            continue  # simplify_hierarchy()'s levels are its targets
         default = "automatic" if o["default"] is None and o["automatic"] else repr(o["default"])
         if o["default"] is None and not o["automatic"]:
             default = "None"
@@ -309,6 +438,9 @@ def _options_doc():
 simplify.__signature__, _doc = _options_doc()
 if simplify.__doc__:  # None under python -OO
     simplify.__doc__ += _doc
+simplify_hierarchy.__signature__, _doc = _options_doc(("method", "k", "threads"), ("levels",))
+if simplify_hierarchy.__doc__:
+    simplify_hierarchy.__doc__ += _doc
 del _doc
 
 

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Type stubs of the specsimp package (docstrings: python/specsimp/__init__.py).
 from os import PathLike
-from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -76,6 +76,61 @@ def simplify(
     evaluate: bool = ...,
     progress: Optional[Callable[[str, float], Optional[bool]]] = ...,
 ) -> Result: ...
+class Level:
+    V: _F64
+    F: _I32
+    P: scipy.sparse.csr_matrix
+    P_step: scipy.sparse.csr_matrix
+    target: int
+    reached_target: bool
+    metrics: Optional[dict]
+
+class Hierarchy:
+    levels: List[Level]
+    report: dict
+    input_V: _F64
+    input_F: _I32
+    old_to_new: _I32
+    def __len__(self) -> int: ...
+    def __getitem__(self, i: int) -> Level: ...
+    def prolongation(self, i: int) -> scipy.sparse.csr_matrix: ...
+
+def prolongation(Vc: _Array, Fc: _Array, V: _Array, F: _Array) -> scipy.sparse.csr_matrix: ...
+
+def simplify_hierarchy(
+    V: _Array,
+    F: _Array,
+    levels: Sequence[Union[int, float]],
+    method: str = ...,
+    k: Optional[int] = ...,
+    threads: Optional[int] = ...,
+    *,
+    partitions: Optional[int] = ...,
+    vertices_per_partition: Optional[int] = ...,
+    similar: int = ...,
+    candidates: int = ...,
+    cost: str = ...,
+    placements: Sequence[float] = ...,
+    refresh_fraction: float = ...,
+    local_correction: bool = ...,
+    screening: bool = ...,
+    placement_margin: float = ...,
+    global_stage: float = ...,
+    global_k: Optional[int] = ...,
+    final_stage: float = ...,
+    cost_head: Optional[int] = ...,
+    geometric_weight: Optional[float] = ...,
+    step_weight: Optional[float] = ...,
+    scale_invariant: bool = ...,
+    rescore_every: int = ...,
+    max_dihedral: float = ...,
+    surface_check: bool = ...,
+    split_nonmanifold: bool = ...,
+    nonorientable: Optional[str] = ...,
+    eval_k: int = ...,
+    evaluate: bool = ...,
+    progress: Optional[Callable[[str, float], Optional[bool]]] = ...,
+) -> Hierarchy: ...
 def laplacian(V: _Array, F: _Array, unit_area: bool = ...
               ) -> Tuple[scipy.sparse.csr_matrix, scipy.sparse.csr_matrix]: ...
 

@@ -45,19 +45,22 @@ class EarlyEigenpairs {
   }
 
   /// Starts when `start`; otherwise evaluate() solves after the run, as before.
-  EarlyEigenpairs(const Mesh& input, int k_eval, bool start) : input_(input) {
+  EarlyEigenpairs(const Mesh& input, int k_eval, bool start) : input_(input), k_eval_(k_eval) {
     if (!start) return;
-    future_ = std::async(std::launch::async, [this, k_eval] {
+    future_ = std::async(std::launch::async, [this] {
 #ifdef __linux__
       // A lower priority (kNice; on Linux per thread): it takes what the engine's
       // threads leave (the ends of passes, a helper's waits), not their cores.
       setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kNice);
 #endif
-      const Mesh f = unit_area_copy(input_);
-      EigenSolverOptions o;
-      o.stop = &stop_;
-      return generalized_eigs(cotan_laplacian(f), barycentric_mass(f), k_eval + 1, o);
+      return solve(&stop_);
     });
+  }
+
+  /// Not started: solves now, on the calling thread (`stop` cancels it), so that every
+  /// later evaluate() takes these eigenpairs (a hierarchy's levels).
+  void solve_now(const std::atomic<bool>* stop) {
+    if (!pairs_ && !future_.valid()) pairs_ = solve(stop);
   }
   ~EarlyEigenpairs() {
     if (!future_.valid()) return;
@@ -89,7 +92,18 @@ class EarlyEigenpairs {
   }
 
  private:
+  /// The input's unit-area eigenpairs, k_eval + 1 of them (all but one when it has fewer
+  /// vertices).
+  EigenPairs solve(const std::atomic<bool>* stop) {
+    const Mesh f = unit_area_copy(input_);
+    EigenSolverOptions o;
+    o.stop = stop;
+    return generalized_eigs(cotan_laplacian(f), barycentric_mass(f),
+                            std::min<Index>(k_eval_ + 1, f.num_vertices() - 1), o);
+  }
+
   const Mesh& input_;
+  const int k_eval_;
   std::atomic<bool> stop_{false};
   std::future<EigenPairs> future_;
   std::optional<EigenPairs> pairs_;

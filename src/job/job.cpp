@@ -7,6 +7,7 @@
 #include <specsimp/operators.h>
 #include <specsimp/options.h>
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 
@@ -17,6 +18,19 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// A hierarchy's vertex counts: the counts given, or the fractions of `vertices`.
+std::vector<Index> level_counts(const SimplifyJobOptions& options, Index vertices) {
+  if (!options.level_vertices.empty() && !options.level_ratios.empty())
+    throw ParameterError("levels: give vertex counts or fractions, not both");
+  std::vector<Index> counts = options.level_vertices;
+  for (double r : options.level_ratios) {  // as a ratio is resolved
+    SimplifyOptions fraction;
+    fraction.ratio = r;
+    counts.push_back(resolve_target(vertices, fraction));
+  }
+  return counts;
 }
 
 }  // namespace
@@ -36,7 +50,10 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
   job.preparation = prepare_mesh(input, options.prepare);
   job.seconds_prepare = seconds_since(t0);
   if (options.warn && !job.preparation.changes.empty()) options.warn(job.preparation.changes);
-  const Index target = resolve_target(input.num_vertices(), options.simplify);
+  const std::vector<Index> levels = level_counts(options, input.num_vertices());
+  const bool hierarchy = !levels.empty();
+  const Index target = hierarchy ? *std::min_element(levels.begin(), levels.end())
+                                 : resolve_target(input.num_vertices(), options.simplify);
   // The evaluation (and a page drawing the input's eigenvectors) takes these eigenpairs
   // of the input: computed on a spare core while the simplification runs, when worth it.
   detail::EarlyEigenpairs early(
@@ -44,7 +61,13 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
       (options.evaluate || options.early_input_eigenpairs) &&
           detail::EarlyEigenpairs::worth(input, target, eval_k, options.simplify.threads));
   phase("simplifying");
-  job.result = simplify(input, options.simplify);
+  if (hierarchy) {
+    HierarchyResult h = simplify_hierarchy(input, levels, options.simplify);
+    job.result = std::move(h.run);
+    job.levels = std::move(h.levels);
+  } else {
+    job.result = simplify(input, options.simplify);
+  }
 
   const auto te = Clock::now();
   if (options.evaluate) {
@@ -56,7 +79,18 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
     EvaluationOptions eo;
     eo.k_eval = eval_k;
     eo.stop = options.stop;
-    job.evaluation = early.evaluate(job.result.mesh, job.result.P, eo);
+    if (hierarchy) {
+      // The input's eigenpairs once, for every level.
+      if (!early_pairs) early.solve_now(options.stop);
+      for (size_t i = 0; i < job.levels.size(); ++i) {
+        phase("evaluation: level " + std::to_string(i + 1) + " of " +
+              std::to_string(job.levels.size()) + k);
+        job.level_evaluations.push_back(early.evaluate(job.levels[i].mesh, job.levels[i].P, eo));
+      }
+      job.evaluation = job.level_evaluations.back();
+    } else {
+      job.evaluation = early.evaluate(job.result.mesh, job.result.P, eo);
+    }
   }
   job.input_eigenpairs = early.take();
   job.seconds_evaluation = seconds_since(te);

@@ -158,6 +158,21 @@ std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJob
               {"job_total", job.seconds_total},
               {"wall_total", context.wall_seconds}}}};
   if (job.evaluation) j["metrics"] = metrics_object(*job.evaluation);
+  if (!job.levels.empty()) {
+    json hierarchy = json::array();
+    for (size_t i = 0; i < job.levels.size(); ++i) {
+      const HierarchyLevel& l = job.levels[i];
+      json level = {{"target", l.target},
+                    {"vertices", l.mesh.num_vertices()},
+                    {"faces", l.mesh.num_faces()},
+                    {"reached_target", l.reached_target},
+                    {"output", file(i < context.level_outputs.size() ? context.level_outputs[i]
+                                                                     : std::string())}};
+      if (i < job.level_evaluations.size()) level["metrics"] = metrics_object(job.level_evaluations[i]);
+      hierarchy.push_back(std::move(level));
+    }
+    j["hierarchy"] = std::move(hierarchy);
+  }
   return text(j, 2);
 }
 

@@ -79,4 +79,8 @@ Eigen::SparseMatrix<double> closest_point_projection(const Mesh& fine,
   return P;
 }
 
+Eigen::SparseMatrix<double> prolongation(const Mesh& coarse, const Mesh& fine) {
+  return closest_point_projection(coarse, fine.V);
+}
+
 }  // namespace specsimp

@@ -89,6 +89,9 @@ struct Level {
   const SimplifyOptions* options = nullptr;  ///< k of the level
   SimplifyPhase phase = SimplifyPhase::Collapsing;
   bool last = false;                             ///< the target comes before the balance
+  /// Vertices the pieces' budgets aim at now: the level's target, or first a stop of the
+  /// run above it (a hierarchy's snapshot), which comes before the balance too.
+  Index aim = 0;
   int parts = 0;                                 ///< partitions of the whole mesh
   std::vector<int> labels;                       ///< per kernel vertex: its piece (-1: dead)
   std::vector<int> piece_component;              ///< per piece
@@ -107,7 +110,8 @@ class LevelDriver {
  public:
   LevelDriver(const Mesh& input, const SimplifyPlan& plan, const SimplifyOptions& options,
               PieceEngine& engine, ProgressReporter& reporter, Clock::time_point t_start,
-              SimplifyResult& result)
+              SimplifyResult& result, const std::vector<Index>& stops,
+              std::vector<HierarchyLevel>* snapshots)
       : input_(input),
         plan_(plan),
         options_(options),
@@ -120,7 +124,9 @@ class LevelDriver {
         tracker_(input.num_vertices()),
         floor_(3 * plan.k),
         alive_(input.num_vertices()),
-        partition_levels_(static_cast<int>(plan.levels.size()) - (plan.global_stage ? 1 : 0)) {
+        partition_levels_(static_cast<int>(plan.levels.size()) - (plan.global_stage ? 1 : 0)),
+        stops_(stops),
+        snapshots_(snapshots) {
     global_options_.k = plan.global_k;
     if (plan.global_stage) global_options_.fast.cost_head = plan.levels.back().cost_head;
   }
@@ -135,13 +141,24 @@ class LevelDriver {
       if (!kind) break;
       run_level(*kind);
       ++level_;
+      take_passed_stops();
     }
     reporter_.set_level(0, 0);
     report_or_stop(reporter_, SimplifyPhase::Finishing, alive_);
+    while (next_stop_ < stops_.size()) snapshot(stops_[next_stop_]);  // not reached
     engine_.finish(mesh_, component_, component_area_);
     std::vector<Index> old_to_new;
     result_.mesh = mesh_.to_mesh(&old_to_new);
     result_.P = tracker_.matrix(old_to_new);
+    if (snapshots_) {
+      HierarchyLevel last;
+      last.target = plan_.target;
+      last.mesh = result_.mesh;
+      last.P = result_.P;
+      last.P_step = snapshots_->empty() ? result_.P : tracker_.segment_matrix(old_to_new, stop_map_);
+      last.reached_target = alive_ == plan_.target;
+      snapshots_->push_back(std::move(last));
+    }
   }
 
  private:
@@ -234,10 +251,21 @@ class LevelDriver {
         {level_, l.parts, static_cast<int>(l.piece_component.size()), alive_, l.report.target});
     l.collapsed_before = collapsed_.load();
     const auto t_level = Clock::now();
+    l.aim = aim(l.report.target, alive_);
     make_works(l);
     if (!report_progress(l)) reporter_.throw_if_cancelled();
     if (engine_.interior_passes() && l.works.size() > 1) interior_pass(l);
     batch_rounds(l);
+    // A stop within the level: the snapshot, then on with the same pieces (their
+    // reference spectra and tracked eigenpairs) to the next aim. Stuck above it, the
+    // level ends and the next one tries.
+    while (l.aim > l.report.target && l.report.vertices_before - collapses_done(l) == l.aim) {
+      snapshot(l.aim);
+      l.aim = aim(l.report.target, l.aim);
+      aim_at(l);
+      hand_on(l, collapses_done(l));
+      batch_rounds(l);
+    }
     for (const auto& w : l.works) l.report.eigensolves += w.eigensolves;
     alive_ -= collapses_done(l);
     l.report.vertices_after = alive_;
@@ -325,7 +353,7 @@ class LevelDriver {
       l.component_alive[l.piece_component[w.id]] += w.alive;
       l.report.partition_sizes.push_back(w.alive);
     }
-    l.goal = component_goals(l.component_alive, l.report.target);
+    aim_at(l);
     const std::vector<Index> final_goal = component_goals(l.component_alive, plan_.target);
     for (auto& w : l.works) {
       // A component's only piece may go down to the component's own final goal.
@@ -341,8 +369,45 @@ class LevelDriver {
         w.k = std::min(component_k(c), l.options->k.value_or(0));
       l.report.partition_k.push_back(w.k > 0 ? w.k : l.options->k.value_or(0));
     }
-    l.needed = alive_ - l.report.target;
     for (int c = 0; c < C_; ++c) distribute(l.members[c], l.component_alive[c] - l.goal[c]);
+  }
+
+  /// The next stop of the run when it lies above `target` and below `alive`, the
+  /// vertices alive now; else `target`.
+  Index aim(Index target, Index alive) const {
+    if (next_stop_ < stops_.size() && stops_[next_stop_] > target && stops_[next_stop_] < alive)
+      return stops_[next_stop_];
+    return target;
+  }
+
+  /// The level's goals and collapses needed for its aim (l.aim).
+  void aim_at(Level& l) const {
+    l.goal = component_goals(l.component_alive, l.aim);
+    l.needed = l.report.vertices_before - l.aim;
+  }
+
+  /// After a level: the stops it reached at its end (its target was one) or passed.
+  void take_passed_stops() {
+    while (next_stop_ < stops_.size() && alive_ <= stops_[next_stop_]) snapshot(stops_[next_stop_]);
+  }
+
+  /// A snapshot at the stop `target` (the next one): the mesh as finish() would leave
+  /// it now, P from the input and from the snapshot before.
+  void snapshot(Index target) {
+    ++next_stop_;
+    if (!snapshots_) return;
+    EditMesh mesh = mesh_;  // finish() may move vertices (the area shares)
+    engine_.finish(mesh, component_, component_area_);
+    std::vector<Index> old_to_new;
+    HierarchyLevel s;
+    s.target = target;
+    s.mesh = mesh.to_mesh(&old_to_new);
+    s.reached_target = s.mesh.num_vertices() == target;
+    s.P = tracker_.matrix(old_to_new);
+    s.P_step = snapshots_->empty() ? s.P : tracker_.segment_matrix(old_to_new, stop_map_);
+    snapshots_->push_back(std::move(s));
+    tracker_.start_segment();
+    stop_map_ = std::move(old_to_new);
   }
 
   /// Collapses of this level so far (every collapse of an engine counts itself).
@@ -422,7 +487,7 @@ class LevelDriver {
       for (const PieceWork* w : l.members[c]) left -= w->done;
       if (left > 0) given += distribute(l.members[c], left);
     }
-    if (l.last && given < l.needed - done) {
+    if ((l.last || l.aim > l.report.target) && given < l.needed - done) {
       std::vector<PieceWork*> all;
       for (auto& w : l.works) all.push_back(&w);
       given += distribute(all, l.needed - done - given);
@@ -454,6 +519,10 @@ class LevelDriver {
   /// Collapses counted while pieces run (progress).
   std::atomic<Index> collapsed_{0};
   int level_ = 0;  ///< levels run so far
+  const std::vector<Index>& stops_;            ///< descending, above the target
+  std::vector<HierarchyLevel>* snapshots_;     ///< null: no snapshot is kept
+  size_t next_stop_ = 0;                       ///< stops_ passed so far
+  std::vector<Index> stop_map_;                ///< to_mesh()'s map at the last snapshot
   int parts_now_ = 0;
   bool global_done_ = false;
 };
@@ -462,8 +531,9 @@ class LevelDriver {
 
 void run_levels(const Mesh& input, const SimplifyPlan& plan, const SimplifyOptions& options,
                 PieceEngine& engine, ProgressReporter& reporter, Clock::time_point t_start,
-                SimplifyResult& result) {
-  LevelDriver(input, plan, options, engine, reporter, t_start, result).run();
+                SimplifyResult& result, const std::vector<Index>& stops,
+                std::vector<HierarchyLevel>* snapshots) {
+  LevelDriver(input, plan, options, engine, reporter, t_start, result, stops, snapshots).run();
 }
 
 }  // namespace specsimp::detail

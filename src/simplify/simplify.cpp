@@ -9,7 +9,9 @@
 #include "piece_engine.h"
 #include "progress.h"
 
+#include <algorithm>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -38,8 +40,11 @@ std::unique_ptr<detail::PieceEngine> make_engine(const Mesh& input, const Simpli
   return detail::make_exact_engine(plan, resolved);
 }
 
-/// simplify() on a mesh at the library's scale (working_scale_exponent() 0).
-SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options) {
+/// simplify() on a mesh at the library's scale (working_scale_exponent() 0); with
+/// `snapshots`, Fast and Exact also stop at `stops` (simplify_hierarchy()).
+SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options,
+                               const std::vector<Index>& stops = {},
+                               std::vector<HierarchyLevel>* snapshots = nullptr) {
   const auto t_start = Clock::now();
   SimplifyResult result;
   result.plan = plan_simplify(input, options);
@@ -67,7 +72,7 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
     case SimplifyMethod::Fast:
     case SimplifyMethod::Exact:
       detail::run_levels(input, plan, resolved, *make_engine(input, plan, resolved), reporter,
-                         t_start, result);
+                         t_start, result, stops, snapshots);
       break;
   }
   finish_result(result);
@@ -88,6 +93,83 @@ SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
   SimplifyResult result = simplify_scaled(scaled, options);
   scale_by_power_of_two(result.mesh, -e);
   return result;
+}
+
+HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& level_vertices,
+                                   const SimplifyOptions& options) {
+  if (options.target_vertices || options.ratio)
+    throw ParameterError(
+        "simplify_hierarchy: the levels are the targets; leave target_vertices and ratio unset");
+  if (level_vertices.empty()) throw ParameterError("simplify_hierarchy: no level given");
+  std::vector<Index> counts = level_vertices;
+  std::sort(counts.begin(), counts.end(), std::greater<>());
+  for (size_t i = 0; i < counts.size(); ++i) {
+    if (counts[i] < 1 || counts[i] >= input.num_vertices())
+      throw ParameterError("levels: " + std::to_string(counts[i]) +
+                           " vertices is not in [1, " + std::to_string(input.num_vertices()) +
+                           ") (the input has " + std::to_string(input.num_vertices()) + ")");
+    if (i > 0 && counts[i] == counts[i - 1])
+      throw ParameterError("levels: " + std::to_string(counts[i]) + " vertices given twice");
+  }
+  SimplifyOptions coarsest = options;
+  coarsest.target_vertices = counts.back();
+  HierarchyResult h;
+  if (coarsest.method == SimplifyMethod::Fast || coarsest.method == SimplifyMethod::Exact) {
+    const std::vector<Index> stops(counts.begin(), counts.end() - 1);
+    const int e = working_scale_exponent(input);
+    Mesh scaled = input;
+    if (e != 0) scale_by_power_of_two(scaled, e);
+    h.run = simplify_scaled(scaled, coarsest, stops, &h.levels);
+    if (e != 0) {
+      scale_by_power_of_two(h.run.mesh, -e);
+      for (HierarchyLevel& l : h.levels) scale_by_power_of_two(l.mesh, -e);
+    }
+    SPECSIMP_ASSERT(h.levels.size() == counts.size(), "a hierarchy level is missing");
+    return h;
+  }
+  // The baselines: one run per level, from the level before.
+  h.levels.reserve(counts.size());  // `from` points into it
+  const Mesh* from = &input;
+  for (Index count : counts) {
+    SimplifyOptions level = options;
+    level.target_vertices = count;
+    if (count >= from->num_vertices()) {  // the level before stopped above this one
+      HierarchyLevel same;
+      same.target = count;
+      same.mesh = *from;
+      same.P_step = Eigen::SparseMatrix<double>(from->num_vertices(), from->num_vertices());
+      same.P_step.setIdentity();
+      same.P = h.levels.empty() ? same.P_step : h.levels.back().P;
+      same.reached_target = from->num_vertices() == count;
+      h.levels.push_back(std::move(same));
+      from = &h.levels.back().mesh;
+      continue;
+    }
+    SimplifyResult r = simplify(*from, level);
+    HierarchyLevel l;
+    l.target = count;
+    l.reached_target = r.reached_target;
+    l.mesh = std::move(r.mesh);
+    l.P_step = std::move(r.P);
+    l.P = h.levels.empty() ? l.P_step : Eigen::SparseMatrix<double>(l.P_step * h.levels.back().P);
+    if (h.levels.empty()) {
+      h.run = r;
+    } else {
+      h.run.eigensolves += r.eigensolves;
+      h.run.seconds_partition += r.seconds_partition;
+      h.run.seconds_simplify += r.seconds_simplify;
+      h.run.seconds_total += r.seconds_total;
+      h.run.reached_target = r.reached_target;
+      h.run.message = r.message;
+      h.run.target_vertices = r.target_vertices;
+    }
+    h.levels.push_back(std::move(l));
+    from = &h.levels.back().mesh;
+  }
+  h.run.input_vertices = input.num_vertices();
+  h.run.mesh = h.levels.back().mesh;
+  h.run.P = h.levels.back().P;
+  return h;
 }
 
 }  // namespace specsimp

@@ -75,10 +75,21 @@ def test_keywords_are_the_library_option_table():
     assert sig["evaluate"].default is True
     # The stub lists the same keywords.
     stub = open(os.path.join(os.path.dirname(specsimp.__file__), "__init__.pyi")).read()
-    body = stub[stub.index("def simplify("):]
-    body = body[:body.index(") ->")]
-    names = {line.split(":")[0].strip() for line in body.splitlines()[1:] if ":" in line}
-    assert names == set(sig), sorted(names ^ set(sig))
+
+    def stub_names(function):
+        body = stub[stub.index(f"def {function}("):]
+        body = body[:body.index(") ->")]
+        return {line.split(":")[0].strip() for line in body.splitlines()[1:] if ":" in line}
+    assert stub_names("simplify") == set(sig), sorted(stub_names("simplify") ^ set(sig))
+    # simplify_hierarchy(): the same but the levels for target and ratio.
+    hsig = inspect.signature(specsimp.simplify_hierarchy).parameters
+    assert set(hsig) == set(sig) - {"target", "ratio"} | {"levels"}
+    assert list(hsig)[:3] == ["V", "F", "levels"]
+    for key in set(hsig) & set(sig):
+        assert hsig[key].default == sig[key].default, key
+    assert "partitions" in specsimp.simplify_hierarchy.__doc__
+    assert stub_names("simplify_hierarchy") == set(hsig), sorted(
+        stub_names("simplify_hierarchy") ^ set(hsig))
 
 
 def test_ratio_equals_target(sphere):
