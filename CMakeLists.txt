@@ -89,6 +89,7 @@ add_library(specsimp
   src/mesh/mesh.cpp
   src/mesh/repair.cpp
   src/mesh/prepare.cpp
+  src/mesh/attributes.cpp
   src/mesh/edit_mesh.cpp
   src/mesh/projection_tracker.cpp
   src/mesh/input_surface.cpp

@@ -6,6 +6,8 @@
 /// Formats (chosen by file extension, case-insensitive):
 ///   read:  .obj .off .ply (ASCII and binary) .stl (ASCII and binary)
 ///   write: .obj .off .ply (ASCII, full double precision: 17 significant digits)
+/// Per-vertex attributes (attributes.h) are read by read_mesh_with_attributes() and
+/// written by write_mesh(path, mesh, attributes).
 /// Every valid layout of these formats reads (PLY: any scalar types, extra scalar and
 /// list properties in any order, big and little endian). Each file is parsed once, with
 /// exact double coordinates; polygons are fan-triangulated, unreferenced vertices are
@@ -17,6 +19,7 @@
 /// Outputs are written atomically: to a temporary in the target's directory, renamed into
 /// place when complete. write_files_atomic extends this to several files: all or none.
 
+#include <specsimp/attributes.h>
 #include <specsimp/mesh.h>
 
 #include <Eigen/SparseCore>
@@ -42,6 +45,22 @@ struct ReadInfo {
 /// non-finite coordinates, ...).
 Mesh read_mesh(const std::string& path, ReadInfo* info = nullptr);
 
+/// Reads a triangle mesh as read_mesh() does, and its per-vertex attributes, a row per
+/// mesh vertex (MeshAttributes::dropped says what is not carried, and why):
+///   PLY: every scalar property of the vertex element but x, y, z, of any type; red,
+///        green, blue [, alpha] of one type become the attribute "color", nx, ny, nz
+///        "normal", u, v (s, t; texture_u, texture_v) "texcoord", the others keep their
+///        name. Not carried: list properties, a repeated name, a property with a
+///        non-finite value.
+///   OBJ: the vt records as "texcoord" and the vn records as "normal" (Float64), each
+///        when every corner of each vertex refers to the same record; when a vertex has
+///        two (a seam, flat shading) or some corners none, that attribute is not carried.
+///   OFF, STL: none.
+/// Also throws InputError for a malformed vt or vn record or a reference out of range
+/// (which read_mesh() does not read).
+Mesh read_mesh_with_attributes(const std::string& path, MeshAttributes* attributes,
+                               ReadInfo* info = nullptr);
+
 /// Writes a mesh; the format follows the extension. The file is written to a
 /// temporary name beside it and renamed, so a failure never leaves a partial file.
 /// Throws InputError when the path cannot be written or the extension is unknown.
@@ -54,6 +73,22 @@ void write_mesh(const std::string& path, const Mesh& mesh,
 /// The contents write_mesh writes (same checks, same exceptions).
 std::string mesh_file_contents(const std::string& path, const Mesh& mesh,
                                const Eigen::MatrixXd* vertex_colors = nullptr);
+
+/// Writes a mesh with per-vertex attributes (check_attributes() first: ParameterError),
+/// as far as the format holds them: PLY every attribute, a property per column with its
+/// column name and storage type, after x, y and z; OBJ the first "texcoord" and the first
+/// "normal" (TexCoord and Normal kinds) as vt and vn records, one per vertex, and faces
+/// `f v/vt/vn`; OFF none. Without attributes the file is the one write_mesh(path, mesh)
+/// writes.
+void write_mesh(const std::string& path, const Mesh& mesh, const MeshAttributes& attributes);
+
+/// The contents write_mesh(path, mesh, attributes) writes.
+std::string mesh_file_contents(const std::string& path, const Mesh& mesh,
+                               const MeshAttributes& attributes);
+
+/// The names of the attributes write_mesh() leaves out for this path's format.
+std::vector<std::string> attributes_not_written(const std::string& path,
+                                                const MeshAttributes& attributes);
 
 /// True if write_mesh can write this path's extension (.obj, .off, .ply; any case).
 bool is_writable_mesh_extension(const std::string& path);

@@ -6,6 +6,7 @@
 /// evaluation's eigenpairs of the input on a spare core while the simplification runs,
 /// simplify, evaluate, and describe it all in one report.
 
+#include <specsimp/attributes.h>
 #include <specsimp/eigen.h>
 #include <specsimp/mesh.h>
 #include <specsimp/metrics.h>
@@ -55,6 +56,10 @@ struct SimplifyJobResult {
   /// computed on a spare core while the simplification ran (a core to spare, an input of
   /// at most 300,000 vertices, a target above eval_k + 1).
   std::optional<EigenPairs> input_eigenpairs;
+  /// The output's per-vertex attributes: the input's, renumbered as prepare_mesh()
+  /// renumbered the vertices (RepairReport::new_to_old), then carried through P
+  /// (transfer_attributes()). Empty when the input has none.
+  MeshAttributes attributes;
   double seconds_prepare = 0;     ///< prepare_mesh()
   double seconds_evaluation = 0;  ///< after the simplification (the early solve: during it)
   double seconds_total = 0;
@@ -64,6 +69,12 @@ struct SimplifyJobResult {
 /// refusals throw InputError). Throws ParameterError for options out of range, Cancelled
 /// when the progress callback or `stop` ends it.
 SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options);
+
+/// run_simplify_job() of an input with per-vertex attributes (a row per vertex of
+/// `input`, checked by check_attributes(): ParameterError), carried to the output
+/// (SimplifyJobResult::attributes).
+SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options,
+                                   const MeshAttributes& attributes);
 
 /// Names the report gives the job's files, and the front end's own timing.
 struct ReportContext {

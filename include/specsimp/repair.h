@@ -100,6 +100,10 @@ struct RepairReport {
   /// Input vertex index -> output vertex index (-1: removed). A split or cut vertex maps
   /// to the copy that kept the original index's first fan.
   std::vector<Index> old_to_new;
+  /// Output vertex index -> the input vertex it comes from: the lowest index among
+  /// merged vertices, for a split or cut copy the vertex it copies (what
+  /// renumber_attributes() takes).
+  std::vector<Index> new_to_old;
   /// Output face index -> input face index.
   std::vector<Index> face_origin;
 

@@ -5,6 +5,7 @@
 /// parses the whole file once into a PolygonSoup, validating as it goes (counts against
 /// the file size before anything is allocated, index ranges, finite coordinates), and
 /// throws InputError "<path>: [line N: ]<what>" at the first problem.
+#include <specsimp/attributes.h>
 #include <specsimp/io.h>
 #include <specsimp/mesh.h>
 
@@ -27,6 +28,8 @@ struct PolygonSoup {
   std::size_t file_faces = 0;
   /// Face f is file face file_face[f]; empty when every file face is a face here.
   std::vector<std::size_t> file_face;
+  /// Per-vertex attributes, a row per point (read when asked for: OBJ and PLY).
+  MeshAttributes attributes;
 
   std::size_t num_faces() const { return face_start.size() - 1; }
   /// Appends a face whose corners the reader has checked.
@@ -37,10 +40,12 @@ struct PolygonSoup {
   }
 };
 
-PolygonSoup read_obj(const std::string& path, std::string_view text);
-PolygonSoup read_off(const std::string& path, std::string_view text);
-PolygonSoup read_ply(const std::string& path, std::string_view text);
-PolygonSoup read_stl(const std::string& path, std::string_view text);
+/// `attributes`: also read the per-vertex attributes into PolygonSoup::attributes (OBJ:
+/// vt and vn when they are one per vertex; PLY: the vertex element's scalar properties).
+PolygonSoup read_obj(const std::string& path, std::string_view text, bool attributes);
+PolygonSoup read_off(const std::string& path, std::string_view text, bool attributes);
+PolygonSoup read_ply(const std::string& path, std::string_view text, bool attributes);
+PolygonSoup read_stl(const std::string& path, std::string_view text, bool attributes);
 
 /// Fan-triangulates the soup's polygons and drops vertices no face uses.
 Mesh mesh_from_soup(const std::string& path, const PolygonSoup& soup, ReadInfo* info);

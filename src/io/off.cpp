@@ -26,7 +26,7 @@ void check_keyword(const std::string& path, std::size_t line, std::string_view k
 
 }  // namespace
 
-PolygonSoup read_off(const std::string& path, std::string_view text) {
+PolygonSoup read_off(const std::string& path, std::string_view text, bool /*attributes*/) {
   PolygonSoup soup;
   LineCursor cursor(text);
   std::string_view line;

@@ -4,12 +4,14 @@
 /// the coordinates, list counts and indices; any further scalar or list properties on any
 /// element, in any order; elements in any order. The coordinates are x, y, z of the first
 /// `vertex` element; the faces are the `vertex_indices` (or `vertex_index`) list of the
-/// first `face` element. Everything else is validated and skipped.
+/// first `face` element. With attributes, the vertex element's other scalar properties are
+/// read too (vertex_attributes()); everything else is validated and skipped.
 #include "formats.h"
 #include "text.h"
 
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <cstring>
 #include <limits>
 
@@ -17,16 +19,14 @@ namespace specsimp::io_detail {
 
 namespace {
 
-enum class PlyType { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
-
-bool ply_type_from_name(std::string_view name, PlyType* type) {
-  static const std::pair<const char*, PlyType> kTypes[] = {
-      {"char", PlyType::int8},      {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
-      {"uint8", PlyType::uint8},    {"short", PlyType::int16},     {"int16", PlyType::int16},
-      {"ushort", PlyType::uint16},  {"uint16", PlyType::uint16},   {"int", PlyType::int32},
-      {"int32", PlyType::int32},    {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
-      {"float", PlyType::float32},  {"float32", PlyType::float32}, {"double", PlyType::float64},
-      {"float64", PlyType::float64}};
+bool ply_type_from_name(std::string_view name, ScalarType* type) {
+  static const std::pair<const char*, ScalarType> kTypes[] = {
+      {"char", ScalarType::Int8},      {"int8", ScalarType::Int8},       {"uchar", ScalarType::UInt8},
+      {"uint8", ScalarType::UInt8},    {"short", ScalarType::Int16},     {"int16", ScalarType::Int16},
+      {"ushort", ScalarType::UInt16},  {"uint16", ScalarType::UInt16},   {"int", ScalarType::Int32},
+      {"int32", ScalarType::Int32},    {"uint", ScalarType::UInt32},     {"uint32", ScalarType::UInt32},
+      {"float", ScalarType::Float32},  {"float32", ScalarType::Float32}, {"double", ScalarType::Float64},
+      {"float64", ScalarType::Float64}};
   for (const auto& [n, t] : kTypes)
     if (name == n) {
       *type = t;
@@ -35,31 +35,31 @@ bool ply_type_from_name(std::string_view name, PlyType* type) {
   return false;
 }
 
-std::size_t ply_type_size(PlyType t) {
+std::size_t ply_type_size(ScalarType t) {
   switch (t) {
-    case PlyType::int8:
-    case PlyType::uint8:
+    case ScalarType::Int8:
+    case ScalarType::UInt8:
       return 1;
-    case PlyType::int16:
-    case PlyType::uint16:
+    case ScalarType::Int16:
+    case ScalarType::UInt16:
       return 2;
-    case PlyType::int32:
-    case PlyType::uint32:
-    case PlyType::float32:
+    case ScalarType::Int32:
+    case ScalarType::UInt32:
+    case ScalarType::Float32:
       return 4;
-    case PlyType::float64:
+    case ScalarType::Float64:
       return 8;
   }
   return 1;
 }
 
-bool is_integral(PlyType t) { return t != PlyType::float32 && t != PlyType::float64; }
+bool is_integral(ScalarType t) { return t != ScalarType::Float32 && t != ScalarType::Float64; }
 
 struct PlyProperty {
   std::string name;
-  PlyType type = PlyType::float32;  ///< scalar type, or list entry type
+  ScalarType type = ScalarType::Float32;  ///< scalar type, or list entry type
   bool is_list = false;
-  PlyType count_type = PlyType::uint8;  ///< list length type
+  ScalarType count_type = ScalarType::UInt8;  ///< list length type
 };
 
 struct PlyElement {
@@ -223,8 +223,16 @@ class AsciiValues {
     next();
     return parse_integer(token_, value);
   }
+  /// The next value of an attribute; false if it is not finite, thrown if not a number.
+  bool attribute(double* value) {
+    next();
+    const NumberStatus status = parse_double(token_, value);
+    if (status == NumberStatus::malformed)
+      fail_at(path_, cursor_.line_number(), "malformed number " + quoted(token_));
+    return status == NumberStatus::ok;
+  }
   /// Skips `n` values, checking they are numbers.
-  void skip(PlyType, std::size_t n) {
+  void skip(ScalarType, std::size_t n) {
     double dummy;
     for (std::size_t i = 0; i < n; ++i) {
       next();
@@ -233,7 +241,7 @@ class AsciiValues {
     }
   }
   /// The largest list length the rest of the file could hold.
-  std::size_t max_list(PlyType) const { return std::numeric_limits<std::size_t>::max(); }
+  std::size_t max_list(ScalarType) const { return std::numeric_limits<std::size_t>::max(); }
   void at_element(const std::string* name, long long index, long long count) {
     name_ = name, index_ = index, count_ = count;
   }
@@ -269,7 +277,7 @@ class BinaryValues {
         pos_(std::min(h.body, text.size())),
         big_endian_(h.encoding == PlyEncoding::binary_be) {}
 
-  void set_type(PlyType t) { type_ = t; }
+  void set_type(ScalarType t) { type_ = t; }
   bool number(double* value) {
     *value = read(type_);
     return std::isfinite(*value);
@@ -279,12 +287,13 @@ class BinaryValues {
     *value = static_cast<long long>(v);
     return true;
   }
-  void skip(PlyType t, std::size_t n) {
+  bool attribute(double* value) { return number(value); }
+  void skip(ScalarType t, std::size_t n) {
     const std::size_t bytes = n * ply_type_size(t);
     need(bytes);
     pos_ += bytes;
   }
-  std::size_t max_list(PlyType t) const { return (size_ - pos_) / ply_type_size(t); }
+  std::size_t max_list(ScalarType t) const { return (size_ - pos_) / ply_type_size(t); }
   void at_element(const std::string* name, long long index, long long count) {
     name_ = name, index_ = index, count_ = count;
   }
@@ -301,7 +310,7 @@ class BinaryValues {
   }
 
   /// Reads one value of type `t` as a double.
-  double read(PlyType t) {
+  double read(ScalarType t) {
     const std::size_t n = ply_type_size(t);
     need(n);
     std::uint64_t u = 0;  // the value's bits, assembled little-endian
@@ -309,25 +318,25 @@ class BinaryValues {
       u |= static_cast<std::uint64_t>(data_[pos_ + (big_endian_ ? n - 1 - i : i)]) << (8 * i);
     pos_ += n;
     switch (t) {
-      case PlyType::int8:
+      case ScalarType::Int8:
         return static_cast<std::int8_t>(u);
-      case PlyType::uint8:
+      case ScalarType::UInt8:
         return static_cast<std::uint8_t>(u);
-      case PlyType::int16:
+      case ScalarType::Int16:
         return static_cast<std::int16_t>(u);
-      case PlyType::uint16:
+      case ScalarType::UInt16:
         return static_cast<std::uint16_t>(u);
-      case PlyType::int32:
+      case ScalarType::Int32:
         return static_cast<std::int32_t>(u);
-      case PlyType::uint32:
+      case ScalarType::UInt32:
         return static_cast<std::uint32_t>(u);
-      case PlyType::float32: {
+      case ScalarType::Float32: {
         const std::uint32_t u32 = static_cast<std::uint32_t>(u);
         float f;
         std::memcpy(&f, &u32, 4);
         return f;
       }
-      case PlyType::float64: {
+      case ScalarType::Float64: {
         double d;
         std::memcpy(&d, &u, 8);
         return d;
@@ -340,17 +349,25 @@ class BinaryValues {
   const unsigned char* data_;
   std::size_t size_, pos_;
   bool big_endian_;
-  PlyType type_ = PlyType::uint8;
+  ScalarType type_ = ScalarType::UInt8;
   const std::string* name_ = nullptr;
   long long index_ = 0, count_ = 0;
 };
 
 /// Typed access for both encodings: ASCII values carry no type.
-inline void set_type(AsciiValues&, PlyType) {}
-inline void set_type(BinaryValues& v, PlyType t) { v.set_type(t); }
+inline void set_type(AsciiValues&, ScalarType) {}
+inline void set_type(BinaryValues& v, ScalarType t) { v.set_type(t); }
+
+/// The vertex element's scalar properties other than x, y and z, as read.
+struct VertexColumns {
+  std::vector<int> slot;  ///< vertex property -> column, -1 when it is not read
+  std::vector<std::vector<double>> values;
+  std::vector<long long> non_finite;  ///< per column: the first vertex with such a value, -1
+};
 
 template <class Values>
-void read_body(const std::string& path, const PlyHeader& h, Values& values, PolygonSoup& soup) {
+void read_body(const std::string& path, const PlyHeader& h, Values& values, PolygonSoup& soup,
+               VertexColumns* columns) {
   const long long nv = h.elements[h.vertex_element].count;
   std::vector<long long> corners;
   for (std::size_t e = 0; e < h.elements.size(); ++e) {
@@ -366,6 +383,14 @@ void read_body(const std::string& path, const PlyHeader& h, Values& values, Poly
           for (int k = 0; k < 3; ++k)
             if (h.xyz[k] == static_cast<int>(p)) axis = k;
         if (!prop.is_list) {
+          if (axis < 0 && is_vertex && columns && columns->slot[p] >= 0) {
+            const auto c = static_cast<std::size_t>(columns->slot[p]);
+            double v = 0;
+            set_type(values, prop.type);
+            if (!values.attribute(&v) && columns->non_finite[c] < 0) columns->non_finite[c] = i;
+            columns->values[c].push_back(v);
+            continue;
+          }
           if (axis < 0) {
             values.skip(prop.type, 1);
             continue;
@@ -412,9 +437,116 @@ void read_body(const std::string& path, const PlyHeader& h, Values& values, Poly
   }
 }
 
+/// The columns to read: every scalar vertex property but x, y, z and a repeated name (a
+/// note in `dropped` for those and for the list properties).
+VertexColumns vertex_columns(const PlyHeader& h, std::vector<std::string>& dropped) {
+  const PlyElement& el = h.elements[h.vertex_element];
+  VertexColumns columns;
+  columns.slot.assign(el.properties.size(), -1);
+  for (std::size_t p = 0; p < el.properties.size(); ++p) {
+    const PlyProperty& prop = el.properties[p];
+    if (static_cast<int>(p) == h.xyz[0] || static_cast<int>(p) == h.xyz[1] ||
+        static_cast<int>(p) == h.xyz[2])
+      continue;
+    bool repeated = false;
+    for (std::size_t q = 0; q < p; ++q) repeated |= el.properties[q].name == prop.name;
+    if (prop.is_list || repeated) {
+      dropped.push_back("vertex property '" + prop.name + "': " +
+                        (prop.is_list ? "a list" : "a repeated name") + ", not carried");
+      continue;
+    }
+    columns.slot[p] = static_cast<int>(columns.values.size());
+    columns.values.emplace_back();
+    columns.non_finite.push_back(-1);
+  }
+  return columns;
+}
+
+/// The read columns as attributes, in the file's order: red, green, blue (and alpha) of
+/// one type as a Color; nx, ny, nz of one type as a Normal; u, v (or s, t, or texture_u,
+/// texture_v) of one type as a TexCoord (unless a property carries that name); every other
+/// column a Scalar. A column with a non-finite value is dropped with a note.
+MeshAttributes vertex_attributes(const PlyHeader& h, VertexColumns& columns) {
+  const PlyElement& el = h.elements[h.vertex_element];
+  MeshAttributes out;
+  std::vector<int> column_property(columns.values.size());
+  for (std::size_t p = 0; p < columns.slot.size(); ++p)
+    if (columns.slot[p] >= 0) column_property[static_cast<std::size_t>(columns.slot[p])] = static_cast<int>(p);
+  std::vector<char> used(columns.values.size(), 0);
+  auto find = [&](const std::string& name) -> int {
+    for (std::size_t c = 0; c < columns.values.size(); ++c)
+      if (!used[c] && el.properties[column_property[c]].name == name) return static_cast<int>(c);
+    return -1;
+  };
+  for (std::size_t c = 0; c < columns.values.size(); ++c)
+    if (columns.non_finite[c] >= 0) {
+      used[c] = 1;
+      out.dropped.push_back("vertex property '" + el.properties[column_property[c]].name +
+                            "': vertex " + std::to_string(columns.non_finite[c]) +
+                            " has a non-finite value, not carried");
+    }
+  struct Grouped {
+    std::size_t first;  // the position of its first column, for the file order
+    VertexAttribute attribute;
+  };
+  std::vector<Grouped> found;
+  auto add = [&](const std::string& name, AttributeKind kind, const std::vector<int>& cs) {
+    VertexAttribute a;
+    a.name = name;
+    a.kind = kind;
+    a.type = el.properties[column_property[cs[0]]].type;
+    a.values.resize(static_cast<Eigen::Index>(columns.values[cs[0]].size()),
+                    static_cast<Eigen::Index>(cs.size()));
+    for (std::size_t k = 0; k < cs.size(); ++k) {
+      const std::vector<double>& v = columns.values[cs[k]];
+      for (std::size_t i = 0; i < v.size(); ++i)
+        a.values(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) =
+            to_storage(a.type, v[i]);
+      a.columns.push_back(el.properties[column_property[cs[k]]].name);
+      used[cs[k]] = 1;
+    }
+    found.push_back({static_cast<std::size_t>(*std::min_element(cs.begin(), cs.end())), a});
+  };
+  struct Group {
+    const char* name;
+    AttributeKind kind;
+    std::vector<std::vector<std::string>> spellings;
+    const char* optional;  ///< a last column taken when present, or nullptr
+  };
+  const Group groups[] = {
+      {"color", AttributeKind::Color, {{"red", "green", "blue"}}, "alpha"},
+      {"normal", AttributeKind::Normal, {{"nx", "ny", "nz"}}, nullptr},
+      {"texcoord",
+       AttributeKind::TexCoord,
+       {{"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"}},
+       nullptr}};
+  for (const Group& g : groups) {
+    if (find(g.name) >= 0) continue;  // a property of that name: its columns stay Scalars
+    for (const std::vector<std::string>& names : g.spellings) {
+      std::vector<int> cs;
+      for (const std::string& n : names) cs.push_back(find(n));
+      if (std::find(cs.begin(), cs.end(), -1) != cs.end()) continue;
+      if (g.optional && find(g.optional) >= 0) cs.push_back(find(g.optional));
+      const ScalarType type = el.properties[column_property[cs[0]]].type;
+      bool same_type = true;
+      for (int c : cs) same_type &= el.properties[column_property[c]].type == type;
+      if (!same_type) continue;
+      add(g.name, g.kind, cs);
+      break;
+    }
+  }
+  for (std::size_t c = 0; c < columns.values.size(); ++c)
+    if (!used[c])
+      add(el.properties[column_property[c]].name, AttributeKind::Scalar, {static_cast<int>(c)});
+  std::stable_sort(found.begin(), found.end(),
+                   [](const Grouped& a, const Grouped& b) { return a.first < b.first; });
+  for (Grouped& g : found) out.vertex.push_back(std::move(g.attribute));
+  return out;
+}
+
 }  // namespace
 
-PolygonSoup read_ply(const std::string& path, std::string_view text) {
+PolygonSoup read_ply(const std::string& path, std::string_view text, bool attributes) {
   const PlyHeader h = parse_header(path, text);
   const long long nv = h.elements[h.vertex_element].count;
   const long long nf = h.elements[h.face_element].count;
@@ -426,14 +558,26 @@ PolygonSoup read_ply(const std::string& path, std::string_view text) {
   soup.points.reserve(bounded(nv, binary ? 3 : 6, body_size));
   soup.face_start.reserve(bounded(nf, binary ? 4 : 8, body_size) + 1);
   soup.corners.reserve(3 * bounded(nf, binary ? 4 : 8, body_size));
+  std::vector<std::string> dropped;
+  VertexColumns columns;
+  if (attributes) {
+    columns = vertex_columns(h, dropped);
+    for (std::vector<double>& c : columns.values) c.reserve(soup.points.capacity());
+  }
+  VertexColumns* read_columns = attributes ? &columns : nullptr;
   if (binary) {
     BinaryValues values(path, text, h);
-    read_body(path, h, values, soup);
+    read_body(path, h, values, soup, read_columns);
   } else {
     AsciiValues values(path, text, h);
-    read_body(path, h, values, soup);
+    read_body(path, h, values, soup, read_columns);
   }
   soup.file_faces = soup.num_faces();
+  if (attributes) {
+    soup.attributes = vertex_attributes(h, columns);
+    dropped.insert(dropped.end(), soup.attributes.dropped.begin(), soup.attributes.dropped.end());
+    soup.attributes.dropped = std::move(dropped);
+  }
   return soup;
 }
 

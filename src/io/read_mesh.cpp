@@ -147,11 +147,14 @@ Mesh mesh_from_soup(const std::string& path, const PolygonSoup& soup, ReadInfo* 
 
 }  // namespace io_detail
 
-Mesh read_mesh(const std::string& path, ReadInfo* info) {
+namespace {
+
+/// The file's polygons (and, with `attributes`, its per-vertex attributes).
+io_detail::PolygonSoup read_soup(const std::string& path, bool attributes) {
   using namespace io_detail;
   const std::string ext = extension_of(path);
   const std::string e = to_lower(ext);
-  PolygonSoup (*reader)(const std::string&, std::string_view) = nullptr;
+  PolygonSoup (*reader)(const std::string&, std::string_view, bool) = nullptr;
   if (e == ".obj")
     reader = read_obj;
   else if (e == ".off")
@@ -168,8 +171,28 @@ Mesh read_mesh(const std::string& path, ReadInfo* info) {
   // A binary STL's 80-byte header may start with any bytes: read_stl looks for a BOM itself.
   const std::string_view text = e == ".stl" ? std::string_view(bytes) : without_bom(bytes);
   if ((e == ".obj" || e == ".off") && is_blank(text)) fail(path, "file contains no data");
-  const PolygonSoup soup = reader(path, text);
-  return mesh_from_soup(path, soup, info);
+  return reader(path, text, attributes);
+}
+
+}  // namespace
+
+Mesh read_mesh(const std::string& path, ReadInfo* info) {
+  return io_detail::mesh_from_soup(path, read_soup(path, false), info);
+}
+
+Mesh read_mesh_with_attributes(const std::string& path, MeshAttributes* attributes,
+                               ReadInfo* info) {
+  const io_detail::PolygonSoup soup = read_soup(path, true);
+  ReadInfo own;
+  ReadInfo& read_info = info ? *info : own;
+  Mesh mesh = io_detail::mesh_from_soup(path, soup, &read_info);
+  if (attributes) {
+    std::vector<Index> mesh_to_file(static_cast<std::size_t>(mesh.num_vertices()));
+    for (std::size_t i = 0; i < read_info.file_to_mesh.size(); ++i)
+      if (read_info.file_to_mesh[i] >= 0) mesh_to_file[read_info.file_to_mesh[i]] = static_cast<Index>(i);
+    *attributes = renumber_attributes(soup.attributes, mesh_to_file);
+  }
+  return mesh;
 }
 
 }  // namespace specsimp

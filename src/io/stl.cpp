@@ -129,7 +129,7 @@ PolygonSoup merge_corners(const std::vector<Eigen::Vector3d>& positions) {
 
 }  // namespace
 
-PolygonSoup read_stl(const std::string& path, std::string_view text) {
+PolygonSoup read_stl(const std::string& path, std::string_view text, bool /*attributes*/) {
   const unsigned char* data = reinterpret_cast<const unsigned char*>(text.data());
   if (text.size() >= kBinaryHeader) {
     const std::uint64_t n = read_u32_le(data + 80);

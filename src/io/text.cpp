@@ -141,6 +141,12 @@ void append_double(std::string& out, double v) {
   out.append(buffer, ec == std::errc() ? ptr : buffer);
 }
 
+void append_float(std::string& out, float v) {
+  char buffer[40];
+  auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  out.append(buffer, ec == std::errc() ? ptr : buffer);
+}
+
 void append_int(std::string& out, long long v) {
   char buffer[24];
   auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);

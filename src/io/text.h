@@ -87,6 +87,8 @@ bool parse_integer(std::string_view token, long long* value);
 
 /// Appends `v` with 17 significant digits (round-trips exactly).
 void append_double(std::string& out, double v);
+/// Appends `v` in the fewest digits that read back as the same float.
+void append_float(std::string& out, float v);
 void append_int(std::string& out, long long v);
 
 }  // namespace specsimp::io_detail

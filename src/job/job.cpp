@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// run_simplify_job(): prepare, resolve, early eigenpairs, simplify, evaluate.
+// run_simplify_job(): prepare, resolve, early eigenpairs, simplify, carry the attributes,
+// evaluate.
 #include "job/early_eigenpairs.h"
 
 #include <specsimp/errors.h>
@@ -22,7 +23,13 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options) {
+  return run_simplify_job(std::move(input), options, MeshAttributes{});
+}
+
+SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options,
+                                   const MeshAttributes& attributes) {
   const auto t0 = Clock::now();
+  check_attributes(attributes, input.num_vertices());
   const int eval_k = options.eval_k;
   if (eval_k < 1 || eval_k > kMaxEvalK)
     throw ParameterError("eval_k: expected an integer in [1, " + std::to_string(kMaxEvalK) +
@@ -45,6 +52,9 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
           detail::EarlyEigenpairs::worth(input, target, eval_k, options.simplify.threads));
   phase("simplifying");
   job.result = simplify(input, options.simplify);
+  if (!attributes.empty() || !attributes.dropped.empty())
+    job.attributes = transfer_attributes(
+        renumber_attributes(attributes, job.preparation.repair.new_to_old), job.result.P);
 
   const auto te = Clock::now();
   if (options.evaluate) {

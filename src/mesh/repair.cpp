@@ -23,12 +23,13 @@ using Face = std::array<Index, 3>;
 
 bool repeats_vertex(const Face& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
 
-/// The working state: positions (copies of split vertices are appended), faces and the
-/// input face each one comes from.
+/// The working state: positions (copies of split vertices are appended), faces, the
+/// input face each one comes from and the input vertex each vertex comes from.
 struct Work {
   std::vector<Eigen::Vector3d> V;
   std::vector<Face> F;
   std::vector<Index> origin;
+  std::vector<Index> source;
 
   Mesh to_mesh() const {
     Mesh m;
@@ -126,7 +127,7 @@ void merge_coincident(Work& w, std::vector<Index>& rep, RepairReport& report) {
   auto merge = [&](const Face& t) -> Face { return {target[t[0]], target[t[1]], target[t[2]]}; };
   for (;;) {
     // Judge manifoldness as it will be after duplicate removal.
-    Work probe{w.V, {}, {}};
+    Work probe{w.V, {}, {}, {}};
     for (const Face& t : w.F)
       if (!repeats_vertex(merge(t))) probe.F.push_back(merge(t));
     remove_duplicates(probe);
@@ -153,6 +154,7 @@ void merge_coincident(Work& w, std::vector<Index>& rep, RepairReport& report) {
 /// Appends a copy of vertex v and counts it in `copies`; returns its index.
 Index copy_vertex(Work& w, Index v, Index& copies) {
   w.V.push_back(w.V[v]);
+  w.source.push_back(w.source[v]);
   ++copies;
   return static_cast<Index>(w.V.size()) - 1;
 }
@@ -392,6 +394,8 @@ RepairReport repair_mesh(Mesh& mesh, const RepairOptions& options) {
   for (Index f = 0; f < mesh.num_faces(); ++f) w.F[f] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
   w.origin.resize(w.F.size());
   std::iota(w.origin.begin(), w.origin.end(), 0);
+  w.source.resize(w.V.size());
+  std::iota(w.source.begin(), w.source.end(), 0);
   std::vector<Index> rep(static_cast<size_t>(n0));  // input vertex -> working vertex
   std::iota(rep.begin(), rep.end(), 0);
 
@@ -417,6 +421,7 @@ RepairReport repair_mesh(Mesh& mesh, const RepairOptions& options) {
     if (options.orient && o.orientable()) report.flipped_faces += o.apply(out);
   }
 
+  report.new_to_old = w.source;
   if (options.remove_unreferenced_vertices) {
     std::vector<Index> new_index(static_cast<size_t>(out.num_vertices()), -1);
     for (Index f = 0; f < out.num_faces(); ++f)
@@ -428,8 +433,13 @@ RepairReport repair_mesh(Mesh& mesh, const RepairOptions& options) {
     if (report.unreferenced_vertices > 0) {
       Mesh compact;
       compact.V.resize(kept, 3);
+      std::vector<Index> new_to_old(static_cast<size_t>(kept));
       for (Index v = 0; v < out.num_vertices(); ++v)
-        if (new_index[v] >= 0) compact.V.row(new_index[v]) = out.V.row(v);
+        if (new_index[v] >= 0) {
+          compact.V.row(new_index[v]) = out.V.row(v);
+          new_to_old[new_index[v]] = w.source[v];
+        }
+      report.new_to_old = std::move(new_to_old);
       compact.F.resize(out.num_faces(), 3);
       for (Index f = 0; f < out.num_faces(); ++f)
         for (int c = 0; c < 3; ++c) compact.F(f, c) = new_index[out.F(f, c)];
