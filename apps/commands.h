@@ -46,8 +46,19 @@ struct SimplifyArgs;
 /// Reads `path` as run_simplify_job()'s input (naming the file in its errors) and sets
 /// job.prepare (file_prepare_options() with the repairs of args.repair and
 /// args.drop_nonorientable) and job.warn (the repairs' warning line, given to `warn`).
+/// With `--attributes carry` (the default) its per-vertex attributes are read into
+/// `attributes`, a warning line given to `warn` for each one the file has but that is
+/// not carried (MeshAttributes::dropped); with `none`, `attributes` is left empty.
 Mesh read_job_input(const std::string& path, const SimplifyArgs& args, SimplifyJobOptions& job,
-                    const std::function<void(const std::string&)>& warn);
+                    const std::function<void(const std::string&)>& warn,
+                    MeshAttributes& attributes);
+
+/// The output mesh file's contents with the attributes its format holds; `warn` gets one
+/// warning line naming those it cannot hold (an OFF file holds none, an OBJ file a
+/// texcoord and a normal).
+std::string output_mesh_contents(const std::string& path, const Mesh& mesh,
+                                 const MeshAttributes& attributes,
+                                 const std::function<void(const std::string&)>& warn);
 
 /// Path of the running specsimp executable (/proc/self/exe); throws Error if unknown.
 std::string self_executable();
@@ -116,6 +127,7 @@ struct SimplifyArgs {
   bool repair = false;
   bool drop_nonorientable = false;  ///< --drop-nonorientable
   bool overwrite = false;           ///< --overwrite: an output may replace the input
+  std::string attributes = "carry";  ///< --attributes carry|none: per-vertex attributes
 };
 
 /// Registers `simplify` on the app (the check that --target or --ratio is given is

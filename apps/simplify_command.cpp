@@ -76,13 +76,33 @@ std::string repair_warning(const std::string& path, const std::string& changes) 
 }
 
 Mesh read_job_input(const std::string& path, const SimplifyArgs& args, SimplifyJobOptions& job,
-                    const std::function<void(const std::string&)>& warn) {
+                    const std::function<void(const std::string&)>& warn,
+                    MeshAttributes& attributes) {
   ReadInfo read_info;
-  Mesh input = naming_file(path, [&] { return read_mesh(path, &read_info); });
+  attributes = {};
+  Mesh input = naming_file(path, [&] {
+    return args.attributes == "none" ? read_mesh(path, &read_info)
+                                     : read_mesh_with_attributes(path, &attributes, &read_info);
+  });
+  for (const std::string& note : attributes.dropped) warn(repair_warning(path, note));
   job.prepare =
       file_prepare_options(path, read_info, repair_options(args.repair, args.drop_nonorientable));
   job.warn = [path, warn](const std::string& changes) { warn(repair_warning(path, changes)); };
   return input;
+}
+
+std::string output_mesh_contents(const std::string& path, const Mesh& mesh,
+                                 const MeshAttributes& attributes,
+                                 const std::function<void(const std::string&)>& warn) {
+  const std::vector<std::string> left_out = attributes_not_written(path, attributes);
+  if (!left_out.empty()) {
+    std::string names;
+    for (const std::string& name : left_out) names += (names.empty() ? "" : ", ") + name;
+    warn(repair_warning(path, "the format cannot hold the attribute" +
+                                  std::string(left_out.size() > 1 ? "s " : " ") + names +
+                                  " (written without)"));
+  }
+  return mesh_file_contents(path, mesh, attributes);
 }
 
 Mesh prepare_input(const std::string& path, const RepairOptions& repair,
@@ -265,6 +285,13 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
       ->add_flag("--overwrite", args.overwrite,
                  "Allow an output to replace the input file (otherwise refused)")
       ->group(output);
+  simp_cmd
+      ->add_option("--attributes", args.attributes,
+                   "Per-vertex attributes (PLY properties such as colours, OBJ vt and vn): "
+                   "carry them to the output through P, or none")
+      ->check(CLI::IsMember({"carry", "none"}))
+      ->default_str("carry")
+      ->group(output);
   simp_cmd->add_flag("-q,--quiet", args.quiet, "Print nothing but errors")->group(output);
   simp_cmd->add_flag("-v,--verbose", args.verbose, "Print per-level details")->group(output);
 
@@ -323,7 +350,9 @@ int run_simplify(SimplifyArgs& args) {
 
   ProgressLine line(!args.quiet, t0);
   line.phase("reading and repairing " + printable(fs::path(args.input).filename().string()));
-  Mesh input = read_job_input(args.input, args, job, [&](const std::string& w) { line.print(w); });
+  const auto warn = [&](const std::string& w) { line.print(w); };
+  MeshAttributes attributes;
+  Mesh input = read_job_input(args.input, args, job, warn, attributes);
   job.evaluate = !args.no_eval;
   job.early_input_eigenpairs = !args.report_html.empty();
   job.phase = [&](const std::string& phase) {
@@ -345,12 +374,13 @@ int run_simplify(SimplifyArgs& args) {
     return true;
   };
   const SimplifyJobResult result =
-      naming_file(args.input, [&] { return run_simplify_job(std::move(input), job); });
+      naming_file(args.input, [&] { return run_simplify_job(std::move(input), job, attributes); });
   const SimplifyResult& r = result.result;
 
   // Every output is made in memory first, then all are written together: all or none.
   line.phase("writing");
-  std::vector<FileContents> outputs{{args.output, mesh_file_contents(args.output, r.mesh)}};
+  std::vector<FileContents> outputs{
+      {args.output, output_mesh_contents(args.output, r.mesh, result.attributes, warn)}};
   std::vector<std::pair<std::string, std::string>> written{{args.output, "the mesh"}};
   if (!args.P.empty()) {
     outputs.push_back({args.P, matrix_market_contents(args.P, r.P)});

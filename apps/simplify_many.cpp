@@ -115,15 +115,17 @@ void run_item(Item& item, const SimplifyArgs& args, int threads, ProgressLine& l
     SimplifyJobOptions job = args.job;
     job.simplify.threads = threads;
     job.evaluate = !args.no_eval;
-    Mesh input = read_job_input(item.input, args, job, [&](const std::string& w) {
+    const auto warn = [&](const std::string& w) {
       item.warnings.push_back(w);
       line.print(w);
-    });
-    const SimplifyJobResult r =
-        naming_file(item.input, [&] { return run_simplify_job(std::move(input), job); });
+    };
+    MeshAttributes attributes;
+    Mesh input = read_job_input(item.input, args, job, warn, attributes);
+    const SimplifyJobResult r = naming_file(
+        item.input, [&] { return run_simplify_job(std::move(input), job, attributes); });
     item.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     const std::vector<FileContents> outputs = {
-        {item.mesh, mesh_file_contents(item.mesh, r.result.mesh)},
+        {item.mesh, output_mesh_contents(item.mesh, r.result.mesh, r.attributes, warn)},
         {item.P, matrix_market_contents(item.P, r.result.P)},
         {item.report,
          simplify_report_json(r, job, ReportContext{item.input, item.mesh, item.seconds}) + "\n"}};

@@ -8,6 +8,8 @@
 // escape: libFuzzer then reports it (an uncaught exception aborts), as it reports
 // crashes, leaks, sanitizer errors and timeouts.
 #include <specsimp/errors.h>
+#include <specsimp/attributes.h>
+#include <specsimp/io.h>
 #include <specsimp/mesh.h>
 
 #include <unistd.h>
@@ -54,14 +56,31 @@ inline void check_read_mesh(const Mesh& m) {
   for (char u : used) require(u != 0, "no unreferenced vertex is returned");
 }
 
+/// The mesh read with its attributes, as read_mesh reads it, and a row per vertex in
+/// each attribute, finite values.
+inline void check_read_attributes(const std::string& path) {
+  MeshAttributes attributes;
+  const Mesh m = read_mesh_with_attributes(path, &attributes);
+  check_read_mesh(m);
+  for (const VertexAttribute& a : attributes.vertex)
+    require(a.values.rows() == m.num_vertices() && a.values.cols() > 0 && a.values.allFinite(),
+            "attributes have a finite row per vertex");
+  check_attributes(attributes, m.num_vertices());
+}
+
 }  // namespace specsimp::fuzz
 
-/// Defines LLVMFuzzerTestOneInput for the mesh reader selected by extension EXT.
+/// Defines LLVMFuzzerTestOneInput for the mesh reader selected by extension EXT: read_mesh,
+/// then read_mesh_with_attributes.
 #define SPECSIMP_MESH_READER_FUZZER(EXT)                                      \
   extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {   \
     const std::string path = specsimp::fuzz::write_temp(data, size, EXT);     \
     try {                                                                     \
       specsimp::fuzz::check_read_mesh(specsimp::read_mesh(path));             \
+    } catch (const specsimp::InputError&) {                                   \
+    }                                                                         \
+    try {                                                                     \
+      specsimp::fuzz::check_read_attributes(path);                            \
     } catch (const specsimp::InputError&) {                                   \
     }                                                                         \
     return 0;                                                                 \

@@ -4,6 +4,7 @@
 #include <specsimp/errors.h>
 
 #include <cstring>
+#include <utility>
 #include <vector>
 
 namespace specsimp::python {
@@ -104,6 +105,47 @@ Eigen::SparseMatrix<double> from_csr_parts(const py::array& data, const py::arra
   Eigen::SparseMatrix<double> P(rows, cols);
   P.setFromTriplets(triplets.begin(), triplets.end());
   return P;
+}
+
+namespace {
+
+constexpr std::pair<AttributeKind, const char*> kKindNames[] = {
+    {AttributeKind::Color, "color"},
+    {AttributeKind::Normal, "normal"},
+    {AttributeKind::TexCoord, "texcoord"},
+    {AttributeKind::Scalar, "scalar"}};
+constexpr ScalarType kScalarTypes[] = {ScalarType::Int8,   ScalarType::UInt8,  ScalarType::Int16,
+                                       ScalarType::UInt16, ScalarType::Int32,  ScalarType::UInt32,
+                                       ScalarType::Float32, ScalarType::Float64};
+
+}  // namespace
+
+MeshAttributes to_attributes(const py::list& items) {
+  MeshAttributes out;
+  for (const py::handle item : items) {
+    const py::tuple t = item.cast<py::tuple>();
+    VertexAttribute a;
+    a.name = t[0].cast<std::string>();
+    const std::string kind = t[1].cast<std::string>(), type = t[2].cast<std::string>();
+    for (const auto& [k, name] : kKindNames)
+      if (kind == name) a.kind = k;
+    for (ScalarType s : kScalarTypes)
+      if (type == scalar_type_name(s)) a.type = s;
+    a.values = t[3].cast<Eigen::MatrixXd>();
+    out.vertex.push_back(std::move(a));
+  }
+  return out;
+}
+
+py::list attributes_list(const MeshAttributes& attributes) {
+  py::list out;
+  for (const VertexAttribute& a : attributes.vertex) {
+    const char* kind = "scalar";
+    for (const auto& [k, name] : kKindNames)
+      if (a.kind == k) kind = name;
+    out.append(py::make_tuple(a.name, kind, scalar_type_name(a.type), dense_array(a.values)));
+  }
+  return out;
 }
 
 py::object json_to_python(const std::string& text) {

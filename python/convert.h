@@ -4,6 +4,7 @@
 // arrays reaching these functions were checked by specsimp/_arrays.py (shape, dtype,
 // finite values, index range); each is converted once, straight into the library's
 // matrices (numpy.copyto casts any dtype and memory order in one pass).
+#include <specsimp/attributes.h>
 #include <specsimp/mesh.h>
 
 #include <pybind11/numpy.h>
@@ -35,6 +36,13 @@ py::tuple csr_parts(const Eigen::SparseMatrix<double>& A);
 /// A sparse matrix from checked CSR parts: float64 data, int32 indices and indptr.
 Eigen::SparseMatrix<double> from_csr_parts(const py::array& data, const py::array& indices,
                                            const py::array& indptr, Index rows, Index cols);
+
+/// Attributes from Python's list of (name, kind, type, values): kind "color", "normal",
+/// "texcoord" or "scalar", type a PLY type name ("uchar", "float", ...), values an n x c
+/// float64 array (checked by specsimp/__init__.py).
+MeshAttributes to_attributes(const py::list& items);
+/// Attributes as such a list, each (name, kind, type, values); values n x c float64.
+py::list attributes_list(const MeshAttributes& attributes);
 
 /// A JSON text as Python objects (json.loads).
 py::object json_to_python(const std::string& text);

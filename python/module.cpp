@@ -34,19 +34,25 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-py::tuple read_mesh_py(const std::string& path) {
+/// (V, F), or with `attributes` (V, F, attributes_list(), the dropped notes).
+py::tuple read_mesh_py(const std::string& path, bool attributes) {
   Mesh mesh;
+  MeshAttributes read;
   {
     py::gil_scoped_release release;
-    mesh = read_mesh(path);
+    mesh = attributes ? read_mesh_with_attributes(path, &read) : read_mesh(path);
   }
-  return py::make_tuple(vertices_array(mesh.V), faces_array(mesh.F));
+  if (!attributes) return py::make_tuple(vertices_array(mesh.V), faces_array(mesh.F));
+  return py::make_tuple(vertices_array(mesh.V), faces_array(mesh.F), attributes_list(read),
+                        read.dropped);
 }
 
-void write_mesh_py(const std::string& path, const py::array& V, const py::array& F) {
+void write_mesh_py(const std::string& path, const py::array& V, const py::array& F,
+                   const py::list& attributes) {
   const Mesh mesh = to_mesh(V, F);
+  const MeshAttributes a = to_attributes(attributes);
   py::gil_scoped_release release;
-  write_mesh(path, mesh);
+  write_mesh(path, mesh, a);
 }
 
 /// RepairOptions of the keywords split_nonmanifold and nonorientable ("refuse", "cut",
@@ -91,6 +97,7 @@ py::tuple repair_py(const py::array& V, const py::array& F, bool split_non_manif
   info["changed"] = r.changed();
   info["summary"] = r.summary();
   info["old_to_new"] = index_array(r.old_to_new);
+  info["new_to_old"] = index_array(r.new_to_old);
   info["face_origin"] = index_array(r.face_origin);
   return py::make_tuple(vertices_array(mesh.V), faces_array(mesh.F), info);
 }
@@ -200,12 +207,15 @@ void set_progress(SimplifyOptions& options, const py::object& callable) {
 
 /// run_simplify_job() as `specsimp simplify` runs it (the input prepared with the
 /// automatic repairs and refusals, the evaluation unless `evaluate` is false, the report).
-/// Returns (V, F, P parts, report JSON text, warning text, old_to_new, input V, input F).
+/// Returns (V, F, P parts, report JSON text, warning text, old_to_new, input V, input F,
+/// the output's attributes_list()).
 py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& opts,
                       const py::object& progress, bool split_non_manifold,
-                      const std::string& nonorientable, bool evaluate, int eval_k) {
+                      const std::string& nonorientable, bool evaluate, int eval_k,
+                      const py::list& attributes) {
   const auto t0 = Clock::now();
   Mesh input = to_mesh(V, F);
+  const MeshAttributes given = to_attributes(attributes);
   SimplifyJobOptions job;
   job.simplify = options_from(opts);
   set_progress(job.simplify, progress);
@@ -223,13 +233,13 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
   std::string report;
   {
     py::gil_scoped_release release;
-    r = run_simplify_job(std::move(input), job);
+    r = run_simplify_job(std::move(input), job, given);
     report = simplify_report_json(r, job, ReportContext{"", "", seconds_since(t0)});
   }
   return py::make_tuple(vertices_array(r.result.mesh.V), faces_array(r.result.mesh.F),
                         csr_parts(r.result.P), report, r.preparation.changes,
                         index_array(r.preparation.repair.old_to_new), vertices_array(r.input.V),
-                        faces_array(r.input.F));
+                        faces_array(r.input.F), attributes_list(r.attributes));
 }
 
 py::tuple laplacian_py(const py::array& V, const py::array& F, bool unit_area) {

@@ -45,18 +45,37 @@ def version():
     return _specsimp.version()
 
 
-def read_mesh(path):
+def read_mesh(path, attributes=False):
     """Reads a triangle mesh (.obj .off .ply .stl) as (V, F): float64 n x 3 and int32
     m x 3. Polygons are fan-triangulated and unreferenced vertices dropped, as the CLI
-    reads. Raises InputError."""
-    return _specsimp.read_mesh(_arrays.path(path))
+    reads. Raises InputError.
+
+    attributes=True: returns (V, F, attributes), attributes a dict name -> array with a
+    row per vertex of V, in the file's storage dtype (uint8 colours stay uint8): PLY's
+    vertex properties ("color" (n, 3) or (n, 4) from red, green, blue [, alpha];
+    "normal" (n, 3) from nx, ny, nz; "texcoord" (n, 2) from u, v or s, t; any other
+    property (n,) by its name), OBJ's vt ("texcoord") and vn ("normal") when every
+    corner of a vertex names the same one. What the file has but is not carried (an OBJ
+    seam, a PLY list property) is said in a warning (warnings.warn), one per attribute."""
+    if not attributes:
+        return _specsimp.read_mesh(_arrays.path(path), False)
+    V, F, items, dropped = _specsimp.read_mesh(_arrays.path(path), True)
+    for note in dropped:
+        warnings.warn(f"specsimp: {os.fsdecode(path)}: {note}", stacklevel=2)
+    return V, F, _arrays.attributes_dict(items)
 
 
-def write_mesh(path, V, F):
+def write_mesh(path, V, F, attributes=None):
     """Writes (V, F) to .obj, .off or .ply (by extension; 17 significant digits),
-    atomically, exactly as the CLI writes its output mesh. Raises InputError."""
+    atomically, exactly as the CLI writes its output mesh. Raises InputError.
+
+    attributes: a dict name -> array (n,) or (n, c), as read_mesh(attributes=True)
+    returns; written as far as the format holds them: PLY every one (a property per
+    column, of the array's dtype: uint8 as uchar, float32 as float, ...; a colour as red,
+    green, blue [, alpha], a normal as nx, ny, nz, a texcoord as s, t), OBJ "texcoord"
+    and "normal" (vt, vn), OFF none."""
     V, F = _arrays.mesh(V, F)
-    _specsimp.write_mesh(_arrays.path(path), V, F)
+    _specsimp.write_mesh(_arrays.path(path), V, F, _arrays.attributes(attributes, V.shape[0]))
 
 
 NONORIENTABLE = ("refuse", "cut", "drop")
@@ -145,11 +164,14 @@ class Result:
             makes too (identical to the given arrays for a clean mesh); P's columns
             are its vertices
     old_to_new  int32, given vertex -> input_V vertex (-1: removed by the repairs)
+    attributes  dict name -> array, the given attributes carried to the output's vertices
+            (empty without): see simplify()
     """
 
-    def __init__(self, V, F, P, report, input_V, input_F, old_to_new):
+    def __init__(self, V, F, P, report, input_V, input_F, old_to_new, attributes=None):
         self.V, self.F, self.P, self.report = V, F, P, report
         self.input_V, self.input_F, self.old_to_new = input_V, input_F, old_to_new
+        self.attributes = {} if attributes is None else attributes
 
     def __repr__(self):
         return (f"specsimp.Result({self.input_V.shape[0]} -> {self.V.shape[0]} vertices, "
@@ -223,7 +245,7 @@ def _option_value(spec, value):
 
 def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None, *,
              split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
-             progress=None, **options):
+             progress=None, attributes=None, **options):
     """Simplifies (V, F) to `target` vertices (or `ratio` of them), preserving the
     Laplace-Beltrami spectrum; returns a Result (.V, .F, .P, .report).
 
@@ -249,6 +271,14 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     every progress call, every 0.2 s while the engines collapse; the run stops at the
     engine's next collapse or trial); nothing is left half-done (the inputs are never
     modified). The evaluation (evaluate=True) is not interruptible.
+
+    attributes: per-vertex attributes of (V, F) to carry to the output, a dict name ->
+    array (n,) or (n, c) (read_mesh(path, attributes=True) returns such a dict):
+    Result.attributes holds them on the output's vertices, P @ values after the repairs'
+    renumbering (a merged vertex keeps the values of the first of those merged), in the
+    given dtype. "normal" is renormalised to unit length; "color" is clamped to [0, 1]
+    (floats) or its dtype's range; integer dtypes are rounded (64-bit integers come back
+    as int32 or uint32).
     """
     V, F = _arrays.mesh(V, F)
     if (target is None) == (ratio is None):
@@ -270,15 +300,17 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     eval_k = _check_range("eval_k", eval_k, 1, _specsimp.max_eval_k)
     split_nonmanifold = bool(split_nonmanifold)
     nonorientable = _nonorientable(nonorientable, split_nonmanifold)
-    (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin) = _specsimp.simplify(
-        V, F, opts, progress, split_nonmanifold, nonorientable, evaluate, eval_k)
+    given = _arrays.attributes(attributes, V.shape[0])
+    (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin, carried) = _specsimp.simplify(
+        V, F, opts, progress, split_nonmanifold, nonorientable, evaluate, eval_k, given)
     if changes:
         warnings.warn(f"specsimp: mesh: {changes}", stacklevel=2)
     report = json.loads(report)
     if not report["reached_target"]:  # the CLI's exit status 3
         warnings.warn(f"specsimp: target not reached: {report['message']}", UserWarning,
                       stacklevel=2)
-    return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new)
+    return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new,
+                  _arrays.attributes_dict(carried))
 
 
 def _options_doc():
@@ -290,7 +322,7 @@ def _options_doc():
                  default=_OPTION[key]["default"] if key in ("method",) else None)
                for key in _POSITIONAL]
     job = dict(split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
-               progress=None)
+               progress=None, attributes=None)
     params += [P(key, P.KEYWORD_ONLY, default=value) for key, value in job.items()]
     params += [P(o["key"], P.KEYWORD_ONLY, default=o["default"])
                for o in OPTIONS if o["key"] not in _POSITIONAL]

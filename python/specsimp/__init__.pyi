@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Type stubs of the specsimp package (docstrings: python/specsimp/__init__.py).
 from os import PathLike
-from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -21,8 +21,14 @@ _I32 = npt.NDArray[np.int32]
 METHODS: Tuple[str, ...]
 
 def version() -> str: ...
-def read_mesh(path: _Path) -> Tuple[_F64, _I32]: ...
-def write_mesh(path: _Path, V: _Array, F: _Array) -> None: ...
+_Attributes = Dict[str, npt.NDArray[Any]]
+
+@overload
+def read_mesh(path: _Path, attributes: Literal[False] = ...) -> Tuple[_F64, _I32]: ...
+@overload
+def read_mesh(path: _Path, attributes: Literal[True]) -> Tuple[_F64, _I32, _Attributes]: ...
+def write_mesh(path: _Path, V: _Array, F: _Array,
+               attributes: Optional[Dict[str, _Array]] = ...) -> None: ...
 NONORIENTABLE: Tuple[str, ...]
 
 def repair(V: _Array, F: _Array, split_nonmanifold: bool = ...,
@@ -38,6 +44,7 @@ class Result:
     input_V: _F64
     input_F: _I32
     old_to_new: _I32
+    attributes: _Attributes
 
 OPTIONS: Tuple[Dict[str, Any], ...]
 
@@ -75,6 +82,7 @@ def simplify(
     eval_k: int = ...,
     evaluate: bool = ...,
     progress: Optional[Callable[[str, float], Optional[bool]]] = ...,
+    attributes: Optional[Dict[str, _Array]] = ...,
 ) -> Result: ...
 def laplacian(V: _Array, F: _Array, unit_area: bool = ...
               ) -> Tuple[scipy.sparse.csr_matrix, scipy.sparse.csr_matrix]: ...

@@ -82,3 +82,65 @@ def mesh(V, F, prefix=""):
     """(V, F) checked together."""
     Varr = vertices(V, prefix + "V")
     return Varr, faces(F, Varr.shape[0], prefix + "F")
+
+
+# Per-vertex attributes: numpy dtype <-> the library's storage type (PLY type names).
+_PLY_TYPES = {"int8": "char", "uint8": "uchar", "int16": "short", "uint16": "ushort",
+              "int32": "int", "uint32": "uint", "float32": "float", "float64": "double"}
+_DTYPES = {ply: np.dtype(name) for name, ply in _PLY_TYPES.items()}
+_KINDS = ("color", "normal", "texcoord")  # the names that give their kind; others: scalar
+
+
+def _storage_type(arr, name):
+    """The PLY type an attribute array is stored as: its own dtype where PLY has it; bool as
+    uchar, 64-bit integers as int or uint (when every value fits), float16 as float."""
+    kind, size = arr.dtype.kind, arr.dtype.itemsize
+    if arr.dtype.name in _PLY_TYPES:
+        return _PLY_TYPES[arr.dtype.name]
+    if kind == "b":
+        return "uchar"
+    if kind in "iu":
+        target = np.dtype(np.int32 if kind == "i" else np.uint32)
+        info = np.iinfo(target)
+        if arr.size and (arr.min() < info.min or arr.max() > info.max):
+            raise InputError(f"attributes[{name!r}]: values beyond {target.name}, the widest "
+                             f"integer type a PLY file holds")
+        return _PLY_TYPES[target.name]
+    return "float" if kind == "f" and size < 4 else "double"
+
+
+def attributes(given, num_vertices):
+    """A dict name -> array (n,) or (n, c), as the list the compiled part takes: (name,
+    kind, PLY type, n x c float64 values) per attribute. Its kind follows its name
+    ("color", "normal", "texcoord"; any other name a scalar), its type its dtype."""
+    if given is None:
+        return []
+    if not isinstance(given, dict):
+        raise InputError(f"attributes: expected a dict name -> array, got {type(given).__name__}")
+    out = []
+    for name, values in given.items():
+        if not isinstance(name, str) or not name:
+            raise InputError(f"attributes: expected non-empty str names, got {name!r}")
+        if isinstance(values, np.ndarray) and values.dtype.kind == "b":
+            values = values.astype(np.uint8)
+        arr = _as_array(values, f"attributes[{name!r}]")
+        if arr.ndim == 1:
+            arr = arr[:, None]
+        if arr.ndim != 2 or arr.shape[0] != num_vertices or arr.shape[1] == 0:
+            raise InputError(f"attributes[{name!r}]: expected shape ({num_vertices},) or "
+                             f"({num_vertices}, c), got {np.shape(values)}")
+        if arr.dtype.kind == "f" and not np.isfinite(arr).all():
+            raise InputError(f"attributes[{name!r}]: a value is not finite")
+        kind = name if name in _KINDS else "scalar"
+        out.append((name, kind, _storage_type(arr, name), arr.astype(np.float64)))
+    return out
+
+
+def attributes_dict(items):
+    """The compiled part's list of attributes as a dict name -> array of the storage dtype:
+    (n,) for a scalar of one column, else (n, c)."""
+    out = {}
+    for name, kind, ply_type, values in items:
+        arr = np.ascontiguousarray(values.astype(_DTYPES[ply_type]))
+        out[name] = arr[:, 0] if kind == "scalar" and arr.shape[1] == 1 else arr
+    return out
