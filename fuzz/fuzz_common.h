@@ -7,8 +7,8 @@
 // accepts specsimp's documented exceptions for bad input and lets anything else
 // escape: libFuzzer then reports it (an uncaught exception aborts), as it reports
 // crashes, leaks, sanitizer errors and timeouts.
-#include <specsimp/errors.h>
 #include <specsimp/attributes.h>
+#include <specsimp/errors.h>
 #include <specsimp/io.h>
 #include <specsimp/mesh.h>
 
@@ -72,16 +72,16 @@ inline void check_read_attributes(const std::string& path) {
 
 /// Defines LLVMFuzzerTestOneInput for the mesh reader selected by extension EXT: read_mesh,
 /// then read_mesh_with_attributes.
-#define SPECSIMP_MESH_READER_FUZZER(EXT)                                      \
-  extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {   \
-    const std::string path = specsimp::fuzz::write_temp(data, size, EXT);     \
-    try {                                                                     \
-      specsimp::fuzz::check_read_mesh(specsimp::read_mesh(path));             \
-    } catch (const specsimp::InputError&) {                                   \
-    }                                                                         \
-    try {                                                                     \
-      specsimp::fuzz::check_read_attributes(path);                            \
-    } catch (const specsimp::InputError&) {                                   \
-    }                                                                         \
-    return 0;                                                                 \
+#define SPECSIMP_MESH_READER_FUZZER(EXT)                                    \
+  extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) { \
+    const std::string path = specsimp::fuzz::write_temp(data, size, EXT);   \
+    try {                                                                   \
+      specsimp::fuzz::check_read_mesh(specsimp::read_mesh(path));           \
+    } catch (const specsimp::InputError&) {                                 \
+    }                                                                       \
+    try {                                                                   \
+      specsimp::fuzz::check_read_attributes(path);                          \
+    } catch (const specsimp::InputError&) {                                 \
+    }                                                                       \
+    return 0;                                                               \
   }

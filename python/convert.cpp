@@ -114,8 +114,8 @@ constexpr std::pair<AttributeKind, const char*> kKindNames[] = {
     {AttributeKind::Normal, "normal"},
     {AttributeKind::TexCoord, "texcoord"},
     {AttributeKind::Scalar, "scalar"}};
-constexpr ScalarType kScalarTypes[] = {ScalarType::Int8,   ScalarType::UInt8,  ScalarType::Int16,
-                                       ScalarType::UInt16, ScalarType::Int32,  ScalarType::UInt32,
+constexpr ScalarType kScalarTypes[] = {ScalarType::Int8,    ScalarType::UInt8,  ScalarType::Int16,
+                                       ScalarType::UInt16,  ScalarType::Int32,  ScalarType::UInt32,
                                        ScalarType::Float32, ScalarType::Float64};
 
 }  // namespace

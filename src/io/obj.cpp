@@ -19,8 +19,8 @@ namespace {
 struct CornerRefs {
   CornerRefs(const char* record_name, const char* meaning) : record(record_name), what(meaning) {}
 
-  const char* record;  ///< "vt" or "vn"
-  const char* what;    ///< "texture coordinates", "normals"
+  const char* record;                         ///< "vt" or "vn"
+  const char* what;                           ///< "texture coordinates", "normals"
   std::vector<std::array<double, 3>> values;  ///< the records, missing components 0
   int width = 0;                              ///< the most components of a record
   long long non_finite = -1;                  ///< the first record not finite, 0-based
@@ -52,7 +52,8 @@ struct CornerRefs {
   }
 
   /// Records the reference `part` of a corner (empty: none).
-  void add_corner(const std::string& path, std::size_t ln, std::size_t face, std::string_view part) {
+  void add_corner(const std::string& path, std::size_t ln, std::size_t face,
+                  std::string_view part) {
     long long ref = 0;
     if (part.empty() || !parse_integer(part, &ref)) {
       of_corner.push_back(-1);
@@ -110,7 +111,8 @@ struct CornerRefs {
     for (std::size_t v = 0; v < of_vertex.size(); ++v)
       if (of_vertex[v] >= 0)
         for (int k = 0; k < width; ++k)
-          a.values(static_cast<Eigen::Index>(v), k) = values[static_cast<std::size_t>(of_vertex[v])][k];
+          a.values(static_cast<Eigen::Index>(v), k) =
+              values[static_cast<std::size_t>(of_vertex[v])][k];
     out.vertex.push_back(std::move(a));
   }
 };

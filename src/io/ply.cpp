@@ -9,9 +9,9 @@
 #include "formats.h"
 #include "text.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <algorithm>
 #include <cstring>
 #include <limits>
 
@@ -21,12 +21,14 @@ namespace {
 
 bool ply_type_from_name(std::string_view name, ScalarType* type) {
   static const std::pair<const char*, ScalarType> kTypes[] = {
-      {"char", ScalarType::Int8},      {"int8", ScalarType::Int8},       {"uchar", ScalarType::UInt8},
-      {"uint8", ScalarType::UInt8},    {"short", ScalarType::Int16},     {"int16", ScalarType::Int16},
-      {"ushort", ScalarType::UInt16},  {"uint16", ScalarType::UInt16},   {"int", ScalarType::Int32},
-      {"int32", ScalarType::Int32},    {"uint", ScalarType::UInt32},     {"uint32", ScalarType::UInt32},
-      {"float", ScalarType::Float32},  {"float32", ScalarType::Float32}, {"double", ScalarType::Float64},
-      {"float64", ScalarType::Float64}};
+      {"char", ScalarType::Int8},      {"int8", ScalarType::Int8},
+      {"uchar", ScalarType::UInt8},    {"uint8", ScalarType::UInt8},
+      {"short", ScalarType::Int16},    {"int16", ScalarType::Int16},
+      {"ushort", ScalarType::UInt16},  {"uint16", ScalarType::UInt16},
+      {"int", ScalarType::Int32},      {"int32", ScalarType::Int32},
+      {"uint", ScalarType::UInt32},    {"uint32", ScalarType::UInt32},
+      {"float", ScalarType::Float32},  {"float32", ScalarType::Float32},
+      {"double", ScalarType::Float64}, {"float64", ScalarType::Float64}};
   for (const auto& [n, t] : kTypes)
     if (name == n) {
       *type = t;
@@ -451,8 +453,8 @@ VertexColumns vertex_columns(const PlyHeader& h, std::vector<std::string>& dropp
     bool repeated = false;
     for (std::size_t q = 0; q < p; ++q) repeated |= el.properties[q].name == prop.name;
     if (prop.is_list || repeated) {
-      dropped.push_back("vertex property '" + prop.name + "': " +
-                        (prop.is_list ? "a list" : "a repeated name") + ", not carried");
+      dropped.push_back("vertex property '" + prop.name +
+                        "': " + (prop.is_list ? "a list" : "a repeated name") + ", not carried");
       continue;
     }
     columns.slot[p] = static_cast<int>(columns.values.size());
@@ -471,7 +473,8 @@ MeshAttributes vertex_attributes(const PlyHeader& h, VertexColumns& columns) {
   MeshAttributes out;
   std::vector<int> column_property(columns.values.size());
   for (std::size_t p = 0; p < columns.slot.size(); ++p)
-    if (columns.slot[p] >= 0) column_property[static_cast<std::size_t>(columns.slot[p])] = static_cast<int>(p);
+    if (columns.slot[p] >= 0)
+      column_property[static_cast<std::size_t>(columns.slot[p])] = static_cast<int>(p);
   std::vector<char> used(columns.values.size(), 0);
   auto find = [&](const std::string& name) -> int {
     for (std::size_t c = 0; c < columns.values.size(); ++c)
@@ -513,13 +516,12 @@ MeshAttributes vertex_attributes(const PlyHeader& h, VertexColumns& columns) {
     std::vector<std::vector<std::string>> spellings;
     const char* optional;  ///< a last column taken when present, or nullptr
   };
-  const Group groups[] = {
-      {"color", AttributeKind::Color, {{"red", "green", "blue"}}, "alpha"},
-      {"normal", AttributeKind::Normal, {{"nx", "ny", "nz"}}, nullptr},
-      {"texcoord",
-       AttributeKind::TexCoord,
-       {{"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"}},
-       nullptr}};
+  const Group groups[] = {{"color", AttributeKind::Color, {{"red", "green", "blue"}}, "alpha"},
+                          {"normal", AttributeKind::Normal, {{"nx", "ny", "nz"}}, nullptr},
+                          {"texcoord",
+                           AttributeKind::TexCoord,
+                           {{"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"}},
+                           nullptr}};
   for (const Group& g : groups) {
     if (find(g.name) >= 0) continue;  // a property of that name: its columns stay Scalars
     for (const std::vector<std::string>& names : g.spellings) {

@@ -189,7 +189,8 @@ Mesh read_mesh_with_attributes(const std::string& path, MeshAttributes* attribut
   if (attributes) {
     std::vector<Index> mesh_to_file(static_cast<std::size_t>(mesh.num_vertices()));
     for (std::size_t i = 0; i < read_info.file_to_mesh.size(); ++i)
-      if (read_info.file_to_mesh[i] >= 0) mesh_to_file[read_info.file_to_mesh[i]] = static_cast<Index>(i);
+      if (read_info.file_to_mesh[i] >= 0)
+        mesh_to_file[read_info.file_to_mesh[i]] = static_cast<Index>(i);
     *attributes = renumber_attributes(soup.attributes, mesh_to_file);
   }
   return mesh;

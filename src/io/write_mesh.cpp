@@ -217,7 +217,8 @@ std::string mesh_file_contents(const std::string& path, const Mesh& mesh,
     color.name = "color";
     color.kind = AttributeKind::Color;
     color.type = ScalarType::UInt8;
-    color.values = vertex_colors->unaryExpr([](double c) { return static_cast<double>(color_byte(c)); });
+    color.values =
+        vertex_colors->unaryExpr([](double c) { return static_cast<double>(color_byte(c)); });
     attributes.vertex.push_back(std::move(color));
   }
   return mesh_text(e, mesh, attributes);

@@ -42,7 +42,9 @@ void type_range(ScalarType type, double* lo, double* hi) {
   }
 }
 
-bool is_float(ScalarType type) { return type == ScalarType::Float32 || type == ScalarType::Float64; }
+bool is_float(ScalarType type) {
+  return type == ScalarType::Float32 || type == ScalarType::Float64;
+}
 
 /// Applies the kind's rule and the storage type's rounding to the values of `b`, carried
 /// from those of `a`.
