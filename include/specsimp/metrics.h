@@ -147,6 +147,7 @@ Eigen::VectorXd heat_kernel_signature(const Eigen::VectorXd& values,
 /// With every eigenpair, sum_x m_x h(x) = sum_i exp(-lambda_i t) (the heat trace).
 /// @param values   k eigenvalues
 /// @param vectors  #V by k eigenvectors
+/// @param t        the time, >= 0
 /// @return #V values; throws ParameterError for mismatched counts or t not finite >= 0
 Eigen::VectorXd diagonal_heat_kernel_signature(const Eigen::VectorXd& values,
                                                const Eigen::MatrixXd& vectors, double t);
