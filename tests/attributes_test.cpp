@@ -29,6 +29,15 @@ constexpr double kOffset = 0.25;
 
 double linear_field(const Eigen::Vector3d& p) { return kGradient.dot(p) + kOffset; }
 
+/// The face records of an ASCII PLY of `mesh`.
+std::string ply_faces(const Mesh& mesh) {
+  std::string s;
+  for (Index f = 0; f < mesh.num_faces(); ++f)
+    s += "3 " + std::to_string(mesh.F(f, 0)) + " " + std::to_string(mesh.F(f, 1)) + " " +
+         std::to_string(mesh.F(f, 2)) + "\n";
+  return s;
+}
+
 /// An ASCII PLY of `mesh` with uchar colours, float normals, a float scalar, an int label
 /// and the double linear field.
 std::string colored_ply(const Mesh& mesh) {
@@ -49,10 +58,7 @@ std::string colored_ply(const Mesh& mesh) {
                   n.x(), n.y(), n.z(), 0.5 + p.z(), v % 5 - 2, linear_field(p));
     s += line;
   }
-  for (Index f = 0; f < mesh.num_faces(); ++f)
-    s += "3 " + std::to_string(mesh.F(f, 0)) + " " + std::to_string(mesh.F(f, 1)) + " " +
-         std::to_string(mesh.F(f, 2)) + "\n";
-  return s;
+  return s + ply_faces(mesh);
 }
 
 SimplifyJobOptions quick_job(Index target) {
@@ -199,9 +205,7 @@ TEST_F(Attributes, FollowTheRepairsRenumbering) {
                   file.V(v, 2), 1000 + v);
     ply += line;
   }
-  for (Index f = 0; f < file.num_faces(); ++f)
-    ply += "3 " + std::to_string(file.F(f, 0)) + " " + std::to_string(file.F(f, 1)) + " " +
-           std::to_string(file.F(f, 2)) + "\n";
+  ply += ply_faces(file);
   MeshAttributes a;
   ReadInfo info;
   Mesh input = read_mesh_with_attributes(write("dup.ply", ply), &a, &info);
