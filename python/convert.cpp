@@ -3,6 +3,8 @@
 
 #include <specsimp/errors.h>
 
+#include <pybind11/eigen.h>
+
 #include <cstring>
 #include <utility>
 #include <vector>

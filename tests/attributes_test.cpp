@@ -42,7 +42,7 @@ std::string ply_faces(const Mesh& mesh) {
 /// and the double linear field.
 std::string colored_ply(const Mesh& mesh) {
   std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(mesh.num_vertices()) +
-                  "\nproperty float x\nproperty float y\nproperty float z\n"
+                  "\nproperty double x\nproperty double y\nproperty double z\n"
                   "property uchar red\nproperty uchar green\nproperty uchar blue\n"
                   "property float nx\nproperty float ny\nproperty float nz\n"
                   "property float quality\nproperty int label\nproperty double f\n"
@@ -51,9 +51,9 @@ std::string colored_ply(const Mesh& mesh) {
                   "\nproperty list uchar int vertex_indices\nend_header\n";
   char line[400];
   for (Index v = 0; v < mesh.num_vertices(); ++v) {
-    const Eigen::Vector3d p = mesh.V.row(v).transpose().cast<float>().cast<double>();
+    const Eigen::Vector3d p = mesh.V.row(v).transpose();
     const Eigen::Vector3d n = p.normalized();
-    std::snprintf(line, sizeof line, "%.9g %.9g %.9g %d %d %d %.9g %.9g %.9g %.9g %d %.17g\n",
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g %d %d %d %.9g %.9g %.9g %.9g %d %.17g\n",
                   p.x(), p.y(), p.z(), (v * 37) % 256, 255 - (v * 11) % 256, v % 2 ? 255 : 0,
                   n.x(), n.y(), n.z(), 0.5 + p.z(), v % 5 - 2, linear_field(p));
     s += line;
