@@ -53,13 +53,6 @@ Mesh read_job_input(const std::string& path, const SimplifyArgs& args, SimplifyJ
                     const std::function<void(const std::string&)>& warn,
                     MeshAttributes& attributes);
 
-/// The output mesh file's contents with the attributes its format holds; `warn` gets one
-/// warning line naming those it cannot hold (an OFF file holds none, an OBJ file a
-/// texcoord and a normal).
-std::string output_mesh_contents(const std::string& path, const Mesh& mesh,
-                                 const MeshAttributes& attributes,
-                                 const std::function<void(const std::string&)>& warn);
-
 /// Path of the running specsimp executable (/proc/self/exe); throws Error if unknown.
 std::string self_executable();
 

@@ -91,20 +91,6 @@ Mesh read_job_input(const std::string& path, const SimplifyArgs& args, SimplifyJ
   return input;
 }
 
-std::string output_mesh_contents(const std::string& path, const Mesh& mesh,
-                                 const MeshAttributes& attributes,
-                                 const std::function<void(const std::string&)>& warn) {
-  const std::vector<std::string> left_out = attributes_not_written(path, attributes);
-  if (!left_out.empty()) {
-    std::string names;
-    for (const std::string& name : left_out) names += (names.empty() ? "" : ", ") + name;
-    warn(repair_warning(path, "the format cannot hold the attribute" +
-                                  std::string(left_out.size() > 1 ? "s " : " ") + names +
-                                  " (written without)"));
-  }
-  return mesh_file_contents(path, mesh, attributes);
-}
-
 Mesh prepare_input(const std::string& path, const RepairOptions& repair,
                    const std::function<void(const std::string&)>& warn) {
   ReadInfo read_info;
@@ -380,7 +366,7 @@ int run_simplify(SimplifyArgs& args) {
   // Every output is made in memory first, then all are written together: all or none.
   line.phase("writing");
   std::vector<FileContents> outputs{
-      {args.output, output_mesh_contents(args.output, r.mesh, result.attributes, warn)}};
+      {args.output, mesh_file_contents(args.output, r.mesh, result.attributes)}};
   std::vector<std::pair<std::string, std::string>> written{{args.output, "the mesh"}};
   if (!args.P.empty()) {
     outputs.push_back({args.P, matrix_market_contents(args.P, r.P)});

@@ -125,7 +125,7 @@ void run_item(Item& item, const SimplifyArgs& args, int threads, ProgressLine& l
         item.input, [&] { return run_simplify_job(std::move(input), job, attributes); });
     item.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     const std::vector<FileContents> outputs = {
-        {item.mesh, output_mesh_contents(item.mesh, r.result.mesh, r.attributes, warn)},
+        {item.mesh, mesh_file_contents(item.mesh, r.result.mesh, r.attributes)},
         {item.P, matrix_market_contents(item.P, r.result.P)},
         {item.report,
          simplify_report_json(r, job, ReportContext{item.input, item.mesh, item.seconds}) + "\n"}};

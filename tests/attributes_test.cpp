@@ -319,11 +319,11 @@ TEST_F(Attributes, PlyPropertiesNotCarriedAreNoted) {
   read_mesh_with_attributes(write("n.ply", ply), &a);
   ASSERT_EQ(a.vertex.size(), 1u);
   EXPECT_EQ(a.vertex[0].name, "q");
-  ASSERT_EQ(a.dropped.size(), 3u);
-  EXPECT_NE(a.dropped[0].find("'junk': a list"), std::string::npos) << a.dropped[0];
-  EXPECT_NE(a.dropped[1].find("'q': a repeated name"), std::string::npos) << a.dropped[1];
-  EXPECT_NE(a.dropped[2].find("'w': vertex 0 has a non-finite value"), std::string::npos)
-      << a.dropped[2];
+  // The list property is not read (no note); the others are named.
+  ASSERT_EQ(a.dropped.size(), 2u);
+  EXPECT_NE(a.dropped[0].find("'q': a repeated name"), std::string::npos) << a.dropped[0];
+  EXPECT_NE(a.dropped[1].find("'w': vertex 0 has a non-finite value"), std::string::npos)
+      << a.dropped[1];
 }
 
 TEST_F(Attributes, WritingWithoutAttributesIsUnchanged) {
@@ -352,11 +352,11 @@ TEST_F(Attributes, CliCarriesThemUnlessAttributesNone) {
   MeshAttributes a;
   read_mesh_with_attributes(plain, &a);
   EXPECT_TRUE(a.empty());
-  // An OFF output holds none: one warning line names them.
+  // An OFF output holds none (attributes_not_written() names them), without a warning.
   r = run_cli("simplify " + in + " -o " + off + " --target 60 --no-eval -q");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(test::count_lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("color, normal, quality, label, f"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(read_mesh(off).num_vertices(), 60);
   // Malformed attribute data: one line, exit 1, no output.
   const std::string bad = write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 x\nf 1/1 2/1 3/1\n");
   test::expect_one_line(run_cli("simplify " + bad + " -o " + path("bad_out.obj") + " --target 3"),
@@ -374,12 +374,12 @@ TEST_F(Attributes, CliManyCarriesWhatTheFormatHolds) {
   EXPECT_NE(test::slurp(dir + "/c.ply").find("property int label\n"), std::string::npos);
   r = run_cli("simplify " + in + " --out " + dir + "/obj --format obj --target 60 --no-eval -q");
   ASSERT_EQ(r.code, 0) << r.err;
-  // OBJ holds the normal (vn) only; the rest is named in one warning line.
+  // OBJ holds the normal (vn) only.
+  EXPECT_EQ(r.err, "");
   MeshAttributes a;
   read_mesh_with_attributes(dir + "/obj/c.obj", &a);
   ASSERT_EQ(a.vertex.size(), 1u);
   EXPECT_EQ(a.vertex[0].name, "normal");
-  EXPECT_NE(r.err.find("color, quality, label, f"), std::string::npos) << r.err;
 }
 
 }  // namespace

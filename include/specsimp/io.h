@@ -50,8 +50,8 @@ Mesh read_mesh(const std::string& path, ReadInfo* info = nullptr);
 ///   PLY: every scalar property of the vertex element but x, y, z, of any type; red,
 ///        green, blue [, alpha] of one type become the attribute "color", nx, ny, nz
 ///        "normal", u, v (s, t; texture_u, texture_v) "texcoord", the others keep their
-///        name. Not carried: list properties, a repeated name, a property with a
-///        non-finite value.
+///        name. Not carried: a repeated name, a property with a non-finite value (each
+///        noted in `dropped`); list properties are not read.
 ///   OBJ: the vt records as "texcoord" and the vn records as "normal" (Float64), each
 ///        when every corner of each vertex refers to the same record; when a vertex has
 ///        two (a seam, flat shading) or some corners none, that attribute is not carried.

@@ -56,7 +56,8 @@ def read_mesh(path, attributes=False):
     "normal" (n, 3) from nx, ny, nz; "texcoord" (n, 2) from u, v or s, t; any other
     property (n,) by its name), OBJ's vt ("texcoord") and vn ("normal") when every
     corner of a vertex names the same one. What the file has but is not carried (an OBJ
-    seam, a PLY list property) is said in a warning (warnings.warn), one per attribute."""
+    seam, a PLY property with a non-finite value) is said in a warning (warnings.warn),
+    one per attribute."""
     if not attributes:
         return _specsimp.read_mesh(_arrays.path(path), False)
     V, F, items, dropped = _specsimp.read_mesh(_arrays.path(path), True)

@@ -440,7 +440,7 @@ void read_body(const std::string& path, const PlyHeader& h, Values& values, Poly
 }
 
 /// The columns to read: every scalar vertex property but x, y, z and a repeated name (a
-/// note in `dropped` for those and for the list properties).
+/// note in `dropped` for those); list properties are not read.
 VertexColumns vertex_columns(const PlyHeader& h, std::vector<std::string>& dropped) {
   const PlyElement& el = h.elements[h.vertex_element];
   VertexColumns columns;
@@ -452,9 +452,9 @@ VertexColumns vertex_columns(const PlyHeader& h, std::vector<std::string>& dropp
       continue;
     bool repeated = false;
     for (std::size_t q = 0; q < p; ++q) repeated |= el.properties[q].name == prop.name;
-    if (prop.is_list || repeated) {
-      dropped.push_back("vertex property '" + prop.name +
-                        "': " + (prop.is_list ? "a list" : "a repeated name") + ", not carried");
+    if (prop.is_list) continue;
+    if (repeated) {
+      dropped.push_back("vertex property '" + prop.name + "': a repeated name, not carried");
       continue;
     }
     columns.slot[p] = static_cast<int>(columns.values.size());
