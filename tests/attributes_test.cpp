@@ -54,8 +54,8 @@ std::string colored_ply(const Mesh& mesh) {
     const Eigen::Vector3d p = mesh.V.row(v).transpose();
     const Eigen::Vector3d n = p.normalized();
     std::snprintf(line, sizeof line, "%.17g %.17g %.17g %d %d %d %.9g %.9g %.9g %.9g %d %.17g\n",
-                  p.x(), p.y(), p.z(), (v * 37) % 256, 255 - (v * 11) % 256, v % 2 ? 255 : 0,
-                  n.x(), n.y(), n.z(), 0.5 + p.z(), v % 5 - 2, linear_field(p));
+                  p.x(), p.y(), p.z(), (v * 37) % 256, 255 - (v * 11) % 256, v % 2 ? 255 : 0, n.x(),
+                  n.y(), n.z(), 0.5 + p.z(), v % 5 - 2, linear_field(p));
     s += line;
   }
   return s + ply_faces(mesh);
@@ -77,9 +77,8 @@ TEST_F(Attributes, PlyPropertiesAreGroupedAndTyped) {
   ASSERT_EQ(a.vertex.size(), 5u);
   EXPECT_TRUE(a.dropped.empty());
   const char* names[] = {"color", "normal", "quality", "label", "f"};
-  const AttributeKind kinds[] = {AttributeKind::Color, AttributeKind::Normal,
-                                 AttributeKind::Scalar, AttributeKind::Scalar,
-                                 AttributeKind::Scalar};
+  const AttributeKind kinds[] = {AttributeKind::Color, AttributeKind::Normal, AttributeKind::Scalar,
+                                 AttributeKind::Scalar, AttributeKind::Scalar};
   const ScalarType types[] = {ScalarType::UInt8, ScalarType::Float32, ScalarType::Float32,
                               ScalarType::Int32, ScalarType::Float64};
   for (int i = 0; i < 5; ++i) {
@@ -165,10 +164,9 @@ TEST_F(Attributes, TransferRules) {
   add("label", AttributeKind::Scalar, ScalarType::Int8,
       (Eigen::MatrixXd(3, 1) << 10, 110, 120).finished());
   const MeshAttributes b = transfer_attributes(a, P);
-  EXPECT_EQ(b.find("color")->values,
-            (Eigen::MatrixXd(2, 3) << std::nearbyint(0.7 * 255), std::nearbyint(0.3 * 255), 10, 0,
-             255, 12)
-                .finished());
+  EXPECT_EQ(b.find("color")->values, (Eigen::MatrixXd(2, 3) << std::nearbyint(0.7 * 255),
+                                      std::nearbyint(0.3 * 255), 10, 0, 255, 12)
+                                         .finished());
   const Eigen::MatrixXd& rgb = b.find("rgb")->values;
   EXPECT_FLOAT_EQ(rgb(0, 0), 0.7f);
   EXPECT_EQ(rgb(1, 1), 1.0);  // 1.2 clamped
@@ -273,8 +271,7 @@ TEST_F(Attributes, ObjPerVertexTexcoordsAndNormalsRoundTrip) {
   ASSERT_NE(normal, nullptr);
   for (Index v = 0; v < normal->values.rows(); ++v)
     EXPECT_NEAR(normal->values.row(v).norm(), 1.0, 1e-12);
-  EXPECT_EQ(job.attributes.find("texcoord")->values,
-            job.result.P * a.find("texcoord")->values);
+  EXPECT_EQ(job.attributes.find("texcoord")->values, job.result.P * a.find("texcoord")->values);
 }
 
 TEST_F(Attributes, ObjSeamsDropThatAttributeWithANote) {
@@ -290,8 +287,9 @@ TEST_F(Attributes, ObjSeamsDropThatAttributeWithANote) {
   EXPECT_NE(a.dropped[0].find("seam"), std::string::npos) << a.dropped[0];
   EXPECT_NE(a.dropped[0].find("v 2"), std::string::npos) << a.dropped[0];
   // Corners without a vt where others have one drop them too.
-  read_mesh_with_attributes(write("some.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\n"
-                                              "f 1/1 2/1 3/1\nf 2 4 3\n"),
+  read_mesh_with_attributes(write("some.obj",
+                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\n"
+                                  "f 1/1 2/1 3/1\nf 2 4 3\n"),
                             &a);
   EXPECT_TRUE(a.vertex.empty());
   ASSERT_EQ(a.dropped.size(), 1u);

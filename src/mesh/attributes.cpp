@@ -71,7 +71,7 @@ double to_storage(ScalarType type, double value) {
     constexpr double most = std::numeric_limits<float>::max();
     return static_cast<float>(std::min(most, std::max(-most, value)));
   }
-  double lo, hi;
+  double lo = 0, hi = 0;
   type_range(type, &lo, &hi);
   return std::min(hi, std::max(lo, std::nearbyint(value)));
 }
