@@ -89,6 +89,7 @@ add_library(specsimp
   src/mesh/mesh.cpp
   src/mesh/repair.cpp
   src/mesh/prepare.cpp
+  src/mesh/attributes.cpp
   src/mesh/edit_mesh.cpp
   src/mesh/projection_tracker.cpp
   src/mesh/input_surface.cpp
@@ -125,6 +126,7 @@ add_library(specsimp
   src/simplify/fast/spin_team.cpp
   src/simplify/baselines/greedy.cpp
   src/simplify/baselines/qem.cpp
+  src/job/dataset.cpp
   src/job/job.cpp
   src/job/report.cpp
 )

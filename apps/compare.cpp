@@ -6,6 +6,7 @@
 #include "report_html.h"
 #include "validators.h"
 
+#include <specsimp/dataset.h>
 #include <specsimp/eigen.h>
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
@@ -198,7 +199,7 @@ std::vector<double> hks_diag_times(const json& report) {
 
 std::string markdown_report(const CompareArgs& args, const json& report) {
   std::ostringstream md;
-  md << "# specsimp compare: " << markdown_text(fs::path(args.input).filename().string()) << " ("
+  md << "# specsimp compare: " << markdown_cell(fs::path(args.input).filename().string()) << " ("
      << report["input"]["vertices"].get<int>() << " vertices) -> " << args.target
      << " vertices\n\n";
   const std::string first = "1-" + std::to_string(EvaluationOptions{}.k_levd),
@@ -225,7 +226,7 @@ std::string markdown_report(const CompareArgs& args, const json& report) {
          << fmt(m["wall_seconds"].get<double>(), "%.2f") << " | "
          << fmt(m["cpu_seconds"].get<double>(), "%.2f") << " | "
          << fmt(m["peak_mb"].get<double>(), "%.0f") << " | | | | | | | "
-         << markdown_text(m["message"].get<std::string>()) << " |";
+         << markdown_cell(m["message"].get<std::string>()) << " |";
       for (size_t i = 0; i < diag_times.size(); ++i) md << " |";
       md << "\n";
       continue;

@@ -87,23 +87,6 @@ std::string fmt(double v, const char* format) {
   return buf;
 }
 
-std::string markdown_text(const std::string& text) {
-  std::string out;
-  for (const char c : printable(text)) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else if (std::strchr("\\`*_[]()#!|~", c))
-      out += std::string("\\") + c;
-    else
-      out += c;
-  }
-  return out;
-}
-
 void check_writable(const std::string& path, const std::vector<std::string>& extensions,
                     const std::string& option, const std::string& what) {
   namespace fs = std::filesystem;

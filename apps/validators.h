@@ -28,9 +28,6 @@ std::string lower_extension(const std::string& path);
 /// `v` through printf's `format` ("%.4g" by default).
 std::string fmt(double v, const char* format = "%.4g");
 
-/// Text shown as itself in Markdown and in the HTML a Markdown renderer makes of it: the
-/// characters of HTML and of Markdown's markup escaped, control bytes as printable() has them.
-std::string markdown_text(const std::string& text);
 
 /// Fails early (before a long run) when an output path cannot be written: an extension not
 /// in `extensions` (ParameterError: a usage error, listing what can be written), a missing

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: GPL-3.0-or-later
 """What a hierarchy (`simplify --levels`) costs and keeps: per mesh, the wall time of the
-hierarchy run and of one run to its coarsest level (both --no-eval), and each level's
-metrics (k 100, the method's own P) against a run of its own to the same count.
+hierarchy run and of one run to its coarsest level (both --no-eval, twice each, the
+faster kept), and each level's metrics (k 100, the method's own P) against a run of its
+own to the same count and against QEM's (`--method qem`) at that count.
 Writes bench/results/hierarchy.md.
 
     bench/hierarchy.py [BUILD] [MESHDIR] [WORK_DIR]
@@ -50,37 +51,50 @@ def main():
         stem = os.path.splitext(name)[0]
         base = os.path.join(WORK, stem)
         print(f"== {stem} -> {levels}", file=sys.stderr)
-        t_h = run("simplify", mesh, "--levels", levels, "-o", f"{base}_h{{n}}.off",
-                  "--P", f"{base}_h{{n}}.mtx", "--no-eval", "-q")
-        t_one = run("simplify", mesh, "--target", min(counts), "-o", f"{base}_one.off",
-                    "--no-eval", "-q")
+        t_h = min(run("simplify", mesh, "--levels", levels, "-o", f"{base}_h{{n}}.off",
+                      "--P", f"{base}_h{{n}}.mtx", "--no-eval", "-q") for _ in range(2))
+        t_one = min(run("simplify", mesh, "--target", min(counts), "-o", f"{base}_one.off",
+                        "--no-eval", "-q") for _ in range(2))
         times.append((stem, levels, t_h, t_one))
         for n in counts:
             direct = f"{base}_d{n}"
             run("simplify", mesh, "--target", n, "-o", direct + ".off", "--P", direct + ".mtx",
                 "--no-eval", "-q")
+            qem = f"{base}_q{n}"
+            run("simplify", mesh, "--target", n, "--method", "qem", "-o", qem + ".off", "--P",
+                qem + ".mtx", "--no-eval", "-q")
             h = evaluate(mesh, f"{base}_h{n}.off", f"{base}_h{n}.mtx")
             d = evaluate(mesh, direct + ".off", direct + ".mtx")
-            rows.append((stem, n, h, d))
+            q = evaluate(mesh, qem + ".off", qem + ".mtx")
+            rows.append((stem, n, h, d, q))
     date = datetime.date.today().isoformat()
     lines = [
         "# Hierarchies: one run for every level", "",
         f"{date}, {platform.node() or 'this machine'} ({os.cpu_count()} cores), "
-        f"`bench/hierarchy.py {BUILD} {MESHES}`, the default method (fast), one run each.", "",
+        f"`bench/hierarchy.py {BUILD} {MESHES}`, the default method (fast); times: the faster "
+        "of two runs.", "",
         "## Time (wall seconds, --no-eval)", "",
         "| mesh | levels | hierarchy | one run to the coarsest | ratio |", "|---|---|---|---|---|"]
     for stem, levels, t_h, t_one in times:
         lines.append(f"| {stem} | {levels} | {t_h:.2f} | {t_one:.2f} | {t_h / t_one:.2f} |")
-    lines += ["", "## Each level against a run of its own to that count (k 100, own P)", "",
-              "hierarchy / own run; ratio > 1: the hierarchy's level is worse.", "",
+    lines += ["", "## Each level against a run of its own and QEM at that count (k 100, own P)",
+              "", "hierarchy / own run / QEM (the hierarchy's level over its own run in "
+              "brackets; > 1: the hierarchy's level is worse); in bold where the hierarchy's "
+              "level beats QEM.", "",
               "| mesh | level | " + " | ".join(label for _, label in METRICS) + " |",
               "|---|---|" + "---|" * len(METRICS)]
-    for stem, n, h, d in rows:
+    wins = cells_total = 0
+    for stem, n, h, d, q in rows:
         cells = []
         for key, _ in METRICS:
-            a, b = h[key], d[key]
-            cells.append(f"{a:.4g} / {b:.4g} ({a / b:.2f})" if b else f"{a:.4g} / {b:.4g}")
+            a, b, c = h[key], d[key], q[key]
+            first = f"**{a:.4g}**" if a < c else f"{a:.4g}"
+            wins += a < c
+            cells_total += 1
+            ratio = f" ({a / b:.2f})" if b else ""
+            cells.append(f"{first} / {b:.4g} / {c:.4g}{ratio}")
         lines.append(f"| {stem} | {n} | " + " | ".join(cells) + " |")
+    lines += ["", f"The hierarchy's levels beat QEM in {wins} of {cells_total} cells."]
     out = "bench/results/hierarchy.md"
     with open(out, "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -5,6 +5,7 @@
 // classes of specsimp/_errors.py with the library's message.
 #include "convert.h"
 
+#include <specsimp/dataset.h>
 #include <specsimp/eigen.h>
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
@@ -34,19 +35,25 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-py::tuple read_mesh_py(const std::string& path) {
+/// (V, F), or with `attributes` (V, F, attributes_list(), the dropped notes).
+py::tuple read_mesh_py(const std::string& path, bool attributes) {
   Mesh mesh;
+  MeshAttributes read;
   {
     py::gil_scoped_release release;
-    mesh = read_mesh(path);
+    mesh = attributes ? read_mesh_with_attributes(path, &read) : read_mesh(path);
   }
-  return py::make_tuple(vertices_array(mesh.V), faces_array(mesh.F));
+  if (!attributes) return py::make_tuple(vertices_array(mesh.V), faces_array(mesh.F));
+  return py::make_tuple(vertices_array(mesh.V), faces_array(mesh.F), attributes_list(read),
+                        read.dropped);
 }
 
-void write_mesh_py(const std::string& path, const py::array& V, const py::array& F) {
+void write_mesh_py(const std::string& path, const py::array& V, const py::array& F,
+                   const py::list& attributes) {
   const Mesh mesh = to_mesh(V, F);
+  const MeshAttributes a = to_attributes(attributes);
   py::gil_scoped_release release;
-  write_mesh(path, mesh);
+  write_mesh(path, mesh, a);
 }
 
 /// RepairOptions of the keywords split_nonmanifold and nonorientable ("refuse", "cut",
@@ -91,6 +98,7 @@ py::tuple repair_py(const py::array& V, const py::array& F, bool split_non_manif
   info["changed"] = r.changed();
   info["summary"] = r.summary();
   info["old_to_new"] = index_array(r.old_to_new);
+  info["new_to_old"] = index_array(r.new_to_old);
   info["face_origin"] = index_array(r.face_origin);
   return py::make_tuple(vertices_array(mesh.V), faces_array(mesh.F), info);
 }
@@ -200,14 +208,16 @@ void set_progress(SimplifyOptions& options, const py::object& callable) {
 
 /// run_simplify_job() as `specsimp simplify` runs it (the input prepared with the
 /// automatic repairs and refusals, the evaluation unless `evaluate` is false, the report).
-/// Returns (V, F, P parts, report JSON text, warning text, old_to_new, input V, input F).
+/// Returns (V, F, P parts, report JSON text, warning text, old_to_new, input V, input F,
+/// the output's attributes_list(), a hierarchy's levels).
 py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& opts,
                       const py::object& progress, bool split_non_manifold,
                       const std::string& nonorientable, bool evaluate, int eval_k,
-                      const std::vector<Index>& level_vertices,
+                      const py::list& attributes, const std::vector<Index>& level_vertices,
                       const std::vector<double>& level_ratios) {
   const auto t0 = Clock::now();
   Mesh input = to_mesh(V, F);
+  const MeshAttributes given = to_attributes(attributes);
   SimplifyJobOptions job;
   job.simplify = options_from(opts);
   set_progress(job.simplify, progress);
@@ -227,17 +237,22 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
   std::string report;
   {
     py::gil_scoped_release release;
-    r = run_simplify_job(std::move(input), job);
+    r = run_simplify_job(std::move(input), job, given);
     report = simplify_report_json(r, job, ReportContext{"", "", seconds_since(t0), {}});
   }
-  py::list levels;  // a hierarchy's: (V, F, P, P_step, target, reached_target)
-  for (const HierarchyLevel& l : r.levels)
-    levels.append(py::make_tuple(vertices_array(l.mesh.V), faces_array(l.mesh.F), csr_parts(l.P),
-                                 csr_parts(l.P_step), l.target, l.reached_target));
+  // A hierarchy's levels: (V, F, P, P_step, target, reached_target, attributes).
+  py::list levels;
+  for (size_t i = 0; i < r.levels.size(); ++i) {
+    const HierarchyLevel& l = r.levels[i];
+    levels.append(py::make_tuple(
+        vertices_array(l.mesh.V), faces_array(l.mesh.F), csr_parts(l.P), csr_parts(l.P_step),
+        l.target, l.reached_target,
+        attributes_list(i < r.level_attributes.size() ? r.level_attributes[i] : MeshAttributes{})));
+  }
   return py::make_tuple(vertices_array(r.result.mesh.V), faces_array(r.result.mesh.F),
                         csr_parts(r.result.P), report, r.preparation.changes,
                         index_array(r.preparation.repair.old_to_new), vertices_array(r.input.V),
-                        faces_array(r.input.F), levels);
+                        faces_array(r.input.F), attributes_list(r.attributes), levels);
 }
 
 py::tuple laplacian_py(const py::array& V, const py::array& F, bool unit_area) {
@@ -294,6 +309,50 @@ void interruptible(F&& work, std::atomic<bool>& stop) {
     }
   }
   done.get();
+}
+
+/// specsimp.simplify_dataset(): simplify_dataset() with Python's reading (the hints name
+/// its keywords) and Ctrl-C. Returns (summary.md, summary.json, ok, missed, failed).
+py::tuple simplify_dataset_py(const std::vector<std::string>& inputs, const std::string& out_dir,
+                              const py::dict& opts, bool split_non_manifold,
+                              const std::string& nonorientable, bool evaluate, int eval_k,
+                              const std::string& format, bool overwrite, bool attributes) {
+  DatasetOptions o;
+  o.out_dir = out_dir;
+  o.format = format;
+  o.overwrite = overwrite;
+  o.overwrite_name = "overwrite=True";
+  o.job.simplify = options_from(opts);
+  o.job.evaluate = evaluate;
+  o.job.eval_k = eval_k;
+  const RepairOptions repair = repair_options(split_non_manifold, nonorientable);
+  o.read = [repair, attributes](const std::string& path, SimplifyJobOptions& job,
+                                MeshAttributes& carried,
+                                const std::function<void(const std::string&)>& warn) {
+    ReadInfo info;
+    Mesh mesh = attributes ? read_mesh_with_attributes(path, &carried, &info)
+                           : read_mesh(path, &info);
+    const std::string name = "specsimp: warning: " + printable(path) + ": ";
+    for (const std::string& note : carried.dropped) warn(name + printable(note));
+    PrepareOptions& prepare = job.prepare;
+    prepare.repair = repair;
+    prepare.name = path;
+    prepare.source_to_mesh = info.file_to_mesh;
+    prepare.face_to_source = info.face_to_file;
+    prepare.index_note = "0-based vertex indices of the file";
+    prepare.face_source = "the file";
+    prepare.split_hint = "split_nonmanifold=True splits it into a manifold mesh";
+    prepare.non_orientable_hint =
+        "nonorientable='cut' cuts it open along a seam, nonorientable='drop' removes it";
+    prepare.all_dropped_hint = "nonorientable='cut' cuts them open instead";
+    job.warn = [name, warn](const std::string& changes) { warn(name + printable(changes)); };
+    return mesh;
+  };
+  std::atomic<bool> stop{false};
+  o.stop = &stop;
+  DatasetResult r;
+  interruptible([&] { r = simplify_dataset(inputs, o); }, stop);
+  return py::make_tuple(r.summary_md, r.summary_json, r.ok, r.missed, r.failed);
 }
 
 /// `specsimp eval --json` of two meshes (P: CSR parts, or None for the closest-point
@@ -411,6 +470,7 @@ PYBIND11_MODULE(_specsimp, m) {
   m.def("evaluate", &evaluate_py);
   m.def("hks_reference", &hks_reference_py);
   m.def("prolongation", &prolongation_py);
+  m.def("simplify_dataset", &simplify_dataset_py);
   m.def("write_matrix_market", &write_matrix_market_py);
   m.def("read_matrix_market", &read_matrix_market_py);
   m.def("version", [] { return std::string(sp::version()); });

@@ -34,7 +34,7 @@ __all__ = [
     "OPTIONS", "ParameterError", "Result",
     "eigs", "evaluate", "functional_map", "heat_kernel_signature", "laplacian",
     "prolongation", "read_matrix_market", "read_mesh", "repair", "simplify",
-    "simplify_hierarchy", "version",
+    "simplify_dataset", "simplify_hierarchy", "version",
     "write_matrix_market", "write_mesh",
 ]
 
@@ -46,18 +46,38 @@ def version():
     return _specsimp.version()
 
 
-def read_mesh(path):
+def read_mesh(path, attributes=False):
     """Reads a triangle mesh (.obj .off .ply .stl) as (V, F): float64 n x 3 and int32
     m x 3. Polygons are fan-triangulated and unreferenced vertices dropped, as the CLI
-    reads. Raises InputError."""
-    return _specsimp.read_mesh(_arrays.path(path))
+    reads. Raises InputError.
+
+    attributes=True: returns (V, F, attributes), attributes a dict name -> array with a
+    row per vertex of V, in the file's storage dtype (uint8 colours stay uint8): PLY's
+    vertex properties ("color" (n, 3) or (n, 4) from red, green, blue [, alpha];
+    "normal" (n, 3) from nx, ny, nz; "texcoord" (n, 2) from u, v or s, t; any other
+    property (n,) by its name), OBJ's vt ("texcoord") and vn ("normal") when every
+    corner of a vertex names the same one. What the file has but is not carried (an OBJ
+    seam, a PLY property with a non-finite value) is said in a warning (warnings.warn),
+    one per attribute."""
+    if not attributes:
+        return _specsimp.read_mesh(_arrays.path(path), False)
+    V, F, items, dropped = _specsimp.read_mesh(_arrays.path(path), True)
+    for note in dropped:
+        warnings.warn(f"specsimp: {os.fsdecode(path)}: {note}", stacklevel=2)
+    return V, F, _arrays.attributes_dict(items)
 
 
-def write_mesh(path, V, F):
+def write_mesh(path, V, F, attributes=None):
     """Writes (V, F) to .obj, .off or .ply (by extension; 17 significant digits),
-    atomically, exactly as the CLI writes its output mesh. Raises InputError."""
+    atomically, exactly as the CLI writes its output mesh. Raises InputError.
+
+    attributes: a dict name -> array (n,) or (n, c), as read_mesh(attributes=True)
+    returns; written as far as the format holds them: PLY every one (a property per
+    column, of the array's dtype: uint8 as uchar, float32 as float, ...; a colour as red,
+    green, blue [, alpha], a normal as nx, ny, nz, a texcoord as s, t), OBJ "texcoord"
+    and "normal" (vt, vn), OFF none."""
     V, F = _arrays.mesh(V, F)
-    _specsimp.write_mesh(_arrays.path(path), V, F)
+    _specsimp.write_mesh(_arrays.path(path), V, F, _arrays.attributes(attributes, V.shape[0]))
 
 
 NONORIENTABLE = ("refuse", "cut", "drop")
@@ -146,11 +166,14 @@ class Result:
             makes too (identical to the given arrays for a clean mesh); P's columns
             are its vertices
     old_to_new  int32, given vertex -> input_V vertex (-1: removed by the repairs)
+    attributes  dict name -> array, the given attributes carried to the output's vertices
+            (empty without): see simplify()
     """
 
-    def __init__(self, V, F, P, report, input_V, input_F, old_to_new):
+    def __init__(self, V, F, P, report, input_V, input_F, old_to_new, attributes=None):
         self.V, self.F, self.P, self.report = V, F, P, report
         self.input_V, self.input_F, self.old_to_new = input_V, input_F, old_to_new
+        self.attributes = {} if attributes is None else attributes
 
     def __repr__(self):
         return (f"specsimp.Result({self.input_V.shape[0]} -> {self.V.shape[0]} vertices, "
@@ -166,11 +189,13 @@ class Level:
             vertices (the input's for the first), so that P == P_step @ previous.P
     target  the vertex count asked for; reached_target whether the level has it
     metrics dict of the level's evaluation against the input (evaluate=True), or None
+    attributes  dict name -> array, the given attributes carried to the level (as Result's)
     """
 
-    def __init__(self, V, F, P, P_step, target, reached_target, metrics):
+    def __init__(self, V, F, P, P_step, target, reached_target, metrics, attributes):
         self.V, self.F, self.P, self.P_step = V, F, P, P_step
         self.target, self.reached_target, self.metrics = target, reached_target, metrics
+        self.attributes = attributes
 
     def __repr__(self):
         return f"specsimp.Level({self.V.shape[0]} vertices, target {self.target})"
@@ -290,7 +315,7 @@ def _option_value(spec, value):
 
 def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None, *,
              split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
-             progress=None, **options):
+             progress=None, attributes=None, **options):
     """Simplifies (V, F) to `target` vertices (or `ratio` of them), preserving the
     Laplace-Beltrami spectrum; returns a Result (.V, .F, .P, .report).
 
@@ -316,22 +341,29 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     every progress call, every 0.2 s while the engines collapse; the run stops at the
     engine's next collapse or trial); nothing is left half-done (the inputs are never
     modified). The evaluation (evaluate=True) is not interruptible.
+
+    attributes: per-vertex attributes of (V, F) to carry to the output, a dict name ->
+    array (n,) or (n, c) (read_mesh(path, attributes=True) returns such a dict):
+    Result.attributes holds them on the output's vertices, P @ values after the repairs'
+    renumbering (a merged vertex keeps the values of the first of those merged), in the
+    given dtype. "normal" is renormalised to unit length; "color" is clamped to [0, 1]
+    (floats) or its dtype's range; integer dtypes are rounded (64-bit integers come back
+    as int32 or uint32).
     """
     V, F = _arrays.mesh(V, F)
     if (target is None) == (ratio is None):
         raise ParameterError("give target or ratio (one of them)")
-    (Vc, Fc, P_parts, report, Vin, Fin, old_to_new, _) = _run(
+    (Vc, Fc, P_parts, report, Vin, Fin, old_to_new, carried, _) = _run(
         "simplify", V, F, dict(options, target=target, ratio=ratio, method=method, k=k,
                                threads=threads), [], [], progress, split_nonmanifold,
-        nonorientable, evaluate, eval_k)
-    return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new)
+        nonorientable, evaluate, eval_k, attributes)
+    return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new,
+                  _arrays.attributes_dict(carried))
 
 
-def _run(caller, V, F, options, level_vertices, level_ratios, progress, split_nonmanifold,
-         nonorientable, evaluate, eval_k):
-    """simplify() and simplify_hierarchy(): the options checked, the job run, its warnings."""
-    if progress is not None and not callable(progress):
-        raise ParameterError("progress: expected a callable or None")
+def _checked_options(caller, options):
+    """The simplify options of a call (the table's keys, target, ratio, method, k,
+    threads) checked and converted for the library; an unknown keyword is a TypeError."""
     named = ("target", "ratio", "method", "k", "threads")
     unknown = sorted(set(options) - set(_OPTION) - set(named))
     if unknown:  # as Python says it of any function, with the keywords there are
@@ -345,25 +377,35 @@ def _run(caller, V, F, options, level_vertices, level_ratios, progress, split_no
         threads = cores
     options = dict(options, threads=threads)
     opts = {key: _option_value(_OPTION[key], value) for key, value in options.items()}
+    return opts
+
+
+def _run(caller, V, F, options, level_vertices, level_ratios, progress, split_nonmanifold,
+         nonorientable, evaluate, eval_k, attributes):
+    """simplify() and simplify_hierarchy(): the options checked, the job run, its warnings."""
+    if progress is not None and not callable(progress):
+        raise ParameterError("progress: expected a callable or None")
+    opts = _checked_options(caller, options)
     evaluate = bool(evaluate)
     eval_k = _check_range("eval_k", eval_k, 1, _specsimp.max_eval_k)
     split_nonmanifold = bool(split_nonmanifold)
     nonorientable = _nonorientable(nonorientable, split_nonmanifold)
-    (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin, levels) = _specsimp.simplify(
-        V, F, opts, progress, split_nonmanifold, nonorientable, evaluate, eval_k,
-        level_vertices, level_ratios)
+    given = _arrays.attributes(attributes, V.shape[0])
+    (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin, carried,
+     levels) = _specsimp.simplify(V, F, opts, progress, split_nonmanifold, nonorientable,
+                                  evaluate, eval_k, given, level_vertices, level_ratios)
     if changes:
         warnings.warn(f"specsimp: mesh: {changes}", stacklevel=3)
     report = json.loads(report)
     if not report["reached_target"]:  # the CLI's exit status 3
         warnings.warn(f"specsimp: target not reached: {report['message']}", UserWarning,
                       stacklevel=3)
-    return Vc, Fc, P_parts, report, Vin, Fin, old_to_new, levels
+    return Vc, Fc, P_parts, report, Vin, Fin, old_to_new, carried, levels
 
 
 def simplify_hierarchy(V, F, levels, method="fast", k=None, threads=None, *,
                        split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
-                       progress=None, **options):
+                       progress=None, attributes=None, **options):
     """Simplifies (V, F) to every count of `levels` in one run (a multigrid or multiscale
     hierarchy); returns a Hierarchy (.levels, each with .V, .F, .P, .P_step, .metrics).
 
@@ -372,7 +414,8 @@ def simplify_hierarchy(V, F, levels, method="fast", k=None, threads=None, *,
     The run is simplify()'s to the smallest count, stopping at each larger one on the
     way down to keep a snapshot (the baselines qem, lowpass and uniform instead run
     once per level from the level before). Every other argument is simplify()'s; with
-    evaluate=True each level is evaluated against the input (Level.metrics).
+    evaluate=True each level is evaluated against the input (Level.metrics); given
+    attributes are carried to every level (Level.attributes).
     """
     V, F = _arrays.mesh(V, F)
     for key in ("target", "ratio"):
@@ -394,16 +437,68 @@ def simplify_hierarchy(V, F, levels, method="fast", k=None, threads=None, *,
             fractions.append(_check_range("levels", x, 0.0, 1.0, float, True, True))
     if counts and fractions:
         raise ParameterError("levels: give vertex counts or fractions, not both")
-    (_, _, _, report, Vin, Fin, old_to_new, parts) = _run(
+    (_, _, _, report, Vin, Fin, old_to_new, _, parts) = _run(
         "simplify_hierarchy", V, F, dict(options, target=None, ratio=None, method=method, k=k,
                                          threads=threads), counts, fractions, progress,
-        split_nonmanifold, nonorientable, evaluate, eval_k)
+        split_nonmanifold, nonorientable, evaluate, eval_k, attributes)
     described = report.get("hierarchy", [])
     out = []
-    for i, (Vl, Fl, P, P_step, target, reached) in enumerate(parts):
+    for i, (Vl, Fl, P, P_step, target, reached, carried) in enumerate(parts):
         metrics = described[i].get("metrics") if i < len(described) else None
-        out.append(Level(Vl, Fl, _csr(P), _csr(P_step), target, reached, metrics))
+        out.append(Level(Vl, Fl, _csr(P), _csr(P_step), target, reached, metrics,
+                         _arrays.attributes_dict(carried)))
     return Hierarchy(out, report, Vin, Fin, old_to_new)
+
+
+def simplify_dataset(inputs, out_dir, target=None, ratio=None, method="fast", k=None,
+                     threads=None, *, format=None, overwrite=False, attributes=True,
+                     split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
+                     **options):
+    """Simplifies many meshes into `out_dir`, as `specsimp simplify IN... --out DIR`:
+    returns the content of DIR/summary.json as a dict ("meshes": one dict a mesh with its
+    input, status ("ok", "target not reached", "failed"), message, seconds, warnings and,
+    unless it failed, its mesh, P and report files, vertex counts and metrics; plus
+    "wall_seconds", "ok", "missed", "failed", "summary_md", "summary_json").
+
+    inputs: a path or a sequence of them, each a mesh file, a directory (its .obj .off
+    .ply .stl files), a glob pattern ("scans/*.ply") or a list file ("@list.txt": one path
+    a line, relative to the list, '#' comments). Each mesh NAME gets out_dir/NAME.EXT (the
+    input's format, or `format`: "obj", "off", "ply"), NAME.mtx (P) and NAME.json (the
+    report), written together or not at all; existing outputs are not replaced unless
+    overwrite=True. A mesh that fails never stops the others (its one-line reason is in
+    the summary). Large inputs (above 4 MB) run one at a time with every thread, the
+    others one per thread (threads=None: all cores); the outputs do not depend on it.
+    attributes=False drops per-vertex attributes; the other keywords are simplify()'s.
+    Each mesh's warnings are also given as UserWarnings. Ctrl-C stops the run
+    (KeyboardInterrupt): no mesh starts after it, the running ones leave nothing, the
+    meshes done stay written, no summary is written.
+    """
+    if isinstance(inputs, (str, bytes, os.PathLike)):
+        inputs = [inputs]
+    try:
+        paths = [_arrays.path(p) for p in inputs]
+    except TypeError:
+        raise ParameterError(f"inputs: expected a path or a sequence of paths, got {inputs!r}") \
+            from None
+    if (target is None) == (ratio is None):
+        raise ParameterError("give target or ratio (one of them)")
+    if format not in (None, "obj", "off", "ply"):
+        raise ParameterError(f"format: expected obj, off, ply or None, got {format!r}")
+    opts = _checked_options("simplify_dataset", dict(options, target=target, ratio=ratio,
+                                                     method=method, k=k, threads=threads))
+    eval_k = _check_range("eval_k", eval_k, 1, _specsimp.max_eval_k)
+    split_nonmanifold = bool(split_nonmanifold)
+    nonorientable = _nonorientable(nonorientable, split_nonmanifold)
+    md, js, ok, missed, failed = _specsimp.simplify_dataset(
+        paths, _arrays.path(out_dir), opts, split_nonmanifold, nonorientable,
+        bool(evaluate), eval_k, format or "", bool(overwrite), bool(attributes))
+    with open(js, encoding="utf-8") as f:
+        summary = json.load(f)
+    for mesh in summary["meshes"]:
+        for line in mesh["warnings"]:
+            warnings.warn(line, UserWarning, stacklevel=2)
+    summary.update(ok=ok, missed=missed, failed=failed, summary_md=md, summary_json=js)
+    return summary
 
 
 def _options_doc(positional=_POSITIONAL, first=()):
@@ -417,7 +512,7 @@ def _options_doc(positional=_POSITIONAL, first=()):
                  default=_OPTION[key]["default"] if key in ("method",) else None)
                for key in positional]
     job = dict(split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
-               progress=None)
+               progress=None, attributes=None)
     params += [P(key, P.KEYWORD_ONLY, default=value) for key, value in job.items()]
     params += [P(o["key"], P.KEYWORD_ONLY, default=o["default"])
                for o in OPTIONS if o["key"] not in _POSITIONAL]

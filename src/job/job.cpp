@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// run_simplify_job(): prepare, resolve, early eigenpairs, simplify, evaluate.
+// run_simplify_job(): prepare, resolve, early eigenpairs, simplify, carry the attributes,
+// evaluate.
 #include "job/early_eigenpairs.h"
 
 #include <specsimp/errors.h>
@@ -36,7 +37,13 @@ std::vector<Index> level_counts(const SimplifyJobOptions& options, Index vertice
 }  // namespace
 
 SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options) {
+  return run_simplify_job(std::move(input), options, MeshAttributes{});
+}
+
+SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options,
+                                   const MeshAttributes& attributes) {
   const auto t0 = Clock::now();
+  check_attributes(attributes, input.num_vertices());
   const int eval_k = options.eval_k;
   if (eval_k < 1 || eval_k > kMaxEvalK)
     throw ParameterError("eval_k: expected an integer in [1, " + std::to_string(kMaxEvalK) +
@@ -67,6 +74,13 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
     job.levels = std::move(h.levels);
   } else {
     job.result = simplify(input, options.simplify);
+  }
+  if (!attributes.empty() || !attributes.dropped.empty()) {
+    const MeshAttributes prepared =
+        renumber_attributes(attributes, job.preparation.repair.new_to_old);
+    job.attributes = transfer_attributes(prepared, job.result.P);
+    for (const HierarchyLevel& l : job.levels)
+      job.level_attributes.push_back(transfer_attributes(prepared, l.P));
   }
 
   const auto te = Clock::now();

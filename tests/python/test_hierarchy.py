@@ -106,3 +106,12 @@ def test_multigrid_from_the_hierarchy(bunny):
     residual = np.linalg.norm(b - A @ x) / np.linalg.norm(b)
     assert residual < 1e-4
     assert residual < 1e-3 * np.linalg.norm(b - A @ smoothed) / np.linalg.norm(b)
+
+
+def test_attributes_reach_every_level(bunny):
+    V, F = bunny
+    u = V @ np.array([1.0, -2.0, 0.5]) + 3.0  # linear: carried exactly through each P
+    h = specsimp.simplify_hierarchy(V, F, [1500, 500], evaluate=False, attributes={"u": u})
+    for l in h.levels:
+        assert l.attributes["u"].shape == (l.V.shape[0],)
+        assert np.abs(l.attributes["u"] - l.P @ u).max() < 1e-9
