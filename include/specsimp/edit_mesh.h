@@ -67,6 +67,7 @@ enum class CollapseCheck {
   NormalFlip,      ///< a remaining triangle would flip or become degenerate
   Dihedral,        ///< a too sharp fold would appear at the merged vertex
   SurfaceFold,     ///< a moved triangle would face against the input surface
+  Locked,          ///< it would remove or move a locked vertex (EditMesh::set_locked)
 };
 
 /// Human-readable name of a CollapseCheck value.
@@ -108,6 +109,23 @@ class EditMesh {
   bool is_boundary_edge(Index u, Index v) const { return edge_face_count(u, v) == 1; }
   bool is_boundary_vertex(Index v) const;
 
+  // ---- locked vertices (landmarks the simplification keeps) -------------------------
+  /// Locks v: no collapse may remove it (v of collapse()) or move it (u with alpha != 0);
+  /// check_topology() and check_placement() refuse such collapses (CollapseCheck::Locked).
+  void set_locked(Index v);
+  /// Whether v is locked (none is until set_locked()).
+  bool locked(Index v) const { return !locked_.empty() && locked_[v] != 0; }
+  /// Whether collapsing v into u at alpha leaves every locked vertex where it is: v is
+  /// not locked, and u is not or alpha is 0.
+  bool locks_allow(Index u, Index v, double alpha) const {
+    return !locked(v) && (alpha == 0.0 || !locked(u));
+  }
+  /// Turns the collapse (v into u at alpha) of edge (u, v) into the one the locks allow:
+  /// unchanged when neither end is locked; the locked end surviving in place (alpha 0)
+  /// when one is. Returns false (nothing changed) when both are: no collapse of the edge
+  /// is allowed.
+  bool orient_for_locks(Index& u, Index& v, double& alpha) const;
+
   // ---- legality predicates (§3.1.5), each separate -----------------------------
   /// Rule 1: if both u and v are boundary vertices, (u,v) must be a boundary edge.
   bool boundary_rule_ok(Index u, Index v) const;
@@ -130,10 +148,11 @@ class EditMesh {
   /// Runs the enabled predicates in the order above.
   CollapseCheck check_collapse(Index u, Index v, double alpha,
                                const LegalityOptions& options = {}) const;
-  /// The part of check_collapse that does not depend on the placement (is an edge,
-  /// rules 1 and 2), for callers trying several placements of one edge.
+  /// The part of check_collapse that does not depend on the placement (is an edge, v not
+  /// locked, rules 1 and 2), for callers trying several placements of one edge.
   CollapseCheck check_topology(Index u, Index v, const LegalityOptions& options = {}) const;
-  /// The rest (rules 3-5 at the placement alpha); check_topology must have passed.
+  /// The rest (a locked u stays in place, rules 3-5 at the placement alpha);
+  /// check_topology must have passed.
   CollapseCheck check_placement(Index u, Index v, double alpha,
                                 const LegalityOptions& options = {}) const;
 
@@ -143,8 +162,9 @@ class EditMesh {
   }
 
   // ---- mutation ----------------------------------------------------------------
-  /// Collapses v into u (u survives at (1-alpha) u + alpha v). The caller must have
-  /// checked legality; only "u, v form an edge" is asserted.
+  /// Collapses v into u (u survives at (1-alpha) u + alpha v; a locked u keeps its
+  /// position bit for bit, signed zeros included). The caller must have checked
+  /// legality; only "u, v form an edge" and the locks are asserted.
   CollapseRecord collapse(Index u, Index v, double alpha = 0.5);
   /// Checks, then collapses; std::nullopt (and *why, if given) when illegal.
   std::optional<CollapseRecord> try_collapse(Index u, Index v, double alpha = 0.5,
@@ -178,6 +198,7 @@ class EditMesh {
   std::vector<char> vertex_alive_;
   std::vector<char> face_alive_;
   std::vector<Eigen::Vector3d> reference_normal_;  ///< unit normal at construction (0: degenerate)
+  std::vector<char> locked_;  ///< per vertex (empty: none locked)
   std::shared_ptr<const InputSurface> input_surface_;
 };
 

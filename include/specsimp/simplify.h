@@ -217,6 +217,14 @@ struct SimplifyOptions {
   int threads = 0;
   /// Legality checks of every collapse (§3.1.5).
   LegalityOptions legality;
+  /// Landmarks: vertices of the input that every method keeps, never removed and never
+  /// moved (a collapse touching one keeps it in place, alpha 0: its row of P stays e_i);
+  /// SimplifyResult::kept gives their output indices. Indices of simplify()'s input, in
+  /// [0, #vertices); an index given twice is kept once (and listed twice in kept). At
+  /// most the target's number of distinct vertices (ParameterError otherwise); a target
+  /// the locks make unreachable ends with reached_target false. Not an option of the
+  /// table (options.h): a list of vertices, set by `--keep FILE` and Python's keep=.
+  std::vector<Index> keep;
   /// Progress and cancellation. Called on the calling thread, one call at a time: at
   /// every phase and level, after every batch and, while the fast or exact engine
   /// collapses (the work then runs on a helper thread), every `progress_seconds`. Return
@@ -317,6 +325,9 @@ struct SimplifyResult {
   int global_k = 0;               ///< eigenvalues of the global stage (0: none ran)
   bool reached_target = false;
   std::string message;            ///< why the target was not reached, if it was not
+  /// Output index of each SimplifyOptions::keep entry, in the order given (row kept[i]
+  /// of P is e_keep[i]; the vertex is at its input position).
+  std::vector<Index> kept;
   std::vector<LevelReport> levels;
   long eigensolves = 0;
   double seconds_partition = 0;   ///< METIS + colouring

@@ -129,6 +129,8 @@ const char* to_string(CollapseCheck check) {
       return "dihedral angle";
     case CollapseCheck::SurfaceFold:
       return "surface fold";
+    case CollapseCheck::Locked:
+      return "locked vertex";
   }
   return "?";
 }
@@ -376,6 +378,20 @@ bool EditMesh::dihedral_ok(Index u, Index v, const Eigen::Vector3d& p, double ma
   return after <= limit || after <= before + 1e-12;
 }
 
+void EditMesh::set_locked(Index v) {
+  SPECSIMP_ASSERT(v >= 0 && v < vertex_capacity(), "set_locked: vertex out of range");
+  if (locked_.empty()) locked_.assign(pos_.size(), 0);
+  locked_[v] = 1;
+}
+
+bool EditMesh::orient_for_locks(Index& u, Index& v, double& alpha) const {
+  const bool lu = locked(u), lv = locked(v);
+  if (lu && lv) return false;
+  if (lv) std::swap(u, v);
+  if (lu || lv) alpha = 0.0;
+  return true;
+}
+
 CollapseCheck EditMesh::check_collapse(Index u, Index v, double alpha,
                                        const LegalityOptions& options) const {
   const CollapseCheck topology = check_topology(u, v, options);
@@ -384,6 +400,7 @@ CollapseCheck EditMesh::check_collapse(Index u, Index v, double alpha,
 
 CollapseCheck EditMesh::check_topology(Index u, Index v, const LegalityOptions& options) const {
   if (!is_edge(u, v)) return CollapseCheck::NotAnEdge;
+  if (locked(v)) return CollapseCheck::Locked;
   if (options.check_boundary && !boundary_rule_ok(u, v)) return CollapseCheck::Boundary;
   if (!link_condition_ok(u, v)) return CollapseCheck::Link;
   return CollapseCheck::Legal;
@@ -391,6 +408,7 @@ CollapseCheck EditMesh::check_topology(Index u, Index v, const LegalityOptions& 
 
 CollapseCheck EditMesh::check_placement(Index u, Index v, double alpha,
                                         const LegalityOptions& options) const {
+  if (!locks_allow(u, v, alpha)) return CollapseCheck::Locked;
   const Eigen::Vector3d p = merged_position(u, v, alpha);
   if (options.check_normals && !normals_ok(u, v, p)) return CollapseCheck::NormalFlip;
   if (options.check_dihedral && !dihedral_ok(u, v, p, options.max_dihedral_degrees))
@@ -402,6 +420,7 @@ CollapseCheck EditMesh::check_placement(Index u, Index v, double alpha,
 
 CollapseRecord EditMesh::collapse(Index u, Index v, double alpha) {
   SPECSIMP_ASSERT(is_edge(u, v), "collapse of a non-edge");
+  SPECSIMP_ASSERT(locks_allow(u, v, alpha), "collapse removes or moves a locked vertex");
   CollapseRecord rec;
   rec.u = u;
   rec.v = v;
@@ -427,7 +446,7 @@ CollapseRecord EditMesh::collapse(Index u, Index v, double alpha) {
   new_star.insert(new_star.end(), rec.moved_faces.begin(), rec.moved_faces.end());
   star_[u].swap(new_star);
   vertex_alive_[v] = 0;
-  pos_[u] = p;
+  if (!locked(u)) pos_[u] = p;  // p is u's position (alpha 0) but for the sign of a zero
   return rec;
 }
 

@@ -86,10 +86,13 @@ int keep_area_shares(EditMesh& mesh, const std::vector<Index>& labels,
     if (area_in[c] > area_in[ref]) ref = c;
   if (!(area[ref] > 0) || !(area_in[ref] > 0)) return 0;
   const double ref_ratio = area[ref] / area_in[ref];
+  std::vector<char> has_locked(n, 0);
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+    if (mesh.vertex_alive(v) && mesh.locked(v)) has_locked[static_cast<size_t>(labels[v])] = 1;
   std::vector<double> scale(n, 1.0);
   int moved = 0;
   for (size_t c = 0; c < n; ++c) {
-    if (c == ref || !(area[c] > 0) || !(area_in[c] > 0)) continue;
+    if (c == ref || has_locked[c] || !(area[c] > 0) || !(area_in[c] > 0)) continue;
     const double s = std::sqrt(ref_ratio * area_in[c] / area[c]);
     if (!std::isfinite(s)) continue;
     scale[c] = std::clamp(s, 1.0 / kMaxAreaScale, kMaxAreaScale);

@@ -36,8 +36,9 @@ constexpr double kMaxAreaScale = 2.0;
 /// as in the input; area_in: per component, the input's) is scaled about its area
 /// centroid so that its area over its input area equals that ratio of the component
 /// with the largest input area, which stays where it is; the scale is clamped to
-/// [1 / kMaxAreaScale, kMaxAreaScale], and a component of zero area is left alone.
-/// Returns the number of components moved.
+/// [1 / kMaxAreaScale, kMaxAreaScale], and a component of zero area or with a locked
+/// vertex (EditMesh::locked: it never moves) is left alone. Returns the number of
+/// components moved.
 int keep_area_shares(EditMesh& mesh, const std::vector<Index>& labels,
                      const std::vector<double>& area_in);
 

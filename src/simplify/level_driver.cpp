@@ -121,6 +121,7 @@ class LevelDriver {
         floor_(3 * plan.k),
         alive_(input.num_vertices()),
         partition_levels_(static_cast<int>(plan.levels.size()) - (plan.global_stage ? 1 : 0)) {
+    for (Index v : options.keep) mesh_.set_locked(v);
     global_options_.k = plan.global_k;
     if (plan.global_stage) global_options_.fast.cost_head = plan.levels.back().cost_head;
   }

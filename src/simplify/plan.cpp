@@ -49,6 +49,22 @@ void check_options(Index n, const SimplifyOptions& options) {
                          " partitions requested for a mesh of " + std::to_string(n) + " vertices");
 }
 
+/// ParameterError unless every SimplifyOptions::keep entry is a vertex of the input and
+/// the distinct ones are at most the target.
+void check_keep(Index n, Index target, const std::vector<Index>& keep) {
+  for (Index v : keep)
+    if (v < 0 || v >= n)
+      throw ParameterError("keep: vertex " + std::to_string(v) + " is out of range [0, " +
+                           std::to_string(n) + ")");
+  std::vector<Index> distinct = keep;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  if (static_cast<Index>(distinct.size()) > target)
+    throw ParameterError("keep: " + std::to_string(distinct.size()) +
+                         " vertices to keep, more than the target of " + std::to_string(target) +
+                         " vertices");
+}
+
 /// FastOptions::step_weight's automatic value on one partition (bench/results/
 /// quality-small.md: the one-partition cases against 0 and 1). Partitioned meshes use 0.
 constexpr double kOnePartitionStepWeight = 2.0;
@@ -211,6 +227,7 @@ SimplifyPlan plan_simplify(const Mesh& input, const SimplifyOptions& options) {
   check_input(input);
   check_options(plan.input_vertices, options);
   plan.target = resolve_target(plan.input_vertices, options);
+  check_keep(plan.input_vertices, plan.target, options.keep);
   plan.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   if (info.vertices_per_partition > 0) plan_levels(plan, options, info);
   return plan;

@@ -9,9 +9,11 @@
 #include "piece_engine.h"
 #include "progress.h"
 
+#include <Eigen/SparseCore>
 #include <chrono>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace specsimp {
 namespace {
@@ -21,14 +23,38 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-/// Sets reached_target and, when it was missed, the message saying why.
-void finish_result(SimplifyResult& result) {
+/// Sets reached_target and, when it was missed, the message saying why (`locks`: some
+/// vertices were kept, SimplifyOptions::keep).
+void finish_result(SimplifyResult& result, bool locks) {
   result.reached_target = result.mesh.num_vertices() == result.target_vertices;
   if (!result.reached_target)
     result.message = "stopped at " + std::to_string(result.mesh.num_vertices()) +
                      " vertices (target " + std::to_string(result.target_vertices) +
                      "): no legal collapse is left (boundary rule, link condition, normal "
-                     "flip, dihedral limit or input-surface fold refuses every remaining edge)";
+                     "flip, dihedral limit" +
+                     (locks ? ", input-surface fold or a kept vertex" : " or input-surface fold") +
+                     " refuses every remaining edge)";
+}
+
+/// SimplifyResult::kept: the output vertex of each kept input vertex, the row of P
+/// that is e_i. Asserts what the engines promise of a kept vertex: that row is e_i and
+/// the vertex is at its input position.
+std::vector<Index> kept_indices(const Mesh& input, const SimplifyResult& result,
+                                const std::vector<Index>& keep) {
+  std::vector<Index> kept;
+  if (keep.empty()) return kept;
+  kept.reserve(keep.size());
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = result.P;
+  for (Index i : keep) {
+    // Every column of P lies in one row, with weight 1 when the vertex was kept.
+    Index row = -1;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(result.P, i); it; ++it)
+      if (it.value() == 1.0) row = static_cast<Index>(it.row());
+    SPECSIMP_ASSERT(row >= 0 && rows.row(row).nonZeros() == 1, "a kept vertex was merged");
+    SPECSIMP_ASSERT(result.mesh.V.row(row) == input.V.row(i), "a kept vertex was moved");
+    kept.push_back(row);
+  }
+  return kept;
 }
 
 /// The per-piece engine of a plan of the thesis's method.
@@ -70,7 +96,8 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
                          t_start, result);
       break;
   }
-  finish_result(result);
+  finish_result(result, !options.keep.empty());
+  result.kept = kept_indices(input, result, options.keep);
   result.seconds_total = seconds_since(t_start);
   reporter.set_level(0, 0);
   reporter.complete();

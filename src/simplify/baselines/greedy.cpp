@@ -28,12 +28,14 @@ constexpr double kMidpoint = 0.5;
 /// stale entries are recognised on pop and skipped. After a collapse at u every edge
 /// at u's closed one-ring is re-scored. When the heap runs dry before the target, all
 /// edges are re-scored once more (legality may have changed farther away); the loop
-/// stops when a full sweep finds no legal collapse.
+/// stops when a full sweep finds no legal collapse. Collapses are at the midpoint, but
+/// an edge with a locked end keeps that end in place (EditMesh::orient_for_locks()).
 class GreedyCollapser {
  public:
   struct Entry {
     double cost;
     Index u, v;
+    double alpha;
     std::uint32_t su, sv;
     bool operator<(const Entry& o) const {  // min-heap on (cost, u, v): deterministic
       if (cost != o.cost) return cost > o.cost;
@@ -52,7 +54,7 @@ class GreedyCollapser {
     push_legality_.check_input_surface = false;
   }
 
-  /// cost(u, v): score of collapsing edge (u, v) to its midpoint (u survives).
+  /// cost(u, v, alpha): score of collapsing v into u at alpha (u survives).
   /// committed(record): called after each collapse, before re-scoring.
   /// Returns the number of collapses done.
   template <class Cost, class Committed>
@@ -71,8 +73,8 @@ class GreedyCollapser {
       if (!mesh_.vertex_alive(e.u) || !mesh_.vertex_alive(e.v) || stamp_[e.u] != e.su ||
           stamp_[e.v] != e.sv)
         continue;
-      if (mesh_.check_collapse(e.u, e.v, kMidpoint, legality_) != CollapseCheck::Legal) continue;
-      const CollapseRecord record = mesh_.collapse(e.u, e.v, kMidpoint);
+      if (mesh_.check_collapse(e.u, e.v, e.alpha, legality_) != CollapseCheck::Legal) continue;
+      const CollapseRecord record = mesh_.collapse(e.u, e.v, e.alpha);
       tracker_.apply(record);
       committed(record);
       ++done;
@@ -109,11 +111,12 @@ class GreedyCollapser {
 
   template <class Cost>
   void push(Index a, Index b, Cost& cost) {
-    const Index u = std::min(a, b), v = std::max(a, b);
-    if (check_on_push_ &&
-        mesh_.check_collapse(u, v, kMidpoint, push_legality_) != CollapseCheck::Legal)
+    Index u = std::min(a, b), v = std::max(a, b);
+    double alpha = kMidpoint;
+    if (!mesh_.orient_for_locks(u, v, alpha)) return;
+    if (check_on_push_ && mesh_.check_collapse(u, v, alpha, push_legality_) != CollapseCheck::Legal)
       return;
-    heap_.push({cost(u, v), u, v, stamp_[u], stamp_[v]});
+    heap_.push({cost(u, v, alpha), u, v, alpha, stamp_[u], stamp_[v]});
   }
 
   EditMesh& mesh_;
@@ -139,13 +142,13 @@ class LowpassCost {
       : mesh_(mesh), F_(std::move(F)), Z_(std::move(Z)),
         fu_(F_.cols()), zu_(F_.cols()), lf_(F_.cols()) {}
 
-  /// Residual after collapsing v into u at the midpoint, over u and its new ring.
-  /// Scored on a trial collapse that is undone before returning.
-  double operator()(Index u, Index v) {
+  /// Residual after collapsing v into u at alpha, over u and its new ring. Scored on a
+  /// trial collapse that is undone before returning.
+  double operator()(Index u, Index v, double alpha) {
     merged_ = u;
-    fu_ = kMidpoint * (F_.row(u) + F_.row(v)).transpose();
-    zu_ = kMidpoint * (Z_.row(u) + Z_.row(v)).transpose();
-    const CollapseRecord trial = mesh_.collapse(u, v, kMidpoint);
+    fu_ = ((1.0 - alpha) * F_.row(u) + alpha * F_.row(v)).transpose();
+    zu_ = ((1.0 - alpha) * Z_.row(u) + alpha * Z_.row(v)).transpose();
+    const CollapseRecord trial = mesh_.collapse(u, v, alpha);
     double cost = residual(u);
     for (Index w : mesh_.neighbors(u)) cost += residual(w);
     mesh_.undo(trial);
@@ -207,12 +210,13 @@ void simplify_uniform(const Mesh& input, Index target, const SimplifyOptions& op
                       ProgressReporter& reporter, SimplifyResult& result) {
   const auto t0 = Clock::now();
   EditMesh mesh(input);
+  for (Index v : options.keep) mesh.set_locked(v);
   ProjectionTracker tracker(input.num_vertices());
   GreedyCollapser greedy(mesh, tracker, options.legality, /*check_on_push=*/false);
   ProgressEvery progress(reporter, input.num_vertices());
   greedy.run(
       input.num_vertices() - target,
-      [&](Index u, Index v) { return (mesh.position(u) - mesh.position(v)).squaredNorm(); },
+      [&](Index u, Index v, double) { return (mesh.position(u) - mesh.position(v)).squaredNorm(); },
       [&](const CollapseRecord&) { progress.step(); });
   finish(mesh, tracker, result);
   result.seconds_simplify = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -231,12 +235,13 @@ void simplify_lowpass(const Mesh& input, Index target, const SimplifyOptions& op
   Eigen::MatrixXd Z = eig.vectors * eig.values.asDiagonal();
 
   EditMesh mesh(input);
+  for (Index v : options.keep) mesh.set_locked(v);
   ProjectionTracker tracker(input.num_vertices());
   LowpassCost cost(mesh, eig.vectors, std::move(Z));
   GreedyCollapser greedy(mesh, tracker, options.legality, /*check_on_push=*/true);
   ProgressEvery progress(reporter, input.num_vertices());
   greedy.run(
-      input.num_vertices() - target, [&](Index u, Index v) { return cost(u, v); },
+      input.num_vertices() - target, [&](Index u, Index v, double alpha) { return cost(u, v, alpha); },
       [&](const CollapseRecord& r) {
         cost.apply(r);
         progress.step();

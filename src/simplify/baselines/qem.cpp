@@ -3,8 +3,9 @@
 // projection P tracked through its collapses.
 #include "baselines.h"
 
-#include <specsimp/input_surface.h>
 #include <specsimp/edit_mesh.h>
+#include <specsimp/errors.h>
+#include <specsimp/input_surface.h>
 
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
@@ -15,6 +16,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
+#include <vector>
 
 namespace specsimp::detail {
 namespace {
@@ -26,13 +29,23 @@ namespace SMS = CGAL::Surface_mesh_simplification;
 
 Eigen::Vector3d to_eigen(const Kernel::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 
+/// Locked vertices (SimplifyOptions::keep) by CGAL vertex: the vertex that holds a kept
+/// input vertex's position and row of P. CGAL chooses which end of an edge survives, so
+/// a kept vertex may live on in its neighbour, which takes its place exactly.
+struct Locks {
+  std::vector<char> locked;  ///< per CGAL vertex (empty: none)
+  bool operator()(VertexIndex v) const { return !locked.empty() && locked[v.idx()] != 0; }
+};
+
 /// Records every collapse in the projection tracker. The merged vertex is placed at the
 /// quadric optimum, in general off the edge; its P row takes the weights of the point
 /// of the edge closest to it (u' = (1 - alpha) u + alpha v, alpha clamped to [0, 1]).
+/// A collapse at a locked end (LockedPlacement) takes that end's row as it is.
 struct TrackingVisitor : SMS::Edge_collapse_visitor_base<SurfaceMesh> {
   SurfaceMesh* sm = nullptr;
   ProjectionTracker* tracker = nullptr;
   ProgressEvery* progress = nullptr;
+  Locks* locks = nullptr;
 
   template <class Profile>
   void OnCollapsed(const Profile& profile, VertexIndex kept) {
@@ -46,9 +59,37 @@ struct TrackingVisitor : SMS::Edge_collapse_visitor_base<SurfaceMesh> {
     record.u = static_cast<Index>(kept.idx());
     record.v = static_cast<Index>(gone.idx());
     record.alpha = len2 > 0 ? std::clamp((p - a).dot(b - a) / len2, 0.0, 1.0) : 0.5;
+    if ((*locks)(kept)) record.alpha = 0.0;
+    if ((*locks)(gone)) {
+      record.alpha = 1.0;  // kept took gone's place: its row becomes gone's
+      locks->locked[kept.idx()] = 1;
+    }
     tracker->apply(record);
     progress->step();
   }
+};
+
+/// The quadric placement, but at the locked end of an edge with one (none with two: the
+/// edge is not collapsed), so that a kept vertex never moves; the quadric cost is then
+/// that of this placement.
+template <class Placement>
+class LockedPlacement {
+ public:
+  LockedPlacement(const Placement& placement, const Locks& locks)
+      : placement_(placement), locks_(locks) {}
+
+  template <class Profile>
+  boost::optional<typename Profile::Point> operator()(const Profile& profile) const {
+    const bool l0 = locks_(profile.v0()), l1 = locks_(profile.v1());
+    if (l0 && l1) return boost::none;
+    if (l0) return profile.p0();
+    if (l1) return profile.p1();
+    return placement_(profile);
+  }
+
+ private:
+  Placement placement_;
+  const Locks& locks_;
 };
 
 /// CGAL's bounded normal change, then legality rule 5 (LegalityOptions::
@@ -85,6 +126,19 @@ class SurfaceFilter {
   double min_cosine_;
 };
 
+/// CGAL collapses the edges of zero length first, without asking for a placement:
+/// ParameterError when one joins two kept vertices (the two would become one).
+void refuse_coincident_kept(const SurfaceMesh& sm, const Locks& locks) {
+  for (auto e : sm.edges()) {
+    const VertexIndex a = sm.vertex(e, 0), b = sm.vertex(e, 1);
+    if (locks(a) && locks(b) && sm.point(a) == sm.point(b))
+      throw ParameterError("keep: vertices " + std::to_string(a.idx()) + " and " +
+                           std::to_string(b.idx()) +
+                           " share an edge and a position, and the qem method collapses such "
+                           "an edge first; keep one of them");
+  }
+}
+
 }  // namespace
 
 void simplify_qem(const Mesh& input, Index target, const SimplifyOptions& options,
@@ -98,19 +152,26 @@ void simplify_qem(const Mesh& input, Index target, const SimplifyOptions& option
   for (Index f = 0; f < input.num_faces(); ++f)
     sm.add_face(vs[input.F(f, 0)], vs[input.F(f, 1)], vs[input.F(f, 2)]);
 
+  Locks locks;
+  if (!options.keep.empty()) {
+    locks.locked.assign(static_cast<size_t>(input.num_vertices()), 0);
+    for (Index v : options.keep) locks.locked[static_cast<size_t>(v)] = 1;
+    refuse_coincident_kept(sm, locks);
+  }
   ProjectionTracker tracker(input.num_vertices());
   ProgressEvery progress(reporter, input.num_vertices());
   TrackingVisitor visitor;
   visitor.sm = &sm;
   visitor.tracker = &tracker;
   visitor.progress = &progress;
+  visitor.locks = &locks;
   SMS::GarlandHeckbert_plane_policies<SurfaceMesh, Kernel> gh(sm);
   const auto stop = [&](const auto&, const auto&, std::size_t, std::size_t) {
     return static_cast<Index>(sm.number_of_vertices()) <= target;
   };
-  const auto params = CGAL::parameters::get_cost(gh.get_cost())
-                          .get_placement(gh.get_placement())
-                          .visitor(visitor);
+  const LockedPlacement placement(gh.get_placement(), locks);
+  const auto params =
+      CGAL::parameters::get_cost(gh.get_cost()).get_placement(placement).visitor(visitor);
   if (options.legality.check_input_surface) {
     const InputSurface surface(input);
     SMS::edge_collapse(

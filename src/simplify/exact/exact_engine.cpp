@@ -22,9 +22,11 @@
 namespace specsimp::detail {
 namespace {
 
+/// A scored collapse: v into u at alpha (the midpoint, or 0 with a locked u).
 struct Candidate {
   double cost;
   Index u, v;
+  double alpha;
   bool operator<(const Candidate& o) const {
     return std::tie(cost, u, v) < std::tie(o.cost, o.u, o.v);
   }
@@ -56,7 +58,7 @@ class ExactPiece {
       }
       std::sort(all.begin(), all.end());
       std::vector<Candidate> best(all.begin(), all.begin() + std::min<size_t>(all.size(), n));
-      commit(best[0].u, best[0].v);
+      commit(best[0]);
       best.erase(best.begin());
       // x similar collapses among the best n, re-scored each time (§3.1.3).
       for (int i = 0; i < x && work.done < work.budget && work.alive > work.floor; ++i) {
@@ -65,7 +67,7 @@ class ExactPiece {
         std::vector<Candidate> rescored = score(pairs);
         if (rescored.empty()) break;
         const Candidate pick = *std::min_element(rescored.begin(), rescored.end());
-        commit(pick.u, pick.v);
+        commit(pick);
         best.erase(
             std::remove_if(best.begin(), best.end(),
                            [&](const Candidate& c) { return c.u == pick.u && c.v == pick.v; }),
@@ -89,25 +91,28 @@ class ExactPiece {
     return result;
   }
 
-  /// Trial collapse of each legal edge, scored against Lambda_in, then undone.
+  /// Trial collapse of each legal edge, scored against Lambda_in, then undone. At the
+  /// midpoint; an edge with a locked end keeps that end in place.
   std::vector<Candidate> score(const std::vector<std::pair<Index, Index>>& pairs) {
     std::vector<Candidate> out;
     out.reserve(pairs.size());
-    for (const auto& [u, v] : pairs) {
+    for (auto [u, v] : pairs) {
       if (work_->stopped()) return {};
       if (!mesh_.vertex_alive(u) || !mesh_.vertex_alive(v)) continue;
-      if (mesh_.check_collapse(u, v, 0.5, options_.legality) != CollapseCheck::Legal) continue;
-      const CollapseRecord rec = mesh_.collapse(u, v, 0.5);
+      double alpha = 0.5;
+      if (!mesh_.orient_for_locks(u, v, alpha)) continue;
+      if (mesh_.check_collapse(u, v, alpha, options_.legality) != CollapseCheck::Legal) continue;
+      const CollapseRecord rec = mesh_.collapse(u, v, alpha);
       const Eigen::VectorXd lambda_out = spectrum();
       mesh_.undo(rec);
       const double cost = spectral_cost(options_.cost, work_->lambda_in, lambda_out);
-      out.push_back({cost, u, v});
+      out.push_back({cost, u, v, alpha});
     }
     return out;
   }
 
-  void commit(Index u, Index v) {
-    const CollapseRecord rec = mesh_.collapse(u, v, 0.5);
+  void commit(const Candidate& c) {
+    const CollapseRecord rec = mesh_.collapse(c.u, c.v, c.alpha);
     tracker_.apply(rec);
     work_->count_collapse();
   }

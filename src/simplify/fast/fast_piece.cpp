@@ -256,10 +256,12 @@ class FastPiece {
   }
 
   /// Legality and estimated eigenvalue shifts of every placement of edge (u < v);
-  /// with_correction false: first order only (screening). Reads the mesh only, so
-  /// candidates can be estimated in parallel.
+  /// with_correction false: first order only (screening). An edge whose v is locked is
+  /// estimated as (v, u): the locked end survives, at placement 0 only. Reads the mesh
+  /// only, so candidates can be estimated in parallel.
   void estimate_candidate(Index u, Index v, Candidate& c, Scratch& sc, bool with_correction) const {
     sc.topo_valid = false;  // the mesh may have changed since the last candidate
+    if (mesh_.locked(v)) std::swap(u, v);
     c.u = u;
     c.v = v;
     const Eigen::Index k = basis_.k();
@@ -286,6 +288,7 @@ class FastPiece {
     for (double a : alphas)
       if (only < 0) only = estimator_.changed_end(u, v, a);
     for (size_t j = 0; j < alphas.size(); ++j) {
+      if (!mesh_.locks_allow(u, v, alphas[j])) continue;  // screening checks nothing else
       if (only >= 0 && estimator_.changed_end(u, v, alphas[j]) != only) continue;
       if (check && mesh_.check_placement(u, v, alphas[j], cheap_legality_) != CollapseCheck::Legal)
         continue;
