@@ -107,6 +107,8 @@ struct SimplifyArgs {
   std::string out_dir;        ///< --out DIR: many meshes, each into DIR
   std::string output_format;  ///< --format obj|off|ply with --out ("": the input's)
   std::string report_html;    ///< --report-html FILE (report_html.h)
+  std::string keep;           ///< --keep FILE: vertices of the input to keep (one mesh)
+  std::string keep_out;       ///< --keep-out FILE: their output indices
   /// The job: the simplification's options (set from the library's option table), the
   /// evaluation's k; the rest is set by run_simplify().
   SimplifyJobOptions job;
@@ -121,8 +123,9 @@ struct SimplifyArgs {
 /// Registers `simplify` on the app (the check that --target or --ratio is given is
 /// main()'s, after parsing).
 CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args);
-/// Simplifies, evaluates and writes the mesh, --P, --report and --report-html, all or
-/// none. Returns 0, or 3 when the target was not reached. With --out: run_simplify_many().
+/// Simplifies, evaluates and writes the mesh, --P, --report, --report-html and
+/// --keep-out, all or none. Returns 0, or 3 when the target was not reached. With --out:
+/// run_simplify_many().
 int run_simplify(SimplifyArgs& args);
 /// `simplify IN... --out DIR`: every mesh (directories, globs and @list files expanded)
 /// into DIR/NAME.EXT with DIR/NAME.mtx and DIR/NAME.json, each all or none, large inputs

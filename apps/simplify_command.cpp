@@ -22,6 +22,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -232,12 +233,13 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
   auto* output_opt =
       simp_cmd->add_option("-o,--output", args.output, "Output mesh (.obj .off .ply)")
           ->group(essentials);
-  simp_cmd
-      ->add_option("--out", args.out_dir,
+  auto* out_opt =
+      simp_cmd
+          ->add_option("--out", args.out_dir,
                    "Many meshes: write each into this directory (NAME.EXT, NAME.mtx, NAME.json) "
-                   "and a summary (summary.md, summary.json)")
-      ->excludes(output_opt)
-      ->group(essentials);
+                       "and a summary (summary.md, summary.json)")
+          ->excludes(output_opt)
+          ->group(essentials);
   simp_cmd
       ->add_option("--format", args.output_format,
                    "With --out: the meshes' format (default: the input's; .stl as .ply)")
@@ -249,6 +251,14 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
     add_table_option(simp_cmd, spec, options);
   }
   simp_cmd->get_option("--target")->excludes(simp_cmd->get_option("--ratio"));
+  auto* keep_opt =
+      simp_cmd
+          ->add_option("--keep", args.keep,
+                       "Vertices to keep (landmarks), never removed nor moved: a file of "
+                       "0-based vertex indices of the input, one a line, '#' comments")
+          ->check(CLI::ExistingFile)
+          ->excludes(out_opt)
+          ->group(essentials);
 
   simp_cmd->add_option("--P", args.P, "Write the projection P (Matrix Market .mtx)")
       ->default_str("")
@@ -260,6 +270,12 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
       ->add_option("--report-html", args.report_html,
                    "Write an interactive HTML report: input and output side by side")
       ->default_str("")
+      ->group(output);
+  simp_cmd
+      ->add_option("--keep-out", args.keep_out,
+                   "Write the output index of each --keep vertex, one a line, in their order")
+      ->default_str("")
+      ->needs(keep_opt)
       ->group(output);
   simp_cmd
       ->add_flag("--overwrite", args.overwrite,
@@ -297,6 +313,33 @@ void write_outputs_atomic(const std::vector<FileContents>& files) {
   write_files_atomic(files);
 }
 
+namespace {
+
+/// `--keep FILE`: one vertex index a line, blank lines and '#' comments allowed;
+/// ParameterError naming the file and the line for anything else.
+std::vector<Index> read_keep_file(const std::string& path) {
+  std::vector<Index> keep;
+  for (const auto& [number, text] : list_file_lines(path, "the vertices to keep")) {
+    Index v = -1;
+    const char* end = text.data() + text.size();
+    const auto [last, error] = std::from_chars(text.data(), end, v);
+    if (error != std::errc() || last != end || v < 0)
+      throw ParameterError("--keep " + path + ": line " + std::to_string(number) + ": '" + text +
+                           "' is not a vertex index (an integer from 0)");
+    keep.push_back(v);
+  }
+  return keep;
+}
+
+/// `--keep-out FILE`'s content: SimplifyResult::kept, one a line.
+std::string kept_file_contents(const std::vector<Index>& kept) {
+  std::string text;
+  for (Index v : kept) text += std::to_string(v) + "\n";
+  return text;
+}
+
+}  // namespace
+
 int run_simplify(SimplifyArgs& args) {
   if (!args.out_dir.empty()) return run_simplify_many(args);
   if (args.output.empty()) throw ParameterError("give -o OUT (one mesh) or --out DIR (many)");
@@ -312,13 +355,17 @@ int run_simplify(SimplifyArgs& args) {
   if (!args.report.empty()) check_writable(args.report, {".json"}, "--report", "the report");
   if (!args.report_html.empty())
     check_writable(args.report_html, {".html"}, "--report-html", "the HTML report");
+  if (!args.keep_out.empty())
+    check_writable(args.keep_out, {}, "--keep-out", "the kept vertices' indices");
   const std::pair<const char*, const std::string*> outputs_given[] = {
       {"-o", &args.output},
       {"--P", &args.P},
       {"--report", &args.report},
-      {"--report-html", &args.report_html}};
+      {"--report-html", &args.report_html},
+      {"--keep-out", &args.keep_out}};
   for (const auto& [option, path] : outputs_given)
     if (!path->empty()) check_not_input(args.input, *path, option, args.overwrite);
+  if (!args.keep.empty()) options.keep = read_keep_file(args.keep);
   options.threads = specsimp::cli::capped_threads(options.threads, args.quiet);
 
   ProgressLine line(!args.quiet, t0);
@@ -355,6 +402,10 @@ int run_simplify(SimplifyArgs& args) {
   if (!args.P.empty()) {
     outputs.push_back({args.P, matrix_market_contents(args.P, r.P)});
     written.push_back({args.P, "the projection P"});
+  }
+  if (!args.keep_out.empty()) {
+    outputs.push_back({args.keep_out, kept_file_contents(r.kept)});
+    written.push_back({args.keep_out, "the kept vertices' indices"});
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

@@ -18,7 +18,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <new>
@@ -51,15 +50,7 @@ bool is_mesh_file(const fs::path& p) {
 void expand_input(const std::string& arg, std::vector<std::string>& out) {
   if (!arg.empty() && arg[0] == '@') {
     const fs::path list = arg.substr(1);
-    std::ifstream in(list);
-    if (!in) throw InputError(printable(list.string()) + ": cannot read the list of meshes");
-    for (std::string line; std::getline(in, line);) {
-      line = line.substr(0, line.find('#'));
-      while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back())))
-        line.pop_back();
-      while (!line.empty() && std::isspace(static_cast<unsigned char>(line.front())))
-        line.erase(0, 1);
-      if (line.empty()) continue;
+    for (const auto& [number, line] : list_file_lines(list.string(), "the list of meshes")) {
       const fs::path p = fs::path(line).is_absolute() ? fs::path(line) : list.parent_path() / line;
       out.push_back(p.lexically_normal().string());
     }

@@ -24,6 +24,10 @@ namespace specsimp {
 inline constexpr int kMaxEvalK = 2000;
 
 struct SimplifyJobOptions {
+  /// The simplification's options. Its `keep` names vertices of the source the user
+  /// knows (the file when prepare.source_to_mesh is given, otherwise the mesh given to
+  /// run_simplify_job()); the job maps them onto the prepared mesh (ParameterError for an
+  /// index out of range or of a vertex the reader or the repairs dropped).
   SimplifyOptions simplify;
   /// prepare_mesh()'s options: the repairs, and how messages name the input.
   PrepareOptions prepare;
@@ -49,7 +53,7 @@ struct SimplifyJobOptions {
 struct SimplifyJobResult {
   Mesh input;               ///< the input as simplified: after prepare_mesh()
   Preparation preparation;  ///< what prepare_mesh() changed (changes: "" for none)
-  SimplifyResult result;    ///< the output mesh, P (#output by #input), the levels
+  SimplifyResult result;    ///< the output mesh, P (#output by #input), the levels, kept
   std::optional<SpectralEvaluation> evaluation;  ///< with `evaluate`
   /// The input's unit-area eigenpairs of the evaluation (eval_k + 1), when they were
   /// computed on a spare core while the simplification ran (a core to spare, an input of
@@ -73,8 +77,9 @@ struct ReportContext {
 
 /// The `simplify --report` JSON document (2-space indent): "parameters" (what ran, the
 /// defaults resolved), "options" (every option the method reads, as given: null when
-/// automatic), "plan", "levels", "seconds" and, with an evaluation, "metrics"
-/// (evaluation_json()'s metrics).
+/// automatic), "plan", "kept" (a pair [index as given, output index] per
+/// SimplifyOptions::keep entry, in their order), "levels", "seconds" and, with an
+/// evaluation, "metrics" (evaluation_json()'s metrics).
 std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJobOptions& options,
                                  const ReportContext& context);
 

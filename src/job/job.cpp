@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <string>
+#include <vector>
 
 namespace specsimp {
 namespace {
@@ -17,6 +18,31 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// SimplifyOptions::keep as indices of the prepared mesh: each index of the source (the
+/// file when prepare.source_to_mesh is given, the mesh as given otherwise) through
+/// source_to_mesh and the repairs' old_to_new. ParameterError for an index out of range
+/// or of a vertex the reader or the repairs dropped.
+std::vector<Index> prepared_keep(const std::vector<Index>& keep, const PrepareOptions& prepare,
+                                 const RepairReport& repair) {
+  const std::vector<Index>& source = prepare.source_to_mesh;
+  const Index n = static_cast<Index>(source.empty() ? repair.old_to_new.size() : source.size());
+  std::vector<Index> mapped;
+  mapped.reserve(keep.size());
+  for (Index v : keep) {
+    if (v < 0 || v >= n)
+      throw ParameterError("keep: vertex " + std::to_string(v) + " is out of range [0, " +
+                           std::to_string(n) + ")");
+    const Index m = source.empty() ? v : source[static_cast<size_t>(v)];
+    const Index p = m < 0 ? -1 : repair.old_to_new[static_cast<size_t>(m)];
+    if (p < 0)
+      throw ParameterError("keep: vertex " + std::to_string(v) +
+                           " is in no face of the mesh simplified (unreferenced, or removed by "
+                           "the repairs)");
+    mapped.push_back(p);
+  }
+  return mapped;
 }
 
 }  // namespace
@@ -36,6 +62,8 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
   job.preparation = prepare_mesh(input, options.prepare);
   job.seconds_prepare = seconds_since(t0);
   if (options.warn && !job.preparation.changes.empty()) options.warn(job.preparation.changes);
+  SimplifyOptions simplify_options = options.simplify;  // keep: of the prepared mesh
+  simplify_options.keep = prepared_keep(options.simplify.keep, options.prepare, job.preparation.repair);
   const Index target = resolve_target(input.num_vertices(), options.simplify);
   // The evaluation (and a page drawing the input's eigenvectors) takes these eigenpairs
   // of the input: computed on a spare core while the simplification runs, when worth it.
@@ -44,7 +72,7 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
       (options.evaluate || options.early_input_eigenpairs) &&
           detail::EarlyEigenpairs::worth(input, target, eval_k, options.simplify.threads));
   phase("simplifying");
-  job.result = simplify(input, options.simplify);
+  job.result = simplify(input, simplify_options);
 
   const auto te = Clock::now();
   if (options.evaluate) {

@@ -125,6 +125,8 @@ std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJob
   json given = json::object();  // every option the method reads, as given (null: automatic)
   for (const OptionSpec& s : simplify_option_table())
     if (s.used_by(o.method)) given[s.key] = option_json(s.get(o));
+  json kept = json::array();  // [index as given, output index] per SimplifyOptions::keep entry
+  for (size_t i = 0; i < o.keep.size() && i < r.kept.size(); ++i) kept.push_back({o.keep[i], r.kept[i]});
   const RepairOptions& repair = options.prepare.repair;
   auto file = [](const std::string& name) { return name.empty() ? json(nullptr) : json(name); };
   json j = {{"input", file(context.input)},
@@ -147,6 +149,7 @@ std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJob
             {"output_faces", r.mesh.num_faces()},
             {"reached_target", r.reached_target},
             {"message", r.message},
+            {"kept", kept},
             {"levels", levels},
             {"eigensolves", r.eigensolves},
             {"seconds",
