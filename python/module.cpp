@@ -199,15 +199,18 @@ void set_progress(SimplifyOptions& options, const py::object& callable) {
 }
 
 /// run_simplify_job() as `specsimp simplify` runs it (the input prepared with the
-/// automatic repairs and refusals, the evaluation unless `evaluate` is false, the report).
-/// Returns (V, F, P parts, report JSON text, warning text, old_to_new, input V, input F).
+/// automatic repairs and refusals, the evaluation unless `evaluate` is false, the report),
+/// keeping the vertices `keep` of V. Returns (V, F, P parts, report JSON text, warning
+/// text, old_to_new, input V, input F, kept).
 py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& opts,
-                      const py::object& progress, bool split_non_manifold,
-                      const std::string& nonorientable, bool evaluate, int eval_k) {
+                      const std::vector<Index>& keep, const py::object& progress,
+                      bool split_non_manifold, const std::string& nonorientable, bool evaluate,
+                      int eval_k) {
   const auto t0 = Clock::now();
   Mesh input = to_mesh(V, F);
   SimplifyJobOptions job;
   job.simplify = options_from(opts);
+  job.simplify.keep = keep;
   set_progress(job.simplify, progress);
   job.evaluate = evaluate;
   job.eval_k = eval_k;
@@ -229,7 +232,7 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
   return py::make_tuple(vertices_array(r.result.mesh.V), faces_array(r.result.mesh.F),
                         csr_parts(r.result.P), report, r.preparation.changes,
                         index_array(r.preparation.repair.old_to_new), vertices_array(r.input.V),
-                        faces_array(r.input.F));
+                        faces_array(r.input.F), index_array(r.result.kept));
 }
 
 py::tuple laplacian_py(const py::array& V, const py::array& F, bool unit_area) {

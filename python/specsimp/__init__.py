@@ -145,11 +145,14 @@ class Result:
             makes too (identical to the given arrays for a clean mesh); P's columns
             are its vertices
     old_to_new  int32, given vertex -> input_V vertex (-1: removed by the repairs)
+    kept    int32, the output index (row of V and of P) of each vertex of keep=, in the
+            order given (empty without keep=); V[kept[i]] is the given V[keep[i]]
     """
 
-    def __init__(self, V, F, P, report, input_V, input_F, old_to_new):
+    def __init__(self, V, F, P, report, input_V, input_F, old_to_new, kept):
         self.V, self.F, self.P, self.report = V, F, P, report
         self.input_V, self.input_F, self.old_to_new = input_V, input_F, old_to_new
+        self.kept = kept
 
     def __repr__(self):
         return (f"specsimp.Result({self.input_V.shape[0]} -> {self.V.shape[0]} vertices, "
@@ -221,8 +224,27 @@ def _option_value(spec, value):
     return _checked_type(name, value, int if kind == "integer" else float)
 
 
+def _keep_indices(keep, num_vertices):
+    """simplify()'s keep= as a list of vertex indices of V (ParameterError otherwise)."""
+    if keep is None:
+        return []
+    try:
+        arr = np.asarray(keep)
+    except (ValueError, TypeError):
+        arr = None
+    if arr is not None and arr.ndim == 1 and arr.size == 0:
+        return []
+    if arr is None or arr.ndim != 1 or arr.dtype.kind not in "iu":
+        raise ParameterError(f"keep: expected a sequence of integer vertex indices, got {keep!r}")
+    outside = (arr < 0) | (arr >= num_vertices)
+    if outside.any():  # as the library says it
+        raise ParameterError(f"keep: vertex {int(arr[outside][0])} is out of range "
+                             f"[0, {num_vertices})")
+    return [int(v) for v in arr]
+
+
 def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None, *,
-             split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
+             keep=None, split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
              progress=None, **options):
     """Simplifies (V, F) to `target` vertices (or `ratio` of them), preserving the
     Laplace-Beltrami spectrum; returns a Result (.V, .F, .P, .report).
@@ -238,6 +260,11 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     exits 3) the result is returned with a UserWarning saying how far it got and why
     (report["reached_target"] is False, report["message"] the reason).
 
+    keep: vertex indices of V (array_like of integers; `--keep FILE` of the CLI) that
+    survive, never removed nor moved (their rows of P are their own columns' unit
+    vectors); Result.kept gives their indices in the output, in the order given. An
+    index given twice is kept once; more vertices than the target is a ParameterError.
+
     The other keywords are the library's simplify options (specsimp.OPTIONS, listed
     below): each takes a value of its type in its range (ParameterError otherwise);
     None leaves an option marked automatic to the library, which chooses it per mesh
@@ -251,6 +278,7 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     modified). The evaluation (evaluate=True) is not interruptible.
     """
     V, F = _arrays.mesh(V, F)
+    keep = _keep_indices(keep, V.shape[0])
     if (target is None) == (ratio is None):
         raise ParameterError("give target or ratio (one of them)")
     if progress is not None and not callable(progress):
@@ -270,15 +298,15 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     eval_k = _check_range("eval_k", eval_k, 1, _specsimp.max_eval_k)
     split_nonmanifold = bool(split_nonmanifold)
     nonorientable = _nonorientable(nonorientable, split_nonmanifold)
-    (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin) = _specsimp.simplify(
-        V, F, opts, progress, split_nonmanifold, nonorientable, evaluate, eval_k)
+    (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin, kept) = _specsimp.simplify(
+        V, F, opts, keep, progress, split_nonmanifold, nonorientable, evaluate, eval_k)
     if changes:
         warnings.warn(f"specsimp: mesh: {changes}", stacklevel=2)
     report = json.loads(report)
     if not report["reached_target"]:  # the CLI's exit status 3
         warnings.warn(f"specsimp: target not reached: {report['message']}", UserWarning,
                       stacklevel=2)
-    return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new)
+    return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new, kept)
 
 
 def _options_doc():
@@ -289,8 +317,8 @@ def _options_doc():
     params += [P(key, P.POSITIONAL_OR_KEYWORD,
                  default=_OPTION[key]["default"] if key in ("method",) else None)
                for key in _POSITIONAL]
-    job = dict(split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
-               progress=None)
+    job = dict(keep=None, split_nonmanifold=False, nonorientable=None, eval_k=100,
+               evaluate=True, progress=None)
     params += [P(key, P.KEYWORD_ONLY, default=value) for key, value in job.items()]
     params += [P(o["key"], P.KEYWORD_ONLY, default=o["default"])
                for o in OPTIONS if o["key"] not in _POSITIONAL]

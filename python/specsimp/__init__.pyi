@@ -38,6 +38,7 @@ class Result:
     input_V: _F64
     input_F: _I32
     old_to_new: _I32
+    kept: _I32
 
 OPTIONS: Tuple[Dict[str, Any], ...]
 
@@ -50,6 +51,7 @@ def simplify(
     k: Optional[int] = ...,
     threads: Optional[int] = ...,
     *,
+    keep: Optional[_Array] = ...,
     partitions: Optional[int] = ...,
     vertices_per_partition: Optional[int] = ...,
     similar: int = ...,
