@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli_run.h"
 #include "test_meshes.h"
@@ -24,6 +26,7 @@ namespace {
 
 using specsimp::test::CliRun;
 using specsimp::test::count_lines;
+using specsimp::test::slurp;
 CliRun run(const std::string& args) { return specsimp::test::run_cli(args); }
 
 std::string data(const std::string& name) { return specsimp::test::data_path(name); }
@@ -571,4 +574,74 @@ TEST(Cli, EvaluationIsTheSameWithTheInputsEigenpairsComputedDuringTheRun) {
     EXPECT_EQ(err, metrics[1]["hks_diag_err"][i].at("err").get<double>());
   }
   EXPECT_GT(metrics[0]["CL"].get<double>(), 0.0);
+}
+
+TEST(Cli, KeepFileKeepsItsVerticesAndNamesTheirOutputIndices) {
+  // A file with comments and blank lines; the mesh has an unreferenced vertex first (the
+  // reader drops it), so the file's indices are not the mesh's.
+  const fs::path dir = test_dir("keep");
+  const specsimp::Mesh sphere = specsimp::read_mesh(data("sphere.obj"));  // 642 vertices
+  const std::string in = (dir / "in.obj").string();
+  {
+    std::ofstream obj(in);
+    obj.precision(17);
+    obj << "v 9 9 9\n";
+    for (Eigen::Index v = 0; v < sphere.V.rows(); ++v)
+      obj << "v " << sphere.V(v, 0) << " " << sphere.V(v, 1) << " " << sphere.V(v, 2) << "\n";
+    for (Eigen::Index f = 0; f < sphere.F.rows(); ++f)
+      obj << "f " << sphere.F(f, 0) + 2 << " " << sphere.F(f, 1) + 2 << " " << sphere.F(f, 2) + 2
+          << "\n";
+  }
+  const std::string keep = (dir / "keep.txt").string();
+  std::ofstream(keep) << "# landmarks\n1\n\n  300  # the middle\n642\n1\n";
+  const std::string out = (dir / "o.off").string(), rep = (dir / "o.json").string(),
+                    p = (dir / "o.mtx").string(), kept = (dir / "kept.txt").string();
+  const CliRun r = run("simplify " + in + " -o " + out + " --P " + p + " --report " + rep +
+                       " --keep " + keep + " --keep-out " + kept + " --target 200 --no-eval -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const specsimp::Mesh m = specsimp::read_mesh(out);
+  const Eigen::SparseMatrix<double> P = specsimp::read_matrix_market(p);
+  const nlohmann::json report = nlohmann::json::parse(slurp(rep));
+  std::vector<int> outputs;
+  std::istringstream lines(slurp(kept));
+  for (int v; lines >> v;) outputs.push_back(v);
+  const std::vector<int> given = {1, 300, 642, 1};
+  ASSERT_EQ(outputs.size(), given.size());
+  for (size_t i = 0; i < given.size(); ++i) {
+    EXPECT_EQ(report.at("kept").at(i), nlohmann::json({given[i], outputs[i]}));
+    EXPECT_TRUE(m.V.row(outputs[i]) == sphere.V.row(given[i] - 1)) << given[i];
+    EXPECT_EQ(P.coeff(outputs[i], given[i] - 1), 1.0) << given[i];
+  }
+  EXPECT_EQ(outputs[0], outputs[3]);
+
+  // Bad files: one line, exit 2, no output written.
+  const std::string bad = (dir / "bad.txt").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"5\nfive\n", "line 2: 'five' is not a vertex index"},
+      {"5 6\n", "line 1: '5 6' is not a vertex index"},
+      {"-3\n", "line 1: '-3' is not a vertex index"},
+      {"642\n", "keep: vertex 642 is out of range [0, 642)"},
+      {"1\n2\n3\n", "keep: 3 vertices to keep, more than the target of 2"},
+  };
+  fs::remove(out);
+  for (const auto& [text, expected] : cases) {
+    std::ofstream(bad) << text;
+    const CliRun b =
+        run("simplify " + data("sphere.obj") + " -o " + out + " --keep " + bad + " --target 2");
+    specsimp::test::expect_one_line(b, 2, {expected});
+    EXPECT_FALSE(fs::exists(out)) << text;
+  }
+  std::ofstream(bad) << "0\n";  // the unreferenced vertex: after the reader's warning line
+  const CliRun dropped = run("simplify " + in + " -o " + out + " --keep " + bad + " --target 200");
+  EXPECT_EQ(dropped.code, 2);
+  EXPECT_EQ(count_lines(dropped.err), 2) << dropped.err;
+  EXPECT_NE(dropped.err.find("error: keep: vertex 0 is in no face"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
+  const CliRun missing = run("simplify " + in + " -o " + out + " --keep " + bad + ".no --target 200");
+  specsimp::test::expect_one_line(missing, 2, {"--keep"});
+  // Many inputs: --keep names vertices of one mesh.
+  const CliRun many = run("simplify " + in + " " + data("sphere.obj") + " --out " +
+                          (dir / "many").string() + " --keep " + keep + " --target 200");
+  specsimp::test::expect_one_line(many, 2, {"--keep", "--out"});
+  EXPECT_FALSE(fs::exists(dir / "many"));
 }

@@ -93,6 +93,45 @@ def test_simplify_result(bunny):
     assert r.report["parameters"]["method"] == "fast" and r.report["parameters"]["eval_k"] == 0
 
 
+def test_simplify_keeps_landmarks(bunny):
+    """keep=: the landmarks survive in place, their rows of P are their own columns, and
+    Result.kept gives their output indices in the order given (a repeat included)."""
+    V, F = bunny
+    keep = np.random.default_rng(3).choice(V.shape[0], 20, replace=False)
+    keep = np.append(keep, keep[0])
+    r = specsimp.simplify(V, F, target=500, keep=keep, evaluate=False)
+    assert r.report["reached_target"] and r.V.shape[0] == 500
+    assert r.kept.dtype == np.int32 and r.kept.shape == (21,) and r.kept[0] == r.kept[-1]
+    assert np.array_equal(r.V[r.kept], V[keep])
+    assert (r.P[r.kept] != scipy.sparse.identity(V.shape[0], format="csr")[keep]).nnz == 0
+    assert r.report["kept"] == [[int(i), int(o)] for i, o in zip(keep, r.kept)]
+    assert specsimp.simplify(V, F, target=500, evaluate=False).kept.shape == (0,)
+
+
+def test_simplify_keep_is_of_the_given_vertices(sphere):
+    """keep= names vertices of V as given: an unreferenced vertex the repairs drop shifts
+    the others, and keeping it is a ParameterError."""
+    V, F = sphere
+    V1, F1 = np.vstack([[9.0, 9.0, 9.0], V]), F + 1
+    with pytest.warns(UserWarning, match="unreferenced"):
+        r = specsimp.simplify(V1, F1, target=200, keep=[1, 642], method="uniform",
+                              evaluate=False)
+    assert np.array_equal(r.V[r.kept], V1[[1, 642]])
+    with pytest.raises(specsimp.ParameterError, match="vertex 0 is in no face"), \
+            pytest.warns(UserWarning):
+        specsimp.simplify(V1, F1, target=200, keep=[0], evaluate=False)
+
+
+@pytest.mark.parametrize("keep,message", [
+    ([642], r"out of range \[0, 642\)"), ([-1], "out of range"), ([0.5], "integer"),
+    ([[1, 2]], "integer"), ("12", "integer"), (list(range(201)), "more than the target"),
+])
+def test_simplify_keep_refusals(sphere, keep, message):
+    V, F = sphere
+    with pytest.raises(specsimp.ParameterError, match=message):
+        specsimp.simplify(V, F, target=200, keep=keep, evaluate=False)
+
+
 def test_simplify_report_has_the_plan():
     V, F = specsimp.read_mesh(data("sphere.obj"))
     r = specsimp.simplify(V, F, target=200, partitions=2, global_k=40, evaluate=False)

@@ -45,6 +45,22 @@ def test_simplify_equals_cli(cli, tmp_path, name, target, cli_flags, extra):
     assert r.V.dtype == np.float64 and r.F.dtype == np.int32
 
 
+def test_keep_equals_cli(cli, tmp_path):
+    """keep= is --keep FILE: the same outputs, and Result.kept is --keep-out."""
+    keep = [5, 400, 17, 5]
+    (tmp_path / "keep.txt").write_text("# landmarks\n" + "\n".join(map(str, keep)) + "\n")
+    out, p, kept = tmp_path / "cli.off", tmp_path / "cli.mtx", tmp_path / "kept.txt"
+    run_cli(cli, "simplify", data("sphere.obj"), "-o", out, "--P", p, "--target", 200,
+            "--keep", tmp_path / "keep.txt", "--keep-out", kept, "--no-eval", "-q")
+    V, F = specsimp.read_mesh(data("sphere.obj"))
+    r = specsimp.simplify(V, F, target=200, keep=keep, evaluate=False)
+    specsimp.write_mesh(tmp_path / "py.off", r.V, r.F)
+    specsimp.write_matrix_market(tmp_path / "py.mtx", r.P)
+    assert (tmp_path / "py.off").read_bytes() == out.read_bytes()
+    assert (tmp_path / "py.mtx").read_bytes() == p.read_bytes()
+    assert [int(x) for x in kept.read_text().split()] == r.kept.tolist()
+
+
 def test_evaluate_equals_cli_eval(cli, tmp_path, bunny):
     V, F = bunny
     r = specsimp.simplify(V, F, target=500, evaluate=False)
@@ -73,6 +89,9 @@ def test_keywords_are_the_library_option_table():
         assert o["key"] in specsimp.simplify.__doc__
     assert sig["method"].default == "fast" and sig["eval_k"].default == 100
     assert sig["evaluate"].default is True
+    # keep= is simplify()'s own (a list of vertices), not an option of the table.
+    assert sig["keep"].default is None and "keep" not in {o["key"] for o in specsimp.OPTIONS}
+    assert "keep" in specsimp.simplify.__doc__
     # The stub lists the same keywords.
     stub = open(os.path.join(os.path.dirname(specsimp.__file__), "__init__.pyi")).read()
     body = stub[stub.index("def simplify("):]
