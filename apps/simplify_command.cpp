@@ -235,9 +235,10 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
           ->group(essentials);
   auto* out_opt =
       simp_cmd
-          ->add_option("--out", args.out_dir,
-                   "Many meshes: write each into this directory (NAME.EXT, NAME.mtx, NAME.json) "
-                       "and a summary (summary.md, summary.json)")
+          ->add_option(
+              "--out", args.out_dir,
+              "Many meshes: write each into this directory (NAME.EXT, NAME.mtx, NAME.json) "
+              "and a summary (summary.md, summary.json)")
           ->excludes(output_opt)
           ->group(essentials);
   simp_cmd

@@ -141,7 +141,8 @@ std::vector<std::pair<int, std::string>> list_file_lines(const std::string& path
     ++number;
     line = line.substr(0, line.find('#'));
     while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.front()))) line.erase(0, 1);
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.front())))
+      line.erase(0, 1);
     if (!line.empty()) lines.emplace_back(number, std::move(line));
   }
   return lines;

@@ -637,7 +637,8 @@ TEST(Cli, KeepFileKeepsItsVerticesAndNamesTheirOutputIndices) {
   EXPECT_EQ(count_lines(dropped.err), 2) << dropped.err;
   EXPECT_NE(dropped.err.find("error: keep: vertex 0 is in no face"), std::string::npos);
   EXPECT_FALSE(fs::exists(out));
-  const CliRun missing = run("simplify " + in + " -o " + out + " --keep " + bad + ".no --target 200");
+  const CliRun missing =
+      run("simplify " + in + " -o " + out + " --keep " + bad + ".no --target 200");
   specsimp::test::expect_one_line(missing, 2, {"--keep"});
   // Many inputs: --keep names vertices of one mesh.
   const CliRun many = run("simplify " + in + " " + data("sphere.obj") + " --out " +

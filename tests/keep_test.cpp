@@ -137,7 +137,7 @@ TEST(Keep, CollapsesIntoALockedVertexKeepItsRowOfP) {
 
 TEST(Keep, EveryMethodKeepsItsLandmarks) {
   const Mesh sphere = read_mesh(test::data_path("sphere.obj"));  // 642 vertices
-  const Mesh small = test::icosphere(2);                          // 162, for the exact engine
+  const Mesh small = test::icosphere(2);                         // 162, for the exact engine
   for (SimplifyMethod m : {SimplifyMethod::Fast, SimplifyMethod::Exact, SimplifyMethod::Qem,
                            SimplifyMethod::Lowpass, SimplifyMethod::Uniform}) {
     SCOPED_TRACE(method_name(m));
@@ -217,8 +217,7 @@ TEST(Keep, BadLandmarksAreParameterErrors) {
       run(sphere, SimplifyMethod::Fast, 100, keep);
       ADD_FAILURE() << "accepted";
     } catch (const ParameterError& e) {
-      EXPECT_NE(std::string(e.what()).find("out of range [0, 642)"), std::string::npos)
-          << e.what();
+      EXPECT_NE(std::string(e.what()).find("out of range [0, 642)"), std::string::npos) << e.what();
     }
   }
   // More landmarks than the target (repeats count once).
@@ -265,9 +264,9 @@ TEST(Keep, TheJobMapsLandmarksThroughTheRepairs) {
     EXPECT_EQ(r.result.P.coeff(r.result.kept[i], given - 1), 1.0);  // P's columns: prepared
   }
   const nlohmann::json report = nlohmann::json::parse(simplify_report_json(r, job, {}));
-  EXPECT_EQ(report.at("kept"), nlohmann::json({{1, r.result.kept[0]},
-                                               {50, r.result.kept[1]},
-                                               {642, r.result.kept[2]}}));
+  EXPECT_EQ(
+      report.at("kept"),
+      nlohmann::json({{1, r.result.kept[0]}, {50, r.result.kept[1]}, {642, r.result.kept[2]}}));
   job.simplify.keep = {0};  // the dropped vertex
   try {
     run_simplify_job(input, job);

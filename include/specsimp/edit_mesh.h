@@ -198,7 +198,7 @@ class EditMesh {
   std::vector<char> vertex_alive_;
   std::vector<char> face_alive_;
   std::vector<Eigen::Vector3d> reference_normal_;  ///< unit normal at construction (0: degenerate)
-  std::vector<char> locked_;  ///< per vertex (empty: none locked)
+  std::vector<char> locked_;                       ///< per vertex (empty: none locked)
   std::shared_ptr<const InputSurface> input_surface_;
 };
 

@@ -63,7 +63,8 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
   job.seconds_prepare = seconds_since(t0);
   if (options.warn && !job.preparation.changes.empty()) options.warn(job.preparation.changes);
   SimplifyOptions simplify_options = options.simplify;  // keep: of the prepared mesh
-  simplify_options.keep = prepared_keep(options.simplify.keep, options.prepare, job.preparation.repair);
+  simplify_options.keep =
+      prepared_keep(options.simplify.keep, options.prepare, job.preparation.repair);
   const Index target = resolve_target(input.num_vertices(), options.simplify);
   // The evaluation (and a page drawing the input's eigenvectors) takes these eigenpairs
   // of the input: computed on a spare core while the simplification runs, when worth it.

@@ -126,7 +126,8 @@ std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJob
   for (const OptionSpec& s : simplify_option_table())
     if (s.used_by(o.method)) given[s.key] = option_json(s.get(o));
   json kept = json::array();  // [index as given, output index] per SimplifyOptions::keep entry
-  for (size_t i = 0; i < o.keep.size() && i < r.kept.size(); ++i) kept.push_back({o.keep[i], r.kept[i]});
+  for (size_t i = 0; i < o.keep.size() && i < r.kept.size(); ++i)
+    kept.push_back({o.keep[i], r.kept[i]});
   const RepairOptions& repair = options.prepare.repair;
   auto file = [](const std::string& name) { return name.empty() ? json(nullptr) : json(name); };
   json j = {{"input", file(context.input)},

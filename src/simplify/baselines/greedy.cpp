@@ -241,7 +241,8 @@ void simplify_lowpass(const Mesh& input, Index target, const SimplifyOptions& op
   GreedyCollapser greedy(mesh, tracker, options.legality, /*check_on_push=*/true);
   ProgressEvery progress(reporter, input.num_vertices());
   greedy.run(
-      input.num_vertices() - target, [&](Index u, Index v, double alpha) { return cost(u, v, alpha); },
+      input.num_vertices() - target,
+      [&](Index u, Index v, double alpha) { return cost(u, v, alpha); },
       [&](const CollapseRecord& r) {
         cost.apply(r);
         progress.step();
