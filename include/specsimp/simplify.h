@@ -105,7 +105,9 @@ constexpr double kSlowRunSeconds = 60.0;
 /// automatic choices: simplify_option_table() (options.h); the defaults are these
 /// initializers. An std::nullopt member is automatic: chosen per mesh by plan_simplify().
 struct FastOptions {
-  /// Merged positions tried, as alpha in u' = (1-alpha) u + alpha v.
+  /// Merged positions tried, as alpha in u' = (1-alpha) u + alpha v. An edge at a kept
+  /// vertex (SimplifyOptions::keep) is collapsed only into it, at 0 (it is then u):
+  /// without 0 here, never.
   std::vector<double> placements = {0.5, 0.0, 1.0};
   /// Exact eigensolve again once the partition lost this fraction of its vertices since
   /// the last one: the tracked basis drifts from the true eigenvectors as the mesh changes.
