@@ -22,6 +22,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cerrno>
 #include <cmath>
@@ -240,12 +241,14 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
   auto* output_opt =
       simp_cmd->add_option("-o,--output", args.output, "Output mesh (.obj .off .ply)")
           ->group(essentials);
-  simp_cmd
-      ->add_option("--out", args.out_dir,
-                   "Many meshes: write each into this directory (NAME.EXT, NAME.mtx, NAME.json) "
-                   "and a summary (summary.md, summary.json)")
-      ->excludes(output_opt)
-      ->group(essentials);
+  auto* out_opt =
+      simp_cmd
+          ->add_option(
+              "--out", args.out_dir,
+              "Many meshes: write each into this directory (NAME.EXT, NAME.mtx, NAME.json) "
+              "and a summary (summary.md, summary.json)")
+          ->excludes(output_opt)
+          ->group(essentials);
   simp_cmd
       ->add_option("--format", args.output_format,
                    "With --out: the meshes' format (default: the input's; .stl as .ply)")
@@ -267,6 +270,14 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
       ->excludes(simp_cmd->get_option("--target"))
       ->excludes(simp_cmd->get_option("--ratio"))
       ->group(essentials);
+  auto* keep_opt =
+      simp_cmd
+          ->add_option("--keep", args.keep,
+                       "Vertices to keep (landmarks), never removed nor moved: a file of "
+                       "0-based vertex indices of the input, one a line, '#' comments")
+          ->check(CLI::ExistingFile)
+          ->excludes(out_opt)
+          ->group(essentials);
 
   simp_cmd->add_option("--P", args.P, "Write the projection P (Matrix Market .mtx)")
       ->default_str("")
@@ -291,6 +302,12 @@ CLI::App* add_simplify_command(CLI::App& app, SimplifyArgs& args) {
       ->add_option("--report-html", args.report_html,
                    "Write an interactive HTML report: input and output side by side")
       ->default_str("")
+      ->group(output);
+  simp_cmd
+      ->add_option("--keep-out", args.keep_out,
+                   "Write the output index of each --keep vertex, one a line, in their order")
+      ->default_str("")
+      ->needs(keep_opt)
       ->group(output);
   simp_cmd
       ->add_flag("--overwrite", args.overwrite,
@@ -384,6 +401,29 @@ void set_levels(SimplifyArgs& args) {
                            "as in OUT_{n}.off");
 }
 
+/// `--keep FILE`: one vertex index a line, blank lines and '#' comments allowed;
+/// ParameterError naming the file and the line for anything else.
+std::vector<Index> read_keep_file(const std::string& path) {
+  std::vector<Index> keep;
+  for (const auto& [number, text] : list_file_lines(path, "the vertices to keep")) {
+    Index v = -1;
+    const char* end = text.data() + text.size();
+    const auto [last, error] = std::from_chars(text.data(), end, v);
+    if (error != std::errc() || last != end || v < 0)
+      throw ParameterError("--keep " + path + ": line " + std::to_string(number) + ": '" + text +
+                           "' is not a vertex index (an integer from 0)");
+    keep.push_back(v);
+  }
+  return keep;
+}
+
+/// `--keep-out FILE`'s content: SimplifyResult::kept, one a line.
+std::string kept_file_contents(const std::vector<Index>& kept) {
+  std::string text;
+  for (Index v : kept) text += std::to_string(v) + "\n";
+  return text;
+}
+
 }  // namespace
 
 int run_simplify(SimplifyArgs& args) {
@@ -406,13 +446,17 @@ int run_simplify(SimplifyArgs& args) {
   if (!args.report.empty()) check_writable(args.report, {".json"}, "--report", "the report");
   if (!args.report_html.empty())
     check_writable(args.report_html, {".html"}, "--report-html", "the HTML report");
+  if (!args.keep_out.empty())
+    check_writable(args.keep_out, {}, "--keep-out", "the kept vertices' indices");
   const std::pair<const char*, const std::string*> outputs_given[] = {
       {"-o", &args.output},
       {"--P", &args.P},
       {"--report", &args.report},
-      {"--report-html", &args.report_html}};
+      {"--report-html", &args.report_html},
+      {"--keep-out", &args.keep_out}};
   for (const auto& [option, path] : outputs_given)
     if (!path->empty()) check_not_input(args.input, *path, option, args.overwrite);
+  if (!args.keep.empty()) options.keep = read_keep_file(args.keep);
   options.threads = specsimp::cli::capped_threads(options.threads, args.quiet);
 
   ProgressLine line(!args.quiet, t0);
@@ -487,6 +531,10 @@ int run_simplify(SimplifyArgs& args) {
     if (!args.P_step.empty()) written.push_back({args.P_step, "the P from each level before"});
     if (!args.prolongation.empty())
       written.push_back({args.prolongation, "the prolongations to each level before"});
+  }
+  if (!args.keep_out.empty()) {
+    outputs.push_back({args.keep_out, kept_file_contents(r.kept)});
+    written.push_back({args.keep_out, "the kept vertices' indices"});
   }
   context.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

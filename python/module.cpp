@@ -207,19 +207,22 @@ void set_progress(SimplifyOptions& options, const py::object& callable) {
 }
 
 /// run_simplify_job() as `specsimp simplify` runs it (the input prepared with the
-/// automatic repairs and refusals, the evaluation unless `evaluate` is false, the report).
-/// Returns (V, F, P parts, report JSON text, warning text, old_to_new, input V, input F,
-/// the output's attributes_list(), a hierarchy's levels).
+/// automatic repairs and refusals, the evaluation unless `evaluate` is false, the report),
+/// keeping the vertices `keep` of V. Returns (V, F, P parts, report JSON text, warning
+/// text, old_to_new, input V, input F, the output's attributes_list(), kept, a
+/// hierarchy's levels).
 py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& opts,
-                      const py::object& progress, bool split_non_manifold,
-                      const std::string& nonorientable, bool evaluate, int eval_k,
-                      const py::list& attributes, const std::vector<Index>& level_vertices,
+                      const std::vector<Index>& keep, const py::object& progress,
+                      bool split_non_manifold, const std::string& nonorientable, bool evaluate,
+                      int eval_k, const py::list& attributes,
+                      const std::vector<Index>& level_vertices,
                       const std::vector<double>& level_ratios) {
   const auto t0 = Clock::now();
   Mesh input = to_mesh(V, F);
   const MeshAttributes given = to_attributes(attributes);
   SimplifyJobOptions job;
   job.simplify = options_from(opts);
+  job.simplify.keep = keep;
   set_progress(job.simplify, progress);
   job.evaluate = evaluate;
   job.eval_k = eval_k;
@@ -240,19 +243,21 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
     r = run_simplify_job(std::move(input), job, given);
     report = simplify_report_json(r, job, ReportContext{"", "", seconds_since(t0), {}});
   }
-  // A hierarchy's levels: (V, F, P, P_step, target, reached_target, attributes).
+  // A hierarchy's levels: (V, F, P, P_step, target, reached_target, attributes, kept).
   py::list levels;
   for (size_t i = 0; i < r.levels.size(); ++i) {
     const HierarchyLevel& l = r.levels[i];
     levels.append(py::make_tuple(
         vertices_array(l.mesh.V), faces_array(l.mesh.F), csr_parts(l.P), csr_parts(l.P_step),
         l.target, l.reached_target,
-        attributes_list(i < r.level_attributes.size() ? r.level_attributes[i] : MeshAttributes{})));
+        attributes_list(i < r.level_attributes.size() ? r.level_attributes[i] : MeshAttributes{}),
+        index_array(l.kept)));
   }
   return py::make_tuple(vertices_array(r.result.mesh.V), faces_array(r.result.mesh.F),
                         csr_parts(r.result.P), report, r.preparation.changes,
                         index_array(r.preparation.repair.old_to_new), vertices_array(r.input.V),
-                        faces_array(r.input.F), attributes_list(r.attributes), levels);
+                        faces_array(r.input.F), attributes_list(r.attributes),
+                        index_array(r.result.kept), levels);
 }
 
 py::tuple laplacian_py(const py::array& V, const py::array& F, bool unit_area) {

@@ -110,6 +110,26 @@ TEST(Hierarchy, EveryMethod) {
   }
 }
 
+TEST(Hierarchy, LandmarksAreInEveryLevel) {
+  const Mesh sphere = test::icosphere(3);  // 642 vertices
+  const std::vector<Index> keep = {5, 77, 300, 641, 77};
+  for (SimplifyMethod m : {SimplifyMethod::Fast, SimplifyMethod::Qem}) {
+    SCOPED_TRACE(method_name(m));
+    SimplifyOptions o;
+    o.method = m;
+    o.keep = keep;
+    const HierarchyResult h = simplify_hierarchy(sphere, {400, 150, 60}, o);
+    for (const HierarchyLevel& l : h.levels) {
+      ASSERT_EQ(l.kept.size(), keep.size());
+      for (size_t i = 0; i < keep.size(); ++i) {
+        EXPECT_EQ(l.mesh.V.row(l.kept[i]), sphere.V.row(keep[i]));
+        EXPECT_EQ(l.P.coeff(l.kept[i], keep[i]), 1.0);
+      }
+    }
+    EXPECT_EQ(h.run.kept, h.levels.back().kept);
+  }
+}
+
 TEST(Hierarchy, RefusesBadLevels) {
   const Mesh sphere = test::icosphere(2);  // 162 vertices
   SimplifyOptions o;

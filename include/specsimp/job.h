@@ -26,6 +26,10 @@ namespace specsimp {
 inline constexpr int kMaxEvalK = 2000;
 
 struct SimplifyJobOptions {
+  /// The simplification's options. Its `keep` names vertices of the source the user
+  /// knows (the file when prepare.source_to_mesh is given, otherwise the mesh given to
+  /// run_simplify_job()); the job maps them onto the prepared mesh (ParameterError for an
+  /// index out of range or of a vertex the reader or the repairs dropped).
   SimplifyOptions simplify;
   /// prepare_mesh()'s options: the repairs, and how messages name the input.
   PrepareOptions prepare;
@@ -56,7 +60,7 @@ struct SimplifyJobOptions {
 struct SimplifyJobResult {
   Mesh input;               ///< the input as simplified: after prepare_mesh()
   Preparation preparation;  ///< what prepare_mesh() changed (changes: "" for none)
-  SimplifyResult result;    ///< the output mesh, P (#output by #input), the levels
+  SimplifyResult result;    ///< the output mesh, P (#output by #input), the levels, kept
   /// A hierarchy's levels, finest first (the last is `result`'s output); empty for one
   /// output.
   std::vector<HierarchyLevel> levels;
@@ -99,9 +103,11 @@ struct ReportContext {
 
 /// The `simplify --report` JSON document (2-space indent): "parameters" (what ran, the
 /// defaults resolved), "options" (every option the method reads, as given: null when
-/// automatic), "plan", "levels", "seconds", with an evaluation "metrics"
-/// (evaluation_json()'s metrics) and, for a hierarchy, "hierarchy": per level its
-/// target, vertices, faces, reached_target, output file and metrics.
+/// automatic), "plan", "kept" (a pair [index as given, output index] per
+/// SimplifyOptions::keep entry, in their order), "levels", "seconds", with an evaluation
+/// "metrics" (evaluation_json()'s metrics) and, for a hierarchy, "hierarchy": per level
+/// its target, vertices, faces, reached_target, kept (the level's vertex of each keep
+/// entry), output file and metrics.
 std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJobOptions& options,
                                  const ReportContext& context);
 

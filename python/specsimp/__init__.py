@@ -168,12 +168,16 @@ class Result:
     old_to_new  int32, given vertex -> input_V vertex (-1: removed by the repairs)
     attributes  dict name -> array, the given attributes carried to the output's vertices
             (empty without): see simplify()
+    kept    int32, the output index (row of V and of P) of each vertex of keep=, in the
+            order given (empty without keep=); V[kept[i]] is the given V[keep[i]]
     """
 
-    def __init__(self, V, F, P, report, input_V, input_F, old_to_new, attributes=None):
+    def __init__(self, V, F, P, report, input_V, input_F, old_to_new, attributes=None,
+                 kept=None):
         self.V, self.F, self.P, self.report = V, F, P, report
         self.input_V, self.input_F, self.old_to_new = input_V, input_F, old_to_new
         self.attributes = {} if attributes is None else attributes
+        self.kept = np.zeros(0, np.int32) if kept is None else kept
 
     def __repr__(self):
         return (f"specsimp.Result({self.input_V.shape[0]} -> {self.V.shape[0]} vertices, "
@@ -190,12 +194,13 @@ class Level:
     target  the vertex count asked for; reached_target whether the level has it
     metrics dict of the level's evaluation against the input (evaluate=True), or None
     attributes  dict name -> array, the given attributes carried to the level (as Result's)
+    kept    int32, the level's vertex of each keep= vertex, in the order given
     """
 
-    def __init__(self, V, F, P, P_step, target, reached_target, metrics, attributes):
+    def __init__(self, V, F, P, P_step, target, reached_target, metrics, attributes, kept):
         self.V, self.F, self.P, self.P_step = V, F, P, P_step
         self.target, self.reached_target, self.metrics = target, reached_target, metrics
-        self.attributes = attributes
+        self.attributes, self.kept = attributes, kept
 
     def __repr__(self):
         return f"specsimp.Level({self.V.shape[0]} vertices, target {self.target})"
@@ -313,8 +318,27 @@ def _option_value(spec, value):
     return _checked_type(name, value, int if kind == "integer" else float)
 
 
+def _keep_indices(keep, num_vertices):
+    """simplify()'s keep= as a list of vertex indices of V (ParameterError otherwise)."""
+    if keep is None:
+        return []
+    try:
+        arr = np.asarray(keep)
+    except (ValueError, TypeError):
+        arr = None
+    if arr is not None and arr.ndim == 1 and arr.size == 0:
+        return []
+    if arr is None or arr.ndim != 1 or arr.dtype.kind not in "iu":
+        raise ParameterError(f"keep: expected a sequence of integer vertex indices, got {keep!r}")
+    outside = (arr < 0) | (arr >= num_vertices)
+    if outside.any():  # as the library says it
+        raise ParameterError(f"keep: vertex {int(arr[outside][0])} is out of range "
+                             f"[0, {num_vertices})")
+    return [int(v) for v in arr]
+
+
 def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None, *,
-             split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
+             keep=None, split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
              progress=None, attributes=None, **options):
     """Simplifies (V, F) to `target` vertices (or `ratio` of them), preserving the
     Laplace-Beltrami spectrum; returns a Result (.V, .F, .P, .report).
@@ -329,6 +353,11 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     holds CL, CD, levd and the errors. When the target cannot be reached (the CLI
     exits 3) the result is returned with a UserWarning saying how far it got and why
     (report["reached_target"] is False, report["message"] the reason).
+
+    keep: vertex indices of V (array_like of integers; `--keep FILE` of the CLI) that
+    survive, never removed nor moved (their rows of P are their own columns' unit
+    vectors); Result.kept gives their indices in the output, in the order given. An
+    index given twice is kept once; more vertices than the target is a ParameterError.
 
     The other keywords are the library's simplify options (specsimp.OPTIONS, listed
     below): each takes a value of its type in its range (ParameterError otherwise);
@@ -351,14 +380,15 @@ def simplify(V, F, target=None, ratio=None, method="fast", k=None, threads=None,
     as int32 or uint32).
     """
     V, F = _arrays.mesh(V, F)
+    keep = _keep_indices(keep, V.shape[0])
     if (target is None) == (ratio is None):
         raise ParameterError("give target or ratio (one of them)")
-    (Vc, Fc, P_parts, report, Vin, Fin, old_to_new, carried, _) = _run(
+    (Vc, Fc, P_parts, report, Vin, Fin, old_to_new, carried, kept, _) = _run(
         "simplify", V, F, dict(options, target=target, ratio=ratio, method=method, k=k,
-                               threads=threads), [], [], progress, split_nonmanifold,
+                               threads=threads), keep, [], [], progress, split_nonmanifold,
         nonorientable, evaluate, eval_k, attributes)
     return Result(Vc, Fc, _csr(P_parts), report, Vin, Fin, old_to_new,
-                  _arrays.attributes_dict(carried))
+                  _arrays.attributes_dict(carried), kept)
 
 
 def _checked_options(caller, options):
@@ -380,8 +410,8 @@ def _checked_options(caller, options):
     return opts
 
 
-def _run(caller, V, F, options, level_vertices, level_ratios, progress, split_nonmanifold,
-         nonorientable, evaluate, eval_k, attributes):
+def _run(caller, V, F, options, keep, level_vertices, level_ratios, progress,
+         split_nonmanifold, nonorientable, evaluate, eval_k, attributes):
     """simplify() and simplify_hierarchy(): the options checked, the job run, its warnings."""
     if progress is not None and not callable(progress):
         raise ParameterError("progress: expected a callable or None")
@@ -391,8 +421,8 @@ def _run(caller, V, F, options, level_vertices, level_ratios, progress, split_no
     split_nonmanifold = bool(split_nonmanifold)
     nonorientable = _nonorientable(nonorientable, split_nonmanifold)
     given = _arrays.attributes(attributes, V.shape[0])
-    (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin, carried,
-     levels) = _specsimp.simplify(V, F, opts, progress, split_nonmanifold, nonorientable,
+    (Vc, Fc, P_parts, report, changes, old_to_new, Vin, Fin, carried, kept,
+     levels) = _specsimp.simplify(V, F, opts, keep, progress, split_nonmanifold, nonorientable,
                                   evaluate, eval_k, given, level_vertices, level_ratios)
     if changes:
         warnings.warn(f"specsimp: mesh: {changes}", stacklevel=3)
@@ -400,10 +430,10 @@ def _run(caller, V, F, options, level_vertices, level_ratios, progress, split_no
     if not report["reached_target"]:  # the CLI's exit status 3
         warnings.warn(f"specsimp: target not reached: {report['message']}", UserWarning,
                       stacklevel=3)
-    return Vc, Fc, P_parts, report, Vin, Fin, old_to_new, carried, levels
+    return Vc, Fc, P_parts, report, Vin, Fin, old_to_new, carried, kept, levels
 
 
-def simplify_hierarchy(V, F, levels, method="fast", k=None, threads=None, *,
+def simplify_hierarchy(V, F, levels, method="fast", k=None, threads=None, *, keep=None,
                        split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
                        progress=None, attributes=None, **options):
     """Simplifies (V, F) to every count of `levels` in one run (a multigrid or multiscale
@@ -415,7 +445,8 @@ def simplify_hierarchy(V, F, levels, method="fast", k=None, threads=None, *,
     way down to keep a snapshot (the baselines qem, lowpass and uniform instead run
     once per level from the level before). Every other argument is simplify()'s; with
     evaluate=True each level is evaluated against the input (Level.metrics); given
-    attributes are carried to every level (Level.attributes).
+    attributes are carried to every level (Level.attributes), kept vertices (keep=) are
+    in every level (Level.kept).
     """
     V, F = _arrays.mesh(V, F)
     for key in ("target", "ratio"):
@@ -437,16 +468,17 @@ def simplify_hierarchy(V, F, levels, method="fast", k=None, threads=None, *,
             fractions.append(_check_range("levels", x, 0.0, 1.0, float, True, True))
     if counts and fractions:
         raise ParameterError("levels: give vertex counts or fractions, not both")
-    (_, _, _, report, Vin, Fin, old_to_new, _, parts) = _run(
+    keep = _keep_indices(keep, V.shape[0])
+    (_, _, _, report, Vin, Fin, old_to_new, _, _, parts) = _run(
         "simplify_hierarchy", V, F, dict(options, target=None, ratio=None, method=method, k=k,
-                                         threads=threads), counts, fractions, progress,
+                                         threads=threads), keep, counts, fractions, progress,
         split_nonmanifold, nonorientable, evaluate, eval_k, attributes)
     described = report.get("hierarchy", [])
     out = []
-    for i, (Vl, Fl, P, P_step, target, reached, carried) in enumerate(parts):
+    for i, (Vl, Fl, P, P_step, target, reached, carried, kept) in enumerate(parts):
         metrics = described[i].get("metrics") if i < len(described) else None
         out.append(Level(Vl, Fl, _csr(P), _csr(P_step), target, reached, metrics,
-                         _arrays.attributes_dict(carried)))
+                         _arrays.attributes_dict(carried), kept))
     return Hierarchy(out, report, Vin, Fin, old_to_new)
 
 
@@ -511,8 +543,8 @@ def _options_doc(positional=_POSITIONAL, first=()):
     params += [P(key, P.POSITIONAL_OR_KEYWORD,
                  default=_OPTION[key]["default"] if key in ("method",) else None)
                for key in positional]
-    job = dict(split_nonmanifold=False, nonorientable=None, eval_k=100, evaluate=True,
-               progress=None, attributes=None)
+    job = dict(keep=None, split_nonmanifold=False, nonorientable=None, eval_k=100,
+               evaluate=True, progress=None, attributes=None)
     params += [P(key, P.KEYWORD_ONLY, default=value) for key, value in job.items()]
     params += [P(o["key"], P.KEYWORD_ONLY, default=o["default"])
                for o in OPTIONS if o["key"] not in _POSITIONAL]

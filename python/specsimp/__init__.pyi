@@ -45,6 +45,7 @@ class Result:
     input_F: _I32
     old_to_new: _I32
     attributes: _Attributes
+    kept: _I32
 
 OPTIONS: Tuple[Dict[str, Any], ...]
 
@@ -57,6 +58,7 @@ def simplify(
     k: Optional[int] = ...,
     threads: Optional[int] = ...,
     *,
+    keep: Optional[_Array] = ...,
     partitions: Optional[int] = ...,
     vertices_per_partition: Optional[int] = ...,
     similar: int = ...,
@@ -93,6 +95,7 @@ class Level:
     reached_target: bool
     metrics: Optional[dict]
     attributes: _Attributes
+    kept: _I32
 
 class Hierarchy:
     levels: List[Level]
@@ -114,6 +117,7 @@ def simplify_hierarchy(
     k: Optional[int] = ...,
     threads: Optional[int] = ...,
     *,
+    keep: Optional[_Array] = ...,
     partitions: Optional[int] = ...,
     vertices_per_partition: Optional[int] = ...,
     similar: int = ...,

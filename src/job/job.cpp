@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <string>
+#include <vector>
 
 namespace specsimp {
 namespace {
@@ -32,6 +33,31 @@ std::vector<Index> level_counts(const SimplifyJobOptions& options, Index vertice
     counts.push_back(resolve_target(vertices, fraction));
   }
   return counts;
+}
+
+/// SimplifyOptions::keep as indices of the prepared mesh: each index of the source (the
+/// file when prepare.source_to_mesh is given, the mesh as given otherwise) through
+/// source_to_mesh and the repairs' old_to_new. ParameterError for an index out of range
+/// or of a vertex the reader or the repairs dropped.
+std::vector<Index> prepared_keep(const std::vector<Index>& keep, const PrepareOptions& prepare,
+                                 const RepairReport& repair) {
+  const std::vector<Index>& source = prepare.source_to_mesh;
+  const Index n = static_cast<Index>(source.empty() ? repair.old_to_new.size() : source.size());
+  std::vector<Index> mapped;
+  mapped.reserve(keep.size());
+  for (Index v : keep) {
+    if (v < 0 || v >= n)
+      throw ParameterError("keep: vertex " + std::to_string(v) + " is out of range [0, " +
+                           std::to_string(n) + ")");
+    const Index m = source.empty() ? v : source[static_cast<size_t>(v)];
+    const Index p = m < 0 ? -1 : repair.old_to_new[static_cast<size_t>(m)];
+    if (p < 0)
+      throw ParameterError("keep: vertex " + std::to_string(v) +
+                           " is in no face of the mesh simplified (unreferenced, or removed by "
+                           "the repairs)");
+    mapped.push_back(p);
+  }
+  return mapped;
 }
 
 }  // namespace
@@ -59,6 +85,9 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
   if (options.warn && !job.preparation.changes.empty()) options.warn(job.preparation.changes);
   const std::vector<Index> levels = level_counts(options, input.num_vertices());
   const bool hierarchy = !levels.empty();
+  SimplifyOptions simplify_options = options.simplify;  // keep: of the prepared mesh
+  simplify_options.keep =
+      prepared_keep(options.simplify.keep, options.prepare, job.preparation.repair);
   const Index target = hierarchy ? *std::min_element(levels.begin(), levels.end())
                                  : resolve_target(input.num_vertices(), options.simplify);
   // The evaluation (and a page drawing the input's eigenvectors) takes these eigenpairs
@@ -69,11 +98,11 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
           detail::EarlyEigenpairs::worth(input, target, eval_k, options.simplify.threads));
   phase("simplifying");
   if (hierarchy) {
-    HierarchyResult h = simplify_hierarchy(input, levels, options.simplify);
+    HierarchyResult h = simplify_hierarchy(input, levels, simplify_options);
     job.result = std::move(h.run);
     job.levels = std::move(h.levels);
   } else {
-    job.result = simplify(input, options.simplify);
+    job.result = simplify(input, simplify_options);
   }
   if (!attributes.empty() || !attributes.dropped.empty()) {
     const MeshAttributes prepared =

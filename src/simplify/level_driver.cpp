@@ -127,6 +127,7 @@ class LevelDriver {
         partition_levels_(static_cast<int>(plan.levels.size()) - (plan.global_stage ? 1 : 0)),
         stops_(stops),
         snapshots_(snapshots) {
+    for (Index v : options.keep) mesh_.set_locked(v);
     global_options_.k = plan.global_k;
     if (plan.global_stage) global_options_.fast.cost_head = plan.levels.back().cost_head;
   }

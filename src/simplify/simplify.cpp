@@ -10,10 +10,12 @@
 #include "progress.h"
 
 #include <algorithm>
+#include <Eigen/SparseCore>
 #include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace specsimp {
 namespace {
@@ -23,14 +25,39 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-/// Sets reached_target and, when it was missed, the message saying why.
-void finish_result(SimplifyResult& result) {
+/// Sets reached_target and, when it was missed, the message saying why (`locks`: some
+/// vertices were kept, SimplifyOptions::keep).
+void finish_result(SimplifyResult& result, bool locks) {
   result.reached_target = result.mesh.num_vertices() == result.target_vertices;
   if (!result.reached_target)
     result.message = "stopped at " + std::to_string(result.mesh.num_vertices()) +
                      " vertices (target " + std::to_string(result.target_vertices) +
                      "): no legal collapse is left (boundary rule, link condition, normal "
-                     "flip, dihedral limit or input-surface fold refuses every remaining edge)";
+                     "flip, dihedral limit" +
+                     (locks ? ", input-surface fold or a kept vertex" : " or input-surface fold") +
+                     " refuses every remaining edge)";
+}
+
+/// SimplifyResult::kept: the output vertex of each kept input vertex, the row of P
+/// that is e_i. Asserts what the engines promise of a kept vertex: that row is e_i and
+/// the vertex is at its input position.
+std::vector<Index> kept_indices(const Mesh& input, const Mesh& output,
+                                const Eigen::SparseMatrix<double>& P,
+                                const std::vector<Index>& keep) {
+  std::vector<Index> kept;
+  if (keep.empty()) return kept;
+  kept.reserve(keep.size());
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = P;
+  for (Index i : keep) {
+    // Every column of P lies in one row, with weight 1 when the vertex was kept.
+    Index row = -1;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(P, i); it; ++it)
+      if (it.value() == 1.0) row = static_cast<Index>(it.row());
+    SPECSIMP_ASSERT(row >= 0 && rows.row(row).nonZeros() == 1, "a kept vertex was merged");
+    SPECSIMP_ASSERT(output.V.row(row) == input.V.row(i), "a kept vertex was moved");
+    kept.push_back(row);
+  }
+  return kept;
 }
 
 /// The per-piece engine of a plan of the thesis's method.
@@ -75,7 +102,8 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
                          t_start, result, stops, snapshots);
       break;
   }
-  finish_result(result);
+  finish_result(result, !options.keep.empty());
+  result.kept = kept_indices(input, result.mesh, result.P, options.keep);
   result.seconds_total = seconds_since(t_start);
   reporter.set_level(0, 0);
   reporter.complete();
@@ -125,14 +153,17 @@ HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& 
       for (HierarchyLevel& l : h.levels) scale_by_power_of_two(l.mesh, -e);
     }
     SPECSIMP_ASSERT(h.levels.size() == counts.size(), "a hierarchy level is missing");
+    for (HierarchyLevel& l : h.levels) l.kept = kept_indices(input, l.mesh, l.P, options.keep);
     return h;
   }
   // The baselines: one run per level, from the level before.
   h.levels.reserve(counts.size());  // `from` points into it
   const Mesh* from = &input;
+  std::vector<Index> keep = options.keep;  // of the level before
   for (Index count : counts) {
     SimplifyOptions level = options;
     level.target_vertices = count;
+    level.keep = keep;
     if (count >= from->num_vertices()) {  // the level before stopped above this one
       HierarchyLevel same;
       same.target = count;
@@ -141,6 +172,7 @@ HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& 
       same.P_step.setIdentity();
       same.P = h.levels.empty() ? same.P_step : h.levels.back().P;
       same.reached_target = from->num_vertices() == count;
+      same.kept = keep;
       h.levels.push_back(std::move(same));
       from = &h.levels.back().mesh;
       continue;
@@ -152,6 +184,7 @@ HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& 
     l.mesh = std::move(r.mesh);
     l.P_step = std::move(r.P);
     l.P = h.levels.empty() ? l.P_step : Eigen::SparseMatrix<double>(l.P_step * h.levels.back().P);
+    l.kept = keep = r.kept;
     if (h.levels.empty()) {
       h.run = r;
     } else {
@@ -169,6 +202,7 @@ HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& 
   h.run.input_vertices = input.num_vertices();
   h.run.mesh = h.levels.back().mesh;
   h.run.P = h.levels.back().P;
+  h.run.kept = h.levels.back().kept;
   return h;
 }
 
