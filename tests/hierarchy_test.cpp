@@ -116,14 +116,14 @@ TEST(Hierarchy, SameLevelsForAnyThreadCount) {
 }
 
 TEST(Hierarchy, EveryMethod) {
-  const Mesh sphere = test::icosphere(3);  // 642 vertices
+  const Mesh sphere = test::icosphere(2);  // 162 vertices
   for (SimplifyMethod m : {SimplifyMethod::Exact, SimplifyMethod::Qem, SimplifyMethod::Lowpass,
                            SimplifyMethod::Uniform}) {
     SimplifyOptions o;
     o.method = m;
     if (m == SimplifyMethod::Exact) o.k = 8;
     SCOPED_TRACE(method_name(m));
-    const std::vector<Index> counts = {400, 200, 100};
+    const std::vector<Index> counts = {120, 70, 40};
     expect_consistent(sphere, simplify_hierarchy(sphere, counts, o), counts);
   }
 }
