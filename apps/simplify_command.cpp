@@ -5,6 +5,7 @@
 #include "report_html.h"
 #include "validators.h"
 
+#include <specsimp/dataset.h>
 #include <specsimp/eigen.h>
 #include <specsimp/errors.h>
 #include <specsimp/io.h>

@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -112,23 +111,6 @@ void check_not_input(const std::string& input, const std::string& output, const 
   if (overwrite || !std::filesystem::equivalent(input, output, ec)) return;
   throw ParameterError(option + " " + output + " is the input file " + input +
                        "; give another output, or --overwrite to replace the input");
-}
-
-std::vector<std::pair<int, std::string>> list_file_lines(const std::string& path,
-                                                         const std::string& what) {
-  std::ifstream in(path);
-  if (!in) throw InputError(printable(path) + ": cannot read " + what);
-  std::vector<std::pair<int, std::string>> lines;
-  int number = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++number;
-    line = line.substr(0, line.find('#'));
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.front())))
-      line.erase(0, 1);
-    if (!line.empty()) lines.emplace_back(number, std::move(line));
-  }
-  return lines;
 }
 
 std::string naming(const std::string& path, const std::string& message) {

@@ -43,11 +43,6 @@ void check_writable(const std::string& path, const std::vector<std::string>& ext
 void check_not_input(const std::string& input, const std::string& output, const std::string& option,
                      bool overwrite);
 
-/// The lines of a list file (simplify's `@list.txt`, `--keep FILE`) with '#' comments and
-/// the white space around them removed, blank ones left out, each with its 1-based line
-/// number. Throws InputError "PATH: cannot read `what`" when the file cannot be read.
-std::vector<std::pair<int, std::string>> list_file_lines(const std::string& path,
-                                                         const std::string& what);
 
 /// `message` prefixed with "<path>: " unless it already names the path.
 std::string naming(const std::string& path, const std::string& message);

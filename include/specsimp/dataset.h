@@ -18,9 +18,17 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace specsimp {
+
+/// The lines of a list file (dataset_inputs()'s `@list.txt`, the CLI's `--keep FILE`)
+/// with '#' comments and the white space around them removed, blank ones left out, each
+/// with its 1-based line number. Throws InputError "PATH: cannot read `what`" when the
+/// file cannot be read.
+std::vector<std::pair<int, std::string>> list_file_lines(const std::string& path,
+                                                         const std::string& what);
 
 /// The mesh files that `arguments` name, in order: a directory's .obj .off .ply .stl
 /// files (sorted, not recursive), a list file's lines (`@list.txt`: one path a line,

@@ -61,21 +61,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// The list file's paths (`@list.txt`), relative to its directory.
-void expand_list(const fs::path& list, std::vector<std::string>& out) {
-  std::ifstream in(list);
-  if (!in) throw InputError(printable(list.string()) + ": cannot read the list of meshes");
-  for (std::string line; std::getline(in, line);) {
-    line = line.substr(0, line.find('#'));
-    const auto space = [](unsigned char c) { return std::isspace(c) != 0; };
-    while (!line.empty() && space(line.back())) line.pop_back();
-    while (!line.empty() && space(line.front())) line.erase(0, 1);
-    if (line.empty()) continue;
-    const fs::path p = fs::path(line).is_absolute() ? fs::path(line) : list.parent_path() / line;
-    out.push_back(p.lexically_normal().string());
-  }
-}
-
 /// Reads with messages naming the file's 0-based vertex indices (no front end's flags).
 Mesh default_read(const std::string& path, SimplifyJobOptions& job, MeshAttributes& attributes,
                   const std::function<void(const std::string&)>& warn) {
@@ -216,11 +201,32 @@ std::string markdown_cell(const std::string& text) {
   return out;
 }
 
+std::vector<std::pair<int, std::string>> list_file_lines(const std::string& path,
+                                                         const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw InputError(printable(path) + ": cannot read " + what);
+  std::vector<std::pair<int, std::string>> lines;
+  int number = 0;
+  const auto space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    line = line.substr(0, line.find('#'));
+    while (!line.empty() && space(line.back())) line.pop_back();
+    while (!line.empty() && space(line.front())) line.erase(0, 1);
+    if (!line.empty()) lines.emplace_back(number, std::move(line));
+  }
+  return lines;
+}
+
 std::vector<std::string> dataset_inputs(const std::vector<std::string>& arguments) {
   std::vector<std::string> out;
   for (const std::string& arg : arguments) {
     if (!arg.empty() && arg[0] == '@') {
-      expand_list(arg.substr(1), out);
+      const fs::path list = arg.substr(1);  // its paths are relative to its directory
+      for (const auto& [number, line] : list_file_lines(list.string(), "the list of meshes")) {
+        const fs::path p = fs::path(line).is_absolute() ? fs::path(line) : list.parent_path() / line;
+        out.push_back(p.lexically_normal().string());
+      }
       continue;
     }
     std::error_code ec;
