@@ -111,16 +111,26 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
   return result;
 }
 
+/// simplify_scaled() of `input` brought to the library's working scale
+/// (working_scale_exponent()); the output and the snapshots scaled back.
+SimplifyResult simplify_at_working_scale(const Mesh& input, const SimplifyOptions& options,
+                                         const std::vector<Index>& stops = {},
+                                         std::vector<HierarchyLevel>* snapshots = nullptr) {
+  const int e = working_scale_exponent(input);
+  if (e == 0) return simplify_scaled(input, options, stops, snapshots);
+  Mesh scaled = input;
+  scale_by_power_of_two(scaled, e);
+  SimplifyResult result = simplify_scaled(scaled, options, stops, snapshots);
+  scale_by_power_of_two(result.mesh, -e);
+  if (snapshots)
+    for (HierarchyLevel& l : *snapshots) scale_by_power_of_two(l.mesh, -e);
+  return result;
+}
+
 }  // namespace
 
 SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
-  const int e = working_scale_exponent(input);
-  if (e == 0) return simplify_scaled(input, options);
-  Mesh scaled = input;
-  scale_by_power_of_two(scaled, e);
-  SimplifyResult result = simplify_scaled(scaled, options);
-  scale_by_power_of_two(result.mesh, -e);
-  return result;
+  return simplify_at_working_scale(input, options);
 }
 
 HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& level_vertices,
@@ -144,14 +154,7 @@ HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& 
   HierarchyResult h;
   if (coarsest.method == SimplifyMethod::Fast || coarsest.method == SimplifyMethod::Exact) {
     const std::vector<Index> stops(counts.begin(), counts.end() - 1);
-    const int e = working_scale_exponent(input);
-    Mesh scaled = input;
-    if (e != 0) scale_by_power_of_two(scaled, e);
-    h.run = simplify_scaled(scaled, coarsest, stops, &h.levels);
-    if (e != 0) {
-      scale_by_power_of_two(h.run.mesh, -e);
-      for (HierarchyLevel& l : h.levels) scale_by_power_of_two(l.mesh, -e);
-    }
+    h.run = simplify_at_working_scale(input, coarsest, stops, &h.levels);
     SPECSIMP_ASSERT(h.levels.size() == counts.size(), "a hierarchy level is missing");
     for (HierarchyLevel& l : h.levels) l.kept = kept_indices(input, l.mesh, l.P, options.keep);
     return h;
