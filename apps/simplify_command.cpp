@@ -53,25 +53,10 @@ PrepareOptions file_prepare_options(const std::string& name, const ReadInfo& rea
                                     const RepairOptions& repair) {
   PrepareOptions o;
   o.repair = repair;
-  o.name = name;
-  o.source_to_mesh = read_info.file_to_mesh;
-  o.face_to_source = read_info.face_to_file;
-  o.index_note = "0-based vertex indices of the file";
-  o.face_source = "the file";
+  set_file_source(o, name, read_info);
   o.split_hint = "--repair splits it into a manifold mesh";
   o.non_orientable_hint = "--repair cuts it open along a seam, --drop-nonorientable removes it";
   o.all_dropped_hint = "--repair cuts them open instead";
-  auto counted = [](Index n, const char* one, const char* many) {
-    return std::to_string(n) + " " + (n == 1 ? one : many);
-  };
-  if (read_info.triangulated_polygons > 0)
-    o.earlier_changes =
-        "triangulated " + counted(read_info.triangulated_polygons, "polygon", "polygons");
-  if (read_info.dropped_unreferenced > 0)
-    o.earlier_changes +=
-        (o.earlier_changes.empty() ? "" : ", ") + std::string("dropped ") +
-        counted(read_info.dropped_unreferenced, "unreferenced vertex", "unreferenced vertices") +
-        " of the file";
   return o;
 }
 

@@ -56,6 +56,14 @@ void write_mesh_py(const std::string& path, const py::array& V, const py::array&
   write_mesh(path, mesh, a);
 }
 
+/// The hints of prepare_mesh()'s refusals, naming Python's keywords.
+void set_python_hints(PrepareOptions& prepare) {
+  prepare.split_hint = "split_nonmanifold=True splits it into a manifold mesh";
+  prepare.non_orientable_hint =
+      "nonorientable='cut' cuts it open along a seam, nonorientable='drop' removes it";
+  prepare.all_dropped_hint = "nonorientable='cut' cuts them open instead";
+}
+
 /// RepairOptions of the keywords split_nonmanifold and nonorientable ("refuse", "cut",
 /// "drop"; checked by specsimp/__init__.py).
 RepairOptions repair_options(bool split_non_manifold, const std::string& nonorientable) {
@@ -232,10 +240,7 @@ py::tuple simplify_py(const py::array& V, const py::array& F, const py::dict& op
   prepare.repair = repair_options(split_non_manifold, nonorientable);
   prepare.index_note = "0-based vertex indices of V";
   prepare.face_source = "F";
-  prepare.split_hint = "split_nonmanifold=True splits it into a manifold mesh";
-  prepare.non_orientable_hint =
-      "nonorientable='cut' cuts it open along a seam, nonorientable='drop' removes it";
-  prepare.all_dropped_hint = "nonorientable='cut' cuts them open instead";
+  set_python_hints(prepare);
   SimplifyJobResult r;
   std::string report;
   {
@@ -339,17 +344,9 @@ py::tuple simplify_dataset_py(const std::vector<std::string>& inputs, const std:
                            : read_mesh(path, &info);
     const std::string name = "specsimp: warning: " + printable(path) + ": ";
     for (const std::string& note : carried.dropped) warn(name + printable(note));
-    PrepareOptions& prepare = job.prepare;
-    prepare.repair = repair;
-    prepare.name = path;
-    prepare.source_to_mesh = info.file_to_mesh;
-    prepare.face_to_source = info.face_to_file;
-    prepare.index_note = "0-based vertex indices of the file";
-    prepare.face_source = "the file";
-    prepare.split_hint = "split_nonmanifold=True splits it into a manifold mesh";
-    prepare.non_orientable_hint =
-        "nonorientable='cut' cuts it open along a seam, nonorientable='drop' removes it";
-    prepare.all_dropped_hint = "nonorientable='cut' cuts them open instead";
+    job.prepare.repair = repair;
+    set_file_source(job.prepare, path, info);
+    set_python_hints(job.prepare);
     job.warn = [name, warn](const std::string& changes) { warn(name + printable(changes)); };
     return mesh;
   };

@@ -8,6 +8,7 @@
 
 #include <specsimp/attributes.h>
 #include <specsimp/eigen.h>
+#include <specsimp/io.h>
 #include <specsimp/mesh.h>
 #include <specsimp/metrics.h>
 #include <specsimp/repair.h>
@@ -81,6 +82,12 @@ struct SimplifyJobResult {
   double seconds_evaluation = 0;  ///< after the simplification (the early solve: during it)
   double seconds_total = 0;
 };
+
+/// Sets what of `prepare` names an input read from the file `path`: its name, the
+/// file's 0-based vertex indices and faces (read_info's maps) for the messages, and
+/// earlier_changes (the polygons the reader triangulated, the unreferenced vertices it
+/// dropped). The repairs and the hints naming a front end's flags are left as they are.
+void set_file_source(PrepareOptions& prepare, const std::string& path, const ReadInfo& read_info);
 
 /// Runs the job on `input` (a mesh as read: prepare_mesh() repairs it first; its
 /// refusals throw InputError). Throws ParameterError for options out of range, Cancelled

@@ -66,11 +66,7 @@ Mesh default_read(const std::string& path, SimplifyJobOptions& job, MeshAttribut
                   const std::function<void(const std::string&)>& warn) {
   ReadInfo info;
   Mesh mesh = read_mesh_with_attributes(path, &attributes, &info);
-  job.prepare.name = path;
-  job.prepare.source_to_mesh = info.file_to_mesh;
-  job.prepare.face_to_source = info.face_to_file;
-  job.prepare.index_note = "0-based vertex indices of the file";
-  job.prepare.face_source = "the file";
+  set_file_source(job.prepare, path, info);
   job.warn = [path, warn](const std::string& changes) {
     warn("specsimp: warning: " + printable(path) + ": " + printable(changes));
   };

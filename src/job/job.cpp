@@ -62,6 +62,26 @@ std::vector<Index> prepared_keep(const std::vector<Index>& keep, const PrepareOp
 
 }  // namespace
 
+void set_file_source(PrepareOptions& prepare, const std::string& path, const ReadInfo& read_info) {
+  prepare.name = path;
+  prepare.source_to_mesh = read_info.file_to_mesh;
+  prepare.face_to_source = read_info.face_to_file;
+  prepare.index_note = "0-based vertex indices of the file";
+  prepare.face_source = "the file";
+  auto counted = [](Index n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+  };
+  prepare.earlier_changes.clear();
+  if (read_info.triangulated_polygons > 0)
+    prepare.earlier_changes =
+        "triangulated " + counted(read_info.triangulated_polygons, "polygon", "polygons");
+  if (read_info.dropped_unreferenced > 0)
+    prepare.earlier_changes +=
+        (prepare.earlier_changes.empty() ? "" : ", ") + std::string("dropped ") +
+        counted(read_info.dropped_unreferenced, "unreferenced vertex", "unreferenced vertices") +
+        " of the file";
+}
+
 SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options) {
   return run_simplify_job(std::move(input), options, MeshAttributes{});
 }

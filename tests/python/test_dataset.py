@@ -63,3 +63,19 @@ def test_refusals(dataset, tmp_path):
         specsimp.simplify_dataset(str(tmp_path / "none*.off"), tmp_path / "o", ratio=0.5)
     with pytest.raises(TypeError, match="no_such"):
         specsimp.simplify_dataset(dataset, tmp_path / "o", ratio=0.5, no_such=1)
+
+
+def test_the_readers_changes_are_warned_as_the_cli_warns_them(tmp_path):
+    n = 8
+    V = [(i, j, 0.1 * ((i * j) % 3)) for j in range(n) for i in range(n)]
+    Q = [(j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i)
+         for j in range(n - 1) for i in range(n - 1)]
+    (tmp_path / "in").mkdir()
+    (tmp_path / "in" / "quads.off").write_text(
+        f"OFF\n{len(V)} {len(Q)} 0\n" + "".join("%g %g %g\n" % v for v in V)
+        + "".join("4 %d %d %d %d\n" % q for q in Q))
+    with pytest.warns(UserWarning, match="triangulated 49 polygons"):
+        s = specsimp.simplify_dataset(tmp_path / "in", tmp_path / "out", ratio=0.5,
+                                      evaluate=False)
+    assert s["meshes"][0]["warnings"] == [
+        f"specsimp: warning: {tmp_path / 'in' / 'quads.off'}: triangulated 49 polygons"]
