@@ -9,6 +9,10 @@ For METHOD (default fast) it prints, per metric, the geometric mean of NEW / OLD
 the meshes both tables hold (closest-point P; the rule: at most 1.03), every cell that
 moved by more than 10 %, and the cells where METHOD beat QEM in OLD and does not in NEW.
 Exits 1 when a geometric mean is above 1.03 or a won cell turned into a loss.
+Meshes whose table notes a narrow cut (the input's eigenvalues k_eval and k_eval + 1 a
+near-repeated pair: ‖C‖_L and ‖C‖_D hinge on how an output splits it) are marked on
+those two metrics' lines, and their geometric means are also given without them; the
+verdict counts every cell.
 """
 import math
 import re
@@ -17,14 +21,20 @@ import sys
 METRICS = ["‖C‖_L", "‖C‖_D", "L_evd 1-15", "err 1-15", "err 1-100"]
 
 
+NARROW = set()  # meshes with a narrow cut in either table
+
+
 def read(path):
-    """{mesh heading: {method: [five closest-point metrics]}}."""
+    """{mesh heading: {method: [five closest-point metrics]}}; adds narrow cuts to NARROW."""
     rows, mesh = {}, None
     for line in open(path, encoding="utf-8"):
         m = re.match(r"## (\S+): (\d+) -> (\d+) vertices", line)
         if m:
             mesh = f"{m.group(1)} -> {m.group(3)}"
             rows[mesh] = {}
+            continue
+        if mesh and line.startswith("Narrow cut:"):
+            NARROW.add(mesh)
             continue
         cells = [c.strip().strip("*") for c in line.strip().strip("|").split("|")]
         if mesh and len(cells) >= 11 and cells[5] == "closest":
@@ -48,16 +58,22 @@ def main():
         g = math.exp(sum(logs) / len(logs)) if logs else float("nan")
         flag = "" if g <= 1.03 else "  ABOVE 1.03"
         status |= g > 1.03
-        print(f"  {name:10s} geometric mean new/old {g:.3f}{flag}")
+        wide = [math.log(new[m][method][i] / old[m][method][i]) for m in meshes
+                if m not in NARROW and old[m][method][i] > 0 and new[m][method][i] > 0]
+        aside = ""
+        if i < 2 and wide and len(wide) < len(logs):
+            aside = f"   (without the narrow cuts: {math.exp(sum(wide) / len(wide)):.3f})"
+        print(f"  {name:10s} geometric mean new/old {g:.3f}{flag}{aside}")
     for m in meshes:
         for i, name in enumerate(METRICS):
             a, b = old[m][method][i], new[m][method][i]
+            cut = " (narrow cut)" if i < 2 and m in NARROW else ""
             if a > 0 and abs(b / a - 1) > 0.10:
-                print(f"  moved > 10 %: {m} {name} {a:.4g} -> {b:.4g} ({100 * (b / a - 1):+.0f} %)")
+                print(f"  moved > 10 %: {m} {name} {a:.4g} -> {b:.4g} ({100 * (b / a - 1):+.0f} %){cut}")
             q_old = old[m].get("qem", [math.inf] * 5)[i]
             q_new = new[m].get("qem", old[m].get("qem", [math.inf] * 5))[i]
             if a < q_old and not b < q_new:
-                print(f"  won cell lost: {m} {name} {b:.4g} against QEM's {q_new:.4g}")
+                print(f"  won cell lost: {m} {name} {b:.4g} against QEM's {q_new:.4g}{cut}")
                 status = 1
     sys.exit(status)
 
