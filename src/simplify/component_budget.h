@@ -23,10 +23,13 @@ constexpr Index kMinComponentVertices = 4;
 std::vector<Index> component_targets(const std::vector<double>& area,
                                      const std::vector<Index>& alive, Index total);
 
-/// keep_area_shares() scales a component by at most this factor (either way): a
-/// component that lost most of its area (one at kMinComponentVertices) is not blown up
-/// into something unlike its input.
-constexpr double kMaxAreaScale = 2.0;
+/// keep_area_shares() scales a component by at most this factor (either way): one that
+/// lost more than 15/16 of its area is not blown up further into something unlike its
+/// input, while a small part of a few vertices that lost most of its area still takes
+/// its share back (with 2, parts of the many-component meshes that had lost over 3/4
+/// stayed short, and the mesh's whole unit-area spectrum moved with them:
+/// bench/results/heldout-components.md).
+constexpr double kMaxAreaScale = 4.0;
 
 /// The components of a simplified mesh keep their shares of the area (the fast engine
 /// with FastOptions::scale_invariant): the eigenvalues of a mesh of several components
