@@ -286,3 +286,26 @@ TEST(EditMesh, TopologyAndPlacementChecksSplitCheckCollapse) {
   EXPECT_GT(seen[CollapseCheck::Link], 0);
   EXPECT_GT(seen[CollapseCheck::Dihedral] + seen[CollapseCheck::NormalFlip], 0);
 }
+
+/// collapse_at() puts the merged vertex at the given point (off the edge) and records
+/// the alpha it was given; check_placement_at() judges that point; undo restores all.
+TEST(EditMesh, CollapseAtAPointOffTheEdge) {
+  const Mesh original = test::icosphere(1);
+  EditMesh m(original);
+  const Index u = original.F(0, 0), v = original.F(0, 1);
+  const Eigen::Vector3d mid = m.merged_position(u, v, 0.5);
+  const Eigen::Vector3d out = 1.05 * mid;  // just outside the chord
+  ASSERT_EQ(m.check_topology(u, v), CollapseCheck::Legal);
+  EXPECT_EQ(m.check_placement_at(u, v, 0.5, out), CollapseCheck::Legal);
+  // Far through the sphere, the faces around u flip.
+  EXPECT_EQ(m.check_placement_at(u, v, 0.5, -mid), CollapseCheck::NormalFlip);
+  const CollapseRecord rec = m.collapse_at(u, v, 0.5, out);
+  EXPECT_EQ(rec.alpha, 0.5);
+  EXPECT_EQ(m.position(u), out);
+  std::string why;
+  EXPECT_TRUE(m.validate(&why)) << why;
+  m.undo(rec);
+  const Mesh back = m.to_mesh();
+  EXPECT_EQ(back.V, original.V);
+  EXPECT_EQ(back.F, original.F);
+}

@@ -110,3 +110,24 @@ TEST(GeometricTerm, ResolvedByThePlan) {
   o.method = SimplifyMethod::Qem;
   EXPECT_EQ(plan_simplify(bunny, o).geometric_weight, 0.0);  // not the fast engine
 }
+
+/// The merged quadric's minimum: on a sphere, an edge's two vertices' planes meet
+/// outside the sphere, near the edge's midpoint pushed out toward the surface; on a flat
+/// grid the planes do not pin a point (a plane of minima) and there is none.
+TEST(Quadrics, OptimumOfAnEdge) {
+  const Mesh sphere = test::icosphere(2);
+  const QuadricField q(sphere, 1.0);
+  const Index u = sphere.F(0, 0), v = sphere.F(0, 1);
+  const Eigen::Vector3d pu = position(sphere, u), pv = position(sphere, v);
+  Eigen::Vector3d p;
+  ASSERT_TRUE(q.optimum(u, v, pu, pv, p));
+  const Eigen::Vector3d mid = 0.5 * (pu + pv);
+  EXPECT_GT(p.norm(), mid.norm());  // outside the chord, toward the surface
+  EXPECT_LE((p - mid).norm(), 0.5 * (pv - pu).norm());
+  for (const double a : {0.0, 0.5, 1.0})  // no worse than any point of the edge
+    EXPECT_LE(q.error(u, v, p), q.error(u, v, (1 - a) * pu + a * pv) + 1e-15);
+  const Mesh flat = test::grid(4, 4);
+  const QuadricField qf(flat, 1.0);
+  const Index c = 2 * 5 + 2;
+  EXPECT_FALSE(qf.optimum(c, c + 1, position(flat, c), position(flat, c + 1), p));
+}

@@ -6,6 +6,7 @@
 // mesh's eigenvalues (LevelReport::partition_k), from the first level on.
 #include <specsimp/edit_mesh.h>
 #include <specsimp/eigen.h>
+#include <specsimp/input_surface.h>
 #include <specsimp/io.h>
 #include <specsimp/metrics.h>
 #include <specsimp/operators.h>
@@ -108,6 +109,56 @@ TEST(ComponentAreas, KeepTheirShares) {
   }
   EditMesh one(big);  // one component: nothing to do
   EXPECT_EQ(detail::keep_area_shares(one, std::vector<Index>(big.num_vertices(), 0), {4.0}), 0);
+}
+
+/// Small parts beside a main mesh, each left with about a dozen vertices: trying the
+/// plane quadrics' minimum off the edge (FastOptions::part_optimum, the default) keeps
+/// their vertices nearer their own input surface than merged vertices on the edges do,
+/// and the output is as valid and keeps every part.
+TEST(ComponentAreas, SmallPartsKeepTheirSurfaceOffTheEdge) {
+  Mesh input = test::icosphere(3, 1.0);
+  const Index body = input.num_vertices();
+  const Mesh part = test::icosphere(2, 0.2);
+  for (int axis = 0; axis < 3; ++axis)
+    for (const double side : {2.5, -2.5}) {
+      Eigen::RowVector3d at = Eigen::RowVector3d::Zero();
+      at[axis] = side;
+      input = side_by_side(input, part, at);
+    }
+  const InputSurface surface(input);
+  auto part_distance = [&](const SimplifyResult& r) {  // mean over the parts' vertices
+    Index n_body = 0;
+    double sum = 0.0;
+    Index n = 0;
+    for (Index v = 0; v < r.mesh.num_vertices(); ++v) {
+      const Eigen::Vector3d q = r.mesh.V.row(v).transpose();
+      if (q.norm() < 1.5) {
+        ++n_body;
+        continue;
+      }
+      const SurfacePoint s = surface.closest(q);
+      Eigen::Vector3d p = Eigen::Vector3d::Zero();
+      for (int i = 0; i < s.count; ++i) p += s.weight[i] * input.V.row(s.vertex[i]).transpose();
+      sum += (q - p).norm();
+      ++n;
+    }
+    EXPECT_GT(n_body, 0);
+    return n > 0 ? sum / n : 0.0;
+  };
+  SimplifyOptions o;
+  o.target_vertices = 400;
+  const SimplifyResult with = simplify(input, o);
+  o.fast.part_optimum = false;
+  const SimplifyResult without = simplify(input, o);
+  for (const SimplifyResult* r : {&with, &without}) {
+    ASSERT_TRUE(r->reached_target);
+    const MeshStats st = mesh_stats(r->mesh);
+    EXPECT_TRUE(st.manifold && st.oriented);
+    EXPECT_EQ(st.components, 7);
+  }
+  EXPECT_GT(input.num_vertices() - body, 6 * 100);
+  const double d_with = part_distance(with), d_without = part_distance(without);
+  EXPECT_LT(d_with, 0.95 * d_without) << d_with << " against " << d_without;  // 0.032, 0.036
 }
 
 /// The unit-area spectrum of a simplified mesh: with the key at the input's scale the

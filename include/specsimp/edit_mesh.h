@@ -155,6 +155,10 @@ class EditMesh {
   /// check_topology must have passed.
   CollapseCheck check_placement(Index u, Index v, double alpha,
                                 const LegalityOptions& options = {}) const;
+  /// check_placement() with the merged vertex at `at` instead of merged_position()
+  /// (alpha still decides what the locks allow).
+  CollapseCheck check_placement_at(Index u, Index v, double alpha, const Eigen::Vector3d& at,
+                                   const LegalityOptions& options = {}) const;
 
   /// Merged position (Eq. 4.4).
   Eigen::Vector3d merged_position(Index u, Index v, double alpha) const {
@@ -166,6 +170,9 @@ class EditMesh {
   /// position bit for bit, signed zeros included). The caller must have checked
   /// legality; only "u, v form an edge" and the locks are asserted.
   CollapseRecord collapse(Index u, Index v, double alpha = 0.5);
+  /// collapse() with the merged vertex at `at` (the record's alpha is `alpha`, which a
+  /// projection and the Ritz rows interpolate with).
+  CollapseRecord collapse_at(Index u, Index v, double alpha, const Eigen::Vector3d& at);
   /// Checks, then collapses; std::nullopt (and *why, if given) when illegal.
   std::optional<CollapseRecord> try_collapse(Index u, Index v, double alpha = 0.5,
                                              const LegalityOptions& options = {},

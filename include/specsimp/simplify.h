@@ -174,6 +174,13 @@ struct FastOptions {
   /// the scale the thesis evaluates at (chapter 4) and `specsimp eval` measures. false:
   /// the eigenvalues as they are.
   bool scale_invariant = true;
+  /// Meshes of several components: the parts other than the one of the largest area
+  /// (each a whole piece) also try the position that minimises the merged plane
+  /// quadric, off the edge, as a last placement. A part of few vertices shrinks into an
+  /// inscribed polyhedron with its merged vertices on the edges; off them it keeps more
+  /// of its area and shape, which the mesh's unit-area spectrum and a closest-point map
+  /// see (bench/results/heldout-components.md). Off: every merged vertex on its edge.
+  bool part_optimum = true;
   /// Re-estimate every candidate of the partition after this many collapses (0: only
   /// those around each collapse, and at refreshes).
   int rescore_every = 0;

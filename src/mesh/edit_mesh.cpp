@@ -408,8 +408,13 @@ CollapseCheck EditMesh::check_topology(Index u, Index v, const LegalityOptions& 
 
 CollapseCheck EditMesh::check_placement(Index u, Index v, double alpha,
                                         const LegalityOptions& options) const {
+  return check_placement_at(u, v, alpha, merged_position(u, v, alpha), options);
+}
+
+CollapseCheck EditMesh::check_placement_at(Index u, Index v, double alpha,
+                                           const Eigen::Vector3d& p,
+                                           const LegalityOptions& options) const {
   if (!locks_allow(u, v, alpha)) return CollapseCheck::Locked;
-  const Eigen::Vector3d p = merged_position(u, v, alpha);
   if (options.check_normals && !normals_ok(u, v, p)) return CollapseCheck::NormalFlip;
   if (options.check_dihedral && !dihedral_ok(u, v, p, options.max_dihedral_degrees))
     return CollapseCheck::Dihedral;
@@ -419,6 +424,10 @@ CollapseCheck EditMesh::check_placement(Index u, Index v, double alpha,
 }
 
 CollapseRecord EditMesh::collapse(Index u, Index v, double alpha) {
+  return collapse_at(u, v, alpha, merged_position(u, v, alpha));
+}
+
+CollapseRecord EditMesh::collapse_at(Index u, Index v, double alpha, const Eigen::Vector3d& p) {
   SPECSIMP_ASSERT(is_edge(u, v), "collapse of a non-edge");
   SPECSIMP_ASSERT(locks_allow(u, v, alpha), "collapse removes or moves a locked vertex");
   CollapseRecord rec;
@@ -427,7 +436,6 @@ CollapseRecord EditMesh::collapse(Index u, Index v, double alpha) {
   rec.alpha = alpha;
   rec.old_u = pos_[u];
   rec.old_star_u = star_[u];
-  const Eigen::Vector3d p = merged_position(u, v, alpha);
   for (Index f : star_[v]) {
     if (!face_alive_[f]) continue;
     auto& t = faces_[f];

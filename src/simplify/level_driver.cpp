@@ -209,6 +209,12 @@ class LevelDriver {
     return std::clamp(static_cast<int>(std::ceil(share)), std::min(kMinComponentK, K), K);
   }
 
+  /// The component of the largest input area (the first of equal ones).
+  int largest_component() const {
+    return static_cast<int>(std::max_element(component_area_.begin(), component_area_.end()) -
+                            component_area_.begin());
+  }
+
   /// Per component: its share of `total` vertices (all of them with one component).
   std::vector<Index> component_goals(const std::vector<Index>& alive_per, Index total) const {
     return C_ > 1 ? component_targets(component_area_, alive_per, total)
@@ -368,6 +374,7 @@ class LevelDriver {
       // exceeds.
       if (C_ > 1 && engine_.per_piece_k() && l.members[c].size() == 1)
         w.k = std::min(component_k(c), l.options->k.value_or(0));
+      w.small_part = C_ > 1 && l.members[c].size() == 1 && c != largest_component();
       l.report.partition_k.push_back(w.k > 0 ? w.k : l.options->k.value_or(0));
     }
     for (int c = 0; c < C_; ++c) distribute(l.members[c], l.component_alive[c] - l.goal[c]);

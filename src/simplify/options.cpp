@@ -271,6 +271,12 @@ std::vector<OptionSpec> make_table() {
       .negated()
       .methods(fast)
       .member(+[](SimplifyOptions & o) -> auto& { return o.fast.scale_invariant; });
+  row("part_optimum", "--no-part-optimum", T::Flag, G::Fast,
+      "Meshes of several components: the parts other than the largest also try the "
+      "position minimising the plane quadrics, off the edge (off: on the edges only)")
+      .negated()
+      .methods(fast)
+      .member(+[](SimplifyOptions & o) -> auto& { return o.fast.part_optimum; });
 
   const std::vector<M> exact = {M::Exact};
   row("similar", "--similar", T::Integer, G::Exact, "Similar collapses after each full sweep (x)")

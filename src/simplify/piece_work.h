@@ -30,6 +30,11 @@ struct PieceWork {
   Index alive = 0;         ///< alive vertices now
   Index floor = 0;         ///< never fewer vertices than this (3k)
   Index budget = 0;        ///< collapses asked of it so far (cumulative)
+  /// A whole component of a mesh of several, other than the one of the largest area. Its
+  /// budget (its area share) leaves it few vertices, and with merged vertices on the
+  /// edges such a part shrinks (a coarse polyhedron inscribed in it), so the fast engine
+  /// also tries the quadric's minimum off the edge there (FastPiece::estimate_candidate).
+  bool small_part = false;
   Index done = 0;          ///< collapses performed
   bool exhausted = false;  ///< no legal collapse left
   bool has_reference = false;

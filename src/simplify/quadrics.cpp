@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "quadrics.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -64,6 +66,23 @@ QuadricField::QuadricField(const Mesh& input, double weight) {
     q_[b] += side;
   }
   scale_ = area_ > 0.0 ? weight / std::pow(area_, 2.5) : 0.0;
+}
+
+bool QuadricField::optimum(Index u, Index v, const Eigen::Vector3d& pu, const Eigen::Vector3d& pv,
+                           Eigen::Vector3d& p) const {
+  Quadric s = q_[u];
+  s += q_[v];
+  const auto& q = s.q;
+  Eigen::Matrix3d A;
+  A << q[0], q[1], q[2], q[1], q[4], q[5], q[2], q[5], q[7];
+  const Eigen::Vector3d b(q[3], q[6], q[8]);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(A);
+  if (es.info() != Eigen::Success) return false;
+  const Eigen::Vector3d ev = es.eigenvalues();
+  if (!(ev[0] > 1e-6 * ev[2]) || !(ev[2] > 0)) return false;  // a plane or a line of minima
+  p = -es.eigenvectors() * (es.eigenvectors().transpose() * b).cwiseQuotient(ev);
+  const Eigen::Vector3d mid = 0.5 * (pu + pv);
+  return p.allFinite() && (p - mid).norm() <= 0.5 * (pv - pu).norm();
 }
 
 }  // namespace specsimp::detail

@@ -53,6 +53,11 @@ class QuadricField {
     s += q_[v];
     return s.at(p);
   }
+  /// The position minimising the merged quadric of u and v, when it is well defined
+  /// (the 3 x 3 system is far from singular) and within half the edge's length of its
+  /// midpoint (`pu`, `pv` the ends); false otherwise.
+  bool optimum(Index u, Index v, const Eigen::Vector3d& pu, const Eigen::Vector3d& pv,
+               Eigen::Vector3d& p) const;
   /// The geometric term of a candidate's key: error(u, v, p) x weight / A^2.5.
   double key_term(Index u, Index v, const Eigen::Vector3d& p) const {
     return scale_ * error(u, v, p);

@@ -22,6 +22,10 @@ struct Candidate {
   std::vector<char> legal;  ///< per placement
   std::vector<double> geo;  ///< per placement: the geometric term of the key (0: none)
   std::vector<double> area;  ///< per placement: the change of the partition's area
+  /// The optimal placement (the last column when FastPiece::optimal_ is on): where the
+  /// merged vertex goes and the alpha its rows interpolate with.
+  Eigen::Vector3d opt_pos = Eigen::Vector3d::Zero();
+  double opt_alpha = 0.5;
   bool valid = false;       ///< some placement is legal and the edge exists
   bool corrected = false;   ///< shifts include the local correction (or it is off)
   unsigned version = 0;     ///< bumped at every re-estimate; older heap entries are stale

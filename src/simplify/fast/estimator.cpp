@@ -162,7 +162,7 @@ void StarEstimator::prepare_star(Index u, Index v, Scratch& sc, bool diagonal, I
 
 void StarEstimator::collapsed_star(Index u, Index v, double alpha, Scratch& sc) const {
   const Eigen::Index k = basis_.k();
-  const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
+  const Eigen::Vector3d p = sc.at ? *sc.at : mesh_.merged_position(u, v, alpha);
   sc.merged = (1.0 - alpha) * ConstRow(sc.rows[0], k) + alpha * ConstRow(sc.rows[1], k);
   const size_t n = sc.verts.size();
   sc.spoke1.assign(n, 0.0);
@@ -394,7 +394,7 @@ void StarEstimator::assemble_local(Index u, Index v, double alpha, Scratch& sc,
     sc.topo_v = v;
     sc.topo_valid = true;
   }
-  const Eigen::Vector3d p = mesh_.merged_position(u, v, alpha);
+  const Eigen::Vector3d p = sc.at ? *sc.at : mesh_.merged_position(u, v, alpha);
   ls.S = sc.base.S;
   ls.X = sc.base.X;
   ls.X.row(0) = (1.0 - alpha) * basis_.ritz(view_.slot(u)) + alpha * basis_.ritz(view_.slot(v));

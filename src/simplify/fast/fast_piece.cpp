@@ -34,6 +34,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "../piece_work.h"
 #include "../quadrics.h"
@@ -87,7 +88,8 @@ class FastPiece {
         view_{mesh, labels, work},
         estimator_(mesh, view_, basis_),
         cost_(options.cost, work.lambda_in, basis_.lambda(), options.fast.cost_head.value_or(0),
-              options.fast.step_weight.value_or(0.0)) {
+              options.fast.step_weight.value_or(0.0)),
+        optimal_(work.small_part && options.fast.part_optimum) {
     cheap_legality_ = options.legality;
     cheap_legality_.check_input_surface = false;
   }
@@ -261,15 +263,19 @@ class FastPiece {
   /// only, so candidates can be estimated in parallel.
   void estimate_candidate(Index u, Index v, Candidate& c, Scratch& sc, bool with_correction) const {
     sc.topo_valid = false;  // the mesh may have changed since the last candidate
+    sc.at = nullptr;
     if (mesh_.locked(v)) std::swap(u, v);
     c.u = u;
     c.v = v;
     const Eigen::Index k = basis_.k();
     const auto& alphas = options_.fast.placements;
-    c.delta.resize(k, static_cast<Eigen::Index>(alphas.size()));
-    c.legal.assign(alphas.size(), 0);
-    c.geo.assign(alphas.size(), 0.0);
-    c.area.assign(alphas.size(), 0.0);
+    const size_t na = alphas.size();
+    const size_t n_all = na + (optimal_ ? 1 : 0);
+    const Eigen::Index np = static_cast<Eigen::Index>(n_all);
+    c.delta.resize(k, np);
+    c.legal.assign(n_all, 0);
+    c.geo.assign(n_all, 0.0);
+    c.area.assign(n_all, 0.0);
     c.valid = false;
     c.stamp = {{star_stamp_[slot(u)], star_stamp_[slot(v)]}};
     c.slack = {{star_slack(u), star_slack(v)}};
@@ -279,24 +285,48 @@ class FastPiece {
     // The cheap rules here; the input-surface rule (closest-point queries) only for the
     // placement about to be committed (select()).
     const bool check = c.corrected;
-    const Eigen::Index np = static_cast<Eigen::Index>(alphas.size());
-    sc.placements.resize(alphas.size());
+    sc.placements.resize(n_all);
     if (check && mesh_.check_topology(u, v, cheap_legality_) != CollapseCheck::Legal) return;
     // At a high-valence end: only the placement leaving it in place, if there is one
     // (its estimate costs O(the other end's valence), StarEstimator::changed_end()).
     Index only = -1;
     for (double a : alphas)
       if (only < 0) only = estimator_.changed_end(u, v, a);
-    for (size_t j = 0; j < alphas.size(); ++j) {
-      if (!mesh_.locks_allow(u, v, alphas[j])) continue;  // screening checks nothing else
-      if (only >= 0 && estimator_.changed_end(u, v, alphas[j]) != only) continue;
-      if (check && mesh_.check_placement(u, v, alphas[j], cheap_legality_) != CollapseCheck::Legal)
+    // A small part's last placement: the quadric's minimum, off the edge (its rows
+    // interpolate at the point's projection onto the edge), where no end is locked and
+    // both have ordinary valences. On the edge a part of few vertices shrinks into an
+    // inscribed polyhedron; there its own eigenvalues lie above the mesh's low spectrum,
+    // and its area and the closest-point map to it are what the mesh's spectrum and
+    // functional map see (bench/results/heldout-components.md).
+    bool opt = false;
+    if (optimal_ && how_.quadrics && only < 0 && !mesh_.locked(u) && !mesh_.locked(v) &&
+        !high_valence_edge(mesh_, u, v)) {
+      const Eigen::Vector3d& pu = mesh_.position(u);
+      const Eigen::Vector3d& pv = mesh_.position(v);
+      if (how_.quadrics->optimum(u, v, pu, pv, c.opt_pos)) {
+        const Eigen::Vector3d e = pv - pu;
+        c.opt_alpha = std::clamp(e.dot(c.opt_pos - pu) / e.squaredNorm(), 0.0, 1.0);
+        opt = std::isfinite(c.opt_alpha);
+      }
+    }
+    for (size_t j = 0; j < n_all; ++j) {
+      const bool is_opt = j == na;
+      if (is_opt && !opt) continue;
+      const double a = is_opt ? c.opt_alpha : alphas[j];
+      if (!mesh_.locks_allow(u, v, a)) continue;  // screening checks nothing else
+      if (!is_opt && only >= 0 && estimator_.changed_end(u, v, a) != only) continue;
+      if (check && (is_opt ? mesh_.check_placement_at(u, v, a, c.opt_pos, cheap_legality_)
+                           : mesh_.check_placement(u, v, a, cheap_legality_)) !=
+                       CollapseCheck::Legal)
         continue;
       if (!c.valid) estimator_.prepare_star(u, v, sc, true, only);
-      estimator_.first_order(u, v, alphas[j], sc, sc.placements[j]);
+      sc.at = is_opt ? &c.opt_pos : nullptr;
+      estimator_.first_order(u, v, a, sc, sc.placements[j]);
+      sc.at = nullptr;
       c.area[j] = area_change(sc);
       if (how_.quadrics)
-        c.geo[j] = how_.quadrics->key_term(u, v, mesh_.merged_position(u, v, alphas[j]));
+        c.geo[j] =
+            how_.quadrics->key_term(u, v, is_opt ? c.opt_pos : mesh_.merged_position(u, v, a));
       c.legal[j] = 1;
       c.valid = true;
     }
@@ -313,7 +343,7 @@ class FastPiece {
     const double margin = options_.fast.placement_margin;
     if (margin >= 0 && np > 1) {
       double best = std::numeric_limits<double>::infinity();
-      sc.placement_cost.assign(alphas.size(), best);
+      sc.placement_cost.assign(n_all, best);
       for (Eigen::Index j = 0; j < np; ++j)
         if (c.legal[j]) {
           sc.sorted = sc.placements[j].screen;
@@ -326,9 +356,21 @@ class FastPiece {
     }
     for (Eigen::Index j = 0; j < np; ++j)
       if (c.legal[j]) {
-        estimator_.correct(u, v, alphas[j], sc.placements[j], sc);
+        const bool is_opt = static_cast<size_t>(j) == na;
+        sc.at = is_opt ? &c.opt_pos : nullptr;
+        estimator_.correct(u, v, is_opt ? c.opt_alpha : alphas[j], sc.placements[j], sc);
+        sc.at = nullptr;
         set_shifts(c.delta.col(j), sc.placements[j].est);
       }
+  }
+
+  /// Placement j of candidate c: its alpha, and where the merged vertex goes (null: on
+  /// the edge at alpha).
+  double alpha_of(const Candidate& c, size_t j) const {
+    return j < options_.fast.placements.size() ? options_.fast.placements[j] : c.opt_alpha;
+  }
+  const Eigen::Vector3d* at_of(const Candidate& c, size_t j) const {
+    return j < options_.fast.placements.size() ? nullptr : &c.opt_pos;
   }
 
   /// shifts = sorted(estimate) - lambda, without temporaries.
@@ -411,7 +453,6 @@ class FastPiece {
   /// entry is re-keyed against the current spectrum and pushed back when it is no
   /// longer the cheapest. Shifts are re-estimated only around each collapse.
   bool select(Index& u, Index& v, double& alpha) {
-    const auto& alphas = options_.fast.placements;
     while (!queue_.empty()) {
       const HeapEntry top = queue_.top();
       queue_.pop();
@@ -436,11 +477,18 @@ class FastPiece {
         queue_.push({key, c.u, c.v, top.index, c.version});
         continue;
       }
+      const size_t jj = static_cast<size_t>(j);
+      const Eigen::Vector3d* at = at_of(c, jj);
       if (mesh_.vertex_alive(c.u) && mesh_.vertex_alive(c.v) &&
-          mesh_.check_collapse(c.u, c.v, alphas[j], options_.legality) == CollapseCheck::Legal) {
+          (at ? (mesh_.check_topology(c.u, c.v, options_.legality) == CollapseCheck::Legal &&
+                 mesh_.check_placement_at(c.u, c.v, alpha_of(c, jj), *at, options_.legality) ==
+                     CollapseCheck::Legal)
+              : mesh_.check_collapse(c.u, c.v, alpha_of(c, jj), options_.legality) ==
+                    CollapseCheck::Legal)) {
         u = c.u;
         v = c.v;
-        alpha = alphas[j];
+        alpha = alpha_of(c, jj);
+        commit_at_ = at ? std::optional<Eigen::Vector3d>(*at) : std::nullopt;
         c.valid = false;
         return true;
       }
@@ -512,11 +560,16 @@ class FastPiece {
     spec_index_ = -1;  // a correction made ahead holds until the mesh changes
     Scratch& sc = scratch_;
     Eigen::MatrixXd Af, Bf, W;
+    const std::optional<Eigen::Vector3d> at = commit_at_;
+    commit_at_.reset();
+    sc.at = at ? &*at : nullptr;
     estimator_.commit_system(u, v, alpha, options_.fast.local_correction, sc, Af, Bf, W);
+    sc.at = nullptr;
     area_ += area_change(sc);
     neighbors(v, rec_neighbors_v_);
     basis_.merge_rows(slot(u), slot(v), alpha);
-    const CollapseRecord rec = mesh_.collapse(u, v, alpha);
+    const CollapseRecord rec =
+        at ? mesh_.collapse_at(u, v, alpha, *at) : mesh_.collapse(u, v, alpha);
     tracker_.apply(rec);
     if (how_.quadrics) how_.quadrics->merge(u, v);
     work_.count_collapse();
@@ -650,6 +703,10 @@ class FastPiece {
   StarEstimator estimator_;
   MarginalCost cost_;
   LegalityOptions cheap_legality_;  ///< options_.legality without the input-surface rule
+  /// A small part (PieceWork::small_part, FastOptions::part_optimum) also tries the
+  /// merged quadric's minimum, off the edge, as a last placement (estimate_candidate()).
+  const bool optimal_;
+  std::optional<Eigen::Vector3d> commit_at_;  ///< select()'s placement when off the edge
   Scratch scratch_;                 ///< for the serial parts
   std::vector<char> interior_;      ///< per slot, interior-only passes
   Index refresh_at_ = 0;

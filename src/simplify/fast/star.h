@@ -155,6 +155,9 @@ class SlotMap {
 
 /// Per-thread work space of the estimators.
 struct Scratch {
+  /// The merged vertex's position of the placement being estimated when it is not on
+  /// the edge (an optimal placement); null: EditMesh::merged_position().
+  const Eigen::Vector3d* at = nullptr;
   /// Cached topology of the last (u, v) (valid until the mesh changes).
   Index topo_u = -1, topo_v = -1;
   bool topo_valid = false;
