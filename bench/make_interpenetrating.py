@@ -8,25 +8,13 @@ cap above 0.6 of its height removed: a boundary loop). Seeded: the same file eve
 Unlike make_many.py's floating parts, a closest-point P (the evaluation of a mesh made
 without one) can map a coarse vertex of one part onto another part's surface here.
 usage: make_interpenetrating.py OUT.off MAIN_MESH SPHERE_MESH [N=43] [SEED=3]"""
-import sys
-
 import numpy as np
 
-from make_multi import read, write_off
+from make_multi import main_and_part, write_off
 
 
 def main():
-    if len(sys.argv) < 4:
-        sys.exit(__doc__)
-    out, main_path, sphere_path = sys.argv[1:4]
-    n = int(sys.argv[4]) if len(sys.argv) > 4 else 43
-    rng = np.random.default_rng(int(sys.argv[5]) if len(sys.argv) > 5 else 3)
-    V0, F0 = read(main_path)
-    V0, F0 = np.asarray(V0, float), np.asarray(F0)
-    Vs, Fs = read(sphere_path)
-    Vs, Fs = np.asarray(Vs, float), np.asarray(Fs)
-    Vs -= Vs.mean(axis=0)
-    Vs /= np.linalg.norm(Vs, axis=1).max()
+    out, V0, F0, Vs, Fs, n, rng = main_and_part(__doc__, 3)
     diag = np.linalg.norm(V0.max(axis=0) - V0.min(axis=0))
     Vall, Fall, offset = [V0], [F0], len(V0)
     for i in range(n):

@@ -42,6 +42,24 @@ def write_off(path, V, F, digits=17):
             f.write(f"{len(face)} " + " ".join(map(str, face)) + "\n")
 
 
+def main_and_part(doc, default_seed):
+    """The arguments OUT.off MAIN_MESH PART_MESH [N=43] [SEED] of make_many.py and
+    make_interpenetrating.py (exits with `doc` when they are missing): the output path,
+    the main mesh (float vertices, integer faces), the part mesh centred at its vertex
+    mean and scaled to a largest vertex distance of 1, N and the seeded generator."""
+    if len(sys.argv) < 4:
+        sys.exit(doc)
+    out, main_path, part_path = sys.argv[1:4]
+    n = int(sys.argv[4]) if len(sys.argv) > 4 else 43
+    rng = np.random.default_rng(int(sys.argv[5]) if len(sys.argv) > 5 else default_seed)
+    V0, F0 = read(main_path)
+    Vs, Fs = read(part_path)
+    Vs = np.asarray(Vs, float)
+    Vs = Vs - Vs.mean(axis=0)
+    Vs /= np.linalg.norm(Vs, axis=1).max()
+    return out, np.asarray(V0, float), np.asarray(F0, int), Vs, np.asarray(Fs, int), n, rng
+
+
 def main():
     out, paths = sys.argv[1], sys.argv[2:]
     Vs, Fs, offset = [], [], 0
