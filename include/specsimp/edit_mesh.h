@@ -148,6 +148,10 @@ class EditMesh {
   /// Runs the enabled predicates in the order above.
   CollapseCheck check_collapse(Index u, Index v, double alpha,
                                const LegalityOptions& options = {}) const;
+  /// check_collapse() with the merged vertex at `at` instead of merged_position() (alpha
+  /// still decides what the locks allow).
+  CollapseCheck check_collapse_at(Index u, Index v, double alpha, const Eigen::Vector3d& at,
+                                  const LegalityOptions& options = {}) const;
   /// The part of check_collapse that does not depend on the placement (is an edge, v not
   /// locked, rules 1 and 2), for callers trying several placements of one edge.
   CollapseCheck check_topology(Index u, Index v, const LegalityOptions& options = {}) const;

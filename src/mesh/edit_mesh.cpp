@@ -394,8 +394,15 @@ bool EditMesh::orient_for_locks(Index& u, Index& v, double& alpha) const {
 
 CollapseCheck EditMesh::check_collapse(Index u, Index v, double alpha,
                                        const LegalityOptions& options) const {
+  return check_collapse_at(u, v, alpha, merged_position(u, v, alpha), options);
+}
+
+CollapseCheck EditMesh::check_collapse_at(Index u, Index v, double alpha,
+                                          const Eigen::Vector3d& at,
+                                          const LegalityOptions& options) const {
   const CollapseCheck topology = check_topology(u, v, options);
-  return topology == CollapseCheck::Legal ? check_placement(u, v, alpha, options) : topology;
+  return topology == CollapseCheck::Legal ? check_placement_at(u, v, alpha, at, options)
+                                          : topology;
 }
 
 CollapseCheck EditMesh::check_topology(Index u, Index v, const LegalityOptions& options) const {

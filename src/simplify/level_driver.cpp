@@ -362,6 +362,7 @@ class LevelDriver {
     }
     aim_at(l);
     const std::vector<Index> final_goal = component_goals(l.component_alive, plan_.target);
+    const int largest = largest_component();
     for (auto& w : l.works) {
       // A component's only piece may go down to the component's own final goal.
       const int c = l.piece_component[w.id];
@@ -374,7 +375,7 @@ class LevelDriver {
       // exceeds.
       if (C_ > 1 && engine_.per_piece_k() && l.members[c].size() == 1)
         w.k = std::min(component_k(c), l.options->k.value_or(0));
-      w.small_part = C_ > 1 && l.members[c].size() == 1 && c != largest_component();
+      w.small_part = C_ > 1 && l.members[c].size() == 1 && c != largest;
       l.report.partition_k.push_back(w.k > 0 ? w.k : l.options->k.value_or(0));
     }
     for (int c = 0; c < C_; ++c) distribute(l.members[c], l.component_alive[c] - l.goal[c]);

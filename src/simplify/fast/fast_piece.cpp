@@ -269,8 +269,7 @@ class FastPiece {
     c.v = v;
     const Eigen::Index k = basis_.k();
     const auto& alphas = options_.fast.placements;
-    const size_t na = alphas.size();
-    const size_t n_all = na + (optimal_ ? 1 : 0);
+    const size_t n_all = alphas.size() + (optimal_ ? 1 : 0);  // the last: at_of()
     const Eigen::Index np = static_cast<Eigen::Index>(n_all);
     c.delta.resize(k, np);
     c.legal.assign(n_all, 0);
@@ -310,23 +309,20 @@ class FastPiece {
       }
     }
     for (size_t j = 0; j < n_all; ++j) {
-      const bool is_opt = j == na;
-      if (is_opt && !opt) continue;
-      const double a = is_opt ? c.opt_alpha : alphas[j];
+      const Eigen::Vector3d* at = at_of(c, j);
+      if (at && !opt) continue;
+      const double a = alpha_of(c, j);
       if (!mesh_.locks_allow(u, v, a)) continue;  // screening checks nothing else
-      if (!is_opt && only >= 0 && estimator_.changed_end(u, v, a) != only) continue;
-      if (check && (is_opt ? mesh_.check_placement_at(u, v, a, c.opt_pos, cheap_legality_)
-                           : mesh_.check_placement(u, v, a, cheap_legality_)) !=
-                       CollapseCheck::Legal)
+      if (!at && only >= 0 && estimator_.changed_end(u, v, a) != only) continue;
+      const Eigen::Vector3d p = at ? *at : mesh_.merged_position(u, v, a);
+      if (check && mesh_.check_placement_at(u, v, a, p, cheap_legality_) != CollapseCheck::Legal)
         continue;
       if (!c.valid) estimator_.prepare_star(u, v, sc, true, only);
-      sc.at = is_opt ? &c.opt_pos : nullptr;
+      sc.at = at;
       estimator_.first_order(u, v, a, sc, sc.placements[j]);
       sc.at = nullptr;
       c.area[j] = area_change(sc);
-      if (how_.quadrics)
-        c.geo[j] =
-            how_.quadrics->key_term(u, v, is_opt ? c.opt_pos : mesh_.merged_position(u, v, a));
+      if (how_.quadrics) c.geo[j] = how_.quadrics->key_term(u, v, p);
       c.legal[j] = 1;
       c.valid = true;
     }
@@ -356,9 +352,9 @@ class FastPiece {
     }
     for (Eigen::Index j = 0; j < np; ++j)
       if (c.legal[j]) {
-        const bool is_opt = static_cast<size_t>(j) == na;
-        sc.at = is_opt ? &c.opt_pos : nullptr;
-        estimator_.correct(u, v, is_opt ? c.opt_alpha : alphas[j], sc.placements[j], sc);
+        const size_t jj = static_cast<size_t>(j);
+        sc.at = at_of(c, jj);
+        estimator_.correct(u, v, alpha_of(c, jj), sc.placements[j], sc);
         sc.at = nullptr;
         set_shifts(c.delta.col(j), sc.placements[j].est);
       }
@@ -479,15 +475,13 @@ class FastPiece {
       }
       const size_t jj = static_cast<size_t>(j);
       const Eigen::Vector3d* at = at_of(c, jj);
+      const double a = alpha_of(c, jj);
       if (mesh_.vertex_alive(c.u) && mesh_.vertex_alive(c.v) &&
-          (at ? (mesh_.check_topology(c.u, c.v, options_.legality) == CollapseCheck::Legal &&
-                 mesh_.check_placement_at(c.u, c.v, alpha_of(c, jj), *at, options_.legality) ==
-                     CollapseCheck::Legal)
-              : mesh_.check_collapse(c.u, c.v, alpha_of(c, jj), options_.legality) ==
-                    CollapseCheck::Legal)) {
+          mesh_.check_collapse_at(c.u, c.v, a, at ? *at : mesh_.merged_position(c.u, c.v, a),
+                                  options_.legality) == CollapseCheck::Legal) {
         u = c.u;
         v = c.v;
-        alpha = alpha_of(c, jj);
+        alpha = a;
         commit_at_ = at ? std::optional<Eigen::Vector3d>(*at) : std::nullopt;
         c.valid = false;
         return true;
