@@ -150,6 +150,15 @@ set(SPECSIMP_PC_REQUIRES "eigen3 >= 3.3")
 # other, as in a static one (nothing outside it replaces them: src/exports.map).
 target_compile_options(specsimp PRIVATE ${SPECSIMP_WARNINGS} ${SPECSIMP_ARCH_FLAGS}
                                         -fno-semantic-interposition)
+# The fast engine's hot loops of divisions and selects (the key's L_evd terms, the
+# screening step) vectorise only without trapping math: it keeps the compiler from
+# evaluating both sides of a select. It concerns the floating-point exception flags
+# alone, which nothing reads, so every value stays the same. These two files include no
+# CGAL code (CGAL's -frounding-math, which it needs, stays on).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/simplify/fast/fast_piece.cpp src/simplify/fast/estimator.cpp
+                              PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+endif()
 # Only the API (namespace specsimp) is exported. The library's calls into its Eigen, CGAL and
 # TBB template code then stay inside it: a consumer's copies of the same templates, compiled
 # with its own flags (-O0, no -march), never replace them.

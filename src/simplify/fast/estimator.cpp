@@ -265,14 +265,18 @@ void StarEstimator::first_order(Index u, Index v, double alpha, Scratch& sc,
   if (m_u > 0 && !sc.partial) {  // a partial star lacks most of the merged vertex's row
     // Branch-free (the divisions run by 1 where the step does not apply), so that the
     // loop vectorises.
-    const double* est = out.est.data();
-    const double* lxu = sc.lx_u.data();
-    double* screen = out.screen.data();
+    // (Restricted pointers: the arrays do not overlap, which the compiler cannot see.)
+    const double* __restrict est = out.est.data();
+    const double* __restrict lxu = sc.lx_u.data();
+    const double* __restrict pa = a.data();
+    const double* __restrict pb = b.data();
+    const double* __restrict px = xu.data();
+    double* __restrict screen = out.screen.data();
     for (Eigen::Index i = 0; i < k; ++i) {
       const double l = est[i], den = d_u - l * m_u;
-      const bool step = den > 0 && b[i] > 0;
-      const double c = lxu[i] - l * m_u * xu[i];
-      const double stepped = (a[i] - c * c / (step ? den : 1.0)) / (step ? b[i] : 1.0);
+      const bool step = den > 0 && pb[i] > 0;
+      const double c = lxu[i] - l * m_u * px[i];
+      const double stepped = (pa[i] - c * c / (step ? den : 1.0)) / (step ? pb[i] : 1.0);
       screen[i] = step ? stepped : l;
     }
   }

@@ -41,6 +41,10 @@ class MarginalCost {
     sqrt_in_ = abs_in_.cwiseSqrt();
     abs_now_ = (scale * lambda_.array()).abs().matrix();
     sqrt_now_ = abs_now_.cwiseSqrt();
+    // The largest magnitudes over the pairs the key compares, which every key needs.
+    max_k_ = std::min(in_.size(), lambda_.size());
+    max_in_ = max_k_ > 0 ? abs_in_.head(max_k_).maxCoeff() : 0.0;
+    max_now_ = max_k_ > 0 ? abs_now_.head(max_k_).maxCoeff() : 0.0;
     weights();
     base_ = has_reference ? distance(lambda_, scale) : 0.0;
   }
@@ -110,11 +114,16 @@ class MarginalCost {
       b[i] = std::abs(after(i));
       max_after = std::max(max_after, b[i]);
     }
-    for (Eigen::Index i = 0; i < k; ++i) sqrt_b[i] = std::sqrt(b[i]);
-    const double tiny_in = kLevdZero * std::max(abs_in_.head(k).maxCoeff(), max_after);
+    // Eigen's packet square root (IEEE, the same values as std::sqrt): a loop of
+    // std::sqrt stays scalar, as it may set errno.
+    Eigen::Map<Eigen::ArrayXd>(sqrt_b, k) = Eigen::Map<const Eigen::ArrayXd>(b, k).sqrt();
+    const bool cached = k == max_k_;  // update()'s maxima (always, between updates)
+    const double tiny_in =
+        kLevdZero * std::max(cached ? max_in_ : abs_in_.head(k).maxCoeff(), max_after);
     to_in = 0.5 * sum_terms(k, abs_in_.data(), sqrt_in_.data(), b, sqrt_b, tiny_in, buffers.terms);
     if (!to_now) return;
-    const double tiny_now = kLevdZero * std::max(abs_now_.head(k).maxCoeff(), max_after);
+    const double tiny_now =
+        kLevdZero * std::max(cached ? max_now_ : abs_now_.head(k).maxCoeff(), max_after);
     *to_now =
         0.5 * sum_terms(k, abs_now_.data(), sqrt_now_.data(), b, sqrt_b, tiny_now, buffers.terms);
   }
@@ -138,9 +147,12 @@ class MarginalCost {
 
   /// The weighted sum of levd_term(a_i, sqrt_a_i, b_i, sqrt_b_i, tiny, w_i) over i < k, in
   /// order; `terms` is k entries of work space.
-  double sum_terms(Eigen::Index k, const double* a, const double* sqrt_a, const double* b,
-                   const double* sqrt_b, double tiny, double* terms) const {
-    const double* w = w_.data();
+  /// (Restricted pointers: the terms do not overlap the inputs, and the loop of terms
+  /// vectorises.)
+  double sum_terms(Eigen::Index k, const double* __restrict a, const double* __restrict sqrt_a,
+                   const double* __restrict b, const double* __restrict sqrt_b, double tiny,
+                   double* __restrict terms) const {
+    const double* __restrict w = w_.data();
     for (Eigen::Index i = 0; i < k; ++i)
       terms[i] = levd_term(a[i], sqrt_a[i], b[i], sqrt_b[i], tiny, w[i]);
     double sum = 0.0;
@@ -170,6 +182,9 @@ class MarginalCost {
   double base_ = 0.0;
   double scale_ = 1.0;  ///< the current spectrum's (update())
   Eigen::VectorXd abs_in_, sqrt_in_, abs_now_, sqrt_now_;
+  /// The largest of abs_in_ and abs_now_ over their first max_k_ entries (update()).
+  Eigen::Index max_k_ = -1;
+  double max_in_ = 0.0, max_now_ = 0.0;
   int head_option_ = 0;
   double step_ = 0.0;
   Eigen::VectorXd w_;  ///< per term (weights())
