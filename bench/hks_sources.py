@@ -25,9 +25,38 @@ import scipy.io
 import specsimp
 
 
+T_DEFAULT = 0.01  # compare's --hks-t
+
+
 def area(V, F):
+    """The surface area of (V, F) as given."""
     return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
                                 axis=1).sum()
+
+
+def tip_and_sources(V, mass, count):
+    """compare's reference vertex (farthest from the area centroid) and `count` random
+    vertices (seed 1)."""
+    centroid = (mass[:, None] * V).sum(0) / mass.sum()
+    tip = int(np.argmax(np.linalg.norm(V - centroid, axis=1)))
+    return tip, np.random.default_rng(1).choice(len(V), count, replace=False)
+
+
+def kernel(values, vectors, at, t):
+    """k_t(x0, .) = sum_i exp(-lambda_i t) phi_i(x0) phi_i(.), `at` the phi_i(x0)."""
+    return vectors @ (np.exp(-values * t) * at)
+
+
+def transfer_error(h, Ph, mass):
+    """compare's ||h~ - P h||_M~ / ||P h||_M~."""
+    return np.sqrt((mass * (h - Ph) ** 2).sum()) / np.sqrt((mass * Ph ** 2).sum())
+
+
+def coarse_sources(Vc, pc, at, x0, s):
+    """The coarse eigenvectors at fine vertex s (position x0): at the nearest coarse vertex
+    (compare's) and interpolated at its closest point (`at`: fine x coarse prolongation)."""
+    nearest = int(np.argmin(np.linalg.norm(Vc - x0, axis=1)))
+    return pc[nearest], at[s].toarray().ravel() @ pc
 
 
 def main():
@@ -35,7 +64,7 @@ def main():
     if not dirs:
         sys.exit(__doc__)
     count = int(os.environ.get("SOURCES", "60"))
-    times = [float(t) for t in os.environ.get("TIMES", "0.01,0.1").split(",")]
+    times = [float(t) for t in os.environ.get("TIMES", f"{T_DEFAULT},0.1").split(",")]
     methods = os.environ.get("METHODS", "fast,qem").split(",")
     print("| mesh | t | method | tip: nearest vertex | tip: interpolated | sources: median, "
           "nearest vertex | sources: median, interpolated | sources won, interpolated |")
@@ -45,9 +74,8 @@ def main():
         _, M = specsimp.laplacian(V, F)
         m = M.diagonal()
         lam, phi = specsimp.eigs(V, F, 100)
-        centroid = (m[:, None] * V).sum(0) / m.sum()
-        tip = int(np.argmax(np.linalg.norm(V - centroid, axis=1)))
-        sources = list(np.random.default_rng(1).choice(len(V), count, replace=False)) + [tip]
+        tip, random = tip_and_sources(V, m, count)
+        sources = list(random) + [tip]
         coarse = {}
         for meth in methods:
             Vc, Fc = specsimp.read_mesh(f"{d}/{meth}/mesh.off")[:2]
@@ -63,13 +91,10 @@ def main():
                 Vc, P, mc, lc, pc, at = coarse[meth]
                 near, interp = [], []
                 for s in sources:
-                    Ph = P @ (phi @ (np.exp(-lam * t) * phi[s]))
-                    norm = np.sqrt((mc * Ph ** 2).sum())
-                    nearest = int(np.argmin(np.linalg.norm(Vc - V[s], axis=1)))
-                    h_near = pc @ (np.exp(-lc * t) * pc[nearest])
-                    h_interp = pc @ (np.exp(-lc * t) * (at[s].toarray().ravel() @ pc))
-                    near.append(np.sqrt((mc * (h_near - Ph) ** 2).sum()) / norm)
-                    interp.append(np.sqrt((mc * (h_interp - Ph) ** 2).sum()) / norm)
+                    Ph = P @ kernel(lam, phi, phi[s], t)
+                    x_near, x_interp = coarse_sources(Vc, pc, at, V[s], s)
+                    near.append(transfer_error(kernel(lc, pc, x_near, t), Ph, mc))
+                    interp.append(transfer_error(kernel(lc, pc, x_interp, t), Ph, mc))
                 errs[meth] = (np.array(near), np.array(interp))
             best = np.min([errs[mm][1][:-1] for mm in methods], axis=0)
             for meth in methods:

@@ -21,13 +21,8 @@ import tempfile
 import numpy as np
 
 import specsimp
-
-T = 0.01
-
-
-def area(V, F):
-    return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
-                                axis=1).sum()
+from hks_sources import T_DEFAULT as T, area, coarse_sources, kernel, tip_and_sources, \
+    transfer_error
 
 
 def main():
@@ -38,10 +33,7 @@ def main():
     _, M = specsimp.laplacian(V, F)
     m = M.diagonal()
     lam, phi = specsimp.eigs(V, F, 100)
-    centroid = (m[:, None] * V).sum(0) / m.sum()
-    tip = int(np.argmax(np.linalg.norm(V - centroid, axis=1)))
-    sources = np.random.default_rng(1).choice(len(V), 60, replace=False)
-    kernel = lambda values, vectors, at: vectors @ (np.exp(-values * T) * at)
+    tip, sources = tip_and_sources(V, m, 60)
     print("| variant | tip: nearest vertex | tip: interpolated | bias within 0.2 of the tip | "
           "sources: median, interpolated | ‖C‖_L | ‖C‖_D | L_evd 1-15 | err 1-100 |")
     print("|---|---|---|---|---|---|---|---|---|")
@@ -57,18 +49,17 @@ def main():
             _, Mc = specsimp.laplacian(Vc, Fc)
             mc = Mc.diagonal()
             lc, pc = specsimp.eigs(Vc, Fc, 100)
-            err = lambda h, Ph: np.sqrt((mc * (h - Ph) ** 2).sum() / (mc * Ph ** 2).sum())
-            Ph = P @ kernel(lam, phi, phi[tip])
-            nearest = int(np.argmin(np.linalg.norm(Vc - V[tip], axis=1)))
-            h_near = kernel(lc, pc, pc[nearest])
-            h_interp = kernel(lc, pc, at[tip].toarray().ravel() @ pc)
+            err = lambda h, Ph: transfer_error(h, Ph, mc)
+            Ph = P @ kernel(lam, phi, phi[tip], T)
+            x_near, x_interp = coarse_sources(Vc, pc, at, V[tip], tip)
+            h_near = kernel(lc, pc, x_near, T)
             near = np.linalg.norm(Vc - V[tip], axis=1) / np.sqrt(area(V, F)) < 0.2
             bias = (np.average((h_near - Ph)[near], weights=mc[near]) /
                     np.average(Ph[near], weights=mc[near]))
-            spread = np.median([err(kernel(lc, pc, at[s].toarray().ravel() @ pc),
-                                    P @ kernel(lam, phi, phi[s])) for s in sources])
+            spread = np.median([err(kernel(lc, pc, coarse_sources(Vc, pc, at, V[s], s)[1], T),
+                                    P @ kernel(lam, phi, phi[s], T)) for s in sources])
             ev = specsimp.evaluate(V, F, Vc, Fc)
-            print(f"| {name} | {err(h_near, Ph):.4f} | {err(h_interp, Ph):.4f} | "
+            print(f"| {name} | {err(h_near, Ph):.4f} | {err(kernel(lc, pc, x_interp, T), Ph):.4f} | "
                   f"{100 * bias:+.1f} % | {spread:.4f} | {ev['CL']:.4g} | {ev['CD']:.4g} | "
                   f"{ev['levd']:.3g} | {ev['eig_rel_err_all']:.4g} |", flush=True)
 

@@ -16,6 +16,7 @@ import scipy.sparse
 import scipy.sparse.csgraph
 
 import specsimp
+from make_variants import without_unused
 
 
 def main():
@@ -31,11 +32,9 @@ def main():
     _, label = scipy.sparse.csgraph.connected_components(incidence @ incidence.T,
                                                          directed=False)
     keep = keep[label == np.bincount(label).argmax()]
-    used = np.unique(keep)
-    index = -np.ones(len(V), dtype=np.int64)
-    index[used] = np.arange(len(used))
-    specsimp.write_mesh(out, V[used], index[keep])
-    print(f"{out}: {len(used)} vertices, {len(keep)} faces")
+    V, keep = without_unused(V, keep)
+    specsimp.write_mesh(out, V, keep)
+    print(f"{out}: {len(V)} vertices, {len(keep)} faces")
 
 
 if __name__ == "__main__":
