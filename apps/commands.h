@@ -162,6 +162,7 @@ struct CompareArgs {
   int threads = 0;
   double hks_t = 0.01;
   int hks_vertex = -1;  ///< -1: the vertex farthest from the area centroid
+  int key_seed = 0;     ///< --key-seed, for the fast method's run (FastOptions::key_seed)
   bool no_plots = false;
   bool quiet = false;
   bool repair = false;

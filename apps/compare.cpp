@@ -99,15 +99,17 @@ ChildRun run_child(std::vector<std::string> argv_s, const fs::path& log) {
 MethodRun run_method(const CompareArgs& args, const std::string& input, const std::string& method,
                      const fs::path& dir) {
   const fs::path log = dir / "log.txt";
-  const ChildRun child = run_child({self_executable(), "simplify", input,
-                                    "-o", (dir / "mesh.off").string(),
-                                    "--P", (dir / "P.mtx").string(),
-                                    "--report", (dir / "simplify.json").string(),
-                                    "--method", method,
-                                    "--target", std::to_string(args.target),
-                                    "--threads", std::to_string(args.threads),
-                                    "--no-eval", "--quiet"},
-                                   log);
+  std::vector<std::string> command = {self_executable(), "simplify", input,
+                                      "-o", (dir / "mesh.off").string(),
+                                      "--P", (dir / "P.mtx").string(),
+                                      "--report", (dir / "simplify.json").string(),
+                                      "--method", method,
+                                      "--target", std::to_string(args.target),
+                                      "--threads", std::to_string(args.threads),
+                                      "--no-eval", "--quiet"};
+  if (method == "fast" && args.key_seed != 0)
+    command.insert(command.end(), {"--key-seed", std::to_string(args.key_seed)});
+  const ChildRun child = run_child(command, log);
   MethodRun run;
   run.name = method;
   run.exit_code = child.exit_code;
@@ -302,6 +304,10 @@ CLI::App* add_compare_command(CLI::App& app, CompareArgs& args) {
       ->check(integer_in(2, kMaxEvalK));
   cmd->add_option("--threads", args.threads, "Worker threads per method (0: all cores)")
       ->check(integer_in(0, 1024));
+  cmd->add_option("--key-seed", args.key_seed,
+                  "The fast method's --key-seed (another seed, another output of the same "
+                  "expected quality; 0: none)")
+      ->check(integer_in(0, 1000000000));
   cmd->add_option("--hks-t", args.hks_t, "Heat kernel time on the unit-area meshes")
       ->check(real_in(0.0, 1e6, true));
   cmd->add_option("--hks-vertex", args.hks_vertex,

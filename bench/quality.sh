@@ -6,7 +6,9 @@
 # `specsimp eval`, unit area, k_eval 100, with the method's own P and the closest-point P).
 #   usage: bench/quality.sh [BUILD] [MESHDIR] [WORK_DIR]
 #   env:   SET=real|thesis|small|sweep  METHODS=fast,qem,lowpass  CASES="mesh:target ..." (overrides SET)
-# Writes bench/results/quality-$SET.md. The real set builds three inputs in WORK_DIR:
+#          KEY_SEED=N (the fast method's --key-seed; 0: none)  TABLE=path (instead of the
+#          default table; bench/quality_seeds.sh runs several seeds this way)
+# Writes bench/results/quality-$SET.md (or $TABLE). The real set builds three inputs in WORK_DIR:
 # armadillo Loop-subdivided once (build/bench/subdivide, ~200k vertices) and
 # multi.off (bench/make_multi.py: bunny, cactus, camel, teddy and lion side by side) and
 # many.off (bench/make_many.py: camel and 43 small ellipsoids, 44 components). The
@@ -19,6 +21,8 @@ MESHES="$(cd "${2:-../shared/meshes}" && pwd)"
 WORK="${3:-/tmp/specsimp-quality}"
 SET="${SET:-real}"
 METHODS="${METHODS:-fast,qem,lowpass}"
+KEY_SEED="${KEY_SEED:-0}"
+TABLE="${TABLE:-bench/results/quality-$SET.md}"
 mkdir -p "$WORK/inputs"
 case "$SET" in
   real)
@@ -59,7 +63,9 @@ for c in $CASES; do
   mesh="${c%%:*}"; target="${c##*:}"; name="$(basename "${mesh%.*}")_$target"
   echo "== $name ($METHODS)" >&2
   "$BUILD/specsimp" compare "$mesh" --target "$target" --methods "$METHODS" \
-    --out "$WORK/$SET/$name" --no-plots --quiet || echo "   (exit $?)" >&2
+    --key-seed "$KEY_SEED" --out "$WORK/$SET/$name" --no-plots --quiet || echo "   (exit $?)" >&2
 done
-/usr/bin/python3 bench/summarize_compare.py "$WORK/$SET" "bench/results/quality-$SET.md" \
-  "SET=$SET METHODS=$METHODS bench/quality.sh $BUILD $MESHES" "Spectral quality ($SET set)"
+seeded=""
+[ "$KEY_SEED" = 0 ] || seeded="KEY_SEED=$KEY_SEED "
+/usr/bin/python3 bench/summarize_compare.py "$WORK/$SET" "$TABLE" \
+  "${seeded}SET=$SET METHODS=$METHODS bench/quality.sh $BUILD $MESHES" "Spectral quality ($SET set)"

@@ -184,7 +184,18 @@ struct FastOptions {
   /// Re-estimate every candidate of the partition after this many collapses (0: only
   /// those around each collapse, and at refreshes).
   int rescore_every = 0;
+  /// Nonzero: every candidate's key is moved by a relative amount below kKeyJitter,
+  /// fixed per edge, placement and seed, which breaks near-ties between collapses
+  /// another way. The greedy order is a chain of such choices, so different seeds give
+  /// different outputs of the same expected quality: benchmarks run several to tell a
+  /// change of the engine from the spread of one run (bench/results/rule-noise.md).
+  /// 0: the keys as they are.
+  int key_seed = 0;
 };
+
+/// FastOptions::key_seed's relative change of a key, at most: far below the error of
+/// the estimates the keys are made of.
+inline constexpr double kKeyJitter = 1e-5;
 
 /// Options of the thesis's exact engine (SimplifyMethod::Exact) alone.
 struct ExactOptions {

@@ -271,6 +271,13 @@ std::vector<OptionSpec> make_table() {
       .negated()
       .methods(fast)
       .member(+[](SimplifyOptions & o) -> auto& { return o.fast.scale_invariant; });
+  row("key_seed", "--key-seed", T::Integer, G::Fast,
+      "Break near-ties between collapses another way: keys moved by at most 1e-5 "
+      "(relative), fixed per edge and seed; other seeds, other outputs of the same "
+      "expected quality (0: none)")
+      .range(0, 1000000000)
+      .methods(fast)
+      .member(+[](SimplifyOptions & o) -> auto& { return o.fast.key_seed; });
   row("part_optimum", "--no-part-optimum", T::Flag, G::Fast,
       "Meshes of several components: the parts other than the largest also try the "
       "position minimising the plane quadrics, off the edge (off: on the edges only)")

@@ -413,15 +413,29 @@ class FastPiece {
     best_j = -1;
     for (size_t j = 0; j < c.legal.size(); ++j) {
       if (!c.legal[j]) continue;
-      const double cost =
+      double cost =
           cost_.of_shifts(c.delta.col(static_cast<Eigen::Index>(j)).data(), scale(c.area[j])) +
           c.geo[j];
+      if (options_.fast.key_seed != 0) cost += kKeyJitter * std::abs(cost) * jitter(c.u, c.v, j);
       if (cost < best) {
         best = cost;
         best_j = static_cast<int>(j);
       }
     }
     return best;
+  }
+
+  /// FastOptions::key_seed's factor of edge (u, v)'s placement j: in [-1, 1), a hash
+  /// (splitmix64's finaliser) of the edge, the placement and the seed.
+  double jitter(Index u, Index v, size_t j) const {
+    uint64_t x = (static_cast<uint64_t>(std::min(u, v)) << 32) ^
+                 static_cast<uint64_t>(std::max(u, v));
+    x ^= (static_cast<uint64_t>(options_.fast.key_seed) + 1) * 0x9E3779B97F4A7C15ull +
+         j * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    x ^= x >> 31;
+    return static_cast<double>(x >> 11) * 0x1.0p-52 - 1.0;
   }
 
   /// A candidate's key and best placement (key_of(); placement -1: none legal).
