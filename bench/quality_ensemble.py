@@ -38,6 +38,8 @@ from quality_rule import METRICS, NARROW, read  # noqa: E402
 
 def runs(directory, set_name):
     """[(run name, table)] of the runs under `directory` that hold quality-SET.md."""
+    if not os.path.isdir(directory):
+        sys.exit(f"quality_ensemble.py: no directory {directory}")
     out = []
     for name in sorted(os.listdir(directory)):
         path = os.path.join(directory, name, f"quality-{set_name}.md")
