@@ -30,6 +30,7 @@ logs as a factor), and per metric the median of those factors.
 """
 import math
 import os
+import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -53,9 +54,7 @@ def log_stats(values):
     logs = [math.log(v) for v in values if v > 0]
     if not logs:
         return float("nan"), float("nan")
-    mean = sum(logs) / len(logs)
-    var = sum((x - mean) ** 2 for x in logs) / (len(logs) - 1) if len(logs) > 1 else 0.0
-    return mean, var
+    return statistics.fmean(logs), statistics.variance(logs) if len(logs) > 1 else 0.0
 
 
 def spread_table(set_name, directory, method):
@@ -80,12 +79,8 @@ def spread_table(set_name, directory, method):
                        f"x{math.exp(math.sqrt(var)):.2f}")
         cut = " (narrow cut)" if m in NARROW else ""
         print(f"| {m}{cut} | " + " | ".join(row) + " |")
-    medians = []
-    for f in factors:
-        f = sorted(f)
-        n = len(f)
-        medians.append(f[n // 2] if n % 2 else 0.5 * (f[n // 2 - 1] + f[n // 2]))
-    print("| median spread | " + " | ".join(f"x{x:.2f}" for x in medians) + " |")
+    print("| median spread | " + " | ".join(f"x{statistics.median(f):.2f}" for f in factors)
+          + " |")
 
 
 def main():

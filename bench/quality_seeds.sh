@@ -10,7 +10,7 @@
 # outputs, WORK/inputs the inputs the sets build (made once, shared by the seeds).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ $# -eq 4 ] || { sed -n 5,10p "$0" >&2; exit 2; }
+[ $# -eq 4 ] || { sed -n 6,10p "$0" >&2; exit 2; }
 BUILD="$1"; MESHES="$2"; WORK="$3"; OUT="$4"
 SETS="${SETS:-small thesis real}"
 SEEDS="${SEEDS:-0 1 2 3 4}"

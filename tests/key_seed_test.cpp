@@ -40,8 +40,8 @@ TEST(KeySeed, ASeedIsOneOutputAndAnotherSeedAnother) {
   EXPECT_TRUE(same(one.mesh, one_alone.mesh)) << "a seed's output depends on the threads";
   EXPECT_FALSE(same(one.mesh, plain.mesh)) << "seed 1 changed no choice";
   EXPECT_FALSE(same(one.mesh, two.mesh)) << "seeds 1 and 2 made the same choices";
-  // About the same quality: on bunny -> 600 the seeds' L_evd 1-15 lie within a factor 2
-  // of each other, their error 1-15 within 1.35 (measured, k_eval 100).
+  // About the same quality: bounds wide enough for one run's spread between seeds
+  // (bench/results/rule-noise.md), far tighter than a broken key would keep.
   EvaluationOptions eo;
   eo.k_eval = 30;
   const SpectralEvaluation base = evaluate_spectral(bunny, plain.mesh, plain.P, eo);
