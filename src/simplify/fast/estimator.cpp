@@ -448,8 +448,10 @@ void StarEstimator::correct(Index u, Index v, double alpha, FirstOrder& fo, Scra
       corr = sc.C.col(i).dot(w) + l * w.dot(ls.m.cwiseProduct(w));
     } else {
       if (pencil < 0) pencil = pencil_of(ls, sc) ? 1 : 0;
+      // An unusable pencil may never have been computed: its eigenvalues are read only after.
+      if (pencil == 0) continue;  // keep first order
       const Eigen::VectorXd& theta = sc.pencil.eigenvalues();  // ascending
-      if (pencil == 0 || !(l < theta[0])) continue;  // not positive definite: keep first order
+      if (!(l < theta[0])) continue;  // not positive definite: keep first order
       for (Eigen::Index j = 0; j < theta.size(); ++j)
         corr += sc.Y(j, i) * sc.Y(j, i) / (theta[j] - l);
     }
