@@ -113,15 +113,20 @@ TEST(SpinTeam, HelpersThatKeepTheOwnerWaitingAreSentAway) {
   int loops = 0;
   for (; loops < 20 && !team.retired(); ++loops) {
     while (team.helpers() == 0 && !team.retired()) std::this_thread::yield();
-    std::atomic<bool> helper_started{false};
+    std::atomic<bool> helper_started{false}, owner_done{false};
     team.run(2, [&](size_t, int member) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
       if (member > 0) {
+        // Sleep only once the owner's index is over, and 50 times the slow wait: the
+        // owner then waits for it even when the machine is oversubscribed and the
+        // owner's thread loses its core for a while (CI runs tests side by side).
         helper_started = true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(3));
+        while (!owner_done && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
       } else {  // the owner's index: wait until the helper has taken the other
-        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
         while (!helper_started && std::chrono::steady_clock::now() < until)
           std::this_thread::yield();
+        owner_done = true;
       }
     });
   }
