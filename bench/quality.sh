@@ -47,11 +47,13 @@ case "$SET" in
       $MESHES/camelhead.off:1500 $MESHES/sphere.obj:200 $WORK/inputs/pair.off:800" ;;
   sweep)
     # Strong reductions of big meshes (1 %, 0.5 % and a 300-vertex output of 50k), where
-    # functional-map pipelines take scans.
+    # functional-map pipelines take scans; a raw scan (holes, unreferenced vertices) and
+    # an open mesh of many holes at 1 %.
     [ -f "$WORK/inputs/armadillo_loop1.off" ] ||
       "$BUILD/bench/subdivide" "$MESHES/armadillo.off" "$WORK/inputs/armadillo_loop1.off" 1
     DEFAULT_CASES="$MESHES/armadillo.off:500 $MESHES/armadillo.off:250 $MESHES/armadillo.off:300
-      $WORK/inputs/armadillo_loop1.off:2000 $WORK/inputs/armadillo_loop1.off:1000" ;;
+      $WORK/inputs/armadillo_loop1.off:2000 $WORK/inputs/armadillo_loop1.off:1000
+      $MESHES/stanford_bunny.obj:350 $MESHES/beetle.off:200" ;;
   thesis)
     DEFAULT_CASES="$MESHES/bunny.off:600 $MESHES/camel.off:800 $MESHES/falcon_statue.obj:2000
       $MESHES/armadillo.off:3000" ;;

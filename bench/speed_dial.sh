@@ -6,7 +6,10 @@
 # idle machine) and the spectral metrics of `eval` (closest-point P, k_eval 100, unit
 # area). Prints Markdown rows.
 #   bench/speed_dial.sh CLI [MESH_DIR]
-#   env: CASES="camel.off:800 stanford_bunny.obj:1000 armadillo.off:3000"
+#   env: CASES="camel.off:800 stanford_bunny.obj:1000 armadillo.off:3000" (a mesh path
+#          that starts with / is taken as it is, others in MESH_DIR)
+#        SETS="label|options;label|options" (instead of the time options below; the
+#          default's label is "default", its options empty)
 set -euo pipefail
 CLI=$1 DIR=${2:-$(dirname "$0")/../../shared/meshes}
 CASES=${CASES:-"camel.off:800 stanford_bunny.obj:1000 armadillo.off:3000"}
@@ -14,26 +17,32 @@ here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 # name|options (an empty name is the default); each set in its own process
-SETS=(
-  "default|"
-  "placements 0.5|--placements 0.5"
-  "refresh 0.5|--refresh 0.5"
-  "margin 0|--placement-margin 0"
-  "no local correction|--no-local-correction"
-  "k 20|--k 20"
-  "placements 0.5, refresh 0.5|--placements 0.5 --refresh 0.5"
-  "qem|--method qem"
-)
+if [ -n "${SETS:-}" ]; then
+  IFS=';' read -r -a SETS <<<"$SETS"
+else
+  SETS=(
+    "default|"
+    "placements 0.5|--placements 0.5"
+    "refresh 0.5|--refresh 0.5"
+    "margin 0|--placement-margin 0"
+    "no local correction|--no-local-correction"
+    "k 20|--k 20"
+    "placements 0.5, refresh 0.5|--placements 0.5 --refresh 0.5"
+    "qem|--method qem"
+  )
+fi
 echo "| mesh -> target | options | wall s | CPU s | ‖C‖_L | ‖C‖_D | L_evd 1-15 | err 1-15 | err 1-100 |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for c in $CASES; do
-  mesh=${c%%:*} target=${c##*:} name=${mesh%.*}
+  mesh=${c%%:*} target=${c##*:}
+  case $mesh in /*) path=$mesh ;; *) path=$DIR/$mesh ;; esac
+  name=$(basename "${mesh%.*}")
   for s in "${SETS[@]}"; do
     label=${s%%|*} opts=${s#*|}
     # shellcheck disable=SC2086  # the options are words
-    /usr/bin/time -v -o "$work/time" "$CLI" simplify "$DIR/$mesh" -o "$work/out.off" \
+    /usr/bin/time -v -o "$work/time" "$CLI" simplify "$path" -o "$work/out.off" \
       --target "$target" --quiet --no-eval $opts >/dev/null
-    "$CLI" eval "$DIR/$mesh" "$work/out.off" --json >"$work/eval.json"
+    "$CLI" eval "$path" "$work/out.off" --json >"$work/eval.json"
     /usr/bin/python3 - "$here" "$work" "$name" "$target" "$label" <<'EOF'
 import json, sys
 sys.path.insert(0, sys.argv[1])
