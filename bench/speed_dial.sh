@@ -16,7 +16,7 @@ CASES=${CASES:-"camel.off:800 stanford_bunny.obj:1000 armadillo.off:3000"}
 here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-# name|options (an empty name is the default); each set in its own process
+# label|options (empty options: the default); each set in its own process
 if [ -n "${SETS:-}" ]; then
   IFS=';' read -r -a SETS <<<"$SETS"
 else
