@@ -102,6 +102,35 @@ TEST(Plan, ForcedPartitionsEndWithTheGlobalStage) {
   expect_level(plan.levels[1], 1, 600, 30, true);
 }
 
+TEST(Plan, StrongReductionsRunOnOnePartition) {
+  const Mesh sphere = test::icosphere(6);  // 40962 vertices: 4 automatic partitions
+  const SimplifyPlan above = plan_simplify(sphere, to(615));  // 1.501 % of the input
+  EXPECT_EQ(above.partitions, 4);
+  EXPECT_EQ(above.levels.back().k, 30);  // the global stage: target / 20, at least k
+  const SimplifyPlan at = plan_simplify(sphere, to(614));  // 1.499 %
+  EXPECT_EQ(at.partitions, 1);
+  ASSERT_EQ(at.levels.size(), 2u);
+  expect_level(at.levels[0], 1, 1842, 30, false);  // the final stage from 3 x target
+  expect_level(at.levels[1], 1, 614, 60, true);
+  // Partitions the caller asked for, directly or by their size, are kept.
+  EXPECT_EQ(plan_simplify(sphere, to(614, 4)).partitions, 4);
+  SimplifyOptions sized = to(614);
+  sized.vertices_per_partition = 10000;
+  EXPECT_EQ(plan_simplify(sphere, sized).partitions, 4);
+  // The exact engine keeps its partitions at every target.
+  EXPECT_GT(plan_simplify(sphere, to(614, 0, SimplifyMethod::Exact)).partitions, 1);
+  // So do inputs of more than 250,000 vertices (one whole-mesh eigenbasis costs too much)...
+  const Mesh large = test::grid(600, 500);  // 301,101 vertices: 30 automatic partitions
+  EXPECT_EQ(plan_simplify(large, to(3000)).partitions, 30);
+  // ...and inputs of several components (their global stage has one piece per component).
+  Mesh two;
+  two.V.resize(2 * sphere.V.rows(), 3);
+  two.V << sphere.V, (sphere.V.rowwise() + Eigen::RowVector3d(3, 0, 0));
+  two.F.resize(2 * sphere.F.rows(), 3);
+  two.F << sphere.F, (sphere.F.array() + static_cast<int>(sphere.V.rows())).matrix();
+  EXPECT_EQ(plan_simplify(two, to(1200)).partitions, 8);  // 1.46 % of 81,924 vertices
+}
+
 TEST(Plan, LevelsHalveThePartitionsUntilTheirFloorsFit) {
   // 16 x 90 and 8 x 90 exceed global_stage_from = 600, 4 x 90 does not.
   const Mesh sphere = test::icosphere(5);  // 10242 vertices
@@ -123,6 +152,14 @@ TEST(Plan, GlobalKRule) {
   const Mesh sphere = test::icosphere(5);
   // target / 20 = 200, clamped to 100.
   EXPECT_EQ(plan_simplify(sphere, to(4000, 2)).global_k, 100);
+  // One partition: 2k, however large the target.
+  EXPECT_EQ(plan_simplify(sphere, to(2500)).global_k, 60);
+  // A strong reduction's one partition: target / 20 when that is more than 2k.
+  const Mesh large = test::grid(400, 400);  // 160,801 vertices: 16 automatic partitions
+  EXPECT_EQ(plan_simplify(large, to(1600)).partitions, 1);
+  EXPECT_EQ(plan_simplify(large, to(1600)).global_k, 80);
+  EXPECT_EQ(plan_simplify(large, to(2400)).global_k, 100);
+  EXPECT_EQ(plan_simplify(large, to(1000)).global_k, 60);
   // target / 20 = 3, raised to k = 30, then lowered to target / 3 = 20.
   EXPECT_EQ(plan_simplify(test::icosphere(4), to(60, 4)).global_k, 20);
   SimplifyOptions o = to(600, 4);

@@ -142,7 +142,8 @@ struct FastOptions {
   /// what the functional map's quality rests on. At most 1: none.
   double final_stage = 3.0;
   /// Eigenvalues of the global or the final stage. Automatic: on partitioned meshes
-  /// target / 20 within [k, 100]; on one partition 2k; at most target / 3 either way.
+  /// target / 20 within [k, 100]; on one partition 2k (a strong reduction's: the larger of
+  /// the two, SimplifyOptions::partitions); at most target / 3 either way.
   std::optional<int> global_k;
   /// Eigenvalues the key weighs by L_evd's own terms: each one beyond weighs its
   /// relative error as the last of them does, times cost_head / k (the tail's total
@@ -219,9 +220,11 @@ struct SimplifyOptions {
   /// otherwise).
   std::optional<int> k;
   /// Partitions at the finest level (the thesis's p). Automatic: one per
-  /// `vertices_per_partition` input vertices (at least 1). Lowered so that every
-  /// partition has at least 3k vertices; more partitions than vertices is a
-  /// ParameterError.
+  /// `vertices_per_partition` input vertices (at least 1); the fast engine with both
+  /// automatic runs a target of at most 1.5 % of a one-component input of at most 250,000
+  /// vertices on one partition (the whole mesh's spectrum chooses every collapse).
+  /// Lowered so that every partition has at least 3k vertices; more partitions than
+  /// vertices is a ParameterError.
   std::optional<int> partitions;
   /// Automatic: the method's default (MethodInfo::vertices_per_partition).
   std::optional<int> vertices_per_partition;
@@ -299,10 +302,10 @@ struct SimplifyPlan {
   Index target = 0;
   int k = 0;  ///< eigenvalues preserved per partition (0: the method preserves none)
   /// Fast and Exact: partitions of the finest level, levels.front().partitions. The
-  /// requested p (SimplifyOptions::partitions, or one per vertices_per_partition) is
-  /// lowered to at most #vertices / 3k, then to c 2^(L-1) for L partition levels of
-  /// c, 2c, 4c, ... partitions (c = p / 2^(L-1) rounded down). 0: the method does not
-  /// partition.
+  /// requested p (SimplifyOptions::partitions, or its automatic count, one for strong
+  /// reductions) is lowered to at most #vertices / 3k, then to c 2^(L-1) for L partition
+  /// levels of c, 2c, 4c, ... partitions (c = p / 2^(L-1) rounded down). 0: the method
+  /// does not partition.
   int partitions = 0;
   int vertices_per_partition = 0;  ///< the resolved default (0: the method does not partition)
   /// Fast and Exact: the partition levels (§3.1.2), finest first, each with half the
@@ -326,7 +329,8 @@ struct SimplifyPlan {
   /// a global or final stage; the target without one.
   Index global_stage_from = 0;
   /// Eigenvalues of the global or final stage (0: none): FastOptions::global_k, or
-  /// target / 20 within [k, 100] (2k on one partition); at most target / 3 and at
+  /// target / 20 within [k, 100] (2k on one partition, the larger of the two for a strong
+  /// reduction's); at most target / 3 and at
   /// least 1.
   int global_k = 0;
   /// FastOptions::step_weight resolved (every level and stage; 0 without the fast engine).

@@ -158,7 +158,9 @@ std::vector<OptionSpec> make_table() {
   row("partitions", "--partitions", T::Integer, G::Essentials, "Partitions at the finest level")
       .range(1, 1000000)
       .methods(kPartitioned)
-      .automatic("one per vertices_per_partition input vertices")
+      .automatic(
+          "one per vertices_per_partition input vertices; fast: one for targets of at most 1.5 % "
+          "of a one-component input of at most 250,000 vertices")
       .member(+[](SimplifyOptions & o) -> auto& { return o.partitions; });
   row("vertices_per_partition", "--vertices-per-partition", T::Integer, G::Essentials,
       "Input vertices per partition when partitions is automatic")
@@ -223,7 +225,7 @@ std::vector<OptionSpec> make_table() {
       .range(1, 500)
       .methods(fast)
       .automatic(
-          "target/20 in [k, 100] when partitioned, 2k on one partition; at most "
+          "target/20 in [k, 100]; one partition 2k (strong reductions: the larger); at most "
           "target/3")
       .member(+[](SimplifyOptions & o) -> auto& { return o.fast.global_k; });
   row("cost_head", "--cost-head", T::Integer, G::Fast,

@@ -29,8 +29,8 @@ int resolve_k(Index n, const SimplifyOptions& options, const MethodInfo& info) {
   return k;
 }
 
-/// InputError unless `input` is manifold and consistently oriented.
-void check_input(const Mesh& input) {
+/// InputError unless `input` is manifold and consistently oriented; its statistics.
+MeshStats check_input(const Mesh& input) {
   const MeshStats stats = mesh_stats(input);
   if (!stats.manifold)
     throw InputError(describe_non_manifold(stats) +
@@ -38,6 +38,7 @@ void check_input(const Mesh& input) {
   if (!stats.oriented)
     throw InputError("mesh is not consistently oriented (orient_consistently() can repair it)");
   check_laplacian_defined(input);
+  return stats;
 }
 
 /// ParameterError for options out of range (every method's engine options are checked,
@@ -82,19 +83,38 @@ constexpr Index kGlobalStagePartitionVertices = 1000;
 /// ...unless that is more than this many vertices over the whole mesh.
 constexpr Index kGlobalStageMaxStart = 20000;
 
-/// FastOptions::global_k, or target / 20 within [k, 100] (partitioned) or 2k (one
-/// partition: the final stage); at most target / 3, at least 1.
-int global_stage_k(const SimplifyPlan& plan, const FastOptions& fast, bool one_partition) {
-  const int k = fast.global_k ? *fast.global_k
-                : one_partition
-                    ? 2 * plan.k
-                    : std::clamp<int>(static_cast<int>(plan.target / kGlobalVerticesPerEigenvalue),
-                                      plan.k, kGlobalMaxK);
+/// The fast engine with the automatic partition count runs targets of at most this share
+/// of a one-component input on one partition: there the partitions' local spectra choose
+/// most of the collapses, and the whole mesh's low spectrum is lost (bench/results/
+/// quality-sweep.md, "One partition for strong reductions"; 1.5 %, not 1 %, so that a
+/// target of "1 %" rounded up is one). From 2.5 % the partitions' plan keeps ‖C‖_D better
+/// (the same section); with several components its global stage, one piece per
+/// component, keeps their first eigenvalues better...
+constexpr double kOnePartitionMaxTargetShare = 0.015;
+/// ...on inputs of at most this many vertices: one partition's whole-mesh eigenbasis and
+/// factorizations grow with the input (its time and memory there: the same section).
+constexpr Index kOnePartitionMaxVertices = 250000;
+
+/// FastOptions::global_k, or target / 20 within [k, 100] (partitioned), or 2k (one
+/// partition: the final stage; a strong reduction's one partition, which the partitioned
+/// plan's global stage would otherwise have finished, the larger of the two); at most
+/// target / 3, at least 1. (2k or more from a target of 1,200 on every one-partition mesh
+/// costs L_evd 1-15 there: bench/results/quality-sweep.md, "One partition for strong
+/// reductions".)
+int global_stage_k(const SimplifyPlan& plan, const FastOptions& fast, bool one_partition,
+                   bool strong) {
+  const int per_target = std::clamp<int>(
+      static_cast<int>(plan.target / kGlobalVerticesPerEigenvalue), plan.k, kGlobalMaxK);
+  const int k = fast.global_k        ? *fast.global_k
+                : !one_partition     ? per_target
+                : strong             ? std::max(2 * plan.k, per_target)
+                                     : 2 * plan.k;
   return std::max<int>(1, std::min<Index>(k, plan.target / 3));
 }
 
 /// Fast and Exact: the partitions, the levels (§3.1.1-3.1.2) and the global stage.
-void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const MethodInfo& info) {
+void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const MethodInfo& info,
+                 Index components) {
   const Index n = plan.input_vertices;
   const Index floor = 3 * plan.k;  // §3.1.1: at least 3k vertices per partition
   plan.vertices_per_partition =
@@ -103,6 +123,12 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
               ? *options.partitions
               : std::max<int>(
                     1, static_cast<int>(std::lround(double(n) / plan.vertices_per_partition)));
+  const bool strong =
+      plan.method == SimplifyMethod::Fast && !options.partitions &&
+      !options.vertices_per_partition && components == 1 && n <= kOnePartitionMaxVertices &&
+      p > 1 &&
+      static_cast<double>(plan.target) <= kOnePartitionMaxTargetShare * static_cast<double>(n);
+  if (strong) p = 1;
   p = std::clamp<int>(p, 1, std::max<Index>(1, n / std::max<Index>(1, floor)));
   // Global stage (fast engine, partitioned meshes): the partitions stop at
   // global_stage x target, and one partition over the whole mesh (one per component),
@@ -125,7 +151,7 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
                           std::min<Index>(p * kGlobalStagePartitionVertices, kGlobalStageMaxStart));
   plan.global_stage_from =
       plan.global_stage ? std::clamp<Index>(stage_from, plan.target, n - 1) : plan.target;
-  plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast, one) : 0;
+  plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast, one, strong) : 0;
   if (plan.method == SimplifyMethod::Fast) {
     plan.step_weight = options.fast.step_weight.value_or(one ? kOnePartitionStepWeight : 0.0);
     plan.geometric_weight = options.fast.geometric_weight.value_or(
@@ -224,12 +250,12 @@ SimplifyPlan plan_simplify(const Mesh& input, const SimplifyOptions& options) {
   plan.method = options.method;
   plan.input_vertices = input.num_vertices();
   plan.k = resolve_k(plan.input_vertices, options, info);
-  check_input(input);
+  const MeshStats stats = check_input(input);
   check_options(plan.input_vertices, options);
   plan.target = resolve_target(plan.input_vertices, options);
   check_keep(plan.input_vertices, plan.target, options.keep);
   plan.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
-  if (info.vertices_per_partition > 0) plan_levels(plan, options, info);
+  if (info.vertices_per_partition > 0) plan_levels(plan, options, info, stats.components);
   return plan;
 }
 
