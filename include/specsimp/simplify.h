@@ -329,8 +329,8 @@ struct SimplifyPlan {
   /// a global or final stage; the target without one.
   Index global_stage_from = 0;
   /// Eigenvalues of the global or final stage (0: none): FastOptions::global_k, or
-  /// target / 20 within [k, 100] (2k on one partition, the larger of the two for a strong
-  /// reduction's); at most target / 3 and at
+  /// target / 20 within [k, 100] (2k on one partition; the larger of the two on a strong
+  /// reduction's one partition); at most target / 3 and at
   /// least 1.
   int global_k = 0;
   /// FastOptions::step_weight resolved (every level and stage; 0 without the fast engine).

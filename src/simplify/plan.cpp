@@ -98,9 +98,9 @@ constexpr Index kOnePartitionMaxVertices = 250000;
 /// FastOptions::global_k, or target / 20 within [k, 100] (partitioned), or 2k (one
 /// partition: the final stage; a strong reduction's one partition, which the partitioned
 /// plan's global stage would otherwise have finished, the larger of the two); at most
-/// target / 3, at least 1. (2k or more from a target of 1,200 on every one-partition mesh
-/// costs L_evd 1-15 there: bench/results/quality-sweep.md, "One partition for strong
-/// reductions".)
+/// target / 3, at least 1. (target / 20 on every one-partition mesh, where it is more than
+/// 2k from a target of 1,200, costs L_evd 1-15 there: bench/results/quality-sweep.md,
+/// "One partition for strong reductions".)
 int global_stage_k(const SimplifyPlan& plan, const FastOptions& fast, bool one_partition,
                    bool strong) {
   const int per_target = std::clamp<int>(
