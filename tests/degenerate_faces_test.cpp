@@ -166,11 +166,7 @@ TEST(DegenerateFaces, ComponentWithoutStiffnessIsRefused) {
   EXPECT_THROW(evaluate_spectral(needle, needle, identity), InputError);
 
   const Mesh sound = test::icosphere(2);
-  Mesh both;
-  both.V.resize(2 * sound.num_vertices(), 3);
-  both.V << sound.V, needle.V.rowwise() + Eigen::RowVector3d(3, 0, 0);
-  both.F.resize(2 * sound.num_faces(), 3);
-  both.F << sound.F, sound.F.array() + sound.num_vertices();
+  const Mesh both = test::side_by_side(sound, needle, Eigen::RowVector3d(3, 0, 0));
   try {
     check_laplacian_defined(both);
     ADD_FAILURE() << "a needle component was accepted";

@@ -13,13 +13,8 @@ using namespace specsimp;
 namespace {
 
 Mesh two_spheres() {
-  Mesh a = test::icosphere(2, 1.0), b = test::icosphere(1, 0.5);
-  Mesh m;
-  m.V.resize(a.V.rows() + b.V.rows(), 3);
-  m.V << a.V, (b.V.rowwise() + Eigen::RowVector3d(3, 0, 0));
-  m.F.resize(a.F.rows() + b.F.rows(), 3);
-  m.F << a.F, (b.F.array() + static_cast<int>(a.V.rows())).matrix();
-  return m;
+  return test::side_by_side(test::icosphere(2, 1.0), test::icosphere(1, 0.5),
+                            Eigen::RowVector3d(3, 0, 0));
 }
 
 }  // namespace

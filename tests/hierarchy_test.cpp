@@ -85,11 +85,7 @@ TEST(Hierarchy, SeveralComponents) {
   // Each snapshot is the mesh as the run's end would leave it, the components' area
   // shares restored on a copy, while the run goes on from the mesh as it was.
   const Mesh big = test::icosphere(3), small = test::icosphere(2, 0.4);  // 642 + 162
-  Mesh m;
-  m.V.resize(big.num_vertices() + small.num_vertices(), 3);
-  m.V << big.V, small.V.rowwise() + Eigen::RowVector3d(2.0, 0.0, 0.0);
-  m.F.resize(big.num_faces() + small.num_faces(), 3);
-  m.F << big.F, small.F.array() + static_cast<int>(big.num_vertices());
+  const Mesh m = test::side_by_side(big, small, Eigen::RowVector3d(2.0, 0.0, 0.0));
   const std::vector<Index> counts = {600, 300, 150};
   const HierarchyResult h = simplify_hierarchy(m, counts, SimplifyOptions{});
   expect_consistent(m, h, counts);

@@ -123,11 +123,7 @@ TEST(Plan, StrongReductionsRunOnOnePartition) {
   const Mesh large = test::grid(600, 500);  // 301,101 vertices: 30 automatic partitions
   EXPECT_EQ(plan_simplify(large, to(3000)).partitions, 30);
   // ...and inputs of several components (their global stage has one piece per component).
-  Mesh two;
-  two.V.resize(2 * sphere.V.rows(), 3);
-  two.V << sphere.V, (sphere.V.rowwise() + Eigen::RowVector3d(3, 0, 0));
-  two.F.resize(2 * sphere.F.rows(), 3);
-  two.F << sphere.F, (sphere.F.array() + static_cast<int>(sphere.V.rows())).matrix();
+  const Mesh two = test::side_by_side(sphere, sphere, Eigen::RowVector3d(3, 0, 0));
   EXPECT_EQ(plan_simplify(two, to(1200)).partitions, 8);  // 1.46 % of 81,924 vertices
 }
 

@@ -91,6 +91,15 @@ Mesh grid(int nx, int ny) {
   return m;
 }
 
+Mesh side_by_side(const Mesh& a, const Mesh& b, const Eigen::RowVector3d& offset) {
+  Mesh m;
+  m.V.resize(a.num_vertices() + b.num_vertices(), 3);
+  m.V << a.V, b.V.rowwise() + offset;
+  m.F.resize(a.num_faces() + b.num_faces(), 3);
+  m.F << a.F, b.F.array() + static_cast<int>(a.num_vertices());
+  return m;
+}
+
 Mesh moebius_strip() {
   Mesh m;
   const int n = 7;

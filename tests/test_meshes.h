@@ -33,6 +33,10 @@ Mesh klein_bottle(int n = 8);
 /// An nx by ny grid of unit squares in the z=0 plane, each split into two triangles.
 Mesh grid(int nx, int ny);
 
+/// `a` and `b` as one mesh of their components: a's vertices and faces first, then b's
+/// moved by `offset` (b's face indices shifted past a's vertices).
+Mesh side_by_side(const Mesh& a, const Mesh& b, const Eigen::RowVector3d& offset);
+
 /// Faces of `output` that do not face the `input` surface where they lie
 /// (InputSurface::facing <= 0 or NaN: bench/check_output's "flipped").
 Index count_folded_faces(const Mesh& input, const Mesh& output);
