@@ -5,7 +5,7 @@
 # components), side by side (`specsimp compare`: each output evaluated like
 # `specsimp eval`, unit area, k_eval 100, with the method's own P and the closest-point P).
 #   usage: bench/quality.sh [BUILD] [MESHDIR] [WORK_DIR]
-#   env:   SET=real|thesis|small|sweep  METHODS=fast,qem,lowpass  CASES="mesh:target ..." (overrides SET)
+#   env:   SET=real|thesis|small|sweep|large  METHODS=fast,qem,lowpass  CASES="mesh:target ..." (overrides SET)
 #          KEY_SEED=N (the fast method's --key-seed; 0: none)  TABLE=path (instead of the
 #          default table; bench/quality_seeds.sh runs several seeds this way)
 # Writes bench/results/quality-$SET.md (or $TABLE). The real set builds three inputs in WORK_DIR:
@@ -54,10 +54,24 @@ case "$SET" in
     DEFAULT_CASES="$MESHES/armadillo.off:500 $MESHES/armadillo.off:250 $MESHES/armadillo.off:300
       $WORK/inputs/armadillo_loop1.off:2000 $WORK/inputs/armadillo_loop1.off:1000
       $MESHES/stanford_bunny.obj:350 $MESHES/beetle.off:200" ;;
+  large)
+    # Strong reductions of inputs above one_partition_vertices (250,000): armadillo
+    # Loop-subdivided twice (799,810 vertices) and stanford_bunny subdivided twice with
+    # normal noise (556,051 vertices, five boundary loops: a dense raw scan's kind).
+    # About 25 minutes with METHODS=fast,qem.
+    [ -f "$WORK/inputs/armadillo_loop2.off" ] ||
+      "$BUILD/bench/subdivide" "$MESHES/armadillo.off" "$WORK/inputs/armadillo_loop2.off" 2
+    [ -f "$WORK/inputs/stanford_bunny_loop2.off" ] ||
+      "$BUILD/bench/subdivide" "$MESHES/stanford_bunny.obj" "$WORK/inputs/stanford_bunny_loop2.off" 2
+    [ -f "$WORK/inputs/stanford_bunny_loop2_noise.off" ] ||
+      /usr/bin/python3 bench/make_variants.py noise "$WORK/inputs/stanford_bunny_loop2.off" \
+        "$WORK/inputs/stanford_bunny_loop2_noise.off"
+    DEFAULT_CASES="$WORK/inputs/armadillo_loop2.off:1000 $WORK/inputs/armadillo_loop2.off:2000
+      $WORK/inputs/armadillo_loop2.off:3500 $WORK/inputs/stanford_bunny_loop2_noise.off:1000" ;;
   thesis)
     DEFAULT_CASES="$MESHES/bunny.off:600 $MESHES/camel.off:800 $MESHES/falcon_statue.obj:2000
       $MESHES/armadillo.off:3000" ;;
-  *) echo "SET must be real, thesis, small or sweep" >&2; exit 2 ;;
+  *) echo "SET must be real, thesis, small, sweep or large" >&2; exit 2 ;;
 esac
 CASES="${CASES:-$DEFAULT_CASES}"
 dirs=""

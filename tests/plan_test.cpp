@@ -119,12 +119,69 @@ TEST(Plan, StrongReductionsRunOnOnePartition) {
   EXPECT_EQ(plan_simplify(sphere, sized).partitions, 4);
   // The exact engine keeps its partitions at every target.
   EXPECT_GT(plan_simplify(sphere, to(614, 0, SimplifyMethod::Exact)).partitions, 1);
-  // So do inputs of more than 250,000 vertices (one whole-mesh eigenbasis costs too much)...
-  const Mesh large = test::grid(600, 500);  // 301,101 vertices: 30 automatic partitions
-  EXPECT_EQ(plan_simplify(large, to(3000)).partitions, 30);
-  // ...and inputs of several components (their global stage has one piece per component).
+  // So do inputs of several components (their global stage has one piece per component).
   const Mesh two = test::side_by_side(sphere, sphere, Eigen::RowVector3d(3, 0, 0));
   EXPECT_EQ(plan_simplify(two, to(1200)).partitions, 8);  // 1.46 % of 81,924 vertices
+  EXPECT_EQ(plan_simplify(two, to(1200)).whole_mesh_from, 0);
+  EXPECT_EQ(at.whole_mesh_from, 0);
+}
+
+TEST(Plan, StrongReductionsOfLargeInputsEndOnTheWholeMesh) {
+  // Above one_partition_vertices (250,000) one whole-mesh eigenbasis from the input costs
+  // too much: the partitions take it down to 250,000 vertices, then one partition (k,
+  // the one-partition key) to 3 x target, then the final stage; strong is 1.5 % of
+  // 250,000 = 3,750 there.
+  const Mesh large = test::grid(600, 500);  // 301,101 vertices: 30 automatic partitions
+  const SimplifyPlan plan = plan_simplify(large, to(3000));
+  EXPECT_EQ(plan.partitions, 30);
+  EXPECT_EQ(plan.whole_mesh_from, 250000);
+  EXPECT_EQ(plan.global_stage_from, 9000);
+  EXPECT_EQ(plan.step_weight, 0.0);  // the partition levels keep the partitioned key
+  EXPECT_EQ(plan.geometric_weight, 300.0);
+  ASSERT_EQ(plan.levels.size(), 3u);
+  expect_level(plan.levels[0], 30, 250000, 30, false);
+  EXPECT_FALSE(plan.levels[0].whole);
+  EXPECT_EQ(plan.levels[0].step_weight, 0.0);
+  EXPECT_EQ(plan.levels[0].geometric_weight, 300.0);
+  expect_level(plan.levels[1], 1, 9000, 30, false);
+  EXPECT_TRUE(plan.levels[1].whole);
+  EXPECT_EQ(plan.levels[1].cost_head, 0);
+  for (int i : {1, 2}) {
+    EXPECT_EQ(plan.levels[i].step_weight, 2.0) << i;
+    EXPECT_EQ(plan.levels[i].geometric_weight, 30.0) << i;
+  }
+  expect_level(plan.levels[2], 1, 3000, 100, true);  // target / 20 = 150, at most 100
+  EXPECT_EQ(plan.levels[2].cost_head, 15);
+  // Above 1.5 % of 250,000: the partitions' plan.
+  const SimplifyPlan above = plan_simplify(large, to(3751));
+  EXPECT_EQ(above.whole_mesh_from, 0);
+  EXPECT_EQ(above.global_stage_from, 20000);
+  for (const PlannedLevel& l : above.levels) EXPECT_FALSE(l.whole);
+  // The bound is an option: 1.5 % of 20,000 is 300.
+  const Mesh sphere = test::icosphere(6);  // 40962 vertices: 4 automatic partitions
+  SimplifyOptions o = to(300);
+  o.fast.one_partition_vertices = 20000;
+  EXPECT_EQ(plan_simplify(sphere, o).whole_mesh_from, 20000);
+  EXPECT_EQ(plan_simplify(sphere, o).partitions, 4);
+  o.target_vertices = 301;
+  EXPECT_EQ(plan_simplify(sphere, o).whole_mesh_from, 0);
+  // A bound at or above the input: one partition from the input, as below 250,000.
+  o.target_vertices = 300;
+  o.fast.one_partition_vertices = 40962;
+  EXPECT_EQ(plan_simplify(sphere, o).partitions, 1);
+  EXPECT_EQ(plan_simplify(sphere, o).whole_mesh_from, 0);
+  // A final stage that starts above the bound leaves the whole-mesh level nothing.
+  o.fast.one_partition_vertices = 20000;
+  o.fast.final_stage = 100;  // 30,000 vertices
+  const SimplifyPlan late = plan_simplify(sphere, o);
+  EXPECT_EQ(late.whole_mesh_from, 0);
+  EXPECT_EQ(late.global_stage_from, 30000);
+  EXPECT_TRUE(late.levels.back().global);
+  EXPECT_EQ(late.levels.back().step_weight, 2.0);
+  // Partitions the caller sized are kept.
+  o.fast.final_stage = 3;
+  o.vertices_per_partition = 10000;
+  EXPECT_EQ(plan_simplify(sphere, o).whole_mesh_from, 0);
 }
 
 TEST(Plan, LevelsHalveThePartitionsUntilTheirFloorsFit) {

@@ -115,6 +115,33 @@ TEST(Simplify, TakingTurnsAtRefreshesChangesNoCollapse) {
   EXPECT_EQ((r[0].P - r[1].P).norm(), 0.0);
 }
 
+TEST(Simplify, StrongReductionOfALargeInputEndsOnTheWholeMesh) {
+  // A target of 1.5 % of one_partition_vertices on an input above it: the partitions
+  // take it down to one_partition_vertices, one partition over the whole mesh (the
+  // whole-mesh level, k) to 3 x target, the final stage (2k) to the target; the same
+  // output for any thread count.
+  const Mesh grid = test::grid(125, 125);  // 15,876 vertices: 2 automatic partitions
+  SimplifyOptions o;
+  o.target_vertices = 75;
+  o.k = 8;
+  o.fast.one_partition_vertices = 5000;
+  const SimplifyResult r = simplify(grid, o);
+  ASSERT_TRUE(r.reached_target) << r.message;
+  EXPECT_EQ(r.plan.whole_mesh_from, 5000);
+  ASSERT_EQ(r.levels.size(), 3u);
+  EXPECT_EQ(r.levels[0].partitions, 2);
+  EXPECT_FALSE(r.levels[0].whole);
+  EXPECT_EQ(r.levels[0].vertices_after, 5000);
+  EXPECT_EQ(r.levels[1].partitions, 1);
+  EXPECT_TRUE(r.levels[1].whole);
+  EXPECT_EQ(r.levels[1].k, 8);
+  EXPECT_EQ(r.levels[1].vertices_after, 225);
+  EXPECT_TRUE(r.levels[2].global);
+  EXPECT_EQ(r.levels[2].k, 16);
+  EXPECT_EQ(r.mesh.num_vertices(), 75);
+  expect_thread_independent(grid, o);
+}
+
 TEST(Simplify, BudgetsAddUpAndOutputIsValid) {
   const Mesh sphere = read_mesh(test::data_path("sphere.obj"));
   SimplifyOptions o;

@@ -141,6 +141,14 @@ struct FastOptions {
   /// weighted toward the first ones (cost_head): the eigenvalues beyond the first k are
   /// what the functional map's quality rests on. At most 1: none.
   double final_stage = 3.0;
+  /// Strong reductions (a target of at most 1.5 % of the smaller of the input and this)
+  /// of a one-component input with the automatic partition count: one partition over
+  /// the whole mesh tracks its low spectrum from at most this many vertices, and an
+  /// input above it is first brought down to it by partitions (SimplifyPlan::
+  /// whole_mesh_from). One partition's eigenbasis and factorizations grow with the mesh
+  /// it starts on: its time and memory follow this bound (bench/results/quality-sweep.md,
+  /// "One partition for strong reductions").
+  int one_partition_vertices = 250000;
   /// Eigenvalues of the global or the final stage. Automatic: on partitioned meshes
   /// target / 20 within [k, 100]; on one partition 2k (a strong reduction's: the larger of
   /// the two, SimplifyOptions::partitions); at most target / 3 either way.
@@ -221,8 +229,11 @@ struct SimplifyOptions {
   std::optional<int> k;
   /// Partitions at the finest level (the thesis's p). Automatic: one per
   /// `vertices_per_partition` input vertices (at least 1); the fast engine with both
-  /// automatic runs a target of at most 1.5 % of a one-component input of at most 250,000
-  /// vertices on one partition (the whole mesh's spectrum chooses every collapse).
+  /// automatic runs a target of at most 1.5 % of a one-component input of at most
+  /// FastOptions::one_partition_vertices (250,000) vertices on one partition (the whole
+  /// mesh's spectrum chooses every collapse); a larger input, with a target of at most
+  /// 1.5 % of that bound, on its partitions down to the bound and on one partition from
+  /// there (SimplifyPlan::whole_mesh_from).
   /// Lowered so that every partition has at least 3k vertices; more partitions than
   /// vertices is a ParameterError.
   std::optional<int> partitions;
@@ -281,6 +292,7 @@ struct LevelReport {
   /// components.
   std::vector<int> partition_k;
   bool global = false;         ///< the fast engine's global stage (one partition, global_k)
+  bool whole = false;          ///< the fast engine's whole-mesh level (SimplifyPlan::whole_mesh_from)
 };
 
 /// One level of a SimplifyPlan.
@@ -291,7 +303,14 @@ struct PlannedLevel {
   Index target = 0;     ///< intermediate target: the vertices the level stops at
   int k = 0;            ///< eigenvalues preserved per partition
   bool global = false;  ///< the fast engine's global or final stage (one partition, global_k)
+  /// The fast engine's whole-mesh level (SimplifyPlan::whole_mesh_from): one partition,
+  /// k, the one-partition key.
+  bool whole = false;
   int cost_head = 0;    ///< FastOptions::cost_head resolved (0: plain L_evd)
+  /// The fast engine's key at this level: FastOptions::step_weight and geometric_weight
+  /// resolved (0 without the fast engine).
+  double step_weight = 0.0;
+  double geometric_weight = 0.0;
 };
 
 /// What simplify() does with an input and options, the defaults resolved
@@ -310,14 +329,17 @@ struct SimplifyPlan {
   int vertices_per_partition = 0;  ///< the resolved default (0: the method does not partition)
   /// Fast and Exact: the partition levels (§3.1.2), finest first, each with half the
   /// partitions of the one before, their number L the smallest for which p / 2^(L-1)
-  /// partitions (rounded down) of 3k vertices hold at most global_stage_from vertices,
-  /// or are one; then the global stage if one runs. A level's target is
-  /// global_stage_from for the last partition level, 3k per partition (at least
-  /// global_stage_from) for the others.
+  /// partitions (rounded down) of 3k vertices hold at most global_stage_from vertices
+  /// (whole_mesh_from when set), or are one; then the whole-mesh level if planned, then
+  /// the global stage if one runs. A level's target is global_stage_from
+  /// (whole_mesh_from) for the last partition level, 3k per partition (at least that)
+  /// for the others.
   /// A run may differ (SimplifyResult::levels says what ran): once the partition levels
-  /// reach global_stage_from the global stage starts; when they stop above it (no legal
+  /// reach whole_mesh_from the whole-mesh level starts, and once the mesh holds
+  /// global_stage_from vertices the global stage; when they stop above it (no legal
   /// collapse left within the partitions) the run adds levels of half as many
-  /// partitions (partitioned again), down to one, then the global stage if planned.
+  /// partitions (partitioned again), down to one, then the whole-mesh level and the
+  /// global stage if planned.
   /// The baselines: empty.
   std::vector<PlannedLevel> levels;
   /// The fast engine on more than one partition with FastOptions::global_stage > 1 (the
@@ -333,9 +355,17 @@ struct SimplifyPlan {
   /// reduction's one partition); at most target / 3 and at
   /// least 1.
   int global_k = 0;
-  /// FastOptions::step_weight resolved (every level and stage; 0 without the fast engine).
+  /// The fast engine on a strong reduction of a one-component input above
+  /// FastOptions::one_partition_vertices (automatic partitions): the partition levels
+  /// stop at this many vertices (one_partition_vertices), then a level of one partition
+  /// over the whole mesh (PlannedLevel::whole: k, the one-partition key) takes it to
+  /// global_stage_from, and the final stage of a one-partition mesh finishes. 0: none.
+  Index whole_mesh_from = 0;
+  /// FastOptions::step_weight resolved for the partition levels (0 without the fast
+  /// engine); PlannedLevel::step_weight has every level's (the whole-mesh level and the
+  /// final stage after it: the one-partition value).
   double step_weight = 0.0;
-  /// FastOptions::geometric_weight resolved (0 without the fast engine).
+  /// FastOptions::geometric_weight resolved for the partition levels, as step_weight.
   double geometric_weight = 0.0;
   int threads = 0;  ///< worker threads (SimplifyOptions::threads, 0 resolved to all cores)
 };

@@ -60,7 +60,10 @@ json plan_object(const SimplifyPlan& plan) {
                       {"target", l.target},
                       {"k", l.k},
                       {"global", l.global},
-                      {"cost_head", l.cost_head}});
+                      {"whole", l.whole},
+                      {"cost_head", l.cost_head},
+                      {"step_weight", l.step_weight},
+                      {"geometric_weight", l.geometric_weight}});
   return {{"method", method_name(plan.method)},
           {"input_vertices", plan.input_vertices},
           {"target", plan.target},
@@ -71,6 +74,7 @@ json plan_object(const SimplifyPlan& plan) {
           {"global_stage", plan.global_stage},
           {"global_stage_from", plan.global_stage_from},
           {"global_k", plan.global_k},
+          {"whole_mesh_from", plan.whole_mesh_from},
           {"step_weight", plan.step_weight},
           {"geometric_weight", plan.geometric_weight},
           {"threads", plan.threads}};
@@ -121,7 +125,8 @@ std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJob
                       {"partition_sizes", l.partition_sizes},
                       {"partition_k", l.partition_k},
                       {"k", l.k},
-                      {"global", l.global}});
+                      {"global", l.global},
+                      {"whole", l.whole}});
   json given = json::object();  // every option the method reads, as given (null: automatic)
   for (const OptionSpec& s : simplify_option_table())
     if (s.used_by(o.method)) given[s.key] = option_json(s.get(o));

@@ -78,9 +78,25 @@ constexpr double kComponentKMargin = 1.5;
 constexpr int kMinComponentK = 4;
 
 /// How a level partitions the mesh: the plan's hierarchy, one partition (the global
-/// stage), or METIS again with half the partitions of the level before (a level the
-/// plan did not have).
-enum class LevelKind { Planned, Global, Extra };
+/// stage; the whole-mesh level, SimplifyPlan::whole_mesh_from), or METIS again with half
+/// the partitions of the level before (a level the plan did not have).
+enum class LevelKind { Planned, Whole, Global, Extra };
+
+/// The plan's partition levels: all but the whole-mesh level and the global stage.
+int count_partition_levels(const SimplifyPlan& plan) {
+  return static_cast<int>(std::count_if(plan.levels.begin(), plan.levels.end(),
+                                        [](const PlannedLevel& l) { return !l.global && !l.whole; }));
+}
+
+/// `options` with a planned level's k, cost head and key weights.
+SimplifyOptions level_options(const SimplifyOptions& options, const PlannedLevel& level) {
+  SimplifyOptions o = options;
+  o.k = level.k;
+  o.fast.cost_head = level.cost_head;
+  o.fast.step_weight = level.step_weight;
+  o.fast.geometric_weight = level.geometric_weight;
+  return o;
+}
 
 /// One level being run: its partitions split by component (the pieces), their work and
 /// budgets, its report.
@@ -116,6 +132,7 @@ class LevelDriver {
         plan_(plan),
         options_(options),
         global_options_(options),
+        whole_options_(options),
         engine_(engine),
         reporter_(reporter),
         t_start_(t_start),
@@ -124,12 +141,15 @@ class LevelDriver {
         tracker_(input.num_vertices()),
         floor_(3 * plan.k),
         alive_(input.num_vertices()),
-        partition_levels_(static_cast<int>(plan.levels.size()) - (plan.global_stage ? 1 : 0)),
+        partition_levels_(count_partition_levels(plan)),
         stops_(stops),
         snapshots_(snapshots) {
     for (Index v : options.keep) mesh_.set_locked(v);
     global_options_.k = plan.global_k;
-    if (plan.global_stage) global_options_.fast.cost_head = plan.levels.back().cost_head;
+    for (const PlannedLevel& l : plan.levels) {
+      if (l.global) global_options_ = level_options(options, l);
+      if (l.whole) whole_options_ = level_options(options, l);
+    }
   }
 
   /// Runs levels until the target or until nothing can move; the mesh and P into the
@@ -221,28 +241,40 @@ class LevelDriver {
                   : std::vector<Index>{total};
   }
 
-  /// The next level: the global stage once the partitions reached its start, the plan's
-  /// levels, then levels of half as many partitions down to one, then the global stage
-  /// (if planned and not run); none when that is done too.
+  /// The next level: the global stage once the mesh reached its start, the whole-mesh
+  /// level once the partitions reached its, the plan's levels, then levels of half as
+  /// many partitions down to one, then the whole-mesh level and the global stage (if
+  /// planned and not run); none when that is done too.
   std::optional<LevelKind> next_level() const {
     const bool global_left = plan_.global_stage && !global_done_;
+    const bool whole_left = plan_.whole_mesh_from > 0 && !whole_done_;
     if (global_left && alive_ <= plan_.global_stage_from) return LevelKind::Global;
+    if (whole_left && alive_ <= plan_.whole_mesh_from) return LevelKind::Whole;
     if (level_ < partition_levels_) return LevelKind::Planned;
     if (parts_now_ > 1) return LevelKind::Extra;
+    if (whole_left) return LevelKind::Whole;
     if (global_left) return LevelKind::Global;
     return std::nullopt;
   }
 
   /// The vertices a level stops at.
   Index level_target(LevelKind kind) const {
-    if (kind == LevelKind::Planned) return plan_.levels[level_].target;
-    return kind == LevelKind::Global ? plan_.target : plan_.global_stage_from;
+    switch (kind) {
+      case LevelKind::Planned: return plan_.levels[level_].target;
+      case LevelKind::Global: return plan_.target;
+      case LevelKind::Whole: return plan_.global_stage_from;
+      case LevelKind::Extra: break;
+    }
+    return plan_.whole_mesh_from > 0 && !whole_done_ ? plan_.whole_mesh_from
+                                                     : plan_.global_stage_from;
   }
 
   void run_level(LevelKind kind) {
     Level l;
     l.kind = kind;
-    l.options = kind == LevelKind::Global ? &global_options_ : &options_;
+    l.options = kind == LevelKind::Global  ? &global_options_
+                : kind == LevelKind::Whole ? &whole_options_
+                                           : &options_;
     l.phase = kind == LevelKind::Global ? SimplifyPhase::GlobalStage : SimplifyPhase::Collapsing;
     l.last = kind != LevelKind::Planned || level_ == partition_levels_ - 1;
     reporter_.set_level(level_, std::max(static_cast<int>(plan_.levels.size()), level_ + 1));
@@ -251,11 +283,12 @@ class LevelDriver {
     l.report.partitions = static_cast<int>(l.piece_component.size());
     l.report.k = l.options->k.value_or(0);
     l.report.global = kind == LevelKind::Global;
+    l.report.whole = kind == LevelKind::Whole;
     l.report.batches = static_cast<int>(l.batches.size());
     l.report.vertices_before = alive_;
     l.report.target = level_target(kind);
-    engine_.start_level(
-        {level_, l.parts, static_cast<int>(l.piece_component.size()), alive_, l.report.target});
+    engine_.start_level({level_, l.parts, static_cast<int>(l.piece_component.size()), alive_,
+                         l.report.target, l.options->fast.geometric_weight.value_or(0.0)});
     l.collapsed_before = collapsed_.load();
     const auto t_level = Clock::now();
     l.aim = aim(l.report.target, alive_);
@@ -288,10 +321,10 @@ class LevelDriver {
     std::vector<Index> ids;  // alive kernel vertices, the graph's vertices
     const Graph g = compact_graph(mesh_, ids);
     std::vector<int> part_of;  // per graph vertex
-    if (l.kind == LevelKind::Global) {
+    if (l.kind == LevelKind::Global || l.kind == LevelKind::Whole) {
       l.parts = 1;
       part_of.assign(ids.size(), 0);
-      global_done_ = true;
+      (l.kind == LevelKind::Global ? global_done_ : whole_done_) = true;
     } else if (l.kind == LevelKind::Planned) {
       l.parts = hierarchy_.parts[level_];
       part_of.resize(ids.size());
@@ -510,7 +543,8 @@ class LevelDriver {
   const Mesh& input_;
   const SimplifyPlan& plan_;
   const SimplifyOptions& options_;  ///< k resolved
-  SimplifyOptions global_options_;  ///< the global stage's: k = plan.global_k
+  SimplifyOptions global_options_;  ///< the global stage's: k = plan.global_k, its key
+  SimplifyOptions whole_options_;   ///< the whole-mesh level's: k, the one-partition key
   PieceEngine& engine_;
   ProgressReporter& reporter_;
   const Clock::time_point t_start_;
@@ -519,7 +553,7 @@ class LevelDriver {
   ProjectionTracker tracker_;
   const Index floor_;  ///< §3.1.1: at least 3k vertices per partition
   Index alive_;
-  const int partition_levels_;  ///< the plan's levels but the global stage
+  const int partition_levels_;  ///< the plan's levels but the whole-mesh level and global stage
   PartitionHierarchy hierarchy_;
   std::vector<Index> component_;  ///< per input vertex
   int C_ = 1;
@@ -534,6 +568,7 @@ class LevelDriver {
   std::vector<Index> stop_map_;                ///< to_mesh()'s map at the last snapshot
   int parts_now_ = 0;
   bool global_done_ = false;
+  bool whole_done_ = false;
 };
 
 }  // namespace

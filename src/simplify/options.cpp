@@ -160,7 +160,8 @@ std::vector<OptionSpec> make_table() {
       .methods(kPartitioned)
       .automatic(
           "one per vertices_per_partition input vertices; fast: one for targets of at most 1.5 % "
-          "of a one-component input of at most 250,000 vertices")
+          "of a one-component input of at most one_partition_vertices (250,000) vertices, and "
+          "on a larger one for targets of at most 1.5 % of that bound one from there")
       .member(+[](SimplifyOptions & o) -> auto& { return o.partitions; });
   row("vertices_per_partition", "--vertices-per-partition", T::Integer, G::Essentials,
       "Input vertices per partition when partitions is automatic")
@@ -221,6 +222,14 @@ std::vector<OptionSpec> make_table() {
       .range(0, 1000)
       .methods(fast)
       .member(+[](SimplifyOptions & o) -> auto& { return o.fast.final_stage; });
+  row("one_partition_vertices", "--one-partition-vertices", T::Integer, G::Fast,
+      "Strong reductions (target at most 1.5 % of this or of the input) of a one-component "
+      "input with automatic partitions: one partition over the whole mesh from at most this "
+      "many vertices, a larger input partitioned down to it first (time and memory grow "
+      "with it)")
+      .range(1, kIndexMax)
+      .methods(fast)
+      .member(+[](SimplifyOptions & o) -> auto& { return o.fast.one_partition_vertices; });
   row("global_k", "--global-k", T::Integer, G::Fast, "Eigenvalues of the global or final stage")
       .range(1, 500)
       .methods(fast)

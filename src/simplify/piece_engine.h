@@ -35,6 +35,7 @@ struct LevelStart {
   int pieces = 0;    ///< the partitions split by component
   Index alive = 0;   ///< vertices at its start
   Index target = 0;  ///< vertices it stops at
+  double geometric_weight = 0.0;  ///< the fast engine's FastOptions::geometric_weight here
 };
 
 /// A per-piece engine: collapses in every piece of a pass until its budget is met, its

@@ -89,11 +89,11 @@ constexpr Index kGlobalStageMaxStart = 20000;
 /// quality-sweep.md, "One partition for strong reductions"; 1.5 %, not 1 %, so that a
 /// target of "1 %" rounded up is one). From 2.5 % the partitions' plan keeps ‖C‖_D better
 /// (the same section); with several components its global stage, one piece per
-/// component, keeps their first eigenvalues better...
+/// component, keeps their first eigenvalues better. On an input above
+/// FastOptions::one_partition_vertices (one partition's eigenbasis and factorizations
+/// grow with the mesh it starts on) the share is of that bound, and the partitions take
+/// the input down to it first (the whole-mesh level).
 constexpr double kOnePartitionMaxTargetShare = 0.015;
-/// ...on inputs of at most this many vertices: one partition's whole-mesh eigenbasis and
-/// factorizations grow with the input (its time and memory there: the same section).
-constexpr Index kOnePartitionMaxVertices = 250000;
 
 /// FastOptions::global_k, or target / 20 within [k, 100] (partitioned), or 2k (one
 /// partition: the final stage; a strong reduction's one partition, which the partitioned
@@ -112,7 +112,8 @@ int global_stage_k(const SimplifyPlan& plan, const FastOptions& fast, bool one_p
   return std::max<int>(1, std::min<Index>(k, plan.target / 3));
 }
 
-/// Fast and Exact: the partitions, the levels (§3.1.1-3.1.2) and the global stage.
+/// Fast and Exact: the partitions, the levels (§3.1.1-3.1.2), the whole-mesh level and
+/// the global stage.
 void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const MethodInfo& info,
                  Index components) {
   const Index n = plan.input_vertices;
@@ -123,21 +124,26 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
               ? *options.partitions
               : std::max<int>(
                     1, static_cast<int>(std::lround(double(n) / plan.vertices_per_partition)));
-  const bool strong =
-      plan.method == SimplifyMethod::Fast && !options.partitions &&
-      !options.vertices_per_partition && components == 1 && n <= kOnePartitionMaxVertices &&
-      p > 1 &&
-      static_cast<double>(plan.target) <= kOnePartitionMaxTargetShare * static_cast<double>(n);
-  if (strong) p = 1;
+  // A strong reduction: one partition over the whole mesh, from the input or, on an
+  // input above one_partition_vertices, from that many vertices (the whole-mesh level).
+  const Index one_from = std::min<Index>(n, options.fast.one_partition_vertices);
+  const bool strong = plan.method == SimplifyMethod::Fast && !options.partitions &&
+                      !options.vertices_per_partition && components == 1 && p > 1 &&
+                      static_cast<double>(plan.target) <=
+                          kOnePartitionMaxTargetShare * static_cast<double>(one_from);
+  if (strong && one_from == n) p = 1;
   p = std::clamp<int>(p, 1, std::max<Index>(1, n / std::max<Index>(1, floor)));
   // Global stage (fast engine, partitioned meshes): the partitions stop at
   // global_stage x target, and one partition over the whole mesh (one per component),
   // with global_k eigenvalues, takes it to the target, so that the low spectrum of the
   // whole mesh (not only each partition's) is what the last collapses keep.
   // On one partition, the final stage: the same, from final_stage x target, with more
-  // eigenvalues than the level tracks and a key weighted toward the first of them.
+  // eigenvalues than the level tracks and a key weighted toward the first of them. After
+  // a whole-mesh level, the final stage of one partition.
   const bool one = p == 1;
-  const double factor = one ? options.fast.final_stage : options.fast.global_stage;
+  bool whole = strong && !one;
+  const bool one_key = one || whole;  // the stage after the partition levels: one partition's
+  const double factor = one_key ? options.fast.final_stage : options.fast.global_stage;
   plan.global_stage = plan.method == SimplifyMethod::Fast && factor > 1.0;
   Index stage_from = static_cast<Index>(std::llround(factor * plan.target));
   // On partitions of the automatic count the global stage also starts before a partition
@@ -146,34 +152,70 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
   // strong reductions, where partitions ended far below that). The start stays at most
   // kGlobalStageMaxStart: a larger whole-mesh stage takes the partitions' parallel work.
   // Partitions the caller counted (SimplifyOptions::partitions) keep global_stage alone.
-  if (!one && !options.partitions)
+  if (!one_key && !options.partitions)
     stage_from = std::max(stage_from,
                           std::min<Index>(p * kGlobalStagePartitionVertices, kGlobalStageMaxStart));
   plan.global_stage_from =
       plan.global_stage ? std::clamp<Index>(stage_from, plan.target, n - 1) : plan.target;
-  plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast, one, strong) : 0;
+  // A final stage that starts at or above one_from leaves the whole-mesh level nothing.
+  whole = whole && plan.global_stage_from < one_from;
+  plan.whole_mesh_from = whole ? one_from : 0;
+  plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast, one_key, strong) : 0;
+  // The key's weights: one partition's on a one-partition mesh, and on the whole-mesh
+  // level and the final stage after it.
+  double stage_step = 0.0, stage_geometric = 0.0;
   if (plan.method == SimplifyMethod::Fast) {
-    plan.step_weight = options.fast.step_weight.value_or(one ? kOnePartitionStepWeight : 0.0);
-    plan.geometric_weight = options.fast.geometric_weight.value_or(
-        one ? kOnePartitionGeometricWeight : kPartitionedGeometricWeight);
+    auto step = [&](bool one_partition) {
+      return options.fast.step_weight.value_or(one_partition ? kOnePartitionStepWeight : 0.0);
+    };
+    auto geometric = [&](bool one_partition) {
+      return options.fast.geometric_weight.value_or(
+          one_partition ? kOnePartitionGeometricWeight : kPartitionedGeometricWeight);
+    };
+    plan.step_weight = step(one);
+    plan.geometric_weight = geometric(one);
+    stage_step = step(one_key);
+    stage_geometric = geometric(one_key);
   }
+  const Index partitions_stop = whole ? plan.whole_mesh_from : plan.global_stage_from;
   int levels = 1;
   while ((p >> (levels - 1)) > 1 &&
-         static_cast<Index>(p >> (levels - 1)) * floor > plan.global_stage_from)
+         static_cast<Index>(p >> (levels - 1)) * floor > partitions_stop)
     ++levels;
   const int coarsest = std::max(1, p >> (levels - 1));
   for (int l = 0; l < levels; ++l) {
     PlannedLevel level;
     level.partitions = coarsest << (levels - 1 - l);
-    level.target = l == levels - 1 ? plan.global_stage_from
-                                   : std::max(plan.global_stage_from, level.partitions * floor);
+    level.target = l == levels - 1 ? partitions_stop
+                                   : std::max(partitions_stop, level.partitions * floor);
     level.k = plan.k;
+    level.step_weight = plan.step_weight;
+    level.geometric_weight = plan.geometric_weight;
     plan.levels.push_back(level);
   }
   plan.partitions = plan.levels.front().partitions;
+  if (whole) {
+    PlannedLevel level;
+    level.partitions = 1;
+    level.target = plan.global_stage_from;
+    level.k = plan.k;
+    level.whole = true;
+    level.cost_head = options.fast.cost_head.value_or(0);
+    level.step_weight = stage_step;
+    level.geometric_weight = stage_geometric;
+    plan.levels.push_back(level);
+  }
   if (plan.global_stage) {
-    const int head = options.fast.cost_head.value_or(one ? plan.k / 2 : 0);
-    plan.levels.push_back({1, plan.target, plan.global_k, true, std::min(head, plan.global_k)});
+    const int head = options.fast.cost_head.value_or(one_key ? plan.k / 2 : 0);
+    PlannedLevel level;
+    level.partitions = 1;
+    level.target = plan.target;
+    level.k = plan.global_k;
+    level.global = true;
+    level.cost_head = std::min(head, plan.global_k);
+    level.step_weight = stage_step;
+    level.geometric_weight = stage_geometric;
+    plan.levels.push_back(level);
   }
 }
 

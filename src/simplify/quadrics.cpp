@@ -65,7 +65,7 @@ QuadricField::QuadricField(const Mesh& input, double weight) {
     q_[a] += side;
     q_[b] += side;
   }
-  scale_ = area_ > 0.0 ? weight / std::pow(area_, 2.5) : 0.0;
+  set_weight(weight);
 }
 
 bool QuadricField::optimum(Index u, Index v, const Eigen::Vector3d& pu, const Eigen::Vector3d& pv,

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <vector>
 
 namespace specsimp::detail {
@@ -45,6 +46,8 @@ class QuadricField {
   QuadricField(const Mesh& input, double weight);
 
   bool empty() const { return q_.empty(); }
+  /// key_term()'s weight from now on (the constructor's until then).
+  void set_weight(double weight) { scale_ = area_ > 0.0 ? weight / std::pow(area_, 2.5) : 0.0; }
   /// Collapse u <- v: u stands for v's faces too.
   void merge(Index u, Index v) { q_[u] += q_[v]; }
   /// The error of placing the merged vertex of u and v at p.

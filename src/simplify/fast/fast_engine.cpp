@@ -6,6 +6,7 @@
 // piece with its estimates (spin_team.h), so a lone piece (one partition, the global
 // stage, the last of an odd count) is not left to one core. The same collapses either
 // way and for any thread count.
+#include <algorithm>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -27,7 +28,11 @@ class FastEngine final : public PieceEngine {
  public:
   FastEngine(const Mesh& input, const SimplifyPlan& plan, const SimplifyOptions& options)
       : threads_(std::max(plan.threads, 1)), scale_invariant_(options.fast.scale_invariant) {
-    if (plan.geometric_weight > 0.0) quadrics_ = QuadricField(input, plan.geometric_weight);
+    // The quadrics when a level weighs them (PlannedLevel::geometric_weight; the
+    // whole-mesh level and the final stage after it may weigh them otherwise).
+    double weight = plan.geometric_weight;
+    for (const PlannedLevel& l : plan.levels) weight = std::max(weight, l.geometric_weight);
+    if (weight > 0.0) quadrics_ = QuadricField(input, weight);
   }
 
   bool interior_passes() const override { return true; }
@@ -35,6 +40,8 @@ class FastEngine final : public PieceEngine {
 
   void start_level(const LevelStart& level) override {
     states_.assign(static_cast<size_t>(level.pieces), FastPieceState{});
+    level_quadrics_ = level.geometric_weight > 0.0 && !quadrics_.empty();
+    if (level_quadrics_) quadrics_.set_weight(level.geometric_weight);
   }
 
   void run_pass(const PiecePass& pass) override;
@@ -51,6 +58,7 @@ class FastEngine final : public PieceEngine {
   const int threads_;
   const bool scale_invariant_;
   QuadricField quadrics_;
+  bool level_quadrics_ = false;  ///< the level weighs the quadrics (LevelStart::geometric_weight)
   std::vector<FastPieceState> states_;  ///< per piece of the level
 };
 
@@ -61,7 +69,7 @@ void FastEngine::run_pass(const PiecePass& pass) {
   // Turns count collapses across refreshes with rescore_every: not with it.
   how.yield_at_refresh = pass.pieces.size() > 1 && pass.options.fast.take_turns &&
                          pass.options.fast.rescore_every <= 0;
-  if (!quadrics_.empty()) how.quadrics = &quadrics_;
+  if (level_quadrics_) how.quadrics = &quadrics_;
   const bool helping = threads_ > 1;
 
   // The pieces waiting for a thread, in turn order; the threads wait on `changed` for a
