@@ -347,7 +347,8 @@ struct SimplifyPlan {
   bool global_stage = false;
   /// Vertices at which the partition levels stop: round(global_stage x target) (at
   /// least min(partitions x 1,000, 20,000) with the automatic partition count), or
-  /// round(final_stage x target) on one partition, within [target, #vertices - 1] with
+  /// round(final_stage x target) on one partition and after a whole-mesh level (the
+  /// whole-mesh level stops there), within [target, #vertices - 1] with
   /// a global or final stage; the target without one.
   Index global_stage_from = 0;
   /// Eigenvalues of the global or final stage (0: none): FastOptions::global_k, or
