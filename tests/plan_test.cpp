@@ -129,13 +129,13 @@ TEST(Plan, StrongReductionsRunOnOnePartition) {
 TEST(Plan, StrongReductionsOfLargeInputsEndOnTheWholeMesh) {
   // Above one_partition_vertices (250,000) one whole-mesh eigenbasis from the input costs
   // too much: the partitions take it down to 250,000 vertices, then one partition (k,
-  // the one-partition key) to 3 x target, then the final stage; strong is 1.5 % of
-  // 250,000 = 3,750 there.
+  // the one-partition key) to 3 x target but no later than 20,000 vertices, then the
+  // final stage; strong is 1.5 % of 250,000 = 3,750 there.
   const Mesh large = test::grid(600, 500);  // 301,101 vertices: 30 automatic partitions
   const SimplifyPlan plan = plan_simplify(large, to(3000));
   EXPECT_EQ(plan.partitions, 30);
   EXPECT_EQ(plan.whole_mesh_from, 250000);
-  EXPECT_EQ(plan.global_stage_from, 9000);
+  EXPECT_EQ(plan.global_stage_from, 20000);
   EXPECT_EQ(plan.step_weight, 0.0);  // the partition levels keep the partitioned key
   EXPECT_EQ(plan.geometric_weight, 300.0);
   ASSERT_EQ(plan.levels.size(), 3u);
@@ -143,7 +143,7 @@ TEST(Plan, StrongReductionsOfLargeInputsEndOnTheWholeMesh) {
   EXPECT_FALSE(plan.levels[0].whole);
   EXPECT_EQ(plan.levels[0].step_weight, 0.0);
   EXPECT_EQ(plan.levels[0].geometric_weight, 300.0);
-  expect_level(plan.levels[1], 1, 9000, 30, false);
+  expect_level(plan.levels[1], 1, 20000, 30, false);
   EXPECT_TRUE(plan.levels[1].whole);
   EXPECT_EQ(plan.levels[1].cost_head, 0);
   for (int i : {1, 2}) {
@@ -157,11 +157,12 @@ TEST(Plan, StrongReductionsOfLargeInputsEndOnTheWholeMesh) {
   EXPECT_EQ(above.whole_mesh_from, 0);
   EXPECT_EQ(above.global_stage_from, 20000);
   for (const PlannedLevel& l : above.levels) EXPECT_FALSE(l.whole);
-  // The bound is an option: 1.5 % of 20,000 is 300.
+  // The bound is an option: 1.5 % of 20,000 is 300; the final stage from half the bound.
   const Mesh sphere = test::icosphere(6);  // 40962 vertices: 4 automatic partitions
   SimplifyOptions o = to(300);
   o.fast.one_partition_vertices = 20000;
   EXPECT_EQ(plan_simplify(sphere, o).whole_mesh_from, 20000);
+  EXPECT_EQ(plan_simplify(sphere, o).global_stage_from, 10000);
   EXPECT_EQ(plan_simplify(sphere, o).partitions, 4);
   o.target_vertices = 301;
   EXPECT_EQ(plan_simplify(sphere, o).whole_mesh_from, 0);

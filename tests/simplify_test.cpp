@@ -118,8 +118,8 @@ TEST(Simplify, TakingTurnsAtRefreshesChangesNoCollapse) {
 TEST(Simplify, StrongReductionOfALargeInputEndsOnTheWholeMesh) {
   // A target of 1.5 % of one_partition_vertices on an input above it: the partitions
   // take it down to one_partition_vertices, one partition over the whole mesh (the
-  // whole-mesh level, k) to 3 x target, the final stage (2k) to the target; the same
-  // output for any thread count.
+  // whole-mesh level, k) to half of that (3 x target is less), the final stage (2k) to
+  // the target; the same output for any thread count.
   const Mesh grid = test::grid(125, 125);  // 15,876 vertices: 2 automatic partitions
   SimplifyOptions o;
   o.target_vertices = 75;
@@ -135,7 +135,7 @@ TEST(Simplify, StrongReductionOfALargeInputEndsOnTheWholeMesh) {
   EXPECT_EQ(r.levels[1].partitions, 1);
   EXPECT_TRUE(r.levels[1].whole);
   EXPECT_EQ(r.levels[1].k, 8);
-  EXPECT_EQ(r.levels[1].vertices_after, 225);
+  EXPECT_EQ(r.levels[1].vertices_after, 2500);
   EXPECT_TRUE(r.levels[2].global);
   EXPECT_EQ(r.levels[2].k, 16);
   EXPECT_EQ(r.mesh.num_vertices(), 75);

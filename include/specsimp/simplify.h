@@ -347,8 +347,9 @@ struct SimplifyPlan {
   bool global_stage = false;
   /// Vertices at which the partition levels stop: round(global_stage x target) (at
   /// least min(partitions x 1,000, 20,000) with the automatic partition count), or
-  /// round(final_stage x target) on one partition and after a whole-mesh level (the
-  /// whole-mesh level stops there), within [target, #vertices - 1] with
+  /// round(final_stage x target) on one partition and after a whole-mesh level (there at
+  /// least min(20,000, whole_mesh_from / 2); the whole-mesh level stops there), within
+  /// [target, #vertices - 1] with
   /// a global or final stage; the target without one.
   Index global_stage_from = 0;
   /// Eigenvalues of the global or final stage (0: none): FastOptions::global_k, or
@@ -360,7 +361,8 @@ struct SimplifyPlan {
   /// FastOptions::one_partition_vertices (automatic partitions): the partition levels
   /// stop at this many vertices (one_partition_vertices), then a level of one partition
   /// over the whole mesh (PlannedLevel::whole: k, the one-partition key) takes it to
-  /// global_stage_from, and the final stage of a one-partition mesh finishes. 0: none.
+  /// global_stage_from (3 x target, at least min(20,000, whole_mesh_from / 2)), and the
+  /// final stage of a one-partition mesh finishes. 0: none.
   Index whole_mesh_from = 0;
   /// FastOptions::step_weight resolved for the partition levels (0 without the fast
   /// engine); PlannedLevel::step_weight has every level's (the whole-mesh level and the
