@@ -145,7 +145,6 @@ class LevelDriver {
         stops_(stops),
         snapshots_(snapshots) {
     for (Index v : options.keep) mesh_.set_locked(v);
-    global_options_.k = plan.global_k;
     for (const PlannedLevel& l : plan.levels) {
       if (l.global) global_options_ = level_options(options, l);
       if (l.whole) whole_options_ = level_options(options, l);
@@ -247,12 +246,11 @@ class LevelDriver {
   /// planned and not run); none when that is done too.
   std::optional<LevelKind> next_level() const {
     const bool global_left = plan_.global_stage && !global_done_;
-    const bool whole_left = plan_.whole_mesh_from > 0 && !whole_done_;
     if (global_left && alive_ <= plan_.global_stage_from) return LevelKind::Global;
-    if (whole_left && alive_ <= plan_.whole_mesh_from) return LevelKind::Whole;
+    if (whole_left() && alive_ <= plan_.whole_mesh_from) return LevelKind::Whole;
     if (level_ < partition_levels_) return LevelKind::Planned;
     if (parts_now_ > 1) return LevelKind::Extra;
-    if (whole_left) return LevelKind::Whole;
+    if (whole_left()) return LevelKind::Whole;
     if (global_left) return LevelKind::Global;
     return std::nullopt;
   }
@@ -265,9 +263,11 @@ class LevelDriver {
       case LevelKind::Whole: return plan_.global_stage_from;
       case LevelKind::Extra: break;
     }
-    return plan_.whole_mesh_from > 0 && !whole_done_ ? plan_.whole_mesh_from
-                                                     : plan_.global_stage_from;
+    return whole_left() ? plan_.whole_mesh_from : plan_.global_stage_from;
   }
+
+  /// A whole-mesh level is planned and has not run.
+  bool whole_left() const { return plan_.whole_mesh_from > 0 && !whole_done_; }
 
   void run_level(LevelKind kind) {
     Level l;
@@ -543,7 +543,7 @@ class LevelDriver {
   const Mesh& input_;
   const SimplifyPlan& plan_;
   const SimplifyOptions& options_;  ///< k resolved
-  SimplifyOptions global_options_;  ///< the global stage's: k = plan.global_k, its key
+  SimplifyOptions global_options_;  ///< the global stage's (its planned level's k and key)
   SimplifyOptions whole_options_;   ///< the whole-mesh level's: k, the one-partition key
   PieceEngine& engine_;
   ProgressReporter& reporter_;

@@ -155,17 +155,14 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
   if (!one_key && !options.partitions)
     stage_from = std::max(stage_from,
                           std::min<Index>(p * kGlobalStagePartitionVertices, kGlobalStageMaxStart));
+  // After a whole-mesh level the final stage likewise starts no later than at
+  // kGlobalStageMaxStart vertices (at most half of one_from): the eigenvalues beyond the
+  // level's k drift less (bench/results/quality-large.md, "The final stage from 20,000
+  // vertices").
+  if (whole)
+    stage_from = std::max(stage_from, std::min<Index>(kGlobalStageMaxStart, one_from / 2));
   plan.global_stage_from =
       plan.global_stage ? std::clamp<Index>(stage_from, plan.target, n - 1) : plan.target;
-  // After a whole-mesh level the final stage starts no later than at kGlobalStageMaxStart
-  // vertices (at most half of one_from), as the partitioned plan's global stage does: its
-  // eigenvalues beyond the level's k drift less (bench/results/quality-large.md, "The
-  // final stage from 20,000 vertices": error 1-100 x0.47-0.91 on the large set).
-  if (whole && plan.global_stage)
-    plan.global_stage_from =
-        std::clamp<Index>(std::max(plan.global_stage_from,
-                                   std::min<Index>(kGlobalStageMaxStart, one_from / 2)),
-                          plan.target, n - 1);
   // A final stage that starts at or above one_from leaves the whole-mesh level nothing.
   whole = whole && plan.global_stage_from < one_from;
   plan.whole_mesh_from = whole ? one_from : 0;

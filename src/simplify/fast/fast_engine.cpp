@@ -30,7 +30,7 @@ class FastEngine final : public PieceEngine {
       : threads_(std::max(plan.threads, 1)), scale_invariant_(options.fast.scale_invariant) {
     // The quadrics when a level weighs them (PlannedLevel::geometric_weight; the
     // whole-mesh level and the final stage after it may weigh them otherwise).
-    double weight = plan.geometric_weight;
+    double weight = 0.0;
     for (const PlannedLevel& l : plan.levels) weight = std::max(weight, l.geometric_weight);
     if (weight > 0.0) quadrics_ = QuadricField(input, weight);
   }
