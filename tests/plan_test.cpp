@@ -112,6 +112,24 @@ TEST(Plan, StrongReductionsRunOnOnePartition) {
   ASSERT_EQ(at.levels.size(), 2u);
   expect_level(at.levels[0], 1, 1842, 30, false);  // the final stage from 3 x target
   expect_level(at.levels[1], 1, 614, 60, true);
+  // A final stage that tracks 100 eigenvalues starts no later than at 20,000 vertices
+  // (at most half the input); one of fewer at 3 x target.
+  const Mesh large = test::grid(400, 400);  // 160,801 vertices: 16 automatic partitions
+  const SimplifyPlan hundred = plan_simplify(large, to(2400));  // 1.49 %, target / 20 = 120
+  EXPECT_EQ(hundred.partitions, 1);
+  EXPECT_EQ(hundred.global_k, 100);
+  EXPECT_EQ(hundred.global_stage_from, 20000);
+  EXPECT_EQ(plan_simplify(large, to(1600)).global_stage_from, 4800);  // k 80
+  SimplifyOptions asked = to(1600);
+  asked.fast.global_k = 100;
+  EXPECT_EQ(plan_simplify(large, asked).global_stage_from, 20000);
+  const Mesh small = test::grid(150, 150);  // 22,801 vertices: 2 automatic partitions
+  SimplifyOptions half = to(300);
+  half.fast.global_k = 100;
+  EXPECT_EQ(plan_simplify(small, half).partitions, 1);
+  EXPECT_EQ(plan_simplify(small, half).global_stage_from, 11400);
+  half.fast.final_stage = 50;  // 15,000 vertices: a later start is kept
+  EXPECT_EQ(plan_simplify(small, half).global_stage_from, 15000);
   // Partitions the caller asked for, directly or by their size, are kept.
   EXPECT_EQ(plan_simplify(sphere, to(614, 4)).partitions, 4);
   SimplifyOptions sized = to(614);

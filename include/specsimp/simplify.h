@@ -139,7 +139,9 @@ struct FastOptions {
   /// One-partition meshes: the level stops at final_stage x target vertices and a
   /// final stage takes it to the target tracking more eigenvalues (global_k) with a key
   /// weighted toward the first ones (cost_head): the eigenvalues beyond the first k are
-  /// what the functional map's quality rests on. At most 1: none.
+  /// what the functional map's quality rests on. A strong reduction's final stage starts
+  /// no later than at 20,000 vertices (at most half the mesh it starts on) after a
+  /// whole-mesh level, or when it tracks 100 eigenvalues. At most 1: none.
   double final_stage = 3.0;
   /// Strong reductions (a target of at most 1.5 % of the smaller of the input and this)
   /// of a one-component input with the automatic partition count: one partition over
@@ -347,8 +349,9 @@ struct SimplifyPlan {
   bool global_stage = false;
   /// Vertices at which the partition levels stop: round(global_stage x target) (at
   /// least min(partitions x 1,000, 20,000) with the automatic partition count), or
-  /// round(final_stage x target) on one partition and after a whole-mesh level (there at
-  /// least min(20,000, whole_mesh_from / 2); the whole-mesh level stops there), within
+  /// round(final_stage x target) on one partition and after a whole-mesh level (there, and
+  /// on a strong reduction's one partition whose final stage tracks 100 eigenvalues, at
+  /// least min(20,000, half the mesh it starts on); the whole-mesh level stops there), within
   /// [target, #vertices - 1] with
   /// a global or final stage; the target without one.
   Index global_stage_from = 0;

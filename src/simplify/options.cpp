@@ -218,7 +218,8 @@ std::vector<OptionSpec> make_table() {
       .member(+[](SimplifyOptions & o) -> auto& { return o.fast.global_stage; });
   row("final_stage", "--final-stage", T::Real, G::Fast,
       "One-partition meshes: the level stops at this many times the target and a final "
-      "stage with more eigenvalues finishes (<= 1: none)")
+      "stage with more eigenvalues finishes (a strong reduction's: no later than at 20,000 "
+      "vertices after a whole-mesh level or with 100 eigenvalues; <= 1: none)")
       .range(0, 1000)
       .methods(fast)
       .member(+[](SimplifyOptions & o) -> auto& { return o.fast.final_stage; });

@@ -158,15 +158,19 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
   // After a whole-mesh level the final stage likewise starts no later than at
   // kGlobalStageMaxStart vertices (at most half of one_from): the eigenvalues beyond the
   // level's k drift less (bench/results/quality-large.md, "The final stage from 20,000
-  // vertices").
-  if (whole)
+  // vertices"). So does a strong reduction's final stage on the input's one partition
+  // when it tracks kGlobalMaxK eigenvalues, all the evaluation reads; with fewer, an
+  // earlier start costs the eigenvectors beyond them (‖C‖_D; bench/results/
+  // quality-sweep.md, "The final stage's start").
+  const int stage_k = global_stage_k(plan, options.fast, one_key, strong);
+  if (whole || (strong && stage_k >= kGlobalMaxK))
     stage_from = std::max(stage_from, std::min<Index>(kGlobalStageMaxStart, one_from / 2));
   plan.global_stage_from =
       plan.global_stage ? std::clamp<Index>(stage_from, plan.target, n - 1) : plan.target;
   // A final stage that starts at or above one_from leaves the whole-mesh level nothing.
   whole = whole && plan.global_stage_from < one_from;
   plan.whole_mesh_from = whole ? one_from : 0;
-  plan.global_k = plan.global_stage ? global_stage_k(plan, options.fast, one_key, strong) : 0;
+  plan.global_k = plan.global_stage ? stage_k : 0;
   // The key's weights: one partition's on a one-partition mesh, and on the whole-mesh
   // level and the final stage after it.
   double stage_step = 0.0, stage_geometric = 0.0;
