@@ -159,9 +159,8 @@ void plan_levels(SimplifyPlan& plan, const SimplifyOptions& options, const Metho
   // kGlobalStageMaxStart vertices (at most half of one_from): the eigenvalues beyond the
   // level's k drift less (bench/results/quality-large.md, "The final stage from 20,000
   // vertices"). So does a strong reduction's final stage on the input's one partition
-  // when it tracks kGlobalMaxK eigenvalues, all the evaluation reads; with fewer, an
-  // earlier start costs the eigenvectors beyond them (‖C‖_D; bench/results/
-  // quality-sweep.md, "The final stage's start").
+  // when it tracks kGlobalMaxK eigenvalues; one of fewer keeps 3 x target, where the
+  // earlier start cost ‖C‖_D (bench/results/quality-sweep.md, "The final stage's start").
   const int stage_k = global_stage_k(plan, options.fast, one_key, strong);
   if (whole || (strong && stage_k >= kGlobalMaxK))
     stage_from = std::max(stage_from, std::min<Index>(kGlobalStageMaxStart, one_from / 2));
