@@ -22,8 +22,14 @@ CliRun run_cli(const std::string& args, const std::string& shell_setup = "");
 /// Number of '\n' in `s`.
 int count_lines(const std::string& s);
 
-/// A fresh, empty directory for one test's files (unique per process).
+/// A fresh, empty directory for one test's files: `name` in this process's scratch
+/// directory (scratch_path()).
 std::filesystem::path fresh_dir(const std::string& name);
+
+/// `name` in this process's scratch directory, TMPDIR/specsimp_test_PID, made on first
+/// use and removed with everything in it when the process ends, unless a test failed:
+/// then it stays for a look, and stderr says where.
+std::filesystem::path scratch_path(const std::string& name);
 
 /// The whole contents of a file ("" if it cannot be read).
 std::string slurp(const std::filesystem::path& path);

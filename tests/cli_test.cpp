@@ -82,7 +82,7 @@ TEST(Cli, EvalAgainstItselfWithIdentity) {
   Eigen::SparseMatrix<double> I(n, n);
   I.setIdentity();
   const std::string p =
-      (fs::temp_directory_path() / ("specsimp_identity_" + std::to_string(::getpid()) + ".mtx")).string();
+      specsimp::test::scratch_path("identity.mtx").string();
   specsimp::write_matrix_market(p, I);
   const CliRun r = run("eval " + data("bunny.off") + " " + data("bunny.off") + " --P " + p +
                     " --k 30 --json");
@@ -128,8 +128,7 @@ TEST(Cli, EvalNotesACutThroughRepeatedEigenvalues) {
   ASSERT_EQ(json.code, 0) << json.err;
   EXPECT_GT(nlohmann::json::parse(json.out).at("cut_gap").get<double>(), 0.1);
   // simplify's closing evaluation says it too.
-  const fs::path out = fs::temp_directory_path() /
-                       ("specsimp_cli_cut_" + std::to_string(::getpid()) + ".off");
+  const fs::path out = specsimp::test::scratch_path("cli_cut.off");
   const CliRun simp =
       run("simplify " + data("sphere.obj") + " -o " + out.string() + " --target 300 --eval-k 20");
   fs::remove(out);
@@ -142,7 +141,7 @@ TEST(Cli, EvalWrongSizedProjectionIsInputError) {
   Eigen::SparseMatrix<double> I(10, 10);
   I.setIdentity();
   const std::string p =
-      (fs::temp_directory_path() / ("specsimp_small_" + std::to_string(::getpid()) + ".mtx")).string();
+      specsimp::test::scratch_path("small.mtx").string();
   specsimp::write_matrix_market(p, I);
   const CliRun r = run("eval " + data("bunny.off") + " " + data("bunny.off") + " --P " + p);
   EXPECT_EQ(r.code, 1);
@@ -150,8 +149,7 @@ TEST(Cli, EvalWrongSizedProjectionIsInputError) {
 }
 
 TEST(Cli, SimplifyWritesMeshProjectionAndReport) {
-  const fs::path dir = fs::temp_directory_path() / ("specsimp_cli_simplify_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = specsimp::test::fresh_dir("cli_simplify");
   const std::string out = (dir / "s.obj").string(), p = (dir / "s.mtx").string(),
                     rep = (dir / "s.json").string();
   const CliRun r = run("simplify " + data("sphere.obj") + " -o " + out + " --target 300 --P " + p +
@@ -241,8 +239,7 @@ TEST(Cli, ReportHasThePlanThatRan) {
 
 TEST(Cli, SurfaceCheckCanBeTurnedOff) {
   EXPECT_NE(run("simplify --help").out.find("--no-surface-check"), std::string::npos);
-  const fs::path dir = fs::temp_directory_path() / ("specsimp_cli_surface_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = specsimp::test::fresh_dir("cli_surface");
   const std::string out = (dir / "s.obj").string(), rep = (dir / "s.json").string();
   for (const char* flag : {"", " --no-surface-check"}) {
     const CliRun r = run("simplify " + data("sphere.obj") + " -o " + out +
@@ -258,8 +255,7 @@ TEST(Cli, SurfaceCheckCanBeTurnedOff) {
 }
 
 TEST(Cli, SimplifyRefusesNonManifoldAndRepairsOrientation) {
-  const fs::path dir = fs::temp_directory_path() / ("specsimp_cli_bad_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = specsimp::test::fresh_dir("cli_bad");
   // Three triangles on one edge.
   const std::string nm = (dir / "nm.off").string();
   std::ofstream(nm) << "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n";

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_run.h"
 #include "test_meshes.h"
 
 namespace fs = std::filesystem;
@@ -44,7 +45,7 @@ long png_pixels(const fs::path& path) {
 TEST(Compare, BunnyWritesEveryFileAndPicture) {
   // The thesis engine (exact) is left out to keep the suite fast; it runs through
   // the same code path as the others (a child `specsimp simplify --method ...`).
-  const fs::path dir = fs::temp_directory_path() / ("specsimp_compare_" + std::to_string(getpid()));
+  const fs::path dir = specsimp::test::scratch_path("compare");
   fs::remove_all(dir);
   const std::vector<std::string> methods = {"fast", "qem", "lowpass", "uniform"};
   ASSERT_EQ(run("compare " + specsimp::test::data_path("bunny.off") +
@@ -142,7 +143,7 @@ TEST(Compare, BunnyWritesEveryFileAndPicture) {
 // The sphere's eigenvalues come in clusters of 1, 3, 5, 7, 9, ...: k_eval 20 cuts one
 // (report.json's cut_note and a note under report.md's table), 16 falls between two.
 TEST(Compare, NotesACutThroughRepeatedEigenvalues) {
-  const fs::path dir = fs::temp_directory_path() / ("specsimp_compare_cut_" + std::to_string(getpid()));
+  const fs::path dir = specsimp::test::scratch_path("compare_cut");
   for (const int k : {20, 16}) {
     fs::remove_all(dir);
     ASSERT_EQ(run("compare " + specsimp::test::data_path("sphere.obj") +
@@ -168,8 +169,8 @@ TEST(Compare, NotesACutThroughRepeatedEigenvalues) {
 
 TEST(Compare, BadInputIsOneLineAndNonzero) {
   const std::string bunny = specsimp::test::data_path("bunny.off");
-  const fs::path err = fs::temp_directory_path() / ("specsimp_cmp_err_" + std::to_string(getpid()));
-  const fs::path out = fs::temp_directory_path() / ("specsimp_cmp_bad_" + std::to_string(getpid()));
+  const fs::path err = specsimp::test::scratch_path("cmp_err");
+  const fs::path out = specsimp::test::scratch_path("cmp_bad");
   const std::pair<std::string, int> cases[] = {
       {bunny + " --target 5000 --out " + out.string(), 2},           // target above input
       {bunny + " --target 100 --methods qslim --out " + out.string(), 2},

@@ -62,7 +62,7 @@ TEST(IoData, CrlfCamelheadMatchesItsLfVersion) {
   for (char c : crlf)
     if (c != '\r') lf += c;
   const std::string tmp =
-      (fs::temp_directory_path() / ("specsimp_lf_" + std::to_string(::getpid()) + ".off")).string();
+      specsimp::test::scratch_path("lf.off").string();
   { std::ofstream(tmp, std::ios::binary) << lf; }
   const Mesh a = read_mesh(data_path("camelhead.off"));
   const Mesh b = read_mesh(tmp);
