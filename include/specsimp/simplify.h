@@ -216,6 +216,31 @@ struct ExactOptions {
   int candidates = 20;
 };
 
+/// The largest output the spectral polish (PolishOptions) moves: each of its steps solves
+/// the output's whole eigenproblem, dense (O(n^3)).
+inline constexpr Index kPolishMaxVertices = 2000;
+
+/// The spectral polish, after any method: gradient steps that move the output's
+/// vertices, each within a ball of `max_move` times its mean edge length, to make the
+/// functional map C = Phi~^T M~ P Phi (unit area, P the closest point of the input
+/// surface, as `specsimp eval` computes it) orthonormal over the first `k` eigenvectors,
+/// at k and at cuts 5 and 10 % below and 5 % above it, while the first k eigenvalues keep
+/// (their squared relative errors weigh against the start's, the first 15 apart). A step
+/// is taken only when that objective falls and no face turns by 60 degrees or keeps
+/// less than a quarter of its area; kept vertices (SimplifyOptions::keep) stay. It needs
+/// the input's first k + k/20 eigenpairs (one eigensolve of the input) and outputs of at
+/// most kPolishMaxVertices vertices (ParameterError otherwise); not for hierarchies
+/// (simplify_hierarchy(): ParameterError). bench/results/polish.md measures it.
+struct PolishOptions {
+  /// Gradient steps; 0: no polish.
+  int steps = 0;
+  /// Eigenvectors of the functional map it makes orthonormal; at most half the output's
+  /// vertices (lowered to that).
+  int k = 100;
+  /// How far a vertex may move from where the method put it, in its mean edge lengths.
+  double max_move = 0.1;
+};
+
 /// What simplify() is asked to do. Ranges and help: simplify_option_table() (options.h),
 /// which check_simplify_options() checks; an std::nullopt member is automatic.
 struct SimplifyOptions {
@@ -272,6 +297,8 @@ struct SimplifyOptions {
   std::function<bool(const SimplifyProgress&)> progress;
   /// Seconds between progress calls while collapses run.
   double progress_seconds = 0.5;
+  /// The spectral polish after simplifying (PolishOptions); off by default.
+  PolishOptions polish;
 };
 
 /// One step of the multi-step simplification (§3.1.2).
@@ -392,6 +419,8 @@ struct SimplifyResult {
   long eigensolves = 0;
   double seconds_partition = 0;   ///< METIS + colouring
   double seconds_simplify = 0;    ///< greedy collapses
+  int polish_steps = 0;           ///< steps of the spectral polish taken (PolishOptions)
+  double seconds_polish = 0;      ///< the polish, its input eigensolve included
   double seconds_total = 0;
   SimplifyPlan plan;              ///< the plan the run followed (plan_simplify())
 };

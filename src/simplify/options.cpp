@@ -191,6 +191,21 @@ std::vector<OptionSpec> make_table() {
       "(legality rule 5; every method)")
       .negated()
       .member(+[](SimplifyOptions & o) -> auto& { return o.legality.check_input_surface; });
+  row("polish", "--polish", T::Integer, G::Tuning,
+      "Steps of the spectral polish after simplifying (every method): the output's vertices "
+      "move, within polish_move of their edges, to make the functional map over the first "
+      "polish_k eigenvectors orthonormal and keep those eigenvalues; outputs of at most 2,000 "
+      "vertices; 0: none")
+      .range(0, 10000)
+      .member(+[](SimplifyOptions & o) -> auto& { return o.polish.steps; });
+  row("polish_k", "--polish-k", T::Integer, G::Tuning,
+      "Eigenvectors the polish matches (at most half the output's vertices)")
+      .range(1, 1000)
+      .member(+[](SimplifyOptions & o) -> auto& { return o.polish.k; });
+  row("polish_move", "--polish-move", T::Real, G::Tuning,
+      "How far the polish may move a vertex, in its mean edge lengths")
+      .range(0, 1, true, false)
+      .member(+[](SimplifyOptions & o) -> auto& { return o.polish.max_move; });
 
   const std::vector<M> fast = {M::Fast};
   row("placements", "--placements", T::RealList, G::Fast,

@@ -7,6 +7,7 @@
 #include "baselines/baselines.h"
 #include "level_driver.h"
 #include "piece_engine.h"
+#include "polish.h"
 #include "progress.h"
 
 #include <algorithm>
@@ -104,6 +105,11 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
   }
   finish_result(result, !options.keep.empty());
   result.kept = kept_indices(input, result.mesh, result.P, options.keep);
+  if (options.polish.steps > 0) {
+    const auto t_polish = Clock::now();
+    result.polish_steps = detail::polish(input, result.mesh, options.polish, result.kept, reporter);
+    result.seconds_polish = seconds_since(t_polish);
+  }
   result.seconds_total = seconds_since(t_start);
   reporter.set_level(0, 0);
   reporter.complete();
@@ -139,6 +145,8 @@ HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& 
     throw ParameterError(
         "simplify_hierarchy: the levels are the targets; leave target_vertices and ratio unset");
   if (level_vertices.empty()) throw ParameterError("simplify_hierarchy: no level given");
+  if (options.polish.steps > 0)
+    throw ParameterError("simplify_hierarchy: polish moves one output, not a hierarchy's levels");
   std::vector<Index> counts = level_vertices;
   std::sort(counts.begin(), counts.end(), std::greater<>());
   for (size_t i = 0; i < counts.size(); ++i) {

@@ -173,6 +173,23 @@ def test_simplify_step_weight_keyword():
         specsimp.simplify(V, F, target=300, step_weight=-0.5)
 
 
+def test_simplify_polish_keywords(bunny):
+    """polish= moves the method's output (same faces) and lowers ||C||_D with the
+    closest-point P; the report counts its steps."""
+    V, F = bunny
+    r = specsimp.simplify(V, F, target=300, evaluate=False)
+    p = specsimp.simplify(V, F, target=300, evaluate=False, polish=8, polish_k=30)
+    assert np.array_equal(r.F, p.F) and not np.array_equal(r.V, p.V)
+    assert 0 < p.report["polish_steps"] <= 8 and r.report["polish_steps"] == 0
+    before = specsimp.evaluate(V, F, r.V, r.F, k=30)["CD"]
+    after = specsimp.evaluate(V, F, p.V, p.F, k=30)["CD"]
+    assert after < before
+    with pytest.raises(specsimp.ParameterError, match="at most 2000 vertices"):
+        specsimp.simplify(V, F, target=2500, polish=1)
+    with pytest.raises(specsimp.ParameterError):
+        specsimp.simplify(V, F, target=300, polish_move=0.0)
+
+
 def test_simplify_scale_and_geometric_weight_keywords():
     V, F = specsimp.read_mesh(data("sphere.obj"))  # one partition: geometric weight 30
     r = specsimp.simplify(V, F, target=300, evaluate=False)

@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Private to the library: the spectral polish (SimplifyOptions::polish), a last step that
+// moves the output's vertices, a small fraction of an edge each, to make the functional
+// map C = Phi~^T M~ P Phi (unit area, closest-point P: the map `specsimp eval` measures)
+// orthonormal over the first k eigenvectors and to keep the first k eigenvalues.
+#include <specsimp/mesh.h>
+#include <specsimp/simplify.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+namespace specsimp::detail {
+
+class ProgressReporter;
+
+/// The polish's objective for one input and one output connectivity:
+///   J(X) = sum over the cuts c of ||C_c^T C_c - I||_F^2 + sum_i w_i r_i^2,
+/// C_c the first c x c block of C for coarse positions X, r_i the relative error of the
+/// output's i-th unit-area eigenvalue (the input's zero ones left out), w_i fixed at the
+/// start so that each of the two blocks (the first 15 eigenvalues, the rest) weighs its
+/// mean squared error relative to the start's. Several cuts around k, so that no single
+/// cut is what the moves fit.
+class PolishObjective {
+ public:
+  /// `input`: the mesh simplified (eigenpairs up to the largest cut are computed here);
+  /// `output`: its simplification, whose faces stay; `k`: the eigenvectors matched.
+  PolishObjective(const Mesh& input, const Mesh& output, int k);
+  ~PolishObjective();
+  PolishObjective(const PolishObjective&) = delete;
+  PolishObjective& operator=(const PolishObjective&) = delete;
+
+  /// The cuts (ascending; the largest at most the output's vertices - 1).
+  const std::vector<int>& cuts() const;
+  /// J at output positions X (#output by 3); with `gradient`, dJ/dX too (analytic: the
+  /// eigenvalues' and eigenvectors' first-order perturbation, the closest points moving
+  /// on their input triangles).
+  double value(const MatrixX3d& X, MatrixX3d* gradient = nullptr) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// SimplifyOptions::polish's steps on `output` (a simplification of `input`, at the same
+/// scale): gradient steps on PolishObjective, each taken only when J falls, no vertex
+/// leaves a ball of max_move times its mean edge length around its start, and no face
+/// turns by 60 degrees or more or keeps less than a quarter of its area. `fixed`: output
+/// vertices that stay (the kept ones). Returns the steps taken.
+int polish(const Mesh& input, Mesh& output, const PolishOptions& options,
+           const std::vector<Index>& fixed, ProgressReporter& reporter);
+
+}  // namespace specsimp::detail
