@@ -225,9 +225,10 @@ inline constexpr Index kPolishMaxVertices = 2000;
 /// functional map C = Phi~^T M~ P Phi (unit area, P the closest point of the input
 /// surface, as `specsimp eval` computes it) orthonormal over the first `k` eigenvectors,
 /// at k and at cuts 5 and 10 % below and 5 % above it, while the first k eigenvalues keep
-/// (their squared relative errors weigh against the start's, the first 15 apart). A step
-/// is taken only when that objective falls and no face turns by 60 degrees or keeps
-/// less than a quarter of its area; kept vertices (SimplifyOptions::keep) stay. It needs
+/// (their squared relative errors weigh against the start's, the first 15 apart, the
+/// rest six times as much). A step is taken only when that objective falls and no face
+/// turns by 60 degrees or keeps less than a quarter of its area; kept vertices
+/// (SimplifyOptions::keep) stay. It needs
 /// the input's first k + k/20 eigenpairs (one eigensolve of the input) and outputs of at
 /// most kPolishMaxVertices vertices (ParameterError otherwise); not for hierarchies
 /// (simplify_hierarchy(): ParameterError). bench/results/polish.md measures it.

@@ -40,6 +40,10 @@ constexpr int kHeadEigenvalues = 15;
 /// share of its area at the start.
 constexpr double kMinFacingCosine = 0.5;
 constexpr double kMinAreaShare = 0.25;
+/// The weight of the eigenvalues past the first 15 (as one block) against the first
+/// 15's: at 1 the functional map's gain raised error 1-100 by 3 % on average, at 6 it
+/// lowers it by 10 % for a smaller gain on ||C||_D (bench/results/polish.md).
+constexpr double kTailWeight = 6.0;
 
 /// One triangle's terms at positions X.
 struct Triangle {
@@ -270,7 +274,9 @@ PolishObjective::PolishObjective(const Mesh& input, const Mesh& output, int k)
   for (auto [begin, end] : {std::pair<int, int>{p.zeros, head_end}, {head_end, p.k}}) {
     if (end <= begin) continue;
     const double mean = r0.segment(begin, end - begin).squaredNorm() / (end - begin);
-    p.weight.segment(begin, end - begin).setConstant(1.0 / (std::max(mean, 1e-24) * (end - begin)));
+    const double block = begin == p.zeros ? 1.0 : kTailWeight;
+    p.weight.segment(begin, end - begin)
+        .setConstant(block / (std::max(mean, 1e-24) * (end - begin)));
   }
 }
 

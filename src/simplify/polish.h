@@ -20,8 +20,8 @@ class ProgressReporter;
 /// C_c the first c x c block of C for coarse positions X, r_i the relative error of the
 /// output's i-th unit-area eigenvalue (the input's zero ones left out), w_i fixed at the
 /// start so that each of the two blocks (the first 15 eigenvalues, the rest) weighs its
-/// mean squared error relative to the start's. Several cuts around k, so that no single
-/// cut is what the moves fit.
+/// mean squared error relative to the start's, the rest kTailWeight times (polish.cpp).
+/// Several cuts around k, so that no single cut is what the moves fit.
 class PolishObjective {
  public:
   /// `input`: the mesh simplified (eigenpairs up to the largest cut are computed here);
