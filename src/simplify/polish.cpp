@@ -17,6 +17,7 @@
 #include <specsimp/eigen.h>
 #include <specsimp/errors.h>
 #include <specsimp/input_surface.h>
+#include <specsimp/metrics.h>
 #include <specsimp/operators.h>
 
 #include <algorithm>
@@ -32,8 +33,6 @@ using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-/// Relative size below which an input eigenvalue counts as zero (a component's constant).
-constexpr double kZeroEigenvalue = 1e-8;
 /// The first block of eigenvalues the weights treat apart (L_evd's 15, `eval --k-levd`).
 constexpr int kHeadEigenvalues = 15;
 /// A step is refused when a face turns by this much (cosine) or keeps less than this
@@ -41,8 +40,8 @@ constexpr int kHeadEigenvalues = 15;
 constexpr double kMinFacingCosine = 0.5;
 constexpr double kMinAreaShare = 0.25;
 /// The weight of the eigenvalues past the first 15 (as one block) against the first
-/// 15's: at 1 the functional map's gain raised error 1-100 by 3 % on average, at 6 it
-/// lowers it by 10 % for a smaller gain on ||C||_D (bench/results/polish.md).
+/// 15's: with equal weights the functional map's gain is paid for by the higher
+/// eigenvalues (bench/results/polish.md, "The tail's weight", measures 1, 3 and 6).
 constexpr double kTailWeight = 6.0;
 
 /// One triangle's terms at positions X.
@@ -67,15 +66,14 @@ Triangle triangle(const MatrixX3d& X, const MatrixX3i& F, Index t) {
   return tr;
 }
 
-/// The gradient of the first `count` columns of `values` (one value per vertex) on face
-/// t of a mesh (3 by count): sum_corners value (n x e_corner) / 2A.
-MatrixXd face_gradient(const Triangle& tr, const MatrixX3i& F, Index t, const MatrixXd& values,
-                       Eigen::Index count) {
-  MatrixXd g = MatrixXd::Zero(3, count);
+/// The gradient of every column of `values` (one value per vertex) on face t of a mesh
+/// (3 by #columns): sum_corners value (n x e_corner) / 2A.
+MatrixXd face_gradient(const Triangle& tr, const MatrixX3i& F, Index t, const MatrixXd& values) {
+  MatrixXd g = MatrixXd::Zero(3, values.cols());
   if (!(tr.area > 0)) return g;
   for (int c = 0; c < 3; ++c) {
     const Vector3d across = tr.normal.cross(tr.edge[c]) / (2.0 * tr.area);
-    for (int r = 0; r < 3; ++r) g.row(r) += across[r] * values.row(F(t, c)).head(count);
+    for (int r = 0; r < 3; ++r) g.row(r) += across[r] * values.row(F(t, c));
   }
   return g;
 }
@@ -180,6 +178,16 @@ struct PolishObjective::Impl {
         for (int c = 0; c < 3; ++c)
           d_area.row(faces(t, c)) += tris[static_cast<size_t>(t)].d_area[c].transpose();
     }
+    // The closest points' moves: dY_i = (grad Y on its input face) dx_i, the gradients of
+    // all the sampled eigenfunctions once (each cut takes its first columns).
+    std::vector<MatrixXd> dY;
+    if (gradient) {
+      dY.reserve(static_cast<size_t>(n));
+      for (Index i = 0; i < n; ++i) {
+        const Index f = face_of[static_cast<size_t>(i)];
+        dY.push_back(face_gradient(triangle(input->V, input->F, f), input->F, f, phi));
+      }
+    }
     double J = 0.0;
     const double root_area = std::sqrt(area);
     for (const int c : cuts) {
@@ -194,13 +202,9 @@ struct PolishObjective::Impl {
       MatrixX3d& g = *gradient;
       const MatrixXd W = 4.0 * C * S / root_area;  // dJ = <W, dC0> - <W, C0> dA / 2A
       g += (-0.5 * (W.array() * C0.array()).sum() / area) * d_area;
-      // The closest points' moves: dY_i = (grad Y on its input face) dx_i.
       const MatrixXd R = mass.asDiagonal() * Uc * W;  // dJ/dY
-      for (Index i = 0; i < n; ++i) {
-        const Index f = face_of[static_cast<size_t>(i)];
-        const Triangle tr = triangle(input->V, input->F, f);
-        g.row(i) += (face_gradient(tr, input->F, f, phi, c) * R.row(i).transpose()).transpose();
-      }
+      for (Index i = 0; i < n; ++i)
+        g.row(i) += (dY[static_cast<size_t>(i)].leftCols(c) * R.row(i).transpose()).transpose();
       // The mass: dm_i weighs (U_c W)_i . Y_i.
       const VectorXd cm = ((Uc * W).array() * Y.leftCols(c).array()).rowwise().sum();
       for (Index t = 0; t < faces.rows(); ++t) {
@@ -264,8 +268,7 @@ PolishObjective::PolishObjective(const Mesh& input, const Mesh& output, int k)
       generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), p.cuts.back());
   p.phi = eig.vectors;
   p.mu = eig.values;
-  const double largest = p.mu.cwiseAbs().maxCoeff();
-  while (p.zeros < p.k && std::abs(p.mu[p.zeros]) <= kZeroEigenvalue * largest) ++p.zeros;
+  p.zeros = std::min(p.k, leading_zero_count(p.mu));  // eval's count (metrics.h)
   // The weights: each block's squared errors relative to its mean at the start.
   VectorXd r0;
   p.value(output.V, nullptr, &r0);
@@ -345,7 +348,6 @@ int polish(const Mesh& input, Mesh& output, const PolishOptions& options,
     if (step < 0) step = 0.02 * limit.mean() / std::max(options.max_move, 1e-12) / largest;
     bool accepted = false;
     MatrixX3d trial;
-    double J_trial = J;
     while (!accepted && step * largest > 1e-9 * limit.mean()) {
       trial = X - step * g;
       for (Index v = 0; v < n; ++v) {  // back into each vertex's ball
@@ -353,10 +355,7 @@ int polish(const Mesh& input, Mesh& output, const PolishOptions& options,
         const double len = d.norm();
         if (len > limit[v]) trial.row(v) = X0.row(v) + d * (limit[v] / len);
       }
-      if (faces_hold(trial, output.F, start)) {
-        J_trial = objective.value(trial);
-        accepted = J_trial < J;
-      }
+      accepted = faces_hold(trial, output.F, start) && objective.value(trial) < J;
       if (!accepted) step *= 0.5;
     }
     if (!accepted) break;
