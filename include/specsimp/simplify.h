@@ -217,7 +217,8 @@ struct ExactOptions {
 };
 
 /// The largest output the spectral polish (PolishOptions) moves: each of its steps solves
-/// the output's whole eigenproblem, dense (O(n^3)).
+/// the output's first k + k/10 eigenpairs and factorizes one shifted operator per
+/// eigenvector matched.
 inline constexpr Index kPolishMaxVertices = 2000;
 
 /// The spectral polish, after any method: gradient steps that move the output's
@@ -421,7 +422,7 @@ struct SimplifyResult {
   double seconds_partition = 0;   ///< METIS + colouring
   double seconds_simplify = 0;    ///< greedy collapses
   int polish_steps = 0;           ///< steps of the spectral polish taken (PolishOptions)
-  double seconds_polish = 0;      ///< the polish, its input eigensolve included
+  double seconds_polish = 0;      ///< the polish (and its input eigensolve unless computed meanwhile)
   double seconds_total = 0;
   SimplifyPlan plan;              ///< the plan the run followed (plan_simplify())
 };

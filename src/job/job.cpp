@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // run_simplify_job(): prepare, resolve, early eigenpairs, simplify, carry the attributes,
 // evaluate.
-#include "job/early_eigenpairs.h"
+#include "eigen/early_eigenpairs.h"
+#include "simplify/polish.h"
+#include "simplify/simplify_internal.h"
 
 #include <specsimp/errors.h>
 #include <specsimp/job.h>
@@ -111,18 +113,27 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
   const Index target = hierarchy ? *std::min_element(levels.begin(), levels.end())
                                  : resolve_target(input.num_vertices(), options.simplify);
   // The evaluation (and a page drawing the input's eigenvectors) takes these eigenpairs
-  // of the input: computed on a spare core while the simplification runs, when worth it.
+  // of the input, and so does the spectral polish (more of them): computed on a spare
+  // core while the simplification runs, when worth it. A smaller output than k_eval + 1
+  // is evaluated with fewer eigenpairs, so not with these.
+  const int eval_pairs = eval_k + 1;
+  const bool early_for_eval =
+      (options.evaluate || options.early_input_eigenpairs) && target > eval_pairs;
+  const int polish_pairs = options.simplify.polish.steps > 0 && !hierarchy
+                               ? detail::polish_input_pairs(options.simplify.polish.k, target,
+                                                            input.num_vertices())
+                               : 0;
   detail::EarlyEigenpairs early(
-      input, eval_k,
-      (options.evaluate || options.early_input_eigenpairs) &&
-          detail::EarlyEigenpairs::worth(input, target, eval_k, options.simplify.threads));
+      input, std::max(eval_pairs, polish_pairs),
+      (early_for_eval || polish_pairs > 0) &&
+          detail::EarlyEigenpairs::worth(input, options.simplify.threads));
   phase("simplifying");
   if (hierarchy) {
     HierarchyResult h = simplify_hierarchy(input, levels, simplify_options);
     job.result = std::move(h.run);
     job.levels = std::move(h.levels);
   } else {
-    job.result = simplify(input, simplify_options);
+    job.result = detail::simplify(input, simplify_options, early);
   }
   if (!attributes.empty() || !attributes.dropped.empty()) {
     const MeshAttributes prepared =
@@ -133,10 +144,20 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
   }
 
   const auto te = Clock::now();
+  // The early eigenpairs the evaluation takes: its k_eval + 1 (the polish may have asked
+  // for more).
+  const bool eval_takes_early = early_for_eval || hierarchy;
+  auto evaluate = [&](const Mesh& coarse, const Eigen::SparseMatrix<double>& P,
+                      const EvaluationOptions& eo) {
+    const EigenPairs* p = eval_takes_early ? early.pairs() : nullptr;
+    if (!p) return evaluate_spectral(input, coarse, P, eo);
+    const Eigen::Index c = std::min<Eigen::Index>(p->values.size(), eval_pairs);
+    return evaluate_spectral(p->values.head(c), p->vectors.leftCols(c), coarse, P, eo);
+  };
   if (options.evaluate) {
     const std::string k = " (k " + std::to_string(eval_k) + ")";
     phase("evaluation: eigenpairs of the input" + k);
-    const bool early_pairs = early.pairs() != nullptr;
+    const bool early_pairs = eval_takes_early && early.pairs() != nullptr;
     phase(early_pairs ? "evaluation: eigenpairs of the output" + k
                       : "evaluation: eigenpairs of the input and the output" + k);
     EvaluationOptions eo;
@@ -148,14 +169,21 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
       for (size_t i = 0; i < job.levels.size(); ++i) {
         phase("evaluation: level " + std::to_string(i + 1) + " of " +
               std::to_string(job.levels.size()) + k);
-        job.level_evaluations.push_back(early.evaluate(job.levels[i].mesh, job.levels[i].P, eo));
+        job.level_evaluations.push_back(evaluate(job.levels[i].mesh, job.levels[i].P, eo));
       }
       job.evaluation = job.level_evaluations.back();
     } else {
-      job.evaluation = early.evaluate(job.result.mesh, job.result.P, eo);
+      job.evaluation = evaluate(job.result.mesh, job.result.P, eo);
     }
   }
-  job.input_eigenpairs = early.take();
+  if (eval_takes_early) {
+    job.input_eigenpairs = early.take();
+    EigenPairs* p = job.input_eigenpairs ? &*job.input_eigenpairs : nullptr;
+    if (p && p->values.size() > eval_pairs) {
+      p->values.conservativeResize(eval_pairs);
+      p->vectors.conservativeResize(Eigen::NoChange, eval_pairs);
+    }
+  }
   job.seconds_evaluation = seconds_since(te);
   job.input = std::move(input);
   job.seconds_total = seconds_since(t0);

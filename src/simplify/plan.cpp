@@ -307,7 +307,7 @@ SimplifyPlan plan_simplify(const Mesh& input, const SimplifyOptions& options) {
   check_keep(plan.input_vertices, plan.target, options.keep);
   if (options.polish.steps > 0 && plan.target > kPolishMaxVertices)
     throw ParameterError("polish: outputs of at most " + std::to_string(kPolishMaxVertices) +
-                         " vertices (each step solves the output's whole eigenproblem); the "
+                         " vertices (each step solves the output's eigenproblem); the "
                          "target is " + std::to_string(plan.target));
   plan.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   if (info.vertices_per_partition > 0) plan_levels(plan, options, info, stats.components);

@@ -20,6 +20,12 @@
 #include <specsimp/metrics.h>
 #include <specsimp/operators.h>
 
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -92,7 +98,8 @@ struct PolishObjective::Impl {
   std::vector<int> cuts;
   VectorXd weight;          ///< of each eigenvalue's squared relative error (k)
 
-  explicit Impl(const Mesh& in) : input(&in), surface(in) {}
+  Impl(const Mesh& in, int threads)
+      : input(&in), surface(in), arena(threads > 0 ? threads : tbb::task_arena::automatic) {}
 
   /// d/dX of scale x sum_columns a^T L b (stiffness) or a^T M b (mass), added to g.
   void add_bilinear(const std::vector<Triangle>& tris, const MatrixXd& a, const MatrixXd& b,
@@ -125,16 +132,29 @@ struct PolishObjective::Impl {
   }
 
   /// What value() computes of positions X before the objective: the closest points, the
-  /// input eigenvectors sampled there, the output's mass and all its eigenpairs. The
-  /// last one is kept: the polish asks for the gradient where it has just taken the value.
+  /// input eigenvectors sampled there, the output's mass, Laplacian and first `pairs`
+  /// eigenpairs. The last one is kept: the polish asks for the gradient where it has just
+  /// taken the value.
   struct Solved {
     MatrixX3d X;
     MatrixXd Y;
     std::vector<Index> face_of;
     VectorXd mass;
-    EigenPairs all;
+    Eigen::SparseMatrix<double> L;
+    EigenPairs eig;
   };
   mutable Solved last;
+  int pairs = 0;  ///< the output's eigenpairs solved: the largest cut and a margin past it
+  mutable tbb::task_arena arena;
+
+  template <class Body>
+  void parallel(Index n, Index grain, const Body& body) const {
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<Index>(0, n, std::max<Index>(1, grain)),
+                        [&](const tbb::blocked_range<Index>& r) { body(r.begin(), r.end()); },
+                        tbb::simple_partitioner());
+    });
+  }
 
   const Solved& solve(const MatrixX3d& X) const {
     if (last.X.rows() == X.rows() && last.X == X) return last;
@@ -142,18 +162,67 @@ struct PolishObjective::Impl {
     last.X = X;
     last.Y.resize(n, cuts.back());
     last.face_of.assign(static_cast<size_t>(n), -1);
-    for (Index i = 0; i < n; ++i) {
-      const SurfacePoint p = surface.closest(X.row(i).transpose());
-      last.Y.row(i).setZero();
-      for (int c = 0; c < p.count; ++c) last.Y.row(i) += p.weight[c] * phi.row(p.vertex[c]);
-      last.face_of[static_cast<size_t>(i)] = p.face;
-    }
+    parallel(n, 64, [&](Index begin, Index end) {
+      for (Index i = begin; i < end; ++i) {
+        const SurfacePoint p = surface.closest(X.row(i).transpose());
+        last.Y.row(i).setZero();
+        for (int c = 0; c < p.count; ++c) last.Y.row(i) += p.weight[c] * phi.row(p.vertex[c]);
+        last.face_of[static_cast<size_t>(i)] = p.face;
+      }
+    });
     Mesh coarse;
     coarse.V = X;
     coarse.F = faces;
     last.mass = barycentric_mass(coarse);
-    last.all = dense_generalized_eigs(MatrixXd(cotan_laplacian(coarse)), last.mass);
+    last.L = cotan_laplacian(coarse);
+    last.eig = generalized_eigs(last.L, last.mass, pairs);
     return last;
+  }
+
+  /// Z_i += sum_{j >= pairs} u_j u_j^T h_i / (w_i - w_j) for the columns h_i of H (the
+  /// eigenvectors past the solved ones): x_i with (L - w_i M) x_i = -(h_i - M U U^T h_i)
+  /// and x_i M-orthogonal to U, one sparse factorization per column (LDL^T, which does not
+  /// pivot; LU when its residual shows a bad pivot). Columns whose eigenvalue is a zero
+  /// one are left: their eigenvector is constant on components, where dL and w_i dM
+  /// vanish, so Z_i does not enter the gradient.
+  void add_resolvent(const Solved& s, const MatrixXd& H, MatrixXd& Z) const {
+    using SpMat = Eigen::SparseMatrix<double>;
+    const VectorXd& w = s.eig.values;
+    const MatrixXd& U = s.eig.vectors;
+    const double zero = 1e-10 * std::abs(w[w.size() - 1]);
+    const Index columns = H.cols();
+    const Index chunks = std::min<Index>(columns, std::max(1, arena.max_concurrency()));
+    parallel(chunks, 1, [&](Index chunk_begin, Index chunk_end) {
+      for (Index chunk = chunk_begin; chunk < chunk_end; ++chunk) {
+        SpMat K = s.L;
+        std::vector<double*> diagonal(static_cast<size_t>(K.outerSize()), nullptr);
+        for (Index v = 0; v < K.outerSize(); ++v)
+          for (SpMat::InnerIterator it(K, v); it; ++it)
+            if (it.row() == v) diagonal[static_cast<size_t>(v)] = &it.valueRef();
+        const VectorXd L_diagonal = s.L.diagonal();
+        Eigen::SimplicialLDLT<SpMat> ldlt;
+        ldlt.analyzePattern(K);
+        for (Index i = chunk * columns / chunks; i < (chunk + 1) * columns / chunks; ++i) {
+          if (!(std::abs(w[i]) > zero)) continue;
+          for (Index v = 0; v < K.outerSize(); ++v)
+            if (diagonal[static_cast<size_t>(v)])
+              *diagonal[static_cast<size_t>(v)] = L_diagonal[v] - w[i] * s.mass[v];
+          const VectorXd h = H.col(i);
+          const VectorXd r = h - s.mass.cwiseProduct(U * (U.transpose() * h));
+          ldlt.factorize(K);
+          VectorXd x;
+          if (ldlt.info() == Eigen::Success) x = ldlt.solve(-r);
+          if (!(x.size() == r.size() && x.allFinite() &&
+                (K * x + r).norm() <= 1e-8 * r.norm())) {
+            Eigen::SparseLU<SpMat> lu(K);
+            if (lu.info() != Eigen::Success) continue;  // the solved pairs only
+            x = lu.solve(-r);
+          }
+          x -= U * (U.transpose() * s.mass.cwiseProduct(x));
+          if (x.allFinite()) Z.col(i) += x;
+        }
+      }
+    });
   }
 
   double value(const MatrixX3d& X, MatrixX3d* gradient, VectorXd* relative_errors) const {
@@ -162,8 +231,8 @@ struct PolishObjective::Impl {
     const MatrixXd& Y = solved.Y;
     const std::vector<Index>& face_of = solved.face_of;
     const VectorXd& mass = solved.mass;
-    const VectorXd& w = solved.all.values;
-    const MatrixXd& U = solved.all.vectors;
+    const VectorXd& w = solved.eig.values;
+    const MatrixXd& U = solved.eig.vectors;
     std::vector<Triangle> tris(static_cast<size_t>(faces.rows()));
     double area = 0.0;
     for (Index t = 0; t < faces.rows(); ++t) {
@@ -182,17 +251,30 @@ struct PolishObjective::Impl {
     // all the sampled eigenfunctions once (each cut takes its first columns).
     std::vector<MatrixXd> dY;
     if (gradient) {
-      dY.reserve(static_cast<size_t>(n));
-      for (Index i = 0; i < n; ++i) {
-        const Index f = face_of[static_cast<size_t>(i)];
-        dY.push_back(face_gradient(triangle(input->V, input->F, f), input->F, f, phi));
-      }
+      dY.resize(static_cast<size_t>(n));
+      parallel(n, 256, [&](Index begin, Index end) {
+        for (Index i = begin; i < end; ++i) {
+          const Index f = face_of[static_cast<size_t>(i)];
+          dY[static_cast<size_t>(i)] =
+              face_gradient(triangle(input->V, input->F, f), input->F, f, phi);
+        }
+      });
     }
     double J = 0.0;
     const double root_area = std::sqrt(area);
+    // The eigenvectors' terms of every cut, summed per eigenvector (the cuts share their
+    // first columns): Z the moves across the cut, `inside` those within it (through dM).
+    const int widest = cuts.back();
+    const Index m = U.cols();
+    MatrixXd Z, inside, H_all;
+    if (gradient) {
+      Z.setZero(n, widest);
+      inside.setZero(n, widest);
+      H_all.setZero(n, widest);
+    }
     for (const int c : cuts) {
       // C = U_c^T M~ Y_c at unit area: the eigenvectors scale by sqrt(area), M~ by 1/area.
-      const MatrixXd Uc = U.leftCols(c);
+      const auto Uc = U.leftCols(c);
       const MatrixXd MY = mass.asDiagonal() * Y.leftCols(c);
       const MatrixXd C0 = Uc.transpose() * MY;
       const MatrixXd C = C0 / root_area;
@@ -202,30 +284,39 @@ struct PolishObjective::Impl {
       MatrixX3d& g = *gradient;
       const MatrixXd W = 4.0 * C * S / root_area;  // dJ = <W, dC0> - <W, C0> dA / 2A
       g += (-0.5 * (W.array() * C0.array()).sum() / area) * d_area;
-      const MatrixXd R = mass.asDiagonal() * Uc * W;  // dJ/dY
-      for (Index i = 0; i < n; ++i)
-        g.row(i) += (dY[static_cast<size_t>(i)].leftCols(c) * R.row(i).transpose()).transpose();
+      const MatrixXd UW = Uc * W;
+      const MatrixXd R = mass.asDiagonal() * UW;  // dJ/dY
+      parallel(n, 256, [&](Index begin, Index end) {
+        for (Index i = begin; i < end; ++i)
+          g.row(i) += (dY[static_cast<size_t>(i)].leftCols(c) * R.row(i).transpose()).transpose();
+      });
       // The mass: dm_i weighs (U_c W)_i . Y_i.
-      const VectorXd cm = ((Uc * W).array() * Y.leftCols(c).array()).rowwise().sum();
+      const VectorXd cm = (UW.array() * Y.leftCols(c).array()).rowwise().sum();
       for (Index t = 0; t < faces.rows(); ++t) {
         const double q = (cm[faces(t, 0)] + cm[faces(t, 1)] + cm[faces(t, 2)]) / 3.0;
         for (int k3 = 0; k3 < 3; ++k3)
           g.row(faces(t, k3)) += q * tris[static_cast<size_t>(t)].d_area[k3].transpose();
       }
-      // The eigenvectors.
+      // The eigenvectors: the solved ones past the cut explicitly, the rest through the
+      // resolvent below (of all cuts at once).
       const MatrixXd H = MY * W.transpose();
       const MatrixXd G = U.transpose() * H;  // row j, column i: u_j^T h_i
-      MatrixXd across = G.bottomRows(n - c);
+      MatrixXd across = G.bottomRows(m - c);
       for (Index j = 0; j < across.rows(); ++j)
         for (Index i = 0; i < c; ++i) {
           const double gap = w[i] - w[c + j];
           across(j, i) = std::abs(gap) > 1e-12 * std::abs(w[c + j]) ? across(j, i) / gap : 0.0;
         }
-      const MatrixXd Z = U.rightCols(n - c) * across;
-      const MatrixXd inside = Uc * G.topRows(c);
-      add_bilinear(tris, Z, Uc, 1.0, true, g);
-      add_bilinear(tris, Z * w.head(c).asDiagonal(), Uc, -1.0, false, g);
-      add_bilinear(tris, inside, Uc, -0.5, false, g);
+      Z.leftCols(c) += U.rightCols(m - c) * across;
+      inside.leftCols(c) += Uc * G.topRows(c);
+      H_all.leftCols(c) += H;
+    }
+    if (gradient) {
+      add_resolvent(solved, H_all, Z);
+      const auto Uw = U.leftCols(widest);
+      add_bilinear(tris, Z, Uw, 1.0, true, *gradient);
+      add_bilinear(tris, Z * w.head(widest).asDiagonal(), Uw, -1.0, false, *gradient);
+      add_bilinear(tris, inside, Uw, -0.5, false, *gradient);
     }
     // The eigenvalues at unit area, the input's zero ones left out.
     VectorXd r = VectorXd::Zero(k);
@@ -248,26 +339,47 @@ struct PolishObjective::Impl {
   }
 };
 
-PolishObjective::PolishObjective(const Mesh& input, const Mesh& output, int k)
-    : impl_(std::make_unique<Impl>(input)) {
+std::vector<int> polish_cuts(int k, Index output_vertices, Index input_vertices) {
+  const int n = static_cast<int>(output_vertices);
+  const int kk = std::max(1, std::min(k, n / 2));
+  // Cuts around k, 5 % apart (at least one eigenvector).
+  const int step = std::max(1, kk / 20);
+  std::vector<int> cuts;
+  for (int c : {kk - 2 * step, kk - step, kk, kk + step})
+    if (c >= 1 && c <= n - 1 && c < input_vertices - 1) cuts.push_back(c);
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  return cuts;
+}
+
+int polish_input_pairs(int k, Index output_vertices, Index input_vertices) {
+  const std::vector<int> cuts = polish_cuts(k, output_vertices, input_vertices);
+  return cuts.empty() ? 0 : cuts.back();
+}
+
+PolishObjective::PolishObjective(const Mesh& input, const Mesh& output, int k, int threads,
+                                 const EigenPairs* input_pairs)
+    : impl_(std::make_unique<Impl>(input, threads)) {
   Impl& p = *impl_;
   p.faces = output.F;
   const int n = output.num_vertices();
-  p.k = std::max(1, std::min(k, n / 2));
-  // Cuts around k, 5 % apart (at least one eigenvector).
-  const int step = std::max(1, p.k / 20);
-  for (int c : {p.k - 2 * step, p.k - step, p.k, p.k + step})
-    if (c >= 1 && c <= n - 1 && c < input.num_vertices() - 1) p.cuts.push_back(c);
+  p.cuts = polish_cuts(k, n, input.num_vertices());
   if (p.cuts.empty()) throw ParameterError("polish: the output is too small to match eigenvectors");
-  std::sort(p.cuts.begin(), p.cuts.end());
-  p.cuts.erase(std::unique(p.cuts.begin(), p.cuts.end()), p.cuts.end());
-  p.k = std::min(p.k, p.cuts.back());
-  Mesh unit = input;
-  normalize_unit_area(unit);
-  const EigenPairs eig =
-      generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), p.cuts.back());
-  p.phi = eig.vectors;
-  p.mu = eig.values;
+  p.k = std::min(std::max(1, std::min(k, n / 2)), p.cuts.back());
+  const int step = std::max(1, p.k / 20);
+  p.pairs = std::min(n - 1, p.cuts.back() + step);
+  const int count = p.cuts.back();
+  if (input_pairs && input_pairs->values.size() >= count &&
+      input_pairs->vectors.cols() >= count) {
+    p.phi = input_pairs->vectors.leftCols(count);
+    p.mu = input_pairs->values.head(count);
+  } else {
+    const Mesh unit = unit_area_copy(input);
+    const EigenPairs eig =
+        generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), count);
+    p.phi = eig.vectors;
+    p.mu = eig.values;
+  }
   p.zeros = std::min(p.k, leading_zero_count(p.mu));  // eval's count (metrics.h)
   // The weights: each block's squared errors relative to its mean at the start.
   VectorXd r0;
@@ -323,12 +435,13 @@ bool faces_hold(const MatrixX3d& X, const MatrixX3i& F, const std::vector<Triang
 }  // namespace
 
 int polish(const Mesh& input, Mesh& output, const PolishOptions& options,
-           const std::vector<Index>& fixed, ProgressReporter& reporter) {
+           const std::vector<Index>& fixed, int threads, const EigenPairs* input_pairs,
+           ProgressReporter& reporter) {
   if (options.steps <= 0) return 0;
   const Index n = output.num_vertices();
   const VectorXd mass = barycentric_mass(output);
   if (!(mass.minCoeff() > 0)) return 0;  // a vertex without area: no eigenproblem to move
-  const PolishObjective objective(input, output, options.k);
+  const PolishObjective objective(input, output, options.k, threads, input_pairs);
   const MatrixX3d X0 = output.V;
   std::vector<Triangle> start(static_cast<size_t>(output.F.rows()));
   for (Index t = 0; t < output.F.rows(); ++t) start[static_cast<size_t>(t)] = triangle(X0, output.F, t);

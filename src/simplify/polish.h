@@ -4,6 +4,7 @@
 // moves the output's vertices, a small fraction of an edge each, to make the functional
 // map C = Phi~^T M~ P Phi (unit area, closest-point P: the map `specsimp eval` measures)
 // orthonormal over the first k eigenvectors and to keep the first k eigenvalues.
+#include <specsimp/eigen.h>
 #include <specsimp/mesh.h>
 #include <specsimp/simplify.h>
 
@@ -25,8 +26,12 @@ class ProgressReporter;
 class PolishObjective {
  public:
   /// `input`: the mesh simplified (eigenpairs up to the largest cut are computed here);
-  /// `output`: its simplification, whose faces stay; `k`: the eigenvectors matched.
-  PolishObjective(const Mesh& input, const Mesh& output, int k);
+  /// `output`: its simplification, whose faces stay; `k`: the eigenvectors matched;
+  /// `threads`: for the closest points and the resolvents (0: all cores; the value does
+  /// not depend on it); `input_pairs`: the input's unit-area eigenpairs when known (at
+  /// least polish_input_pairs() of them; otherwise they are solved here).
+  PolishObjective(const Mesh& input, const Mesh& output, int k, int threads = 0,
+                  const EigenPairs* input_pairs = nullptr);
   ~PolishObjective();
   PolishObjective(const PolishObjective&) = delete;
   PolishObjective& operator=(const PolishObjective&) = delete;
@@ -49,6 +54,13 @@ class PolishObjective {
 /// turns by 60 degrees or more or keeps less than a quarter of its area. `fixed`: output
 /// vertices that stay (the kept ones). Returns the steps taken.
 int polish(const Mesh& input, Mesh& output, const PolishOptions& options,
-           const std::vector<Index>& fixed, ProgressReporter& reporter);
+           const std::vector<Index>& fixed, int threads, const EigenPairs* input_pairs,
+           ProgressReporter& reporter);
+
+/// The cuts of PolishObjective for `k` on an output and input of these sizes (empty:
+/// the output is too small), and the input eigenpairs they take (the largest cut; 0 when
+/// empty).
+std::vector<int> polish_cuts(int k, Index output_vertices, Index input_vertices);
+int polish_input_pairs(int k, Index output_vertices, Index input_vertices);
 
 }  // namespace specsimp::detail

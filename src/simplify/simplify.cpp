@@ -5,16 +5,19 @@
 #include <specsimp/simplify.h>
 
 #include "baselines/baselines.h"
+#include "eigen/early_eigenpairs.h"
 #include "level_driver.h"
 #include "piece_engine.h"
 #include "polish.h"
 #include "progress.h"
+#include "simplify_internal.h"
 
 #include <algorithm>
 #include <Eigen/SparseCore>
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,6 +74,7 @@ std::unique_ptr<detail::PieceEngine> make_engine(const Mesh& input, const Simpli
 /// simplify() on a mesh at the library's scale (working_scale_exponent() 0); with
 /// `snapshots`, Fast and Exact also stop at `stops` (simplify_hierarchy()).
 SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options,
+                               detail::EarlyEigenpairs* early,
                                const std::vector<Index>& stops = {},
                                std::vector<HierarchyLevel>* snapshots = nullptr) {
   const auto t_start = Clock::now();
@@ -86,6 +90,12 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
   resolved.fast.step_weight = plan.step_weight;
   resolved.fast.geometric_weight = plan.geometric_weight;
   detail::ProgressReporter reporter(resolved, plan.input_vertices, plan.target, t_start);
+  // The polish's input eigenpairs: the caller's, or computed on a spare core meanwhile.
+  std::optional<detail::EarlyEigenpairs> own_pairs;
+  if (options.polish.steps > 0 && !early)
+    early = &own_pairs.emplace(
+        input, detail::polish_input_pairs(options.polish.k, plan.target, plan.input_vertices),
+        detail::EarlyEigenpairs::worth(input, options.threads));
   detail::report_or_stop(reporter, SimplifyPhase::Preparing, plan.input_vertices);
   switch (plan.method) {
     case SimplifyMethod::Qem:
@@ -107,7 +117,11 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
   result.kept = kept_indices(input, result.mesh, result.P, options.keep);
   if (options.polish.steps > 0) {
     const auto t_polish = Clock::now();
-    result.polish_steps = detail::polish(input, result.mesh, options.polish, result.kept, reporter);
+    const int needed = detail::polish_input_pairs(options.polish.k, result.mesh.num_vertices(),
+                                                  input.num_vertices());
+    const EigenPairs* pairs = early->count() >= needed ? early->pairs() : nullptr;
+    result.polish_steps = detail::polish(input, result.mesh, options.polish, result.kept,
+                                         options.threads, pairs, reporter);
     result.seconds_polish = seconds_since(t_polish);
   }
   result.seconds_total = seconds_since(t_start);
@@ -120,13 +134,14 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
 /// simplify_scaled() of `input` brought to the library's working scale
 /// (working_scale_exponent()); the output and the snapshots scaled back.
 SimplifyResult simplify_at_working_scale(const Mesh& input, const SimplifyOptions& options,
+                                         detail::EarlyEigenpairs* early = nullptr,
                                          const std::vector<Index>& stops = {},
                                          std::vector<HierarchyLevel>* snapshots = nullptr) {
   const int e = working_scale_exponent(input);
-  if (e == 0) return simplify_scaled(input, options, stops, snapshots);
+  if (e == 0) return simplify_scaled(input, options, early, stops, snapshots);
   Mesh scaled = input;
   scale_by_power_of_two(scaled, e);
-  SimplifyResult result = simplify_scaled(scaled, options, stops, snapshots);
+  SimplifyResult result = simplify_scaled(scaled, options, early, stops, snapshots);
   scale_by_power_of_two(result.mesh, -e);
   if (snapshots)
     for (HierarchyLevel& l : *snapshots) scale_by_power_of_two(l.mesh, -e);
@@ -138,6 +153,13 @@ SimplifyResult simplify_at_working_scale(const Mesh& input, const SimplifyOption
 SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options) {
   return simplify_at_working_scale(input, options);
 }
+
+namespace detail {
+SimplifyResult simplify(const Mesh& input, const SimplifyOptions& options,
+                        EarlyEigenpairs& input_pairs) {
+  return simplify_at_working_scale(input, options, &input_pairs);
+}
+}  // namespace detail
 
 HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& level_vertices,
                                    const SimplifyOptions& options) {
@@ -162,7 +184,7 @@ HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& 
   HierarchyResult h;
   if (coarsest.method == SimplifyMethod::Fast || coarsest.method == SimplifyMethod::Exact) {
     const std::vector<Index> stops(counts.begin(), counts.end() - 1);
-    h.run = simplify_at_working_scale(input, coarsest, stops, &h.levels);
+    h.run = simplify_at_working_scale(input, coarsest, nullptr, stops, &h.levels);
     SPECSIMP_ASSERT(h.levels.size() == counts.size(), "a hierarchy level is missing");
     for (HierarchyLevel& l : h.levels) l.kept = kept_indices(input, l.mesh, l.P, options.keep);
     return h;
