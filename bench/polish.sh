@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The spectral polish (SimplifyOptions::polish) against the plain default on shared meshes
-# (bench/results/polish.md): for each case, `simplify --quiet --no-eval` without and with
+# (bench/results/polish.md): for each case, `simplify --quiet --no-eval` with `--polish 0` and
 # `--polish STEPS`, wall seconds and peak memory (/usr/bin/time), then `specsimp eval`
 # (closest-point P, unit area) at k 100, and ‖C‖_L, ‖C‖_D at k 50, 95 and 105.
 #   usage: bench/polish.sh BUILD MESHDIR WORK [STEPS]     (STEPS: 30)
@@ -17,7 +17,7 @@ CASES=${CASES:-"bunny.off:600 camel.off:800 cactus.obj:420 beetle.off:200 stanfo
 mkdir -p "$W"; cd "$W"
 for c in $CASES; do
   m=${c%:*}; t=${c#*:}; n=${m%.*}_$t
-  /usr/bin/time -f "%e %M" -o "$n.t0" "$CLI" simplify "$M/$m" -o "${n}_d.off" --target "$t" --quiet --no-eval 2>/dev/null
+  /usr/bin/time -f "%e %M" -o "$n.t0" "$CLI" simplify "$M/$m" -o "${n}_d.off" --target "$t" --quiet --no-eval --polish 0 2>/dev/null
   /usr/bin/time -f "%e %M" -o "$n.t1" "$CLI" simplify "$M/$m" -o "${n}_p.off" --target "$t" --quiet --no-eval --polish "$STEPS" 2>/dev/null
   for v in d p; do
     times=$(cat "$n.t$([ $v = d ] && echo 0 || echo 1)")

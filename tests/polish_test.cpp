@@ -3,6 +3,7 @@
 // against finite differences, and what a polished output keeps and gains.
 #include <specsimp/errors.h>
 #include <specsimp/io.h>
+#include <specsimp/job.h>
 #include <specsimp/metrics.h>
 #include <specsimp/projection.h>
 #include <specsimp/simplify.h>
@@ -125,6 +126,50 @@ TEST(Polish, RefusesLargeOutputsAndHierarchies) {
   o.polish.steps = 0;  // off: no limit
   o.target_vertices = 2500;
   EXPECT_NO_THROW(simplify(bunny(), o));
+}
+
+// Unset steps: the polish runs on strong reductions by the fast method only (a target of
+// at most 1.5 % of the input and 2,000 vertices), never in a hierarchy.
+TEST(Polish, AutomaticOnStrongReductionsOfTheFastMethod) {
+  auto steps = [](Index target, SimplifyMethod method, std::optional<int> asked) {
+    SimplifyOptions o;
+    o.target_vertices = target;
+    o.method = method;
+    o.polish.steps = asked;
+    return plan_simplify(bunny(), o).polish_steps;
+  };
+  const auto fast = SimplifyMethod::Fast;
+  const Index strong = static_cast<Index>(kAutoPolishMaxTargetShare * bunny().num_vertices());
+  EXPECT_EQ(steps(strong, fast, std::nullopt), kAutoPolishSteps);
+  EXPECT_EQ(steps(strong + 1, fast, std::nullopt), 0);
+  EXPECT_EQ(steps(strong, SimplifyMethod::Qem, std::nullopt), 0);
+  EXPECT_EQ(steps(strong, SimplifyMethod::Exact, std::nullopt), 0);
+  EXPECT_EQ(steps(strong, fast, 0), 0);
+  EXPECT_EQ(steps(600, fast, 7), 7);
+  // A hierarchy to a strong reduction: no polish, no refusal.
+  const HierarchyResult h = simplify_hierarchy(bunny(), {200, strong}, SimplifyOptions{});
+  EXPECT_EQ(h.run.polish_steps, 0);
+  EXPECT_EQ(h.run.plan.polish_steps, 0);
+}
+
+// The polish's value does not depend on the thread count (its closest points and
+// resolvents run in parallel), and the job, which hands it the input eigenpairs it
+// computes for its evaluation, gives simplify()'s output.
+TEST(Polish, SameOutputForEveryThreadCountAndFromTheJob) {
+  SimplifyOptions o;
+  o.target_vertices = 50;
+  o.polish.k = 20;
+  o.threads = 1;
+  const SimplifyResult one = simplify(bunny(), o);
+  EXPECT_GT(one.polish_steps, 0);
+  o.threads = 2;
+  const SimplifyResult two = simplify(bunny(), o);
+  EXPECT_EQ(one.mesh.V, two.mesh.V);
+  SimplifyJobOptions j;
+  j.simplify = o;
+  const SimplifyJobResult job = run_simplify_job(bunny(), j, {});
+  EXPECT_EQ(job.result.polish_steps, two.polish_steps);
+  EXPECT_EQ(job.result.mesh.V, two.mesh.V);
 }
 
 // The command line: a usage error in one line, nothing written; the report says how many

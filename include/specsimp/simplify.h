@@ -221,6 +221,15 @@ struct ExactOptions {
 /// eigenvector matched.
 inline constexpr Index kPolishMaxVertices = 2000;
 
+/// PolishOptions::steps unset: the polish runs this many steps where the engine's time
+/// dwarfs its own, on strong reductions by the fast method: targets of at most this share
+/// of the input's vertices (the share below which the fast engine runs one partition),
+/// inputs of at most this many vertices (whose eigenpairs are computed beside the
+/// engine; bench/results/polish.md).
+inline constexpr int kAutoPolishSteps = 30;
+inline constexpr double kAutoPolishMaxTargetShare = 0.015;
+inline constexpr Index kAutoPolishMaxInputVertices = 300000;
+
 /// The spectral polish, after any method: gradient steps that move the output's
 /// vertices, each within a ball of `max_move` times its mean edge length, to make the
 /// functional map C = Phi~^T M~ P Phi (unit area, P the closest point of the input
@@ -234,8 +243,11 @@ inline constexpr Index kPolishMaxVertices = 2000;
 /// most kPolishMaxVertices vertices (ParameterError otherwise); not for hierarchies
 /// (simplify_hierarchy(): ParameterError). bench/results/polish.md measures it.
 struct PolishOptions {
-  /// Gradient steps; 0: no polish.
-  int steps = 0;
+  /// Gradient steps; 0: no polish. Unset: kAutoPolishSteps on a strong reduction by the
+  /// fast method (a target of at most kAutoPolishMaxTargetShare of the input's vertices
+  /// and at most kPolishMaxVertices, an input of at most kAutoPolishMaxInputVertices), none
+  /// otherwise and none in a hierarchy (SimplifyPlan::polish_steps says which).
+  std::optional<int> steps;
   /// Eigenvectors of the functional map it makes orthonormal; at most half the output's
   /// vertices (lowered to that).
   int k = 100;
@@ -403,6 +415,8 @@ struct SimplifyPlan {
   /// FastOptions::geometric_weight resolved for the partition levels, as step_weight.
   double geometric_weight = 0.0;
   int threads = 0;  ///< worker threads (SimplifyOptions::threads, 0 resolved to all cores)
+  /// PolishOptions::steps resolved (0: no polish; a hierarchy polishes none).
+  int polish_steps = 0;
 };
 
 struct SimplifyResult {

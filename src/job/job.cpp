@@ -119,12 +119,14 @@ SimplifyJobResult run_simplify_job(Mesh input, const SimplifyJobOptions& options
   const int eval_pairs = eval_k + 1;
   const bool early_for_eval =
       (options.evaluate || options.early_input_eigenpairs) && target > eval_pairs;
-  const int polish_pairs = options.simplify.polish.steps > 0 && !hierarchy
+  const int polish_pairs =
+      !hierarchy && detail::resolve_polish_steps(options.simplify, input.num_vertices(), target) > 0
                                ? detail::polish_input_pairs(options.simplify.polish.k, target,
                                                             input.num_vertices())
                                : 0;
   detail::EarlyEigenpairs early(
-      input, std::max(eval_pairs, polish_pairs),
+      input,
+      early_for_eval || polish_pairs == 0 ? std::max(eval_pairs, polish_pairs) : polish_pairs,
       (early_for_eval || polish_pairs > 0) &&
           detail::EarlyEigenpairs::worth(input, options.simplify.threads));
   phase("simplifying");

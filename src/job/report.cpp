@@ -77,7 +77,8 @@ json plan_object(const SimplifyPlan& plan) {
           {"whole_mesh_from", plan.whole_mesh_from},
           {"step_weight", plan.step_weight},
           {"geometric_weight", plan.geometric_weight},
-          {"threads", plan.threads}};
+          {"threads", plan.threads},
+          {"polish_steps", plan.polish_steps}};
 }
 
 }  // namespace

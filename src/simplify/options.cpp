@@ -197,6 +197,8 @@ std::vector<OptionSpec> make_table() {
       "polish_k eigenvectors orthonormal and keep those eigenvalues; outputs of at most 2,000 "
       "vertices; 0: none")
       .range(0, 10000)
+      .automatic("30 on a strong reduction by the fast method (target at most 1.5 % of the "
+                 "input and 2,000 vertices, input at most 300,000), else 0")
       .member(+[](SimplifyOptions & o) -> auto& { return o.polish.steps; });
   row("polish_k", "--polish-k", T::Integer, G::Tuning,
       "Eigenvectors the polish matches (at most half the output's vertices)")

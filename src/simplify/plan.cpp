@@ -8,6 +8,8 @@
 
 #include <tbb/info.h>
 
+#include "polish.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -305,7 +307,8 @@ SimplifyPlan plan_simplify(const Mesh& input, const SimplifyOptions& options) {
   check_options(plan.input_vertices, options);
   plan.target = resolve_target(plan.input_vertices, options);
   check_keep(plan.input_vertices, plan.target, options.keep);
-  if (options.polish.steps > 0 && plan.target > kPolishMaxVertices)
+  plan.polish_steps = detail::resolve_polish_steps(options, plan.input_vertices, plan.target);
+  if (plan.polish_steps > 0 && plan.target > kPolishMaxVertices)
     throw ParameterError("polish: outputs of at most " + std::to_string(kPolishMaxVertices) +
                          " vertices (each step solves the output's eigenproblem); the "
                          "target is " + std::to_string(plan.target));

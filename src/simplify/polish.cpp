@@ -352,6 +352,15 @@ std::vector<int> polish_cuts(int k, Index output_vertices, Index input_vertices)
   return cuts;
 }
 
+int resolve_polish_steps(const SimplifyOptions& options, Index input_vertices, Index target) {
+  if (options.polish.steps) return *options.polish.steps;
+  const bool strong = options.method == SimplifyMethod::Fast && target <= kPolishMaxVertices &&
+                      static_cast<double>(target) <=
+                          kAutoPolishMaxTargetShare * static_cast<double>(input_vertices) &&
+                      input_vertices <= kAutoPolishMaxInputVertices;
+  return strong ? kAutoPolishSteps : 0;
+}
+
 int polish_input_pairs(int k, Index output_vertices, Index input_vertices) {
   const std::vector<int> cuts = polish_cuts(k, output_vertices, input_vertices);
   return cuts.empty() ? 0 : cuts.back();
@@ -434,10 +443,10 @@ bool faces_hold(const MatrixX3d& X, const MatrixX3i& F, const std::vector<Triang
 
 }  // namespace
 
-int polish(const Mesh& input, Mesh& output, const PolishOptions& options,
+int polish(const Mesh& input, Mesh& output, int steps, const PolishOptions& options,
            const std::vector<Index>& fixed, int threads, const EigenPairs* input_pairs,
            ProgressReporter& reporter) {
-  if (options.steps <= 0) return 0;
+  if (steps <= 0) return 0;
   const Index n = output.num_vertices();
   const VectorXd mass = barycentric_mass(output);
   if (!(mass.minCoeff() > 0)) return 0;  // a vertex without area: no eigenproblem to move
@@ -452,7 +461,7 @@ int polish(const Mesh& input, Mesh& output, const PolishOptions& options,
   double J = objective.value(X, &g);
   double step = -1.0;
   int taken = 0;
-  for (int s = 0; s < options.steps; ++s) {
+  for (int s = 0; s < steps; ++s) {
     for (Index v = 0; v < n; ++v)
       if (is_fixed[static_cast<size_t>(v)]) g.row(v).setZero();
     const double largest = g.cwiseAbs().maxCoeff();

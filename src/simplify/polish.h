@@ -48,14 +48,18 @@ class PolishObjective {
   std::unique_ptr<Impl> impl_;
 };
 
-/// SimplifyOptions::polish's steps on `output` (a simplification of `input`, at the same
+/// `steps` (SimplifyPlan::polish_steps) of SimplifyOptions::polish on `output` (a simplification of `input`, at the same
 /// scale): gradient steps on PolishObjective, each taken only when J falls, no vertex
 /// leaves a ball of max_move times its mean edge length around its start, and no face
 /// turns by 60 degrees or more or keeps less than a quarter of its area. `fixed`: output
 /// vertices that stay (the kept ones). Returns the steps taken.
-int polish(const Mesh& input, Mesh& output, const PolishOptions& options,
+int polish(const Mesh& input, Mesh& output, int steps, const PolishOptions& options,
            const std::vector<Index>& fixed, int threads, const EigenPairs* input_pairs,
            ProgressReporter& reporter);
+
+/// PolishOptions::steps, or its automatic value (kAutoPolishSteps on a strong reduction
+/// by the fast method, simplify.h) for a target of `target` of `input_vertices`.
+int resolve_polish_steps(const SimplifyOptions& options, Index input_vertices, Index target);
 
 /// The cuts of PolishObjective for `k` on an output and input of these sizes (empty:
 /// the output is too small), and the input eigenpairs they take (the largest cut; 0 when

@@ -90,9 +90,12 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
   resolved.fast.step_weight = plan.step_weight;
   resolved.fast.geometric_weight = plan.geometric_weight;
   detail::ProgressReporter reporter(resolved, plan.input_vertices, plan.target, t_start);
+  // A hierarchy's levels are not polished (simplify_hierarchy() refuses asked steps).
+  if (snapshots) result.plan.polish_steps = 0;
+  const int polish_steps = result.plan.polish_steps;
   // The polish's input eigenpairs: the caller's, or computed on a spare core meanwhile.
   std::optional<detail::EarlyEigenpairs> own_pairs;
-  if (options.polish.steps > 0 && !early)
+  if (polish_steps > 0 && !early)
     early = &own_pairs.emplace(
         input, detail::polish_input_pairs(options.polish.k, plan.target, plan.input_vertices),
         detail::EarlyEigenpairs::worth(input, options.threads));
@@ -115,13 +118,14 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
   }
   finish_result(result, !options.keep.empty());
   result.kept = kept_indices(input, result.mesh, result.P, options.keep);
-  if (options.polish.steps > 0) {
+  if (polish_steps > 0) {
     const auto t_polish = Clock::now();
     const int needed = detail::polish_input_pairs(options.polish.k, result.mesh.num_vertices(),
                                                   input.num_vertices());
-    const EigenPairs* pairs = early->count() >= needed ? early->pairs() : nullptr;
-    result.polish_steps = detail::polish(input, result.mesh, options.polish, result.kept,
-                                         options.threads, pairs, reporter);
+    // Those of a solve for as many as it needs (a solve for more differs in rounding).
+    const EigenPairs* pairs = early->count() == needed ? early->pairs() : nullptr;
+    result.polish_steps = detail::polish(input, result.mesh, polish_steps, options.polish,
+                                         result.kept, options.threads, pairs, reporter);
     result.seconds_polish = seconds_since(t_polish);
   }
   result.seconds_total = seconds_since(t_start);
@@ -167,7 +171,7 @@ HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& 
     throw ParameterError(
         "simplify_hierarchy: the levels are the targets; leave target_vertices and ratio unset");
   if (level_vertices.empty()) throw ParameterError("simplify_hierarchy: no level given");
-  if (options.polish.steps > 0)
+  if (options.polish.steps.value_or(0) > 0)
     throw ParameterError("simplify_hierarchy: polish moves one output, not a hierarchy's levels");
   std::vector<Index> counts = level_vertices;
   std::sort(counts.begin(), counts.end(), std::greater<>());
