@@ -111,6 +111,7 @@ add_library(specsimp
   src/metrics/projection.cpp
   src/partition/partition.cpp
   src/simplify/plan.cpp
+  src/simplify/own_part.cpp
   src/simplify/polish.cpp
   src/simplify/options.cpp
   src/simplify/simplify.cpp

@@ -435,6 +435,11 @@ struct SimplifyResult {
   long eigensolves = 0;
   double seconds_partition = 0;   ///< METIS + colouring
   double seconds_simplify = 0;    ///< greedy collapses
+  /// Fast and Exact on an input of several parts: output vertices that lay nearer
+  /// another part of the input than their own (parts that touch or interpenetrate), moved
+  /// to their closest point on their own, so that the closest-point map keeps each
+  /// vertex on its part.
+  Index moved_to_own_part = 0;
   int polish_steps = 0;           ///< steps of the spectral polish taken (PolishOptions)
   double seconds_polish = 0;      ///< the polish (and its input eigensolve unless computed meanwhile)
   double seconds_total = 0;

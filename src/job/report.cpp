@@ -159,6 +159,7 @@ std::string simplify_report_json(const SimplifyJobResult& job, const SimplifyJob
             {"kept", kept},
             {"levels", levels},
             {"eigensolves", r.eigensolves},
+            {"moved_to_own_part", r.moved_to_own_part},
             {"polish_steps", r.polish_steps},
             {"seconds",
              {{"prepare", job.seconds_prepare},

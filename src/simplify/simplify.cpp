@@ -7,6 +7,7 @@
 #include "baselines/baselines.h"
 #include "eigen/early_eigenpairs.h"
 #include "level_driver.h"
+#include "own_part.h"
 #include "piece_engine.h"
 #include "polish.h"
 #include "progress.h"
@@ -118,6 +119,12 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
   }
   finish_result(result, !options.keep.empty());
   result.kept = kept_indices(input, result.mesh, result.P, options.keep);
+  if (plan.method == SimplifyMethod::Fast || plan.method == SimplifyMethod::Exact) {
+    result.moved_to_own_part = detail::move_to_own_parts(input, result.mesh, result.P, result.kept);
+    if (snapshots)
+      for (HierarchyLevel& l : *snapshots)
+        detail::move_to_own_parts(input, l.mesh, l.P, kept_indices(input, l.mesh, l.P, options.keep));
+  }
   if (polish_steps > 0) {
     const auto t_polish = Clock::now();
     const int needed = detail::polish_input_pairs(options.polish.k, result.mesh.num_vertices(),

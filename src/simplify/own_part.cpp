@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// move_to_own_parts() (own_part.h).
+#include "own_part.h"
+
+#include <specsimp/input_surface.h>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+
+namespace specsimp::detail {
+namespace {
+
+/// A move is refused when a face around the vertex turns by this much (cosine) or keeps
+/// less than this share of its area (as the polish's steps).
+constexpr double kMinFacingCosine = 0.5;
+constexpr double kMinAreaShare = 0.25;
+/// The move's search: bisection steps, and how much past the shortest move it goes (so
+/// that the vertex is not left on the boundary between the parts).
+constexpr int kBisections = 12;
+constexpr double kMoveMargin = 1.25;
+
+Eigen::Vector3d face_cross(const MatrixX3d& X, const MatrixX3i& F, Index t) {
+  const Eigen::Vector3d a = X.row(F(t, 0)).transpose(), b = X.row(F(t, 1)).transpose(),
+                        c = X.row(F(t, 2)).transpose();
+  return (b - a).cross(c - a);
+}
+
+Eigen::Vector3d position(const Mesh& mesh, const SurfacePoint& p) {
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  for (int c = 0; c < p.count; ++c) x += p.weight[c] * mesh.V.row(p.vertex[c]).transpose();
+  return x;
+}
+
+}  // namespace
+
+Index move_to_own_parts(const Mesh& input, Mesh& output, const Eigen::SparseMatrix<double>& P,
+                        const std::vector<Index>& fixed) {
+  Index parts = 0;
+  const std::vector<Index> label = component_labels(input, &parts);
+  if (parts <= 1 || output.num_vertices() == 0 || input.num_faces() == 0) return 0;
+  const Index n = output.num_vertices();
+  // Each output vertex's part: that of the input vertices it stands for (a collapse
+  // never joins two parts, so any of them).
+  std::vector<Index> own(static_cast<size_t>(n), -1);
+  for (Index j = 0; j < P.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(P, j); it; ++it)
+      if (own[static_cast<size_t>(it.row())] < 0) own[static_cast<size_t>(it.row())] = label[j];
+  std::vector<bool> is_fixed(static_cast<size_t>(n), false);
+  for (Index v : fixed) is_fixed[static_cast<size_t>(v)] = true;
+  std::vector<std::vector<Index>> faces_of(static_cast<size_t>(n));
+  for (Index t = 0; t < output.num_faces(); ++t)
+    for (int c = 0; c < 3; ++c) faces_of[static_cast<size_t>(output.F(t, c))].push_back(t);
+
+  const InputSurface whole(input);
+  std::map<Index, std::unique_ptr<InputSurface>> part_surface;  // built when first needed
+  Index moved = 0;
+  for (Index v = 0; v < n; ++v) {
+    const Index mine = own[static_cast<size_t>(v)];
+    if (mine < 0 || is_fixed[static_cast<size_t>(v)]) continue;
+    const SurfacePoint nearest = whole.closest(output.V.row(v).transpose());
+    if (nearest.face < 0 || label[input.F(nearest.face, 0)] == mine) continue;
+    std::unique_ptr<InputSurface>& surface = part_surface[mine];
+    if (!surface) {
+      Mesh part;
+      part.V = input.V;  // the tree holds the part's faces only
+      std::vector<Index> rows;
+      for (Index t = 0; t < input.num_faces(); ++t)
+        if (label[input.F(t, 0)] == mine) rows.push_back(t);
+      part.F.resize(static_cast<Index>(rows.size()), 3);
+      for (size_t r = 0; r < rows.size(); ++r) part.F.row(static_cast<Index>(r)) = input.F.row(rows[r]);
+      surface = std::make_unique<InputSurface>(part);
+    }
+    const SurfacePoint on_own = surface->closest(output.V.row(v).transpose());
+    if (on_own.face < 0) continue;
+    const Eigen::RowVector3d before = output.V.row(v);
+    std::vector<Eigen::Vector3d> start;
+    for (Index t : faces_of[static_cast<size_t>(v)]) start.push_back(face_cross(output.V, output.F, t));
+    // The shortest move toward that point after which the vertex is nearest its own part
+    // (bisection on the segment; the point itself is the last resort): the part's shape
+    // and area, which its eigenvalues are made of, change as little as they can.
+    const Eigen::Vector3d from = before.transpose(), to = position(input, on_own);
+    auto own_nearest = [&](double s) {
+      const SurfacePoint p = whole.closest(from + s * (to - from));
+      return p.face >= 0 && label[input.F(p.face, 0)] == mine;
+    };
+    double lo = 0.0, hi = 1.0;  // lo: nearest another part; hi: nearest its own, or 1
+    for (int i = 0; i < kBisections; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (own_nearest(mid) ? hi : lo) = mid;
+    }
+    const double past = std::min(1.0, kMoveMargin * hi);
+    const double s = own_nearest(past) ? past : own_nearest(hi) ? hi : 1.0;
+    output.V.row(v) = (from + s * (to - from)).transpose();
+    bool holds = true;
+    for (size_t i = 0; i < start.size() && holds; ++i) {
+      const Eigen::Vector3d now = face_cross(output.V, output.F, faces_of[static_cast<size_t>(v)][i]);
+      const double a0 = start[i].norm(), a1 = now.norm();
+      holds = a1 >= kMinAreaShare * a0 && a0 > 0 && now.dot(start[i]) > kMinFacingCosine * a0 * a1;
+    }
+    if (holds)
+      ++moved;
+    else
+      output.V.row(v) = before;
+  }
+  return moved;
+}
+
+}  // namespace specsimp::detail
