@@ -15,10 +15,13 @@ namespace specsimp::detail {
 /// meshes (`specsimp eval`, pyFM, libigl's point_mesh_squared_distance), sends it to the
 /// other part, and every function moved that way is wrong there. This moves each such
 /// vertex of `output` (a simplification of `input` at the same scale, `P` its #output by
-/// #input map, whose rows say each vertex's part) to its closest point on its own part,
-/// unless a face around it would then turn by 60 degrees or more or keep less than a
-/// quarter of its area; `fixed` vertices stay. Returns the vertices moved (0 on an input
-/// of one component).
+/// #input map, whose rows say each vertex's part) toward its closest point on its own
+/// part, by the shortest move after which its own part is the nearest, unless a face
+/// around it would then turn by 60 degrees or more or keep less than a quarter of its
+/// area; `fixed` vertices stay. A part whose area the moves changed is then scaled back
+/// to it about its area centroid (a part's area share sets its eigenvalues and heat
+/// kernel), and the vertices that scaling took nearer another part move once more.
+/// Returns the moves made (0 on an input of one component).
 Index move_to_own_parts(const Mesh& input, Mesh& output, const Eigen::SparseMatrix<double>& P,
                         const std::vector<Index>& fixed);
 
