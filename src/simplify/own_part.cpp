@@ -2,6 +2,8 @@
 // move_to_own_parts() (own_part.h).
 #include "own_part.h"
 
+#include "move_limits.h"
+
 #include <specsimp/input_surface.h>
 
 #include <algorithm>
@@ -11,10 +13,6 @@
 namespace specsimp::detail {
 namespace {
 
-/// A move is refused when a face around the vertex turns by this much (cosine) or keeps
-/// less than this share of its area (as the polish's steps).
-constexpr double kMinFacingCosine = 0.5;
-constexpr double kMinAreaShare = 0.25;
 /// The move's search: bisection steps, and how much past the shortest move it goes (so
 /// that the vertex is not left on the boundary between the parts).
 constexpr int kBisections = 12;
@@ -55,19 +53,21 @@ Index move_to_own_parts(const Mesh& input, Mesh& output, const Eigen::SparseMatr
   // Each output part's area and area centroid (what the moves change).
   Index out_parts = 0;
   const std::vector<Index> out_label = component_labels(output, &out_parts);
-  auto part_areas = [&](std::vector<double>& area, std::vector<Eigen::Vector3d>& centroid) {
+  // `centroid`, when asked for: area-weighted sums, to be divided by the area.
+  auto part_areas = [&](std::vector<double>& area, std::vector<Eigen::Vector3d>* centroid) {
     area.assign(static_cast<size_t>(out_parts), 0.0);
-    centroid.assign(static_cast<size_t>(out_parts), Eigen::Vector3d::Zero());
+    if (centroid) centroid->assign(static_cast<size_t>(out_parts), Eigen::Vector3d::Zero());
     for (Index t = 0; t < output.num_faces(); ++t) {
       const double A = 0.5 * face_cross(output.V, output.F, t).norm();
       const size_t l = static_cast<size_t>(out_label[output.F(t, 0)]);
       area[l] += A;
-      for (int c = 0; c < 3; ++c) centroid[l] += A / 3.0 * output.V.row(output.F(t, c)).transpose();
+      if (centroid)
+        for (int c = 0; c < 3; ++c)
+          (*centroid)[l] += A / 3.0 * output.V.row(output.F(t, c)).transpose();
     }
   };
   std::vector<double> area_before;
-  std::vector<Eigen::Vector3d> centroid_unused;
-  part_areas(area_before, centroid_unused);
+  part_areas(area_before, nullptr);
   std::vector<char> touched(static_cast<size_t>(out_parts), 0), has_fixed(static_cast<size_t>(out_parts), 0);
   for (Index v : fixed) has_fixed[static_cast<size_t>(out_label[v])] = 1;
 
@@ -132,7 +132,7 @@ Index move_to_own_parts(const Mesh& input, Mesh& output, const Eigen::SparseMatr
   // area, and so its eigenvalues and its heat kernel, which go as its inverse.
   std::vector<double> area_after;
   std::vector<Eigen::Vector3d> centroid;
-  part_areas(area_after, centroid);
+  part_areas(area_after, &centroid);
   for (Index v = 0; v < n; ++v) {
     const size_t c = static_cast<size_t>(out_label[v]);
     if (!touched[c] || has_fixed[c] || !(area_after[c] > 0) || !(area_before[c] > 0)) continue;

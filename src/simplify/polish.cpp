@@ -14,6 +14,9 @@
 // input triangle: the sampled eigenfunctions change by their gradient there.
 #include "polish.h"
 
+#include "eigen/early_eigenpairs.h"
+#include "move_limits.h"
+
 #include <specsimp/eigen.h>
 #include <specsimp/errors.h>
 #include <specsimp/input_surface.h>
@@ -41,10 +44,6 @@ using Eigen::VectorXd;
 
 /// The first block of eigenvalues the weights treat apart (L_evd's 15, `eval --k-levd`).
 constexpr int kHeadEigenvalues = 15;
-/// A step is refused when a face turns by this much (cosine) or keeps less than this
-/// share of its area at the start.
-constexpr double kMinFacingCosine = 0.5;
-constexpr double kMinAreaShare = 0.25;
 /// The weight of the eigenvalues past the first 15 (as one block) against the first
 /// 15's: with equal weights the functional map's gain is paid for by the higher
 /// eigenvalues (bench/results/polish.md, "The tail's weight", measures 1, 3 and 6).
@@ -189,7 +188,7 @@ struct PolishObjective::Impl {
     using SpMat = Eigen::SparseMatrix<double>;
     const VectorXd& w = s.eig.values;
     const MatrixXd& U = s.eig.vectors;
-    const double zero = 1e-10 * std::abs(w[w.size() - 1]);
+    const Index zeros = leading_zero_count(w);  // eval's count (metrics.h)
     const Index columns = H.cols();
     const Index chunks = std::min<Index>(columns, std::max(1, arena.max_concurrency()));
     parallel(chunks, 1, [&](Index chunk_begin, Index chunk_end) {
@@ -203,7 +202,7 @@ struct PolishObjective::Impl {
         Eigen::SimplicialLDLT<SpMat> ldlt;
         ldlt.analyzePattern(K);
         for (Index i = chunk * columns / chunks; i < (chunk + 1) * columns / chunks; ++i) {
-          if (!(std::abs(w[i]) > zero)) continue;
+          if (i < zeros) continue;
           for (Index v = 0; v < K.outerSize(); ++v)
             if (diagonal[static_cast<size_t>(v)])
               *diagonal[static_cast<size_t>(v)] = L_diagonal[v] - w[i] * s.mass[v];
@@ -378,17 +377,14 @@ PolishObjective::PolishObjective(const Mesh& input, const Mesh& output, int k, i
   const int step = std::max(1, p.k / 20);
   p.pairs = std::min(n - 1, p.cuts.back() + step);
   const int count = p.cuts.back();
-  if (input_pairs && input_pairs->values.size() >= count &&
-      input_pairs->vectors.cols() >= count) {
-    p.phi = input_pairs->vectors.leftCols(count);
-    p.mu = input_pairs->values.head(count);
-  } else {
-    const Mesh unit = unit_area_copy(input);
-    const EigenPairs eig =
-        generalized_eigs(cotan_laplacian(unit), barycentric_mass(unit), count);
-    p.phi = eig.vectors;
-    p.mu = eig.values;
+  EarlyEigenpairs own(input, count, false);  // solved here when not given
+  if (!(input_pairs && input_pairs->values.size() >= count &&
+        input_pairs->vectors.cols() >= count)) {
+    own.solve_now(nullptr);
+    input_pairs = own.pairs();
   }
+  p.phi = input_pairs->vectors.leftCols(count);
+  p.mu = input_pairs->values.head(count);
   p.zeros = std::min(p.k, leading_zero_count(p.mu));  // eval's count (metrics.h)
   // The weights: each block's squared errors relative to its mean at the start.
   VectorXd r0;

@@ -48,8 +48,8 @@ class PolishObjective {
   std::unique_ptr<Impl> impl_;
 };
 
-/// `steps` (SimplifyPlan::polish_steps) of SimplifyOptions::polish on `output` (a simplification of `input`, at the same
-/// scale): gradient steps on PolishObjective, each taken only when J falls, no vertex
+/// `steps` (SimplifyPlan::polish_steps) of SimplifyOptions::polish on `output` (a
+/// simplification of `input`, at the same scale): gradient steps on PolishObjective, each taken only when J falls, no vertex
 /// leaves a ball of max_move times its mean edge length around its start, and no face
 /// turns by 60 degrees or more or keeps less than a quarter of its area. `fixed`: output
 /// vertices that stay (the kept ones). Returns the steps taken.

@@ -122,8 +122,10 @@ SimplifyResult simplify_scaled(const Mesh& input, const SimplifyOptions& options
   if (plan.method == SimplifyMethod::Fast || plan.method == SimplifyMethod::Exact) {
     result.moved_to_own_part = detail::move_to_own_parts(input, result.mesh, result.P, result.kept);
     if (snapshots)
-      for (HierarchyLevel& l : *snapshots)
-        detail::move_to_own_parts(input, l.mesh, l.P, kept_indices(input, l.mesh, l.P, options.keep));
+      for (HierarchyLevel& l : *snapshots) {
+        l.kept = kept_indices(input, l.mesh, l.P, options.keep);
+        detail::move_to_own_parts(input, l.mesh, l.P, l.kept);
+      }
   }
   if (polish_steps > 0) {
     const auto t_polish = Clock::now();
@@ -197,7 +199,6 @@ HierarchyResult simplify_hierarchy(const Mesh& input, const std::vector<Index>& 
     const std::vector<Index> stops(counts.begin(), counts.end() - 1);
     h.run = simplify_at_working_scale(input, coarsest, nullptr, stops, &h.levels);
     SPECSIMP_ASSERT(h.levels.size() == counts.size(), "a hierarchy level is missing");
-    for (HierarchyLevel& l : h.levels) l.kept = kept_indices(input, l.mesh, l.P, options.keep);
     return h;
   }
   // The baselines: one run per level, from the level before.
