@@ -111,15 +111,19 @@ TEST(Polish, KeptVerticesStay) {
 }
 
 TEST(Polish, RefusesLargeOutputsAndHierarchies) {
+  const Mesh camelhead = read_mesh(test::data_path("camelhead.off"));  // 11,381 vertices
+  ASSERT_GT(camelhead.num_vertices(), kPolishMaxVertices + 1);
   SimplifyOptions o;
   o.target_vertices = kPolishMaxVertices + 1;
   o.polish.steps = 1;
   try {
-    simplify(bunny(), o);
+    simplify(camelhead, o);
     ADD_FAILURE() << "no ParameterError";
   } catch (const ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("at most 2000 vertices"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most 10000 vertices"), std::string::npos) << e.what();
   }
+  o.target_vertices = kPolishMaxVertices;  // the largest it moves: planned, not refused
+  EXPECT_EQ(plan_simplify(camelhead, o).polish_steps, 1);
   SimplifyOptions h;
   h.polish.steps = 1;
   EXPECT_THROW(simplify_hierarchy(bunny(), {1000, 500}, h), ParameterError);
@@ -129,7 +133,7 @@ TEST(Polish, RefusesLargeOutputsAndHierarchies) {
 }
 
 // Unset steps: the polish runs on strong reductions by the fast method only (a target of
-// at most 1.5 % of the input and 2,000 vertices), never in a hierarchy.
+// at most 1.5 % of the input and kAutoPolishMaxTarget vertices), never in a hierarchy.
 TEST(Polish, AutomaticOnStrongReductionsOfTheFastMethod) {
   auto steps = [](Index target, SimplifyMethod method, std::optional<int> asked) {
     SimplifyOptions o;
@@ -146,6 +150,16 @@ TEST(Polish, AutomaticOnStrongReductionsOfTheFastMethod) {
   EXPECT_EQ(steps(strong, SimplifyMethod::Exact, std::nullopt), 0);
   EXPECT_EQ(steps(strong, fast, 0), 0);
   EXPECT_EQ(steps(600, fast, 7), 7);
+  // A large input: at most kAutoPolishMaxTarget vertices, though a larger target is a
+  // strong reduction too (and the polish takes it when asked).
+  const Mesh large = test::icosphere(7);  // 163,842 vertices: 1.5 % is 2,457
+  SimplifyOptions o;
+  o.target_vertices = kAutoPolishMaxTarget;
+  EXPECT_EQ(plan_simplify(large, o).polish_steps, kAutoPolishSteps);
+  o.target_vertices = kAutoPolishMaxTarget + 1;
+  EXPECT_EQ(plan_simplify(large, o).polish_steps, 0);
+  o.polish.steps = 5;
+  EXPECT_EQ(plan_simplify(large, o).polish_steps, 5);
   // A hierarchy to a strong reduction: no polish, no refusal.
   const HierarchyResult h = simplify_hierarchy(bunny(), {200, strong}, SimplifyOptions{});
   EXPECT_EQ(h.run.polish_steps, 0);
@@ -176,9 +190,9 @@ TEST(Polish, SameOutputForEveryThreadCountAndFromTheJob) {
 // steps ran.
 TEST(Polish, CommandLine) {
   const std::filesystem::path out = test::scratch_path("polish_big.off");
-  test::expect_one_line(test::run_cli("simplify " + test::data_path("bunny.off") + " -o " +
-                                      out.string() + " --target 2500 --polish 5"),
-                        2, {"polish", "at most 2000 vertices"});
+  test::expect_one_line(test::run_cli("simplify " + test::data_path("camelhead.off") + " -o " +
+                                      out.string() + " --target 10001 --polish 5"),
+                        2, {"polish", "at most 10000 vertices"});
   EXPECT_FALSE(std::filesystem::exists(out));
   const std::filesystem::path small = test::scratch_path("polish_small.off"),
                               report = test::scratch_path("polish_small.json");

@@ -218,16 +218,18 @@ struct ExactOptions {
 
 /// The largest output the spectral polish (PolishOptions) moves: each of its steps solves
 /// the output's first k + k/10 eigenpairs and factorizes one shifted operator per
-/// eigenvector matched.
-inline constexpr Index kPolishMaxVertices = 2000;
+/// eigenvector matched (bench/results/polish.md times it on outputs up to this size).
+inline constexpr Index kPolishMaxVertices = 10000;
 
 /// PolishOptions::steps unset: the polish runs this many steps where the engine's time
 /// dwarfs its own, on strong reductions by the fast method: targets of at most this share
-/// of the input's vertices (the share below which the fast engine runs one partition),
-/// inputs of at most this many vertices (whose eigenpairs are computed beside the
-/// engine; bench/results/polish.md).
+/// of the input's vertices (the share below which the fast engine runs one partition) and
+/// at most kAutoPolishMaxTarget vertices (above it the polish gains the eigenvalues but
+/// not the functional map), inputs of at most this many vertices (whose eigenpairs are
+/// computed beside the engine; bench/results/polish.md).
 inline constexpr int kAutoPolishSteps = 30;
 inline constexpr double kAutoPolishMaxTargetShare = 0.015;
+inline constexpr Index kAutoPolishMaxTarget = 2000;
 inline constexpr Index kAutoPolishMaxInputVertices = 300000;
 
 /// The spectral polish, after any method: gradient steps that move the output's
@@ -245,7 +247,7 @@ inline constexpr Index kAutoPolishMaxInputVertices = 300000;
 struct PolishOptions {
   /// Gradient steps; 0: no polish. Unset: kAutoPolishSteps on a strong reduction by the
   /// fast method (a target of at most kAutoPolishMaxTargetShare of the input's vertices
-  /// and at most kPolishMaxVertices, an input of at most kAutoPolishMaxInputVertices), none
+  /// and at most kAutoPolishMaxTarget, an input of at most kAutoPolishMaxInputVertices), none
   /// otherwise and none in a hierarchy (SimplifyPlan::polish_steps says which).
   std::optional<int> steps;
   /// Eigenvectors of the functional map it makes orthonormal; at most half the output's

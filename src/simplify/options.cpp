@@ -194,8 +194,8 @@ std::vector<OptionSpec> make_table() {
   row("polish", "--polish", T::Integer, G::Tuning,
       "Steps of the spectral polish after simplifying (every method): the output's vertices "
       "move, within polish_move of their edges, to make the functional map over the first "
-      "polish_k eigenvectors orthonormal and keep those eigenvalues; outputs of at most 2,000 "
-      "vertices; 0: none")
+      "polish_k eigenvectors orthonormal and keep those eigenvalues; outputs of at most "
+      "10,000 vertices; 0: none")
       .range(0, 10000)
       .automatic("30 on a strong reduction by the fast method (target at most 1.5 % of the "
                  "input and 2,000 vertices, input at most 300,000), else 0")

@@ -353,7 +353,7 @@ std::vector<int> polish_cuts(int k, Index output_vertices, Index input_vertices)
 
 int resolve_polish_steps(const SimplifyOptions& options, Index input_vertices, Index target) {
   if (options.polish.steps) return *options.polish.steps;
-  const bool strong = options.method == SimplifyMethod::Fast && target <= kPolishMaxVertices &&
+  const bool strong = options.method == SimplifyMethod::Fast && target <= kAutoPolishMaxTarget &&
                       static_cast<double>(target) <=
                           kAutoPolishMaxTargetShare * static_cast<double>(input_vertices) &&
                       input_vertices <= kAutoPolishMaxInputVertices;

@@ -184,8 +184,9 @@ def test_simplify_polish_keywords(bunny):
     before = specsimp.evaluate(V, F, r.V, r.F, k=30)["CD"]
     after = specsimp.evaluate(V, F, p.V, p.F, k=30)["CD"]
     assert after < before
-    with pytest.raises(specsimp.ParameterError, match="at most 2000 vertices"):
-        specsimp.simplify(V, F, target=2500, polish=1)
+    Vh, Fh = specsimp.read_mesh(data("camelhead.off"))  # 11,381 vertices
+    with pytest.raises(specsimp.ParameterError, match="at most 10000 vertices"):
+        specsimp.simplify(Vh, Fh, target=10001, polish=1)
     with pytest.raises(specsimp.ParameterError):
         specsimp.simplify(V, F, target=300, polish_move=0.0)
 
