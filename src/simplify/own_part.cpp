@@ -18,12 +18,6 @@ namespace {
 constexpr int kBisections = 12;
 constexpr double kMoveMargin = 1.25;
 
-Eigen::Vector3d face_cross(const MatrixX3d& X, const MatrixX3i& F, Index t) {
-  const Eigen::Vector3d a = X.row(F(t, 0)).transpose(), b = X.row(F(t, 1)).transpose(),
-                        c = X.row(F(t, 2)).transpose();
-  return (b - a).cross(c - a);
-}
-
 Eigen::Vector3d position(const Mesh& mesh, const SurfacePoint& p) {
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   for (int c = 0; c < p.count; ++c) x += p.weight[c] * mesh.V.row(p.vertex[c]).transpose();
@@ -58,7 +52,7 @@ Index move_to_own_parts(const Mesh& input, Mesh& output, const Eigen::SparseMatr
     area.assign(static_cast<size_t>(out_parts), 0.0);
     if (centroid) centroid->assign(static_cast<size_t>(out_parts), Eigen::Vector3d::Zero());
     for (Index t = 0; t < output.num_faces(); ++t) {
-      const double A = 0.5 * face_cross(output.V, output.F, t).norm();
+      const double A = face_shape(output.V, output.F, t).area;
       const size_t l = static_cast<size_t>(out_label[output.F(t, 0)]);
       area[l] += A;
       if (centroid)
@@ -68,14 +62,15 @@ Index move_to_own_parts(const Mesh& input, Mesh& output, const Eigen::SparseMatr
   };
   std::vector<double> area_before;
   part_areas(area_before, nullptr);
-  std::vector<char> touched(static_cast<size_t>(out_parts), 0), has_fixed(static_cast<size_t>(out_parts), 0);
+  std::vector<char> touched(static_cast<size_t>(out_parts), 0),
+      has_fixed(static_cast<size_t>(out_parts), 0);
   for (Index v : fixed) has_fixed[static_cast<size_t>(out_label[v])] = 1;
 
   const InputSurface whole(input);
   std::map<Index, std::unique_ptr<InputSurface>> part_surface;  // built when first needed
   Index moved = 0;
   auto move_pass = [&] {
-  for (Index v = 0; v < n; ++v) {
+    for (Index v = 0; v < n; ++v) {
       const Index mine = own[static_cast<size_t>(v)];
       if (mine < 0 || is_fixed[static_cast<size_t>(v)]) continue;
       const SurfacePoint nearest = whole.closest(output.V.row(v).transpose());
@@ -88,14 +83,16 @@ Index move_to_own_parts(const Mesh& input, Mesh& output, const Eigen::SparseMatr
         for (Index t = 0; t < input.num_faces(); ++t)
           if (label[input.F(t, 0)] == mine) rows.push_back(t);
         part.F.resize(static_cast<Index>(rows.size()), 3);
-        for (size_t r = 0; r < rows.size(); ++r) part.F.row(static_cast<Index>(r)) = input.F.row(rows[r]);
+        for (size_t r = 0; r < rows.size(); ++r)
+          part.F.row(static_cast<Index>(r)) = input.F.row(rows[r]);
         surface = std::make_unique<InputSurface>(part);
       }
       const SurfacePoint on_own = surface->closest(output.V.row(v).transpose());
       if (on_own.face < 0) continue;
       const Eigen::RowVector3d before = output.V.row(v);
-      std::vector<Eigen::Vector3d> start;
-      for (Index t : faces_of[static_cast<size_t>(v)]) start.push_back(face_cross(output.V, output.F, t));
+      const std::vector<Index>& around = faces_of[static_cast<size_t>(v)];
+      std::vector<FaceShape> start;
+      for (Index t : around) start.push_back(face_shape(output.V, output.F, t));
       // The shortest move toward that point after which the vertex is nearest its own part
       // (bisection on the segment; the point itself is the last resort): the part's shape
       // and area, which its eigenvalues are made of, change as little as they can.
@@ -113,11 +110,8 @@ Index move_to_own_parts(const Mesh& input, Mesh& output, const Eigen::SparseMatr
       const double s = own_nearest(past) ? past : own_nearest(hi) ? hi : 1.0;
       output.V.row(v) = (from + s * (to - from)).transpose();
       bool holds = true;
-      for (size_t i = 0; i < start.size() && holds; ++i) {
-        const Eigen::Vector3d now = face_cross(output.V, output.F, faces_of[static_cast<size_t>(v)][i]);
-        const double a0 = start[i].norm(), a1 = now.norm();
-        holds = a1 >= kMinAreaShare * a0 && a0 > 0 && now.dot(start[i]) > kMinFacingCosine * a0 * a1;
-      }
+      for (size_t i = 0; i < start.size() && holds; ++i)
+        holds = face_holds(start[i], face_shape(output.V, output.F, around[i]));
       if (holds) {
         ++moved;
         touched[static_cast<size_t>(out_label[v])] = 1;

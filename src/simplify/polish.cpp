@@ -49,22 +49,17 @@ constexpr int kHeadEigenvalues = 15;
 /// eigenvalues (bench/results/polish.md, "The tail's weight", measures 1, 3 and 6).
 constexpr double kTailWeight = 6.0;
 
-/// One triangle's terms at positions X.
-struct Triangle {
-  double area = 0.0;
-  Vector3d normal = Vector3d::Zero();
+/// One triangle's terms at positions X: its shape (area, normal) and
+struct Triangle : FaceShape {
   std::array<Vector3d, 3> edge;    ///< opposite each corner
   std::array<Vector3d, 3> d_area;  ///< dA / d corner
 };
 
 Triangle triangle(const MatrixX3d& X, const MatrixX3i& F, Index t) {
   Triangle tr;
+  static_cast<FaceShape&>(tr) = face_shape(X, F, t);
   const Vector3d a = X.row(F(t, 0)).transpose(), b = X.row(F(t, 1)).transpose(),
                  c = X.row(F(t, 2)).transpose();
-  const Vector3d N = (b - a).cross(c - a);
-  const double norm = N.norm();
-  tr.area = 0.5 * norm;
-  if (norm > 0) tr.normal = N / norm;
   tr.edge = {c - b, a - c, b - a};
   tr.d_area = {0.5 * (b - c).cross(tr.normal), 0.5 * (c - a).cross(tr.normal),
                0.5 * (a - b).cross(tr.normal)};
@@ -425,15 +420,10 @@ VectorXd mean_edge_lengths(const Mesh& mesh) {
   return total.cwiseQuotient(count.cwiseMax(1.0));
 }
 
-/// Every face of X keeps its orientation within kMinFacingCosine of the start's and at
-/// least kMinAreaShare of its area.
-bool faces_hold(const MatrixX3d& X, const MatrixX3i& F, const std::vector<Triangle>& start) {
-  for (Index t = 0; t < F.rows(); ++t) {
-    const Triangle tr = triangle(X, F, t);
-    const Triangle& s = start[static_cast<size_t>(t)];
-    if (!(tr.area >= kMinAreaShare * s.area) || !(tr.normal.dot(s.normal) > kMinFacingCosine))
-      return false;
-  }
+/// Every face of X holds against its start (face_holds).
+bool faces_hold(const MatrixX3d& X, const MatrixX3i& F, const std::vector<FaceShape>& start) {
+  for (Index t = 0; t < F.rows(); ++t)
+    if (!face_holds(start[static_cast<size_t>(t)], face_shape(X, F, t))) return false;
   return true;
 }
 
@@ -448,8 +438,9 @@ int polish(const Mesh& input, Mesh& output, int steps, const PolishOptions& opti
   if (!(mass.minCoeff() > 0)) return 0;  // a vertex without area: no eigenproblem to move
   const PolishObjective objective(input, output, options.k, threads, input_pairs);
   const MatrixX3d X0 = output.V;
-  std::vector<Triangle> start(static_cast<size_t>(output.F.rows()));
-  for (Index t = 0; t < output.F.rows(); ++t) start[static_cast<size_t>(t)] = triangle(X0, output.F, t);
+  std::vector<FaceShape> start(static_cast<size_t>(output.F.rows()));
+  for (Index t = 0; t < output.F.rows(); ++t)
+    start[static_cast<size_t>(t)] = face_shape(X0, output.F, t);
   const VectorXd limit = options.max_move * mean_edge_lengths(output);
   std::vector<bool> is_fixed(static_cast<size_t>(n), false);
   for (Index v : fixed) is_fixed[static_cast<size_t>(v)] = true;

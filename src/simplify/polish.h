@@ -49,9 +49,10 @@ class PolishObjective {
 };
 
 /// `steps` (SimplifyPlan::polish_steps) of SimplifyOptions::polish on `output` (a
-/// simplification of `input`, at the same scale): gradient steps on PolishObjective, each taken only when J falls, no vertex
-/// leaves a ball of max_move times its mean edge length around its start, and no face
-/// turns by 60 degrees or more or keeps less than a quarter of its area. `fixed`: output
+/// simplification of `input`, at the same scale): gradient steps on PolishObjective, each
+/// taken only when J falls, no vertex leaves a ball of max_move times its mean edge length
+/// around its start, and every face holds (move_limits.h: no face turns by 60 degrees or
+/// more or keeps less than a quarter of its area). `fixed`: output
 /// vertices that stay (the kept ones). Returns the steps taken.
 int polish(const Mesh& input, Mesh& output, int steps, const PolishOptions& options,
            const std::vector<Index>& fixed, int threads, const EigenPairs* input_pairs,
